@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(incal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(INCAL_NATIVE "Compile with -march=native (fast, not portable)" OFF)
+option(INCAL_BUILD_TESTS "Build the test suite" ON)
+option(INCAL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+if(INCAL_NATIVE)
+  add_compile_options(-march=native)
+endif()
+add_compile_options(-Wall -Wextra)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+# Ceres' headers only (ceres/jet.h for exact Jacobians in model plugins); no
+# incal target links the Ceres library in this tree.
+find_path(INCAL_CERES_INCLUDE_DIR ceres/jet.h REQUIRED)
+
+# The build tree mirrors the install tree: bin/ and lib/incal/plugins/.
+set(INCAL_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/incal/plugins")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+set(INCAL_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/lib/incal/plugins")
+set(INCAL_SDK_INCLUDE_DIR "${PROJECT_SOURCE_DIR}/core/include")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(IncalPlugin)
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+add_subdirectory(cli)
+
+if(INCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(INCAL_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(benchmarks)
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks are not built")
+  endif()
+endif()

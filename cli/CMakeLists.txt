@@ -1,0 +1,9 @@
+add_executable(incal
+  main.cc
+  args.cc
+  cmd_apply.cc
+  cmd_fit.cc
+  cmd_plugins.cc
+  cmd_simulate.cc)
+target_link_libraries(incal PRIVATE incal_core)
+install(TARGETS incal RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -1,0 +1,51 @@
+#include <cstdio>
+
+#include "args.h"
+#include "commands.h"
+#include "incal/apply.h"
+#include "incal/atomic_output.h"
+#include "incal/fit_outputs.h"
+
+namespace incal {
+namespace cli {
+namespace {
+
+int RunApply(const std::vector<std::string>& argv) {
+  Args args("apply", argv, {"--coefficients", "--data", "--out", "--plugin-path"}, {});
+  args.ExpectPositionals(0, "incal apply --coefficients FILE --data CSV [--out CSV]");
+  if (!args.Has("--coefficients") || !args.Has("--data"))
+    throw UsageError("incal apply: --coefficients FILE and --data CSV are both required");
+  PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+  ApplyResult r = Apply(args.Value("--coefficients"), args.Value("--data"), plugins);
+  const std::string csv = StationsCsv(*r.data, r.stations, nullptr);
+  if (args.Has("--out")) {
+    AtomicOutputSet out;
+    out.Add(args.Value("--out"), csv);
+    out.Commit();
+    std::fprintf(stderr, "wrote %zu rows to %s\n", r.data->size(), args.Value("--out").c_str());
+  } else {
+    std::fwrite(csv.data(), 1, csv.size(), stdout);
+  }
+  if (r.data->has_angles) {
+    const AngleErrorStats s = SummariseErrors(r.stations.errors, r.data->has_magnetic);
+    std::fprintf(stderr, "angle errors (deg): inc rms %.4f max %.4f | tf rms %.4f max %.4f (n=%zu)", s.inc.rms,
+                 s.inc.max_abs, s.tf.rms, s.tf.max_abs, s.tf.n);
+    if (r.data->has_magnetic) std::fprintf(stderr, " | azi rms %.4f max %.4f", s.azi.rms, s.azi.max_abs);
+    std::fprintf(stderr, "\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+const Command kApplyCommand = {
+    "apply", "apply fitted coefficients to raw data",
+    "usage: incal apply --coefficients FILE --data CSV [--out CSV] [--plugin-path DIR]\n\n"
+    "Corrects every row of CSV with the coefficients a fit wrote (coefficients.yaml) and writes\n"
+    "station,Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi,g_total,b_total,dip (plus *_ref and d_* columns when\n"
+    "the data has stand angles) to --out, or to stdout. The data is read with the column names\n"
+    "and axis mapping the fit used. Exit codes: 0, 2 usage, 3 data error, 4 plugin load error.\n",
+    RunApply};
+
+}  // namespace cli
+}  // namespace incal

@@ -1,0 +1,42 @@
+#include <cstdio>
+#include <filesystem>
+
+#include "args.h"
+#include "commands.h"
+#include "incal/fit.h"
+#include "incal/fit_outputs.h"
+
+namespace incal {
+namespace cli {
+namespace {
+
+int RunFit(const std::vector<std::string>& argv) {
+  Args args("fit", argv, {"--out", "--set", "--plugin-path"}, {"--quiet"});
+  args.ExpectPositionals(1, "incal fit CONFIG [--out DIR] [--set KEY=VALUE ...]");
+  FitConfig config = LoadFitConfig(args.positionals()[0], args.Values("--set"));
+  if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+  FitResult result = Fit(config, plugins);
+  WriteFitOutputs(result, config.output_dir);
+  if (!args.Flag("--quiet")) std::printf("%s", SummaryText(result).c_str());
+  std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv}\n", config.output_dir.c_str());
+  if (result.ExitCode() != 0)
+    std::fprintf(stderr, "incal fit: the fit is not usable as it stands: %s\n", result.status_message.c_str());
+  return result.ExitCode();
+}
+
+}  // namespace
+
+const Command kFitCommand = {
+    "fit", "fit one dataset as a config says",
+    "usage: incal fit CONFIG [--out DIR] [--set KEY=VALUE ...] [--plugin-path DIR] [--quiet]\n\n"
+    "Fits the dataset named in CONFIG (YAML, see configs/fit.yaml) and writes coefficients.yaml,\n"
+    "report.json and stations.csv into output.dir (or --out DIR), then prints a before/after\n"
+    "table of angle errors. --set overrides a config key by its path, e.g.\n"
+    "  --set solver.plugin=gauss-newton --set model.options.rotation=exact\n"
+    "Exit codes: 0 converged; 1 not converged, failed or rank-deficient (outputs say so);\n"
+    "2 usage or config error; 3 data error; 4 plugin load error. On exit codes 2-4 nothing is written.\n",
+    RunFit};
+
+}  // namespace cli
+}  // namespace incal

@@ -1,0 +1,46 @@
+#include <cstdio>
+#include <filesystem>
+
+#include "args.h"
+#include "commands.h"
+#include "incal/errors.h"
+#include "incal/simulate.h"
+
+namespace incal {
+namespace cli {
+namespace {
+
+int RunSimulate(const std::vector<std::string>& argv) {
+  Args args("simulate", argv, {"--out", "--seed", "--set", "--plugin-path"}, {});
+  args.ExpectPositionals(1, "incal simulate CONFIG [--out DIR] [--seed N]");
+  SimulationConfig config = LoadSimulationConfig(args.positionals()[0], args.Values("--set"));
+  if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  if (args.Has("--seed")) {
+    const std::string s = args.Value("--seed");
+    char* end = nullptr;
+    const unsigned long v = std::strtoul(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || s[0] == '-') throw UsageError("incal simulate: --seed: expected a whole number; got '" + s + "'");
+    config.seed = v;
+  }
+  PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+  Simulation sim = Simulate(config, plugins);
+  WriteSimulation(config, sim);
+  std::printf("wrote %zu stations (model %s, seed %lu, %zu outliers) to %s/{%s,truth.yaml}\n", sim.data.size(),
+              config.model.plugin.c_str(), config.seed, sim.outlier_stations.size(), config.output_dir.c_str(),
+              config.output_file.c_str());
+  return 0;
+}
+
+}  // namespace
+
+const Command kSimulateCommand = {
+    "simulate", "make a synthetic calibration-stand dataset with known truth",
+    "usage: incal simulate CONFIG [--out DIR] [--seed N] [--set KEY=VALUE ...] [--plugin-path DIR]\n\n"
+    "Writes a stand dataset (CSV) and truth.yaml (the true coefficients by name) into output.dir\n"
+    "(or --out DIR), as CONFIG says (see configs/simulate.yaml): a stand schedule, a true model\n"
+    "(drawn with ISCWSA-like magnitudes or given), sensor noise, stand-angle noise and outliers.\n"
+    "Exit codes: 0, 2 usage or config error, 4 plugin load error.\n",
+    RunSimulate};
+
+}  // namespace cli
+}  // namespace incal

@@ -1,0 +1,33 @@
+// The subcommands of `incal`: each lives in its own file and is listed in
+// the table in main.cc.
+#ifndef INCAL_CLI_COMMANDS_H_
+#define INCAL_CLI_COMMANDS_H_
+
+#include <string>
+#include <vector>
+
+#include "incal/plugin_registry.h"
+
+namespace incal {
+namespace cli {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  const char* help;  // full text for `incal <cmd> --help`
+  int (*run)(const std::vector<std::string>& args);
+};
+
+extern const Command kFitCommand;
+extern const Command kApplyCommand;
+extern const Command kSimulateCommand;
+extern const Command kPluginsCommand;
+
+// Loads plugins with --plugin-path entries first and prints the registry's
+// warnings (duplicate names, refused libraries) to stderr.
+PluginRegistry LoadPlugins(const std::vector<std::string>& explicit_dirs);
+
+}  // namespace cli
+}  // namespace incal
+
+#endif  // INCAL_CLI_COMMANDS_H_

@@ -1,0 +1,78 @@
+// incal: one executable, subcommands in a table (see commands.h).
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "incal/errors.h"
+
+namespace incal {
+namespace cli {
+
+PluginRegistry LoadPlugins(const std::vector<std::string>& explicit_dirs) {
+  PluginRegistry registry(PluginRegistry::SearchPath(explicit_dirs));
+  for (const auto& w : registry.Warnings()) std::fprintf(stderr, "incal: warning: %s\n", w.c_str());
+  for (const auto& b : registry.Broken())
+    std::fprintf(stderr, "incal: warning: refused plugin %s: %s\n", b.path.c_str(), b.reason.c_str());
+  return registry;
+}
+
+namespace {
+
+const Command* const kCommands[] = {&kFitCommand, &kApplyCommand, &kSimulateCommand, &kPluginsCommand};
+
+void PrintHelp() {
+  std::printf(
+      "incal: calibration of directional survey tools (accelerometer + magnetometer triads)\n\n"
+      "usage: incal <command> [options]\n\ncommands:\n");
+  for (const Command* c : kCommands) std::printf("  %-10s %s\n", c->name, c->summary);
+  std::printf(
+      "  %-10s %s\n\n"
+      "Every command accepts --plugin-path DIR (repeatable) and --help.\n"
+      "Exit codes: 0 success, 1 fit did not converge or is rank-deficient, 2 usage or config error,\n"
+      "3 input data error, 4 plugin load error.\n",
+      "help", "this text; `incal <command> --help` for one command");
+}
+
+}  // namespace
+}  // namespace cli
+}  // namespace incal
+
+int main(int argc, char** argv) {
+  using namespace incal::cli;
+  if (argc < 2 || std::strcmp(argv[1], "help") == 0 || std::strcmp(argv[1], "--help") == 0 ||
+      std::strcmp(argv[1], "-h") == 0) {
+    if (argc >= 3 && std::strcmp(argv[1], "help") == 0) {
+      for (const Command* c : kCommands)
+        if (std::strcmp(c->name, argv[2]) == 0) {
+          std::printf("%s", c->help);
+          return 0;
+        }
+    }
+    PrintHelp();
+    return argc < 2 ? incal::kExitUsage : 0;
+  }
+  const std::string name = argv[1];
+  std::vector<std::string> args(argv + 2, argv + argc);
+  for (const Command* c : kCommands) {
+    if (name != c->name) continue;
+    for (const auto& a : args)
+      if (a == "--help" || a == "-h") {
+        std::printf("%s", c->help);
+        return 0;
+      }
+    try {
+      return c->run(args);
+    } catch (const incal::Error& e) {
+      std::fprintf(stderr, "incal %s: error: %s\n", c->name, e.what());
+      return e.code();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "incal %s: internal error: %s\n", c->name, e.what());
+      return incal::kExitNotConverged;
+    }
+  }
+  std::fprintf(stderr, "incal: unknown command '%s'; run `incal help`\n", name.c_str());
+  return incal::kExitUsage;
+}

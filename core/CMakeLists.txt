@@ -1,0 +1,36 @@
+# incal_core: geometry, datasets, configs, plugin loading, objectives, fits
+# and outputs. Links Eigen, yaml-cpp and the dynamic loader only: never Ceres
+# or Ipopt (tests/core_link_test checks this).
+add_library(incal_core STATIC
+  src/apply.cc
+  src/atomic_output.cc
+  src/axes.cc
+  src/coefficients_file.cc
+  src/covariance.cc
+  src/dataset.cc
+  src/fit.cc
+  src/fit_config.cc
+  src/fit_outputs.cc
+  src/geometry.cc
+  src/json_writer.cc
+  src/least_squares_problem.cc
+  src/model.cc
+  src/plugin_registry.cc
+  src/reference_objective.cc
+  src/simulate.cc
+  src/statistics.cc
+  src/yaml_util.cc)
+target_include_directories(incal_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(incal_core PUBLIC Eigen3::Eigen yaml-cpp ${CMAKE_DL_LIBS})
+target_compile_definitions(incal_core PRIVATE
+  INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
+  INCAL_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${INCAL_PLUGIN_SUBDIR}")
+
+# The plugin SDK: the C ABI and the header-only C++ helpers.
+install(FILES
+  include/incal/plugin_abi.h
+  include/incal/sdk_options.h
+  include/incal/model_sdk.h
+  DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/incal")

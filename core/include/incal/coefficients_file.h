@@ -1,0 +1,41 @@
+// coefficients.yaml: what a tool's firmware or `incal apply` needs to turn
+// raw readings into corrected vectors (formats.md, "Outputs of a fit").
+#ifndef INCAL_COEFFICIENTS_FILE_H_
+#define INCAL_COEFFICIENTS_FILE_H_
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "incal/axes.h"
+#include "incal/fit_config.h"
+#include "incal/geometry.h"
+
+namespace incal {
+
+struct CoefficientsFile {
+  static constexpr int kFormatVersion = 1;
+  std::string model_plugin;
+  OptionList model_options;
+  std::vector<std::pair<std::string, double>> constants;  // model's data-derived constants
+  ReferenceField reference;
+  AxisMap axes;                                 // input axis mapping used by the fit
+  std::map<std::string, std::string> columns;   // input column renames used by the fit
+  double min_inclination_deg = 5.0;
+  std::string status;
+  struct Parameter {
+    std::string name;
+    double value = 0;
+    std::optional<double> sigma;
+  };
+  std::vector<Parameter> parameters;
+
+  std::string ToYaml() const;
+  // Reads and validates; ConfigError naming the file and key otherwise.
+  static CoefficientsFile Read(const std::string& path);
+};
+
+}  // namespace incal
+
+#endif  // INCAL_COEFFICIENTS_FILE_H_

@@ -1,0 +1,44 @@
+// A calibration dataset: raw triad readings per station, and where present
+// the stand angles, temperatures and times (spec/formats.md, "Dataset").
+#ifndef INCAL_DATASET_H_
+#define INCAL_DATASET_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "incal/axes.h"
+#include "incal/geometry.h"
+
+namespace incal {
+
+struct Dataset {
+  std::string path;                 // where it was read from, for messages
+  std::vector<std::string> station;  // station ids
+  std::vector<size_t> line;          // source line of each station
+  bool has_gravity = false, has_magnetic = false, has_angles = false, has_temp = false,
+       has_time = false;
+  std::vector<double> raw_g, raw_b;  // 3 per station, tool axes (after the axis map)
+  std::vector<StandAngles> angles;
+  std::vector<double> temp, time;
+
+  size_t size() const { return station.size(); }
+};
+
+// Which columns a job needs; a missing required column is a DataError.
+struct DatasetRequirements {
+  bool gravity = false, magnetic = false, angles = false, temp = false;
+};
+
+struct DatasetSpec {
+  std::string path;                            // absolute or relative to the working directory
+  std::map<std::string, std::string> columns;  // incal name -> name in the file
+  AxisMap axes;
+};
+
+// Reads a dataset CSV. Errors name the file, line and column.
+Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need);
+
+}  // namespace incal
+
+#endif  // INCAL_DATASET_H_

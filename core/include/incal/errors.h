@@ -1,0 +1,48 @@
+// Error types and the exit codes they map to (formats.md, "Exit codes").
+#ifndef INCAL_ERRORS_H_
+#define INCAL_ERRORS_H_
+
+#include <stdexcept>
+#include <string>
+
+namespace incal {
+
+enum ExitCode {
+  kExitSuccess = 0,
+  kExitNotConverged = 1,  // the fit ran but did not converge or is rank-deficient
+  kExitUsage = 2,         // usage or config error
+  kExitData = 3,          // input data error
+  kExitPlugin = 4,        // plugin load error
+};
+
+// Base of every error incal reports to a user; the message names the place
+// (file, line, column or config key) and what was expected.
+class Error : public std::runtime_error {
+ public:
+  Error(ExitCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  ExitCode code() const { return code_; }
+
+ private:
+  ExitCode code_;
+};
+
+class UsageError : public Error {
+ public:
+  explicit UsageError(const std::string& m) : Error(kExitUsage, m) {}
+};
+class ConfigError : public Error {
+ public:
+  explicit ConfigError(const std::string& m) : Error(kExitUsage, m) {}
+};
+class DataError : public Error {
+ public:
+  explicit DataError(const std::string& m) : Error(kExitData, m) {}
+};
+class PluginError : public Error {
+ public:
+  explicit PluginError(const std::string& m) : Error(kExitPlugin, m) {}
+};
+
+}  // namespace incal
+
+#endif  // INCAL_ERRORS_H_

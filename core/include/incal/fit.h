@@ -1,0 +1,93 @@
+// Fitting one dataset in-process: the library API behind `incal fit`.
+//
+//   incal::PluginRegistry plugins;
+//   incal::FitConfig config = incal::LoadFitConfig("configs/fit.yaml");
+//   incal::FitResult result = incal::Fit(config, plugins);
+//   incal::WriteFitOutputs(result, config.output_dir);
+//
+// Fit is reentrant: several fits may run at once on different threads
+// sharing one registry.
+#ifndef INCAL_FIT_H_
+#define INCAL_FIT_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "incal/covariance.h"
+#include "incal/dataset.h"
+#include "incal/fit_config.h"
+#include "incal/model.h"
+#include "incal/objective.h"
+#include "incal/plugin_registry.h"
+#include "incal/statistics.h"
+
+namespace incal {
+
+struct FieldQc {
+  SummaryStats gravity_total, field_total, dip;  // |G| - G, |B| - B, dip_meas - dip
+};
+
+// Corrected vectors and angles of every station for one coefficient vector.
+struct StationResults {
+  std::vector<Eigen::Vector3d> g, b;
+  std::vector<ComputedAngles> angles;
+  std::vector<StationErrors> errors;  // when the data has stand angles
+};
+
+struct CoefficientReport {
+  std::string name;
+  std::string group;
+  double value = 0;
+  std::optional<double> sigma;  // empty when fixed or when the fit is rank-deficient
+  bool fixed = false;
+};
+
+struct FitResult {
+  std::string status;  // converged | not_converged | failed
+  std::string status_message;
+  FitConfig config;
+  std::shared_ptr<Dataset> data;
+  std::shared_ptr<Model> model;
+  std::string solver;
+  std::vector<bool> is_holdout;  // per station
+  size_t fit_stations = 0, holdout_stations = 0;
+  std::vector<std::string> constant_names;
+  std::vector<double> constants;
+  double scale_g = 0, scale_b = 0;  // uniform "before" scales per triad
+  std::vector<double> initial, final_params;  // full coefficient vectors
+  std::vector<CoefficientReport> coefficients;
+  int iterations = 0;
+  double cost_initial = 0, cost_final = 0;
+  double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
+  std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
+  Uncertainty uncertainty;
+  std::vector<std::string> free_names;
+  Identifiability identifiability;
+  StationResults before, after;
+  AngleErrorStats before_fit, before_holdout, after_fit, after_holdout;
+  FieldQc qc_before, qc_after;
+  double time_fit_ms = 0, time_total_ms = 0;
+
+  // Exit code for this result (formats.md): 0, or 1 when not converged,
+  // failed or rank-deficient.
+  int ExitCode() const;
+};
+
+// Reads the dataset the config names and fits it.
+FitResult Fit(const FitConfig& config, const PluginRegistry& plugins);
+// Fits an already-loaded dataset (for compare, batch and tests).
+FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data);
+
+// Evaluates a model on every station of a dataset.
+StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
+                                double min_inc_deg);
+FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
+
+// Which stations are held out (formats.md, evaluation.holdout).
+std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data);
+
+}  // namespace incal
+
+#endif  // INCAL_FIT_H_

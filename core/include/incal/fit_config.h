@@ -1,0 +1,69 @@
+// The fit config (spec/formats.md, "Fit config"), read strictly.
+#ifndef INCAL_FIT_CONFIG_H_
+#define INCAL_FIT_CONFIG_H_
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "incal/dataset.h"
+#include "incal/geometry.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace incal {
+
+using OptionList = std::vector<std::pair<std::string, std::string>>;
+
+struct PluginChoice {
+  std::string plugin;
+  OptionList options;
+};
+
+struct HoldoutSpec {
+  enum Kind { kNone, kEvery, kFraction, kStations } kind = kNone;
+  long every = 0;            // every k-th station (1-based positions k, 2k, ...)
+  double fraction = 0.0;     // random fraction...
+  unsigned long seed = 1;    // ...drawn with this seed
+  std::vector<std::string> stations;  // by station id
+};
+
+struct ObjectiveSpec {
+  std::string kind = "reference";
+  // Residual scales in the reference's units; <= 0 means the default
+  // (the reference total itself, so residuals are relative).
+  double sigma_gravity = 0.0;
+  double sigma_magnetic = 0.0;
+};
+
+struct FitConfig {
+  std::string config_path;  // the file it came from, for messages
+  DatasetSpec dataset;
+  ReferenceField reference;
+  PluginChoice model;
+  std::vector<std::string> fixed;  // coefficient names or groups
+  PluginChoice solver;
+  std::string strategy = "joint";
+  ObjectiveSpec objective;
+  HoldoutSpec holdout;
+  double min_inclination_deg = 5.0;
+  std::string output_dir;  // resolved against the config's folder
+};
+
+// Reads and validates a fit config; overrides are `a.b=value` (--set).
+FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Resolves a path from a config against the config file's folder.
+std::string ResolveRelativeTo(const std::string& config_path, const std::string& path);
+
+// Reads `reference:` (shared with the simulate config).
+class YamlReader;
+ReferenceField ReadReference(const YamlReader& reader, const YAML::Node& node, const std::string& path);
+// Reads `dataset.axes`: a preset name or a signed permutation list.
+AxisMap ReadAxes(const YamlReader& reader, const YAML::Node& node, const std::string& path);
+
+}  // namespace incal
+
+#endif  // INCAL_FIT_CONFIG_H_

@@ -1,0 +1,55 @@
+// Frames and angles exactly as spec/conventions.md: earth frame NEV (North,
+// East, Vertical down), tool frame with Z down-hole, passive rotation
+// C = Rz(tf - 90) Ry(inc) Rz(azi).
+#ifndef INCAL_GEOMETRY_H_
+#define INCAL_GEOMETRY_H_
+
+#include <Eigen/Core>
+#include <optional>
+
+namespace incal {
+
+// The reference field of a stand: total gravity (corrected unit), total
+// magnetic field (nT) and dip (degrees, positive below the horizon).
+struct ReferenceField {
+  double gravity = 1.0;
+  double field_nT = 50000.0;
+  double dip_deg = 60.0;
+  double declination_deg = 0.0;
+};
+
+struct StandAngles {
+  double inc_deg = 0.0;
+  double tf_deg = 0.0;
+  double azi_deg = 0.0;
+};
+
+// Theoretical sensor vectors for a tool at the given angles.
+Eigen::Vector3d ForwardGravity(const StandAngles& a, const ReferenceField& f);
+Eigen::Vector3d ForwardMagnetic(const StandAngles& a, const ReferenceField& f);
+
+// Angles computed from sensor vectors. Toolface and azimuth are empty where
+// sin(inc) < 1e-9 (undefined at vertical); azimuth is empty without B.
+struct ComputedAngles {
+  double inc_deg = 0.0;
+  std::optional<double> tf_deg;
+  std::optional<double> azi_deg;
+  double g_total = 0.0;
+  double b_total = 0.0;
+  std::optional<double> dip_deg;
+};
+ComputedAngles InverseAngles(const Eigen::Vector3d& g);
+ComputedAngles InverseAngles(const Eigen::Vector3d& g, const Eigen::Vector3d& b);
+
+// wrap(x) into [-180, 180).
+double WrapDegrees180(double deg);
+// wrap(x) into [0, 360).
+double WrapDegrees360(double deg);
+
+constexpr double kPi = 3.14159265358979323846;
+inline double Deg2Rad(double d) { return d * kPi / 180.0; }
+inline double Rad2Deg(double r) { return r * 180.0 / kPi; }
+
+}  // namespace incal
+
+#endif  // INCAL_GEOMETRY_H_

@@ -1,0 +1,94 @@
+// The least-squares problem a solver sees: free coefficients x, residuals
+// r(x) and Jacobian J(x), built from a model, an objective, the fit stations
+// and which coefficients are held fixed. Evaluation runs in batches of
+// stations so the plugin boundary is crossed rarely, and the normal
+// equations are accumulated batch by batch without ever storing J.
+//
+// All evaluation methods are const and allocate their own scratch space, so
+// one problem may be evaluated from several threads.
+#ifndef INCAL_LEAST_SQUARES_PROBLEM_H_
+#define INCAL_LEAST_SQUARES_PROBLEM_H_
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "incal/dataset.h"
+#include "incal/model.h"
+#include "incal/objective.h"
+#include "incal/plugin_abi.h"
+
+namespace incal {
+
+// Which coefficients are free; fixed ones keep their value in `base`.
+struct ParameterMap {
+  std::vector<double> base;     // full coefficient vector (model order)
+  std::vector<int> free_index;  // per coefficient: index in x, or -1 if fixed
+  size_t num_free = 0;
+
+  static ParameterMap AllFree(const std::vector<double>& p);
+  void Fix(size_t coefficient);
+  std::vector<double> ToFree(const std::vector<double>& p) const;
+  std::vector<double> ToFull(const double* x) const;
+};
+
+// Normal equations of one residual group, over free coefficients.
+struct GroupNormalEquations {
+  Eigen::MatrixXd jtj;  // J_k^T J_k
+  Eigen::VectorXd jtr;  // J_k^T r_k
+  double rss = 0.0;     // r_k^T r_k
+  size_t rows = 0;
+};
+
+class LeastSquaresProblem;
+
+// What the C callbacks reach: the problem, an optional progress callback
+// (nonzero return stops the solver) and the last evaluation error.
+struct SolveContext {
+  const LeastSquaresProblem* problem = nullptr;
+  std::function<int(int, double)> on_iteration;
+  std::string last_error;
+};
+
+class LeastSquaresProblem {
+ public:
+  LeastSquaresProblem(const Dataset& data, const Model& model, const Objective& objective,
+                      std::vector<size_t> stations, ParameterMap map);
+
+  size_t num_parameters() const { return map_.num_free; }
+  size_t num_residuals() const { return num_residuals_; }
+  const ParameterMap& map() const { return map_; }
+  const std::vector<size_t>& stations() const { return stations_; }
+  const Objective& objective() const { return objective_; }
+
+  // Residuals, group-major: group k occupies rows [offset(k), offset(k+1)).
+  void Residuals(const double* x, double* r) const;
+  // Dense row-major Jacobian (num_residuals x num_parameters); r may be null.
+  void Jacobian(const double* x, double* r, double* jac) const;
+  // Per-group normal equations, accumulated without storing J.
+  std::vector<GroupNormalEquations> NormalEquationsByGroup(const double* x) const;
+  size_t GroupOffset(size_t group) const { return group_offset_[group]; }
+
+  // The C view for solver plugins; ctx must outlive the solve.
+  incal_problem CProblem(struct SolveContext* ctx) const;
+
+ private:
+  // Runs `body(group, first, n, r, jac)` over batches; jac in compact columns.
+  template <class Body>
+  void ForEachBatch(const double* x, bool with_jacobian, Body body) const;
+
+  const Dataset& data_;
+  const Model& model_;
+  const Objective& objective_;
+  std::vector<size_t> stations_;
+  ParameterMap map_;
+  size_t num_residuals_ = 0;
+  std::vector<size_t> group_offset_;
+  // Per group: the model coefficients its compact Jacobian columns are.
+  std::vector<std::vector<size_t>> group_columns_;
+};
+
+}  // namespace incal
+
+#endif  // INCAL_LEAST_SQUARES_PROBLEM_H_

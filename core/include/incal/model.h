@@ -1,0 +1,76 @@
+// A model plugin instance seen from C++: owns the instance, caches the
+// coefficient table, turns error codes into exceptions.
+#ifndef INCAL_MODEL_H_
+#define INCAL_MODEL_H_
+
+#include <string>
+#include <vector>
+
+#include "incal/fit_config.h"
+#include "incal/plugin_abi.h"
+#include "incal/plugin_registry.h"
+
+namespace incal {
+
+// Checks option keys against the plugin's list; ConfigError naming
+// `path.key` with a suggestion otherwise.
+void CheckPluginOptionKeys(const incal_plugin& plugin, const OptionList& options, const std::string& path);
+
+// C view of an option list (pointers into `options`, which must outlive it).
+std::vector<incal_option> ToCOptions(const OptionList& options);
+
+class Model {
+ public:
+  // `path` is the config key of the options map, for messages ("model.options").
+  Model(const LoadedPlugin& plugin, const OptionList& options, const std::string& path);
+  ~Model();
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  std::string name() const { return plugin_->name; }
+  const OptionList& options() const { return options_; }
+  bool UsesTriad(int triad) const { return (triads_ & INCAL_TRIAD_BIT(triad)) != 0; }
+  size_t num_parameters() const { return names_.size(); }
+  const std::vector<std::string>& parameter_names() const { return names_; }
+  int group(size_t i) const { return groups_[i]; }
+  int kind(size_t i) const { return kinds_[i]; }
+  const std::vector<size_t>& columns(int triad) const { return columns_[triad]; }
+
+  const std::vector<std::string>& constant_names() const { return constant_names_; }
+  std::vector<double> constants() const;
+  void Prepare(const double* raw_g, const double* raw_b, size_t n);
+  void SetConstants(const std::vector<double>& values);
+
+  std::vector<double> Nominal(double scale_g, double scale_b) const;
+  // Throws Error when the plugin reports a failure.
+  void Evaluate(const incal_model_eval& request) const;
+
+ private:
+  const incal_plugin* plugin_;
+  const incal_model_api* api_;
+  void* instance_ = nullptr;
+  OptionList options_;
+  uint32_t triads_ = 0;
+  std::vector<std::string> names_;
+  std::vector<int> groups_, kinds_;
+  std::vector<size_t> columns_[2];
+  std::vector<std::string> constant_names_;
+};
+
+const char* GroupName(int group);
+
+class Solver {
+ public:
+  Solver(const LoadedPlugin& plugin, const OptionList& options, const std::string& path);
+  std::string name() const { return plugin_->name; }
+  bool supports_bounds() const { return plugin_->solver->supports_bounds != 0; }
+  incal_solve_summary Solve(const incal_problem& problem, double* x) const;
+
+ private:
+  const incal_plugin* plugin_;
+  OptionList options_;
+};
+
+}  // namespace incal
+
+#endif  // INCAL_MODEL_H_

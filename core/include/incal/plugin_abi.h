@@ -1,0 +1,201 @@
+/* incal plugin ABI, version 1.
+ *
+ * The only thing that crosses a plugin boundary. Plain C: no C++ types, no
+ * exceptions, no RTTI. Every plugin shared library exports one symbol,
+ *
+ *     const incal_plugin* incal_plugin_entry(void);
+ *
+ * The loader reads abi_version and struct_size first and refuses a library
+ * whose version differs from INCAL_PLUGIN_ABI_VERSION, naming both versions.
+ *
+ * Reentrancy: every function taking a `const void* instance` must be safe to
+ * call concurrently from several threads on the same instance. Instances are
+ * created and destroyed in pairs by the host; the host never unloads a library
+ * while an instance from it lives.
+ *
+ * Errors: functions returning int return 0 on success; on failure they write a
+ * NUL-terminated message of at most err_len bytes into err.
+ */
+#ifndef INCAL_PLUGIN_ABI_H_
+#define INCAL_PLUGIN_ABI_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define INCAL_PLUGIN_ABI_VERSION 1u
+#define INCAL_PLUGIN_ENTRY_SYMBOL "incal_plugin_entry"
+
+#if defined(_WIN32)
+#define INCAL_PLUGIN_EXPORT __declspec(dllexport)
+#else
+#define INCAL_PLUGIN_EXPORT __attribute__((visibility("default")))
+#endif
+
+typedef enum { INCAL_PLUGIN_MODEL = 1, INCAL_PLUGIN_SOLVER = 2 } incal_plugin_kind;
+
+/* Triads. A model's outputs: corrected gravity G and corrected field F. */
+typedef enum { INCAL_TRIAD_GRAVITY = 0, INCAL_TRIAD_MAGNETIC = 1 } incal_triad;
+#define INCAL_TRIAD_BIT(t) (1u << (t))
+
+/* Coefficient groups, used by `model.fixed: [group]`. */
+typedef enum {
+  INCAL_GROUP_GRAVITY = 0,   /* acts on the accelerometer triad only */
+  INCAL_GROUP_MAGNETIC = 1,  /* acts on the magnetometer triad only */
+  INCAL_GROUP_ALIGNMENT = 2  /* brings one triad onto the other */
+} incal_group;
+
+/* What a coefficient is, so generic code (the simulator drawing realistic
+ * truth, reports) can treat coefficients of any model alike. */
+typedef enum {
+  INCAL_KIND_SCALE = 0,     /* multiplies a raw reading: nominal = 1/(raw per unit) */
+  INCAL_KIND_BIAS = 1,      /* additive, in the corrected unit */
+  INCAL_KIND_ANGLE = 2,     /* radians, nominal 0 */
+  INCAL_KIND_NONLINEAR = 3, /* higher-order response term, nominal 0 */
+  INCAL_KIND_MATRIX = 4,    /* element of a full matrix */
+  INCAL_KIND_OTHER = 5
+} incal_coefficient_kind;
+
+typedef struct {
+  const char* key;
+  const char* value; /* YAML scalar text, or a flow sequence such as "[1, 2]" */
+} incal_option;
+
+/* ---------------------------------------------------------------- models */
+
+/* One batched evaluation. n stations; for station s:
+ *   params + s * params_stride  -> the model's coefficient vector
+ *                                  (stride 0: one vector for all stations)
+ *   raw_g + 3 s, raw_b + 3 s    -> raw triad readings (NULL if the triad is
+ *                                  not used by the model or not requested)
+ *   out_g + 3 s, out_b + 3 s    -> corrected vectors (NULL: not requested)
+ *   jac_g + 3 s * cols_g        -> d out_g / d params, row-major 3 x cols_g,
+ *                                  columns in the order of the triad's column
+ *                                  list (see triad_columns); NULL: values only
+ *   jac_b likewise with cols_b.
+ * A triad's output must depend only on that triad's raw readings. */
+typedef struct {
+  size_t n;
+  const double* params;
+  size_t params_stride;
+  const double* raw_g;
+  const double* raw_b;
+  double* out_g;
+  double* out_b;
+  double* jac_g;
+  double* jac_b;
+} incal_model_eval;
+
+typedef struct {
+  /* Instance lifecycle. create validates option values (the host has already
+   * checked the keys against option_names) and returns NULL on error. */
+  void* (*create)(const incal_option* options, size_t n_options, char* err, size_t err_len);
+  void (*destroy)(void* instance);
+
+  /* Bit set of INCAL_TRIAD_BIT(...) this model corrects. */
+  uint32_t (*triads)(const void* instance);
+
+  /* Coefficients, in the model's order. */
+  size_t (*num_parameters)(const void* instance);
+  const char* (*parameter_name)(const void* instance, size_t i);
+  int (*parameter_group)(const void* instance, size_t i);
+  int (*parameter_kind)(const void* instance, size_t i);
+
+  /* Coefficients a triad's output depends on: a list of indices into the
+   * parameter vector, ascending. Returns its length; *indices stays valid
+   * for the instance's lifetime. */
+  size_t (*triad_columns)(const void* instance, int triad, const size_t** indices);
+
+  /* Data-derived constants (e.g. normalisation scales) fixed before a fit and
+   * stored with the coefficients. prepare computes them from raw data (NULL
+   * pointers for absent triads); set_constants restores them from a file. */
+  size_t (*num_constants)(const void* instance);
+  const char* (*constant_name)(const void* instance, size_t i);
+  int (*prepare)(void* instance, const double* raw_g, const double* raw_b, size_t n, char* err,
+                 size_t err_len);
+  void (*get_constants)(const void* instance, double* values);
+  int (*set_constants)(void* instance, const double* values, char* err, size_t err_len);
+
+  /* Coefficients that make the model a uniform scale per triad:
+   * G = scale_g * raw_g, F = scale_b * raw_b. scale 1 is the identity. */
+  void (*nominal)(const void* instance, double scale_g, double scale_b, double* params);
+
+  int (*evaluate)(const void* instance, const incal_model_eval* request, char* err,
+                  size_t err_len);
+} incal_model_api;
+
+/* --------------------------------------------------------------- solvers */
+
+/* What a solver sees: x, r(x), J(x) and optional bounds. The objective is
+ * cost(x) = 1/2 |r(x)|^2. Callbacks return 0 on success, nonzero when r
+ * cannot be evaluated at x (the solver should then shorten its step). */
+typedef struct incal_problem {
+  void* context;
+  size_t num_parameters;
+  size_t num_residuals;
+  const double* lower; /* num_parameters entries, -inf for none; NULL: no bounds */
+  const double* upper;
+
+  /* r: num_residuals. */
+  int (*residuals)(void* context, const double* x, double* r);
+  /* r and J (row-major num_residuals x num_parameters); r may be NULL. Large:
+   * solvers that can work from the normal equations should prefer those. */
+  int (*jacobian)(void* context, const double* x, double* r, double* jacobian);
+  /* cost = 1/2 |r|^2, jtj = J^T J (full symmetric, row-major), jtr = J^T r,
+   * accumulated without storing J. */
+  int (*normal_equations)(void* context, const double* x, double* cost, double* jtj,
+                          double* jtr);
+  /* Called after each accepted iteration; nonzero return asks the solver to
+   * stop (status INCAL_SOLVE_NOT_CONVERGED). May be NULL. */
+  int (*on_iteration)(void* context, int iteration, double cost);
+} incal_problem;
+
+typedef enum {
+  INCAL_SOLVE_CONVERGED = 0,
+  INCAL_SOLVE_NOT_CONVERGED = 1, /* iteration limit, stopped by callback, no progress */
+  INCAL_SOLVE_FAILED = 2         /* singular system, evaluation failure, ... */
+} incal_solve_status;
+
+typedef struct {
+  int status;
+  int iterations;
+  double initial_cost;
+  double final_cost;
+  char message[512]; /* why it stopped, in the solver's own words */
+} incal_solve_summary;
+
+typedef struct {
+  int supports_bounds;
+  /* Validates option values (keys already checked against option_names). */
+  int (*validate_options)(const incal_option* options, size_t n_options, char* err,
+                          size_t err_len);
+  /* Minimises from x (in/out). Returns 0 when a summary was produced, whatever
+   * its status; nonzero only for misuse (then err says why). */
+  int (*solve)(const incal_problem* problem, const incal_option* options, size_t n_options,
+               double* x, incal_solve_summary* summary, char* err, size_t err_len);
+} incal_solver_api;
+
+/* ------------------------------------------------------------ the entry */
+
+typedef struct {
+  uint32_t abi_version; /* INCAL_PLUGIN_ABI_VERSION the plugin was built with */
+  uint32_t struct_size; /* sizeof(incal_plugin) as the plugin saw it */
+  uint32_t kind;        /* incal_plugin_kind */
+  const char* name;     /* what a config names it by, e.g. "linear21" */
+  const char* description;
+  const char* const* option_names; /* NULL-terminated list of accepted option keys */
+  const char* options_help;        /* one line per option: "key: values (default)" */
+  const incal_model_api* model;    /* set when kind == INCAL_PLUGIN_MODEL */
+  const incal_solver_api* solver;  /* set when kind == INCAL_PLUGIN_SOLVER */
+} incal_plugin;
+
+typedef const incal_plugin* (*incal_plugin_entry_fn)(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* INCAL_PLUGIN_ABI_H_ */

@@ -1,0 +1,77 @@
+// Synthetic calibration-stand datasets with known truth (`incal simulate`).
+//
+// For each station of the schedule the tool's actual angles are the
+// recorded ones plus stand-setting noise (and, for outliers, a gross
+// offset); the true vectors follow from the conventions' forward model plus
+// white sensor noise in physical units; the raw readings are what the true
+// model maps onto those vectors, found by Newton's method on the model
+// itself (generic: it works for every model plugin, and a fit of the same
+// model recovers the truth).
+#ifndef INCAL_SIMULATE_H_
+#define INCAL_SIMULATE_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "incal/dataset.h"
+#include "incal/fit_config.h"
+#include "incal/plugin_registry.h"
+
+namespace incal {
+
+struct ScheduleSpec {
+  std::string kind = "grid";  // grid | random
+  std::vector<double> inc_deg = {15, 45, 75, 90, 105, 135, 165};
+  std::vector<double> tf_deg = {0, 45, 90, 135, 180, 225, 270, 315};
+  std::vector<double> azi_deg = {0, 90, 180, 270};
+  long count = 200;  // random
+  long repeat = 1;   // each grid position this many times
+};
+
+// Magnitudes (1 sigma) of drawn truth; defaults from the ISCWSA MWD model.
+struct TruthDraw {
+  double accel_bias_ms2 = 0.004;
+  double accel_scale_ppm = 500;
+  double mag_bias_nT = 70;
+  double mag_scale_ppm = 1600;
+  double angle_deg = 0.2;  // non-orthogonality and misalignment
+};
+
+struct SimulationConfig {
+  std::string config_path;
+  std::string output_dir;
+  std::string output_file = "stand.csv";
+  unsigned long seed = 1;
+  ReferenceField reference;
+  PluginChoice model;
+  double raw_per_unit_g = 20000.0;  // counts per reference gravity unit
+  double raw_per_unit_b = 0.5;      // counts per nT
+  TruthDraw draw;
+  std::map<std::string, double> values;  // explicit truth, overrides drawn values
+  ScheduleSpec schedule;
+  double noise_g = 1e-4, noise_b = 20.0, noise_stand_deg = 0.0;
+  long outliers = 0;
+  double outlier_tf_deg = 10.0, outlier_inc_deg = 0.0;
+};
+
+SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+
+struct Simulation {
+  Dataset data;
+  std::vector<std::string> names;
+  std::vector<double> truth;  // the true coefficients, model order
+  std::vector<std::string> constant_names;
+  std::vector<double> constants;
+  std::vector<std::string> outlier_stations;
+};
+
+Simulation Simulate(const SimulationConfig& config, const PluginRegistry& plugins);
+
+// stand CSV and truth.yaml into config.output_dir, atomically.
+void WriteSimulation(const SimulationConfig& config, const Simulation& sim);
+std::string SimulationCsv(const Dataset& d);
+
+}  // namespace incal
+
+#endif  // INCAL_SIMULATE_H_

@@ -1,0 +1,39 @@
+// Angle-error statistics and field QC (conventions.md, "Angle errors and
+// statistics").
+#ifndef INCAL_STATISTICS_H_
+#define INCAL_STATISTICS_H_
+
+#include <optional>
+#include <vector>
+
+#include "incal/geometry.h"
+
+namespace incal {
+
+struct SummaryStats {
+  size_t n = 0;         // values used
+  size_t excluded = 0;  // stations left out (near vertical, or undefined)
+  double mean = 0, std = 0, rms = 0, max_abs = 0;  // std about the mean (n - 1); rms about zero
+};
+
+// Statistics of the values that are present.
+SummaryStats Summarise(const std::vector<std::optional<double>>& values);
+
+struct AngleErrorStats {
+  SummaryStats inc, tf, azi;
+};
+
+// Per-station wrapped angle errors of computed vs stand angles. Toolface and
+// azimuth errors are empty for stations whose stand inclination is within
+// min_inc_deg of vertical (0 or 180), or whose computed angle is undefined.
+struct StationErrors {
+  double d_inc = 0;
+  std::optional<double> d_tf, d_azi;
+};
+StationErrors AngleErrors(const ComputedAngles& computed, const StandAngles& stand, double min_inc_deg);
+
+AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth);
+
+}  // namespace incal
+
+#endif  // INCAL_STATISTICS_H_

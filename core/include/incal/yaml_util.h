@@ -1,0 +1,50 @@
+// Strict YAML reading: every map is checked against its allowed keys (an
+// unknown key names its path and suggests the closest allowed one), every
+// value against its type and range. Errors are ConfigErrors naming
+// `file: key.path`.
+#ifndef INCAL_YAML_UTIL_H_
+#define INCAL_YAML_UTIL_H_
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace incal {
+
+// The closest candidate within a small edit distance, or "".
+std::string ClosestMatch(const std::string& word, const std::vector<std::string>& candidates);
+
+class YamlReader {
+ public:
+  explicit YamlReader(std::string file) : file_(std::move(file)) {}
+
+  // Loads a file; a parse error names the line and column.
+  static YAML::Node LoadFile(const std::string& path);
+  // Applies `a.b.c=value` overrides (value parsed as YAML) to root.
+  static void ApplyOverrides(YAML::Node& root, const std::vector<std::string>& overrides);
+
+  // Throws unless node is a map whose keys are all in allowed.
+  void CheckKeys(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const;
+  void RequireMap(const YAML::Node& node, const std::string& path) const;
+
+  double Double(const YAML::Node& node, const std::string& path, double min, double max) const;
+  long Int(const YAML::Node& node, const std::string& path, long min, long max) const;
+  std::string String(const YAML::Node& node, const std::string& path) const;
+  std::string Choice(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const;
+  std::vector<std::string> StringList(const YAML::Node& node, const std::string& path) const;
+  std::vector<double> DoubleList(const YAML::Node& node, const std::string& path) const;
+  // A plugin's options map as key/text pairs (sequences in flow form).
+  std::vector<std::pair<std::string, std::string>> OptionMap(const YAML::Node& node, const std::string& path) const;
+
+  const std::string& file() const { return file_; }
+  [[noreturn]] void Fail(const std::string& path, const std::string& what) const;
+
+ private:
+  std::string file_;
+};
+
+}  // namespace incal
+
+#endif  // INCAL_YAML_UTIL_H_

@@ -1,0 +1,47 @@
+#include "incal/apply.h"
+
+#include "incal/errors.h"
+
+namespace incal {
+
+ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins) {
+  ApplyResult out;
+  out.coefficients = CoefficientsFile::Read(coefficients_path);
+  const CoefficientsFile& c = out.coefficients;
+  Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"), c.model_options,
+              coefficients_path + ": model.options");
+
+  const auto& names = model.parameter_names();
+  if (c.parameters.size() != names.size())
+    throw DataError(coefficients_path + ": parameters: " + std::to_string(c.parameters.size()) +
+                    " entries; model '" + model.name() + "' has " + std::to_string(names.size()));
+  std::vector<double> p(names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (c.parameters[i].name != names[i])
+      throw DataError(coefficients_path + ": parameters[" + std::to_string(i) + "]: expected '" + names[i] +
+                      "' (the model's order); got '" + c.parameters[i].name + "'");
+    p[i] = c.parameters[i].value;
+  }
+  const auto& cnames = model.constant_names();
+  std::vector<double> constants(cnames.size());
+  for (size_t i = 0; i < cnames.size(); ++i) {
+    bool found = false;
+    for (const auto& kv : c.constants)
+      if (kv.first == cnames[i]) constants[i] = kv.second, found = true;
+    if (!found) throw DataError(coefficients_path + ": constants." + cnames[i] + ": missing; the model needs it");
+  }
+  model.SetConstants(constants);
+
+  DatasetSpec spec;
+  spec.path = data_path;
+  spec.columns = c.columns;
+  spec.axes = c.axes;
+  DatasetRequirements need;
+  need.gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
+  need.magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  out.data = std::make_shared<Dataset>(ReadDataset(spec, need));
+  out.stations = EvaluateStations(model, p, *out.data, c.min_inclination_deg);
+  return out;
+}
+
+}  // namespace incal

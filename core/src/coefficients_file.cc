@@ -1,0 +1,103 @@
+#include "incal/coefficients_file.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include "incal/errors.h"
+#include "incal/yaml_util.h"
+
+namespace incal {
+
+std::string CoefficientsFile::ToYaml() const {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::Comment("incal calibration coefficients") << YAML::BeginMap;
+  e << YAML::Key << "format_version" << YAML::Value << kFormatVersion;
+  e << YAML::Key << "status" << YAML::Value << status;
+  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "plugin" << YAML::Value << model_plugin;
+  e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+  for (const auto& o : model_options) e << YAML::Key << o.first << YAML::Value << o.second;
+  e << YAML::EndMap << YAML::EndMap;
+  e << YAML::Key << "constants" << YAML::Value << YAML::BeginMap;
+  for (const auto& c : constants) e << YAML::Key << c.first << YAML::Value << c.second;
+  e << YAML::EndMap;
+  e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "gravity" << YAML::Value << reference.gravity;
+  e << YAML::Key << "field_nT" << YAML::Value << reference.field_nT;
+  e << YAML::Key << "dip_deg" << YAML::Value << reference.dip_deg;
+  e << YAML::Key << "declination_deg" << YAML::Value << reference.declination_deg;
+  e << YAML::EndMap;
+  e << YAML::Key << "input" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "axes" << YAML::Value << YAML::Flow << axes.Entries();
+  e << YAML::Key << "columns" << YAML::Value << YAML::BeginMap;
+  for (const auto& c : columns) e << YAML::Key << c.first << YAML::Value << c.second;
+  e << YAML::EndMap;
+  e << YAML::Key << "min_inclination_deg" << YAML::Value << min_inclination_deg;
+  e << YAML::EndMap;
+  e << YAML::Key << "parameters" << YAML::Value << YAML::BeginSeq;
+  for (const auto& p : parameters) {
+    e << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "name" << YAML::Value << p.name;
+    e << YAML::Key << "value" << YAML::Value << p.value;
+    e << YAML::Key << "sigma" << YAML::Value;
+    if (p.sigma)
+      e << *p.sigma;
+    else
+      e << YAML::Null;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+CoefficientsFile CoefficientsFile::Read(const std::string& path) {
+  YAML::Node root = YamlReader::LoadFile(path);
+  YamlReader r(path);
+  r.CheckKeys(root, "", {"format_version", "status", "model", "constants", "reference", "input", "parameters"});
+  CoefficientsFile c;
+  if (!root["format_version"]) r.Fail("format_version", "missing; is this an incal coefficients file?");
+  const long v = r.Int(root["format_version"], "format_version", 0, 1000000);
+  if (v != kFormatVersion)
+    r.Fail("format_version", "this incal reads version " + std::to_string(kFormatVersion) + "; got " + std::to_string(v));
+  if (root["status"]) c.status = r.String(root["status"], "status");
+  if (!root["model"]) r.Fail("model", "missing");
+  r.CheckKeys(root["model"], "model", {"plugin", "options"});
+  if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");
+  c.model_plugin = r.String(root["model"]["plugin"], "model.plugin");
+  c.model_options = r.OptionMap(root["model"]["options"], "model.options");
+  if (root["constants"] && !root["constants"].IsNull()) {
+    r.RequireMap(root["constants"], "constants");
+    for (const auto& kv : root["constants"]) {
+      const std::string k = kv.first.as<std::string>();
+      c.constants.emplace_back(k, r.Double(kv.second, "constants." + k, -1e300, 1e300));
+    }
+  }
+  c.reference = ReadReference(r, root["reference"], "reference");
+  if (root["input"]) {
+    const YAML::Node in = root["input"];
+    r.CheckKeys(in, "input", {"axes", "columns", "min_inclination_deg"});
+    c.axes = ReadAxes(r, in["axes"], "input.axes");
+    if (in["columns"] && !in["columns"].IsNull()) {
+      r.RequireMap(in["columns"], "input.columns");
+      for (const auto& kv : in["columns"])
+        c.columns[kv.first.as<std::string>()] = r.String(kv.second, "input.columns." + kv.first.as<std::string>());
+    }
+    if (in["min_inclination_deg"])
+      c.min_inclination_deg = r.Double(in["min_inclination_deg"], "input.min_inclination_deg", 0, 89);
+  }
+  const YAML::Node ps = root["parameters"];
+  if (!ps || !ps.IsSequence()) r.Fail("parameters", "missing; expected a list of {name, value, sigma}");
+  for (size_t i = 0; i < ps.size(); ++i) {
+    const std::string at = "parameters[" + std::to_string(i) + "]";
+    r.CheckKeys(ps[i], at, {"name", "value", "sigma"});
+    if (!ps[i]["name"] || !ps[i]["value"]) r.Fail(at, "expected name and value");
+    Parameter p;
+    p.name = r.String(ps[i]["name"], at + ".name");
+    p.value = r.Double(ps[i]["value"], at + ".value", -1e300, 1e300);
+    if (ps[i]["sigma"] && !ps[i]["sigma"].IsNull()) p.sigma = r.Double(ps[i]["sigma"], at + ".sigma", 0, 1e300);
+    c.parameters.push_back(p);
+  }
+  return c;
+}
+
+}  // namespace incal

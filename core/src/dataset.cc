@@ -1,0 +1,143 @@
+#include "incal/dataset.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+
+#include "incal/errors.h"
+
+namespace incal {
+namespace {
+
+std::string Trim(const std::string& s) {
+  size_t a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  size_t b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    size_t comma = line.find(',', start);
+    out.push_back(Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+bool IsSkipped(const std::string& line) {
+  const std::string t = Trim(line);
+  return t.empty() || t[0] == '#';
+}
+
+}  // namespace
+
+Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
+  std::ifstream in(spec.path);
+  if (!in) throw DataError(spec.path + ": cannot open the dataset file");
+  const std::string& file = spec.path;
+
+  std::string text;
+  size_t line_no = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, text)) {
+    ++line_no;
+    if (line_no == 1 && text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text = text.substr(3);
+    if (IsSkipped(text)) continue;
+    header = SplitFields(text);
+    break;
+  }
+  if (header.empty()) throw DataError(file + ": the file is empty; expected a header row and data rows");
+  const size_t header_line = line_no;
+
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (header[i].empty())
+      throw DataError(file + ":" + std::to_string(header_line) + ": column " + std::to_string(i + 1) +
+                      " has an empty name");
+    if (!index.emplace(header[i], i).second)
+      throw DataError(file + ":" + std::to_string(header_line) + ": duplicated column name '" + header[i] + "'");
+  }
+  auto file_name = [&](const std::string& name) {
+    auto it = spec.columns.find(name);
+    return it == spec.columns.end() ? name : it->second;
+  };
+  auto find = [&](const std::string& name) -> long {
+    auto it = index.find(file_name(name));
+    return it == index.end() ? -1 : static_cast<long>(it->second);
+  };
+  auto find_group = [&](const std::vector<std::string>& names, bool required, const std::string& what,
+                        std::vector<long>* cols) {
+    std::vector<std::string> missing;
+    for (const auto& n : names) {
+      cols->push_back(find(n));
+      if (cols->back() < 0) missing.push_back(file_name(n));
+    }
+    if (missing.size() == names.size() && !required) return false;
+    if (!missing.empty()) {
+      std::string list;
+      for (const auto& m : missing) list += (list.empty() ? "'" : ", '") + m + "'";
+      throw DataError(file + ":" + std::to_string(header_line) + ": missing column " + list + " (" + what +
+                      ")" + (spec.columns.empty() ? "" : "; check dataset.columns"));
+    }
+    return true;
+  };
+
+  Dataset d;
+  d.path = file;
+  std::vector<long> cg, cb, ca, ct, cs, ctime;
+  d.has_gravity = find_group({"gx", "gy", "gz"}, need.gravity, "raw accelerometer readings", &cg);
+  d.has_magnetic = find_group({"bx", "by", "bz"}, need.magnetic, "raw magnetometer readings", &cb);
+  d.has_angles = find_group({"inc", "tf", "azi"}, need.angles, "stand angles in degrees", &ca);
+  d.has_temp = find_group({"temp"}, need.temp, "temperature in degrees C", &ct);
+  d.has_time = find_group({"t"}, false, "time in seconds", &ctime);
+  const long station_col = find("station");
+
+  auto number = [&](const std::vector<std::string>& f, long col, size_t ln) {
+    const std::string& s = f[col];
+    const std::string where = file + ":" + std::to_string(ln) + ": column '" + header[col] + "'";
+    if (s.empty()) throw DataError(where + ": empty field; expected a number");
+    char* end = nullptr;
+    errno = 0;
+    double v = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end != '\0') throw DataError(where + ": '" + s + "' is not a number");
+    if (!std::isfinite(v) || errno == ERANGE)
+      throw DataError(where + ": '" + s + "' is not a finite number");
+    return v;
+  };
+
+  while (std::getline(in, text)) {
+    ++line_no;
+    if (IsSkipped(text)) continue;
+    std::vector<std::string> f = SplitFields(text);
+    if (f.size() != header.size())
+      throw DataError(file + ":" + std::to_string(line_no) + ": " + std::to_string(f.size()) +
+                      " fields; expected " + std::to_string(header.size()) + " as in the header");
+    d.line.push_back(line_no);
+    d.station.push_back(station_col >= 0 ? f[station_col] : std::to_string(d.station.size() + 1));
+    double raw[3], tool[3];
+    if (d.has_gravity) {
+      for (int i = 0; i < 3; ++i) raw[i] = number(f, cg[i], line_no);
+      spec.axes.Apply(raw, tool);
+      d.raw_g.insert(d.raw_g.end(), tool, tool + 3);
+    }
+    if (d.has_magnetic) {
+      for (int i = 0; i < 3; ++i) raw[i] = number(f, cb[i], line_no);
+      spec.axes.Apply(raw, tool);
+      d.raw_b.insert(d.raw_b.end(), tool, tool + 3);
+    }
+    if (d.has_angles)
+      d.angles.push_back({number(f, ca[0], line_no), number(f, ca[1], line_no), number(f, ca[2], line_no)});
+    if (d.has_temp) d.temp.push_back(number(f, ct[0], line_no));
+    if (d.has_time) d.time.push_back(number(f, ctime[0], line_no));
+  }
+  if (d.size() == 0) throw DataError(file + ": no data rows after the header");
+  return d;
+}
+
+}  // namespace incal

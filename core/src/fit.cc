@@ -1,0 +1,273 @@
+#include "incal/fit.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "incal/errors.h"
+#include "incal/least_squares_problem.h"
+#include "incal/objective.h"
+#include "incal/yaml_util.h"
+
+namespace incal {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  double hi = v[m];
+  if (v.size() % 2) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
+}
+
+// reference total / median raw norm over the given stations.
+double UniformScale(const std::vector<double>& raw, const std::vector<size_t>& stations, double total,
+                    const std::string& what, const std::string& path) {
+  std::vector<double> norms;
+  for (size_t s : stations) norms.push_back(Eigen::Map<const Eigen::Vector3d>(&raw[3 * s]).norm());
+  const double m = Median(norms);
+  if (!(m > 0)) throw DataError(path + ": the raw " + what + " readings are all zero; cannot scale them");
+  return total / m;
+}
+
+ParameterMap BuildParameterMap(const Model& model, const std::vector<double>& p0, const FitConfig& config) {
+  ParameterMap map = ParameterMap::AllFree(p0);
+  const auto& names = model.parameter_names();
+  std::vector<std::string> candidates = names;
+  for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
+  for (size_t f = 0; f < config.fixed.size(); ++f) {
+    const std::string& item = config.fixed[f];
+    bool matched = false;
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == item || GroupName(model.group(i)) == item) {
+        map.Fix(i);
+        matched = true;
+      }
+    if (!matched) {
+      const std::string close = ClosestMatch(item, candidates);
+      throw ConfigError(config.config_path + ": model.fixed[" + std::to_string(f) + "]: '" + item +
+                        "' is neither a coefficient of model '" + model.name() +
+                        "' nor a group (gravity, magnetic, alignment)" +
+                        (close.empty() ? "" : "; did you mean '" + close + "'?"));
+    }
+  }
+  return map;
+}
+
+double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
+                    const std::vector<size_t>& stations, bool gravity) {
+  double ss = 0;
+  for (size_t s : stations) {
+    const Eigen::Vector3d t = gravity ? ForwardGravity(d.angles[s], ref) : ForwardMagnetic(d.angles[s], ref);
+    ss += ((gravity ? r.g[s] : r.b[s]) - t).squaredNorm();
+  }
+  return stations.empty() ? 0 : std::sqrt(ss / (3.0 * stations.size()));
+}
+
+AngleErrorStats StatsFor(const StationResults& r, const std::vector<bool>& holdout, bool want_holdout,
+                         bool azimuth) {
+  std::vector<StationErrors> e;
+  for (size_t s = 0; s < r.errors.size(); ++s)
+    if (holdout[s] == want_holdout) e.push_back(r.errors[s]);
+  return SummariseErrors(e, azimuth);
+}
+
+}  // namespace
+
+int FitResult::ExitCode() const {
+  if (status != "converged") return kExitNotConverged;
+  if (identifiability.rank < free_names.size()) return kExitNotConverged;
+  return kExitSuccess;
+}
+
+std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data) {
+  std::vector<bool> h(data.size(), false);
+  switch (spec.kind) {
+    case HoldoutSpec::kNone: break;
+    case HoldoutSpec::kEvery:
+      for (size_t s = spec.every - 1; s < data.size(); s += spec.every) h[s] = true;
+      break;
+    case HoldoutSpec::kFraction: {
+      std::vector<size_t> order(data.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::mt19937_64 rng(spec.seed);
+      std::shuffle(order.begin(), order.end(), rng);
+      const size_t k = static_cast<size_t>(std::llround(spec.fraction * data.size()));
+      for (size_t i = 0; i < k; ++i) h[order[i]] = true;
+      break;
+    }
+    case HoldoutSpec::kStations: {
+      for (const auto& id : spec.stations) {
+        bool found = false;
+        for (size_t s = 0; s < data.size(); ++s)
+          if (data.station[s] == id) h[s] = found = true;
+        if (!found)
+          throw ConfigError("evaluation.holdout.stations: station '" + id + "' is not in " + data.path);
+      }
+      break;
+    }
+  }
+  return h;
+}
+
+StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
+                                double min_inc_deg) {
+  StationResults r;
+  const size_t n = data.size();
+  const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY) && data.has_gravity;
+  const bool ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
+  std::vector<double> og(ug ? 3 * n : 0), ob(ub ? 3 * n : 0);
+  incal_model_eval req{};
+  req.n = n;
+  req.params = params.data();
+  req.raw_g = ug ? data.raw_g.data() : nullptr;
+  req.raw_b = ub ? data.raw_b.data() : nullptr;
+  req.out_g = ug ? og.data() : nullptr;
+  req.out_b = ub ? ob.data() : nullptr;
+  model.Evaluate(req);
+  for (size_t s = 0; s < n; ++s) {
+    r.g.push_back(ug ? Eigen::Vector3d(og[3 * s], og[3 * s + 1], og[3 * s + 2]) : Eigen::Vector3d::Zero());
+    r.b.push_back(ub ? Eigen::Vector3d(ob[3 * s], ob[3 * s + 1], ob[3 * s + 2]) : Eigen::Vector3d::Zero());
+    r.angles.push_back(ub ? InverseAngles(r.g[s], r.b[s]) : InverseAngles(r.g[s]));
+    if (data.has_angles) r.errors.push_back(AngleErrors(r.angles[s], data.angles[s], min_inc_deg));
+  }
+  return r;
+}
+
+FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic) {
+  std::vector<std::optional<double>> g, b, dip;
+  for (size_t s = 0; s < r.angles.size(); ++s) {
+    g.emplace_back(r.angles[s].g_total - ref.gravity);
+    if (magnetic) {
+      b.emplace_back(r.angles[s].b_total - ref.field_nT);
+      dip.push_back(r.angles[s].dip_deg ? std::optional<double>(*r.angles[s].dip_deg - ref.dip_deg) : std::nullopt);
+    }
+  }
+  return {Summarise(g), Summarise(b), Summarise(dip)};
+}
+
+FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // Requirements depend on the model, so create it first to read its triads.
+  Model probe(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, config.config_path + ": model.plugin"),
+              config.model.options, config.config_path + ": model.options");
+  DatasetRequirements need;
+  need.gravity = probe.UsesTriad(INCAL_TRIAD_GRAVITY);
+  need.magnetic = probe.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  need.angles = config.objective.kind == "reference";
+  auto data = std::make_shared<Dataset>(ReadDataset(config.dataset, need));
+  FitResult r = Fit(config, plugins, data);
+  r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FitResult r;
+  r.config = config;
+  r.data = data;
+  const std::string& cfg = config.config_path;
+  r.model = std::make_shared<Model>(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, cfg + ": model.plugin"),
+                                    config.model.options, cfg + ": model.options");
+  Solver solver(plugins.Find(INCAL_PLUGIN_SOLVER, config.solver.plugin, cfg + ": solver.plugin"),
+                config.solver.options, cfg + ": solver.options");
+  r.solver = solver.name();
+  Model& model = *r.model;
+  const Dataset& d = *data;
+  const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY), ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  if ((ug && !d.has_gravity) || (ub && !d.has_magnetic))
+    throw DataError(d.path + ": model '" + model.name() + "' needs " + (ug && !d.has_gravity ? "gx, gy, gz" : "bx, by, bz") +
+                    " columns");
+  if (!d.has_angles) throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi)");
+  for (size_t s = 0; s < d.size(); ++s)
+    if (d.angles[s].inc_deg < 0 || d.angles[s].inc_deg > 180)
+      throw DataError(d.path + ":" + std::to_string(d.line[s]) + ": column 'inc': " +
+                      std::to_string(d.angles[s].inc_deg) + " is outside [0, 180] degrees");
+
+  r.is_holdout = SelectHoldout(config.holdout, d);
+  std::vector<size_t> fit_idx;
+  for (size_t s = 0; s < d.size(); ++s)
+    if (!r.is_holdout[s]) fit_idx.push_back(s);
+  r.fit_stations = fit_idx.size();
+  r.holdout_stations = d.size() - fit_idx.size();
+
+  model.Prepare(ug ? d.raw_g.data() : nullptr, ub ? d.raw_b.data() : nullptr, d.size());
+  r.constant_names = model.constant_names();
+  r.constants = model.constants();
+  r.scale_g = ug ? UniformScale(d.raw_g, fit_idx, config.reference.gravity, "accelerometer", d.path) : 1.0;
+  r.scale_b = ub ? UniformScale(d.raw_b, fit_idx, config.reference.field_nT, "magnetometer", d.path) : 1.0;
+  r.initial = model.Nominal(r.scale_g, r.scale_b);
+
+  ParameterMap map = BuildParameterMap(model, r.initial, config);
+  auto objective = MakeReferenceObjective(d, config.reference, config.objective, ug, ub);
+  r.residual_groups = objective->groups();
+  LeastSquaresProblem problem(d, model, *objective, fit_idx, map);
+  if (problem.num_residuals() < problem.num_parameters())
+    throw DataError(d.path + ": " + std::to_string(fit_idx.size()) + " fit stations give " +
+                    std::to_string(problem.num_residuals()) + " residuals, fewer than the " +
+                    std::to_string(problem.num_parameters()) + " free coefficients of model '" + model.name() + "'");
+  for (size_t i = 0; i < map.free_index.size(); ++i)
+    if (map.free_index[i] >= 0) r.free_names.push_back(model.parameter_names()[i]);
+
+  // Solve.
+  std::vector<double> x = map.ToFree(r.initial);
+  SolveContext ctx;
+  const incal_problem cp = problem.CProblem(&ctx);
+  const auto tf0 = std::chrono::steady_clock::now();
+  incal_solve_summary summary = solver.Solve(cp, x.data());
+  r.time_fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tf0).count();
+  r.iterations = summary.iterations;
+  r.cost_initial = summary.initial_cost;
+  r.cost_final = summary.final_cost;
+  r.status = summary.status == INCAL_SOLVE_CONVERGED       ? "converged"
+             : summary.status == INCAL_SOLVE_NOT_CONVERGED ? "not_converged"
+                                                           : "failed";
+  r.status_message = summary.message;
+  if (!ctx.last_error.empty()) r.status_message += " (last evaluation error: " + ctx.last_error + ")";
+  r.final_params = map.ToFull(x.data());
+
+  // Uncertainty and identifiability at the solution.
+  const std::vector<GroupNormalEquations> ne = problem.NormalEquationsByGroup(x.data());
+  Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(x.size(), x.size());
+  for (const auto& g : ne) jtj += g.jtj;
+  r.identifiability = AnalyseIdentifiability(jtj, r.free_names);
+  if (r.identifiability.rank < x.size()) {
+    std::string weak;
+    for (size_t i : r.identifiability.weak) weak += (weak.empty() ? "" : ", ") + r.free_names[i];
+    r.status = "failed";
+    r.status_message = "rank-deficient: " + std::to_string(x.size() - r.identifiability.rank) +
+                       " direction(s) not determined by the data, involving " + weak + "; solver said: " +
+                       r.status_message;
+  } else {
+    r.uncertainty = EstimateUncertainty(ne);
+  }
+  for (size_t i = 0; i < r.final_params.size(); ++i) {
+    CoefficientReport c;
+    c.name = model.parameter_names()[i];
+    c.group = GroupName(model.group(i));
+    c.value = r.final_params[i];
+    c.fixed = map.free_index[i] < 0;
+    if (!c.fixed && r.uncertainty.valid) c.sigma = r.uncertainty.sigma[map.free_index[i]];
+    r.coefficients.push_back(c);
+  }
+
+  // Before/after on every station.
+  r.before = EvaluateStations(model, r.initial, d, config.min_inclination_deg);
+  r.after = EvaluateStations(model, r.final_params, d, config.min_inclination_deg);
+  r.before_fit = StatsFor(r.before, r.is_holdout, false, ub);
+  r.before_holdout = StatsFor(r.before, r.is_holdout, true, ub);
+  r.after_fit = StatsFor(r.after, r.is_holdout, false, ub);
+  r.after_holdout = StatsFor(r.after, r.is_holdout, true, ub);
+  r.qc_before = ComputeQc(r.before, config.reference, ub);
+  r.qc_after = ComputeQc(r.after, config.reference, ub);
+  if (ug) r.residual_rms_gravity = ComponentRms(r.after, d, config.reference, fit_idx, true);
+  if (ub) r.residual_rms_magnetic = ComponentRms(r.after, d, config.reference, fit_idx, false);
+  r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace incal

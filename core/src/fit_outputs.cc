@@ -1,0 +1,210 @@
+#include "incal/fit_outputs.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "incal/atomic_output.h"
+#include "incal/json_writer.h"
+
+namespace incal {
+namespace {
+
+std::string Num(double v, const char* fmt = "%.9g") {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+std::string Opt(const std::optional<double>& v) { return v ? Num(*v) : ""; }
+
+void WriteStats(JsonWriter& j, const SummaryStats& s) {
+  j.BeginObject();
+  j.Key("n").Value(s.n).Key("excluded").Value(s.excluded);
+  if (s.n) {
+    j.Key("mean").Value(s.mean).Key("std").Value(s.std).Key("rms").Value(s.rms).Key("max_abs").Value(s.max_abs);
+  } else {
+    j.Key("mean").Null().Key("std").Null().Key("rms").Null().Key("max_abs").Null();
+  }
+  j.EndObject();
+}
+
+void WriteAngleStats(JsonWriter& j, const AngleErrorStats& a, bool azimuth) {
+  j.BeginObject();
+  j.Key("inc");
+  WriteStats(j, a.inc);
+  j.Key("tf");
+  WriteStats(j, a.tf);
+  if (azimuth) {
+    j.Key("azi");
+    WriteStats(j, a.azi);
+  }
+  j.EndObject();
+}
+
+void WriteQc(JsonWriter& j, const FieldQc& q, bool magnetic) {
+  j.BeginObject();
+  j.Key("gravity_total");
+  WriteStats(j, q.gravity_total);
+  if (magnetic) {
+    j.Key("field_total");
+    WriteStats(j, q.field_total);
+    j.Key("dip");
+    WriteStats(j, q.dip);
+  }
+  j.EndObject();
+}
+
+}  // namespace
+
+std::string StationsCsv(const Dataset& d, const StationResults& r, const std::vector<bool>* holdout) {
+  const bool ref = d.has_angles;
+  std::string out = "station";
+  if (holdout) out += ",split";
+  if (ref) out += ",inc_ref,tf_ref,azi_ref";
+  out += ",Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi";
+  if (ref) out += ",d_inc,d_tf,d_azi";
+  out += ",g_total,b_total,dip\n";
+  const bool mag = d.has_magnetic;
+  for (size_t s = 0; s < d.size(); ++s) {
+    std::string row = d.station[s];
+    if (holdout) row += (*holdout)[s] ? ",holdout" : ",fit";
+    if (ref) row += "," + Num(d.angles[s].inc_deg) + "," + Num(d.angles[s].tf_deg) + "," + Num(d.angles[s].azi_deg);
+    for (int i = 0; i < 3; ++i) row += "," + Num(r.g[s][i], "%.10g");
+    for (int i = 0; i < 3; ++i) row += mag ? "," + Num(r.b[s][i], "%.10g") : ",";
+    const ComputedAngles& a = r.angles[s];
+    row += "," + Num(a.inc_deg) + "," + Opt(a.tf_deg) + "," + Opt(a.azi_deg);
+    if (ref) row += "," + Num(r.errors[s].d_inc) + "," + Opt(r.errors[s].d_tf) + "," + Opt(r.errors[s].d_azi);
+    row += "," + Num(a.g_total, "%.10g") + "," + (mag ? Num(a.b_total, "%.10g") : "") + "," + Opt(a.dip_deg);
+    out += row + "\n";
+  }
+  return out;
+}
+
+CoefficientsFile ToCoefficientsFile(const FitResult& r) {
+  CoefficientsFile c;
+  c.model_plugin = r.model->name();
+  c.model_options = r.model->options();
+  for (size_t i = 0; i < r.constant_names.size(); ++i) c.constants.emplace_back(r.constant_names[i], r.constants[i]);
+  c.reference = r.config.reference;
+  c.axes = r.config.dataset.axes;
+  c.columns = r.config.dataset.columns;
+  c.min_inclination_deg = r.config.min_inclination_deg;
+  c.status = r.status;
+  for (const auto& k : r.coefficients) c.parameters.push_back({k.name, k.value, k.sigma});
+  return c;
+}
+
+std::string ReportJson(const FitResult& r) {
+  const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
+  JsonWriter j;
+  j.BeginObject();
+  j.Key("status").Value(r.status).Key("message").Value(r.status_message);
+  j.Key("model").Value(r.model->name()).Key("solver").Value(r.solver);
+  j.Key("strategy").Value(r.config.strategy).Key("objective").Value(r.config.objective.kind);
+  j.Key("dataset").Value(r.data->path);
+  j.Key("stations").BeginObject().Key("fit").Value(r.fit_stations).Key("holdout").Value(r.holdout_stations).EndObject();
+  j.Key("parameters").Value(r.coefficients.size());
+  j.Key("free_parameters").Value(r.free_names.size());
+  j.Key("iterations").Value(r.iterations);
+  j.Key("cost").BeginObject().Key("initial").Value(r.cost_initial).Key("final").Value(r.cost_final).EndObject();
+  j.Key("residual_rms").BeginObject().Key("gravity").Value(r.residual_rms_gravity);
+  if (mag) j.Key("magnetic").Value(r.residual_rms_magnetic);
+  j.EndObject();
+  j.Key("noise_estimate").BeginObject();
+  for (size_t k = 0; k < r.uncertainty.group_sigma.size(); ++k)
+    j.Key(r.residual_groups[k].name).Value(r.uncertainty.group_sigma[k] * r.residual_groups[k].sigma);
+  j.EndObject();
+  j.Key("angles").BeginObject();
+  j.Key("before").BeginObject().Key("fit");
+  WriteAngleStats(j, r.before_fit, mag);
+  j.Key("holdout");
+  WriteAngleStats(j, r.before_holdout, mag);
+  j.EndObject();
+  j.Key("after").BeginObject().Key("fit");
+  WriteAngleStats(j, r.after_fit, mag);
+  j.Key("holdout");
+  WriteAngleStats(j, r.after_holdout, mag);
+  j.EndObject();
+  j.Key("min_inclination_deg").Value(r.config.min_inclination_deg);
+  j.EndObject();
+  j.Key("qc");
+  WriteQc(j, r.qc_after, mag);
+  j.Key("qc_before");
+  WriteQc(j, r.qc_before, mag);
+  j.Key("identifiability").BeginObject();
+  j.Key("rank").Value(r.identifiability.rank).Key("condition").Value(r.identifiability.condition);
+  j.Key("weak").BeginArray();
+  for (size_t i : r.identifiability.weak) j.Value(r.free_names[i]);
+  j.EndArray();
+  j.Key("directions").BeginArray();
+  for (const auto& d : r.identifiability.directions) j.Value(d);
+  j.EndArray();
+  j.EndObject();
+  j.Key("coefficients").BeginArray();
+  for (const auto& c : r.coefficients) {
+    j.BeginObject().Key("name").Value(c.name).Key("group").Value(c.group).Key("value").Value(c.value);
+    j.Key("sigma").Value(c.sigma).Key("fixed").Value(c.fixed).EndObject();
+  }
+  j.EndArray();
+  j.Key("correlations").BeginArray();
+  for (const auto& c : r.uncertainty.strongest)
+    j.BeginObject().Key("a").Value(r.free_names[c.a]).Key("b").Value(r.free_names[c.b]).Key("value").Value(c.value).EndObject();
+  j.EndArray();
+  j.Key("time_ms").BeginObject().Key("fit").Value(r.time_fit_ms).Key("total").Value(r.time_total_ms).EndObject();
+  j.EndObject();
+  return j.str();
+}
+
+std::string SummaryText(const FitResult& r) {
+  const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
+  std::string s;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "incal fit: model %s, solver %s, %zu fit + %zu held-out stations\n",
+                r.model->name().c_str(), r.solver.c_str(), r.fit_stations, r.holdout_stations);
+  s += buf;
+  std::snprintf(buf, sizeof buf, "status: %s (%s)\niterations %d, cost %.6g -> %.6g\n", r.status.c_str(),
+                r.status_message.c_str(), r.iterations, r.cost_initial, r.cost_final);
+  s += buf;
+  s += "\nangle errors (deg)        before: rms      max |err|   after: rms      max |err|\n";
+  auto line = [&](const char* set, const char* angle, const SummaryStats& b, const SummaryStats& a) {
+    if (b.n == 0 && a.n == 0) return;
+    std::snprintf(buf, sizeof buf, "  %-8s %-5s (n=%4zu)     %10.4f   %10.4f        %10.4f   %10.4f\n", set, angle,
+                  a.n, b.rms, b.max_abs, a.rms, a.max_abs);
+    s += buf;
+  };
+  for (int h = 0; h < 2; ++h) {
+    const AngleErrorStats& b = h ? r.before_holdout : r.before_fit;
+    const AngleErrorStats& a = h ? r.after_holdout : r.after_fit;
+    const char* set = h ? "holdout" : "fit";
+    line(set, "inc", b.inc, a.inc);
+    line(set, "tf", b.tf, a.tf);
+    if (mag) line(set, "azi", b.azi, a.azi);
+  }
+  std::snprintf(buf, sizeof buf, "  (toolface and azimuth exclude %zu fit stations within %.1f deg of vertical)\n",
+                r.after_fit.tf.excluded, r.config.min_inclination_deg);
+  s += buf;
+  std::snprintf(buf, sizeof buf, "\nresidual rms per component: gravity %.4g", r.residual_rms_gravity);
+  s += buf;
+  if (mag) {
+    std::snprintf(buf, sizeof buf, ", magnetic %.4g nT", r.residual_rms_magnetic);
+    s += buf;
+  }
+  std::snprintf(buf, sizeof buf, "\nfield QC after: |G|-G max %.3g, |B|-B max %.3g nT, dip max %.3g deg\n",
+                r.qc_after.gravity_total.max_abs, r.qc_after.field_total.max_abs, r.qc_after.dip.max_abs);
+  s += buf;
+  std::snprintf(buf, sizeof buf, "identifiability: rank %zu of %zu, condition %.3g\n", r.identifiability.rank,
+                r.free_names.size(), r.identifiability.condition);
+  s += buf;
+  for (const auto& d : r.identifiability.directions) s += "  weak direction: " + d + "\n";
+  return s;
+}
+
+void WriteFitOutputs(const FitResult& r, const std::string& dir) {
+  namespace fs = std::filesystem;
+  AtomicOutputSet out;
+  out.Add((fs::path(dir) / "coefficients.yaml").string(), ToCoefficientsFile(r).ToYaml());
+  out.Add((fs::path(dir) / "report.json").string(), ReportJson(r));
+  out.Add((fs::path(dir) / "stations.csv").string(), StationsCsv(*r.data, r.after, &r.is_holdout));
+  out.Commit();
+}
+
+}  // namespace incal

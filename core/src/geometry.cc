@@ -1,0 +1,66 @@
+#include "incal/geometry.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace incal {
+namespace {
+// Below this sin(inc) toolface and azimuth are undefined (conventions.md).
+constexpr double kVerticalSin = 1e-9;
+}  // namespace
+
+Eigen::Vector3d ForwardGravity(const StandAngles& a, const ReferenceField& f) {
+  const double si = std::sin(Deg2Rad(a.inc_deg)), ci = std::cos(Deg2Rad(a.inc_deg));
+  const double st = std::sin(Deg2Rad(a.tf_deg)), ct = std::cos(Deg2Rad(a.tf_deg));
+  return {-f.gravity * si * st, -f.gravity * si * ct, f.gravity * ci};
+}
+
+Eigen::Vector3d ForwardMagnetic(const StandAngles& a, const ReferenceField& f) {
+  const double si = std::sin(Deg2Rad(a.inc_deg)), ci = std::cos(Deg2Rad(a.inc_deg));
+  const double st = std::sin(Deg2Rad(a.tf_deg)), ct = std::cos(Deg2Rad(a.tf_deg));
+  const double sa = std::sin(Deg2Rad(a.azi_deg)), ca = std::cos(Deg2Rad(a.azi_deg));
+  const double sd = std::sin(Deg2Rad(f.dip_deg)), cd = std::cos(Deg2Rad(f.dip_deg));
+  const double B = f.field_nT;
+  return {B * (cd * (ci * ca * st + sa * ct) - sd * si * st),
+          B * (cd * (ci * ca * ct - sa * st) - sd * si * ct), B * (cd * si * ca + sd * ci)};
+}
+
+ComputedAngles InverseAngles(const Eigen::Vector3d& g) {
+  ComputedAngles out;
+  const double gxy = std::hypot(g.x(), g.y());
+  out.g_total = g.norm();
+  out.inc_deg = Rad2Deg(std::atan2(gxy, g.z()));
+  if (out.g_total > 0 && gxy / out.g_total >= kVerticalSin)
+    out.tf_deg = WrapDegrees360(Rad2Deg(std::atan2(-g.x(), -g.y())));
+  return out;
+}
+
+ComputedAngles InverseAngles(const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
+  ComputedAngles out = InverseAngles(g);
+  out.b_total = b.norm();
+  const double G = out.g_total;
+  if (G > 0 && out.b_total > 0)
+    out.dip_deg = Rad2Deg(std::atan2(g.dot(b), g.cross(b).norm()));
+  if (out.tf_deg) {
+    const double y = G * (g.x() * b.y() - g.y() * b.x());
+    const double x = b.z() * (g.x() * g.x() + g.y() * g.y()) - g.z() * (g.x() * b.x() + g.y() * b.y());
+    out.azi_deg = WrapDegrees360(Rad2Deg(std::atan2(y, x)));
+  }
+  return out;
+}
+
+double WrapDegrees180(double deg) {
+  double w = std::fmod(deg + 180.0, 360.0);
+  if (w < 0) w += 360.0;
+  return w - 180.0;
+}
+
+double WrapDegrees360(double deg) {
+  double w = std::fmod(deg, 360.0);
+  if (w < 0) w += 360.0;
+  if (w >= 360.0) w -= 360.0;
+  return w;
+}
+
+}  // namespace incal

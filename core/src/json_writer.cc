@@ -1,0 +1,112 @@
+#include "incal/json_writer.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace incal {
+
+void JsonWriter::Indent() {
+  out_ += '\n';
+  out_.append(2 * first_.size(), ' ');
+}
+
+void JsonWriter::Separate() {
+  if (after_key_) {
+    after_key_ = false;
+    return;
+  }
+  if (first_.empty()) return;
+  if (!first_.back()) out_ += ',';
+  first_.back() = false;
+  Indent();
+}
+
+JsonWriter& JsonWriter::BeginObject() {
+  Separate();
+  out_ += '{';
+  first_.push_back(true);
+  return *this;
+}
+JsonWriter& JsonWriter::EndObject() {
+  const bool empty = first_.back();
+  first_.pop_back();
+  if (!empty) Indent();
+  out_ += '}';
+  if (first_.empty()) out_ += '\n';
+  return *this;
+}
+JsonWriter& JsonWriter::BeginArray() {
+  Separate();
+  out_ += '[';
+  first_.push_back(true);
+  return *this;
+}
+JsonWriter& JsonWriter::EndArray() {
+  const bool empty = first_.back();
+  first_.pop_back();
+  if (!empty) Indent();
+  out_ += ']';
+  return *this;
+}
+JsonWriter& JsonWriter::Key(const std::string& k) {
+  Separate();
+  out_ += Quote(k) + ": ";
+  after_key_ = true;
+  return *this;
+}
+JsonWriter& JsonWriter::Value(double v) {
+  Separate();
+  if (!std::isfinite(v)) {
+    out_ += "null";
+    return *this;
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  out_ += buf;
+  return *this;
+}
+JsonWriter& JsonWriter::Value(std::optional<double> v) { return v ? Value(*v) : Null(); }
+JsonWriter& JsonWriter::Value(long v) {
+  Separate();
+  out_ += std::to_string(v);
+  return *this;
+}
+JsonWriter& JsonWriter::Value(bool v) {
+  Separate();
+  out_ += v ? "true" : "false";
+  return *this;
+}
+JsonWriter& JsonWriter::Value(const std::string& v) {
+  Separate();
+  out_ += Quote(v);
+  return *this;
+}
+JsonWriter& JsonWriter::Null() {
+  Separate();
+  out_ += "null";
+  return *this;
+}
+
+std::string JsonWriter::Quote(const std::string& s) {
+  std::string o = "\"";
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      case '\r': o += "\\r"; break;
+      default:
+        if (c < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          o += buf;
+        } else {
+          o += static_cast<char>(c);
+        }
+    }
+  }
+  return o + "\"";
+}
+
+}  // namespace incal

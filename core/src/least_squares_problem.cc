@@ -1,0 +1,212 @@
+#include "incal/least_squares_problem.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+
+namespace incal {
+namespace {
+// Stations per model call: large enough that the plugin boundary costs
+// nothing measurable, small enough that scratch space stays in cache.
+constexpr size_t kBatch = 256;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+}  // namespace
+
+ParameterMap ParameterMap::AllFree(const std::vector<double>& p) {
+  ParameterMap m;
+  m.base = p;
+  m.free_index.resize(p.size());
+  for (size_t i = 0; i < p.size(); ++i) m.free_index[i] = static_cast<int>(i);
+  m.num_free = p.size();
+  return m;
+}
+
+void ParameterMap::Fix(size_t coefficient) {
+  if (free_index[coefficient] < 0) return;
+  free_index[coefficient] = -1;
+  num_free = 0;
+  for (auto& f : free_index)
+    if (f >= 0) f = static_cast<int>(num_free++);
+}
+
+std::vector<double> ParameterMap::ToFree(const std::vector<double>& p) const {
+  std::vector<double> x(num_free);
+  for (size_t i = 0; i < p.size(); ++i)
+    if (free_index[i] >= 0) x[free_index[i]] = p[i];
+  return x;
+}
+
+std::vector<double> ParameterMap::ToFull(const double* x) const {
+  std::vector<double> p = base;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (free_index[i] >= 0) p[i] = x[free_index[i]];
+  return p;
+}
+
+LeastSquaresProblem::LeastSquaresProblem(const Dataset& data, const Model& model, const Objective& objective,
+                                         std::vector<size_t> stations, ParameterMap map)
+    : data_(data), model_(model), objective_(objective), stations_(std::move(stations)), map_(std::move(map)) {
+  for (const auto& g : objective_.groups()) {
+    group_offset_.push_back(num_residuals_);
+    num_residuals_ += g.rows_per_station * stations_.size();
+    std::vector<size_t> cols;
+    for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
+      if (g.triads & INCAL_TRIAD_BIT(t)) cols.insert(cols.end(), model_.columns(t).begin(), model_.columns(t).end());
+    group_columns_.push_back(cols);
+  }
+  group_offset_.push_back(num_residuals_);
+}
+
+template <class Body>
+void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body body) const {
+  const std::vector<double> p = map_.ToFull(x);
+  const bool use_g = model_.UsesTriad(INCAL_TRIAD_GRAVITY), use_b = model_.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  const size_t cg = use_g ? model_.columns(INCAL_TRIAD_GRAVITY).size() : 0;
+  const size_t cb = use_b ? model_.columns(INCAL_TRIAD_MAGNETIC).size() : 0;
+  std::vector<double> raw_g(use_g ? 3 * kBatch : 0), raw_b(use_b ? 3 * kBatch : 0);
+  std::vector<double> out_g(raw_g.size()), out_b(raw_b.size());
+  std::vector<double> jac_g(with_jacobian ? 3 * kBatch * cg : 0), jac_b(with_jacobian ? 3 * kBatch * cb : 0);
+  size_t max_rows = 0, max_cols = 0;
+  for (size_t k = 0; k < group_columns_.size(); ++k) {
+    max_rows = std::max<size_t>(max_rows, objective_.groups()[k].rows_per_station);
+    max_cols = std::max(max_cols, group_columns_[k].size());
+  }
+  std::vector<double> r(max_rows * kBatch), jac(with_jacobian ? max_rows * kBatch * max_cols : 0);
+
+  for (size_t first = 0; first < stations_.size(); first += kBatch) {
+    const size_t n = std::min(kBatch, stations_.size() - first);
+    const size_t* idx = stations_.data() + first;
+    for (size_t i = 0; i < n; ++i) {
+      if (use_g) std::copy_n(&data_.raw_g[3 * idx[i]], 3, &raw_g[3 * i]);
+      if (use_b) std::copy_n(&data_.raw_b[3 * idx[i]], 3, &raw_b[3 * i]);
+    }
+    incal_model_eval req{};
+    req.n = n;
+    req.params = p.data();
+    req.params_stride = 0;
+    req.raw_g = use_g ? raw_g.data() : nullptr;
+    req.raw_b = use_b ? raw_b.data() : nullptr;
+    req.out_g = use_g ? out_g.data() : nullptr;
+    req.out_b = use_b ? out_b.data() : nullptr;
+    req.jac_g = with_jacobian && use_g ? jac_g.data() : nullptr;
+    req.jac_b = with_jacobian && use_b ? jac_b.data() : nullptr;
+    model_.Evaluate(req);
+    ModelBatch mb{n, req.out_g, req.out_b, req.jac_g, req.jac_b, cg, cb};
+    for (size_t k = 0; k < group_columns_.size(); ++k) {
+      objective_.Evaluate(k, idx, mb, r.data(), with_jacobian ? jac.data() : nullptr);
+      body(k, first, n, r.data(), with_jacobian ? jac.data() : nullptr);
+    }
+  }
+}
+
+void LeastSquaresProblem::Residuals(const double* x, double* r) const {
+  ForEachBatch(x, false, [&](size_t k, size_t first, size_t n, const double* rb, const double*) {
+    const size_t rows = objective_.groups()[k].rows_per_station;
+    std::copy_n(rb, rows * n, r + group_offset_[k] + rows * first);
+  });
+}
+
+void LeastSquaresProblem::Jacobian(const double* x, double* r, double* jac) const {
+  const size_t P = map_.num_free;
+  std::fill_n(jac, num_residuals_ * P, 0.0);
+  ForEachBatch(x, true, [&](size_t k, size_t first, size_t n, const double* rb, const double* jb) {
+    const size_t rows = objective_.groups()[k].rows_per_station;
+    const std::vector<size_t>& cols = group_columns_[k];
+    const size_t row0 = group_offset_[k] + rows * first;
+    if (r) std::copy_n(rb, rows * n, r + row0);
+    for (size_t i = 0; i < rows * n; ++i)
+      for (size_t c = 0; c < cols.size(); ++c) {
+        const int f = map_.free_index[cols[c]];
+        if (f >= 0) jac[(row0 + i) * P + f] = jb[i * cols.size() + c];
+      }
+  });
+}
+
+std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(const double* x) const {
+  const size_t K = group_columns_.size();
+  // Accumulate in each group's compact columns, scatter to free x once.
+  std::vector<Eigen::MatrixXd> A(K);
+  std::vector<Eigen::VectorXd> b(K);
+  std::vector<GroupNormalEquations> out(K);
+  for (size_t k = 0; k < K; ++k) {
+    A[k] = Eigen::MatrixXd::Zero(group_columns_[k].size(), group_columns_[k].size());
+    b[k] = Eigen::VectorXd::Zero(group_columns_[k].size());
+  }
+  ForEachBatch(x, true, [&](size_t k, size_t, size_t n, const double* rb, const double* jb) {
+    const size_t rows = objective_.groups()[k].rows_per_station * n;
+    const size_t nc = group_columns_[k].size();
+    Eigen::Map<const RowMatrix> J(jb, rows, nc);
+    Eigen::Map<const Eigen::VectorXd> r(rb, rows);
+    A[k].selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
+    b[k].noalias() += J.transpose() * r;
+    out[k].rss += r.squaredNorm();
+    out[k].rows += rows;
+  });
+  const size_t P = map_.num_free;
+  for (size_t k = 0; k < K; ++k) {
+    const std::vector<size_t>& cols = group_columns_[k];
+    Eigen::MatrixXd full = A[k].selfadjointView<Eigen::Lower>();
+    out[k].jtj = Eigen::MatrixXd::Zero(P, P);
+    out[k].jtr = Eigen::VectorXd::Zero(P);
+    for (size_t i = 0; i < cols.size(); ++i) {
+      const int fi = map_.free_index[cols[i]];
+      if (fi < 0) continue;
+      out[k].jtr[fi] = b[k][i];
+      for (size_t j = 0; j < cols.size(); ++j) {
+        const int fj = map_.free_index[cols[j]];
+        if (fj >= 0) out[k].jtj(fi, fj) = full(i, j);
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+template <class F>
+int Guarded(void* c, F f) {
+  auto* ctx = static_cast<SolveContext*>(c);
+  try {
+    f(*ctx->problem);
+    return 0;
+  } catch (const std::exception& e) {
+    ctx->last_error = e.what();
+    return 1;
+  }
+}
+}  // namespace
+
+incal_problem LeastSquaresProblem::CProblem(SolveContext* ctx) const {
+  ctx->problem = this;
+  incal_problem p{};
+  p.context = ctx;
+  p.num_parameters = map_.num_free;
+  p.num_residuals = num_residuals_;
+  p.residuals = [](void* c, const double* x, double* r) {
+    return Guarded(c, [&](const LeastSquaresProblem& self) { self.Residuals(x, r); });
+  };
+  p.jacobian = [](void* c, const double* x, double* r, double* j) {
+    return Guarded(c, [&](const LeastSquaresProblem& self) { self.Jacobian(x, r, j); });
+  };
+  p.normal_equations = [](void* c, const double* x, double* cost, double* jtj, double* jtr) {
+    return Guarded(c, [&](const LeastSquaresProblem& self) {
+      const size_t P = self.num_parameters();
+      Eigen::Map<RowMatrix> A(jtj, P, P);
+      Eigen::Map<Eigen::VectorXd> b(jtr, P);
+      A.setZero();
+      b.setZero();
+      double rss = 0;
+      for (const auto& g : self.NormalEquationsByGroup(x)) {
+        A += g.jtj;
+        b += g.jtr;
+        rss += g.rss;
+      }
+      *cost = 0.5 * rss;
+    });
+  };
+  p.on_iteration = [](void* c, int iteration, double cost) {
+    auto* ctx = static_cast<SolveContext*>(c);
+    return ctx->on_iteration ? ctx->on_iteration(iteration, cost) : 0;
+  };
+  return p;
+}
+
+}  // namespace incal

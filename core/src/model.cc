@@ -1,0 +1,117 @@
+#include "incal/model.h"
+
+#include <algorithm>
+
+#include "incal/errors.h"
+#include "incal/yaml_util.h"
+
+namespace incal {
+
+const char* GroupName(int group) {
+  switch (group) {
+    case INCAL_GROUP_GRAVITY: return "gravity";
+    case INCAL_GROUP_MAGNETIC: return "magnetic";
+    case INCAL_GROUP_ALIGNMENT: return "alignment";
+    default: return "other";
+  }
+}
+
+void CheckPluginOptionKeys(const incal_plugin& plugin, const OptionList& options, const std::string& path) {
+  std::vector<std::string> allowed;
+  for (const char* const* k = plugin.option_names; k && *k; ++k) allowed.emplace_back(*k);
+  for (const auto& o : options) {
+    if (std::find(allowed.begin(), allowed.end(), o.first) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    const std::string close = ClosestMatch(o.first, allowed);
+    throw ConfigError(path + "." + o.first + ": unknown option of plugin '" + plugin.name + "'" +
+                      (close.empty() ? "" : "; did you mean '" + close + "'?") +
+                      " (valid: " + (list.empty() ? "none" : list) + ")");
+  }
+}
+
+std::vector<incal_option> ToCOptions(const OptionList& options) {
+  std::vector<incal_option> out;
+  for (const auto& o : options) out.push_back({o.first.c_str(), o.second.c_str()});
+  return out;
+}
+
+Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::string& path)
+    : plugin_(plugin.plugin), api_(plugin.plugin->model), options_(options) {
+  CheckPluginOptionKeys(*plugin_, options_, path);
+  std::vector<incal_option> c = ToCOptions(options_);
+  char err[1024] = "";
+  instance_ = api_->create(c.data(), c.size(), err, sizeof err);
+  if (instance_ == nullptr) throw ConfigError(path + "." + std::string(err));
+  triads_ = api_->triads(instance_);
+  const size_t n = api_->num_parameters(instance_);
+  for (size_t i = 0; i < n; ++i) {
+    names_.emplace_back(api_->parameter_name(instance_, i));
+    groups_.push_back(api_->parameter_group(instance_, i));
+    kinds_.push_back(api_->parameter_kind(instance_, i));
+  }
+  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC}) {
+    if (!UsesTriad(t)) continue;
+    const size_t* idx = nullptr;
+    const size_t k = api_->triad_columns(instance_, t, &idx);
+    columns_[t].assign(idx, idx + k);
+  }
+  for (size_t i = 0; i < api_->num_constants(instance_); ++i)
+    constant_names_.emplace_back(api_->constant_name(instance_, i));
+}
+
+Model::~Model() {
+  if (instance_) api_->destroy(instance_);
+}
+
+std::vector<double> Model::constants() const {
+  std::vector<double> v(constant_names_.size());
+  if (!v.empty()) api_->get_constants(instance_, v.data());
+  return v;
+}
+
+void Model::Prepare(const double* raw_g, const double* raw_b, size_t n) {
+  char err[1024] = "";
+  if (api_->prepare(instance_, raw_g, raw_b, n, err, sizeof err) != 0)
+    throw DataError("model '" + name() + "' cannot be prepared from this data: " + err);
+}
+
+void Model::SetConstants(const std::vector<double>& values) {
+  if (values.size() != constant_names_.size())
+    throw DataError("model '" + name() + "' expects " + std::to_string(constant_names_.size()) + " constants");
+  char err[1024] = "";
+  if (!values.empty() && api_->set_constants(instance_, values.data(), err, sizeof err) != 0)
+    throw DataError("model '" + name() + "' refused its constants: " + err);
+}
+
+std::vector<double> Model::Nominal(double scale_g, double scale_b) const {
+  std::vector<double> p(num_parameters());
+  api_->nominal(instance_, scale_g, scale_b, p.data());
+  return p;
+}
+
+void Model::Evaluate(const incal_model_eval& request) const {
+  char err[1024] = "";
+  if (api_->evaluate(instance_, &request, err, sizeof err) != 0)
+    throw Error(kExitNotConverged, "model '" + name() + "' failed to evaluate: " + err);
+}
+
+Solver::Solver(const LoadedPlugin& plugin, const OptionList& options, const std::string& path)
+    : plugin_(plugin.plugin), options_(options) {
+  CheckPluginOptionKeys(*plugin_, options_, path);
+  std::vector<incal_option> c = ToCOptions(options_);
+  char err[1024] = "";
+  if (plugin_->solver->validate_options(c.data(), c.size(), err, sizeof err) != 0)
+    throw ConfigError(path + "." + std::string(err));
+}
+
+incal_solve_summary Solver::Solve(const incal_problem& problem, double* x) const {
+  std::vector<incal_option> c = ToCOptions(options_);
+  incal_solve_summary s{};
+  char err[1024] = "";
+  if (plugin_->solver->solve(&problem, c.data(), c.size(), x, &s, err, sizeof err) != 0)
+    throw Error(kExitNotConverged, "solver '" + name() + "' refused the problem: " + err);
+  return s;
+}
+
+}  // namespace incal

@@ -1,0 +1,324 @@
+#include "incal/simulate.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "incal/atomic_output.h"
+#include "incal/errors.h"
+#include "incal/model.h"
+#include "incal/yaml_util.h"
+
+namespace incal {
+namespace {
+
+constexpr double kStandardGravity = 9.80665;
+
+std::vector<StandAngles> MakeSchedule(const ScheduleSpec& s, std::mt19937_64& rng) {
+  std::vector<StandAngles> out;
+  if (s.kind == "grid") {
+    for (long k = 0; k < s.repeat; ++k)
+      for (double inc : s.inc_deg)
+        for (double azi : s.azi_deg)
+          for (double tf : s.tf_deg) out.push_back({inc, tf, azi});
+  } else {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (long i = 0; i < s.count; ++i)
+      out.push_back({Rad2Deg(std::acos(1.0 - 2.0 * u(rng))), 360.0 * u(rng), 360.0 * u(rng)});
+  }
+  return out;
+}
+
+std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt19937_64& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double sg = 1.0 / c.raw_per_unit_g, sb = 1.0 / c.raw_per_unit_b;
+  const std::vector<double> nominal = m.Nominal(sg, sb);
+  const double accel_bias = c.draw.accel_bias_ms2 * c.reference.gravity / kStandardGravity;
+  const double angle = Deg2Rad(c.draw.angle_deg);
+  std::vector<double> p(nominal.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    const bool grav = m.group(i) == INCAL_GROUP_GRAVITY;
+    const double ppm = (grav ? c.draw.accel_scale_ppm : c.draw.mag_scale_ppm) * 1e-6;
+    const double z = n01(rng);  // drawn for every coefficient, so truth of one does not shift another's draw
+    switch (m.kind(i)) {
+      case INCAL_KIND_SCALE: p[i] = nominal[i] * (1.0 + ppm * z); break;
+      case INCAL_KIND_BIAS: p[i] = (grav ? accel_bias : c.draw.mag_bias_nT) * z; break;
+      case INCAL_KIND_ANGLE: p[i] = angle * z; break;
+      case INCAL_KIND_MATRIX:
+        p[i] = nominal[i] != 0 ? nominal[i] * (1.0 + ppm * z) : angle * z * (grav ? sg : sb);
+        break;
+      default: p[i] = nominal[i]; break;
+    }
+  }
+  const auto& names = m.parameter_names();
+  for (const auto& kv : c.values) {
+    auto it = std::find(names.begin(), names.end(), kv.first);
+    if (it == names.end()) {
+      const std::string close = ClosestMatch(kv.first, names);
+      throw ConfigError(c.config_path + ": truth.values." + kv.first + ": not a coefficient of model '" + m.name() +
+                        "'" + (close.empty() ? "" : "; did you mean '" + close + "'?"));
+    }
+    p[it - names.begin()] = kv.second;
+  }
+  return p;
+}
+
+// Raw readings r with model(r) = target, per station, batched Newton with a
+// finite-difference 3x3 Jacobian in r.
+void InvertTriad(const Model& m, const std::vector<double>& p, int triad, const std::vector<double>& target,
+                 double raw_per_unit, std::vector<double>* raw) {
+  const size_t n = target.size() / 3;
+  raw->resize(3 * n);
+  for (size_t i = 0; i < 3 * n; ++i) (*raw)[i] = target[i] * raw_per_unit;
+  std::vector<double> out(3 * n), outd(3 * n), rd(3 * n);
+  auto eval = [&](const std::vector<double>& r, std::vector<double>* o) {
+    incal_model_eval q{};
+    q.n = n;
+    q.params = p.data();
+    (triad == INCAL_TRIAD_GRAVITY ? q.raw_g : q.raw_b) = r.data();
+    (triad == INCAL_TRIAD_GRAVITY ? q.out_g : q.out_b) = o->data();
+    m.Evaluate(q);
+  };
+  double worst = 0;
+  for (int it = 0; it < 50; ++it) {
+    eval(*raw, &out);
+    worst = 0;
+    for (size_t s = 0; s < n; ++s) {
+      const double scale = Eigen::Map<const Eigen::Vector3d>(&target[3 * s]).norm() + 1e-300;
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(out[3 * s + k] - target[3 * s + k]) / scale);
+    }
+    if (worst < 1e-14) return;
+    std::vector<Eigen::Matrix3d> J(n);
+    for (int d = 0; d < 3; ++d) {
+      rd = *raw;
+      std::vector<double> h(n);
+      for (size_t s = 0; s < n; ++s) {
+        h[s] = 1e-6 * (Eigen::Map<const Eigen::Vector3d>(&(*raw)[3 * s]).norm() + 1.0);
+        rd[3 * s + d] += h[s];
+      }
+      eval(rd, &outd);
+      for (size_t s = 0; s < n; ++s)
+        for (int k = 0; k < 3; ++k) J[s](k, d) = (outd[3 * s + k] - out[3 * s + k]) / h[s];
+    }
+    for (size_t s = 0; s < n; ++s) {
+      Eigen::Vector3d e(out[3 * s] - target[3 * s], out[3 * s + 1] - target[3 * s + 1], out[3 * s + 2] - target[3 * s + 2]);
+      Eigen::Vector3d step = J[s].partialPivLu().solve(e);
+      for (int k = 0; k < 3; ++k) (*raw)[3 * s + k] -= step[k];
+    }
+  }
+  if (worst > 1e-10)
+    throw Error(kExitNotConverged, "simulate: cannot invert model '" + m.name() +
+                                       "' to raw readings (relative residual " + std::to_string(worst) +
+                                       "); are the true coefficients far from nominal?");
+}
+
+}  // namespace
+
+SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = YamlReader::LoadFile(path);
+  YamlReader::ApplyOverrides(root, overrides);
+  YamlReader r(path);
+  r.CheckKeys(root, "", {"output", "seed", "reference", "model", "raw_per_unit", "truth", "schedule", "noise", "outliers", "temperature"});
+  SimulationConfig c;
+  c.config_path = path;
+  c.output_dir = ResolveRelativeTo(path, "out/simulated");
+  if (root["output"]) {
+    r.CheckKeys(root["output"], "output", {"dir", "file"});
+    if (root["output"]["dir"]) c.output_dir = ResolveRelativeTo(path, r.String(root["output"]["dir"], "output.dir"));
+    if (root["output"]["file"]) c.output_file = r.String(root["output"]["file"], "output.file");
+  }
+  if (root["seed"]) c.seed = static_cast<unsigned long>(r.Int(root["seed"], "seed", 0, 4294967295L));
+  c.reference = ReadReference(r, root["reference"], "reference");
+  if (!root["model"]) r.Fail("model", "missing; expected model.plugin");
+  r.CheckKeys(root["model"], "model", {"plugin", "options"});
+  if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");
+  c.model.plugin = r.String(root["model"]["plugin"], "model.plugin");
+  c.model.options = r.OptionMap(root["model"]["options"], "model.options");
+  if (root["raw_per_unit"]) {
+    r.CheckKeys(root["raw_per_unit"], "raw_per_unit", {"gravity", "magnetic"});
+    if (root["raw_per_unit"]["gravity"])
+      c.raw_per_unit_g = r.Double(root["raw_per_unit"]["gravity"], "raw_per_unit.gravity", 1e-12, 1e15);
+    if (root["raw_per_unit"]["magnetic"])
+      c.raw_per_unit_b = r.Double(root["raw_per_unit"]["magnetic"], "raw_per_unit.magnetic", 1e-12, 1e15);
+  }
+  if (const YAML::Node t = root["truth"]) {
+    r.CheckKeys(t, "truth", {"draw", "values"});
+    if (const YAML::Node d = t["draw"]) {
+      r.CheckKeys(d, "truth.draw", {"accel_bias_ms2", "accel_scale_ppm", "mag_bias_nT", "mag_scale_ppm", "angle_deg"});
+      auto get = [&](const char* k, double* v) {
+        if (d[k]) *v = r.Double(d[k], std::string("truth.draw.") + k, 0, 1e9);
+      };
+      get("accel_bias_ms2", &c.draw.accel_bias_ms2);
+      get("accel_scale_ppm", &c.draw.accel_scale_ppm);
+      get("mag_bias_nT", &c.draw.mag_bias_nT);
+      get("mag_scale_ppm", &c.draw.mag_scale_ppm);
+      get("angle_deg", &c.draw.angle_deg);
+    }
+    if (const YAML::Node v = t["values"]) {
+      r.RequireMap(v, "truth.values");
+      for (const auto& kv : v) {
+        const std::string k = kv.first.as<std::string>();
+        c.values[k] = r.Double(kv.second, "truth.values." + k, -1e300, 1e300);
+      }
+    }
+  }
+  if (const YAML::Node s = root["schedule"]) {
+    r.CheckKeys(s, "schedule", {"kind", "inclination_deg", "toolface_deg", "azimuth_deg", "count", "repeat"});
+    if (s["kind"]) c.schedule.kind = r.Choice(s["kind"], "schedule.kind", {"grid", "random"});
+    auto angles = [&](const char* k, std::vector<double>* v, double lo, double hi) {
+      if (!s[k]) return;
+      *v = r.DoubleList(s[k], std::string("schedule.") + k);
+      if (v->empty()) r.Fail(std::string("schedule.") + k, "expected at least one angle");
+      for (size_t i = 0; i < v->size(); ++i)
+        if ((*v)[i] < lo || (*v)[i] > hi)
+          r.Fail(std::string("schedule.") + k + "[" + std::to_string(i) + "]",
+                 "expected degrees in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    };
+    angles("inclination_deg", &c.schedule.inc_deg, 0, 180);
+    angles("toolface_deg", &c.schedule.tf_deg, -360, 360);
+    angles("azimuth_deg", &c.schedule.azi_deg, -360, 360);
+    if (s["count"]) c.schedule.count = r.Int(s["count"], "schedule.count", 1, 100000000);
+    if (s["repeat"]) c.schedule.repeat = r.Int(s["repeat"], "schedule.repeat", 1, 1000000);
+  }
+  if (const YAML::Node n = root["noise"]) {
+    r.CheckKeys(n, "noise", {"gravity", "magnetic", "stand_deg"});
+    if (n["gravity"]) c.noise_g = r.Double(n["gravity"], "noise.gravity", 0, 1e9);
+    if (n["magnetic"]) c.noise_b = r.Double(n["magnetic"], "noise.magnetic", 0, 1e9);
+    if (n["stand_deg"]) c.noise_stand_deg = r.Double(n["stand_deg"], "noise.stand_deg", 0, 90);
+  }
+  if (const YAML::Node o = root["outliers"]) {
+    r.CheckKeys(o, "outliers", {"count", "toolface_deg", "inclination_deg"});
+    if (o["count"]) c.outliers = r.Int(o["count"], "outliers.count", 0, 100000000);
+    if (o["toolface_deg"]) c.outlier_tf_deg = r.Double(o["toolface_deg"], "outliers.toolface_deg", -180, 180);
+    if (o["inclination_deg"]) c.outlier_inc_deg = r.Double(o["inclination_deg"], "outliers.inclination_deg", -90, 90);
+  }
+  if (root["temperature"]) r.Fail("temperature", "temperature profiles are not available in this version of incal");
+  return c;
+}
+
+Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
+  Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model.plugin, c.config_path + ": model.plugin"), c.model.options,
+              c.config_path + ": model.options");
+  std::mt19937_64 rng(c.seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Simulation sim;
+  sim.names = model.parameter_names();
+  std::vector<StandAngles> recorded = MakeSchedule(c.schedule, rng);
+  const size_t n = recorded.size();
+  if (static_cast<size_t>(c.outliers) > n)
+    throw ConfigError(c.config_path + ": outliers.count: " + std::to_string(c.outliers) + " exceeds the " +
+                      std::to_string(n) + " stations of the schedule");
+
+  Dataset& d = sim.data;
+  d.path = (std::filesystem::path(c.output_dir) / c.output_file).string();
+  d.has_angles = true;
+  d.has_gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
+  d.has_magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  d.angles = recorded;
+  char id[32];
+  for (size_t s = 0; s < n; ++s) {
+    std::snprintf(id, sizeof id, "S%04zu", s + 1);
+    d.station.push_back(id);
+    d.line.push_back(s + 2);
+  }
+
+  // Actual positions: stand-setting noise, then gross offsets for outliers.
+  std::vector<StandAngles> actual = recorded;
+  for (auto& a : actual) {
+    a.inc_deg += c.noise_stand_deg * n01(rng);
+    a.tf_deg += c.noise_stand_deg * n01(rng);
+    a.azi_deg += c.noise_stand_deg * n01(rng);
+  }
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  for (long k = 0; k < c.outliers; ++k) {
+    actual[order[k]].tf_deg += c.outlier_tf_deg;
+    actual[order[k]].inc_deg += c.outlier_inc_deg;
+    sim.outlier_stations.push_back(d.station[order[k]]);
+  }
+
+  std::vector<double> tg(3 * n), tb(3 * n);
+  for (size_t s = 0; s < n; ++s) {
+    const Eigen::Vector3d g = ForwardGravity(actual[s], c.reference);
+    const Eigen::Vector3d b = ForwardMagnetic(actual[s], c.reference);
+    for (int k = 0; k < 3; ++k) {
+      tg[3 * s + k] = g[k] + c.noise_g * n01(rng);
+      tb[3 * s + k] = b[k] + c.noise_b * n01(rng);
+    }
+  }
+  // Data-derived constants come from ideal readings, so they do not depend on the truth drawn.
+  std::vector<double> ideal_g(3 * n), ideal_b(3 * n);
+  for (size_t i = 0; i < 3 * n; ++i) {
+    ideal_g[i] = tg[i] * c.raw_per_unit_g;
+    ideal_b[i] = tb[i] * c.raw_per_unit_b;
+  }
+  model.Prepare(d.has_gravity ? ideal_g.data() : nullptr, d.has_magnetic ? ideal_b.data() : nullptr, n);
+  sim.constant_names = model.constant_names();
+  sim.constants = model.constants();
+  sim.truth = DrawTruth(model, c, rng);
+  if (d.has_gravity) InvertTriad(model, sim.truth, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, &d.raw_g);
+  if (d.has_magnetic) InvertTriad(model, sim.truth, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, &d.raw_b);
+  return sim;
+}
+
+std::string SimulationCsv(const Dataset& d) {
+  std::string out = "station,inc,tf,azi";
+  if (d.has_gravity) out += ",gx,gy,gz";
+  if (d.has_magnetic) out += ",bx,by,bz";
+  out += "\n";
+  char buf[64];
+  for (size_t s = 0; s < d.size(); ++s) {
+    out += d.station[s];
+    std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g", d.angles[s].inc_deg, d.angles[s].tf_deg, d.angles[s].azi_deg);
+    out += buf;
+    for (int t = 0; t < 2; ++t) {
+      if (!(t == 0 ? d.has_gravity : d.has_magnetic)) continue;
+      const std::vector<double>& raw = t == 0 ? d.raw_g : d.raw_b;
+      for (int k = 0; k < 3; ++k) {
+        std::snprintf(buf, sizeof buf, ",%.15g", raw[3 * s + k]);
+        out += buf;
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void WriteSimulation(const SimulationConfig& c, const Simulation& sim) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::Comment("incal simulate: the true coefficients behind " + c.output_file) << YAML::BeginMap;
+  e << YAML::Key << "dataset" << YAML::Value << c.output_file;
+  e << YAML::Key << "seed" << YAML::Value << c.seed;
+  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap << YAML::Key << "plugin" << YAML::Value << c.model.plugin;
+  e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+  for (const auto& o : c.model.options) e << YAML::Key << o.first << YAML::Value << o.second;
+  e << YAML::EndMap << YAML::EndMap;
+  e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap << YAML::Key << "gravity" << YAML::Value
+    << c.reference.gravity << YAML::Key << "field_nT" << YAML::Value << c.reference.field_nT << YAML::Key << "dip_deg"
+    << YAML::Value << c.reference.dip_deg << YAML::EndMap;
+  e << YAML::Key << "raw_per_unit" << YAML::Value << YAML::BeginMap << YAML::Key << "gravity" << YAML::Value
+    << c.raw_per_unit_g << YAML::Key << "magnetic" << YAML::Value << c.raw_per_unit_b << YAML::EndMap;
+  e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap << YAML::Key << "gravity" << YAML::Value << c.noise_g
+    << YAML::Key << "magnetic" << YAML::Value << c.noise_b << YAML::Key << "stand_deg" << YAML::Value
+    << c.noise_stand_deg << YAML::EndMap;
+  e << YAML::Key << "constants" << YAML::Value << YAML::BeginMap;
+  for (size_t i = 0; i < sim.constant_names.size(); ++i) e << YAML::Key << sim.constant_names[i] << YAML::Value << sim.constants[i];
+  e << YAML::EndMap;
+  e << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
+  for (size_t i = 0; i < sim.names.size(); ++i) e << YAML::Key << sim.names[i] << YAML::Value << sim.truth[i];
+  e << YAML::EndMap;
+  e << YAML::Key << "outliers" << YAML::Value << YAML::Flow << sim.outlier_stations;
+  e << YAML::EndMap;
+  AtomicOutputSet out;
+  out.Add((std::filesystem::path(c.output_dir) / c.output_file).string(), SimulationCsv(sim.data));
+  out.Add((std::filesystem::path(c.output_dir) / "truth.yaml").string(), std::string(e.c_str()) + "\n");
+  out.Commit();
+}
+
+}  // namespace incal

@@ -1,0 +1,203 @@
+#include "incal/yaml_util.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "incal/errors.h"
+
+namespace incal {
+namespace {
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string TypeName(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    default: return "an undefined value";
+  }
+}
+
+}  // namespace
+
+std::string ClosestMatch(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    size_t d = EditDistance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
+}
+
+YAML::Node YamlReader::LoadFile(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open the config file");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": YAML syntax error: " + e.msg);
+  }
+}
+
+namespace {
+void SetPath(YAML::Node node, const std::vector<std::string>& parts, size_t i, const YAML::Node& value,
+             const std::string& full) {
+  if (!node.IsMap() && !node.IsNull())
+    throw ConfigError("--set " + full + ": '" + parts[i - 1] + "' is not a map in the config");
+  if (i + 1 == parts.size()) {
+    node[parts[i]] = value;
+    return;
+  }
+  YAML::Node child = node[parts[i]];
+  if (!child.IsDefined() || child.IsNull()) {
+    node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    child = node[parts[i]];
+  }
+  SetPath(child, parts, i + 1, value, full);
+}
+}  // namespace
+
+void YamlReader::ApplyOverrides(YAML::Node& root, const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) {
+    const size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--set " + o + ": expected KEY=VALUE, e.g. --set solver.plugin=gauss-newton");
+    const std::string key = o.substr(0, eq);
+    std::vector<std::string> parts;
+    size_t start = 0;
+    while (true) {
+      size_t dot = key.find('.', start);
+      parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+      if (parts.back().empty()) throw UsageError("--set " + o + ": empty part in the key path");
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw UsageError("--set " + o + ": the value is not valid YAML: " + e.msg);
+    }
+    if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    SetPath(root, parts, 0, value, key);
+  }
+}
+
+void YamlReader::Fail(const std::string& path, const std::string& what) const {
+  throw ConfigError(file_ + ": " + path + ": " + what);
+}
+
+void YamlReader::RequireMap(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsMap()) Fail(path, "expected a map of keys; got " + TypeName(node));
+}
+
+void YamlReader::CheckKeys(const YAML::Node& node, const std::string& path,
+                           const std::vector<std::string>& allowed) const {
+  RequireMap(node, path.empty() ? "(top level)" : path);
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    const std::string full = path.empty() ? key : path + "." + key;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    const std::string close = ClosestMatch(key, allowed);
+    Fail(full, "unknown key" + (close.empty() ? "" : "; did you mean '" + close + "'?") + " (allowed: " + list + ")");
+  }
+}
+
+double YamlReader::Double(const YAML::Node& node, const std::string& path, double min, double max) const {
+  double v = 0;
+  if (!node.IsScalar()) Fail(path, "expected a number; got " + TypeName(node));
+  try {
+    v = node.as<double>();
+  } catch (const YAML::Exception&) {
+    Fail(path, "expected a number; got " + TypeName(node));
+  }
+  if (!std::isfinite(v)) Fail(path, "expected a finite number; got " + node.Scalar());
+  if (v < min || v > max) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "expected a value in [%g, %g]; got %s", min, max, node.Scalar().c_str());
+    Fail(path, buf);
+  }
+  return v;
+}
+
+long YamlReader::Int(const YAML::Node& node, const std::string& path, long min, long max) const {
+  long v = 0;
+  if (!node.IsScalar()) Fail(path, "expected a whole number; got " + TypeName(node));
+  try {
+    v = node.as<long>();
+  } catch (const YAML::Exception&) {
+    Fail(path, "expected a whole number; got " + TypeName(node));
+  }
+  if (v < min || v > max)
+    Fail(path, "expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]; got " +
+                   node.Scalar());
+  return v;
+}
+
+std::string YamlReader::String(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsScalar()) Fail(path, "expected a text value; got " + TypeName(node));
+  return node.Scalar();
+}
+
+std::string YamlReader::Choice(const YAML::Node& node, const std::string& path,
+                               const std::vector<std::string>& allowed) const {
+  const std::string v = String(node, path);
+  if (std::find(allowed.begin(), allowed.end(), v) != allowed.end()) return v;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  const std::string close = ClosestMatch(v, allowed);
+  Fail(path, "expected one of " + list + "; got '" + v + "'" + (close.empty() ? "" : " (did you mean '" + close + "'?)"));
+}
+
+std::vector<std::string> YamlReader::StringList(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsSequence()) Fail(path, "expected a list; got " + TypeName(node));
+  std::vector<std::string> out;
+  for (size_t i = 0; i < node.size(); ++i) out.push_back(String(node[i], path + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+std::vector<double> YamlReader::DoubleList(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsSequence()) Fail(path, "expected a list of numbers; got " + TypeName(node));
+  std::vector<double> out;
+  for (size_t i = 0; i < node.size(); ++i)
+    out.push_back(Double(node[i], path + "[" + std::to_string(i) + "]", -1e300, 1e300));
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> YamlReader::OptionMap(const YAML::Node& node,
+                                                                       const std::string& path) const {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!node.IsDefined() || node.IsNull()) return out;
+  RequireMap(node, path);
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (kv.second.IsScalar()) {
+      out.emplace_back(key, kv.second.Scalar());
+    } else if (kv.second.IsSequence()) {
+      YAML::Emitter e;
+      e << YAML::Flow << kv.second;
+      out.emplace_back(key, e.c_str());
+    } else {
+      Fail(path + "." + key, "expected a value or a list; got " + TypeName(kv.second));
+    }
+  }
+  return out;
+}
+
+}  // namespace incal

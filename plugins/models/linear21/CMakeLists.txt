@@ -1,0 +1,1 @@
+incal_add_model_plugin(linear21 linear21.cc)

@@ -1,0 +1,207 @@
+// linear21: the founding paper's 21-coefficient correction (see README.md).
+//
+//   u_g = K_G .* r_g + B_G,   G = L(Qg1, Qg2, Qg3) u_g
+//   u_b = K_B .* r_b + B_B,   F = R(Qr4, Qr5, Qr6) L(Qb1, Qb2, Qb3) u_b
+//   L(q1, q2, q3) = [[1, 0, 0], [q3, 1, 0], [q2, q1, 1]]
+//   R = I + S (rotation: small-angle) or exp(S) (rotation: exact),
+//   S = [[0, q4, -q5], [-q4, 0, q6], [q5, -q6, 0]]
+//
+// Coefficient order: K_Gx K_Gy K_Gz B_Gx B_Gy B_Gz K_Bx K_By K_Bz B_Bx B_By B_Bz
+//                    Qg1 Qg2 Qg3 Qb1 Qb2 Qb3 Qr4 Qr5 Qr6   (angles in radians)
+// All-zero angles and biases with unit scales are the identity.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "incal/model_sdk.h"
+
+namespace {
+
+using incal::sdk::Coefficient;
+
+class Linear21 : public incal::sdk::ModelBase {
+ public:
+  static constexpr bool kHasAnalyticJacobian = true;
+
+  explicit Linear21(const incal::sdk::Options& options) {
+    exact_rotation_ =
+        options.GetChoice("rotation", "small-angle", {"small-angle", "exact"}) == "exact";
+    jet_jacobian_ = options.GetChoice("jacobian", "analytic", {"analytic", "jet"}) == "jet";
+    const char* names[] = {"K_Gx", "K_Gy", "K_Gz", "B_Gx", "B_Gy", "B_Gz", "K_Bx",
+                           "K_By", "K_Bz", "B_Bx", "B_By", "B_Bz", "Qg1",  "Qg2",
+                           "Qg3",  "Qb1",  "Qb2",  "Qb3",  "Qr4",  "Qr5",  "Qr6"};
+    for (int i = 0; i < 21; ++i) {
+      incal_group group = i < 6 || (i >= 12 && i < 15) ? INCAL_GROUP_GRAVITY
+                          : i >= 18                    ? INCAL_GROUP_ALIGNMENT
+                                                       : INCAL_GROUP_MAGNETIC;
+      incal_coefficient_kind kind = i >= 12         ? INCAL_KIND_ANGLE
+                                    : (i % 6) < 3 ? INCAL_KIND_SCALE
+                                                  : INCAL_KIND_BIAS;
+      coefficients_.push_back({names[i], group, kind});
+    }
+    gravity_columns_ = {0, 1, 2, 3, 4, 5, 12, 13, 14};
+    magnetic_columns_ = {6, 7, 8, 9, 10, 11, 15, 16, 17, 18, 19, 20};
+  }
+
+  uint32_t Triads() const {
+    return INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY) | INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC);
+  }
+  const std::vector<Coefficient>& Coefficients() const { return coefficients_; }
+  const std::vector<size_t>& Columns(int triad) const {
+    return triad == INCAL_TRIAD_GRAVITY ? gravity_columns_ : magnetic_columns_;
+  }
+  void Nominal(double scale_g, double scale_b, double* p) const {
+    for (int i = 0; i < 21; ++i) p[i] = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      p[i] = scale_g;
+      p[6 + i] = scale_b;
+    }
+  }
+
+  // cols: K(3) B(3) Q(3) [Qr(3) for the magnetic triad].
+  template <typename T>
+  void Correct(int triad, const T* c, const double* raw, T* out) const {
+    T u[3];
+    for (int i = 0; i < 3; ++i) u[i] = c[i] * raw[i] + c[3 + i];
+    T v[3];
+    ApplyL(c[6], c[7], c[8], u, v);
+    if (triad == INCAL_TRIAD_GRAVITY) {
+      for (int i = 0; i < 3; ++i) out[i] = v[i];
+      return;
+    }
+    if (exact_rotation_)
+      ApplyExactRotation(c[9], c[10], c[11], v, out);
+    else
+      ApplySmallAngleRotation(c[9], c[10], c[11], v, out);
+  }
+
+  bool EvaluateAnalytic(const incal_model_eval& r) const {
+    if (exact_rotation_ || jet_jacobian_) return false;
+    if (r.raw_g != nullptr) EvaluateGravity(r);
+    if (r.raw_b != nullptr) EvaluateMagnetic(r);
+    return true;
+  }
+
+ private:
+  template <typename T>
+  static void ApplyL(const T& q1, const T& q2, const T& q3, const T* u, T* v) {
+    v[0] = u[0];
+    v[1] = q3 * u[0] + u[1];
+    v[2] = q2 * u[0] + q1 * u[1] + u[2];
+  }
+
+  template <typename T>
+  static void ApplySmallAngleRotation(const T& q4, const T& q5, const T& q6, const T* v, T* f) {
+    f[0] = v[0] + q4 * v[1] - q5 * v[2];
+    f[1] = -q4 * v[0] + v[1] + q6 * v[2];
+    f[2] = q5 * v[0] - q6 * v[1] + v[2];
+  }
+
+  // exp(S) by Rodrigues. S = [w]x with w = (-q6, -q5, -q4).
+  template <typename T>
+  static void ApplyExactRotation(const T& q4, const T& q5, const T& q6, const T* v, T* f) {
+    const T w[3] = {-q6, -q5, -q4};
+    const T theta2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    T a, b;  // sin(t)/t and (1 - cos(t))/t^2, by series near 0 (sqrt has no derivative there)
+    if (theta2 < 1e-8) {
+      a = T(1.0) - theta2 / 6.0 + theta2 * theta2 / 120.0;
+      b = T(0.5) - theta2 / 24.0 + theta2 * theta2 / 720.0;
+    } else {
+      using std::cos;
+      using std::sin;
+      using std::sqrt;
+      const T theta = sqrt(theta2);
+      a = sin(theta) / theta;
+      b = (T(1.0) - cos(theta)) / theta2;
+    }
+    // w x v and w x (w x v)
+    const T c1[3] = {w[1] * v[2] - w[2] * v[1], w[2] * v[0] - w[0] * v[2],
+                     w[0] * v[1] - w[1] * v[0]};
+    const T c2[3] = {w[1] * c1[2] - w[2] * c1[1], w[2] * c1[0] - w[0] * c1[2],
+                     w[0] * c1[1] - w[1] * c1[0]};
+    for (int i = 0; i < 3; ++i) f[i] = v[i] + a * c1[i] + b * c2[i];
+  }
+
+  // Analytic Jacobian, gravity columns K(3) B(3) Qg1 Qg2 Qg3.
+  void EvaluateGravity(const incal_model_eval& r) const {
+    for (size_t s = 0; s < r.n; ++s) {
+      const double* p = r.params + s * r.params_stride;
+      const double* raw = r.raw_g + 3 * s;
+      const double q1 = p[12], q2 = p[13], q3 = p[14];
+      const double u0 = p[0] * raw[0] + p[3], u1 = p[1] * raw[1] + p[4],
+                   u2 = p[2] * raw[2] + p[5];
+      if (r.out_g) {
+        double* g = r.out_g + 3 * s;
+        g[0] = u0;
+        g[1] = q3 * u0 + u1;
+        g[2] = q2 * u0 + q1 * u1 + u2;
+      }
+      if (!r.jac_g) continue;
+      double* j = r.jac_g + 27 * s;
+      // columns of L: (1, q3, q2), (0, 1, q1), (0, 0, 1)
+      const double L[3][3] = {{1, 0, 0}, {q3, 1, 0}, {q2, q1, 1}};
+      for (int i = 0; i < 3; ++i) {
+        double* row = j + 9 * i;
+        for (int k = 0; k < 3; ++k) {
+          row[k] = L[i][k] * raw[k];
+          row[3 + k] = L[i][k];
+        }
+      }
+      // d/dq1 = (0, 0, u1), d/dq2 = (0, 0, u0), d/dq3 = (0, u0, 0)
+      j[6] = 0, j[7] = 0, j[8] = 0;
+      j[15] = 0, j[16] = 0, j[17] = u0;
+      j[24] = u1, j[25] = u0, j[26] = 0;
+    }
+  }
+
+  // Analytic Jacobian, magnetic columns K(3) B(3) Qb1 Qb2 Qb3 Qr4 Qr5 Qr6.
+  void EvaluateMagnetic(const incal_model_eval& r) const {
+    for (size_t s = 0; s < r.n; ++s) {
+      const double* p = r.params + s * r.params_stride;
+      const double* raw = r.raw_b + 3 * s;
+      const double q1 = p[15], q2 = p[16], q3 = p[17], q4 = p[18], q5 = p[19], q6 = p[20];
+      const double u[3] = {p[6] * raw[0] + p[9], p[7] * raw[1] + p[10], p[8] * raw[2] + p[11]};
+      const double v[3] = {u[0], q3 * u[0] + u[1], q2 * u[0] + q1 * u[1] + u[2]};
+      const double R[3][3] = {{1, q4, -q5}, {-q4, 1, q6}, {q5, -q6, 1}};
+      if (r.out_b) {
+        double* f = r.out_b + 3 * s;
+        for (int i = 0; i < 3; ++i) f[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
+      }
+      if (!r.jac_b) continue;
+      const double L[3][3] = {{1, 0, 0}, {q3, 1, 0}, {q2, q1, 1}};
+      double* j = r.jac_b + 36 * s;
+      for (int i = 0; i < 3; ++i) {
+        double* row = j + 12 * i;
+        for (int k = 0; k < 3; ++k) {
+          const double m = R[i][0] * L[0][k] + R[i][1] * L[1][k] + R[i][2] * L[2][k];
+          row[k] = m * raw[k];
+          row[3 + k] = m;
+        }
+        row[6] = u[1] * R[i][2];                    // Qb1
+        row[7] = u[0] * R[i][2];                    // Qb2
+        row[8] = u[0] * R[i][1];                    // Qb3
+        row[9] = i == 0 ? v[1] : i == 1 ? -v[0] : 0;  // Qr4
+        row[10] = i == 0 ? -v[2] : i == 2 ? v[0] : 0;  // Qr5
+        row[11] = i == 1 ? v[2] : i == 2 ? -v[1] : 0;  // Qr6
+      }
+    }
+  }
+
+  bool exact_rotation_ = false;
+  bool jet_jacobian_ = false;
+  std::vector<Coefficient> coefficients_;
+  std::vector<size_t> gravity_columns_;
+  std::vector<size_t> magnetic_columns_;
+};
+
+const char* const kOptionNames[] = {"rotation", "jacobian", nullptr};
+
+}  // namespace
+
+INCAL_MODEL_PLUGIN(Linear21, "linear21",
+                   "founding paper model: per-sensor scale and bias, triangular "
+                   "non-orthogonality per triad, magnetometer-to-accelerometer misalignment "
+                   "(21 coefficients)",
+                   kOptionNames,
+                   "rotation: small-angle | exact (default small-angle)\n"
+                   "jacobian: analytic | jet (default analytic; jet is for checking)")

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs incal's build dependencies from Debian 12 packages. Idempotent:
+# prints nothing and changes nothing when everything is already present.
+set -euo pipefail
+packages=(cmake g++ ninja-build ccache libeigen3-dev libyaml-cpp-dev libceres-dev
+          coinor-libipopt-dev libgtest-dev libbenchmark-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "install-deps: installing ${missing[*]}"
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
