@@ -1,1 +1,40 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Deliberately broken plugins for the loader tests, kept out of the real
+# plugin folder.
+set(INCAL_BAD_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/bad-plugins")
+foreach(bad badabi noentry)
+  if(bad STREQUAL "badabi")
+    set(src plugins/bad_abi_plugin.cc)
+  else()
+    set(src plugins/no_entry_plugin.cc)
+  endif()
+  add_library(incal_test_${bad} MODULE ${src})
+  set_target_properties(incal_test_${bad} PROPERTIES PREFIX "" OUTPUT_NAME "incal_model_${bad}"
+                        LIBRARY_OUTPUT_DIRECTORY "${INCAL_BAD_PLUGIN_DIR}")
+  target_include_directories(incal_test_${bad} PRIVATE "${INCAL_SDK_INCLUDE_DIR}")
+endforeach()
+
+add_executable(incal_tests
+  axes_test.cc
+  cli_test.cc
+  fit_test.cc
+  geometry_test.cc
+  least_squares_problem_test.cc
+  linear21_test.cc
+  model_conformance_test.cc
+  plugin_loader_test.cc)
+target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
+target_compile_definitions(incal_tests PRIVATE
+  INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
+  INCAL_BAD_PLUGIN_DIR="${INCAL_BAD_PLUGIN_DIR}"
+  INCAL_CLI_PATH="$<TARGET_FILE:incal>")
+add_dependencies(incal_tests incal incal_model_linear21 incal_solver_gauss-newton incal_test_badabi incal_test_noentry)
+gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
+
+# core/ must not link Ceres or Ipopt (STYLE.md): checked on the built library
+# and executable.
+add_test(NAME CoreLinksNeitherCeresNorIpopt
+  COMMAND ${CMAKE_COMMAND} -DCORE_LIB=$<TARGET_FILE:incal_core> -DCLI=$<TARGET_FILE:incal>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/core_link_check.cmake)

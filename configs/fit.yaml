@@ -1,0 +1,27 @@
+# incal fit configs/fit.yaml
+# Fits the bundled example with the founding model. Paths are relative to
+# this file. Every key is listed in spec/formats.md; unknown keys are errors.
+dataset:
+  path: ../data/example/stand.csv
+  # columns: {gx: ax, gy: ay, gz: az}   # rename columns of other files onto incal's names
+  axes: iscwsa                # or x-reference, or a signed permutation such as [-y, x, z]
+reference:
+  gravity: 1.0                # total gravity in the corrected unit (1 = "g")
+  field_nT: 50000.0
+  dip_deg: 60.0
+model:
+  plugin: linear21            # `incal plugins` lists what is available
+  options: {rotation: small-angle}
+  # fixed: [Qr6]              # coefficients or groups (gravity, magnetic, alignment) held at nominal
+solver:
+  plugin: gauss-newton
+  options: {max_iterations: 100}
+strategy: joint
+objective:
+  kind: reference
+  # sigma: {gravity: 1.0, magnetic: 50000.0}   # residual scales; default: the reference totals
+evaluation:
+  holdout: {every: 5}         # or {fraction: 0.2, seed: 1}, or {stations: [S0001, ...]}
+  min_inclination_deg: 5.0    # toolface/azimuth statistics leave out stations nearer vertical
+output:
+  dir: ../out/linear21        # or --out DIR

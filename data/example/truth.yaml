@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 20121
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 4.9953213834384858e-05
+  K_Gy: 5.0006465217352951e-05
+  K_Gz: 5.0012889187654214e-05
+  B_Gx: -0.00047098404319967667
+  B_Gy: 9.9122385709887956e-05
+  B_Gz: 0.00046378944934730116
+  K_Bx: 2.000792852144889
+  K_By: 2.0038519521400193
+  K_Bz: 2.0007664982608775
+  B_Bx: -57.734899032660678
+  B_By: 28.720505111184199
+  B_Bz: 24.100139822929666
+  Qg1: -0.00233061129300888
+  Qg2: 0.0021698365878547862
+  Qg3: -0.0044947050410845193
+  Qb1: -0.00043907417098966304
+  Qb2: -0.0021468281783858251
+  Qb3: -0.0014636471590682798
+  Qr4: -0.0033827664842841021
+  Qr5: 0.0039053053906382864
+  Qr6: -0.0054348261588423284
+outliers: []

@@ -1,0 +1,187 @@
+// The incal executable end to end, and every reader error case: each gives
+// its exit code and a message naming the place, and no output files appear.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "incal/errors.h"
+#include "test_support.h"
+
+namespace incal {
+namespace {
+
+const char* kSimConfig = R"(output: {dir: data, file: stand.csv}
+seed: 5
+reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}
+model: {plugin: linear21}
+noise: {gravity: 1.0e-4, magnetic: 20.0}
+)";
+
+const char* kFitConfig = R"(dataset: {path: data/stand.csv}
+reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}
+model: {plugin: linear21}
+solver: {plugin: gauss-newton}
+evaluation: {holdout: {every: 5}}
+output: {dir: out}
+)";
+
+class Cli : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir("cli");
+    test::WriteFile(*dir_ / "sim.yaml", kSimConfig);
+    const test::CommandResult r = test::RunIncal("simulate sim.yaml", dir_->path().string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    stand_ = test::ReadFile(*dir_ / "data/stand.csv");
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  // A fresh case folder with the stand (possibly edited) and a fit config.
+  void SetUp() override {
+    case_ = std::make_unique<test::TempDir>("case");
+    std::filesystem::create_directories(case_->path() / "data");
+    test::WriteFile(*case_ / "data/stand.csv", stand_);
+    test::WriteFile(*case_ / "fit.yaml", kFitConfig);
+  }
+  test::CommandResult FitCase(const std::string& extra = "") {
+    return test::RunIncal("fit fit.yaml " + extra, case_->path().string());
+  }
+  // Expects the exit code, each fragment in the output, and no outputs.
+  void ExpectFailure(int code, const std::vector<std::string>& fragments, const std::string& extra = "") {
+    const test::CommandResult r = FitCase(extra);
+    EXPECT_EQ(r.exit_code, code) << r.output;
+    for (const auto& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.output;
+    EXPECT_FALSE(std::filesystem::exists(case_->path() / "out")) << "outputs appeared after a failed run";
+  }
+  static std::string ReplaceLine(const std::string& text, size_t line_no, const std::string& line) {
+    std::stringstream in(text);
+    std::string out, l;
+    for (size_t i = 1; std::getline(in, l); ++i) out += (i == line_no ? line : l) + "\n";
+    return out;
+  }
+  void WriteStand(const std::string& text) { test::WriteFile(*case_ / "data/stand.csv", text); }
+  void WriteConfig(const std::string& text) { test::WriteFile(*case_ / "fit.yaml", text); }
+
+  static test::TempDir* dir_;
+  static std::string stand_;
+  std::unique_ptr<test::TempDir> case_;
+};
+test::TempDir* Cli::dir_ = nullptr;
+std::string Cli::stand_;
+
+TEST_F(Cli, FitWritesOutputsAndApplyReproducesThem) {
+  const test::CommandResult r = FitCase();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("before: rms"), std::string::npos);
+  for (const char* f : {"coefficients.yaml", "report.json", "stations.csv"})
+    EXPECT_TRUE(std::filesystem::exists(case_->path() / "out" / f)) << f;
+  const std::string report = test::ReadFile(*case_ / "out/report.json");
+  EXPECT_NE(report.find("\"status\": \"converged\""), std::string::npos);
+  EXPECT_NE(report.find("\"holdout\": 44"), std::string::npos) << report;
+
+  const test::CommandResult a =
+      test::RunIncal("apply --coefficients out/coefficients.yaml --data data/stand.csv --out applied.csv",
+                     case_->path().string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  // Same corrected vectors as the fit's own stations.csv, column by column
+  // (apply has no split column).
+  const std::string fit_csv = test::ReadFile(*case_ / "out/stations.csv");
+  const std::string app_csv = test::ReadFile(*case_ / "applied.csv");
+  const std::string without_split = std::regex_replace(fit_csv, std::regex(",(fit|holdout|split),"), ",");
+  EXPECT_EQ(without_split, app_csv);
+}
+
+TEST_F(Cli, SetOverridesAConfigKey) {
+  const test::CommandResult r = FitCase("--set solver.options.max_iterations=1");
+  EXPECT_EQ(r.exit_code, kExitNotConverged) << r.output;
+  EXPECT_NE(test::ReadFile(*case_ / "out/report.json").find("\"status\": \"not_converged\""), std::string::npos);
+}
+
+TEST_F(Cli, MissingColumn) {
+  std::string text = stand_;
+  text.replace(text.find(",bz"), 3, ",bq");
+  WriteStand(text);
+  ExpectFailure(kExitData, {"stand.csv:1", "missing column 'bz'"});
+}
+
+TEST_F(Cli, NaNValue) {
+  std::string line = ReplaceLine(stand_, 5, "S0004,15,135,0,nan,1,1,1,1,1");
+  WriteStand(line);
+  ExpectFailure(kExitData, {"stand.csv:5", "column 'gx'", "not a finite number"});
+}
+
+TEST_F(Cli, NonNumericValue) {
+  WriteStand(ReplaceLine(stand_, 7, "S0006,15,225,0,1,2,3,4,5,abc"));
+  ExpectFailure(kExitData, {"stand.csv:7", "column 'bz'", "'abc' is not a number"});
+}
+
+TEST_F(Cli, WrongFieldCount) {
+  WriteStand(ReplaceLine(stand_, 3, "S0002,15,45,0,1,2,3"));
+  ExpectFailure(kExitData, {"stand.csv:3", "7 fields; expected 10"});
+}
+
+TEST_F(Cli, DuplicatedHeader) {
+  WriteStand(ReplaceLine(stand_, 1, "station,inc,tf,azi,gx,gy,gz,bx,by,gx"));
+  ExpectFailure(kExitData, {"stand.csv:1", "duplicated column name 'gx'"});
+}
+
+TEST_F(Cli, EmptyFile) {
+  WriteStand("# only a comment\n\n");
+  ExpectFailure(kExitData, {"stand.csv", "empty"});
+}
+
+TEST_F(Cli, TooFewStations) {
+  std::stringstream in(stand_);
+  std::string l, text;
+  for (int i = 0; i < 4 && std::getline(in, l); ++i) text += l + "\n";  // header + 3 stations
+  WriteStand(text);
+  ExpectFailure(kExitData, {"stand.csv", "fewer than the 21 free coefficients"});
+}
+
+TEST_F(Cli, UnknownConfigKeySuggestsTheIntendedOne) {
+  WriteConfig(std::string(kFitConfig) + "solvr: {plugin: gauss-newton}\n");
+  ExpectFailure(kExitUsage, {"fit.yaml", "solvr", "did you mean 'solver'"});
+  WriteConfig(std::regex_replace(kFitConfig, std::regex("solver: \\{plugin: gauss-newton\\}"),
+                                 "solver: {plugin: gauss-newton, options: {max_iteratons: 3}}"));
+  ExpectFailure(kExitUsage, {"solver.options.max_iteratons", "did you mean 'max_iterations'"});
+}
+
+TEST_F(Cli, WrongType) {
+  WriteConfig(std::string(kFitConfig) + "strategy: [joint]\n");
+  ExpectFailure(kExitUsage, {"fit.yaml", "strategy", "expected a text value"});
+  WriteConfig(std::regex_replace(kFitConfig, std::regex("every: 5"), "every: five"));
+  ExpectFailure(kExitUsage, {"evaluation.holdout.every", "expected a whole number"});
+}
+
+TEST_F(Cli, UnknownPlugin) {
+  WriteConfig(std::regex_replace(kFitConfig, std::regex("plugin: linear21"), "plugin: linear22"));
+  ExpectFailure(kExitUsage, {"model.plugin", "unknown model plugin 'linear22'", "did you mean 'linear21'"});
+  WriteConfig(kFitConfig);
+  ExpectFailure(kExitUsage, {"unknown solver plugin 'gauss-newtn'"}, "--set solver.plugin=gauss-newtn");
+}
+
+TEST_F(Cli, UnknownPluginOption) {
+  ExpectFailure(kExitUsage, {"model.options.rotaton", "did you mean 'rotation'"}, "--set model.options.rotaton=exact");
+}
+
+TEST_F(Cli, MissingDatasetFile) {
+  WriteConfig(std::regex_replace(kFitConfig, std::regex("data/stand.csv"), "data/none.csv"));
+  ExpectFailure(kExitData, {"none.csv", "cannot open"});
+}
+
+TEST_F(Cli, YamlSyntaxErrorNamesTheLine) {
+  WriteConfig("dataset: {path: data/stand.csv\nreference: [\n");
+  ExpectFailure(kExitUsage, {"fit.yaml:", "YAML syntax error"});
+}
+
+TEST_F(Cli, HelpAndUnknownCommand) {
+  EXPECT_EQ(test::RunIncal("help").exit_code, 0);
+  EXPECT_EQ(test::RunIncal("fit --help").exit_code, 0);
+  const test::CommandResult r = test::RunIncal("fits");
+  EXPECT_EQ(r.exit_code, kExitUsage);
+  EXPECT_NE(r.output.find("unknown command"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace incal

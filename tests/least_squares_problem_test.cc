@@ -1,0 +1,89 @@
+// The problem the solvers see: dense Jacobian against finite differences of
+// the residuals, normal equations against J^T J of the dense Jacobian, and
+// fixed coefficients leaving their columns out.
+#include "incal/least_squares_problem.h"
+
+#include <gtest/gtest.h>
+
+#include "incal/objective.h"
+#include "test_support.h"
+
+namespace incal {
+namespace {
+
+struct ProblemSetup {
+  Simulation sim;
+  std::unique_ptr<Model> model;
+  std::unique_ptr<Objective> objective;
+  std::vector<size_t> stations;
+};
+
+ProblemSetup Make() {
+  ProblemSetup s;
+  SimulationConfig sc = test::StandConfig("linear21", {}, 3);
+  sc.schedule.kind = "random";
+  sc.schedule.count = 30;
+  s.sim = Simulate(sc, test::BuildPlugins());
+  s.model = std::make_unique<Model>(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "linear21"), OptionList{}, "t");
+  s.objective = MakeReferenceObjective(s.sim.data, sc.reference, {}, true, true);
+  for (size_t i = 0; i < s.sim.data.size(); i += 2) s.stations.push_back(i);  // a subset, not all
+  return s;
+}
+
+TEST(LeastSquaresProblem, NormalEquationsEqualDenseJacobianProducts) {
+  ProblemSetup s = Make();
+  ParameterMap map = ParameterMap::AllFree(s.sim.truth);
+  map.Fix(20);  // Qr6
+  map.Fix(3);   // B_Gx
+  LeastSquaresProblem p(s.sim.data, *s.model, *s.objective, s.stations, map);
+  ASSERT_EQ(p.num_parameters(), 19u);
+  ASSERT_EQ(p.num_residuals(), 6 * s.stations.size());
+  std::vector<double> x = map.ToFree(s.sim.truth);
+  x[0] *= 1.001;  // away from the optimum so J^T r is not ~0
+  const size_t m = p.num_residuals(), P = p.num_parameters();
+  std::vector<double> r(m), jac(m * P), r2(m);
+  p.Jacobian(x.data(), r.data(), jac.data());
+  p.Residuals(x.data(), r2.data());
+  EXPECT_EQ(r, r2);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jac.data(), m, P);
+  Eigen::Map<Eigen::VectorXd> rv(r.data(), m);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(P, P);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(P);
+  double rss = 0;
+  for (const auto& g : p.NormalEquationsByGroup(x.data())) {
+    A += g.jtj;
+    b += g.jtr;
+    rss += g.rss;
+  }
+  const Eigen::MatrixXd A_dense = J.transpose() * J;
+  EXPECT_LE((A - A_dense).norm(), 1e-12 * A_dense.norm());
+  EXPECT_LE((b - J.transpose() * rv).norm(), 1e-12 * (J.transpose() * rv).norm() + 1e-300);
+  EXPECT_NEAR(rss, rv.squaredNorm(), 1e-12 * rss);
+}
+
+TEST(LeastSquaresProblem, DenseJacobianMatchesFiniteDifferencesOfResiduals) {
+  ProblemSetup s = Make();
+  ParameterMap map = ParameterMap::AllFree(s.sim.truth);
+  LeastSquaresProblem p(s.sim.data, *s.model, *s.objective, s.stations, map);
+  const size_t m = p.num_residuals(), P = p.num_parameters();
+  std::vector<double> x = map.ToFree(s.sim.truth), jac(m * P), rp(m), rm(m);
+  p.Jacobian(x.data(), nullptr, jac.data());
+  for (size_t k = 0; k < P; ++k) {
+    const double h = 1e-6 * (std::fabs(x[k]) > 1e-3 ? std::fabs(x[k]) : 1e-3);
+    std::vector<double> xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    p.Residuals(xp.data(), rp.data());
+    p.Residuals(xm.data(), rm.data());
+    double d2 = 0, n2 = 0;
+    for (size_t i = 0; i < m; ++i) {
+      const double fd = (rp[i] - rm[i]) / (2 * h);
+      d2 += (fd - jac[i * P + k]) * (fd - jac[i * P + k]);
+      n2 += jac[i * P + k] * jac[i * P + k];
+    }
+    EXPECT_LE(std::sqrt(d2), 1e-6 * std::sqrt(n2) + 1e-16 / h * std::sqrt(double(m))) << "column " << k;
+  }
+}
+
+}  // namespace
+}  // namespace incal

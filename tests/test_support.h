@@ -1,0 +1,108 @@
+// Shared helpers for incal's tests: the build tree's plugins, simulated
+// stands, temporary folders and running the `incal` executable.
+#ifndef INCAL_TESTS_TEST_SUPPORT_H_
+#define INCAL_TESTS_TEST_SUPPORT_H_
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "incal/fit.h"
+#include "incal/plugin_registry.h"
+#include "incal/simulate.h"
+
+namespace incal {
+namespace test {
+
+// The plugins built in this tree (and nothing from the environment).
+inline const PluginRegistry& BuildPlugins() {
+  static const PluginRegistry registry(std::vector<std::string>{INCAL_BUILD_PLUGIN_DIR});
+  return registry;
+}
+
+// A fresh, empty folder under the system temp dir, removed on destruction.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag) {
+    static int counter = 0;
+    path_ = std::filesystem::temp_directory_path() /
+            ("incal-test-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  const std::filesystem::path& path() const { return path_; }
+  // Files in the folder, recursively (for "no outputs appear" checks).
+  std::vector<std::string> Files() const {
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(path_))
+      if (e.is_regular_file()) out.push_back(e.path().lexically_relative(path_).string());
+    return out;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+// Runs the incal executable with the given argument string in `cwd`.
+inline CommandResult RunIncal(const std::string& args, const std::string& cwd = ".") {
+  const std::string log = std::filesystem::temp_directory_path() /
+                          ("incal-test-cmd-" + std::to_string(::getpid()) + ".log");
+  const std::string cmd = "cd '" + cwd + "' && '" INCAL_CLI_PATH "' " + args + " > '" + log + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = ReadFile(log);
+  std::filesystem::remove(log);
+  return r;
+}
+
+// A simulation config for a linear21-like stand with the given noise; the
+// schedule is the example grid (224 stations) unless changed by the caller.
+inline SimulationConfig StandConfig(const std::string& model, const OptionList& options, unsigned long seed,
+                                    double noise_g = 1e-4, double noise_b = 20.0) {
+  SimulationConfig c;
+  c.config_path = "(test)";
+  c.output_dir = "/nonexistent";
+  c.model.plugin = model;
+  c.model.options = options;
+  c.seed = seed;
+  c.noise_g = noise_g;
+  c.noise_b = noise_b;
+  c.noise_stand_deg = 0.0;
+  return c;
+}
+
+// The fit config matching a simulation (same model and reference).
+inline FitConfig FitConfigFor(const SimulationConfig& sim, const std::string& solver = "gauss-newton") {
+  FitConfig c;
+  c.config_path = "(test)";
+  c.reference = sim.reference;
+  c.model = sim.model;
+  c.solver.plugin = solver;
+  return c;
+}
+
+}  // namespace test
+}  // namespace incal
+
+#endif  // INCAL_TESTS_TEST_SUPPORT_H_
