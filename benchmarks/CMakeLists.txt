@@ -1,1 +1,4 @@
-
+add_executable(incal_benchmarks fit_benchmark.cc)
+target_link_libraries(incal_benchmarks PRIVATE incal_core benchmark::benchmark)
+target_compile_definitions(incal_benchmarks PRIVATE INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}")
+add_dependencies(incal_benchmarks incal_model_linear21 incal_solver_gauss-newton)

@@ -68,14 +68,6 @@ double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceFi
   return stations.empty() ? 0 : std::sqrt(ss / (3.0 * stations.size()));
 }
 
-AngleErrorStats StatsFor(const StationResults& r, const std::vector<bool>& holdout, bool want_holdout,
-                         bool azimuth) {
-  std::vector<StationErrors> e;
-  for (size_t s = 0; s < r.errors.size(); ++s)
-    if (holdout[s] == want_holdout) e.push_back(r.errors[s]);
-  return SummariseErrors(e, azimuth);
-}
-
 }  // namespace
 
 int FitResult::ExitCode() const {
@@ -129,6 +121,10 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
   req.out_g = ug ? og.data() : nullptr;
   req.out_b = ub ? ob.data() : nullptr;
   model.Evaluate(req);
+  r.g.reserve(n);
+  r.b.reserve(n);
+  r.angles.reserve(n);
+  if (data.has_angles) r.errors.reserve(n);
   for (size_t s = 0; s < n; ++s) {
     r.g.push_back(ug ? Eigen::Vector3d(og[3 * s], og[3 * s + 1], og[3 * s + 2]) : Eigen::Vector3d::Zero());
     r.b.push_back(ub ? Eigen::Vector3d(ob[3 * s], ob[3 * s + 1], ob[3 * s + 2]) : Eigen::Vector3d::Zero());
@@ -139,15 +135,14 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
 }
 
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic) {
-  std::vector<std::optional<double>> g, b, dip;
-  for (size_t s = 0; s < r.angles.size(); ++s) {
-    g.emplace_back(r.angles[s].g_total - ref.gravity);
-    if (magnetic) {
-      b.emplace_back(r.angles[s].b_total - ref.field_nT);
-      dip.push_back(r.angles[s].dip_deg ? std::optional<double>(*r.angles[s].dip_deg - ref.dip_deg) : std::nullopt);
-    }
+  StatsAccumulator g, b, dip;
+  for (const ComputedAngles& a : r.angles) {
+    g.Add(a.g_total - ref.gravity);
+    if (!magnetic) continue;
+    b.Add(a.b_total - ref.field_nT);
+    dip.Add(a.dip_deg ? std::optional<double>(*a.dip_deg - ref.dip_deg) : std::nullopt);
   }
-  return {Summarise(g), Summarise(b), Summarise(dip)};
+  return {g.Result(), b.Result(), dip.Result()};
 }
 
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
@@ -256,13 +251,16 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   }
 
   // Before/after on every station.
-  r.before = EvaluateStations(model, r.initial, d, config.min_inclination_deg);
+  {
+    // Only the statistics of the uncalibrated state are kept.
+    const StationResults before = EvaluateStations(model, r.initial, d, config.min_inclination_deg);
+    r.before_fit = SummariseErrors(before.errors, ub, r.is_holdout, false);
+    r.before_holdout = SummariseErrors(before.errors, ub, r.is_holdout, true);
+    r.qc_before = ComputeQc(before, config.reference, ub);
+  }
   r.after = EvaluateStations(model, r.final_params, d, config.min_inclination_deg);
-  r.before_fit = StatsFor(r.before, r.is_holdout, false, ub);
-  r.before_holdout = StatsFor(r.before, r.is_holdout, true, ub);
-  r.after_fit = StatsFor(r.after, r.is_holdout, false, ub);
-  r.after_holdout = StatsFor(r.after, r.is_holdout, true, ub);
-  r.qc_before = ComputeQc(r.before, config.reference, ub);
+  r.after_fit = SummariseErrors(r.after.errors, ub, r.is_holdout, false);
+  r.after_holdout = SummariseErrors(r.after.errors, ub, r.is_holdout, true);
   r.qc_after = ComputeQc(r.after, config.reference, ub);
   if (ug) r.residual_rms_gravity = ComponentRms(r.after, d, config.reference, fit_idx, true);
   if (ub) r.residual_rms_magnetic = ComponentRms(r.after, d, config.reference, fit_idx, false);

@@ -56,44 +56,103 @@ LeastSquaresProblem::LeastSquaresProblem(const Dataset& data, const Model& model
   group_offset_.push_back(num_residuals_);
 }
 
+namespace {
+
+// Per-thread scratch reused across calls: evaluation stays reentrant (each
+// thread has its own) without allocating and faulting in fresh pages on
+// every solver iteration.
+struct Scratch {
+  std::vector<double> raw_g, raw_b, out_g, out_b, jac_g, jac_b, r, jac;
+  static void Grow(std::vector<double>& v, size_t n) {
+    if (v.size() < n) v.resize(n);
+  }
+};
+thread_local Scratch t_scratch;
+
+// A += J^T J and b += J^T r for `rows` rows of N columns (row-major J),
+// with fixed sizes the compiler unrolls and vectorises. The full outer
+// product is faster here than a lower-triangle one: variable-length column
+// tails defeat vectorisation (measured: 150 vs 240 ns per station).
+template <int N>
+void AccumulateFixed(const double* J, const double* r, size_t rows, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  Eigen::Matrix<double, N, N> a = A;
+  Eigen::Matrix<double, N, 1> g = b;
+  for (size_t i = 0; i < rows; ++i) {
+    const Eigen::Map<const Eigen::Matrix<double, N, 1>> row(J + i * N);
+    a.noalias() += row * row.transpose();
+    g.noalias() += row * r[i];
+  }
+  A = a;
+  b = g;
+}
+
+void Accumulate(const double* J, const double* r, size_t rows, size_t nc, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  switch (nc) {
+#define INCAL_CASE(N) \
+  case N: return AccumulateFixed<N>(J, r, rows, A, b);
+    INCAL_CASE(3) INCAL_CASE(4) INCAL_CASE(5) INCAL_CASE(6) INCAL_CASE(7) INCAL_CASE(8) INCAL_CASE(9)
+    INCAL_CASE(10) INCAL_CASE(11) INCAL_CASE(12) INCAL_CASE(13) INCAL_CASE(14) INCAL_CASE(15) INCAL_CASE(16)
+#undef INCAL_CASE
+    default: {
+      Eigen::Map<const RowMatrix> Jm(J, rows, nc);
+      Eigen::Map<const Eigen::VectorXd> rv(r, rows);
+      A.selfadjointView<Eigen::Lower>().rankUpdate(Jm.transpose());
+      A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
+      b.noalias() += Jm.transpose() * rv;
+    }
+  }
+}
+
+}  // namespace
+
 template <class Body>
 void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body body) const {
   const std::vector<double> p = map_.ToFull(x);
   const bool use_g = model_.UsesTriad(INCAL_TRIAD_GRAVITY), use_b = model_.UsesTriad(INCAL_TRIAD_MAGNETIC);
   const size_t cg = use_g ? model_.columns(INCAL_TRIAD_GRAVITY).size() : 0;
   const size_t cb = use_b ? model_.columns(INCAL_TRIAD_MAGNETIC).size() : 0;
-  std::vector<double> raw_g(use_g ? 3 * kBatch : 0), raw_b(use_b ? 3 * kBatch : 0);
-  std::vector<double> out_g(raw_g.size()), out_b(raw_b.size());
-  std::vector<double> jac_g(with_jacobian ? 3 * kBatch * cg : 0), jac_b(with_jacobian ? 3 * kBatch * cb : 0);
+  const size_t nb = std::min(kBatch, stations_.size());
   size_t max_rows = 0, max_cols = 0;
   for (size_t k = 0; k < group_columns_.size(); ++k) {
     max_rows = std::max<size_t>(max_rows, objective_.groups()[k].rows_per_station);
     max_cols = std::max(max_cols, group_columns_[k].size());
   }
-  std::vector<double> r(max_rows * kBatch), jac(with_jacobian ? max_rows * kBatch * max_cols : 0);
+  Scratch& sc = t_scratch;
+  Scratch::Grow(sc.raw_g, 3 * nb);
+  Scratch::Grow(sc.raw_b, 3 * nb);
+  Scratch::Grow(sc.out_g, 3 * nb);
+  Scratch::Grow(sc.out_b, 3 * nb);
+  Scratch::Grow(sc.r, max_rows * nb);
+  if (with_jacobian) {
+    Scratch::Grow(sc.jac_g, 3 * nb * cg);
+    Scratch::Grow(sc.jac_b, 3 * nb * cb);
+    Scratch::Grow(sc.jac, max_rows * nb * max_cols);
+  }
+  double *raw_g = sc.raw_g.data(), *raw_b = sc.raw_b.data(), *out_g = sc.out_g.data(), *out_b = sc.out_b.data();
+  double *jac_g = sc.jac_g.data(), *jac_b = sc.jac_b.data(), *r = sc.r.data(), *jac = sc.jac.data();
 
   for (size_t first = 0; first < stations_.size(); first += kBatch) {
     const size_t n = std::min(kBatch, stations_.size() - first);
     const size_t* idx = stations_.data() + first;
     for (size_t i = 0; i < n; ++i) {
-      if (use_g) std::copy_n(&data_.raw_g[3 * idx[i]], 3, &raw_g[3 * i]);
-      if (use_b) std::copy_n(&data_.raw_b[3 * idx[i]], 3, &raw_b[3 * i]);
+      if (use_g) std::copy_n(&data_.raw_g[3 * idx[i]], 3, raw_g + 3 * i);
+      if (use_b) std::copy_n(&data_.raw_b[3 * idx[i]], 3, raw_b + 3 * i);
     }
     incal_model_eval req{};
     req.n = n;
     req.params = p.data();
     req.params_stride = 0;
-    req.raw_g = use_g ? raw_g.data() : nullptr;
-    req.raw_b = use_b ? raw_b.data() : nullptr;
-    req.out_g = use_g ? out_g.data() : nullptr;
-    req.out_b = use_b ? out_b.data() : nullptr;
-    req.jac_g = with_jacobian && use_g ? jac_g.data() : nullptr;
-    req.jac_b = with_jacobian && use_b ? jac_b.data() : nullptr;
+    req.raw_g = use_g ? raw_g : nullptr;
+    req.raw_b = use_b ? raw_b : nullptr;
+    req.out_g = use_g ? out_g : nullptr;
+    req.out_b = use_b ? out_b : nullptr;
+    req.jac_g = with_jacobian && use_g ? jac_g : nullptr;
+    req.jac_b = with_jacobian && use_b ? jac_b : nullptr;
     model_.Evaluate(req);
     ModelBatch mb{n, req.out_g, req.out_b, req.jac_g, req.jac_b, cg, cb};
     for (size_t k = 0; k < group_columns_.size(); ++k) {
-      objective_.Evaluate(k, idx, mb, r.data(), with_jacobian ? jac.data() : nullptr);
-      body(k, first, n, r.data(), with_jacobian ? jac.data() : nullptr);
+      objective_.Evaluate(k, idx, mb, r, with_jacobian ? jac : nullptr);
+      body(k, first, n, r, with_jacobian ? jac : nullptr);
     }
   }
 }
@@ -134,17 +193,14 @@ std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(co
   ForEachBatch(x, true, [&](size_t k, size_t, size_t n, const double* rb, const double* jb) {
     const size_t rows = objective_.groups()[k].rows_per_station * n;
     const size_t nc = group_columns_[k].size();
-    Eigen::Map<const RowMatrix> J(jb, rows, nc);
-    Eigen::Map<const Eigen::VectorXd> r(rb, rows);
-    A[k].selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
-    b[k].noalias() += J.transpose() * r;
-    out[k].rss += r.squaredNorm();
+    Accumulate(jb, rb, rows, nc, A[k], b[k]);
+    out[k].rss += Eigen::Map<const Eigen::VectorXd>(rb, rows).squaredNorm();
     out[k].rows += rows;
   });
   const size_t P = map_.num_free;
   for (size_t k = 0; k < K; ++k) {
     const std::vector<size_t>& cols = group_columns_[k];
-    Eigen::MatrixXd full = A[k].selfadjointView<Eigen::Lower>();
+    const Eigen::MatrixXd& full = A[k];
     out[k].jtj = Eigen::MatrixXd::Zero(P, P);
     out[k].jtr = Eigen::VectorXd::Zero(P);
     for (size_t i = 0; i < cols.size(); ++i) {

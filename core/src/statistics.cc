@@ -1,30 +1,35 @@
 #include "incal/statistics.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace incal {
 
-SummaryStats Summarise(const std::vector<std::optional<double>>& values) {
-  SummaryStats s;
-  double sum = 0, sum2 = 0;
-  for (const auto& v : values) {
-    if (!v) {
-      ++s.excluded;
-      continue;
-    }
-    ++s.n;
-    sum += *v;
-    sum2 += *v * *v;
-    s.max_abs = std::max(s.max_abs, std::fabs(*v));
+void StatsAccumulator::Add(const std::optional<double>& v) {
+  if (!v) {
+    ++s_.excluded;
+    return;
   }
+  ++s_.n;
+  const double d = *v - s_.mean;
+  s_.mean += d / s_.n;
+  m2_ += d * (*v - s_.mean);
+  sum2_ += *v * *v;
+  s_.max_abs = std::max(s_.max_abs, std::fabs(*v));
+}
+
+SummaryStats StatsAccumulator::Result() const {
+  SummaryStats s = s_;
   if (s.n == 0) return s;
-  s.mean = sum / s.n;
-  s.rms = std::sqrt(sum2 / s.n);
-  double ss = 0;
-  for (const auto& v : values)
-    if (v) ss += (*v - s.mean) * (*v - s.mean);
-  s.std = s.n > 1 ? std::sqrt(ss / (s.n - 1)) : 0.0;
+  s.rms = std::sqrt(sum2_ / s.n);
+  s.std = s.n > 1 ? std::sqrt(m2_ / (s.n - 1)) : 0.0;
   return s;
+}
+
+SummaryStats Summarise(const std::vector<std::optional<double>>& values) {
+  StatsAccumulator a;
+  for (const auto& v : values) a.Add(v);
+  return a.Result();
 }
 
 StationErrors AngleErrors(const ComputedAngles& c, const StandAngles& stand, double min_inc_deg) {
@@ -36,18 +41,24 @@ StationErrors AngleErrors(const ComputedAngles& c, const StandAngles& stand, dou
   return e;
 }
 
-AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth) {
-  std::vector<std::optional<double>> inc, tf, azi;
-  for (const auto& e : errors) {
-    inc.emplace_back(e.d_inc);
-    tf.push_back(e.d_tf);
-    azi.push_back(e.d_azi);
+AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth,
+                                const std::vector<bool>& mask, bool select) {
+  StatsAccumulator inc, tf, azi;
+  for (size_t i = 0; i < errors.size(); ++i) {
+    if (!mask.empty() && mask[i] != select) continue;
+    inc.Add(errors[i].d_inc);
+    tf.Add(errors[i].d_tf);
+    azi.Add(errors[i].d_azi);
   }
   AngleErrorStats s;
-  s.inc = Summarise(inc);
-  s.tf = Summarise(tf);
-  if (with_azimuth) s.azi = Summarise(azi);
+  s.inc = inc.Result();
+  s.tf = tf.Result();
+  if (with_azimuth) s.azi = azi.Result();
   return s;
+}
+
+AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth) {
+  return SummariseErrors(errors, with_azimuth, {}, true);
 }
 
 }  // namespace incal

@@ -65,7 +65,7 @@ struct FitResult {
   Uncertainty uncertainty;
   std::vector<std::string> free_names;
   Identifiability identifiability;
-  StationResults before, after;
+  StationResults after;  // per station, calibrated
   AngleErrorStats before_fit, before_holdout, after_fit, after_holdout;
   FieldQc qc_before, qc_after;
   double time_fit_ms = 0, time_total_ms = 0;

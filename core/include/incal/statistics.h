@@ -16,6 +16,17 @@ struct SummaryStats {
   double mean = 0, std = 0, rms = 0, max_abs = 0;  // std about the mean (n - 1); rms about zero
 };
 
+// Streaming statistics (Welford for mean and std): no copies of the data.
+class StatsAccumulator {
+ public:
+  void Add(const std::optional<double>& v);
+  SummaryStats Result() const;
+
+ private:
+  SummaryStats s_;
+  double m2_ = 0, sum2_ = 0;
+};
+
 // Statistics of the values that are present.
 SummaryStats Summarise(const std::vector<std::optional<double>>& values);
 
@@ -33,6 +44,9 @@ struct StationErrors {
 StationErrors AngleErrors(const ComputedAngles& computed, const StandAngles& stand, double min_inc_deg);
 
 AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth);
+// The same over the stations whose mask entry equals `select`.
+AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth,
+                                const std::vector<bool>& mask, bool select);
 
 }  // namespace incal
 

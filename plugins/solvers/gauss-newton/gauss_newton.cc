@@ -13,6 +13,7 @@
 //   cost:      (cost_old - cost_new) <= function_tolerance * cost_old
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -24,6 +25,10 @@
 namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Relative cost increase treated as no change: rounding in a sum of squares
+// over many residuals.
+constexpr double kRoundingSlack = 1e-12;
 
 struct Settings {
   long max_iterations = 100;
@@ -111,7 +116,10 @@ class GaussNewton {
       const Eigen::VectorXd dx = d.cwiseProduct(dz);
       const double z_norm = x.cwiseQuotient(d).norm();
 
-      // Backtracking: full step first, halve until the cost does not rise.
+      // Backtracking: full step first, halve until the cost does not rise
+      // beyond rounding noise (near the optimum the cost is flat to ~1e-15
+      // relative, and rejecting such steps costs a wasted evaluation).
+      const double acceptable = cost * (1.0 + kRoundingSlack);
       double t = 1.0, new_cost = 0;
       Eigen::VectorXd x_new(P_);
       bool accepted = false;
@@ -120,7 +128,7 @@ class GaussNewton {
         if (h == 0) {
           // Most steps are accepted: evaluate the next normal equations now.
           if (p_.normal_equations(p_.context, x_new.data(), &new_cost, A_.data(), b_.data()) == 0 &&
-              std::isfinite(new_cost) && new_cost <= cost) {
+              std::isfinite(new_cost) && new_cost <= acceptable) {
             accepted = true;
             break;
           }
@@ -128,7 +136,7 @@ class GaussNewton {
         }
         if (p_.residuals(p_.context, x_new.data(), r_.data()) != 0) continue;
         new_cost = 0.5 * r_.squaredNorm();
-        if (std::isfinite(new_cost) && new_cost <= cost) {
+        if (std::isfinite(new_cost) && new_cost <= acceptable) {
           if (p_.normal_equations(p_.context, x_new.data(), &new_cost, A_.data(), b_.data()) != 0)
             return Finish(out, INCAL_SOLVE_FAILED, "the Jacobian cannot be evaluated at an accepted step");
           accepted = true;
@@ -146,7 +154,7 @@ class GaussNewton {
         return Finish(out, INCAL_SOLVE_NOT_CONVERGED, "not converged: the step cannot reduce the cost");
       }
       x = x_new;
-      const double decrease = cost - new_cost;
+      const double decrease = std::max(0.0, cost - new_cost);
       const double old_cost = cost;
       cost = new_cost;
       out->iterations = it + 1;
