@@ -134,16 +134,19 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
   for (size_t first = 0; first < stations_.size(); first += kBatch) {
     const size_t n = std::min(kBatch, stations_.size() - first);
     const size_t* idx = stations_.data() + first;
-    for (size_t i = 0; i < n; ++i) {
-      if (use_g) std::copy_n(&data_.raw_g[3 * idx[i]], 3, raw_g + 3 * i);
-      if (use_b) std::copy_n(&data_.raw_b[3 * idx[i]], 3, raw_b + 3 * i);
-    }
+    // A run of consecutive stations is passed in place; others are gathered.
+    const bool contiguous = idx[n - 1] - idx[0] == n - 1;
+    if (!contiguous)
+      for (size_t i = 0; i < n; ++i) {
+        if (use_g) std::copy_n(&data_.raw_g[3 * idx[i]], 3, raw_g + 3 * i);
+        if (use_b) std::copy_n(&data_.raw_b[3 * idx[i]], 3, raw_b + 3 * i);
+      }
     incal_model_eval req{};
     req.n = n;
     req.params = p.data();
     req.params_stride = 0;
-    req.raw_g = use_g ? raw_g : nullptr;
-    req.raw_b = use_b ? raw_b : nullptr;
+    req.raw_g = !use_g ? nullptr : contiguous ? &data_.raw_g[3 * idx[0]] : raw_g;
+    req.raw_b = !use_b ? nullptr : contiguous ? &data_.raw_b[3 * idx[0]] : raw_b;
     req.out_g = use_g ? out_g : nullptr;
     req.out_b = use_b ? out_b : nullptr;
     req.jac_g = with_jacobian && use_g ? jac_g : nullptr;
