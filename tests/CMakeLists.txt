@@ -38,3 +38,8 @@ gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME CoreLinksNeitherCeresNorIpopt
   COMMAND ${CMAKE_COMMAND} -DCORE_LIB=$<TARGET_FILE:incal_core> -DCLI=$<TARGET_FILE:incal>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/core_link_check.cmake)
+
+# An installed incal finds its plugins with no environment set.
+add_test(NAME InstalledIncalFindsItsPlugins
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)

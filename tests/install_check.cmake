@@ -1,0 +1,27 @@
+# Installs the build into a temporary prefix and checks that the installed
+# incal finds its own plugins (from <prefix>/lib/incal/plugins) with no
+# environment set, and that the SDK headers are installed.
+set(prefix "${WORK_DIR}/install-check-prefix")
+file(REMOVE_RECURSE "${prefix}")
+execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}"
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install failed (${rc})")
+endif()
+foreach(f bin/incal include/incal/plugin_abi.h include/incal/model_sdk.h include/incal/sdk_options.h
+          lib/incal/plugins/incal_model_linear21.so lib/incal/plugins/incal_solver_gauss-newton.so)
+  if(NOT EXISTS "${prefix}/${f}")
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=INCAL_PLUGIN_PATH "${prefix}/bin/incal" plugins --json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "installed incal plugins failed (${rc}): ${out}${err}")
+endif()
+string(FIND "${out}" "\"file\": \"${prefix}/lib/incal/plugins/incal_model_linear21.so\"" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "installed incal did not load linear21 from its own prefix:\n${out}")
+endif()
+file(REMOVE_RECURSE "${prefix}")
+message(STATUS "installed incal finds its plugins in ${prefix}/lib/incal/plugins")
