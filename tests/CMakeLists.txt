@@ -29,7 +29,8 @@ target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
 target_compile_definitions(incal_tests PRIVATE
   INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
   INCAL_BAD_PLUGIN_DIR="${INCAL_BAD_PLUGIN_DIR}"
-  INCAL_CLI_PATH="$<TARGET_FILE:incal>")
+  INCAL_CLI_PATH="$<TARGET_FILE:incal>"
+  INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(incal_tests incal incal_model_linear21 incal_solver_gauss-newton incal_test_badabi incal_test_noentry)
 gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
 

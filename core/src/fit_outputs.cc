@@ -124,8 +124,8 @@ std::string ReportJson(const FitResult& r) {
   j.Key("holdout");
   WriteAngleStats(j, r.after_holdout, mag);
   j.EndObject();
-  j.Key("min_inclination_deg").Value(r.config.min_inclination_deg);
   j.EndObject();
+  j.Key("min_inclination_deg").Value(r.config.min_inclination_deg);
   j.Key("qc");
   WriteQc(j, r.qc_after, mag);
   j.Key("qc_before");
