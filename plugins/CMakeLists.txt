@@ -1,2 +1,20 @@
 add_subdirectory(models/linear21)
 add_subdirectory(solvers/gauss-newton)
+
+# Solvers whose engine may be missing are skipped with a message, never
+# silently: the solver conformance tests report them as skipped too.
+find_package(Ceres QUIET)
+if(Ceres_FOUND)
+  add_subdirectory(solvers/ceres-lm)
+else()
+  message(WARNING "Ceres not found: the ceres-lm solver plugin is not built (apt-get install libceres-dev)")
+endif()
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+endif()
+if(IPOPT_FOUND)
+  add_subdirectory(solvers/ipopt)
+else()
+  message(WARNING "Ipopt not found: the ipopt solver plugin is not built (apt-get install coinor-libipopt-dev pkg-config)")
+endif()

@@ -2,7 +2,7 @@
 # Installs incal's build dependencies from Debian 12 packages. Idempotent:
 # prints nothing and changes nothing when everything is already present.
 set -euo pipefail
-packages=(cmake g++ ninja-build ccache libeigen3-dev libyaml-cpp-dev libceres-dev
+packages=(cmake g++ ninja-build ccache pkg-config libeigen3-dev libyaml-cpp-dev libceres-dev
           coinor-libipopt-dev libgtest-dev libbenchmark-dev)
 missing=()
 for p in "${packages[@]}"; do

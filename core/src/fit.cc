@@ -58,6 +58,40 @@ ParameterMap BuildParameterMap(const Model& model, const std::vector<double>& p0
   return map;
 }
 
+// Lower and upper bounds per free coefficient (-inf / +inf where none).
+void BuildBounds(const Model& model, const ParameterMap& map, const FitConfig& config, const Solver& solver,
+                 std::vector<double>* lower, std::vector<double>* upper) {
+  lower->assign(map.num_free, -INFINITY);
+  upper->assign(map.num_free, INFINITY);
+  if (config.bounds.empty()) return;
+  const std::string& cfg = config.config_path;
+  if (!solver.supports_bounds())
+    throw ConfigError(cfg + ": solver.bounds: solver '" + solver.name() +
+                      "' does not support bounds; use ceres-lm or ipopt");
+  const auto& names = model.parameter_names();
+  for (const BoundSpec& b : config.bounds) {
+    const std::string path = cfg + ": solver.bounds." + b.target;
+    bool matched = false;
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (names[i] != b.target && GroupName(model.group(i)) != b.target) continue;
+      matched = true;
+      if (map.free_index[i] < 0) {
+        if (names[i] == b.target) throw ConfigError(path + ": the coefficient is fixed (model.fixed)");
+        continue;
+      }
+      (*lower)[map.free_index[i]] = b.lower;
+      (*upper)[map.free_index[i]] = b.upper;
+    }
+    if (!matched) {
+      std::vector<std::string> candidates = names;
+      for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
+      const std::string close = ClosestMatch(b.target, candidates);
+      throw ConfigError(path + ": neither a coefficient of model '" + model.name() + "' nor a group" +
+                        (close.empty() ? "" : "; did you mean '" + close + "'?"));
+    }
+  }
+}
+
 double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
                     const std::vector<size_t>& stations, bool gravity) {
   double ss = 0;
@@ -208,10 +242,17 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   for (size_t i = 0; i < map.free_index.size(); ++i)
     if (map.free_index[i] >= 0) r.free_names.push_back(model.parameter_names()[i]);
 
-  // Solve.
+  // Solve, from the initial guess moved inside any bounds.
+  std::vector<double> lower, upper;
+  BuildBounds(model, map, config, solver, &lower, &upper);
   std::vector<double> x = map.ToFree(r.initial);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = std::min(std::max(x[i], lower[i]), upper[i]);
   SolveContext ctx;
-  const incal_problem cp = problem.CProblem(&ctx);
+  incal_problem cp = problem.CProblem(&ctx);
+  if (!config.bounds.empty()) {
+    cp.lower = lower.data();
+    cp.upper = upper.data();
+  }
   const auto tf0 = std::chrono::steady_clock::now();
   incal_solve_summary summary = solver.Solve(cp, x.data());
   r.time_fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tf0).count();

@@ -76,7 +76,16 @@ void ReadSolverSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   r.CheckKeys(n, "solver", {"plugin", "options", "bounds"});
   if (n["plugin"]) c->solver.plugin = r.String(n["plugin"], "solver.plugin");
   c->solver.options = r.OptionMap(n["options"], "solver.options");
-  if (n["bounds"]) NotYet(r, "solver.bounds", "bounds on coefficients");
+  if (const YAML::Node b = n["bounds"]) {
+    r.RequireMap(b, "solver.bounds");
+    for (const auto& kv : b) {
+      const std::string key = kv.first.as<std::string>(), path = "solver.bounds." + key;
+      const std::vector<double> v = r.DoubleList(kv.second, path);
+      if (v.size() != 2 || !(v[0] <= v[1]))
+        r.Fail(path, "expected [lower, upper] with lower <= upper");
+      c->bounds.push_back({key, v[0], v[1]});
+    }
+  }
 }
 
 void ReadObjectiveSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {

@@ -46,7 +46,7 @@ YAML::Node YamlReader::LoadFile(const std::string& path) {
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open the config file");
+    throw ConfigError(path + ": cannot open the file");
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                       ": YAML syntax error: " + e.msg);

@@ -22,6 +22,12 @@ struct PluginChoice {
   OptionList options;
 };
 
+// `solver.bounds`: a coefficient name or group -> [lower, upper].
+struct BoundSpec {
+  std::string target;
+  double lower = 0, upper = 0;
+};
+
 struct HoldoutSpec {
   enum Kind { kNone, kEvery, kFraction, kStations } kind = kNone;
   long every = 0;            // every k-th station (1-based positions k, 2k, ...)
@@ -45,6 +51,7 @@ struct FitConfig {
   PluginChoice model;
   std::vector<std::string> fixed;  // coefficient names or groups
   PluginChoice solver;
+  std::vector<BoundSpec> bounds;
   std::string strategy = "joint";
   ObjectiveSpec objective;
   HoldoutSpec holdout;

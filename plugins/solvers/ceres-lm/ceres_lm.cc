@@ -1,0 +1,166 @@
+// ceres-lm: Levenberg-Marquardt (or dogleg) from Ceres Solver on the
+// problem exactly as the host delivers it.
+//
+// The whole residual vector is one Ceres residual block with run-time sizes
+// whose Jacobian is the host's dense Jacobian (no second differentiation
+// path). Bounds become Ceres parameter bounds. The host's robust loss is
+// already folded into the residuals, so Ceres sees a plain least-squares
+// problem and reaches the same optimum as the other solvers.
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "incal/plugin_abi.h"
+#include "incal/sdk_options.h"
+
+namespace {
+
+struct Settings {
+  long max_iterations = 100;
+  // Tight by default: solvers must agree to 1e-3 sigma, which a relative
+  // cost change of 1e-6 (Ceres' default) does not guarantee.
+  double function_tolerance = 1e-12;
+  double gradient_tolerance = 1e-14;
+  double parameter_tolerance = 1e-10;
+  ceres::LinearSolverType linear_solver = ceres::DENSE_NORMAL_CHOLESKY;
+  ceres::TrustRegionStrategyType trust_region = ceres::LEVENBERG_MARQUARDT;
+  long threads = 1;
+  bool verbose = false;
+};
+
+Settings ReadSettings(const incal_option* options, size_t n) {
+  incal::sdk::Options o(options, n);
+  Settings s;
+  s.max_iterations = o.GetInt("max_iterations", s.max_iterations, 0, 1000000);
+  s.function_tolerance = o.GetDouble("function_tolerance", s.function_tolerance, 0, 1);
+  s.gradient_tolerance = o.GetDouble("gradient_tolerance", s.gradient_tolerance, 0, 1);
+  s.parameter_tolerance = o.GetDouble("parameter_tolerance", s.parameter_tolerance, 0, 1);
+  const std::string ls = o.GetChoice("linear_solver", "dense_normal_cholesky", {"dense_qr", "dense_normal_cholesky"});
+  s.linear_solver = ls == "dense_qr" ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
+  const std::string tr = o.GetChoice("trust_region", "levenberg_marquardt", {"levenberg_marquardt", "dogleg"});
+  s.trust_region = tr == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
+  s.threads = o.GetInt("threads", s.threads, 1, 256);
+  s.verbose = o.GetBool("verbose", s.verbose);
+  return s;
+}
+
+int ValidateOptions(const incal_option* options, size_t n, char* err, size_t err_len) {
+  try {
+    ReadSettings(options, n);
+    return 0;
+  } catch (const std::exception& e) {
+    incal::sdk::WriteError(e.what(), err, err_len);
+    return 1;
+  }
+}
+
+// All residuals as one block; Ceres' Jacobian layout (row-major, one
+// parameter block) is exactly the host's.
+class HostCost : public ceres::CostFunction {
+ public:
+  explicit HostCost(const incal_problem& p) : p_(p) {
+    set_num_residuals(static_cast<int>(p.num_residuals));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(p.num_parameters));
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    if (jacobians != nullptr && jacobians[0] != nullptr)
+      return p_.jacobian(p_.context, parameters[0], residuals, jacobians[0]) == 0;
+    return p_.residuals(p_.context, parameters[0], residuals) == 0;
+  }
+
+ private:
+  const incal_problem& p_;
+};
+
+class Progress : public ceres::IterationCallback {
+ public:
+  explicit Progress(const incal_problem& p) : p_(p) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.iteration == 0 || !s.step_is_successful || p_.on_iteration == nullptr) return ceres::SOLVER_CONTINUE;
+    return p_.on_iteration(p_.context, s.iteration, s.cost) != 0 ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                                                 : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const incal_problem& p_;
+};
+
+int Solve(const incal_problem* problem, const incal_option* options, size_t n, double* x,
+          incal_solve_summary* out, char* err, size_t err_len) {
+  try {
+    const Settings s = ReadSettings(options, n);
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem cp(po);
+    cp.AddResidualBlock(new HostCost(*problem), nullptr, x);
+    const int P = static_cast<int>(problem->num_parameters);
+    for (int i = 0; i < P; ++i) {
+      if (problem->lower && std::isfinite(problem->lower[i])) cp.SetParameterLowerBound(x, i, problem->lower[i]);
+      if (problem->upper && std::isfinite(problem->upper[i])) cp.SetParameterUpperBound(x, i, problem->upper[i]);
+    }
+    ceres::Solver::Options so;
+    so.max_num_iterations = static_cast<int>(s.max_iterations);
+    so.function_tolerance = s.function_tolerance;
+    so.gradient_tolerance = s.gradient_tolerance;
+    so.parameter_tolerance = s.parameter_tolerance;
+    so.linear_solver_type = s.linear_solver;
+    so.trust_region_strategy_type = s.trust_region;
+    so.num_threads = static_cast<int>(s.threads);
+    so.logging_type = s.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+    so.minimizer_progress_to_stdout = s.verbose;
+    Progress progress(*problem);
+    so.callbacks.push_back(&progress);
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &cp, &summary);
+
+    out->initial_cost = summary.initial_cost;
+    out->final_cost = summary.final_cost;
+    out->iterations = 0;
+    for (const auto& it : summary.iterations)
+      if (it.iteration > 0 && it.step_is_successful) ++out->iterations;
+    switch (summary.termination_type) {
+      case ceres::CONVERGENCE: out->status = INCAL_SOLVE_CONVERGED; break;
+      case ceres::USER_SUCCESS:
+      case ceres::NO_CONVERGENCE: out->status = INCAL_SOLVE_NOT_CONVERGED; break;
+      default: out->status = INCAL_SOLVE_FAILED; break;
+    }
+    std::snprintf(out->message, sizeof out->message, "%s: %s",
+                  ceres::TerminationTypeToString(summary.termination_type), summary.message.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    incal::sdk::WriteError(e.what(), err, err_len);
+    return 1;
+  }
+}
+
+const char* const kOptionNames[] = {"max_iterations", "function_tolerance", "gradient_tolerance",
+                                    "parameter_tolerance", "linear_solver", "trust_region",
+                                    "threads", "verbose", nullptr};
+
+const incal_solver_api kApi = {1, ValidateOptions, Solve};
+
+}  // namespace
+
+extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
+  static const incal_plugin plugin = {
+      INCAL_PLUGIN_ABI_VERSION,
+      static_cast<uint32_t>(sizeof(incal_plugin)),
+      INCAL_PLUGIN_SOLVER,
+      "ceres-lm",
+      "Ceres Solver trust region (Levenberg-Marquardt or dogleg) on the host's dense Jacobian, with bounds",
+      kOptionNames,
+      "max_iterations: whole number (default 100)\n"
+      "function_tolerance: relative cost change (default 1e-12)\n"
+      "gradient_tolerance: Ceres' projected-gradient test (default 1e-14)\n"
+      "parameter_tolerance: relative step (default 1e-10)\n"
+      "linear_solver: dense_normal_cholesky | dense_qr (default dense_normal_cholesky)\n"
+      "trust_region: levenberg_marquardt | dogleg (default levenberg_marquardt)\n"
+      "threads: whole number (default 1)\n"
+      "verbose: true | false (default false; Ceres' per-iteration log)",
+      nullptr,
+      &kApi};
+  return &plugin;
+}
