@@ -17,6 +17,7 @@ add_library(incal_core STATIC
   src/model.cc
   src/plugin_registry.cc
   src/reference_objective.cc
+  src/robust_objective.cc
   src/simulate.cc
   src/statistics.cc
   src/yaml_util.cc)

@@ -24,7 +24,9 @@ add_executable(incal_tests
   least_squares_problem_test.cc
   linear21_test.cc
   model_conformance_test.cc
-  plugin_loader_test.cc)
+  plugin_loader_test.cc
+  robust_objective_test.cc
+  solver_conformance_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
 target_compile_definitions(incal_tests PRIVATE
   INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
@@ -44,3 +46,9 @@ add_test(NAME CoreLinksNeitherCeresNorIpopt
 add_test(NAME InstalledIncalFindsItsPlugins
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+
+foreach(solver ceres-lm ipopt)
+  if(TARGET incal_solver_${solver})
+    add_dependencies(incal_tests incal_solver_${solver})
+  endif()
+endforeach()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -100,6 +101,33 @@ double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceFi
     ss += ((gravity ? r.g[s] : r.b[s]) - t).squaredNorm();
   }
   return stations.empty() ? 0 : std::sqrt(ss / (3.0 * stations.size()));
+}
+
+// Stations whose corrected vector is furthest from the reference, in units
+// of the triad's noise level (per component, robust MAD over fit stations):
+// for clean data |f| / sigma follows a chi distribution with 3 degrees of
+// freedom (mean 1.6, 99.9% below 4.0).
+std::vector<FlaggedResidual> LargestResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
+                                              const std::vector<bool>& holdout, bool ug, bool ub, size_t count) {
+  std::vector<FlaggedResidual> all;
+  for (int t = 0; t < 2; ++t) {
+    if (!(t == 0 ? ug : ub)) continue;
+    std::vector<Eigen::Vector3d> e(d.size());
+    std::vector<double> comps;
+    for (size_t s = 0; s < d.size(); ++s) {
+      e[s] = t == 0 ? res.g[s] - ForwardGravity(d.angles[s], ref) : res.b[s] - ForwardMagnetic(d.angles[s], ref);
+      if (!holdout[s])
+        for (int k = 0; k < 3; ++k) comps.push_back(std::fabs(e[s][k]));
+    }
+    const double sigma = 1.4826 * Median(comps);
+    if (!(sigma > 0)) continue;
+    for (size_t s = 0; s < d.size(); ++s)
+      all.push_back({d.station[s], t == 0 ? "gravity" : "magnetic", e[s].norm() / sigma, holdout[s]});
+  }
+  std::sort(all.begin(), all.end(),
+            [](const FlaggedResidual& a, const FlaggedResidual& b) { return a.normalised > b.normalised; });
+  if (all.size() > count) all.resize(count);
+  return all;
 }
 
 }  // namespace
@@ -247,27 +275,57 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   BuildBounds(model, map, config, solver, &lower, &upper);
   std::vector<double> x = map.ToFree(r.initial);
   for (size_t i = 0; i < x.size(); ++i) x[i] = std::min(std::max(x[i], lower[i]), upper[i]);
-  SolveContext ctx;
-  incal_problem cp = problem.CProblem(&ctx);
-  if (!config.bounds.empty()) {
-    cp.lower = lower.data();
-    cp.upper = upper.data();
-  }
+  auto solve = [&](const LeastSquaresProblem& lsq, std::vector<double>* xs) {
+    SolveContext ctx;
+    incal_problem cp = lsq.CProblem(&ctx);
+    if (!config.bounds.empty()) {
+      cp.lower = lower.data();
+      cp.upper = upper.data();
+    }
+    incal_solve_summary sum = solver.Solve(cp, xs->data());
+    std::string msg = sum.message;
+    if (!ctx.last_error.empty()) msg += " (last evaluation error: " + ctx.last_error + ")";
+    std::snprintf(sum.message, sizeof sum.message, "%s", msg.c_str());
+    return sum;
+  };
   const auto tf0 = std::chrono::steady_clock::now();
-  incal_solve_summary summary = solver.Solve(cp, x.data());
-  r.time_fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tf0).count();
+  incal_solve_summary summary = solve(problem, &x);
   r.iterations = summary.iterations;
   r.cost_initial = summary.initial_cost;
+
+  // Robust loss: scales from the plain fit's residuals (MAD per group), then
+  // the robust fit from the plain solution.
+  std::unique_ptr<Objective> robust;
+  std::unique_ptr<LeastSquaresProblem> robust_problem;
+  if (config.objective.loss.kind != "none" && summary.status != INCAL_SOLVE_FAILED) {
+    std::vector<double> res(problem.num_residuals());
+    problem.Residuals(x.data(), res.data());
+    std::vector<double> scales;
+    for (size_t k = 0; k < r.residual_groups.size(); ++k) {
+      std::vector<double> a;
+      for (size_t i = problem.GroupOffset(k); i < problem.GroupOffset(k + 1); ++i) a.push_back(std::fabs(res[i]));
+      const double mad = 1.4826 * Median(a);
+      r.robust_noise.push_back(mad * r.residual_groups[k].sigma);
+      scales.push_back(config.objective.loss.scale * (mad > 0 ? mad : 1e-300));
+    }
+    robust = MakeRobustObjective(*objective, config.objective.loss, scales);
+    robust_problem = std::make_unique<LeastSquaresProblem>(d, model, *robust, fit_idx, map);
+    r.plain_iterations = summary.iterations;
+    r.plain_cost = summary.final_cost;
+    summary = solve(*robust_problem, &x);
+    r.iterations += summary.iterations;
+  }
+  const LeastSquaresProblem& final_problem = robust_problem ? *robust_problem : problem;
+  r.time_fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tf0).count();
   r.cost_final = summary.final_cost;
   r.status = summary.status == INCAL_SOLVE_CONVERGED       ? "converged"
              : summary.status == INCAL_SOLVE_NOT_CONVERGED ? "not_converged"
                                                            : "failed";
   r.status_message = summary.message;
-  if (!ctx.last_error.empty()) r.status_message += " (last evaluation error: " + ctx.last_error + ")";
   r.final_params = map.ToFull(x.data());
 
   // Uncertainty and identifiability at the solution.
-  const std::vector<GroupNormalEquations> ne = problem.NormalEquationsByGroup(x.data());
+  const std::vector<GroupNormalEquations> ne = final_problem.NormalEquationsByGroup(x.data());
   Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(x.size(), x.size());
   for (const auto& g : ne) jtj += g.jtj;
   r.identifiability = AnalyseIdentifiability(jtj, r.free_names);
@@ -303,6 +361,7 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   r.after_fit = SummariseErrors(r.after.errors, ub, r.is_holdout, false);
   r.after_holdout = SummariseErrors(r.after.errors, ub, r.is_holdout, true);
   r.qc_after = ComputeQc(r.after, config.reference, ub);
+  r.largest_residuals = LargestResiduals(r.after, d, config.reference, r.is_holdout, ug, ub, 10);
   if (ug) r.residual_rms_gravity = ComponentRms(r.after, d, config.reference, fit_idx, true);
   if (ub) r.residual_rms_magnetic = ComponentRms(r.after, d, config.reference, fit_idx, false);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -100,7 +100,12 @@ void ReadObjectiveSection(const YamlReader& r, const YAML::Node& n, FitConfig* c
     if (n["sigma"]["magnetic"])
       c->objective.sigma_magnetic = r.Double(n["sigma"]["magnetic"], "objective.sigma.magnetic", 1e-300, 1e300);
   }
-  if (n["loss"]) NotYet(r, "objective.loss", "robust losses");
+  if (const YAML::Node l = n["loss"]) {
+    r.CheckKeys(l, "objective.loss", {"kind", "scale"});
+    if (!l["kind"]) r.Fail("objective.loss.kind", "missing; expected huber, cauchy or none");
+    c->objective.loss.kind = r.Choice(l["kind"], "objective.loss.kind", {"none", "huber", "cauchy"});
+    if (l["scale"]) c->objective.loss.scale = r.Double(l["scale"], "objective.loss.scale", 1e-6, 1e6);
+  }
   if (n["estimate"]) NotYet(r, "objective.estimate", "estimating the reference field");
 }
 

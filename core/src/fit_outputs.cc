@@ -113,6 +113,20 @@ std::string ReportJson(const FitResult& r) {
   for (size_t k = 0; k < r.uncertainty.group_sigma.size(); ++k)
     j.Key(r.residual_groups[k].name).Value(r.uncertainty.group_sigma[k] * r.residual_groups[k].sigma);
   j.EndObject();
+  j.Key("loss").BeginObject().Key("kind").Value(r.config.objective.loss.kind);
+  if (r.config.objective.loss.kind != "none") {
+    j.Key("scale").Value(r.config.objective.loss.scale);
+    j.Key("noise_mad").BeginObject();
+    for (size_t k = 0; k < r.robust_noise.size(); ++k) j.Key(r.residual_groups[k].name).Value(r.robust_noise[k]);
+    j.EndObject();
+    j.Key("plain_fit").BeginObject().Key("iterations").Value(r.plain_iterations).Key("cost").Value(r.plain_cost).EndObject();
+  }
+  j.EndObject();
+  j.Key("largest_residuals").BeginArray();
+  for (const auto& f : r.largest_residuals)
+    j.BeginObject().Key("station").Value(f.station).Key("group").Value(f.group).Key("normalised").Value(f.normalised)
+        .Key("split").Value(f.holdout ? "holdout" : "fit").EndObject();
+  j.EndArray();
   j.Key("angles").BeginObject();
   j.Key("before").BeginObject().Key("fit");
   WriteAngleStats(j, r.before_fit, mag);
@@ -191,6 +205,15 @@ std::string SummaryText(const FitResult& r) {
   std::snprintf(buf, sizeof buf, "\nfield QC after: |G|-G max %.3g, |B|-B max %.3g nT, dip max %.3g deg\n",
                 r.qc_after.gravity_total.max_abs, r.qc_after.field_total.max_abs, r.qc_after.dip.max_abs);
   s += buf;
+  if (!r.largest_residuals.empty()) {
+    s += "largest residuals (in noise sigmas; clean data stays below ~4):";
+    for (size_t i = 0; i < r.largest_residuals.size() && i < 3; ++i) {
+      std::snprintf(buf, sizeof buf, " %s %s %.1f", r.largest_residuals[i].station.c_str(),
+                    r.largest_residuals[i].group.c_str(), r.largest_residuals[i].normalised);
+      s += buf;
+    }
+    s += "\n";
+  }
   std::snprintf(buf, sizeof buf, "identifiability: rank %zu of %zu, condition %.3g\n", r.identifiability.rank,
                 r.free_names.size(), r.identifiability.condition);
   s += buf;

@@ -44,6 +44,13 @@ struct CoefficientReport {
   bool fixed = false;
 };
 
+struct FlaggedResidual {
+  std::string station;
+  std::string group;  // gravity | magnetic
+  double normalised = 0;  // |corrected - reference| / per-component noise level
+  bool holdout = false;
+};
+
 struct FitResult {
   std::string status;  // converged | not_converged | failed
   std::string status_message;
@@ -58,8 +65,14 @@ struct FitResult {
   double scale_g = 0, scale_b = 0;  // uniform "before" scales per triad
   std::vector<double> initial, final_params;  // full coefficient vectors
   std::vector<CoefficientReport> coefficients;
-  int iterations = 0;
+  int iterations = 0;  // all solver stages together
   double cost_initial = 0, cost_final = 0;
+  // With a robust loss: the first (plain) stage, and the per-group noise
+  // levels (physical units, MAD) the loss scales were set from.
+  int plain_iterations = 0;
+  double plain_cost = 0;
+  std::vector<double> robust_noise;
+  std::vector<FlaggedResidual> largest_residuals;  // largest first
   double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
   std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
   Uncertainty uncertainty;

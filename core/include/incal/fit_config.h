@@ -36,8 +36,16 @@ struct HoldoutSpec {
   std::vector<std::string> stations;  // by station id
 };
 
+// `objective.loss`: a robust loss on each station's residual block of a
+// group, with its scale in multiples of that group's noise level.
+struct LossSpec {
+  std::string kind = "none";  // none | huber | cauchy
+  double scale = 3.0;
+};
+
 struct ObjectiveSpec {
   std::string kind = "reference";
+  LossSpec loss;
   // Residual scales in the reference's units; <= 0 means the default
   // (the reference total itself, so residuals are relative).
   double sigma_gravity = 0.0;

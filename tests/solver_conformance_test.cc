@@ -1,0 +1,140 @@
+// One conformance suite for every solver plugin (STYLE.md): on the same
+// simulated problems all solvers reach gauss-newton's optimum (coefficients
+// within 1e-3 sigma) with the same covariance, honour bounds, stop on
+// max_iterations with not_converged, report failure on a rank-deficient
+// problem, and agree on the robust optimum. A solver that was not built
+// (its engine missing) is skipped with a message, never passed silently.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+
+#include "incal/errors.h"
+#include "incal/fit.h"
+#include "test_support.h"
+
+namespace incal {
+namespace {
+
+const std::vector<std::string> kExpectedSolvers = {"gauss-newton", "ceres-lm", "ipopt"};
+
+class SolverConformance : public testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    bool found = false;
+    for (const LoadedPlugin* p : test::BuildPlugins().List(INCAL_PLUGIN_SOLVER)) found |= GetParam() == p->plugin->name;
+    if (!found) GTEST_SKIP() << "solver plugin '" << GetParam() << "' was not built (its engine is missing)";
+  }
+  FitResult FitWith(const SimulationConfig& sc, const Simulation& sim, const std::string& solver,
+                    const std::function<void(FitConfig*)>& edit = nullptr) const {
+    FitConfig fc = test::FitConfigFor(sc, solver);
+    if (edit) edit(&fc);
+    return Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
+  }
+};
+
+std::vector<std::string> ModelNames() {
+  std::vector<std::string> out;
+  for (const LoadedPlugin* p : test::BuildPlugins().List(INCAL_PLUGIN_MODEL)) out.emplace_back(p->plugin->name);
+  return out;
+}
+
+TEST_P(SolverConformance, ReachesTheSameOptimumAndCovarianceOnEveryModel) {
+  for (const std::string& model : ModelNames()) {
+    for (unsigned long seed : {1ul, 2ul}) {
+      const SimulationConfig sc = test::StandConfig(model, {}, seed);
+      const Simulation sim = Simulate(sc, test::BuildPlugins());
+      const FitResult ref = FitWith(sc, sim, "gauss-newton");
+      const FitResult r = FitWith(sc, sim, GetParam());
+      ASSERT_EQ(r.status, "converged") << model << ": " << r.status_message;
+      for (size_t i = 0; i < r.coefficients.size(); ++i) {
+        const double sigma = *ref.coefficients[i].sigma;
+        EXPECT_LT(std::fabs(r.coefficients[i].value - ref.coefficients[i].value), 1e-3 * sigma)
+            << model << " seed " << seed << " " << r.coefficients[i].name;
+        EXPECT_NEAR(*r.coefficients[i].sigma / sigma, 1.0, 1e-6) << model << " " << r.coefficients[i].name;
+      }
+    }
+  }
+}
+
+TEST_P(SolverConformance, HonoursBoundsOrRefusesThem) {
+  const SimulationConfig sc = test::StandConfig("linear21", {}, 3);
+  const Simulation sim = Simulate(sc, test::BuildPlugins());
+  const FitResult free_fit = FitWith(sc, sim, "gauss-newton");
+  const double qr4 = free_fit.coefficients[18].value, s = *free_fit.coefficients[18].sigma;
+  // A box that excludes the free optimum by 20 sigma on the high side.
+  auto bounded = [&](FitConfig* c) { c->bounds = {{"Qr4", qr4 - 40 * s, qr4 - 20 * s}, {"gravity", -10, 10}}; };
+  Solver probe(test::BuildPlugins().Find(INCAL_PLUGIN_SOLVER, GetParam()), {}, "t");
+  if (!probe.supports_bounds()) {
+    EXPECT_THROW(FitWith(sc, sim, GetParam(), bounded), ConfigError);
+    return;
+  }
+  const FitResult r = FitWith(sc, sim, GetParam(), bounded);
+  ASSERT_EQ(r.status, "converged") << r.status_message;
+  EXPECT_NEAR(r.coefficients[18].value, qr4 - 20 * s, 1e-6 * s);
+  for (const auto& c : r.coefficients)
+    if (c.group == "gravity") EXPECT_TRUE(c.value >= -10 && c.value <= 10) << c.name;
+}
+
+TEST_P(SolverConformance, StopsAtMaxIterationsAsNotConverged) {
+  const SimulationConfig sc = test::StandConfig("linear21", {}, 4);
+  const Simulation sim = Simulate(sc, test::BuildPlugins());
+  const FitResult r = FitWith(sc, sim, GetParam(), [](FitConfig* c) { c->solver.options = {{"max_iterations", "1"}}; });
+  EXPECT_EQ(r.status, "not_converged") << r.status_message;
+  EXPECT_EQ(r.ExitCode(), kExitNotConverged);
+}
+
+TEST_P(SolverConformance, ReportsFailureOnARankDeficientProblem) {
+  SimulationConfig sc = test::StandConfig("linear21", {}, 5);
+  sc.schedule.inc_deg = {60};
+  sc.schedule.tf_deg = {30};
+  sc.schedule.azi_deg = {45};
+  sc.schedule.repeat = 40;
+  const Simulation sim = Simulate(sc, test::BuildPlugins());
+  const FitResult r = FitWith(sc, sim, GetParam());
+  EXPECT_EQ(r.status, "failed") << r.status_message;
+  EXPECT_EQ(r.ExitCode(), kExitNotConverged);
+  EXPECT_FALSE(r.identifiability.weak.empty());
+  for (const auto& c : r.coefficients) EXPECT_FALSE(c.sigma.has_value());
+}
+
+TEST_P(SolverConformance, RobustLossRecoversTruthDespiteMisSetStations) {
+  SimulationConfig sc = test::StandConfig("linear21", {}, 8);
+  sc.outliers = 6;
+  sc.outlier_tf_deg = 10.0;
+  const Simulation sim = Simulate(sc, test::BuildPlugins());
+  const FitResult plain = FitWith(sc, sim, GetParam());
+  for (const char* kind : {"huber", "cauchy"}) {
+    auto robust_cfg = [&](FitConfig* c) { c->objective.loss = {kind, 3.0}; };
+    const FitResult ref = FitWith(sc, sim, "gauss-newton", robust_cfg);
+    const FitResult r = FitWith(sc, sim, GetParam(), robust_cfg);
+    ASSERT_EQ(r.status, "converged") << kind << ": " << r.status_message;
+    double plain_worst = 0;
+    for (size_t i = 0; i < r.coefficients.size(); ++i) {
+      const double sigma = *r.coefficients[i].sigma;
+      EXPECT_LT(std::fabs(r.coefficients[i].value - sim.truth[i]), 4 * sigma) << kind << " " << r.coefficients[i].name;
+      EXPECT_LT(std::fabs(r.coefficients[i].value - ref.coefficients[i].value), 1e-3 * sigma)
+          << kind << " " << r.coefficients[i].name;
+      plain_worst = std::max(plain_worst, std::fabs(plain.coefficients[i].value - sim.truth[i]) / sigma);
+    }
+    // The plain fit is visibly pulled away (in the robust fit's sigmas).
+    EXPECT_GT(plain_worst, 8.0) << kind;
+    // The mis-set stations are the ones flagged.
+    std::set<std::string> flagged;
+    for (size_t i = 0; i < r.largest_residuals.size() && flagged.size() < sim.outlier_stations.size(); ++i)
+      flagged.insert(r.largest_residuals[i].station);
+    EXPECT_EQ(flagged, std::set<std::string>(sim.outlier_stations.begin(), sim.outlier_stations.end())) << kind;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllSolvers, SolverConformance, testing::ValuesIn(kExpectedSolvers),
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           std::string n = info.param;
+                           for (auto& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace incal
