@@ -85,14 +85,24 @@ const Bench& Data(long n) {
   return cache.emplace(n, std::move(b)).first->second;
 }
 
-void BM_Solve_Linear21_GaussNewton(benchmark::State& state) {
+bool HaveSolver(const std::string& name) {
+  for (const LoadedPlugin* p : Plugins().List(INCAL_PLUGIN_SOLVER))
+    if (name == p->plugin->name) return true;
+  return false;
+}
+
+// One solve of linear21 from the uniform-scale start a fit uses.
+void SolveLinear21(benchmark::State& state, const std::string& solver_name, const OptionList& options) {
+  if (!HaveSolver(solver_name)) {
+    state.SkipWithError(("solver plugin " + solver_name + " not built").c_str());
+    return;
+  }
   const Bench& b = Data(state.range(0));
   Model model(Plugins().Find(INCAL_PLUGIN_MODEL, "linear21"), {}, "bench");
-  Solver solver(Plugins().Find(INCAL_PLUGIN_SOLVER, "gauss-newton"), {}, "bench");
+  Solver solver(Plugins().Find(INCAL_PLUGIN_SOLVER, solver_name), options, "bench");
   auto objective = MakeReferenceObjective(*b.data, b.fit.reference, {}, true, true);
   std::vector<size_t> all(b.data->size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
-  // The same uniform-scale start a fit uses.
   const double sg = 1.0 / b.sim_config.raw_per_unit_g, sb = 1.0 / b.sim_config.raw_per_unit_b;
   const std::vector<double> start = model.Nominal(sg, sb);
   LeastSquaresProblem problem(*b.data, model, *objective, all, ParameterMap::AllFree(start));
@@ -117,7 +127,18 @@ void BM_Solve_Linear21_GaussNewton(benchmark::State& state) {
                                                                   benchmark::Counter::kInvert);
   state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_Solve_Linear21_GaussNewton)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond)->Complexity(benchmark::oN);
+
+#define INCAL_SOLVE_BENCH(label, solver, ...)                                                              \
+  BENCHMARK_CAPTURE(SolveLinear21, label, solver, OptionList{__VA_ARGS__})                                 \
+      ->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond)->Complexity(benchmark::oN)
+INCAL_SOLVE_BENCH(gauss_newton, "gauss-newton");
+INCAL_SOLVE_BENCH(ceres_lm, "ceres-lm");
+INCAL_SOLVE_BENCH(ceres_lm_dense_qr, "ceres-lm", {"linear_solver", "dense_qr"});
+INCAL_SOLVE_BENCH(ceres_lm_block_stations_1, "ceres-lm", {"block_stations", "1"});
+INCAL_SOLVE_BENCH(ceres_lm_block_stations_64, "ceres-lm", {"block_stations", "64"});
+INCAL_SOLVE_BENCH(ipopt, "ipopt");
+BENCHMARK_CAPTURE(SolveLinear21, ipopt_limited_memory, "ipopt", OptionList{{"hessian_approximation", "limited-memory"}})
+    ->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 void BM_Fit_Linear21_GaussNewton(benchmark::State& state) {
   const Bench& b = Data(state.range(0));

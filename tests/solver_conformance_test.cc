@@ -72,7 +72,11 @@ TEST_P(SolverConformance, HonoursBoundsOrRefusesThem) {
   }
   const FitResult r = FitWith(sc, sim, GetParam(), bounded);
   ASSERT_EQ(r.status, "converged") << r.status_message;
-  EXPECT_NEAR(r.coefficients[18].value, qr4 - 20 * s, 1e-6 * s);
+  // On the bound: never outside it, and at the bounded optimum to the same
+  // 1e-3 sigma the solvers must agree to (an interior-point method stops
+  // just inside an active bound).
+  EXPECT_LE(r.coefficients[18].value, qr4 - 20 * s);
+  EXPECT_NEAR(r.coefficients[18].value, qr4 - 20 * s, 1e-3 * s);
   for (const auto& c : r.coefficients)
     if (c.group == "gravity") EXPECT_TRUE(c.value >= -10 && c.value <= 10) << c.name;
 }

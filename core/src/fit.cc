@@ -277,6 +277,10 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   for (size_t i = 0; i < x.size(); ++i) x[i] = std::min(std::max(x[i], lower[i]), upper[i]);
   auto solve = [&](const LeastSquaresProblem& lsq, std::vector<double>* xs) {
     SolveContext ctx;
+    ctx.on_iteration = [&](int iteration, double cost) {
+      r.cost_history.push_back({static_cast<int>(r.cost_history.size()) + 1, iteration, cost});
+      return 0;
+    };
     incal_problem cp = lsq.CProblem(&ctx);
     if (!config.bounds.empty()) {
       cp.lower = lower.data();

@@ -106,6 +106,9 @@ std::string ReportJson(const FitResult& r) {
   j.Key("free_parameters").Value(r.free_names.size());
   j.Key("iterations").Value(r.iterations);
   j.Key("cost").BeginObject().Key("initial").Value(r.cost_initial).Key("final").Value(r.cost_final).EndObject();
+  j.Key("cost_history").BeginArray();
+  for (const auto& h : r.cost_history) j.BeginArray().Value(h.iteration).Value(h.cost).EndArray();
+  j.EndArray();
   j.Key("residual_rms").BeginObject().Key("gravity").Value(r.residual_rms_gravity);
   if (mag) j.Key("magnetic").Value(r.residual_rms_magnetic);
   j.EndObject();

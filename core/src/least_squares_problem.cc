@@ -106,12 +106,14 @@ void Accumulate(const double* J, const double* r, size_t rows, size_t nc, Eigen:
 }  // namespace
 
 template <class Body>
-void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body body) const {
+void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body body, size_t begin,
+                                       size_t end) const {
+  if (end == 0) end = stations_.size();
   const std::vector<double> p = map_.ToFull(x);
   const bool use_g = model_.UsesTriad(INCAL_TRIAD_GRAVITY), use_b = model_.UsesTriad(INCAL_TRIAD_MAGNETIC);
   const size_t cg = use_g ? model_.columns(INCAL_TRIAD_GRAVITY).size() : 0;
   const size_t cb = use_b ? model_.columns(INCAL_TRIAD_MAGNETIC).size() : 0;
-  const size_t nb = std::min(kBatch, stations_.size());
+  const size_t nb = std::min(kBatch, end - begin);
   size_t max_rows = 0, max_cols = 0;
   for (size_t k = 0; k < group_columns_.size(); ++k) {
     max_rows = std::max<size_t>(max_rows, objective_.groups()[k].rows_per_station);
@@ -131,8 +133,8 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
   double *raw_g = sc.raw_g.data(), *raw_b = sc.raw_b.data(), *out_g = sc.out_g.data(), *out_b = sc.out_b.data();
   double *jac_g = sc.jac_g.data(), *jac_b = sc.jac_b.data(), *r = sc.r.data(), *jac = sc.jac.data();
 
-  for (size_t first = 0; first < stations_.size(); first += kBatch) {
-    const size_t n = std::min(kBatch, stations_.size() - first);
+  for (size_t first = begin; first < end; first += kBatch) {
+    const size_t n = std::min(kBatch, end - first);
     const size_t* idx = stations_.data() + first;
     // A run of consecutive stations is passed in place; others are gathered.
     const bool contiguous = idx[n - 1] - idx[0] == n - 1;
@@ -181,6 +183,35 @@ void LeastSquaresProblem::Jacobian(const double* x, double* r, double* jac) cons
         if (f >= 0) jac[(row0 + i) * P + f] = jb[i * cols.size() + c];
       }
   });
+}
+
+size_t LeastSquaresProblem::residuals_per_station() const {
+  size_t rows = 0;
+  for (const auto& g : objective_.groups()) rows += g.rows_per_station;
+  return rows;
+}
+
+void LeastSquaresProblem::StationBlock(const double* x, size_t first, size_t count, double* r, double* jac) const {
+  const size_t P = map_.num_free;
+  if (jac) std::fill_n(jac, residuals_per_station() * count * P, 0.0);
+  std::vector<size_t> block_offset(group_columns_.size());
+  for (size_t k = 1; k < block_offset.size(); ++k)
+    block_offset[k] = block_offset[k - 1] + objective_.groups()[k - 1].rows_per_station * count;
+  ForEachBatch(
+      x, jac != nullptr,
+      [&](size_t k, size_t batch_first, size_t n, const double* rb, const double* jb) {
+        const size_t rows = objective_.groups()[k].rows_per_station;
+        const size_t row0 = block_offset[k] + rows * (batch_first - first);
+        if (r) std::copy_n(rb, rows * n, r + row0);
+        if (!jac) return;
+        const std::vector<size_t>& cols = group_columns_[k];
+        for (size_t i = 0; i < rows * n; ++i)
+          for (size_t c = 0; c < cols.size(); ++c) {
+            const int f = map_.free_index[cols[c]];
+            if (f >= 0) jac[(row0 + i) * P + f] = jb[i * cols.size() + c];
+          }
+      },
+      first, first + count);
 }
 
 std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(const double* x) const {
@@ -260,6 +291,11 @@ incal_problem LeastSquaresProblem::CProblem(SolveContext* ctx) const {
       }
       *cost = 0.5 * rss;
     });
+  };
+  p.num_stations = stations_.size();
+  p.residuals_per_station = residuals_per_station();
+  p.station_block = [](void* c, const double* x, size_t first, size_t count, double* r, double* j) {
+    return Guarded(c, [&](const LeastSquaresProblem& self) { self.StationBlock(x, first, count, r, j); });
   };
   p.on_iteration = [](void* c, int iteration, double cost) {
     auto* ctx = static_cast<SolveContext*>(c);

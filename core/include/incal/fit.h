@@ -51,6 +51,12 @@ struct FlaggedResidual {
   bool holdout = false;
 };
 
+struct CostHistoryEntry {
+  int step = 0;       // accepted steps over all solver stages, 1-based
+  int iteration = 0;  // the solver's own iteration number
+  double cost = 0;
+};
+
 struct FitResult {
   std::string status;  // converged | not_converged | failed
   std::string status_message;
@@ -73,6 +79,7 @@ struct FitResult {
   double plain_cost = 0;
   std::vector<double> robust_noise;
   std::vector<FlaggedResidual> largest_residuals;  // largest first
+  std::vector<CostHistoryEntry> cost_history;      // after each accepted step
   double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
   std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
   Uncertainty uncertainty;

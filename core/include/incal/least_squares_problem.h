@@ -66,6 +66,10 @@ class LeastSquaresProblem {
   void Residuals(const double* x, double* r) const;
   // Dense row-major Jacobian (num_residuals x num_parameters); r may be null.
   void Jacobian(const double* x, double* r, double* jac) const;
+  // Residuals and dense Jacobian of stations [first, first + count) of the
+  // fit list (group-major within the block); r or jac may be null.
+  void StationBlock(const double* x, size_t first, size_t count, double* r, double* jac) const;
+  size_t residuals_per_station() const;
   // Per-group normal equations, accumulated without storing J.
   std::vector<GroupNormalEquations> NormalEquationsByGroup(const double* x) const;
   size_t GroupOffset(size_t group) const { return group_offset_[group]; }
@@ -75,8 +79,9 @@ class LeastSquaresProblem {
 
  private:
   // Runs `body(group, first, n, r, jac)` over batches; jac in compact columns.
+  // Over stations [begin, end) of the fit list (end 0: all).
   template <class Body>
-  void ForEachBatch(const double* x, bool with_jacobian, Body body) const;
+  void ForEachBatch(const double* x, bool with_jacobian, Body body, size_t begin = 0, size_t end = 0) const;
 
   const Dataset& data_;
   const Model& model_;

@@ -151,6 +151,16 @@ typedef struct incal_problem {
   /* Called after each accepted iteration; nonzero return asks the solver to
    * stop (status INCAL_SOLVE_NOT_CONVERGED). May be NULL. */
   int (*on_iteration)(void* context, int iteration, double cost);
+
+  /* The residuals split by station, for solvers that want many small
+   * residual blocks: stations [first, first + count) give
+   * count * residuals_per_station rows, in the order residuals() uses
+   * restricted to those stations (group by group), and their Jacobian
+   * (row-major, rows x num_parameters). r may be NULL; J may be NULL. */
+  size_t num_stations;
+  size_t residuals_per_station;
+  int (*station_block)(void* context, const double* x, size_t first, size_t count, double* r,
+                       double* jacobian);
 } incal_problem;
 
 typedef enum {

@@ -8,6 +8,7 @@
 // problem and reaches the same optimum as the other solvers.
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -28,6 +29,8 @@ struct Settings {
   ceres::LinearSolverType linear_solver = ceres::DENSE_NORMAL_CHOLESKY;
   ceres::TrustRegionStrategyType trust_region = ceres::LEVENBERG_MARQUARDT;
   long threads = 1;
+  // 0: all residuals in one block; N: one block per N stations.
+  long block_stations = 0;
   bool verbose = false;
 };
 
@@ -43,6 +46,7 @@ Settings ReadSettings(const incal_option* options, size_t n) {
   const std::string tr = o.GetChoice("trust_region", "levenberg_marquardt", {"levenberg_marquardt", "dogleg"});
   s.trust_region = tr == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
   s.threads = o.GetInt("threads", s.threads, 1, 256);
+  s.block_stations = o.GetInt("block_stations", s.block_stations, 0, 100000000);
   s.verbose = o.GetBool("verbose", s.verbose);
   return s;
 }
@@ -75,6 +79,23 @@ class HostCost : public ceres::CostFunction {
   const incal_problem& p_;
 };
 
+// Stations [first, first + count) as one block.
+class StationRangeCost : public ceres::CostFunction {
+ public:
+  StationRangeCost(const incal_problem& p, size_t first, size_t count) : p_(p), first_(first), count_(count) {
+    set_num_residuals(static_cast<int>(count * p.residuals_per_station));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(p.num_parameters));
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    double* j = jacobians != nullptr ? jacobians[0] : nullptr;
+    return p_.station_block(p_.context, parameters[0], first_, count_, residuals, j) == 0;
+  }
+
+ private:
+  const incal_problem& p_;
+  size_t first_, count_;
+};
+
 class Progress : public ceres::IterationCallback {
  public:
   explicit Progress(const incal_problem& p) : p_(p) {}
@@ -95,7 +116,14 @@ int Solve(const incal_problem* problem, const incal_option* options, size_t n, d
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem cp(po);
-    cp.AddResidualBlock(new HostCost(*problem), nullptr, x);
+    if (s.block_stations == 0 || problem->station_block == nullptr) {
+      cp.AddResidualBlock(new HostCost(*problem), nullptr, x);
+    } else {
+      const size_t step = static_cast<size_t>(s.block_stations);
+      for (size_t first = 0; first < problem->num_stations; first += step)
+        cp.AddResidualBlock(new StationRangeCost(*problem, first, std::min(step, problem->num_stations - first)),
+                            nullptr, x);
+    }
     const int P = static_cast<int>(problem->num_parameters);
     for (int i = 0; i < P; ++i) {
       if (problem->lower && std::isfinite(problem->lower[i])) cp.SetParameterLowerBound(x, i, problem->lower[i]);
@@ -138,7 +166,7 @@ int Solve(const incal_problem* problem, const incal_option* options, size_t n, d
 
 const char* const kOptionNames[] = {"max_iterations", "function_tolerance", "gradient_tolerance",
                                     "parameter_tolerance", "linear_solver", "trust_region",
-                                    "threads", "verbose", nullptr};
+                                    "threads", "block_stations", "verbose", nullptr};
 
 const incal_solver_api kApi = {1, ValidateOptions, Solve};
 
@@ -159,6 +187,7 @@ extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
       "linear_solver: dense_normal_cholesky | dense_qr (default dense_normal_cholesky)\n"
       "trust_region: levenberg_marquardt | dogleg (default levenberg_marquardt)\n"
       "threads: whole number (default 1)\n"
+      "block_stations: 0 = all residuals in one Ceres block, N = one block per N stations (default 0)\n"
       "verbose: true | false (default false; Ceres' per-iteration log)",
       nullptr,
       &kApi};

@@ -135,7 +135,7 @@ std::string ApplyOptions(Ipopt::IpoptApplication& app, const incal_option* optio
   const bool verbose = o.GetBool("verbose", false);
   app.Options()->SetIntegerValue("print_level", verbose ? 5 : 0);
   app.Options()->SetStringValue("sb", "yes");  // no banner
-  app.Options()->SetNumericValue("tol", 1e-10);
+  app.Options()->SetNumericValue("tol", 1e-8);
   app.Options()->SetIntegerValue("max_iter", 100);
   app.Options()->SetStringValue("nlp_scaling_method", "user-scaling");
   *exact_hessian = true;
@@ -201,22 +201,47 @@ int ValidateOptions(const incal_option* options, size_t n, char* err, size_t err
   }
 }
 
+// Creating and initialising an IpoptApplication registers hundreds of
+// options (about 1 ms); quiet solves reuse one per thread, with its options
+// cleared and set afresh each time. A verbose solve gets its own, because
+// the console journal's level is fixed when an application is initialised.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication() {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  // Initialize(std::istream) reads options from the stream only, never an
+  // ipopt.opt file from the working directory.
+  std::istringstream no_file("");
+  if (app->Initialize(no_file) != Ipopt::Solve_Succeeded) return nullptr;
+  return app;
+}
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> ApplicationFor(bool verbose) {
+  if (verbose) {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    app->Options()->SetIntegerValue("print_level", 5);
+    std::istringstream no_file("");
+    if (app->Initialize(no_file) != Ipopt::Solve_Succeeded) return nullptr;
+    return app;
+  }
+  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> cached = NewApplication();
+  if (IsValid(cached)) cached->Options()->clear();
+  return cached;
+}
+
 int Solve(const incal_problem* problem, const incal_option* options, size_t n, double* x,
           incal_solve_summary* out, char* err, size_t err_len) {
   try {
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    // Ipopt writes to its own journal; keep stdout clean unless verbose.
+    const bool verbose = incal::sdk::Options(options, n).GetBool("verbose", false);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = ApplicationFor(verbose);
+    if (IsNull(app)) {
+      incal::sdk::WriteError("Ipopt failed to initialise", err, err_len);
+      return 1;
+    }
     bool exact = true;
     const std::string bad = ApplyOptions(*app, options, n, &exact);
     if (!bad.empty()) {
       incal::sdk::WriteError(bad, err, err_len);
-      return 1;
-    }
-    // Initialize(std::istream) reads options from the stream only, never an
-    // ipopt.opt file from the working directory.
-    std::istringstream no_file("");
-    if (app->Initialize(no_file) != Ipopt::Solve_Succeeded) {
-      incal::sdk::WriteError("Ipopt failed to initialise", err, err_len);
       return 1;
     }
     Ipopt::SmartPtr<HostNlp> nlp = new HostNlp(*problem, x, exact);
@@ -257,7 +282,7 @@ extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
       "ipopt",
       "Ipopt interior point with the Gauss-Newton Hessian J^T J (or limited-memory), with bounds",
       kOptionNames,
-      "tol: Ipopt's convergence tolerance on the column-scaled problem (default 1e-10)\n"
+      "tol: Ipopt's convergence tolerance on the column-scaled problem (default 1e-8)\n"
       "max_iter, max_iterations: whole number (default 100)\n"
       "hessian_approximation: exact | limited-memory (default exact = J^T J)\n"
       "mu_strategy: monotone | adaptive (Ipopt's default monotone)\n"
