@@ -134,8 +134,8 @@ void SolveLinear21(benchmark::State& state, const std::string& solver_name, cons
 INCAL_SOLVE_BENCH(gauss_newton, "gauss-newton");
 INCAL_SOLVE_BENCH(ceres_lm, "ceres-lm");
 INCAL_SOLVE_BENCH(ceres_lm_dense_qr, "ceres-lm", {"linear_solver", "dense_qr"});
+INCAL_SOLVE_BENCH(ceres_lm_one_block, "ceres-lm", {"block_stations", "0"});
 INCAL_SOLVE_BENCH(ceres_lm_block_stations_1, "ceres-lm", {"block_stations", "1"});
-INCAL_SOLVE_BENCH(ceres_lm_block_stations_64, "ceres-lm", {"block_stations", "64"});
 INCAL_SOLVE_BENCH(ipopt, "ipopt");
 BENCHMARK_CAPTURE(SolveLinear21, ipopt_limited_memory, "ipopt", OptionList{{"hessian_approximation", "limited-memory"}})
     ->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);

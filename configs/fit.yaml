@@ -14,12 +14,14 @@ model:
   options: {rotation: small-angle}
   # fixed: [Qr6]              # coefficients or groups (gravity, magnetic, alignment) held at nominal
 solver:
-  plugin: gauss-newton
+  plugin: gauss-newton        # or ceres-lm, ipopt (same optimum; `incal plugins` lists options)
   options: {max_iterations: 100}
+  # bounds: {Qr4: [-0.0175, 0.0175], alignment: [-0.02, 0.02]}   # ceres-lm and ipopt only
 strategy: joint
 objective:
   kind: reference
   # sigma: {gravity: 1.0, magnetic: 50000.0}   # residual scales; default: the reference totals
+  # loss: {kind: huber, scale: 3.0}   # or cauchy: down-weights mis-set stations; scale in noise sigmas
 evaluation:
   holdout: {every: 5}         # or {fraction: 0.2, seed: 1}, or {stations: [S0001, ...]}
   min_inclination_deg: 5.0    # toolface/azimuth statistics leave out stations nearer vertical

@@ -168,6 +168,28 @@ TEST_F(Cli, UnknownPluginOption) {
   ExpectFailure(kExitUsage, {"model.options.rotaton", "did you mean 'rotation'"}, "--set model.options.rotaton=exact");
 }
 
+TEST_F(Cli, BoundsNeedASolverThatSupportsThem) {
+  ExpectFailure(kExitUsage, {"solver.bounds", "gauss-newton", "does not support bounds"},
+                "--set 'solver.bounds={Qr4: [-0.01, 0.01]}'");
+  ExpectFailure(kExitUsage, {"solver.bounds.Qr7", "did you mean 'Qr4'"},
+                "--set solver.plugin=ceres-lm --set 'solver.bounds={Qr7: [-0.01, 0.01]}'");
+  ExpectFailure(kExitUsage, {"solver.bounds.Qr4", "lower <= upper"},
+                "--set solver.plugin=ipopt --set 'solver.bounds={Qr4: [0.01, -0.01]}'");
+}
+
+TEST_F(Cli, LossKindIsChecked) {
+  ExpectFailure(kExitUsage, {"objective.loss.kind", "did you mean 'huber'"}, "--set objective.loss.kind=hubre");
+}
+
+TEST_F(Cli, EverySolverFitsTheSameStand) {
+  for (const char* solver : {"ceres-lm", "ipopt"}) {
+    const test::CommandResult r = FitCase(std::string("--quiet --set solver.plugin=") + solver + " --out out-" + solver);
+    EXPECT_EQ(r.exit_code, 0) << solver << ": " << r.output;
+    EXPECT_NE(test::ReadFile(*case_ / ("out-" + std::string(solver) + "/report.json")).find("\"solver\": \"" + std::string(solver) + "\""),
+              std::string::npos);
+  }
+}
+
 TEST_F(Cli, MissingDatasetFile) {
   WriteConfig(std::regex_replace(kFitConfig, std::regex("data/stand.csv"), "data/none.csv"));
   ExpectFailure(kExitData, {"none.csv", "cannot open"});

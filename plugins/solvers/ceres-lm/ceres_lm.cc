@@ -1,9 +1,9 @@
 // ceres-lm: Levenberg-Marquardt (or dogleg) from Ceres Solver on the
 // problem exactly as the host delivers it.
 //
-// The whole residual vector is one Ceres residual block with run-time sizes
-// whose Jacobian is the host's dense Jacobian (no second differentiation
-// path). Bounds become Ceres parameter bounds. The host's robust loss is
+// Residual blocks of `block_stations` stations (or the whole residual
+// vector as one block), with run-time sizes, whose Jacobians are the host's
+// (no second differentiation path). Bounds become Ceres parameter bounds. The host's robust loss is
 // already folded into the residuals, so Ceres sees a plain least-squares
 // problem and reaches the same optimum as the other solvers.
 #include <ceres/ceres.h>
@@ -29,8 +29,10 @@ struct Settings {
   ceres::LinearSolverType linear_solver = ceres::DENSE_NORMAL_CHOLESKY;
   ceres::TrustRegionStrategyType trust_region = ceres::LEVENBERG_MARQUARDT;
   long threads = 1;
-  // 0: all residuals in one block; N: one block per N stations.
-  long block_stations = 0;
+  // 0: all residuals in one block; N: one block per N stations. 64 was the
+  // fastest layout measured at every size from 100 to 100 000 stations, and
+  // it halves memory against one block (benchmarks/RESULTS.md).
+  long block_stations = 64;
   bool verbose = false;
 };
 
@@ -187,7 +189,7 @@ extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
       "linear_solver: dense_normal_cholesky | dense_qr (default dense_normal_cholesky)\n"
       "trust_region: levenberg_marquardt | dogleg (default levenberg_marquardt)\n"
       "threads: whole number (default 1)\n"
-      "block_stations: 0 = all residuals in one Ceres block, N = one block per N stations (default 0)\n"
+      "block_stations: 0 = all residuals in one Ceres block, N = one block per N stations (default 64)\n"
       "verbose: true | false (default false; Ceres' per-iteration log)",
       nullptr,
       &kApi};

@@ -114,7 +114,10 @@ class HostNlp : public Ipopt::TNLP {
  private:
   // Normal equations at x, once per new point.
   bool Update(const Number* x, bool new_x) {
-    if (!new_x && valid_ && std::memcmp(x, last_.data(), sizeof(double) * P_) == 0) return true;
+    // Ipopt's new_x is conservative (it is set on the first evaluation after
+    // the scaling pass); the bitwise comparison decides.
+    (void)new_x;
+    if (valid_ && std::memcmp(x, last_.data(), sizeof(double) * P_) == 0) return true;
     valid_ = p_.normal_equations(p_.context, x, &cost_, jtj_.data(), jtr_.data()) == 0 && std::isfinite(cost_);
     std::memcpy(last_.data(), x, sizeof(double) * P_);
     return valid_;
