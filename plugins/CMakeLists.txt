@@ -1,4 +1,5 @@
 add_subdirectory(models/linear21)
+add_subdirectory(models/full-matrix)
 add_subdirectory(solvers/gauss-newton)
 
 # Solvers whose engine may be missing are skipped with a message, never

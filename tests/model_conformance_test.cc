@@ -29,6 +29,7 @@ void PrintTo(const ModelCase& c, std::ostream* os) { *os << c.label; }
 const std::multimap<std::string, OptionList> kVariants = {
     {"linear21", {{"rotation", "exact"}}},
     {"linear21", {{"jacobian", "jet"}}},
+    {"full-matrix", {{"jacobian", "jet"}}},
 };
 
 std::vector<ModelCase> AllModelCases() {

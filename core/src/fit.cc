@@ -1,5 +1,6 @@
 #include "incal/fit.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -91,6 +92,29 @@ void BuildBounds(const Model& model, const ParameterMap& map, const FitConfig& c
                         (close.empty() ? "" : "; did you mean '" + close + "'?"));
     }
   }
+}
+
+// For a model linear in its coefficients the reference residuals are linear
+// in x, so one exact Gauss-Newton step from any x is the linear
+// least-squares solution. Returns false (x unchanged) if it is singular.
+bool LinearLeastSquaresStart(const LeastSquaresProblem& problem, std::vector<double>* x) {
+  const size_t P = x->size();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(P, P);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(P);
+  for (const auto& g : problem.NormalEquationsByGroup(x->data())) {
+    A += g.jtj;
+    b += g.jtr;
+  }
+  Eigen::VectorXd d(P);
+  for (size_t i = 0; i < P; ++i) {
+    if (!(A(i, i) > 0)) return false;
+    d[i] = 1.0 / std::sqrt(A(i, i));
+  }
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(d.asDiagonal() * A * d.asDiagonal());
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-14)) return false;
+  const Eigen::VectorXd dx = -d.cwiseProduct(ldlt.solve(d.cwiseProduct(b)));
+  for (size_t i = 0; i < P; ++i) (*x)[i] += dx[i];
+  return true;
 }
 
 double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
@@ -274,6 +298,8 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   std::vector<double> lower, upper;
   BuildBounds(model, map, config, solver, &lower, &upper);
   std::vector<double> x = map.ToFree(r.initial);
+  r.start = "uniform scale";
+  if (model.linear_in_parameters() && LinearLeastSquaresStart(problem, &x)) r.start = "linear least squares";
   for (size_t i = 0; i < x.size(); ++i) x[i] = std::min(std::max(x[i], lower[i]), upper[i]);
   auto solve = [&](const LeastSquaresProblem& lsq, std::vector<double>* xs) {
     SolveContext ctx;

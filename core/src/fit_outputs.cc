@@ -104,6 +104,7 @@ std::string ReportJson(const FitResult& r) {
   j.Key("stations").BeginObject().Key("fit").Value(r.fit_stations).Key("holdout").Value(r.holdout_stations).EndObject();
   j.Key("parameters").Value(r.coefficients.size());
   j.Key("free_parameters").Value(r.free_names.size());
+  j.Key("start").Value(r.start);
   j.Key("iterations").Value(r.iterations);
   j.Key("cost").BeginObject().Key("initial").Value(r.cost_initial).Key("final").Value(r.cost_final).EndObject();
   j.Key("cost_history").BeginArray();

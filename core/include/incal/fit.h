@@ -69,7 +69,8 @@ struct FitResult {
   std::vector<std::string> constant_names;
   std::vector<double> constants;
   double scale_g = 0, scale_b = 0;  // uniform "before" scales per triad
-  std::vector<double> initial, final_params;  // full coefficient vectors
+  std::vector<double> initial, final_params;  // full coefficient vectors ("before" and fitted)
+  std::string start;  // where the solver started: "uniform scale" or "linear least squares"
   std::vector<CoefficientReport> coefficients;
   int iterations = 0;  // all solver stages together
   double cost_initial = 0, cost_final = 0;

@@ -42,6 +42,7 @@ class Model {
   void SetConstants(const std::vector<double>& values);
 
   std::vector<double> Nominal(double scale_g, double scale_b) const;
+  bool linear_in_parameters() const { return api_->linear_in_parameters && api_->linear_in_parameters(instance_); }
   // Throws Error when the plugin reports a failure.
   void Evaluate(const incal_model_eval& request) const;
 

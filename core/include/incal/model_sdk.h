@@ -52,6 +52,7 @@ constexpr size_t kMaxTriadColumns = 64;
 class ModelBase {
  public:
   static constexpr bool kHasAnalyticJacobian = false;
+  static constexpr bool kLinearInParameters = false;
   std::vector<std::string> ConstantNames() const { return {}; }
   void Prepare(const double* /*raw_g*/, const double* /*raw_b*/, size_t /*n*/) {}
   std::vector<double> Constants() const { return {}; }
@@ -229,11 +230,13 @@ struct ModelTable {
     }
   }
 
+  static int LinearInParameters(const void*) { return M::kLinearInParameters ? 1 : 0; }
+
   static const incal_model_api* Api() {
     static const incal_model_api api = {
         Create,       Destroy,      Triads,  NumParameters, ParameterName, ParameterGroup,
         ParameterKind, TriadColumns, NumConstants, ConstantName, Prepare,   GetConstants,
-        SetConstants, Nominal,      Evaluate};
+        SetConstants, Nominal,      Evaluate,      LinearInParameters};
     return &api;
   }
 };

@@ -125,6 +125,11 @@ typedef struct {
 
   int (*evaluate)(const void* instance, const incal_model_eval* request, char* err,
                   size_t err_len);
+
+  /* Nonzero when the corrected vectors are linear in the coefficients
+   * (full-matrix): the host then starts from the linear least-squares
+   * solution. */
+  int (*linear_in_parameters)(const void* instance);
 } incal_model_api;
 
 /* --------------------------------------------------------------- solvers */
