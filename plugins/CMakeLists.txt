@@ -1,5 +1,6 @@
 add_subdirectory(models/linear21)
 add_subdirectory(models/full-matrix)
+add_subdirectory(models/polynomial)
 add_subdirectory(solvers/gauss-newton)
 
 # Solvers whose engine may be missing are skipped with a message, never

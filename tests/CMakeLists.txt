@@ -25,6 +25,7 @@ add_executable(incal_tests
   linear21_test.cc
   model_conformance_test.cc
   plugin_loader_test.cc
+  polynomial_test.cc
   robust_objective_test.cc
   solver_conformance_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
@@ -33,7 +34,7 @@ target_compile_definitions(incal_tests PRIVATE
   INCAL_BAD_PLUGIN_DIR="${INCAL_BAD_PLUGIN_DIR}"
   INCAL_CLI_PATH="$<TARGET_FILE:incal>"
   INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(incal_tests incal incal_model_linear21 incal_solver_gauss-newton incal_test_badabi incal_test_noentry)
+add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry)
 gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
 
 # core/ must not link Ceres or Ipopt (STYLE.md): checked on the built library

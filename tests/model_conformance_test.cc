@@ -30,6 +30,9 @@ const std::multimap<std::string, OptionList> kVariants = {
     {"linear21", {{"rotation", "exact"}}},
     {"linear21", {{"jacobian", "jet"}}},
     {"full-matrix", {{"jacobian", "jet"}}},
+    {"polynomial", {{"order", "1"}}},
+    {"polynomial", {{"order", "5"}, {"matrix", "full"}}},  // 48 coefficients
+    {"polynomial", {{"order", "4"}, {"rotation", "exact"}}},  // 39 coefficients
 };
 
 std::vector<ModelCase> AllModelCases() {

@@ -33,10 +33,39 @@ std::vector<StandAngles> MakeSchedule(const ScheduleSpec& s, std::mt19937_64& rn
   return out;
 }
 
-std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt19937_64& rng) {
+// RMS over stations of |d output / d p_i| at p, per coefficient: how much a
+// unit of each coefficient moves the corrected vectors, whatever its unit.
+std::vector<double> CoefficientEffect(const Model& m, const std::vector<double>& p, const std::vector<double>& raw_g,
+                                      const std::vector<double>& raw_b, size_t n) {
+  std::vector<double> effect(p.size(), 0.0);
+  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC}) {
+    if (!m.UsesTriad(t) || n == 0) continue;
+    const std::vector<size_t>& cols = m.columns(t);
+    std::vector<double> out(3 * n), jac(3 * n * cols.size());
+    incal_model_eval q{};
+    q.n = n;
+    q.params = p.data();
+    (t == INCAL_TRIAD_GRAVITY ? q.raw_g : q.raw_b) = (t == INCAL_TRIAD_GRAVITY ? raw_g : raw_b).data();
+    (t == INCAL_TRIAD_GRAVITY ? q.out_g : q.out_b) = out.data();
+    (t == INCAL_TRIAD_GRAVITY ? q.jac_g : q.jac_b) = jac.data();
+    m.Evaluate(q);
+    for (size_t k = 0; k < cols.size(); ++k) {
+      double ss = 0;
+      for (size_t row = 0; row < 3 * n; ++row) ss += jac[row * cols.size() + k] * jac[row * cols.size() + k];
+      effect[cols[k]] = std::sqrt(ss / n);
+    }
+  }
+  return effect;
+}
+
+// ideal_g / ideal_b: raw readings of a perfect tool, to size the
+// nonlinear terms (their effect is nonlinear_ppm of the triad's total).
+std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt19937_64& rng,
+                              const std::vector<double>& ideal_g, const std::vector<double>& ideal_b, size_t n) {
   std::normal_distribution<double> n01(0.0, 1.0);
   const double sg = 1.0 / c.raw_per_unit_g, sb = 1.0 / c.raw_per_unit_b;
   const std::vector<double> nominal = m.Nominal(sg, sb);
+  const std::vector<double> effect = CoefficientEffect(m, nominal, ideal_g, ideal_b, n);
   const double accel_bias = c.draw.accel_bias_ms2 * c.reference.gravity / kStandardGravity;
   const double angle = Deg2Rad(c.draw.angle_deg);
   std::vector<double> p(nominal.size());
@@ -48,6 +77,11 @@ std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt
       case INCAL_KIND_SCALE: p[i] = nominal[i] * (1.0 + ppm * z); break;
       case INCAL_KIND_BIAS: p[i] = (grav ? accel_bias : c.draw.mag_bias_nT) * z; break;
       case INCAL_KIND_ANGLE: p[i] = angle * z; break;
+      case INCAL_KIND_NONLINEAR: {
+        const double total = grav ? c.reference.gravity : c.reference.field_nT;
+        p[i] = effect[i] > 0 ? c.draw.nonlinear_ppm * 1e-6 * total / effect[i] * z : 0.0;
+        break;
+      }
       case INCAL_KIND_MATRIX:
         p[i] = nominal[i] != 0 ? nominal[i] * (1.0 + ppm * z) : angle * z * (grav ? sg : sb);
         break;
@@ -148,7 +182,8 @@ SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector
   if (const YAML::Node t = root["truth"]) {
     r.CheckKeys(t, "truth", {"draw", "values"});
     if (const YAML::Node d = t["draw"]) {
-      r.CheckKeys(d, "truth.draw", {"accel_bias_ms2", "accel_scale_ppm", "mag_bias_nT", "mag_scale_ppm", "angle_deg"});
+      r.CheckKeys(d, "truth.draw",
+                  {"accel_bias_ms2", "accel_scale_ppm", "mag_bias_nT", "mag_scale_ppm", "angle_deg", "nonlinear_ppm"});
       auto get = [&](const char* k, double* v) {
         if (d[k]) *v = r.Double(d[k], std::string("truth.draw.") + k, 0, 1e9);
       };
@@ -157,6 +192,7 @@ SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector
       get("mag_bias_nT", &c.draw.mag_bias_nT);
       get("mag_scale_ppm", &c.draw.mag_scale_ppm);
       get("angle_deg", &c.draw.angle_deg);
+      get("nonlinear_ppm", &c.draw.nonlinear_ppm);
     }
     if (const YAML::Node v = t["values"]) {
       r.RequireMap(v, "truth.values");
@@ -251,18 +287,36 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
       tb[3 * s + k] = b[k] + c.noise_b * n01(rng);
     }
   }
-  // Data-derived constants come from ideal readings, so they do not depend on the truth drawn.
+  // Data-derived constants (normalisations) must be those a fit will derive
+  // from the generated data. They are first taken from ideal readings, then
+  // the truth is drawn (always from the same random state, so only the
+  // constants it scales with change), the data generated and the constants
+  // derived again, until they no longer change.
   std::vector<double> ideal_g(3 * n), ideal_b(3 * n);
   for (size_t i = 0; i < 3 * n; ++i) {
     ideal_g[i] = tg[i] * c.raw_per_unit_g;
     ideal_b[i] = tb[i] * c.raw_per_unit_b;
   }
   model.Prepare(d.has_gravity ? ideal_g.data() : nullptr, d.has_magnetic ? ideal_b.data() : nullptr, n);
+  const std::mt19937_64 draw_state = rng;
+  for (int pass = 0;; ++pass) {
+    std::mt19937_64 draw_rng = draw_state;
+    sim.truth = DrawTruth(model, c, draw_rng, ideal_g, ideal_b, n);
+    if (d.has_gravity) InvertTriad(model, sim.truth, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, &d.raw_g);
+    if (d.has_magnetic) InvertTriad(model, sim.truth, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, &d.raw_b);
+    if (model.constant_names().empty()) break;
+    const std::vector<double> used = model.constants();
+    model.Prepare(d.has_gravity ? d.raw_g.data() : nullptr, d.has_magnetic ? d.raw_b.data() : nullptr, n);
+    const std::vector<double> derived = model.constants();
+    double change = 0;
+    for (size_t i = 0; i < used.size(); ++i) change = std::max(change, std::fabs(derived[i] / used[i] - 1.0));
+    if (change < 1e-14) break;
+    if (pass == 20)
+      throw Error(kExitNotConverged, "simulate: the data-derived constants of model '" + model.name() +
+                                         "' do not settle (relative change " + std::to_string(change) + ")");
+  }
   sim.constant_names = model.constant_names();
   sim.constants = model.constants();
-  sim.truth = DrawTruth(model, c, rng);
-  if (d.has_gravity) InvertTriad(model, sim.truth, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, &d.raw_g);
-  if (d.has_magnetic) InvertTriad(model, sim.truth, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, &d.raw_b);
   return sim;
 }
 

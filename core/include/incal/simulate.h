@@ -36,6 +36,10 @@ struct TruthDraw {
   double mag_bias_nT = 70;
   double mag_scale_ppm = 1600;
   double angle_deg = 0.2;  // non-orthogonality and misalignment
+  // Higher-order response terms: each drawn so that its RMS effect on the
+  // corrected vectors is this fraction of the triad's total (generic over
+  // models, whatever the coefficient's unit).
+  double nonlinear_ppm = 100;
 };
 
 struct SimulationConfig {

@@ -13,10 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "../common/triad_transforms.h"
 #include "incal/model_sdk.h"
 
 namespace {
 
+using incal::models::ApplyExactRotation;
+using incal::models::ApplyL;
+using incal::models::ApplySmallAngleRotation;
 using incal::sdk::Coefficient;
 
 class Linear21 : public incal::sdk::ModelBase {
@@ -83,45 +87,6 @@ class Linear21 : public incal::sdk::ModelBase {
   }
 
  private:
-  template <typename T>
-  static void ApplyL(const T& q1, const T& q2, const T& q3, const T* u, T* v) {
-    v[0] = u[0];
-    v[1] = q3 * u[0] + u[1];
-    v[2] = q2 * u[0] + q1 * u[1] + u[2];
-  }
-
-  template <typename T>
-  static void ApplySmallAngleRotation(const T& q4, const T& q5, const T& q6, const T* v, T* f) {
-    f[0] = v[0] + q4 * v[1] - q5 * v[2];
-    f[1] = -q4 * v[0] + v[1] + q6 * v[2];
-    f[2] = q5 * v[0] - q6 * v[1] + v[2];
-  }
-
-  // exp(S) by Rodrigues. S = [w]x with w = (-q6, -q5, -q4).
-  template <typename T>
-  static void ApplyExactRotation(const T& q4, const T& q5, const T& q6, const T* v, T* f) {
-    const T w[3] = {-q6, -q5, -q4};
-    const T theta2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    T a, b;  // sin(t)/t and (1 - cos(t))/t^2, by series near 0 (sqrt has no derivative there)
-    if (theta2 < 1e-8) {
-      a = T(1.0) - theta2 / 6.0 + theta2 * theta2 / 120.0;
-      b = T(0.5) - theta2 / 24.0 + theta2 * theta2 / 720.0;
-    } else {
-      using std::cos;
-      using std::sin;
-      using std::sqrt;
-      const T theta = sqrt(theta2);
-      a = sin(theta) / theta;
-      b = (T(1.0) - cos(theta)) / theta2;
-    }
-    // w x v and w x (w x v)
-    const T c1[3] = {w[1] * v[2] - w[2] * v[1], w[2] * v[0] - w[0] * v[2],
-                     w[0] * v[1] - w[1] * v[0]};
-    const T c2[3] = {w[1] * c1[2] - w[2] * c1[1], w[2] * c1[0] - w[0] * c1[2],
-                     w[0] * c1[1] - w[1] * c1[0]};
-    for (int i = 0; i < 3; ++i) f[i] = v[i] + a * c1[i] + b * c2[i];
-  }
-
   // Analytic Jacobian, gravity columns K(3) B(3) Qg1 Qg2 Qg3.
   void EvaluateGravity(const incal_model_eval& r) const {
     for (size_t s = 0; s < r.n; ++s) {

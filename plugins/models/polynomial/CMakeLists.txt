@@ -1,0 +1,1 @@
+incal_add_model_plugin(polynomial polynomial.cc)

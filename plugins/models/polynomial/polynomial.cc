@@ -1,0 +1,161 @@
+// polynomial: nonlinear sensor response (models.md), options `order` (1..5)
+// and `matrix` (triangular | full).
+//
+// Raw readings are normalised per triad, s = r / c, with c the median raw
+// norm over the dataset (constants norm_g, norm_b, fixed before the fit and
+// stored with the coefficients), so s is of order 1 and powers stay well
+// conditioned. Per axis i:
+//   triangular: u_i = B_i + K_i s_i + sum_{k=2..order} Ck_i s_i^k,
+//               G = L(Qg) u_g, F = R(Qr) L(Qb) u_b          (as linear21)
+//   full:       u_i = s_i + sum_{k=2..order} Ck_i s_i^k,
+//               G = M_G u_g + b_G, F = M_B u_b + b_B        (as full-matrix)
+// Coefficients: the base model's, in its order, then for k = 2..order
+// Ck_Gx Ck_Gy Ck_Gz Ck_Bx Ck_By Ck_Bz. Counts 21 + 6(order-1) and
+// 24 + 6(order-1); order 1 is linear21 / full-matrix with K and M scaled by c.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "../common/triad_transforms.h"
+#include "incal/model_sdk.h"
+
+namespace {
+
+using incal::sdk::Coefficient;
+
+class Polynomial : public incal::sdk::ModelBase {
+ public:
+  explicit Polynomial(const incal::sdk::Options& options) {
+    order_ = static_cast<int>(options.GetInt("order", 3, 1, 5));
+    full_ = options.GetChoice("matrix", "triangular", {"triangular", "full"}) == "full";
+    exact_rotation_ = options.GetChoice("rotation", "small-angle", {"small-angle", "exact"}) == "exact";
+    if (full_ && options.Has("rotation"))
+      throw incal::sdk::OptionError("rotation: only meaningful with matrix: triangular (a full matrix holds the rotation)");
+    if (full_) {
+      for (int t = 0; t < 2; ++t) {
+        const std::string tri = t == 0 ? "G" : "B";
+        const incal_group g = t == 0 ? INCAL_GROUP_GRAVITY : INCAL_GROUP_MAGNETIC;
+        for (int i = 1; i <= 3; ++i)
+          for (int j = 1; j <= 3; ++j) Add("M_" + tri + std::to_string(i) + std::to_string(j), g, INCAL_KIND_MATRIX);
+        for (const char* a : {"x", "y", "z"}) Add("b_" + tri + a, g, INCAL_KIND_BIAS);
+      }
+      for (size_t i = 0; i < 12; ++i) columns_[0].push_back(i), columns_[1].push_back(12 + i);
+    } else {
+      const char* names[] = {"K_Gx", "K_Gy", "K_Gz", "B_Gx", "B_Gy", "B_Gz", "K_Bx", "K_By", "K_Bz", "B_Bx", "B_By",
+                             "B_Bz", "Qg1",  "Qg2",  "Qg3",  "Qb1",  "Qb2",  "Qb3",  "Qr4",  "Qr5",  "Qr6"};
+      for (int i = 0; i < 21; ++i) {
+        const incal_group g = i < 6 || (i >= 12 && i < 15) ? INCAL_GROUP_GRAVITY
+                              : i >= 18                    ? INCAL_GROUP_ALIGNMENT
+                                                           : INCAL_GROUP_MAGNETIC;
+        Add(names[i], g, i >= 12 ? INCAL_KIND_ANGLE : (i % 6) < 3 ? INCAL_KIND_SCALE : INCAL_KIND_BIAS);
+      }
+      columns_[0] = {0, 1, 2, 3, 4, 5, 12, 13, 14};
+      columns_[1] = {6, 7, 8, 9, 10, 11, 15, 16, 17, 18, 19, 20};
+    }
+    base_columns_[0] = columns_[0].size();
+    base_columns_[1] = columns_[1].size();
+    for (int k = 2; k <= order_; ++k)
+      for (int t = 0; t < 2; ++t)
+        for (const char* a : {"x", "y", "z"}) {
+          columns_[t].push_back(coefficients_.size());
+          Add("C" + std::to_string(k) + "_" + (t == 0 ? "G" : "B") + a,
+              t == 0 ? INCAL_GROUP_GRAVITY : INCAL_GROUP_MAGNETIC, INCAL_KIND_NONLINEAR);
+        }
+  }
+
+  uint32_t Triads() const {
+    return INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY) | INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC);
+  }
+  const std::vector<Coefficient>& Coefficients() const { return coefficients_; }
+  const std::vector<size_t>& Columns(int triad) const { return columns_[triad]; }
+
+  std::vector<std::string> ConstantNames() const { return {"norm_g", "norm_b"}; }
+  std::vector<double> Constants() const { return {norm_[0], norm_[1]}; }
+  void SetConstants(const double* v) {
+    for (int t = 0; t < 2; ++t) {
+      if (!(v[t] > 0) || !std::isfinite(v[t]))
+        throw incal::sdk::OptionError(std::string(t ? "norm_b" : "norm_g") + ": expected a positive normalisation");
+      norm_[t] = v[t];
+    }
+  }
+  // c = median raw norm of each triad over the dataset.
+  void Prepare(const double* raw_g, const double* raw_b, size_t n) {
+    for (int t = 0; t < 2; ++t) {
+      const double* raw = t == 0 ? raw_g : raw_b;
+      if (raw == nullptr || n == 0) continue;
+      std::vector<double> norms(n);
+      for (size_t s = 0; s < n; ++s) norms[s] = std::sqrt(raw[3 * s] * raw[3 * s] + raw[3 * s + 1] * raw[3 * s + 1] +
+                                                          raw[3 * s + 2] * raw[3 * s + 2]);
+      std::sort(norms.begin(), norms.end());
+      const double m = n % 2 ? norms[n / 2] : 0.5 * (norms[n / 2 - 1] + norms[n / 2]);
+      if (!(m > 0)) throw incal::sdk::OptionError("the raw readings of a triad are all zero; cannot normalise them");
+      norm_[t] = m;
+    }
+  }
+
+  void Nominal(double scale_g, double scale_b, double* p) const {
+    std::fill(p, p + coefficients_.size(), 0.0);
+    for (int i = 0; i < 3; ++i) {
+      if (full_) {
+        p[4 * i] = scale_g * norm_[0];
+        p[12 + 4 * i] = scale_b * norm_[1];
+      } else {
+        p[i] = scale_g * norm_[0];
+        p[6 + i] = scale_b * norm_[1];
+      }
+    }
+  }
+
+  template <typename T>
+  void Correct(int triad, const T* c, const double* raw, T* out) const {
+    const double inv = 1.0 / norm_[triad];
+    const T* poly = c + base_columns_[triad];  // C2 (3), C3 (3), ...
+    T u[3];
+    for (int i = 0; i < 3; ++i) {
+      const double s = raw[i] * inv;
+      T v = full_ ? T(s) : c[3 + i] + c[i] * s;
+      double power = s;
+      for (int k = 2; k <= order_; ++k) {
+        power *= s;
+        v += poly[3 * (k - 2) + i] * power;
+      }
+      u[i] = v;
+    }
+    if (full_) {
+      for (int i = 0; i < 3; ++i) out[i] = c[3 * i] * u[0] + c[3 * i + 1] * u[1] + c[3 * i + 2] * u[2] + c[9 + i];
+      return;
+    }
+    T v[3];
+    incal::models::ApplyL(c[6], c[7], c[8], u, v);
+    if (triad == INCAL_TRIAD_GRAVITY) {
+      for (int i = 0; i < 3; ++i) out[i] = v[i];
+    } else if (exact_rotation_) {
+      incal::models::ApplyExactRotation(c[9], c[10], c[11], v, out);
+    } else {
+      incal::models::ApplySmallAngleRotation(c[9], c[10], c[11], v, out);
+    }
+  }
+
+ private:
+  void Add(const std::string& name, incal_group g, incal_coefficient_kind k) { coefficients_.push_back({name, g, k}); }
+
+  int order_ = 3;
+  bool full_ = false, exact_rotation_ = false;
+  double norm_[2] = {1.0, 1.0};
+  std::vector<Coefficient> coefficients_;
+  std::vector<size_t> columns_[2];
+  size_t base_columns_[2] = {0, 0};
+};
+
+const char* const kOptionNames[] = {"order", "matrix", "rotation", nullptr};
+
+}  // namespace
+
+INCAL_MODEL_PLUGIN(Polynomial, "polynomial",
+                   "per-axis polynomial sensor response on normalised readings, then the linear21 "
+                   "(triangular) or full-matrix structure: 21 + 6(order-1) or 24 + 6(order-1) coefficients",
+                   kOptionNames,
+                   "order: 1..5 (default 3)\n"
+                   "matrix: triangular | full (default triangular)\n"
+                   "rotation: small-angle | exact, triangular only (default small-angle)")
