@@ -39,6 +39,17 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(IncalPlugin)
 
+# The plugin SDK as a CMake package: find_package(incal) for plugins built
+# outside this tree (examples/model-plugin/).
+include(CMakePackageConfigHelpers)
+file(STRINGS "${PROJECT_SOURCE_DIR}/core/include/incal/plugin_abi.h" _abi REGEX "define INCAL_PLUGIN_ABI_VERSION")
+string(REGEX MATCH "[0-9]+" INCAL_PLUGIN_ABI_VERSION "${_abi}")
+configure_package_config_file(cmake/incalConfig.cmake.in "${PROJECT_BINARY_DIR}/incalConfig.cmake"
+  INSTALL_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/incal" PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/incalConfigVersion.cmake" COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/incalConfig.cmake" "${PROJECT_BINARY_DIR}/incalConfigVersion.cmake"
+              cmake/IncalPlugin.cmake DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/incal")
+
 add_subdirectory(core)
 add_subdirectory(plugins)
 add_subdirectory(cli)

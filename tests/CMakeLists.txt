@@ -53,3 +53,10 @@ foreach(solver ceres-lm ipopt)
     add_dependencies(incal_tests incal_solver_${solver})
   endif()
 endforeach()
+
+# A model plugin built outside the tree against the installed SDK is loaded
+# and fitted by the installed incal.
+add_test(NAME ExamplePluginBuildsAgainstInstalledSdk
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -DGENERATOR=${CMAKE_GENERATOR} -DTESTS_BIN=$<TARGET_FILE:incal_tests>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example_check.cmake)

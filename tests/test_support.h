@@ -17,9 +17,22 @@
 namespace incal {
 namespace test {
 
-// The plugins built in this tree (and nothing from the environment).
+// The plugins built in this tree, plus the folders in INCAL_TEST_PLUGIN_PATH
+// (colon-separated), so plugin authors can run the conformance suites on
+// their own plugins; INCAL_PLUGIN_PATH is deliberately not used.
 inline const PluginRegistry& BuildPlugins() {
-  static const PluginRegistry registry(std::vector<std::string>{INCAL_BUILD_PLUGIN_DIR});
+  static const PluginRegistry registry([] {
+    std::vector<std::string> dirs{INCAL_BUILD_PLUGIN_DIR};
+    if (const char* extra = std::getenv("INCAL_TEST_PLUGIN_PATH")) {
+      std::string s = extra;
+      for (size_t start = 0, colon; start <= s.size(); start = colon + 1) {
+        colon = s.find(':', start);
+        if (colon == std::string::npos) colon = s.size();
+        if (colon > start) dirs.push_back(s.substr(start, colon - start));
+      }
+    }
+    return dirs;
+  }());
   return registry;
 }
 
