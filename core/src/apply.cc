@@ -11,7 +11,7 @@ ApplyResult Apply(const std::string& coefficients_path, const std::string& data_
   Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"), c.model_options,
               coefficients_path + ": model.options");
 
-  const auto& names = model.parameter_names();
+  const std::vector<std::string> names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
   if (c.parameters.size() != names.size())
     throw DataError(coefficients_path + ": parameters: " + std::to_string(c.parameters.size()) +
                     " entries; model '" + model.name() + "' has " + std::to_string(names.size()));
@@ -39,8 +39,12 @@ ApplyResult Apply(const std::string& coefficients_path, const std::string& data_
   DatasetRequirements need;
   need.gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
   need.magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  need.temp = c.temperature.order > 0;
   out.data = std::make_shared<Dataset>(ReadDataset(spec, need));
-  out.stations = EvaluateStations(model, p, *out.data, c.min_inclination_deg);
+  std::unique_ptr<TemperatureTerms> temperature;
+  if (c.temperature.order > 0)
+    temperature = std::make_unique<TemperatureTerms>(c.temperature, out.data->temp, model.num_parameters());
+  out.stations = EvaluateStations(model, p, *out.data, c.min_inclination_deg, temperature.get());
   return out;
 }
 

@@ -17,7 +17,12 @@ std::string CoefficientsFile::ToYaml() const {
   e << YAML::Key << "plugin" << YAML::Value << model_plugin;
   e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   for (const auto& o : model_options) e << YAML::Key << o.first << YAML::Value << o.second;
-  e << YAML::EndMap << YAML::EndMap;
+  e << YAML::EndMap;
+  if (temperature.order > 0)
+    e << YAML::Key << "temperature" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "order"
+      << YAML::Value << temperature.order << YAML::Key << "reference_c" << YAML::Value << temperature.reference_c
+      << YAML::EndMap;
+  e << YAML::EndMap;
   e << YAML::Key << "constants" << YAML::Value << YAML::BeginMap;
   for (const auto& c : constants) e << YAML::Key << c.first << YAML::Value << c.second;
   e << YAML::EndMap;
@@ -61,7 +66,12 @@ CoefficientsFile CoefficientsFile::Read(const std::string& path) {
     r.Fail("format_version", "this incal reads version " + std::to_string(kFormatVersion) + "; got " + std::to_string(v));
   if (root["status"]) c.status = r.String(root["status"], "status");
   if (!root["model"]) r.Fail("model", "missing");
-  r.CheckKeys(root["model"], "model", {"plugin", "options"});
+  r.CheckKeys(root["model"], "model", {"plugin", "options", "temperature"});
+  if (const YAML::Node t = root["model"]["temperature"]) {
+    r.CheckKeys(t, "model.temperature", {"order", "reference_c"});
+    c.temperature.order = static_cast<int>(r.Int(t["order"], "model.temperature.order", 1, 2));
+    c.temperature.reference_c = r.Double(t["reference_c"], "model.temperature.reference_c", -273.15, 1000);
+  }
   if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");
   c.model_plugin = r.String(root["model"]["plugin"], "model.plugin");
   c.model_options = r.OptionMap(root["model"]["options"], "model.options");

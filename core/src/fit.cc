@@ -36,16 +36,31 @@ double UniformScale(const std::vector<double>& raw, const std::vector<size_t>& s
   return total / m;
 }
 
-ParameterMap BuildParameterMap(const Model& model, const std::vector<double>& p0, const FitConfig& config) {
+// The fitted coefficient vector: the model's, expanded by temperature terms.
+struct CoefficientTable {
+  std::vector<std::string> names;
+  std::vector<int> groups;
+};
+
+CoefficientTable MakeTable(const Model& model, int temperature_order) {
+  CoefficientTable t;
+  t.names = TemperatureTerms::Names(model.parameter_names(), temperature_order);
+  for (int k = 0; k <= temperature_order; ++k)
+    for (size_t i = 0; i < model.num_parameters(); ++i) t.groups.push_back(model.group(i));
+  return t;
+}
+
+ParameterMap BuildParameterMap(const Model& model, const CoefficientTable& table, const std::vector<double>& p0,
+                               const FitConfig& config) {
   ParameterMap map = ParameterMap::AllFree(p0);
-  const auto& names = model.parameter_names();
+  const auto& names = table.names;
   std::vector<std::string> candidates = names;
   for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
   for (size_t f = 0; f < config.fixed.size(); ++f) {
     const std::string& item = config.fixed[f];
     bool matched = false;
     for (size_t i = 0; i < names.size(); ++i)
-      if (names[i] == item || GroupName(model.group(i)) == item) {
+      if (names[i] == item || GroupName(table.groups[i]) == item) {
         map.Fix(i);
         matched = true;
       }
@@ -61,8 +76,8 @@ ParameterMap BuildParameterMap(const Model& model, const std::vector<double>& p0
 }
 
 // Lower and upper bounds per free coefficient (-inf / +inf where none).
-void BuildBounds(const Model& model, const ParameterMap& map, const FitConfig& config, const Solver& solver,
-                 std::vector<double>* lower, std::vector<double>* upper) {
+void BuildBounds(const Model& model, const CoefficientTable& table, const ParameterMap& map, const FitConfig& config,
+                 const Solver& solver, std::vector<double>* lower, std::vector<double>* upper) {
   lower->assign(map.num_free, -INFINITY);
   upper->assign(map.num_free, INFINITY);
   if (config.bounds.empty()) return;
@@ -70,12 +85,12 @@ void BuildBounds(const Model& model, const ParameterMap& map, const FitConfig& c
   if (!solver.supports_bounds())
     throw ConfigError(cfg + ": solver.bounds: solver '" + solver.name() +
                       "' does not support bounds; use ceres-lm or ipopt");
-  const auto& names = model.parameter_names();
+  const auto& names = table.names;
   for (const BoundSpec& b : config.bounds) {
     const std::string path = cfg + ": solver.bounds." + b.target;
     bool matched = false;
     for (size_t i = 0; i < names.size(); ++i) {
-      if (names[i] != b.target && GroupName(model.group(i)) != b.target) continue;
+      if (names[i] != b.target && GroupName(table.groups[i]) != b.target) continue;
       matched = true;
       if (map.free_index[i] < 0) {
         if (names[i] == b.target) throw ConfigError(path + ": the coefficient is fixed (model.fixed)");
@@ -193,15 +208,22 @@ std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data) {
 }
 
 StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
-                                double min_inc_deg) {
+                                double min_inc_deg, const TemperatureTerms* temperature) {
   StationResults r;
   const size_t n = data.size();
+  std::vector<double> per_station;
+  if (temperature) {
+    per_station.resize(n * model.num_parameters());
+    for (size_t s = 0; s < n; ++s)
+      temperature->StationParams(params.data(), s, per_station.data() + s * model.num_parameters());
+  }
   const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY) && data.has_gravity;
   const bool ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
   std::vector<double> og(ug ? 3 * n : 0), ob(ub ? 3 * n : 0);
   incal_model_eval req{};
   req.n = n;
-  req.params = params.data();
+  req.params = temperature ? per_station.data() : params.data();
+  req.params_stride = temperature ? model.num_parameters() : 0;
   req.raw_g = ug ? data.raw_g.data() : nullptr;
   req.raw_b = ub ? data.raw_b.data() : nullptr;
   req.out_g = ug ? og.data() : nullptr;
@@ -240,6 +262,7 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
   need.gravity = probe.UsesTriad(INCAL_TRIAD_GRAVITY);
   need.magnetic = probe.UsesTriad(INCAL_TRIAD_MAGNETIC);
   need.angles = config.objective.kind == "reference";
+  need.temp = config.temperature.order > 0;
   auto data = std::make_shared<Dataset>(ReadDataset(config.dataset, need));
   FitResult r = Fit(config, plugins, data);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -282,21 +305,30 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   r.scale_g = ug ? UniformScale(d.raw_g, fit_idx, config.reference.gravity, "accelerometer", d.path) : 1.0;
   r.scale_b = ub ? UniformScale(d.raw_b, fit_idx, config.reference.field_nT, "magnetometer", d.path) : 1.0;
   r.initial = model.Nominal(r.scale_g, r.scale_b);
+  std::unique_ptr<TemperatureTerms> temperature;
+  if (config.temperature.order > 0) {
+    if (!d.has_temp)
+      throw DataError(d.path + ": model.temperature needs a 'temp' column (degrees C)" +
+                      std::string(config.dataset.columns.count("temp") ? "; check dataset.columns.temp" : ""));
+    temperature = std::make_unique<TemperatureTerms>(config.temperature, d.temp, model.num_parameters());
+    r.initial.resize(temperature->expanded_parameters(), 0.0);  // no temperature dependence to start with
+  }
+  const CoefficientTable table = MakeTable(model, config.temperature.order);
 
-  ParameterMap map = BuildParameterMap(model, r.initial, config);
+  ParameterMap map = BuildParameterMap(model, table, r.initial, config);
   auto objective = MakeReferenceObjective(d, config.reference, config.objective, ug, ub);
   r.residual_groups = objective->groups();
-  LeastSquaresProblem problem(d, model, *objective, fit_idx, map);
+  LeastSquaresProblem problem(d, model, *objective, fit_idx, map, temperature.get());
   if (problem.num_residuals() < problem.num_parameters())
     throw DataError(d.path + ": " + std::to_string(fit_idx.size()) + " fit stations give " +
                     std::to_string(problem.num_residuals()) + " residuals, fewer than the " +
                     std::to_string(problem.num_parameters()) + " free coefficients of model '" + model.name() + "'");
   for (size_t i = 0; i < map.free_index.size(); ++i)
-    if (map.free_index[i] >= 0) r.free_names.push_back(model.parameter_names()[i]);
+    if (map.free_index[i] >= 0) r.free_names.push_back(table.names[i]);
 
   // Solve, from the initial guess moved inside any bounds.
   std::vector<double> lower, upper;
-  BuildBounds(model, map, config, solver, &lower, &upper);
+  BuildBounds(model, table, map, config, solver, &lower, &upper);
   std::vector<double> x = map.ToFree(r.initial);
   r.start = "uniform scale";
   if (model.linear_in_parameters() && LinearLeastSquaresStart(problem, &x)) r.start = "linear least squares";
@@ -339,7 +371,7 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
       scales.push_back(config.objective.loss.scale * (mad > 0 ? mad : 1e-300));
     }
     robust = MakeRobustObjective(*objective, config.objective.loss, scales);
-    robust_problem = std::make_unique<LeastSquaresProblem>(d, model, *robust, fit_idx, map);
+    robust_problem = std::make_unique<LeastSquaresProblem>(d, model, *robust, fit_idx, map, temperature.get());
     r.plain_iterations = summary.iterations;
     r.plain_cost = summary.final_cost;
     summary = solve(*robust_problem, &x);
@@ -371,8 +403,8 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   }
   for (size_t i = 0; i < r.final_params.size(); ++i) {
     CoefficientReport c;
-    c.name = model.parameter_names()[i];
-    c.group = GroupName(model.group(i));
+    c.name = table.names[i];
+    c.group = GroupName(table.groups[i]);
     c.value = r.final_params[i];
     c.fixed = map.free_index[i] < 0;
     if (!c.fixed && r.uncertainty.valid) c.sigma = r.uncertainty.sigma[map.free_index[i]];
@@ -382,12 +414,12 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   // Before/after on every station.
   {
     // Only the statistics of the uncalibrated state are kept.
-    const StationResults before = EvaluateStations(model, r.initial, d, config.min_inclination_deg);
+    const StationResults before = EvaluateStations(model, r.initial, d, config.min_inclination_deg, temperature.get());
     r.before_fit = SummariseErrors(before.errors, ub, r.is_holdout, false);
     r.before_holdout = SummariseErrors(before.errors, ub, r.is_holdout, true);
     r.qc_before = ComputeQc(before, config.reference, ub);
   }
-  r.after = EvaluateStations(model, r.final_params, d, config.min_inclination_deg);
+  r.after = EvaluateStations(model, r.final_params, d, config.min_inclination_deg, temperature.get());
   r.after_fit = SummariseErrors(r.after.errors, ub, r.is_holdout, false);
   r.after_holdout = SummariseErrors(r.after.errors, ub, r.is_holdout, true);
   r.qc_after = ComputeQc(r.after, config.reference, ub);

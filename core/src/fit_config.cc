@@ -66,7 +66,12 @@ void ReadModelSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   if (!n["plugin"]) r.Fail("model.plugin", "missing; expected the name of a model plugin (see `incal plugins`)");
   c->model.plugin = r.String(n["plugin"], "model.plugin");
   c->model.options = r.OptionMap(n["options"], "model.options");
-  if (n["temperature"]) NotYet(r, "model.temperature", "temperature terms");
+  if (const YAML::Node t = n["temperature"]) {
+    r.CheckKeys(t, "model.temperature", {"order", "reference_c"});
+    if (!t["order"]) r.Fail("model.temperature.order", "missing; expected 1 or 2");
+    c->temperature.order = static_cast<int>(r.Int(t["order"], "model.temperature.order", 1, 2));
+    if (t["reference_c"]) c->temperature.reference_c = r.Double(t["reference_c"], "model.temperature.reference_c", -273.15, 1000);
+  }
   if (n["fixed"]) c->fixed = r.StringList(n["fixed"], "model.fixed");
 }
 

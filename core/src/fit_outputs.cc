@@ -83,6 +83,7 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
   CoefficientsFile c;
   c.model_plugin = r.model->name();
   c.model_options = r.model->options();
+  c.temperature = r.config.temperature;
   for (size_t i = 0; i < r.constant_names.size(); ++i) c.constants.emplace_back(r.constant_names[i], r.constants[i]);
   c.reference = r.config.reference;
   c.axes = r.config.dataset.axes;
@@ -99,6 +100,7 @@ std::string ReportJson(const FitResult& r) {
   j.BeginObject();
   j.Key("status").Value(r.status).Key("message").Value(r.status_message);
   j.Key("model").Value(r.model->name()).Key("solver").Value(r.solver);
+  j.Key("temperature_order").Value(r.config.temperature.order);
   j.Key("strategy").Value(r.config.strategy).Key("objective").Value(r.config.objective.kind);
   j.Key("dataset").Value(r.data->path);
   j.Key("stations").BeginObject().Key("fit").Value(r.fit_stations).Key("holdout").Value(r.holdout_stations).EndObject();

@@ -43,14 +43,25 @@ std::vector<double> ParameterMap::ToFull(const double* x) const {
 }
 
 LeastSquaresProblem::LeastSquaresProblem(const Dataset& data, const Model& model, const Objective& objective,
-                                         std::vector<size_t> stations, ParameterMap map)
-    : data_(data), model_(model), objective_(objective), stations_(std::move(stations)), map_(std::move(map)) {
+                                         std::vector<size_t> stations, ParameterMap map,
+                                         const TemperatureTerms* temperature)
+    : data_(data),
+      model_(model),
+      objective_(objective),
+      temperature_(temperature),
+      stations_(std::move(stations)),
+      map_(std::move(map)) {
   for (const auto& g : objective_.groups()) {
     group_offset_.push_back(num_residuals_);
     num_residuals_ += g.rows_per_station * stations_.size();
     std::vector<size_t> cols;
     for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
       if (g.triads & INCAL_TRIAD_BIT(t)) cols.insert(cols.end(), model_.columns(t).begin(), model_.columns(t).end());
+    if (temperature_) {  // the same columns for each temperature block
+      const size_t base = cols.size(), P = temperature_->base_parameters();
+      for (int k = 1; k <= temperature_->order(); ++k)
+        for (size_t c = 0; c < base; ++c) cols.push_back(cols[c] + k * P);
+    }
     group_columns_.push_back(cols);
   }
   group_offset_.push_back(num_residuals_);
@@ -62,7 +73,7 @@ namespace {
 // thread has its own) without allocating and faulting in fresh pages on
 // every solver iteration.
 struct Scratch {
-  std::vector<double> raw_g, raw_b, out_g, out_b, jac_g, jac_b, r, jac;
+  std::vector<double> raw_g, raw_b, out_g, out_b, jac_g, jac_b, r, jac, params, jac_t;
   static void Grow(std::vector<double>& v, size_t n) {
     if (v.size() < n) v.resize(n);
   }
@@ -125,10 +136,13 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
   Scratch::Grow(sc.out_g, 3 * nb);
   Scratch::Grow(sc.out_b, 3 * nb);
   Scratch::Grow(sc.r, max_rows * nb);
+  const size_t P = model_.num_parameters();
+  if (temperature_) Scratch::Grow(sc.params, nb * P);
   if (with_jacobian) {
     Scratch::Grow(sc.jac_g, 3 * nb * cg);
     Scratch::Grow(sc.jac_b, 3 * nb * cb);
     Scratch::Grow(sc.jac, max_rows * nb * max_cols);
+    if (temperature_) Scratch::Grow(sc.jac_t, max_rows * nb * max_cols);
   }
   double *raw_g = sc.raw_g.data(), *raw_b = sc.raw_b.data(), *out_g = sc.out_g.data(), *out_b = sc.out_b.data();
   double *jac_g = sc.jac_g.data(), *jac_b = sc.jac_b.data(), *r = sc.r.data(), *jac = sc.jac.data();
@@ -147,6 +161,11 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
     req.n = n;
     req.params = p.data();
     req.params_stride = 0;
+    if (temperature_) {  // each station's coefficients at its temperature
+      for (size_t i = 0; i < n; ++i) temperature_->StationParams(p.data(), idx[i], sc.params.data() + i * P);
+      req.params = sc.params.data();
+      req.params_stride = P;
+    }
     req.raw_g = !use_g ? nullptr : contiguous ? &data_.raw_g[3 * idx[0]] : raw_g;
     req.raw_b = !use_b ? nullptr : contiguous ? &data_.raw_b[3 * idx[0]] : raw_b;
     req.out_g = use_g ? out_g : nullptr;
@@ -157,7 +176,23 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
     ModelBatch mb{n, req.out_g, req.out_b, req.jac_g, req.jac_b, cg, cb};
     for (size_t k = 0; k < group_columns_.size(); ++k) {
       objective_.Evaluate(k, idx, mb, r, with_jacobian ? jac : nullptr);
-      body(k, first, n, r, with_jacobian ? jac : nullptr);
+      const double* jk = with_jacobian ? jac : nullptr;
+      if (with_jacobian && temperature_) {  // [J, J dT, J dT^2] row by row
+        const size_t rows = objective_.groups()[k].rows_per_station;
+        const size_t base = group_columns_[k].size() / (temperature_->order() + 1);
+        double* out = sc.jac_t.data();
+        for (size_t i = 0; i < n; ++i) {
+          const double d = temperature_->dT(idx[i]);
+          for (size_t row = 0; row < rows; ++row) {
+            const double* in = jac + (i * rows + row) * base;
+            double power = 1.0;
+            for (int t = 0; t <= temperature_->order(); ++t, power *= d)
+              for (size_t c = 0; c < base; ++c) *out++ = in[c] * power;
+          }
+        }
+        jk = sc.jac_t.data();
+      }
+      body(k, first, n, r, jk);
     }
   }
 }

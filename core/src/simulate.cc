@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <random>
 
 #include "incal/atomic_output.h"
 #include "incal/errors.h"
 #include "incal/model.h"
+#include "incal/temperature_terms.h"
 #include "incal/yaml_util.h"
 
 namespace incal {
@@ -88,7 +90,31 @@ std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt
       default: p[i] = nominal[i]; break;
     }
   }
-  const auto& names = m.parameter_names();
+  // Temperature terms, drawn per kind like the base coefficients.
+  const TemperatureProfile& tp = c.temperature;
+  const size_t P = nominal.size();
+  for (int k = 1; k <= tp.order; ++k) {
+    const double per = k == 1 ? 1.0 : 1.0 / 50.0;
+    for (size_t i = 0; i < P; ++i) {
+      const bool grav = m.group(i) == INCAL_GROUP_GRAVITY;
+      const double z = n01(rng);
+      double v = 0;
+      switch (m.kind(i)) {
+        case INCAL_KIND_SCALE: v = nominal[i] * tp.scale_ppm_per_c * 1e-6 * z; break;
+        case INCAL_KIND_BIAS:
+          v = (grav ? tp.accel_bias_ms2_per_c * c.reference.gravity / kStandardGravity : tp.mag_bias_nT_per_c) * z;
+          break;
+        case INCAL_KIND_ANGLE: v = Deg2Rad(tp.angle_deg_per_c) * z; break;
+        case INCAL_KIND_MATRIX:
+          v = nominal[i] != 0 ? nominal[i] * tp.scale_ppm_per_c * 1e-6 * z
+                              : Deg2Rad(tp.angle_deg_per_c) * z * (grav ? sg : sb);
+          break;
+        default: break;
+      }
+      p.push_back(per * v);
+    }
+  }
+  const std::vector<std::string> names = TemperatureTerms::Names(m.parameter_names(), tp.order);
   for (const auto& kv : c.values) {
     auto it = std::find(names.begin(), names.end(), kv.first);
     if (it == names.end()) {
@@ -103,8 +129,10 @@ std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt
 
 // Raw readings r with model(r) = target, per station, batched Newton with a
 // finite-difference 3x3 Jacobian in r.
+// params: one coefficient vector per station (stride = the model's count).
 void InvertTriad(const Model& m, const std::vector<double>& p, int triad, const std::vector<double>& target,
                  double raw_per_unit, std::vector<double>* raw) {
+  const size_t stride = m.num_parameters();
   const size_t n = target.size() / 3;
   raw->resize(3 * n);
   for (size_t i = 0; i < 3 * n; ++i) (*raw)[i] = target[i] * raw_per_unit;
@@ -113,6 +141,7 @@ void InvertTriad(const Model& m, const std::vector<double>& p, int triad, const 
     incal_model_eval q{};
     q.n = n;
     q.params = p.data();
+    q.params_stride = stride;
     (triad == INCAL_TRIAD_GRAVITY ? q.raw_g : q.raw_b) = r.data();
     (triad == INCAL_TRIAD_GRAVITY ? q.out_g : q.out_b) = o->data();
     m.Evaluate(q);
@@ -232,7 +261,24 @@ SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector
     if (o["toolface_deg"]) c.outlier_tf_deg = r.Double(o["toolface_deg"], "outliers.toolface_deg", -180, 180);
     if (o["inclination_deg"]) c.outlier_inc_deg = r.Double(o["inclination_deg"], "outliers.inclination_deg", -90, 90);
   }
-  if (root["temperature"]) r.Fail("temperature", "temperature profiles are not available in this version of incal");
+  if (const YAML::Node t = root["temperature"]) {
+    r.CheckKeys(t, "temperature", {"values_c", "order", "reference_c", "drift"});
+    if (!t["values_c"]) r.Fail("temperature.values_c", "missing; expected the stand temperatures in degrees C");
+    c.temperature.values_c = r.DoubleList(t["values_c"], "temperature.values_c");
+    if (c.temperature.values_c.empty()) r.Fail("temperature.values_c", "expected at least one temperature");
+    if (t["order"]) c.temperature.order = static_cast<int>(r.Int(t["order"], "temperature.order", 0, 2));
+    if (t["reference_c"]) c.temperature.reference_c = r.Double(t["reference_c"], "temperature.reference_c", -273.15, 1000);
+    if (const YAML::Node d = t["drift"]) {
+      r.CheckKeys(d, "temperature.drift", {"scale_ppm_per_c", "accel_bias_ms2_per_c", "mag_bias_nT_per_c", "angle_deg_per_c"});
+      auto get = [&](const char* k, double* v) {
+        if (d[k]) *v = r.Double(d[k], std::string("temperature.drift.") + k, 0, 1e9);
+      };
+      get("scale_ppm_per_c", &c.temperature.scale_ppm_per_c);
+      get("accel_bias_ms2_per_c", &c.temperature.accel_bias_ms2_per_c);
+      get("mag_bias_nT_per_c", &c.temperature.mag_bias_nT_per_c);
+      get("angle_deg_per_c", &c.temperature.angle_deg_per_c);
+    }
+  }
   return c;
 }
 
@@ -242,8 +288,17 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
   std::mt19937_64 rng(c.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   Simulation sim;
-  sim.names = model.parameter_names();
   std::vector<StandAngles> recorded = MakeSchedule(c.schedule, rng);
+  std::vector<double> temps;
+  if (!c.temperature.values_c.empty()) {
+    const size_t per = recorded.size();
+    std::vector<StandAngles> all;
+    for (double t : c.temperature.values_c) {
+      all.insert(all.end(), recorded.begin(), recorded.begin() + per);
+      temps.insert(temps.end(), per, t);
+    }
+    recorded = all;
+  }
   const size_t n = recorded.size();
   if (static_cast<size_t>(c.outliers) > n)
     throw ConfigError(c.config_path + ": outliers.count: " + std::to_string(c.outliers) + " exceeds the " +
@@ -255,6 +310,8 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
   d.has_gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
   d.has_magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
   d.angles = recorded;
+  d.has_temp = !temps.empty();
+  d.temp = temps;
   char id[32];
   for (size_t s = 0; s < n; ++s) {
     std::snprintf(id, sizeof id, "S%04zu", s + 1);
@@ -298,12 +355,26 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
     ideal_b[i] = tb[i] * c.raw_per_unit_b;
   }
   model.Prepare(d.has_gravity ? ideal_g.data() : nullptr, d.has_magnetic ? ideal_b.data() : nullptr, n);
+  if (c.temperature.order > 0 && temps.empty())
+    throw ConfigError(c.config_path + ": temperature.order: needs temperature.values_c");
+  std::unique_ptr<TemperatureTerms> temperature;
+  if (c.temperature.order > 0)
+    temperature = std::make_unique<TemperatureTerms>(TemperatureSpec{c.temperature.order, c.temperature.reference_c},
+                                                     d.temp, model.num_parameters());
+  sim.names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
   const std::mt19937_64 draw_state = rng;
   for (int pass = 0;; ++pass) {
     std::mt19937_64 draw_rng = draw_state;
     sim.truth = DrawTruth(model, c, draw_rng, ideal_g, ideal_b, n);
-    if (d.has_gravity) InvertTriad(model, sim.truth, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, &d.raw_g);
-    if (d.has_magnetic) InvertTriad(model, sim.truth, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, &d.raw_b);
+    std::vector<double> per_station(n * model.num_parameters());
+    for (size_t s = 0; s < n; ++s) {
+      if (c.temperature.order > 0)
+        temperature->StationParams(sim.truth.data(), s, per_station.data() + s * model.num_parameters());
+      else
+        std::copy(sim.truth.begin(), sim.truth.end(), per_station.begin() + s * model.num_parameters());
+    }
+    if (d.has_gravity) InvertTriad(model, per_station, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, &d.raw_g);
+    if (d.has_magnetic) InvertTriad(model, per_station, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, &d.raw_b);
     if (model.constant_names().empty()) break;
     const std::vector<double> used = model.constants();
     model.Prepare(d.has_gravity ? d.raw_g.data() : nullptr, d.has_magnetic ? d.raw_b.data() : nullptr, n);
@@ -322,6 +393,7 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
 
 std::string SimulationCsv(const Dataset& d) {
   std::string out = "station,inc,tf,azi";
+  if (d.has_temp) out += ",temp";
   if (d.has_gravity) out += ",gx,gy,gz";
   if (d.has_magnetic) out += ",bx,by,bz";
   out += "\n";
@@ -330,6 +402,10 @@ std::string SimulationCsv(const Dataset& d) {
     out += d.station[s];
     std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g", d.angles[s].inc_deg, d.angles[s].tf_deg, d.angles[s].azi_deg);
     out += buf;
+    if (d.has_temp) {
+      std::snprintf(buf, sizeof buf, ",%.10g", d.temp[s]);
+      out += buf;
+    }
     for (int t = 0; t < 2; ++t) {
       if (!(t == 0 ? d.has_gravity : d.has_magnetic)) continue;
       const std::vector<double>& raw = t == 0 ? d.raw_g : d.raw_b;
@@ -361,6 +437,10 @@ void WriteSimulation(const SimulationConfig& c, const Simulation& sim) {
   e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap << YAML::Key << "gravity" << YAML::Value << c.noise_g
     << YAML::Key << "magnetic" << YAML::Value << c.noise_b << YAML::Key << "stand_deg" << YAML::Value
     << c.noise_stand_deg << YAML::EndMap;
+  if (c.temperature.order > 0)
+    e << YAML::Key << "temperature" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "order"
+      << YAML::Value << c.temperature.order << YAML::Key << "reference_c" << YAML::Value << c.temperature.reference_c
+      << YAML::EndMap;
   e << YAML::Key << "constants" << YAML::Value << YAML::BeginMap;
   for (size_t i = 0; i < sim.constant_names.size(); ++i) e << YAML::Key << sim.constant_names[i] << YAML::Value << sim.constants[i];
   e << YAML::EndMap;

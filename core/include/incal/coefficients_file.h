@@ -11,6 +11,7 @@
 #include "incal/axes.h"
 #include "incal/fit_config.h"
 #include "incal/geometry.h"
+#include "incal/temperature_terms.h"
 
 namespace incal {
 
@@ -19,6 +20,7 @@ struct CoefficientsFile {
   std::string model_plugin;
   OptionList model_options;
   std::vector<std::pair<std::string, double>> constants;  // model's data-derived constants
+  TemperatureSpec temperature;                            // order 0: none
   ReferenceField reference;
   AxisMap axes;                                 // input axis mapping used by the fit
   std::map<std::string, std::string> columns;   // input column renames used by the fit

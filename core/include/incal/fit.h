@@ -22,6 +22,7 @@
 #include "incal/objective.h"
 #include "incal/plugin_registry.h"
 #include "incal/statistics.h"
+#include "incal/temperature_terms.h"
 
 namespace incal {
 
@@ -102,8 +103,9 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins);
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data);
 
 // Evaluates a model on every station of a dataset.
+// With temperature terms, params is the expanded vector [p0; p1; p2].
 StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
-                                double min_inc_deg);
+                                double min_inc_deg, const TemperatureTerms* temperature = nullptr);
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
 
 // Which stations are held out (formats.md, evaluation.holdout).

@@ -8,6 +8,7 @@
 
 #include "incal/dataset.h"
 #include "incal/geometry.h"
+#include "incal/temperature_terms.h"
 
 namespace YAML {
 class Node;
@@ -57,6 +58,7 @@ struct FitConfig {
   DatasetSpec dataset;
   ReferenceField reference;
   PluginChoice model;
+  TemperatureSpec temperature;     // model.temperature
   std::vector<std::string> fixed;  // coefficient names or groups
   PluginChoice solver;
   std::vector<BoundSpec> bounds;

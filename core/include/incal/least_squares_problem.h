@@ -18,6 +18,7 @@
 #include "incal/model.h"
 #include "incal/objective.h"
 #include "incal/plugin_abi.h"
+#include "incal/temperature_terms.h"
 
 namespace incal {
 
@@ -53,8 +54,10 @@ struct SolveContext {
 
 class LeastSquaresProblem {
  public:
+  // temperature: optional; the map is then over the expanded vector.
   LeastSquaresProblem(const Dataset& data, const Model& model, const Objective& objective,
-                      std::vector<size_t> stations, ParameterMap map);
+                      std::vector<size_t> stations, ParameterMap map,
+                      const TemperatureTerms* temperature = nullptr);
 
   size_t num_parameters() const { return map_.num_free; }
   size_t num_residuals() const { return num_residuals_; }
@@ -86,6 +89,7 @@ class LeastSquaresProblem {
   const Dataset& data_;
   const Model& model_;
   const Objective& objective_;
+  const TemperatureTerms* temperature_;
   std::vector<size_t> stations_;
   ParameterMap map_;
   size_t num_residuals_ = 0;

@@ -42,6 +42,20 @@ struct TruthDraw {
   double nonlinear_ppm = 100;
 };
 
+// Hot/cold tumbles: the whole schedule is repeated at each temperature, and
+// with order > 0 the truth drifts with temperature (temperature terms with
+// these 1-sigma magnitudes per degree C; order 2 terms are 1/50 of them per
+// degree C squared).
+struct TemperatureProfile {
+  std::vector<double> values_c;  // empty: no temperature column
+  int order = 0;
+  double reference_c = 25.0;
+  double scale_ppm_per_c = 20;
+  double accel_bias_ms2_per_c = 5e-5;
+  double mag_bias_nT_per_c = 0.5;
+  double angle_deg_per_c = 0.001;
+};
+
 struct SimulationConfig {
   std::string config_path;
   std::string output_dir;
@@ -55,6 +69,7 @@ struct SimulationConfig {
   std::map<std::string, double> values;  // explicit truth, overrides drawn values
   ScheduleSpec schedule;
   double noise_g = 1e-4, noise_b = 20.0, noise_stand_deg = 0.0;
+  TemperatureProfile temperature;
   long outliers = 0;
   double outlier_tf_deg = 10.0, outlier_inc_deg = 0.0;
 };
@@ -63,8 +78,8 @@ SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector
 
 struct Simulation {
   Dataset data;
-  std::vector<std::string> names;
-  std::vector<double> truth;  // the true coefficients, model order
+  std::vector<std::string> names;  // with temperature terms: X, X@T1, ...
+  std::vector<double> truth;       // the true coefficients, in that order
   std::vector<std::string> constant_names;
   std::vector<double> constants;
   std::vector<std::string> outlier_stations;
