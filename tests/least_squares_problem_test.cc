@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "incal/objective.h"
 #include "test_support.h"
 
@@ -70,6 +73,53 @@ TEST(LeastSquaresProblem, DenseJacobianMatchesFiniteDifferencesOfResiduals) {
   p.Jacobian(x.data(), nullptr, jac.data());
   for (size_t k = 0; k < P; ++k) {
     const double h = 1e-6 * (std::fabs(x[k]) > 1e-3 ? std::fabs(x[k]) : 1e-3);
+    std::vector<double> xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    p.Residuals(xp.data(), rp.data());
+    p.Residuals(xm.data(), rm.data());
+    double d2 = 0, n2 = 0;
+    for (size_t i = 0; i < m; ++i) {
+      const double fd = (rp[i] - rm[i]) / (2 * h);
+      d2 += (fd - jac[i * P + k]) * (fd - jac[i * P + k]);
+      n2 += jac[i * P + k] * jac[i * P + k];
+    }
+    EXPECT_LE(std::sqrt(d2), 1e-6 * std::sqrt(n2) + 1e-16 / h * std::sqrt(double(m))) << "column " << k;
+  }
+}
+
+}  // namespace
+}  // namespace incal
+
+namespace incal {
+namespace {
+
+// The temperature-expanded Jacobian [J, J dT, J dT^2] against central
+// differences, with stations at several temperatures.
+TEST(LeastSquaresProblem, TemperatureTermsJacobianMatchesFiniteDifferences) {
+  SimulationConfig sc = test::StandConfig("linear21", {}, 21);
+  sc.schedule.kind = "random";
+  sc.schedule.count = 20;
+  sc.temperature.values_c = {-10, 30, 90};
+  sc.temperature.order = 2;
+  const Simulation sim = Simulate(sc, test::BuildPlugins());
+  ASSERT_EQ(sim.truth.size(), 63u);
+  Model model(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "linear21"), OptionList{}, "t");
+  auto objective = MakeReferenceObjective(sim.data, sc.reference, {}, true, true);
+  TemperatureTerms terms({2, 25.0}, sim.data.temp, model.num_parameters());
+  std::vector<size_t> stations(sim.data.size());
+  for (size_t i = 0; i < stations.size(); ++i) stations[i] = i;
+  LeastSquaresProblem p(sim.data, model, *objective, stations, ParameterMap::AllFree(sim.truth), &terms);
+  const size_t m = p.num_residuals(), P = p.num_parameters();
+  std::vector<double> x = sim.truth, jac(m * P), rp(m), rm(m);
+  p.Jacobian(x.data(), nullptr, jac.data());
+  // Residuals at the truth are noise only: the model reproduces the data.
+  p.Residuals(x.data(), rp.data());
+  double rss = 0;
+  for (double v : rp) rss += v * v;
+  EXPECT_LT(std::sqrt(rss / m), 3e-4);
+  for (size_t k = 0; k < P; ++k) {
+    const double h = 1e-6 * std::max(std::fabs(x[k]), 1e-6);
     std::vector<double> xp = x, xm = x;
     xp[k] += h;
     xm[k] -= h;

@@ -21,18 +21,26 @@ struct ModelCase {
   std::string plugin;
   OptionList options;
   std::string label;
+  int temperature_order = 0;  // > 0: simulated at 5, 45, 85 C and fitted with temperature terms
+};
+
+struct Variant {
+  OptionList options;
+  int temperature_order = 0;
 };
 
 void PrintTo(const ModelCase& c, std::ostream* os) { *os << c.label; }
 
 // Option variants beyond the defaults, per plugin name.
-const std::multimap<std::string, OptionList> kVariants = {
-    {"linear21", {{"rotation", "exact"}}},
-    {"linear21", {{"jacobian", "jet"}}},
-    {"full-matrix", {{"jacobian", "jet"}}},
-    {"polynomial", {{"order", "1"}}},
-    {"polynomial", {{"order", "5"}, {"matrix", "full"}}},  // 48 coefficients
-    {"polynomial", {{"order", "4"}, {"rotation", "exact"}}},  // 39 coefficients
+const std::multimap<std::string, Variant> kVariants = {
+    {"linear21", Variant{{{"rotation", "exact"}}}},
+    {"linear21", Variant{{{"jacobian", "jet"}}}},
+    {"full-matrix", Variant{{{"jacobian", "jet"}}}},
+    {"polynomial", Variant{{{"order", "1"}}}},
+    {"polynomial", Variant{{{"order", "5"}, {"matrix", "full"}}}},      // 48 coefficients
+    {"polynomial", Variant{{{"order", "4"}, {"rotation", "exact"}}}},   // 39 coefficients
+    {"linear21", Variant{{}, 1}},                                       // 42 with temperature
+    {"polynomial", Variant{{{"order", "3"}}, 1}},                       // 66 with temperature
 };
 
 std::vector<ModelCase> AllModelCases() {
@@ -43,8 +51,9 @@ std::vector<ModelCase> AllModelCases() {
     auto range = kVariants.equal_range(name);
     for (auto it = range.first; it != range.second; ++it) {
       std::string label = name;
-      for (const auto& o : it->second) label += "_" + o.first + "_" + o.second;
-      cases.push_back({name, it->second, label});
+      for (const auto& o : it->second.options) label += "_" + o.first + "_" + o.second;
+      if (it->second.temperature_order) label += "_temperature_" + std::to_string(it->second.temperature_order);
+      cases.push_back({name, it->second.options, label, it->second.temperature_order});
     }
   }
   for (auto& c : cases)
@@ -59,7 +68,12 @@ class ModelConformance : public testing::TestWithParam<ModelCase> {
     return Model(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, GetParam().plugin), GetParam().options, "test");
   }
   SimulationConfig Stand(unsigned long seed) const {
-    return test::StandConfig(GetParam().plugin, GetParam().options, seed);
+    SimulationConfig c = test::StandConfig(GetParam().plugin, GetParam().options, seed);
+    if (GetParam().temperature_order > 0) {
+      c.temperature.values_c = {5, 45, 85};
+      c.temperature.order = GetParam().temperature_order;
+    }
+    return c;
   }
 };
 
@@ -151,7 +165,9 @@ TEST_P(ModelConformance, JacobianMatchesCentralDifferences) {
 FitResult FitSimulated(const SimulationConfig& sc, Simulation* sim_out) {
   *sim_out = Simulate(sc, test::BuildPlugins());
   auto data = std::make_shared<Dataset>(sim_out->data);
-  return Fit(test::FitConfigFor(sc), test::BuildPlugins(), data);
+  FitConfig fc = test::FitConfigFor(sc);
+  fc.temperature = {sc.temperature.order, sc.temperature.reference_c};
+  return Fit(fc, test::BuildPlugins(), data);
 }
 
 TEST_P(ModelConformance, RecoversSimulatedTruthWithinFourSigma) {
