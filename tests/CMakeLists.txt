@@ -27,7 +27,8 @@ add_executable(incal_tests
   plugin_loader_test.cc
   polynomial_test.cc
   robust_objective_test.cc
-  solver_conformance_test.cc)
+  solver_conformance_test.cc
+  strategy_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
 target_compile_definitions(incal_tests PRIVATE
   INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"

@@ -34,6 +34,7 @@ Identifiability AnalyseIdentifiability(const Eigen::MatrixXd& jtj, const std::ve
       continue;
     }
     const Eigen::VectorXd v = es.eigenvectors().col(k);
+    id.weak_vectors.emplace_back(v.data(), v.data() + v.size());
     std::vector<Eigen::Index> order(P);
     for (Eigen::Index i = 0; i < P; ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return std::fabs(v[a]) > std::fabs(v[b]); });

@@ -40,13 +40,17 @@ double UniformScale(const std::vector<double>& raw, const std::vector<size_t>& s
 struct CoefficientTable {
   std::vector<std::string> names;
   std::vector<int> groups;
+  std::vector<int> kinds;
 };
 
 CoefficientTable MakeTable(const Model& model, int temperature_order) {
   CoefficientTable t;
   t.names = TemperatureTerms::Names(model.parameter_names(), temperature_order);
   for (int k = 0; k <= temperature_order; ++k)
-    for (size_t i = 0; i < model.num_parameters(); ++i) t.groups.push_back(model.group(i));
+    for (size_t i = 0; i < model.num_parameters(); ++i) {
+      t.groups.push_back(model.group(i));
+      t.kinds.push_back(model.kind(i));
+    }
   return t;
 }
 
@@ -167,6 +171,70 @@ std::vector<FlaggedResidual> LargestResiduals(const StationResults& res, const D
             [](const FlaggedResidual& a, const FlaggedResidual& b) { return a.normalised > b.normalised; });
   if (all.size() > count) all.resize(count);
   return all;
+}
+
+// The traditional method's steps (models.md, "Fitting strategies"): each
+// sensor's line (scale, bias and higher-order terms of one axis), then the
+// accelerometer's non-orthogonality, the magnetometer's, and the
+// misalignment. Temperature terms go with their coefficient.
+std::vector<std::vector<size_t>> StepwiseSteps(const Model& model, const CoefficientTable& t, const std::string& cfg) {
+  auto axis_of = [&](size_t i) {
+    const std::string base = t.names[i].substr(0, t.names[i].find('@'));
+    return base.empty() ? ' ' : base.back();
+  };
+  std::vector<std::vector<size_t>> steps;
+  for (int group : {INCAL_GROUP_GRAVITY, INCAL_GROUP_MAGNETIC})
+    for (char axis : {'x', 'y', 'z'}) {
+      std::vector<size_t> step;
+      bool has_scale = false;
+      for (size_t i = 0; i < t.names.size(); ++i) {
+        const int k = t.kinds[i];
+        if (t.groups[i] != group || axis_of(i) != axis) continue;
+        if (k != INCAL_KIND_SCALE && k != INCAL_KIND_BIAS && k != INCAL_KIND_NONLINEAR) continue;
+        step.push_back(i);
+        has_scale |= k == INCAL_KIND_SCALE;
+      }
+      const bool uses = model.UsesTriad(group == INCAL_GROUP_GRAVITY ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
+      if (uses && !has_scale)
+        throw ConfigError(cfg + ": strategy: stepwise needs a per-axis scale coefficient for every sensor; model '" +
+                          model.name() + "' has none for the " + GroupName(group) + " " + axis +
+                          " axis (a full matrix cannot be fitted sensor by sensor; use strategy: joint)");
+      if (!step.empty()) steps.push_back(step);
+    }
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<size_t> step;
+    for (size_t i = 0; i < t.names.size(); ++i) {
+      const bool angle = t.kinds[i] == INCAL_KIND_ANGLE;
+      if ((pass == 0 && angle && t.groups[i] == INCAL_GROUP_GRAVITY) ||
+          (pass == 1 && angle && t.groups[i] == INCAL_GROUP_MAGNETIC) ||
+          (pass == 2 && t.groups[i] == INCAL_GROUP_ALIGNMENT))
+        step.push_back(i);
+    }
+    if (!step.empty()) steps.push_back(step);
+  }
+  std::vector<bool> covered(t.names.size(), false);
+  for (const auto& st : steps)
+    for (size_t i : st) covered[i] = true;
+  for (size_t i = 0; i < covered.size(); ++i)
+    if (!covered[i])
+      throw ConfigError(cfg + ": strategy: stepwise has no step for coefficient '" + t.names[i] + "' of model '" +
+                        model.name() + "'; use strategy: joint");
+  return steps;
+}
+
+// The coefficient to hold at nominal for the first weak direction: among
+// those with at least half the largest component, the last in coefficient
+// order, so higher-order terms (temperature, nonlinear) go before base ones.
+size_t CoefficientToFix(const Identifiability& id, const ParameterMap& map) {
+  const std::vector<double>& v = id.weak_vectors.front();
+  double vmax = 0;
+  for (double e : v) vmax = std::max(vmax, std::fabs(e));
+  size_t chosen_free = 0;
+  for (size_t i = 0; i < v.size(); ++i)
+    if (std::fabs(v[i]) >= 0.5 * vmax) chosen_free = i;
+  for (size_t k = 0; k < map.free_index.size(); ++k)
+    if (map.free_index[k] == static_cast<int>(chosen_free)) return k;
+  return 0;
 }
 
 }  // namespace
@@ -318,88 +386,133 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   ParameterMap map = BuildParameterMap(model, table, r.initial, config);
   auto objective = MakeReferenceObjective(d, config.reference, config.objective, ug, ub);
   r.residual_groups = objective->groups();
-  LeastSquaresProblem problem(d, model, *objective, fit_idx, map, temperature.get());
-  if (problem.num_residuals() < problem.num_parameters())
-    throw DataError(d.path + ": " + std::to_string(fit_idx.size()) + " fit stations give " +
-                    std::to_string(problem.num_residuals()) + " residuals, fewer than the " +
-                    std::to_string(problem.num_parameters()) + " free coefficients of model '" + model.name() + "'");
-  for (size_t i = 0; i < map.free_index.size(); ++i)
-    if (map.free_index[i] >= 0) r.free_names.push_back(table.names[i]);
+  // With allow_weak, coefficients in weak directions are fixed at nominal
+  // one at a time (from the highest-order end) and the fit is repeated.
+  for (;;) {
+    r.free_names.clear();
+    r.cost_history.clear();
+    r.robust_noise.clear();
+    LeastSquaresProblem problem(d, model, *objective, fit_idx, map, temperature.get());
+    if (problem.num_residuals() < problem.num_parameters())
+      throw DataError(d.path + ": " + std::to_string(fit_idx.size()) + " fit stations give " +
+                      std::to_string(problem.num_residuals()) + " residuals, fewer than the " +
+                      std::to_string(problem.num_parameters()) + " free coefficients of model '" + model.name() + "'");
+    for (size_t i = 0; i < map.free_index.size(); ++i)
+      if (map.free_index[i] >= 0) r.free_names.push_back(table.names[i]);
 
-  // Solve, from the initial guess moved inside any bounds.
-  std::vector<double> lower, upper;
-  BuildBounds(model, table, map, config, solver, &lower, &upper);
-  std::vector<double> x = map.ToFree(r.initial);
-  r.start = "uniform scale";
-  if (model.linear_in_parameters() && LinearLeastSquaresStart(problem, &x)) r.start = "linear least squares";
-  for (size_t i = 0; i < x.size(); ++i) x[i] = std::min(std::max(x[i], lower[i]), upper[i]);
-  auto solve = [&](const LeastSquaresProblem& lsq, std::vector<double>* xs) {
-    SolveContext ctx;
-    ctx.on_iteration = [&](int iteration, double cost) {
-      r.cost_history.push_back({static_cast<int>(r.cost_history.size()) + 1, iteration, cost});
-      return 0;
+    // Solve, from the initial guess moved inside any bounds.
+    std::vector<double> lower, upper;
+    BuildBounds(model, table, map, config, solver, &lower, &upper);
+    std::vector<double> x = map.ToFree(r.initial);
+    r.start = "uniform scale";
+    if (model.linear_in_parameters() && LinearLeastSquaresStart(problem, &x)) r.start = "linear least squares";
+    for (size_t i = 0; i < x.size(); ++i) x[i] = std::min(std::max(x[i], lower[i]), upper[i]);
+    auto solve = [&](const LeastSquaresProblem& lsq, std::vector<double>* xs) {
+      SolveContext ctx;
+      ctx.on_iteration = [&](int iteration, double cost) {
+        r.cost_history.push_back({static_cast<int>(r.cost_history.size()) + 1, iteration, cost});
+        return 0;
+      };
+      incal_problem cp = lsq.CProblem(&ctx);
+      if (!config.bounds.empty()) {
+        cp.lower = lower.data();
+        cp.upper = upper.data();
+      }
+      incal_solve_summary sum = solver.Solve(cp, xs->data());
+      std::string msg = sum.message;
+      if (!ctx.last_error.empty()) msg += " (last evaluation error: " + ctx.last_error + ")";
+      std::snprintf(sum.message, sizeof sum.message, "%s", msg.c_str());
+      return sum;
     };
-    incal_problem cp = lsq.CProblem(&ctx);
-    if (!config.bounds.empty()) {
-      cp.lower = lower.data();
-      cp.upper = upper.data();
+    const auto tf0 = std::chrono::steady_clock::now();
+    incal_solve_summary summary{};
+    if (config.strategy == "stepwise") {
+      // Each step minimises the same residuals over its own coefficients,
+      // the others held at their current values.
+      const std::vector<std::vector<size_t>> steps = StepwiseSteps(model, table, config.config_path);
+      std::vector<double> full = map.ToFull(x.data());
+      r.iterations = 0;
+      for (size_t st = 0; st < steps.size(); ++st) {
+        ParameterMap sub = ParameterMap::AllFree(full);
+        for (size_t i = 0; i < full.size(); ++i)
+          if (map.free_index[i] < 0 || std::find(steps[st].begin(), steps[st].end(), i) == steps[st].end()) sub.Fix(i);
+        if (sub.num_free == 0) continue;
+        LeastSquaresProblem step_problem(d, model, *objective, fit_idx, sub, temperature.get());
+        std::vector<double> xs = sub.ToFree(full);
+        const incal_solve_summary ss = solve(step_problem, &xs);
+        if (st == 0) r.cost_initial = ss.initial_cost;
+        r.iterations += ss.iterations;
+        full = sub.ToFull(xs.data());
+        summary = ss;
+        if (ss.status != INCAL_SOLVE_CONVERGED) break;
+      }
+      x = map.ToFree(full);
+      const auto ne_final = problem.NormalEquationsByGroup(x.data());
+      summary.final_cost = 0;
+      for (const auto& g : ne_final) summary.final_cost += 0.5 * g.rss;
+      std::snprintf(summary.message, sizeof summary.message, "stepwise, %zu steps; last step: %.400s", steps.size(),
+                    std::string(summary.message).c_str());
+    } else {
+      summary = solve(problem, &x);
+      r.iterations = summary.iterations;
+      r.cost_initial = summary.initial_cost;
     }
-    incal_solve_summary sum = solver.Solve(cp, xs->data());
-    std::string msg = sum.message;
-    if (!ctx.last_error.empty()) msg += " (last evaluation error: " + ctx.last_error + ")";
-    std::snprintf(sum.message, sizeof sum.message, "%s", msg.c_str());
-    return sum;
-  };
-  const auto tf0 = std::chrono::steady_clock::now();
-  incal_solve_summary summary = solve(problem, &x);
-  r.iterations = summary.iterations;
-  r.cost_initial = summary.initial_cost;
 
-  // Robust loss: scales from the plain fit's residuals (MAD per group), then
-  // the robust fit from the plain solution.
-  std::unique_ptr<Objective> robust;
-  std::unique_ptr<LeastSquaresProblem> robust_problem;
-  if (config.objective.loss.kind != "none" && summary.status != INCAL_SOLVE_FAILED) {
-    std::vector<double> res(problem.num_residuals());
-    problem.Residuals(x.data(), res.data());
-    std::vector<double> scales;
-    for (size_t k = 0; k < r.residual_groups.size(); ++k) {
-      std::vector<double> a;
-      for (size_t i = problem.GroupOffset(k); i < problem.GroupOffset(k + 1); ++i) a.push_back(std::fabs(res[i]));
-      const double mad = 1.4826 * Median(a);
-      r.robust_noise.push_back(mad * r.residual_groups[k].sigma);
-      scales.push_back(config.objective.loss.scale * (mad > 0 ? mad : 1e-300));
+    // Robust loss: scales from the plain fit's residuals (MAD per group), then
+    // the robust fit from the plain solution.
+    std::unique_ptr<Objective> robust;
+    std::unique_ptr<LeastSquaresProblem> robust_problem;
+    if (config.objective.loss.kind != "none" && summary.status != INCAL_SOLVE_FAILED) {
+      std::vector<double> res(problem.num_residuals());
+      problem.Residuals(x.data(), res.data());
+      std::vector<double> scales;
+      for (size_t k = 0; k < r.residual_groups.size(); ++k) {
+        std::vector<double> a;
+        for (size_t i = problem.GroupOffset(k); i < problem.GroupOffset(k + 1); ++i) a.push_back(std::fabs(res[i]));
+        const double mad = 1.4826 * Median(a);
+        r.robust_noise.push_back(mad * r.residual_groups[k].sigma);
+        scales.push_back(config.objective.loss.scale * (mad > 0 ? mad : 1e-300));
+      }
+      robust = MakeRobustObjective(*objective, config.objective.loss, scales);
+      robust_problem = std::make_unique<LeastSquaresProblem>(d, model, *robust, fit_idx, map, temperature.get());
+      r.plain_iterations = summary.iterations;
+      r.plain_cost = summary.final_cost;
+      summary = solve(*robust_problem, &x);
+      r.iterations += summary.iterations;
     }
-    robust = MakeRobustObjective(*objective, config.objective.loss, scales);
-    robust_problem = std::make_unique<LeastSquaresProblem>(d, model, *robust, fit_idx, map, temperature.get());
-    r.plain_iterations = summary.iterations;
-    r.plain_cost = summary.final_cost;
-    summary = solve(*robust_problem, &x);
-    r.iterations += summary.iterations;
+    const LeastSquaresProblem& final_problem = robust_problem ? *robust_problem : problem;
+    r.time_fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tf0).count();
+    r.cost_final = summary.final_cost;
+    r.status = summary.status == INCAL_SOLVE_CONVERGED       ? "converged"
+               : summary.status == INCAL_SOLVE_NOT_CONVERGED ? "not_converged"
+                                                             : "failed";
+    r.status_message = summary.message;
+    r.final_params = map.ToFull(x.data());
+
+    // Uncertainty and identifiability at the solution.
+    const std::vector<GroupNormalEquations> ne = final_problem.NormalEquationsByGroup(x.data());
+    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(x.size(), x.size());
+    for (const auto& g : ne) jtj += g.jtj;
+    r.identifiability = AnalyseIdentifiability(jtj, r.free_names);
+    if (r.identifiability.rank < x.size()) {
+      std::string weak;
+      for (size_t i : r.identifiability.weak) weak += (weak.empty() ? "" : ", ") + r.free_names[i];
+      r.status = "failed";
+      r.status_message = "rank-deficient: " + std::to_string(x.size() - r.identifiability.rank) +
+                         " direction(s) not determined by the data, involving " + weak + "; solver said: " +
+                         r.status_message;
+    } else {
+      r.uncertainty = EstimateUncertainty(ne);
+    }
+    if (!config.allow_weak || r.identifiability.rank >= x.size()) break;
+    const size_t fix = CoefficientToFix(r.identifiability, map);
+    r.fixed_weak.push_back(table.names[fix]);
+    map.Fix(fix);
   }
-  const LeastSquaresProblem& final_problem = robust_problem ? *robust_problem : problem;
-  r.time_fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tf0).count();
-  r.cost_final = summary.final_cost;
-  r.status = summary.status == INCAL_SOLVE_CONVERGED       ? "converged"
-             : summary.status == INCAL_SOLVE_NOT_CONVERGED ? "not_converged"
-                                                           : "failed";
-  r.status_message = summary.message;
-  r.final_params = map.ToFull(x.data());
-
-  // Uncertainty and identifiability at the solution.
-  const std::vector<GroupNormalEquations> ne = final_problem.NormalEquationsByGroup(x.data());
-  Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(x.size(), x.size());
-  for (const auto& g : ne) jtj += g.jtj;
-  r.identifiability = AnalyseIdentifiability(jtj, r.free_names);
-  if (r.identifiability.rank < x.size()) {
-    std::string weak;
-    for (size_t i : r.identifiability.weak) weak += (weak.empty() ? "" : ", ") + r.free_names[i];
-    r.status = "failed";
-    r.status_message = "rank-deficient: " + std::to_string(x.size() - r.identifiability.rank) +
-                       " direction(s) not determined by the data, involving " + weak + "; solver said: " +
-                       r.status_message;
-  } else {
-    r.uncertainty = EstimateUncertainty(ne);
+  if (!r.fixed_weak.empty() && r.status != "failed") {
+    std::string list;
+    for (const auto& n : r.fixed_weak) list += (list.empty() ? "" : ", ") + n;
+    r.status_message += "; fixed at nominal because the data do not determine them (allow_weak): " + list;
   }
   for (size_t i = 0; i < r.final_params.size(); ++i) {
     CoefficientReport c;

@@ -62,7 +62,8 @@ void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::str
 
 void ReadModelSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   if (!n.IsDefined()) r.Fail("model", "missing; expected model.plugin");
-  r.CheckKeys(n, "model", {"plugin", "options", "temperature", "fixed"});
+  r.CheckKeys(n, "model", {"plugin", "options", "temperature", "fixed", "allow_weak"});
+  if (n["allow_weak"]) c->allow_weak = r.Choice(n["allow_weak"], "model.allow_weak", {"true", "false"}) == "true";
   if (!n["plugin"]) r.Fail("model.plugin", "missing; expected the name of a model plugin (see `incal plugins`)");
   c->model.plugin = r.String(n["plugin"], "model.plugin");
   c->model.options = r.OptionMap(n["options"], "model.options");
@@ -155,8 +156,11 @@ FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>&
   ReadModelSection(r, root["model"], &c);
   ReadSolverSection(r, root["solver"], &c);
   if (root["strategy"]) c.strategy = r.Choice(root["strategy"], "strategy", {"joint", "stepwise"});
-  if (c.strategy == "stepwise") r.Fail("strategy", "stepwise is not available in this version of incal");
   ReadObjectiveSection(r, root["objective"], &c);
+  if (c.strategy == "stepwise" && c.objective.loss.kind != "none")
+    r.Fail("objective.loss", "robust losses are available with strategy: joint only");
+  if (c.strategy == "stepwise" && !c.bounds.empty())
+    r.Fail("solver.bounds", "bounds are available with strategy: joint only");
   ReadEvaluationSection(r, root["evaluation"], &c);
   c.output_dir = ResolveRelativeTo(path, "out/" + c.model.plugin);
   if (root["output"]) {

@@ -150,6 +150,9 @@ std::string ReportJson(const FitResult& r) {
   WriteQc(j, r.qc_after, mag);
   j.Key("qc_before");
   WriteQc(j, r.qc_before, mag);
+  j.Key("fixed_weak").BeginArray();
+  for (const auto& n : r.fixed_weak) j.Value(n);
+  j.EndArray();
   j.Key("identifiability").BeginObject();
   j.Key("rank").Value(r.identifiability.rank).Key("condition").Value(r.identifiability.condition);
   j.Key("weak").BeginArray();
@@ -224,6 +227,11 @@ std::string SummaryText(const FitResult& r) {
                 r.free_names.size(), r.identifiability.condition);
   s += buf;
   for (const auto& d : r.identifiability.directions) s += "  weak direction: " + d + "\n";
+  if (!r.fixed_weak.empty()) {
+    s += "fixed at nominal (allow_weak), not determined by the data:";
+    for (const auto& n : r.fixed_weak) s += " " + n;
+    s += "\n";
+  }
   return s;
 }
 

@@ -41,6 +41,7 @@ struct Identifiability {
   double condition = 0;  // of the column-scaled Jacobian
   std::vector<size_t> weak;  // free-coefficient indices in weak directions
   std::vector<std::string> directions;  // human description of each weak direction
+  std::vector<std::vector<double>> weak_vectors;  // each weak direction, over free coefficients
 };
 
 // weak_ratio: singular-value ratio below which a direction counts as weak.

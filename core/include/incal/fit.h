@@ -82,6 +82,7 @@ struct FitResult {
   std::vector<double> robust_noise;
   std::vector<FlaggedResidual> largest_residuals;  // largest first
   std::vector<CostHistoryEntry> cost_history;      // after each accepted step
+  std::vector<std::string> fixed_weak;             // held at nominal by allow_weak
   double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
   std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
   Uncertainty uncertainty;

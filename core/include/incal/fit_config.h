@@ -60,6 +60,7 @@ struct FitConfig {
   PluginChoice model;
   TemperatureSpec temperature;     // model.temperature
   std::vector<std::string> fixed;  // coefficient names or groups
+  bool allow_weak = false;         // model.allow_weak / --allow-weak
   PluginChoice solver;
   std::vector<BoundSpec> bounds;
   std::string strategy = "joint";
