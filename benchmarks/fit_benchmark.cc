@@ -24,6 +24,7 @@
 #include "incal/model.h"
 #include "incal/objective.h"
 #include "incal/simulate.h"
+#include "incal/temperature_terms.h"
 
 namespace {
 
@@ -193,6 +194,97 @@ void BM_NormalEquations_Linear21(benchmark::State& state) {
       static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_NormalEquations_Linear21)->Arg(100)->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace incal
+
+
+namespace incal {
+namespace {
+
+// Cost against coefficient count: models, options and temperature terms.
+struct ModelBench {
+  const char* model;
+  OptionList options;
+  int temperature_order;
+};
+
+const ModelBench kModelBenches[] = {
+    {"linear21", {}, 0},                                       // 21
+    {"full-matrix", {}, 0},                                    // 24
+    {"polynomial", {{"order", "3"}}, 0},                       // 33
+    {"linear21", {}, 1},                                       // 42
+    {"polynomial", {{"order", "5"}, {"matrix", "full"}}, 0},   // 48
+    {"polynomial", {{"order", "3"}}, 1},                       // 66
+};
+
+const std::pair<Simulation, FitConfig>& ModelData(size_t which) {
+  static std::map<size_t, std::pair<Simulation, FitConfig>> cache;
+  auto it = cache.find(which);
+  if (it != cache.end()) return it->second;
+  const ModelBench& m = kModelBenches[which];
+  SimulationConfig sc;
+  sc.config_path = "(bench)";
+  sc.model = {m.model, m.options};
+  sc.schedule.kind = "random";
+  sc.schedule.count = m.temperature_order ? 334 : 1000;  // about 1 000 stations either way
+  if (m.temperature_order) {
+    sc.temperature.values_c = {5, 45, 85};
+    sc.temperature.order = m.temperature_order;
+  }
+  sc.seed = 7;
+  FitConfig fc;
+  fc.config_path = "(bench)";
+  fc.model = sc.model;
+  fc.solver.plugin = "gauss-newton";
+  fc.reference = sc.reference;
+  fc.temperature = {m.temperature_order, 25.0};
+  return cache.emplace(which, std::make_pair(Simulate(sc, Plugins()), fc)).first->second;
+}
+
+void BM_Fit_ByCoefficientCount(benchmark::State& state) {
+  const auto& [sim, fc] = ModelData(static_cast<size_t>(state.range(0)));
+  auto data = std::make_shared<Dataset>(sim.data);
+  size_t P = 0;
+  int iterations = 0;
+  for (auto _ : state) {
+    FitResult r = Fit(fc, Plugins(), data);
+    if (r.status != "converged") state.SkipWithError(r.status_message.c_str());
+    P = r.coefficients.size();
+    iterations = r.iterations;
+  }
+  state.counters["coefficients"] = static_cast<double>(P);
+  state.counters["iterations"] = iterations;
+  state.counters["stations"] = static_cast<double>(data->size());
+  const ModelBench& m = kModelBenches[state.range(0)];
+  std::string label = m.model;
+  for (const auto& o : m.options) label += " " + o.first + "=" + o.second;
+  if (m.temperature_order) label += " +T" + std::to_string(m.temperature_order);
+  state.SetLabel(label);
+}
+BENCHMARK(BM_Fit_ByCoefficientCount)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+
+// One normal-equation pass (model + Jacobian + accumulation) per station.
+void BM_NormalEquations_ByCoefficientCount(benchmark::State& state) {
+  const auto& [sim, fc] = ModelData(static_cast<size_t>(state.range(0)));
+  Model model(Plugins().Find(INCAL_PLUGIN_MODEL, fc.model.plugin), fc.model.options, "bench");
+  model.SetConstants(sim.constants);
+  auto objective = MakeReferenceObjective(sim.data, fc.reference, {}, true, true);
+  std::unique_ptr<TemperatureTerms> terms;
+  if (fc.temperature.order > 0)
+    terms = std::make_unique<TemperatureTerms>(fc.temperature, sim.data.temp, model.num_parameters());
+  std::vector<size_t> all(sim.data.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  LeastSquaresProblem problem(sim.data, model, *objective, all, ParameterMap::AllFree(sim.truth), terms.get());
+  for (auto _ : state) {
+    auto ne = problem.NormalEquationsByGroup(sim.truth.data());
+    benchmark::DoNotOptimize(ne.data());
+  }
+  state.counters["coefficients"] = static_cast<double>(sim.truth.size());
+  state.counters["ns_per_station"] = benchmark::Counter(
+      static_cast<double>(all.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_NormalEquations_ByCoefficientCount)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace incal

@@ -10,14 +10,16 @@ reference:
   field_nT: 50000.0
   dip_deg: 60.0
 model:
-  plugin: linear21            # `incal plugins` lists what is available
+  plugin: linear21            # or full-matrix, polynomial (`incal plugins` lists them)
   options: {rotation: small-angle}
   # fixed: [Qr6]              # coefficients or groups (gravity, magnetic, alignment) held at nominal
+  # temperature: {order: 1, reference_c: 25.0}   # p(T) = p0 + p1 (T - T0); needs a temp column
+  # allow_weak: false         # true: hold coefficients the data cannot determine at nominal
 solver:
   plugin: gauss-newton        # or ceres-lm, ipopt (same optimum; `incal plugins` lists options)
   options: {max_iterations: 100}
   # bounds: {Qr4: [-0.0175, 0.0175], alignment: [-0.02, 0.02]}   # ceres-lm and ipopt only
-strategy: joint
+strategy: joint               # or stepwise (the traditional method, for comparison)
 objective:
   kind: reference
   # sigma: {gravity: 1.0, magnetic: 50000.0}   # residual scales; default: the reference totals

@@ -33,6 +33,10 @@ noise:                        # 1 sigma, white
   gravity: 1.0e-4             # per axis, in the gravity unit
   magnetic: 20.0              # per axis, nT
   stand_deg: 0.01             # stand setting error on each angle
+# temperature:                # hot/cold tumbles: the schedule at each temperature, temp column
+#   values_c: [5, 45, 85]
+#   order: 1                  # truth drifts with temperature (0: none)
+#   reference_c: 25.0
 outliers:
   count: 0                    # stations whose real position is off by the offsets below
   toolface_deg: 10.0
