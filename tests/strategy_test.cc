@@ -105,5 +105,26 @@ TEST(AllowWeak, FixesTheTemperatureTermsASingleTemperatureCannotDetermine) {
   EXPECT_NE(r.status_message.find("allow_weak"), std::string::npos);
 }
 
+// Inclinations only near vertical: the accelerometer's z axis never leaves
+// full scale, so its cubic response is not determined.
+TEST(AllowWeak, CubicTermsOfAnAxisThatNeverLeavesFullScale) {
+  SimulationConfig sc = test::StandConfig("polynomial", {{"order", "3"}}, 5);
+  sc.schedule.inc_deg = {2, 6, 10};
+  sc.schedule.tf_deg = {0, 90, 180, 270};
+  sc.schedule.azi_deg = {0, 90, 180, 270};
+  const Simulation sim = Simulate(sc, test::BuildPlugins());
+  FitConfig fc = test::FitConfigFor(sc);
+  const FitResult plain = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
+  EXPECT_EQ(plain.ExitCode(), kExitNotConverged);
+  bool names_gz = false;
+  for (size_t i : plain.identifiability.weak) names_gz |= plain.free_names[i] == "C2_Gz" || plain.free_names[i] == "C3_Gz";
+  EXPECT_TRUE(names_gz) << plain.status_message;
+  fc.allow_weak = true;
+  const FitResult r = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
+  EXPECT_EQ(r.ExitCode(), 0) << r.status_message;
+  ASSERT_FALSE(r.fixed_weak.empty());
+  for (const auto& n : r.fixed_weak) EXPECT_NE(n.find("_Gz"), std::string::npos) << n;
+}
+
 }  // namespace
 }  // namespace incal
