@@ -11,6 +11,7 @@ add_library(incal_core STATIC
   src/fit.cc
   src/fit_config.cc
   src/fit_outputs.cc
+  src/fit_parameters.cc
   src/geometry.cc
   src/json_writer.cc
   src/least_squares_problem.cc
@@ -19,7 +20,10 @@ add_library(incal_core STATIC
   src/reference_objective.cc
   src/robust_objective.cc
   src/simulate.cc
+  src/simulate_config.cc
+  src/station_results.cc
   src/statistics.cc
+  src/stepwise.cc
   src/yaml_util.cc)
 target_include_directories(incal_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -10,21 +10,14 @@
 #include <set>
 
 #include "incal/errors.h"
+#include "incal/fit_parameters.h"
 #include "incal/least_squares_problem.h"
 #include "incal/objective.h"
+#include "incal/stepwise.h"
 #include "incal/yaml_util.h"
 
 namespace incal {
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + m, v.end());
-  double hi = v[m];
-  if (v.size() % 2) return hi;
-  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
-}
 
 // reference total / median raw norm over the given stations.
 double UniformScale(const std::vector<double>& raw, const std::vector<size_t>& stations, double total,
@@ -34,83 +27,6 @@ double UniformScale(const std::vector<double>& raw, const std::vector<size_t>& s
   const double m = Median(norms);
   if (!(m > 0)) throw DataError(path + ": the raw " + what + " readings are all zero; cannot scale them");
   return total / m;
-}
-
-// The fitted coefficient vector: the model's, expanded by temperature terms.
-struct CoefficientTable {
-  std::vector<std::string> names;
-  std::vector<int> groups;
-  std::vector<int> kinds;
-};
-
-CoefficientTable MakeTable(const Model& model, int temperature_order) {
-  CoefficientTable t;
-  t.names = TemperatureTerms::Names(model.parameter_names(), temperature_order);
-  for (int k = 0; k <= temperature_order; ++k)
-    for (size_t i = 0; i < model.num_parameters(); ++i) {
-      t.groups.push_back(model.group(i));
-      t.kinds.push_back(model.kind(i));
-    }
-  return t;
-}
-
-ParameterMap BuildParameterMap(const Model& model, const CoefficientTable& table, const std::vector<double>& p0,
-                               const FitConfig& config) {
-  ParameterMap map = ParameterMap::AllFree(p0);
-  const auto& names = table.names;
-  std::vector<std::string> candidates = names;
-  for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
-  for (size_t f = 0; f < config.fixed.size(); ++f) {
-    const std::string& item = config.fixed[f];
-    bool matched = false;
-    for (size_t i = 0; i < names.size(); ++i)
-      if (names[i] == item || GroupName(table.groups[i]) == item) {
-        map.Fix(i);
-        matched = true;
-      }
-    if (!matched) {
-      const std::string close = ClosestMatch(item, candidates);
-      throw ConfigError(config.config_path + ": model.fixed[" + std::to_string(f) + "]: '" + item +
-                        "' is neither a coefficient of model '" + model.name() +
-                        "' nor a group (gravity, magnetic, alignment)" +
-                        (close.empty() ? "" : "; did you mean '" + close + "'?"));
-    }
-  }
-  return map;
-}
-
-// Lower and upper bounds per free coefficient (-inf / +inf where none).
-void BuildBounds(const Model& model, const CoefficientTable& table, const ParameterMap& map, const FitConfig& config,
-                 const Solver& solver, std::vector<double>* lower, std::vector<double>* upper) {
-  lower->assign(map.num_free, -INFINITY);
-  upper->assign(map.num_free, INFINITY);
-  if (config.bounds.empty()) return;
-  const std::string& cfg = config.config_path;
-  if (!solver.supports_bounds())
-    throw ConfigError(cfg + ": solver.bounds: solver '" + solver.name() +
-                      "' does not support bounds; use ceres-lm or ipopt");
-  const auto& names = table.names;
-  for (const BoundSpec& b : config.bounds) {
-    const std::string path = cfg + ": solver.bounds." + b.target;
-    bool matched = false;
-    for (size_t i = 0; i < names.size(); ++i) {
-      if (names[i] != b.target && GroupName(table.groups[i]) != b.target) continue;
-      matched = true;
-      if (map.free_index[i] < 0) {
-        if (names[i] == b.target) throw ConfigError(path + ": the coefficient is fixed (model.fixed)");
-        continue;
-      }
-      (*lower)[map.free_index[i]] = b.lower;
-      (*upper)[map.free_index[i]] = b.upper;
-    }
-    if (!matched) {
-      std::vector<std::string> candidates = names;
-      for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
-      const std::string close = ClosestMatch(b.target, candidates);
-      throw ConfigError(path + ": neither a coefficient of model '" + model.name() + "' nor a group" +
-                        (close.empty() ? "" : "; did you mean '" + close + "'?"));
-    }
-  }
 }
 
 // For a model linear in its coefficients the reference residuals are linear
@@ -136,106 +52,6 @@ bool LinearLeastSquaresStart(const LeastSquaresProblem& problem, std::vector<dou
   return true;
 }
 
-double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
-                    const std::vector<size_t>& stations, bool gravity) {
-  double ss = 0;
-  for (size_t s : stations) {
-    const Eigen::Vector3d t = gravity ? ForwardGravity(d.angles[s], ref) : ForwardMagnetic(d.angles[s], ref);
-    ss += ((gravity ? r.g[s] : r.b[s]) - t).squaredNorm();
-  }
-  return stations.empty() ? 0 : std::sqrt(ss / (3.0 * stations.size()));
-}
-
-// Stations whose corrected vector is furthest from the reference, in units
-// of the triad's noise level (per component, robust MAD over fit stations):
-// for clean data |f| / sigma follows a chi distribution with 3 degrees of
-// freedom (mean 1.6, 99.9% below 4.0).
-std::vector<FlaggedResidual> LargestResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
-                                              const std::vector<bool>& holdout, bool ug, bool ub, size_t count) {
-  std::vector<FlaggedResidual> all;
-  for (int t = 0; t < 2; ++t) {
-    if (!(t == 0 ? ug : ub)) continue;
-    std::vector<Eigen::Vector3d> e(d.size());
-    std::vector<double> comps;
-    for (size_t s = 0; s < d.size(); ++s) {
-      e[s] = t == 0 ? res.g[s] - ForwardGravity(d.angles[s], ref) : res.b[s] - ForwardMagnetic(d.angles[s], ref);
-      if (!holdout[s])
-        for (int k = 0; k < 3; ++k) comps.push_back(std::fabs(e[s][k]));
-    }
-    const double sigma = 1.4826 * Median(comps);
-    if (!(sigma > 0)) continue;
-    for (size_t s = 0; s < d.size(); ++s)
-      all.push_back({d.station[s], t == 0 ? "gravity" : "magnetic", e[s].norm() / sigma, holdout[s]});
-  }
-  std::sort(all.begin(), all.end(),
-            [](const FlaggedResidual& a, const FlaggedResidual& b) { return a.normalised > b.normalised; });
-  if (all.size() > count) all.resize(count);
-  return all;
-}
-
-// The traditional method's steps (models.md, "Fitting strategies"): each
-// sensor's line (scale, bias and higher-order terms of one axis), then the
-// accelerometer's non-orthogonality, the magnetometer's, and the
-// misalignment. Temperature terms go with their coefficient.
-std::vector<std::vector<size_t>> StepwiseSteps(const Model& model, const CoefficientTable& t, const std::string& cfg) {
-  auto axis_of = [&](size_t i) {
-    const std::string base = t.names[i].substr(0, t.names[i].find('@'));
-    return base.empty() ? ' ' : base.back();
-  };
-  std::vector<std::vector<size_t>> steps;
-  for (int group : {INCAL_GROUP_GRAVITY, INCAL_GROUP_MAGNETIC})
-    for (char axis : {'x', 'y', 'z'}) {
-      std::vector<size_t> step;
-      bool has_scale = false;
-      for (size_t i = 0; i < t.names.size(); ++i) {
-        const int k = t.kinds[i];
-        if (t.groups[i] != group || axis_of(i) != axis) continue;
-        if (k != INCAL_KIND_SCALE && k != INCAL_KIND_BIAS && k != INCAL_KIND_NONLINEAR) continue;
-        step.push_back(i);
-        has_scale |= k == INCAL_KIND_SCALE;
-      }
-      const bool uses = model.UsesTriad(group == INCAL_GROUP_GRAVITY ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
-      if (uses && !has_scale)
-        throw ConfigError(cfg + ": strategy: stepwise needs a per-axis scale coefficient for every sensor; model '" +
-                          model.name() + "' has none for the " + GroupName(group) + " " + axis +
-                          " axis (a full matrix cannot be fitted sensor by sensor; use strategy: joint)");
-      if (!step.empty()) steps.push_back(step);
-    }
-  for (int pass = 0; pass < 3; ++pass) {
-    std::vector<size_t> step;
-    for (size_t i = 0; i < t.names.size(); ++i) {
-      const bool angle = t.kinds[i] == INCAL_KIND_ANGLE;
-      if ((pass == 0 && angle && t.groups[i] == INCAL_GROUP_GRAVITY) ||
-          (pass == 1 && angle && t.groups[i] == INCAL_GROUP_MAGNETIC) ||
-          (pass == 2 && t.groups[i] == INCAL_GROUP_ALIGNMENT))
-        step.push_back(i);
-    }
-    if (!step.empty()) steps.push_back(step);
-  }
-  std::vector<bool> covered(t.names.size(), false);
-  for (const auto& st : steps)
-    for (size_t i : st) covered[i] = true;
-  for (size_t i = 0; i < covered.size(); ++i)
-    if (!covered[i])
-      throw ConfigError(cfg + ": strategy: stepwise has no step for coefficient '" + t.names[i] + "' of model '" +
-                        model.name() + "'; use strategy: joint");
-  return steps;
-}
-
-// The coefficient to hold at nominal for the first weak direction: among
-// those with at least half the largest component, the last in coefficient
-// order, so higher-order terms (temperature, nonlinear) go before base ones.
-size_t CoefficientToFix(const Identifiability& id, const ParameterMap& map) {
-  const std::vector<double>& v = id.weak_vectors.front();
-  double vmax = 0;
-  for (double e : v) vmax = std::max(vmax, std::fabs(e));
-  size_t chosen_free = 0;
-  for (size_t i = 0; i < v.size(); ++i)
-    if (std::fabs(v[i]) >= 0.5 * vmax) chosen_free = i;
-  for (size_t k = 0; k < map.free_index.size(); ++k)
-    if (map.free_index[k] == static_cast<int>(chosen_free)) return k;
-  return 0;
-}
 
 }  // namespace
 
@@ -275,51 +91,6 @@ std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data) {
   return h;
 }
 
-StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
-                                double min_inc_deg, const TemperatureTerms* temperature) {
-  StationResults r;
-  const size_t n = data.size();
-  std::vector<double> per_station;
-  if (temperature) {
-    per_station.resize(n * model.num_parameters());
-    for (size_t s = 0; s < n; ++s)
-      temperature->StationParams(params.data(), s, per_station.data() + s * model.num_parameters());
-  }
-  const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY) && data.has_gravity;
-  const bool ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
-  std::vector<double> og(ug ? 3 * n : 0), ob(ub ? 3 * n : 0);
-  incal_model_eval req{};
-  req.n = n;
-  req.params = temperature ? per_station.data() : params.data();
-  req.params_stride = temperature ? model.num_parameters() : 0;
-  req.raw_g = ug ? data.raw_g.data() : nullptr;
-  req.raw_b = ub ? data.raw_b.data() : nullptr;
-  req.out_g = ug ? og.data() : nullptr;
-  req.out_b = ub ? ob.data() : nullptr;
-  model.Evaluate(req);
-  r.g.reserve(n);
-  r.b.reserve(n);
-  r.angles.reserve(n);
-  if (data.has_angles) r.errors.reserve(n);
-  for (size_t s = 0; s < n; ++s) {
-    r.g.push_back(ug ? Eigen::Vector3d(og[3 * s], og[3 * s + 1], og[3 * s + 2]) : Eigen::Vector3d::Zero());
-    r.b.push_back(ub ? Eigen::Vector3d(ob[3 * s], ob[3 * s + 1], ob[3 * s + 2]) : Eigen::Vector3d::Zero());
-    r.angles.push_back(ub ? InverseAngles(r.g[s], r.b[s]) : InverseAngles(r.g[s]));
-    if (data.has_angles) r.errors.push_back(AngleErrors(r.angles[s], data.angles[s], min_inc_deg));
-  }
-  return r;
-}
-
-FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic) {
-  StatsAccumulator g, b, dip;
-  for (const ComputedAngles& a : r.angles) {
-    g.Add(a.g_total - ref.gravity);
-    if (!magnetic) continue;
-    b.Add(a.b_total - ref.field_nT);
-    dip.Add(a.dip_deg ? std::optional<double>(*a.dip_deg - ref.dip_deg) : std::nullopt);
-  }
-  return {g.Result(), b.Result(), dip.Result()};
-}
 
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
   const auto t0 = std::chrono::steady_clock::now();

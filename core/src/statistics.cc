@@ -26,6 +26,15 @@ SummaryStats StatsAccumulator::Result() const {
   return s;
 }
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  double hi = v[m];
+  if (v.size() % 2) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
+}
+
 SummaryStats Summarise(const std::vector<std::optional<double>>& values) {
   StatsAccumulator a;
   for (const auto& v : values) a.Add(v);

@@ -21,21 +21,11 @@
 #include "incal/model.h"
 #include "incal/objective.h"
 #include "incal/plugin_registry.h"
+#include "incal/station_results.h"
 #include "incal/statistics.h"
 #include "incal/temperature_terms.h"
 
 namespace incal {
-
-struct FieldQc {
-  SummaryStats gravity_total, field_total, dip;  // |G| - G, |B| - B, dip_meas - dip
-};
-
-// Corrected vectors and angles of every station for one coefficient vector.
-struct StationResults {
-  std::vector<Eigen::Vector3d> g, b;
-  std::vector<ComputedAngles> angles;
-  std::vector<StationErrors> errors;  // when the data has stand angles
-};
 
 struct CoefficientReport {
   std::string name;
@@ -43,13 +33,6 @@ struct CoefficientReport {
   double value = 0;
   std::optional<double> sigma;  // empty when fixed or when the fit is rank-deficient
   bool fixed = false;
-};
-
-struct FlaggedResidual {
-  std::string station;
-  std::string group;  // gravity | magnetic
-  double normalised = 0;  // |corrected - reference| / per-component noise level
-  bool holdout = false;
 };
 
 struct CostHistoryEntry {
@@ -102,12 +85,6 @@ struct FitResult {
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins);
 // Fits an already-loaded dataset (for compare, batch and tests).
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data);
-
-// Evaluates a model on every station of a dataset.
-// With temperature terms, params is the expanded vector [p0; p1; p2].
-StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
-                                double min_inc_deg, const TemperatureTerms* temperature = nullptr);
-FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
 
 // Which stations are held out (formats.md, evaluation.holdout).
 std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data);

@@ -27,6 +27,10 @@ class StatsAccumulator {
   double m2_ = 0, sum2_ = 0;
 };
 
+// Median (of a copy; 0 for no values; the mean of the middle two for an
+// even count).
+double Median(std::vector<double> values);
+
 // Statistics of the values that are present.
 SummaryStats Summarise(const std::vector<std::optional<double>>& values);
 

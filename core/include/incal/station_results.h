@@ -1,0 +1,56 @@
+// Corrected vectors, angles and their errors per station, and what is
+// summarised from them (field QC, residual RMS, the largest residuals).
+#ifndef INCAL_STATION_RESULTS_H_
+#define INCAL_STATION_RESULTS_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "incal/dataset.h"
+#include "incal/geometry.h"
+#include "incal/model.h"
+#include "incal/statistics.h"
+#include "incal/temperature_terms.h"
+
+namespace incal {
+
+struct FieldQc {
+  SummaryStats gravity_total, field_total, dip;  // |G| - G, |B| - B, dip_meas - dip
+};
+
+// Corrected vectors and angles of every station for one coefficient vector.
+struct StationResults {
+  std::vector<Eigen::Vector3d> g, b;
+  std::vector<ComputedAngles> angles;
+  std::vector<StationErrors> errors;  // when the data has stand angles
+};
+
+struct FlaggedResidual {
+  std::string station;
+  std::string group;  // gravity | magnetic
+  double normalised = 0;  // |corrected - reference| / per-component noise level
+  bool holdout = false;
+};
+
+// Evaluates a model on every station of a dataset.
+// With temperature terms, params is the expanded vector [p0; p1; p2].
+StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
+                                double min_inc_deg, const TemperatureTerms* temperature = nullptr);
+FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
+
+// Per-component RMS of corrected minus reference vectors over `stations`,
+// for the gravity (or magnetic) triad, in physical units.
+double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
+                    const std::vector<size_t>& stations, bool gravity);
+
+// Stations whose corrected vector is furthest from the reference, in units
+// of the triad's noise level (per component, robust MAD over fit stations):
+// for clean data |f| / sigma follows a chi distribution with 3 degrees of
+// freedom (mean 1.6, 99.9% below 4.0). Largest first, at most `count`.
+std::vector<FlaggedResidual> LargestResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
+                                              const std::vector<bool>& holdout, bool ug, bool ub, size_t count);
+
+}  // namespace incal
+
+#endif  // INCAL_STATION_RESULTS_H_

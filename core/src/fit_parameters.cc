@@ -1,0 +1,93 @@
+#include "incal/fit_parameters.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "incal/errors.h"
+#include "incal/temperature_terms.h"
+#include "incal/yaml_util.h"
+
+namespace incal {
+
+CoefficientTable MakeTable(const Model& model, int temperature_order) {
+  CoefficientTable t;
+  t.names = TemperatureTerms::Names(model.parameter_names(), temperature_order);
+  for (int k = 0; k <= temperature_order; ++k)
+    for (size_t i = 0; i < model.num_parameters(); ++i) {
+      t.groups.push_back(model.group(i));
+      t.kinds.push_back(model.kind(i));
+    }
+  return t;
+}
+
+ParameterMap BuildParameterMap(const Model& model, const CoefficientTable& table, const std::vector<double>& p0,
+                               const FitConfig& config) {
+  ParameterMap map = ParameterMap::AllFree(p0);
+  const auto& names = table.names;
+  std::vector<std::string> candidates = names;
+  for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
+  for (size_t f = 0; f < config.fixed.size(); ++f) {
+    const std::string& item = config.fixed[f];
+    bool matched = false;
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == item || GroupName(table.groups[i]) == item) {
+        map.Fix(i);
+        matched = true;
+      }
+    if (!matched) {
+      const std::string close = ClosestMatch(item, candidates);
+      throw ConfigError(config.config_path + ": model.fixed[" + std::to_string(f) + "]: '" + item +
+                        "' is neither a coefficient of model '" + model.name() +
+                        "' nor a group (gravity, magnetic, alignment)" +
+                        (close.empty() ? "" : "; did you mean '" + close + "'?"));
+    }
+  }
+  return map;
+}
+
+void BuildBounds(const Model& model, const CoefficientTable& table, const ParameterMap& map, const FitConfig& config,
+                 const Solver& solver, std::vector<double>* lower, std::vector<double>* upper) {
+  lower->assign(map.num_free, -INFINITY);
+  upper->assign(map.num_free, INFINITY);
+  if (config.bounds.empty()) return;
+  const std::string& cfg = config.config_path;
+  if (!solver.supports_bounds())
+    throw ConfigError(cfg + ": solver.bounds: solver '" + solver.name() +
+                      "' does not support bounds; use ceres-lm or ipopt");
+  const auto& names = table.names;
+  for (const BoundSpec& b : config.bounds) {
+    const std::string path = cfg + ": solver.bounds." + b.target;
+    bool matched = false;
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (names[i] != b.target && GroupName(table.groups[i]) != b.target) continue;
+      matched = true;
+      if (map.free_index[i] < 0) {
+        if (names[i] == b.target) throw ConfigError(path + ": the coefficient is fixed (model.fixed)");
+        continue;
+      }
+      (*lower)[map.free_index[i]] = b.lower;
+      (*upper)[map.free_index[i]] = b.upper;
+    }
+    if (!matched) {
+      std::vector<std::string> candidates = names;
+      for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
+      const std::string close = ClosestMatch(b.target, candidates);
+      throw ConfigError(path + ": neither a coefficient of model '" + model.name() + "' nor a group" +
+                        (close.empty() ? "" : "; did you mean '" + close + "'?"));
+    }
+  }
+}
+
+size_t CoefficientToFix(const Identifiability& id, const ParameterMap& map) {
+  const std::vector<double>& v = id.weak_vectors.front();
+  double vmax = 0;
+  for (double e : v) vmax = std::max(vmax, std::fabs(e));
+  size_t chosen_free = 0;
+  for (size_t i = 0; i < v.size(); ++i)
+    if (std::fabs(v[i]) >= 0.5 * vmax) chosen_free = i;
+  for (size_t k = 0; k < map.free_index.size(); ++k)
+    if (map.free_index[k] == static_cast<int>(chosen_free)) return k;
+  return 0;
+}
+
+}  // namespace incal
