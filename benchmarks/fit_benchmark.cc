@@ -22,6 +22,7 @@
 #include "incal/fit.h"
 #include "incal/least_squares_problem.h"
 #include "incal/model.h"
+#include "incal/solver.h"
 #include "incal/objective.h"
 #include "incal/simulate.h"
 #include "incal/temperature_terms.h"

@@ -22,6 +22,7 @@ add_library(incal_core STATIC
   src/simulate.cc
   src/simulate_config.cc
   src/station_results.cc
+  src/solver.cc
   src/statistics.cc
   src/stepwise.cc
   src/yaml_util.cc)

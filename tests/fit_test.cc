@@ -10,6 +10,7 @@
 #include "incal/errors.h"
 #include "incal/least_squares_problem.h"
 #include "incal/model.h"
+#include "incal/solver.h"
 #include "incal/objective.h"
 #include "test_support.h"
 

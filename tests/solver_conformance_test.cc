@@ -12,6 +12,7 @@
 
 #include "incal/errors.h"
 #include "incal/fit.h"
+#include "incal/solver.h"
 #include "test_support.h"
 
 namespace incal {
@@ -77,8 +78,11 @@ TEST_P(SolverConformance, HonoursBoundsOrRefusesThem) {
   // just inside an active bound).
   EXPECT_LE(r.coefficients[18].value, qr4 - 20 * s);
   EXPECT_NEAR(r.coefficients[18].value, qr4 - 20 * s, 1e-3 * s);
-  for (const auto& c : r.coefficients)
-    if (c.group == "gravity") EXPECT_TRUE(c.value >= -10 && c.value <= 10) << c.name;
+  for (const auto& c : r.coefficients) {
+    if (c.group == "gravity") {
+      EXPECT_TRUE(c.value >= -10 && c.value <= 10) << c.name;
+    }
+  }
 }
 
 TEST_P(SolverConformance, StopsAtMaxIterationsAsNotConverged) {

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "incal/errors.h"
+#include "incal/solver.h"
 #include "incal/fit_parameters.h"
 #include "incal/least_squares_problem.h"
 #include "incal/objective.h"

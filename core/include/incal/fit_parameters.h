@@ -10,6 +10,7 @@
 #include "incal/fit_config.h"
 #include "incal/least_squares_problem.h"
 #include "incal/model.h"
+#include "incal/solver.h"
 
 namespace incal {
 

@@ -1,5 +1,6 @@
 // A model plugin instance seen from C++: owns the instance, caches the
-// coefficient table, turns error codes into exceptions.
+// coefficient table, turns error codes into exceptions. (The solver
+// counterpart is solver.h.)
 #ifndef INCAL_MODEL_H_
 #define INCAL_MODEL_H_
 
@@ -60,17 +61,6 @@ class Model {
 
 const char* GroupName(int group);
 
-class Solver {
- public:
-  Solver(const LoadedPlugin& plugin, const OptionList& options, const std::string& path);
-  std::string name() const { return plugin_->name; }
-  bool supports_bounds() const { return plugin_->solver->supports_bounds != 0; }
-  incal_solve_summary Solve(const incal_problem& problem, double* x) const;
-
- private:
-  const incal_plugin* plugin_;
-  OptionList options_;
-};
 
 }  // namespace incal
 
