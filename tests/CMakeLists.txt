@@ -16,6 +16,14 @@ foreach(bad badabi noentry)
   target_include_directories(incal_test_${bad} PRIVATE "${INCAL_SDK_INCLUDE_DIR}")
 endforeach()
 
+# Test-only model plugins (kept out of the real plugin folder).
+set(INCAL_TEST_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/test-plugins")
+add_library(incal_test_gravity_only MODULE plugins/gravity_only_plugin.cc)
+set_target_properties(incal_test_gravity_only PROPERTIES PREFIX "" OUTPUT_NAME "incal_model_test-gravity-only"
+                      LIBRARY_OUTPUT_DIRECTORY "${INCAL_TEST_PLUGIN_DIR}" CXX_VISIBILITY_PRESET hidden)
+target_include_directories(incal_test_gravity_only PRIVATE "${INCAL_SDK_INCLUDE_DIR}" "${INCAL_CERES_INCLUDE_DIR}")
+target_link_libraries(incal_test_gravity_only PRIVATE Eigen3::Eigen)
+
 add_executable(incal_tests
   axes_test.cc
   cli_test.cc
@@ -27,15 +35,17 @@ add_executable(incal_tests
   plugin_loader_test.cc
   polynomial_test.cc
   robust_objective_test.cc
+  single_triad_test.cc
   solver_conformance_test.cc
   strategy_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
 target_compile_definitions(incal_tests PRIVATE
   INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
   INCAL_BAD_PLUGIN_DIR="${INCAL_BAD_PLUGIN_DIR}"
+  INCAL_TEST_PLUGIN_DIR="${INCAL_TEST_PLUGIN_DIR}"
   INCAL_CLI_PATH="$<TARGET_FILE:incal>"
   INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry)
+add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_gravity_only)
 gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
 
 # core/ must not link Ceres or Ipopt (STYLE.md): checked on the built library
