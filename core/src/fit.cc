@@ -281,6 +281,7 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
     r.fixed_weak.push_back(table.names[fix]);
     map.Fix(fix);
   }
+  objective.reset();  // its reference vectors are not needed for the per-station results
   if (!r.fixed_weak.empty() && r.status != "failed") {
     std::string list;
     for (const auto& n : r.fixed_weak) list += (list.empty() ? "" : ", ") + n;

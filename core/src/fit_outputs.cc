@@ -70,7 +70,7 @@ std::string StationsCsv(const Dataset& d, const StationResults& r, const std::ve
     if (ref) row += "," + Num(d.angles[s].inc_deg) + "," + Num(d.angles[s].tf_deg) + "," + Num(d.angles[s].azi_deg);
     for (int i = 0; i < 3; ++i) row += "," + Num(r.g[s][i], "%.10g");
     for (int i = 0; i < 3; ++i) row += mag ? "," + Num(r.b[s][i], "%.10g") : ",";
-    const ComputedAngles& a = r.angles[s];
+    const ComputedAngles a = r.Angles(s);
     row += "," + Num(a.inc_deg) + "," + Opt(a.tf_deg) + "," + Opt(a.azi_deg);
     if (ref) row += "," + Num(r.errors[s].d_inc) + "," + Opt(r.errors[s].d_tf) + "," + Opt(r.errors[s].d_azi);
     row += "," + Num(a.g_total, "%.10g") + "," + (mag ? Num(a.b_total, "%.10g") : "") + "," + Opt(a.dip_deg);

@@ -2,47 +2,50 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace incal {
 
 StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
                                 double min_inc_deg, const TemperatureTerms* temperature) {
+  // In batches, so nothing per station is held beyond the results.
+  constexpr size_t kBatch = 256;
   StationResults r;
-  const size_t n = data.size();
-  std::vector<double> per_station;
-  if (temperature) {
-    per_station.resize(n * model.num_parameters());
-    for (size_t s = 0; s < n; ++s)
-      temperature->StationParams(params.data(), s, per_station.data() + s * model.num_parameters());
-  }
+  const size_t n = data.size(), P = model.num_parameters();
   const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY) && data.has_gravity;
   const bool ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
-  std::vector<double> og(ug ? 3 * n : 0), ob(ub ? 3 * n : 0);
-  incal_model_eval req{};
-  req.n = n;
-  req.params = temperature ? per_station.data() : params.data();
-  req.params_stride = temperature ? model.num_parameters() : 0;
-  req.raw_g = ug ? data.raw_g.data() : nullptr;
-  req.raw_b = ub ? data.raw_b.data() : nullptr;
-  req.out_g = ug ? og.data() : nullptr;
-  req.out_b = ub ? ob.data() : nullptr;
-  model.Evaluate(req);
+  std::vector<double> og(3 * kBatch), ob(3 * kBatch), per_station(temperature ? kBatch * P : 0);
   r.g.reserve(n);
   r.b.reserve(n);
-  r.angles.reserve(n);
+  r.magnetic = ub;
   if (data.has_angles) r.errors.reserve(n);
-  for (size_t s = 0; s < n; ++s) {
-    r.g.push_back(ug ? Eigen::Vector3d(og[3 * s], og[3 * s + 1], og[3 * s + 2]) : Eigen::Vector3d::Zero());
-    r.b.push_back(ub ? Eigen::Vector3d(ob[3 * s], ob[3 * s + 1], ob[3 * s + 2]) : Eigen::Vector3d::Zero());
-    r.angles.push_back(ub ? InverseAngles(r.g[s], r.b[s]) : InverseAngles(r.g[s]));
-    if (data.has_angles) r.errors.push_back(AngleErrors(r.angles[s], data.angles[s], min_inc_deg));
+  for (size_t first = 0; first < n; first += kBatch) {
+    const size_t m = std::min(kBatch, n - first);
+    if (temperature)
+      for (size_t i = 0; i < m; ++i) temperature->StationParams(params.data(), first + i, per_station.data() + i * P);
+    incal_model_eval req{};
+    req.n = m;
+    req.params = temperature ? per_station.data() : params.data();
+    req.params_stride = temperature ? P : 0;
+    req.raw_g = ug ? data.raw_g.data() + 3 * first : nullptr;
+    req.raw_b = ub ? data.raw_b.data() + 3 * first : nullptr;
+    req.out_g = ug ? og.data() : nullptr;
+    req.out_b = ub ? ob.data() : nullptr;
+    model.Evaluate(req);
+    for (size_t i = 0; i < m; ++i) {
+      const size_t s = first + i;
+      r.g.push_back(ug ? Eigen::Vector3d(og[3 * i], og[3 * i + 1], og[3 * i + 2]) : Eigen::Vector3d::Zero());
+      r.b.push_back(ub ? Eigen::Vector3d(ob[3 * i], ob[3 * i + 1], ob[3 * i + 2]) : Eigen::Vector3d::Zero());
+      if (data.has_angles) r.errors.push_back(AngleErrors(r.Angles(s), data.angles[s], min_inc_deg));
+    }
   }
   return r;
 }
 
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic) {
   StatsAccumulator g, b, dip;
-  for (const ComputedAngles& a : r.angles) {
+  for (size_t s = 0; s < r.g.size(); ++s) {
+    const ComputedAngles a = r.Angles(s);
     g.Add(a.g_total - ref.gravity);
     if (!magnetic) continue;
     b.Add(a.b_total - ref.field_nT);
@@ -63,25 +66,47 @@ double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceFi
 
 std::vector<FlaggedResidual> LargestResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
                                               const std::vector<bool>& holdout, bool ug, bool ub, size_t count) {
-  std::vector<FlaggedResidual> all;
+  // 8 bytes per station and triad (records are made only for the top few),
+  // so a fit of many stations holds little beyond its per-station results.
+  struct Candidate {
+    float normalised;
+    uint32_t station_triad;  // station * 2 + triad
+  };
+  std::vector<Candidate> all;
+  all.reserve(d.size() * ((ug ? 1 : 0) + (ub ? 1 : 0)));
   for (int t = 0; t < 2; ++t) {
     if (!(t == 0 ? ug : ub)) continue;
-    std::vector<Eigen::Vector3d> e(d.size());
-    std::vector<double> comps;
-    for (size_t s = 0; s < d.size(); ++s) {
-      e[s] = t == 0 ? res.g[s] - ForwardGravity(d.angles[s], ref) : res.b[s] - ForwardMagnetic(d.angles[s], ref);
-      if (!holdout[s])
-        for (int k = 0; k < 3; ++k) comps.push_back(std::fabs(e[s][k]));
+    auto error = [&](size_t s) {
+      return t == 0 ? Eigen::Vector3d(res.g[s] - ForwardGravity(d.angles[s], ref))
+                    : Eigen::Vector3d(res.b[s] - ForwardMagnetic(d.angles[s], ref));
+    };
+    // One pass for the error norms and the fit stations' components.
+    std::vector<float> norms(d.size());
+    double sigma = 0;
+    {
+      std::vector<double> comps;
+      comps.reserve(3 * d.size());
+      for (size_t s = 0; s < d.size(); ++s) {
+        const Eigen::Vector3d e = error(s);
+        norms[s] = static_cast<float>(e.norm());
+        if (!holdout[s])
+          for (int k = 0; k < 3; ++k) comps.push_back(std::fabs(e[k]));
+      }
+      sigma = 1.4826 * Median(std::move(comps));
     }
-    const double sigma = 1.4826 * Median(comps);
     if (!(sigma > 0)) continue;
     for (size_t s = 0; s < d.size(); ++s)
-      all.push_back({d.station[s], t == 0 ? "gravity" : "magnetic", e[s].norm() / sigma, holdout[s]});
+      all.push_back({static_cast<float>(norms[s] / sigma), static_cast<uint32_t>(2 * s + t)});
   }
-  std::sort(all.begin(), all.end(),
-            [](const FlaggedResidual& a, const FlaggedResidual& b) { return a.normalised > b.normalised; });
-  if (all.size() > count) all.resize(count);
-  return all;
+  const size_t k = std::min(count, all.size());
+  std::partial_sort(all.begin(), all.begin() + k, all.end(),
+                    [](const Candidate& a, const Candidate& b) { return a.normalised > b.normalised; });
+  std::vector<FlaggedResidual> out;
+  for (size_t i = 0; i < k; ++i) {
+    const size_t s = all[i].station_triad / 2;
+    out.push_back({d.station[s], all[i].station_triad % 2 == 0 ? "gravity" : "magnetic", all[i].normalised, holdout[s]});
+  }
+  return out;
 }
 
 }  // namespace incal

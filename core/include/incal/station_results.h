@@ -21,9 +21,12 @@ struct FieldQc {
 
 // Corrected vectors and angles of every station for one coefficient vector.
 struct StationResults {
-  std::vector<Eigen::Vector3d> g, b;
-  std::vector<ComputedAngles> angles;
+  std::vector<Eigen::Vector3d> g, b;  // b is zero without a magnetometer
+  bool magnetic = false;
   std::vector<StationErrors> errors;  // when the data has stand angles
+  // Computed angles of station s, recomputed on demand rather than stored
+  // (72 bytes per station saved on large fits).
+  ComputedAngles Angles(size_t s) const { return magnetic ? InverseAngles(g[s], b[s]) : InverseAngles(g[s]); }
 };
 
 struct FlaggedResidual {
