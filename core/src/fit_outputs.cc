@@ -215,7 +215,7 @@ std::string SummaryText(const FitResult& r) {
                 r.qc_after.gravity_total.max_abs, r.qc_after.field_total.max_abs, r.qc_after.dip.max_abs);
   s += buf;
   if (!r.largest_residuals.empty()) {
-    s += "largest residuals (in noise sigmas; clean data stays below ~4):";
+    s += "largest normalised residuals (noise sigmas; the top one is ~4 on clean data, mis-set stations stand far above):";
     for (size_t i = 0; i < r.largest_residuals.size() && i < 3; ++i) {
       std::snprintf(buf, sizeof buf, " %s %s %.1f", r.largest_residuals[i].station.c_str(),
                     r.largest_residuals[i].group.c_str(), r.largest_residuals[i].normalised);
