@@ -39,4 +39,5 @@ install(FILES
   include/incal/plugin_abi.h
   include/incal/sdk_options.h
   include/incal/model_sdk.h
+  include/incal/solver_sdk.h
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/incal")

@@ -8,7 +8,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${pr
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cmake --install failed (${rc})")
 endif()
-foreach(f bin/incal include/incal/plugin_abi.h include/incal/model_sdk.h include/incal/sdk_options.h
+foreach(f bin/incal include/incal/plugin_abi.h include/incal/model_sdk.h include/incal/sdk_options.h include/incal/solver_sdk.h
           lib/incal/plugins/incal_model_linear21.so lib/incal/plugins/incal_solver_gauss-newton.so)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "not installed: ${f}")

@@ -68,24 +68,7 @@ TEST(LeastSquaresProblem, DenseJacobianMatchesFiniteDifferencesOfResiduals) {
   ProblemSetup s = Make();
   ParameterMap map = ParameterMap::AllFree(s.sim.truth);
   LeastSquaresProblem p(s.sim.data, *s.model, *s.objective, s.stations, map);
-  const size_t m = p.num_residuals(), P = p.num_parameters();
-  std::vector<double> x = map.ToFree(s.sim.truth), jac(m * P), rp(m), rm(m);
-  p.Jacobian(x.data(), nullptr, jac.data());
-  for (size_t k = 0; k < P; ++k) {
-    const double h = 1e-6 * (std::fabs(x[k]) > 1e-3 ? std::fabs(x[k]) : 1e-3);
-    std::vector<double> xp = x, xm = x;
-    xp[k] += h;
-    xm[k] -= h;
-    p.Residuals(xp.data(), rp.data());
-    p.Residuals(xm.data(), rm.data());
-    double d2 = 0, n2 = 0;
-    for (size_t i = 0; i < m; ++i) {
-      const double fd = (rp[i] - rm[i]) / (2 * h);
-      d2 += (fd - jac[i * P + k]) * (fd - jac[i * P + k]);
-      n2 += jac[i * P + k] * jac[i * P + k];
-    }
-    EXPECT_LE(std::sqrt(d2), 1e-6 * std::sqrt(n2) + 1e-16 / h * std::sqrt(double(m))) << "column " << k;
-  }
+  test::ExpectJacobianMatchesCentralDifferences(p, map.ToFree(s.sim.truth), 1e-6);
 }
 
 }  // namespace
@@ -110,29 +93,14 @@ TEST(LeastSquaresProblem, TemperatureTermsJacobianMatchesFiniteDifferences) {
   std::vector<size_t> stations(sim.data.size());
   for (size_t i = 0; i < stations.size(); ++i) stations[i] = i;
   LeastSquaresProblem p(sim.data, model, *objective, stations, ParameterMap::AllFree(sim.truth), &terms);
-  const size_t m = p.num_residuals(), P = p.num_parameters();
-  std::vector<double> x = sim.truth, jac(m * P), rp(m), rm(m);
-  p.Jacobian(x.data(), nullptr, jac.data());
+  const size_t m = p.num_residuals();
   // Residuals at the truth are noise only: the model reproduces the data.
-  p.Residuals(x.data(), rp.data());
+  std::vector<double> r(m);
+  p.Residuals(sim.truth.data(), r.data());
   double rss = 0;
-  for (double v : rp) rss += v * v;
+  for (double v : r) rss += v * v;
   EXPECT_LT(std::sqrt(rss / m), 3e-4);
-  for (size_t k = 0; k < P; ++k) {
-    const double h = 1e-6 * std::max(std::fabs(x[k]), 1e-6);
-    std::vector<double> xp = x, xm = x;
-    xp[k] += h;
-    xm[k] -= h;
-    p.Residuals(xp.data(), rp.data());
-    p.Residuals(xm.data(), rm.data());
-    double d2 = 0, n2 = 0;
-    for (size_t i = 0; i < m; ++i) {
-      const double fd = (rp[i] - rm[i]) / (2 * h);
-      d2 += (fd - jac[i * P + k]) * (fd - jac[i * P + k]);
-      n2 += jac[i * P + k] * jac[i * P + k];
-    }
-    EXPECT_LE(std::sqrt(d2), 1e-6 * std::sqrt(n2) + 1e-16 / h * std::sqrt(double(m))) << "column " << k;
-  }
+  test::ExpectJacobianMatchesCentralDifferences(p, sim.truth, 1e-6);
 }
 
 }  // namespace

@@ -66,26 +66,9 @@ TEST_P(RobustObjectiveTest, JacobianMatchesCentralDifferences) {
   RobustSetup s = Make(GetParam(), 3e-4);
   ParameterMap map = ParameterMap::AllFree(s.sim.truth);
   LeastSquaresProblem p(s.sim.data, *s.model, *s.robust, s.stations, map);
-  const size_t m = p.num_residuals(), P = p.num_parameters();
-  std::vector<double> x = s.sim.truth, jac(m * P), rp(m), rm(m);
-  p.Jacobian(x.data(), nullptr, jac.data());
-  for (size_t k = 0; k < P; ++k) {
-    // Relative to the coefficient: the robust residual curves on the scale
-    // of the loss (3e-4), so a step must change residuals by much less.
-    const double h = 1e-6 * std::max(std::fabs(x[k]), 1e-6);
-    std::vector<double> xp = x, xm = x;
-    xp[k] += h;
-    xm[k] -= h;
-    p.Residuals(xp.data(), rp.data());
-    p.Residuals(xm.data(), rm.data());
-    double d2 = 0, n2 = 0;
-    for (size_t i = 0; i < m; ++i) {
-      const double fd = (rp[i] - rm[i]) / (2 * h);
-      d2 += (fd - jac[i * P + k]) * (fd - jac[i * P + k]);
-      n2 += jac[i * P + k] * jac[i * P + k];
-    }
-    EXPECT_LE(std::sqrt(d2), 1e-5 * std::sqrt(n2) + 1e-16 / h * std::sqrt(double(m))) << "column " << k;
-  }
+  // The robust residual curves on the scale of the loss (3e-4), so the
+  // helper's step (relative to each coefficient) keeps well inside it.
+  test::ExpectJacobianMatchesCentralDifferences(p, s.sim.truth, 1e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Losses, RobustObjectiveTest, testing::Values("huber", "cauchy"));

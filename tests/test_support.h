@@ -10,7 +10,13 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
 #include "incal/fit.h"
+#include "incal/least_squares_problem.h"
 #include "incal/plugin_registry.h"
 #include "incal/simulate.h"
 
@@ -113,6 +119,31 @@ inline FitConfig FitConfigFor(const SimulationConfig& sim, const std::string& so
   c.model = sim.model;
   c.solver.plugin = solver;
   return c;
+}
+
+// Checks a problem's dense Jacobian at x against central differences of its
+// residuals, column by column: |fd - J|_col <= rel |J|_col plus rounding
+// (eps |r| / h). The step is relative to each coefficient.
+inline void ExpectJacobianMatchesCentralDifferences(const LeastSquaresProblem& p, const std::vector<double>& x,
+                                                    double rel) {
+  const size_t m = p.num_residuals(), P = p.num_parameters();
+  std::vector<double> jac(m * P), rp(m), rm(m);
+  p.Jacobian(x.data(), nullptr, jac.data());
+  for (size_t k = 0; k < P; ++k) {
+    const double h = 1e-6 * std::max(std::fabs(x[k]), 1e-6);
+    std::vector<double> xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    p.Residuals(xp.data(), rp.data());
+    p.Residuals(xm.data(), rm.data());
+    double d2 = 0, n2 = 0;
+    for (size_t i = 0; i < m; ++i) {
+      const double fd = (rp[i] - rm[i]) / (2 * h);
+      d2 += (fd - jac[i * P + k]) * (fd - jac[i * P + k]);
+      n2 += jac[i * P + k] * jac[i * P + k];
+    }
+    EXPECT_LE(std::sqrt(d2), rel * std::sqrt(n2) + 1e-16 / h * std::sqrt(double(m))) << "column " << k;
+  }
 }
 
 }  // namespace test

@@ -192,42 +192,28 @@ struct ModelTable {
   }
   static int Prepare(void* p, const double* rg, const double* rb, size_t n, char* err,
                      size_t err_len) {
-    try {
-      static_cast<I*>(p)->model.Prepare(rg, rb, n);
-      return 0;
-    } catch (const std::exception& e) {
-      WriteError(e.what(), err, err_len);
-      return 1;
-    }
+    return Guard([&] { static_cast<I*>(p)->model.Prepare(rg, rb, n); }, err, err_len);
   }
   static void GetConstants(const void* p, double* values) {
     std::vector<double> c = Model(p).Constants();
     for (size_t i = 0; i < c.size(); ++i) values[i] = c[i];
   }
   static int SetConstants(void* p, const double* values, char* err, size_t err_len) {
-    try {
-      static_cast<I*>(p)->model.SetConstants(values);
-      return 0;
-    } catch (const std::exception& e) {
-      WriteError(e.what(), err, err_len);
-      return 1;
-    }
+    return Guard([&] { static_cast<I*>(p)->model.SetConstants(values); }, err, err_len);
   }
   static void Nominal(const void* p, double sg, double sb, double* params) {
     Model(p).Nominal(sg, sb, params);
   }
   static int Evaluate(const void* p, const incal_model_eval* r, char* err, size_t err_len) {
-    try {
-      const M& m = Model(p);
-      if constexpr (M::kHasAnalyticJacobian) {
-        if (m.EvaluateAnalytic(*r)) return 0;
-      }
-      EvaluateWithJets(m, *r);
-      return 0;
-    } catch (const std::exception& e) {
-      WriteError(e.what(), err, err_len);
-      return 1;
-    }
+    return Guard(
+        [&] {
+          const M& m = Model(p);
+          if constexpr (M::kHasAnalyticJacobian) {
+            if (m.EvaluateAnalytic(*r)) return;
+          }
+          EvaluateWithJets(m, *r);
+        },
+        err, err_len);
   }
 
   static int LinearInParameters(const void*) { return M::kLinearInParameters ? 1 : 0; }

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -100,6 +101,19 @@ inline void WriteError(const std::string& message, char* err, size_t err_len) {
   if (err == nullptr || err_len == 0) return;
   std::strncpy(err, message.c_str(), err_len - 1);
   err[err_len - 1] = '\0';
+}
+
+// Runs body; an exception becomes a nonzero return and a message in err,
+// so that nothing C++ crosses the plugin boundary.
+template <class Body>
+int Guard(Body body, char* err, size_t err_len) {
+  try {
+    body();
+    return 0;
+  } catch (const std::exception& e) {
+    WriteError(e.what(), err, err_len);
+    return 1;
+  }
 }
 
 }  // namespace sdk

@@ -16,6 +16,7 @@
 
 #include "incal/plugin_abi.h"
 #include "incal/sdk_options.h"
+#include "incal/solver_sdk.h"
 
 namespace {
 
@@ -54,13 +55,7 @@ Settings ReadSettings(const incal_option* options, size_t n) {
 }
 
 int ValidateOptions(const incal_option* options, size_t n, char* err, size_t err_len) {
-  try {
-    ReadSettings(options, n);
-    return 0;
-  } catch (const std::exception& e) {
-    incal::sdk::WriteError(e.what(), err, err_len);
-    return 1;
-  }
+  return incal::sdk::Guard([&] { ReadSettings(options, n); }, err, err_len);
 }
 
 // All residuals as one block; Ceres' Jacobian layout (row-major, one
@@ -170,18 +165,11 @@ const char* const kOptionNames[] = {"max_iterations", "function_tolerance", "gra
                                     "parameter_tolerance", "linear_solver", "trust_region",
                                     "threads", "block_stations", "verbose", nullptr};
 
-const incal_solver_api kApi = {1, ValidateOptions, Solve};
-
 }  // namespace
 
-extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
-  static const incal_plugin plugin = {
-      INCAL_PLUGIN_ABI_VERSION,
-      static_cast<uint32_t>(sizeof(incal_plugin)),
-      INCAL_PLUGIN_SOLVER,
-      "ceres-lm",
-      "Ceres Solver trust region (Levenberg-Marquardt or dogleg) on the host's dense Jacobian, with bounds",
-      kOptionNames,
+INCAL_SOLVER_PLUGIN("ceres-lm",
+                    "Ceres Solver trust region (Levenberg-Marquardt or dogleg) on the host's dense Jacobian, with bounds",
+                    kOptionNames,
       "max_iterations: whole number (default 100)\n"
       "function_tolerance: relative cost change (default 1e-12)\n"
       "gradient_tolerance: Ceres' projected-gradient test (default 1e-14)\n"
@@ -191,7 +179,4 @@ extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
       "threads: whole number (default 1)\n"
       "block_stations: 0 = all residuals in one Ceres block, N = one block per N stations (default 64)\n"
       "verbose: true | false (default false; Ceres' per-iteration log)",
-      nullptr,
-      &kApi};
-  return &plugin;
-}
+                    1, ValidateOptions, Solve)

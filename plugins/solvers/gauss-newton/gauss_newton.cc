@@ -21,6 +21,7 @@
 
 #include "incal/plugin_abi.h"
 #include "incal/sdk_options.h"
+#include "incal/solver_sdk.h"
 
 namespace {
 
@@ -55,13 +56,7 @@ Settings ReadSettings(const incal_option* options, size_t n) {
 }
 
 int ValidateOptions(const incal_option* options, size_t n, char* err, size_t err_len) {
-  try {
-    ReadSettings(options, n);
-    return 0;
-  } catch (const std::exception& e) {
-    incal::sdk::WriteError(e.what(), err, err_len);
-    return 1;
-  }
+  return incal::sdk::Guard([&] { ReadSettings(options, n); }, err, err_len);
 }
 
 void Finish(incal_solve_summary* s, int status, const std::string& message) {
@@ -203,18 +198,11 @@ const char* const kOptionNames[] = {"max_iterations",    "gradient_tolerance", "
                                     "function_tolerance", "max_step_halvings",  "singular_rcond",
                                     "verbose",            nullptr};
 
-const incal_solver_api kApi = {0, ValidateOptions, Solve};
-
 }  // namespace
 
-extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
-  static const incal_plugin plugin = {
-      INCAL_PLUGIN_ABI_VERSION,
-      static_cast<uint32_t>(sizeof(incal_plugin)),
-      INCAL_PLUGIN_SOLVER,
-      "gauss-newton",
-      "the founding method: Gauss-Newton on column-scaled normal equations (LDLT) with step halving",
-      kOptionNames,
+INCAL_SOLVER_PLUGIN("gauss-newton",
+                    "the founding method: Gauss-Newton on column-scaled normal equations (LDLT) with step halving",
+                    kOptionNames,
       "max_iterations: whole number (default 100)\n"
       "gradient_tolerance: largest cosine between a Jacobian column and the residual (default 1e-10)\n"
       "step_tolerance: relative step in scaled coefficients (default 1e-10)\n"
@@ -222,7 +210,4 @@ extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
       "max_step_halvings: whole number (default 30)\n"
       "singular_rcond: reciprocal condition of the scaled system treated as singular (default 1e-14)\n"
       "verbose: true | false (default false)",
-      nullptr,
-      &kApi};
-  return &plugin;
-}
+                    0, ValidateOptions, Solve)

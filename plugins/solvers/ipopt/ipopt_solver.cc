@@ -16,6 +16,7 @@
 
 #include "incal/plugin_abi.h"
 #include "incal/sdk_options.h"
+#include "incal/solver_sdk.h"
 
 namespace {
 
@@ -273,18 +274,11 @@ const char* const kOptionNames[] = {"tol",         "acceptable_tol", "max_cpu_ti
                                     "print_level", "mu_strategy",    "linear_solver", "hessian_approximation",
                                     "verbose",     nullptr};
 
-const incal_solver_api kApi = {1, ValidateOptions, Solve};
-
 }  // namespace
 
-extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
-  static const incal_plugin plugin = {
-      INCAL_PLUGIN_ABI_VERSION,
-      static_cast<uint32_t>(sizeof(incal_plugin)),
-      INCAL_PLUGIN_SOLVER,
-      "ipopt",
-      "Ipopt interior point with the Gauss-Newton Hessian J^T J (or limited-memory), with bounds",
-      kOptionNames,
+INCAL_SOLVER_PLUGIN("ipopt",
+                    "Ipopt interior point with the Gauss-Newton Hessian J^T J (or limited-memory), with bounds",
+                    kOptionNames,
       "tol: Ipopt's convergence tolerance on the column-scaled problem (default 1e-8)\n"
       "max_iter, max_iterations: whole number (default 100)\n"
       "hessian_approximation: exact | limited-memory (default exact = J^T J)\n"
@@ -293,7 +287,4 @@ extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
       "acceptable_tol, max_cpu_time: numbers passed to Ipopt\n"
       "print_level: 0..12 (default 0)\n"
       "verbose: true | false (default false; Ipopt's iteration log at print_level 5)",
-      nullptr,
-      &kApi};
-  return &plugin;
-}
+                    1, ValidateOptions, Solve)
