@@ -92,8 +92,12 @@ TEST_P(ModelConformance, NominalIsUniformScale) {
     incal_model_eval q{n, p.data(), 0, rg.data(), rb.data(), og.data(), ob.data(), nullptr, nullptr};
     m.Evaluate(q);
     for (size_t i = 0; i < 3 * n; ++i) {
-      if (m.UsesTriad(INCAL_TRIAD_GRAVITY)) ASSERT_NEAR(og[i], scale * rg[i], 1e-12 * std::fabs(scale * 30000));
-      if (m.UsesTriad(INCAL_TRIAD_MAGNETIC)) ASSERT_NEAR(ob[i], 2 * scale * rb[i], 1e-12 * std::fabs(scale * 60000));
+      if (m.UsesTriad(INCAL_TRIAD_GRAVITY)) {
+        ASSERT_NEAR(og[i], scale * rg[i], 1e-12 * std::fabs(scale * 30000));
+      }
+      if (m.UsesTriad(INCAL_TRIAD_MAGNETIC)) {
+        ASSERT_NEAR(ob[i], 2 * scale * rb[i], 1e-12 * std::fabs(scale * 60000));
+      }
     }
   }
 }

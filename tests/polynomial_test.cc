@@ -65,7 +65,9 @@ TEST(Polynomial, CountsAndNamesAsSpecified) {
         EXPECT_EQ(m.parameter_names()[base], "C2_Gx");
         EXPECT_EQ(m.parameter_names()[base + 5], "C2_Bz");
       }
-      if (order == 5) EXPECT_EQ(m.parameter_names().back(), "C5_Bz");
+      if (order == 5) {
+        EXPECT_EQ(m.parameter_names().back(), "C5_Bz");
+      }
     }
 }
 
