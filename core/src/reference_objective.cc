@@ -11,12 +11,12 @@ class ReferenceObjective : public Objective {
                      bool magnetic) {
     if (!data.has_angles) throw DataError(data.path + ": the reference objective needs stand angles (inc, tf, azi)");
     if (gravity) {
-      groups_.push_back({"gravity", "", INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY), 3,
+      groups_.push_back({"gravity", INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY), 3,
                          spec.sigma_gravity > 0 ? spec.sigma_gravity : ref.gravity});
       kinds_.push_back(INCAL_TRIAD_GRAVITY);
     }
     if (magnetic) {
-      groups_.push_back({"magnetic", "nT", INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC), 3,
+      groups_.push_back({"magnetic", INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC), 3,
                          spec.sigma_magnetic > 0 ? spec.sigma_magnetic : ref.field_nT});
       kinds_.push_back(INCAL_TRIAD_MAGNETIC);
     }

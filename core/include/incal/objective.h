@@ -17,10 +17,9 @@ namespace incal {
 // estimated separately when computing parameter sigmas.
 struct ResidualGroup {
   std::string name;      // "gravity", "magnetic"
-  std::string unit;      // physical unit of sigma, e.g. "g", "nT"
   uint32_t triads = 0;   // INCAL_TRIAD_BIT set its residuals depend on
   int rows_per_station = 0;
-  double sigma = 1.0;    // residual = physical / sigma
+  double sigma = 1.0;    // residual = physical / sigma (in the reference's units)
 };
 
 // Model outputs for a batch of n stations: corrected vectors (n x 3) and
