@@ -37,6 +37,7 @@ const std::multimap<std::string, Variant> kVariants = {
     {"linear21", Variant{{{"jacobian", "jet"}}}},
     {"full-matrix", Variant{{{"jacobian", "jet"}}}},
     {"polynomial", Variant{{{"order", "1"}}}},
+    {"polynomial", Variant{{{"order", "3"}, {"jacobian", "jet"}}}},
     {"polynomial", Variant{{{"order", "5"}, {"matrix", "full"}}}},      // 48 coefficients
     {"polynomial", Variant{{{"order", "4"}, {"rotation", "exact"}}}},   // 39 coefficients
     {"linear21", Variant{{}, 1}},                                       // 42 with temperature

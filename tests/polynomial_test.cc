@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "incal/fit.h"
+#include "incal/model.h"
 #include "test_support.h"
 
 namespace incal {
@@ -52,6 +53,36 @@ TEST(Polynomial, OrderOneFullIsFullMatrix) {
   ExpectSameFit(FitModel(sim, sc, "full-matrix", {}),
                 FitModel(sim, sc, "polynomial", {{"order", "1"}, {"matrix", "full"}}), {0, 1, 2, 3, 4, 5, 6, 7, 8},
                 {12, 13, 14, 15, 16, 17, 18, 19, 20});
+}
+
+TEST(Polynomial, AnalyticJacobianMatchesJets) {
+  for (const OptionList& options :
+       {OptionList{{"order", "1"}}, OptionList{{"order", "3"}}, OptionList{{"order", "5"}, {"matrix", "full"}},
+        OptionList{{"order", "2"}, {"matrix", "full"}}}) {
+    const SimulationConfig sc = test::StandConfig("polynomial", options, 15);
+    const Simulation sim = Simulate(sc, test::BuildPlugins());
+    OptionList jet_options = options;
+    jet_options.push_back({"jacobian", "jet"});
+    Model analytic(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "polynomial"), options, "t");
+    Model jet(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "polynomial"), jet_options, "t");
+    analytic.SetConstants(sim.constants);
+    jet.SetConstants(sim.constants);
+    const size_t n = sim.data.size(), cg = analytic.columns(0).size(), cb = analytic.columns(1).size();
+    std::vector<double> ga(3 * n), ba(3 * n), gj(3 * n), bj(3 * n), jga(3 * n * cg), jba(3 * n * cb), jgj(jga.size()),
+        jbj(jba.size());
+    incal_model_eval qa{n, sim.truth.data(), 0, sim.data.raw_g.data(), sim.data.raw_b.data(), ga.data(), ba.data(),
+                        jga.data(), jba.data()};
+    incal_model_eval qj{n, sim.truth.data(), 0, sim.data.raw_g.data(), sim.data.raw_b.data(), gj.data(), bj.data(),
+                        jgj.data(), jbj.data()};
+    analytic.Evaluate(qa);
+    jet.Evaluate(qj);
+    for (size_t i = 0; i < 3 * n; ++i) {
+      ASSERT_NEAR(ga[i], gj[i], 1e-14);
+      ASSERT_NEAR(ba[i], bj[i], 1e-9);
+    }
+    for (size_t i = 0; i < jga.size(); ++i) ASSERT_NEAR(jga[i], jgj[i], 1e-12 * (std::fabs(jgj[i]) + 1)) << i;
+    for (size_t i = 0; i < jba.size(); ++i) ASSERT_NEAR(jba[i], jbj[i], 1e-12 * (std::fabs(jbj[i]) + 1)) << i;
+  }
 }
 
 TEST(Polynomial, CountsAndNamesAsSpecified) {

@@ -26,7 +26,10 @@ using incal::sdk::Coefficient;
 
 class Polynomial : public incal::sdk::ModelBase {
  public:
+  static constexpr bool kHasAnalyticJacobian = true;
+
   explicit Polynomial(const incal::sdk::Options& options) {
+    jet_jacobian_ = options.GetChoice("jacobian", "analytic", {"analytic", "jet"}) == "jet";
     order_ = static_cast<int>(options.GetInt("order", 3, 1, 5));
     full_ = options.GetChoice("matrix", "triangular", {"triangular", "full"}) == "full";
     exact_rotation_ = options.GetChoice("rotation", "small-angle", {"small-angle", "exact"}) == "exact";
@@ -137,18 +140,100 @@ class Polynomial : public incal::sdk::ModelBase {
     }
   }
 
+  // Hand-written Jacobian (small-angle rotation; the exact rotation uses Jets).
+  // With M the matrix after u (L, R L, or M_G / M_B): d out / d (per-axis
+  // term of axis i) = M[:, i] * (that term's derivative of u_i).
+  bool EvaluateAnalytic(const incal_model_eval& r) const {
+    if (jet_jacobian_ || exact_rotation_) return false;
+    for (int t = 0; t < 2; ++t) {
+      const double* raw = t == 0 ? r.raw_g : r.raw_b;
+      double* out = t == 0 ? r.out_g : r.out_b;
+      double* jac = t == 0 ? r.jac_g : r.jac_b;
+      if (raw == nullptr || (out == nullptr && jac == nullptr)) continue;
+      const std::vector<size_t>& cols = columns_[t];
+      const size_t nc = cols.size(), base = base_columns_[t];
+      const double inv = 1.0 / norm_[t];
+      double c[incal::sdk::kMaxTriadColumns];
+      for (size_t st = 0; st < r.n; ++st) {
+        const double* ps = r.params + st * r.params_stride;
+        for (size_t k = 0; k < nc; ++k) c[k] = ps[cols[k]];
+        double s[3], u[3], dsk[3][6];  // dsk[i][k-2] = s_i^k
+        for (int i = 0; i < 3; ++i) {
+          s[i] = raw[3 * st + i] * inv;
+          double v = full_ ? s[i] : c[3 + i] + c[i] * s[i], power = s[i];
+          for (int k = 2; k <= order_; ++k) {
+            power *= s[i];
+            dsk[i][k - 2] = power;
+            v += c[base + 3 * (k - 2) + i] * power;
+          }
+          u[i] = v;
+        }
+        double M[3][3], o[3];
+        if (full_) {
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) M[i][j] = c[3 * i + j];
+          for (int i = 0; i < 3; ++i) o[i] = M[i][0] * u[0] + M[i][1] * u[1] + M[i][2] * u[2] + c[9 + i];
+        } else {
+          const double L[3][3] = {{1, 0, 0}, {c[8], 1, 0}, {c[7], c[6], 1}};
+          double R[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+          if (t == 1) {
+            const double q4 = c[9], q5 = c[10], q6 = c[11];
+            const double Rm[3][3] = {{1, q4, -q5}, {-q4, 1, q6}, {q5, -q6, 1}};
+            for (int i = 0; i < 3; ++i)
+              for (int j = 0; j < 3; ++j) R[i][j] = Rm[i][j];
+          }
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) M[i][j] = R[i][0] * L[0][j] + R[i][1] * L[1][j] + R[i][2] * L[2][j];
+          for (int i = 0; i < 3; ++i) o[i] = M[i][0] * u[0] + M[i][1] * u[1] + M[i][2] * u[2];
+        }
+        if (out)
+          for (int i = 0; i < 3; ++i) out[3 * st + i] = o[i];
+        if (!jac) continue;
+        double* J = jac + 3 * nc * st;
+        for (size_t k = 0; k < 3 * nc; ++k) J[k] = 0.0;
+        for (int row = 0; row < 3; ++row) {
+          double* jr = J + row * nc;
+          if (full_) {
+            for (int j = 0; j < 3; ++j) jr[3 * row + j] = u[j];  // M_row,j
+            jr[9 + row] = 1.0;                                    // b_row
+          } else {
+            for (int i = 0; i < 3; ++i) {
+              jr[i] = M[row][i] * s[i];  // K_i
+              jr[3 + i] = M[row][i];     // B_i
+            }
+            // L terms: dv/dq1 = (0,0,u1), dq2 = (0,0,u0), dq3 = (0,u0,0); then through R.
+            const double R2 = t == 1 ? (row == 0 ? -c[10] : row == 1 ? c[11] : 1.0) : (row == 2 ? 1.0 : 0.0);
+            const double R1 = t == 1 ? (row == 0 ? c[9] : row == 1 ? 1.0 : -c[11]) : (row == 1 ? 1.0 : 0.0);
+            jr[6] = u[1] * R2;
+            jr[7] = u[0] * R2;
+            jr[8] = u[0] * R1;
+            if (t == 1) {
+              const double v[3] = {u[0], c[8] * u[0] + u[1], c[7] * u[0] + c[6] * u[1] + u[2]};
+              jr[9] = row == 0 ? v[1] : row == 1 ? -v[0] : 0.0;   // Qr4
+              jr[10] = row == 0 ? -v[2] : row == 2 ? v[0] : 0.0;  // Qr5
+              jr[11] = row == 1 ? v[2] : row == 2 ? -v[1] : 0.0;  // Qr6
+            }
+          }
+          for (int k = 2; k <= order_; ++k)
+            for (int i = 0; i < 3; ++i) jr[base + 3 * (k - 2) + i] = M[row][i] * dsk[i][k - 2];
+        }
+      }
+    }
+    return true;
+  }
+
  private:
   void Add(const std::string& name, incal_group g, incal_coefficient_kind k) { coefficients_.push_back({name, g, k}); }
 
   int order_ = 3;
-  bool full_ = false, exact_rotation_ = false;
+  bool full_ = false, exact_rotation_ = false, jet_jacobian_ = false;
   double norm_[2] = {1.0, 1.0};
   std::vector<Coefficient> coefficients_;
   std::vector<size_t> columns_[2];
   size_t base_columns_[2] = {0, 0};
 };
 
-const char* const kOptionNames[] = {"order", "matrix", "rotation", nullptr};
+const char* const kOptionNames[] = {"order", "matrix", "rotation", "jacobian", nullptr};
 
 }  // namespace
 
@@ -158,4 +243,5 @@ INCAL_MODEL_PLUGIN(Polynomial, "polynomial",
                    kOptionNames,
                    "order: 1..5 (default 3)\n"
                    "matrix: triangular | full (default triangular)\n"
-                   "rotation: small-angle | exact, triangular only (default small-angle)")
+                   "rotation: small-angle | exact, triangular only (default small-angle)\n"
+                   "jacobian: analytic | jet (default analytic; jet is for checking; exact rotation uses jets)")
