@@ -30,20 +30,7 @@ TEST(Linear21, AnalyticJacobianMatchesJets) {
   SimulationConfig sc = test::StandConfig("linear21", {}, 5);
   const Simulation sim = Simulate(sc, test::BuildPlugins());
   Model analytic = Linear21({}), jet = Linear21({{"jacobian", "jet"}});
-  const size_t n = sim.data.size();
-  std::vector<double> ga(3 * n), ba(3 * n), gj(3 * n), bj(3 * n), jga(27 * n), jba(36 * n), jgj(27 * n), jbj(36 * n);
-  incal_model_eval qa{n, sim.truth.data(), 0, sim.data.raw_g.data(), sim.data.raw_b.data(), ga.data(), ba.data(),
-                      jga.data(), jba.data()};
-  incal_model_eval qj{n, sim.truth.data(), 0, sim.data.raw_g.data(), sim.data.raw_b.data(), gj.data(), bj.data(),
-                      jgj.data(), jbj.data()};
-  analytic.Evaluate(qa);
-  jet.Evaluate(qj);
-  for (size_t i = 0; i < 3 * n; ++i) {
-    ASSERT_NEAR(ga[i], gj[i], 1e-15 * 2);
-    ASSERT_NEAR(ba[i], bj[i], 1e-15 * 1e5);
-  }
-  for (size_t i = 0; i < jga.size(); ++i) ASSERT_NEAR(jga[i], jgj[i], 1e-12 * (std::fabs(jgj[i]) + 1)) << i;
-  for (size_t i = 0; i < jba.size(); ++i) ASSERT_NEAR(jba[i], jbj[i], 1e-12 * (std::fabs(jbj[i]) + 1)) << i;
+  test::ExpectSameEvaluation(analytic, jet, sim.truth, sim.data, 1e-15 * 2, 1e-15 * 1e5);
 }
 
 // Corrected field of one unit raw vector along each axis, with only the

@@ -67,21 +67,7 @@ TEST(Polynomial, AnalyticJacobianMatchesJets) {
     Model jet(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "polynomial"), jet_options, "t");
     analytic.SetConstants(sim.constants);
     jet.SetConstants(sim.constants);
-    const size_t n = sim.data.size(), cg = analytic.columns(0).size(), cb = analytic.columns(1).size();
-    std::vector<double> ga(3 * n), ba(3 * n), gj(3 * n), bj(3 * n), jga(3 * n * cg), jba(3 * n * cb), jgj(jga.size()),
-        jbj(jba.size());
-    incal_model_eval qa{n, sim.truth.data(), 0, sim.data.raw_g.data(), sim.data.raw_b.data(), ga.data(), ba.data(),
-                        jga.data(), jba.data()};
-    incal_model_eval qj{n, sim.truth.data(), 0, sim.data.raw_g.data(), sim.data.raw_b.data(), gj.data(), bj.data(),
-                        jgj.data(), jbj.data()};
-    analytic.Evaluate(qa);
-    jet.Evaluate(qj);
-    for (size_t i = 0; i < 3 * n; ++i) {
-      ASSERT_NEAR(ga[i], gj[i], 1e-14);
-      ASSERT_NEAR(ba[i], bj[i], 1e-9);
-    }
-    for (size_t i = 0; i < jga.size(); ++i) ASSERT_NEAR(jga[i], jgj[i], 1e-12 * (std::fabs(jgj[i]) + 1)) << i;
-    for (size_t i = 0; i < jba.size(); ++i) ASSERT_NEAR(jba[i], jbj[i], 1e-12 * (std::fabs(jbj[i]) + 1)) << i;
+    test::ExpectSameEvaluation(analytic, jet, sim.truth, sim.data, 1e-14, 1e-9);
   }
 }
 

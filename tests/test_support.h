@@ -17,6 +17,7 @@
 
 #include "incal/fit.h"
 #include "incal/least_squares_problem.h"
+#include "incal/model.h"
 #include "incal/plugin_registry.h"
 #include "incal/simulate.h"
 
@@ -143,6 +144,26 @@ inline void ExpectJacobianMatchesCentralDifferences(const LeastSquaresProblem& p
       n2 += jac[i * P + k] * jac[i * P + k];
     }
     EXPECT_LE(std::sqrt(d2), rel * std::sqrt(n2) + 1e-16 / h * std::sqrt(double(m))) << "column " << k;
+  }
+}
+
+// Evaluates two instances of a model (e.g. analytic and `jacobian: jet`)
+// on the same stations and coefficients; outputs and Jacobians must agree.
+// tol_g, tol_b: absolute tolerances on the corrected vectors (g, nT).
+inline void ExpectSameEvaluation(const Model& a, const Model& b, const std::vector<double>& params,
+                                 const Dataset& data, double tol_g, double tol_b) {
+  const size_t n = data.size(), cg = a.columns(0).size(), cb = a.columns(1).size();
+  std::vector<double> out[2][2], jac[2][2];
+  for (int m = 0; m < 2; ++m) {
+    out[m][0].resize(3 * n), out[m][1].resize(3 * n), jac[m][0].resize(3 * n * cg), jac[m][1].resize(3 * n * cb);
+    incal_model_eval q{n, params.data(), 0, data.raw_g.data(), data.raw_b.data(), out[m][0].data(),
+                       out[m][1].data(), jac[m][0].data(), jac[m][1].data()};
+    (m == 0 ? a : b).Evaluate(q);
+  }
+  for (int t = 0; t < 2; ++t) {
+    for (size_t i = 0; i < out[0][t].size(); ++i) ASSERT_NEAR(out[0][t][i], out[1][t][i], t == 0 ? tol_g : tol_b) << i;
+    for (size_t i = 0; i < jac[0][t].size(); ++i)
+      ASSERT_NEAR(jac[0][t][i], jac[1][t][i], 1e-12 * (std::fabs(jac[1][t][i]) + 1)) << "triad " << t << " entry " << i;
   }
 }
 

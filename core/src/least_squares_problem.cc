@@ -197,27 +197,13 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
   }
 }
 
+// Over all stations a station block has exactly the problem's layout.
 void LeastSquaresProblem::Residuals(const double* x, double* r) const {
-  ForEachBatch(x, false, [&](size_t k, size_t first, size_t n, const double* rb, const double*) {
-    const size_t rows = objective_.groups()[k].rows_per_station;
-    std::copy_n(rb, rows * n, r + group_offset_[k] + rows * first);
-  });
+  StationBlock(x, 0, stations_.size(), r, nullptr);
 }
 
 void LeastSquaresProblem::Jacobian(const double* x, double* r, double* jac) const {
-  const size_t P = map_.num_free;
-  std::fill_n(jac, num_residuals_ * P, 0.0);
-  ForEachBatch(x, true, [&](size_t k, size_t first, size_t n, const double* rb, const double* jb) {
-    const size_t rows = objective_.groups()[k].rows_per_station;
-    const std::vector<size_t>& cols = group_columns_[k];
-    const size_t row0 = group_offset_[k] + rows * first;
-    if (r) std::copy_n(rb, rows * n, r + row0);
-    for (size_t i = 0; i < rows * n; ++i)
-      for (size_t c = 0; c < cols.size(); ++c) {
-        const int f = map_.free_index[cols[c]];
-        if (f >= 0) jac[(row0 + i) * P + f] = jb[i * cols.size() + c];
-      }
-  });
+  StationBlock(x, 0, stations_.size(), r, jac);
 }
 
 size_t LeastSquaresProblem::residuals_per_station() const {
