@@ -28,6 +28,7 @@ int RunPlugins(const std::vector<std::string>& argv) {
   Args args("plugins", argv, {"--plugin-path"}, {"--json"});
   args.ExpectPositionals(0, "incal plugins [--json]");
   PluginRegistry reg(PluginRegistry::SearchPath(args.Values("--plugin-path")));
+  reg.ProbeAll();  // each library first in a child process: a crashing one is reported, not fatal
   JsonWriter j;
   std::string text;
   j.BeginObject().Key("plugin_abi_version").Value(static_cast<long>(INCAL_PLUGIN_ABI_VERSION));
@@ -62,8 +63,9 @@ int RunPlugins(const std::vector<std::string>& argv) {
     }
     j.EndArray();
   }
+  const std::vector<BrokenPlugin> broken = reg.Broken();
   j.Key("refused").BeginArray();
-  for (const auto& b : reg.Broken()) {
+  for (const auto& b : broken) {
     j.BeginObject().Key("file").Value(b.path).Key("reason").Value(b.reason).EndObject();
     text += "refused " + b.path + ": " + b.reason + "\n";
   }
@@ -79,7 +81,7 @@ int RunPlugins(const std::vector<std::string>& argv) {
   j.EndArray();
   j.EndObject();
   std::printf("%s", args.Flag("--json") ? j.str().c_str() : text.c_str());
-  return reg.Broken().empty() ? 0 : kExitPlugin;
+  return broken.empty() ? 0 : kExitPlugin;
 }
 
 }  // namespace
@@ -89,7 +91,9 @@ const Command kPluginsCommand = {
     "usage: incal plugins [--json] [--plugin-path DIR]\n\n"
     "Lists every model and solver plugin on the search path (--plugin-path, INCAL_PLUGIN_PATH,\n"
     "<bin>/../lib/incal/plugins), with coefficients and options, and any library refused\n"
-    "(wrong plugin-interface version, missing entry point). Exit code 4 when a library was refused.\n",
+    "(wrong plugin-interface version, missing entry point, NULL table entries, a name that differs\n"
+    "from the file name, a truncated file, or a library that crashes when opened: each library is\n"
+    "opened first in a child process). Exit code 4 when a library was refused.\n",
     RunPlugins};
 
 }  // namespace cli

@@ -23,8 +23,8 @@ extern const Command kApplyCommand;
 extern const Command kSimulateCommand;
 extern const Command kPluginsCommand;
 
-// Loads plugins with --plugin-path entries first and prints the registry's
-// warnings (duplicate names, refused libraries) to stderr.
+// The plugin registry with --plugin-path entries first; prints its warnings
+// (a plugin file found in two directories) to stderr. Opens nothing.
 PluginRegistry LoadPlugins(const std::vector<std::string>& explicit_dirs);
 
 }  // namespace cli

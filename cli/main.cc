@@ -14,8 +14,6 @@ namespace cli {
 PluginRegistry LoadPlugins(const std::vector<std::string>& explicit_dirs) {
   PluginRegistry registry(PluginRegistry::SearchPath(explicit_dirs));
   for (const auto& w : registry.Warnings()) std::fprintf(stderr, "incal: warning: %s\n", w.c_str());
-  for (const auto& b : registry.Broken())
-    std::fprintf(stderr, "incal: warning: refused plugin %s: %s\n", b.path.c_str(), b.reason.c_str());
   return registry;
 }
 

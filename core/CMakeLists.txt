@@ -16,6 +16,7 @@ add_library(incal_core STATIC
   src/json_writer.cc
   src/least_squares_problem.cc
   src/model.cc
+  src/plugin_options.cc
   src/plugin_registry.cc
   src/reference_objective.cc
   src/robust_objective.cc
@@ -24,6 +25,7 @@ add_library(incal_core STATIC
   src/station_results.cc
   src/solver.cc
   src/statistics.cc
+  src/text_match.cc
   src/stepwise.cc
   src/yaml_util.cc)
 target_include_directories(incal_core PUBLIC
@@ -31,7 +33,6 @@ target_include_directories(incal_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(incal_core PUBLIC Eigen3::Eigen yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_definitions(incal_core PRIVATE
-  INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
   INCAL_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${INCAL_PLUGIN_SUBDIR}")
 
 # The plugin SDK: the C ABI and the header-only C++ helpers.

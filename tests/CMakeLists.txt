@@ -4,15 +4,23 @@ include(GoogleTest)
 # Deliberately broken plugins for the loader tests, kept out of the real
 # plugin folder.
 set(INCAL_BAD_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/bad-plugins")
-foreach(bad badabi noentry)
+set(INCAL_CRASH_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/crash-plugins")
+foreach(bad badabi noentry nullentry crash)
+  set(dir "${INCAL_BAD_PLUGIN_DIR}")
   if(bad STREQUAL "badabi")
     set(src plugins/bad_abi_plugin.cc)
-  else()
+  elseif(bad STREQUAL "noentry")
     set(src plugins/no_entry_plugin.cc)
+  elseif(bad STREQUAL "nullentry")
+    set(src plugins/null_entry_plugin.cc)
+  else()
+    # Kept apart: opening it in-process kills the process, by design.
+    set(src plugins/crash_plugin.cc)
+    set(dir "${INCAL_CRASH_PLUGIN_DIR}")
   endif()
   add_library(incal_test_${bad} MODULE ${src})
   set_target_properties(incal_test_${bad} PROPERTIES PREFIX "" OUTPUT_NAME "incal_model_${bad}"
-                        LIBRARY_OUTPUT_DIRECTORY "${INCAL_BAD_PLUGIN_DIR}")
+                        LIBRARY_OUTPUT_DIRECTORY "${dir}")
   target_include_directories(incal_test_${bad} PRIVATE "${INCAL_SDK_INCLUDE_DIR}")
 endforeach()
 
@@ -42,10 +50,11 @@ target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
 target_compile_definitions(incal_tests PRIVATE
   INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
   INCAL_BAD_PLUGIN_DIR="${INCAL_BAD_PLUGIN_DIR}"
+  INCAL_CRASH_PLUGIN_DIR="${INCAL_CRASH_PLUGIN_DIR}"
   INCAL_TEST_PLUGIN_DIR="${INCAL_TEST_PLUGIN_DIR}"
   INCAL_CLI_PATH="$<TARGET_FILE:incal>"
   INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_gravity_only)
+add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_crash incal_test_gravity_only)
 gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
 
 # core/ must not link Ceres or Ipopt (STYLE.md): checked on the built library
@@ -57,7 +66,7 @@ add_test(NAME CoreLinksNeitherCeresNorIpopt
 # An installed incal finds its plugins with no environment set.
 add_test(NAME InstalledIncalFindsItsPlugins
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 
 foreach(solver ceres-lm ipopt)
   if(TARGET incal_solver_${solver})

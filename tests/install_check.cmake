@@ -23,5 +23,17 @@ string(FIND "${out}" "\"file\": \"${prefix}/lib/incal/plugins/incal_model_linear
 if(found EQUAL -1)
   message(FATAL_ERROR "installed incal did not load linear21 from its own prefix:\n${out}")
 endif()
+# Beside the build tree it came from, the installed incal searches only its
+# own prefix: no "is in both" warnings, and the build tree is not on its path.
+string(FIND "${out}" "${BUILD_DIR}/lib" build_dir_found)
+if(NOT build_dir_found EQUAL -1)
+  message(FATAL_ERROR "installed incal searches the build tree:\n${out}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=INCAL_PLUGIN_PATH "${prefix}/bin/incal" fit
+                        "${SOURCE_DIR}/configs/fit.yaml" --quiet --out "${prefix}/fit-out"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err STREQUAL "")
+  message(FATAL_ERROR "installed incal fit printed to stderr or failed (${rc}):\n${err}")
+endif()
 file(REMOVE_RECURSE "${prefix}")
 message(STATUS "installed incal finds its plugins in ${prefix}/lib/incal/plugins")

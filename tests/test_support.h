@@ -83,11 +83,12 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-// Runs the incal executable with the given argument string in `cwd`.
-inline CommandResult RunIncal(const std::string& args, const std::string& cwd = ".") {
+// Runs the incal executable with the given argument string in `cwd`, with
+// `env` (VAR=value ...) added to its environment.
+inline CommandResult RunIncal(const std::string& args, const std::string& cwd = ".", const std::string& env = "") {
   const std::string log = std::filesystem::temp_directory_path() /
                           ("incal-test-cmd-" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = "cd '" + cwd + "' && '" INCAL_CLI_PATH "' " + args + " > '" + log + "' 2>&1";
+  const std::string cmd = "cd '" + cwd + "' && env " + env + " '" INCAL_CLI_PATH "' " + args + " > '" + log + "' 2>&1";
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "incal/errors.h"
+#include "incal/text_match.h"
 #include "incal/temperature_terms.h"
 #include "incal/yaml_util.h"
 
@@ -16,32 +17,40 @@ CoefficientTable MakeTable(const Model& model, int temperature_order) {
     for (size_t i = 0; i < model.num_parameters(); ++i) {
       t.groups.push_back(model.group(i));
       t.kinds.push_back(model.kind(i));
+      t.axes.push_back(model.axis(i));
     }
   return t;
 }
 
+namespace {
+
+// The coefficients a `model.fixed` or `solver.bounds` entry names: one
+// coefficient by name, or every coefficient of a group. ConfigError at
+// `where` (with a suggestion) when it names nothing.
+std::vector<size_t> MatchNameOrGroup(const Model& model, const CoefficientTable& table, const std::string& item,
+                                     const std::string& where) {
+  std::vector<size_t> out;
+  for (size_t i = 0; i < table.names.size(); ++i)
+    if (table.names[i] == item || GroupName(table.groups[i]) == item) out.push_back(i);
+  if (!out.empty()) return out;
+  std::vector<std::string> candidates = table.names;
+  for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
+  throw ConfigError(where + ": '" + item + "' is neither a coefficient of model '" + model.name() +
+                    "' nor a group (gravity, magnetic, alignment)" + DidYouMean(item, candidates));
+}
+
+}  // namespace
+
 ParameterMap BuildParameterMap(const Model& model, const CoefficientTable& table, const std::vector<double>& p0,
                                const FitConfig& config) {
   ParameterMap map = ParameterMap::AllFree(p0);
-  const auto& names = table.names;
-  std::vector<std::string> candidates = names;
-  for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
-  for (size_t f = 0; f < config.fixed.size(); ++f) {
-    const std::string& item = config.fixed[f];
-    bool matched = false;
-    for (size_t i = 0; i < names.size(); ++i)
-      if (names[i] == item || GroupName(table.groups[i]) == item) {
-        map.Fix(i);
-        matched = true;
-      }
-    if (!matched) {
-      const std::string close = ClosestMatch(item, candidates);
-      throw ConfigError(config.config_path + ": model.fixed[" + std::to_string(f) + "]: '" + item +
-                        "' is neither a coefficient of model '" + model.name() +
-                        "' nor a group (gravity, magnetic, alignment)" +
-                        (close.empty() ? "" : "; did you mean '" + close + "'?"));
-    }
-  }
+  for (size_t f = 0; f < config.fixed.size(); ++f)
+    for (size_t i : MatchNameOrGroup(model, table, config.fixed[f],
+                                     config.config_path + ": model.fixed[" + std::to_string(f) + "]"))
+      map.Fix(i);
+  if (map.num_free == 0)
+    throw ConfigError(config.config_path + ": model.fixed: every coefficient of model '" + model.name() +
+                      "' is fixed; nothing is left to fit");
   return map;
 }
 
@@ -54,26 +63,15 @@ void BuildBounds(const Model& model, const CoefficientTable& table, const Parame
   if (!solver.supports_bounds())
     throw ConfigError(cfg + ": solver.bounds: solver '" + solver.name() +
                       "' does not support bounds; use ceres-lm or ipopt");
-  const auto& names = table.names;
   for (const BoundSpec& b : config.bounds) {
     const std::string path = cfg + ": solver.bounds." + b.target;
-    bool matched = false;
-    for (size_t i = 0; i < names.size(); ++i) {
-      if (names[i] != b.target && GroupName(table.groups[i]) != b.target) continue;
-      matched = true;
+    for (size_t i : MatchNameOrGroup(model, table, b.target, path)) {
       if (map.free_index[i] < 0) {
-        if (names[i] == b.target) throw ConfigError(path + ": the coefficient is fixed (model.fixed)");
+        if (table.names[i] == b.target) throw ConfigError(path + ": the coefficient is fixed (model.fixed)");
         continue;
       }
       (*lower)[map.free_index[i]] = b.lower;
       (*upper)[map.free_index[i]] = b.upper;
-    }
-    if (!matched) {
-      std::vector<std::string> candidates = names;
-      for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
-      const std::string close = ClosestMatch(b.target, candidates);
-      throw ConfigError(path + ": neither a coefficient of model '" + model.name() + "' nor a group" +
-                        (close.empty() ? "" : "; did you mean '" + close + "'?"));
     }
   }
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "incal/errors.h"
+#include "incal/text_match.h"
 #include "incal/yaml_util.h"
 
 namespace incal {
@@ -14,26 +15,6 @@ const char* GroupName(int group) {
     case INCAL_GROUP_ALIGNMENT: return "alignment";
     default: return "other";
   }
-}
-
-void CheckPluginOptionKeys(const incal_plugin& plugin, const OptionList& options, const std::string& path) {
-  std::vector<std::string> allowed;
-  for (const char* const* k = plugin.option_names; k && *k; ++k) allowed.emplace_back(*k);
-  for (const auto& o : options) {
-    if (std::find(allowed.begin(), allowed.end(), o.first) != allowed.end()) continue;
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    const std::string close = ClosestMatch(o.first, allowed);
-    throw ConfigError(path + "." + o.first + ": unknown option of plugin '" + plugin.name + "'" +
-                      (close.empty() ? "" : "; did you mean '" + close + "'?") +
-                      " (valid: " + (list.empty() ? "none" : list) + ")");
-  }
-}
-
-std::vector<incal_option> ToCOptions(const OptionList& options) {
-  std::vector<incal_option> out;
-  for (const auto& o : options) out.push_back({o.first.c_str(), o.second.c_str()});
-  return out;
 }
 
 Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::string& path)
@@ -49,6 +30,7 @@ Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::s
     names_.emplace_back(api_->parameter_name(instance_, i));
     groups_.push_back(api_->parameter_group(instance_, i));
     kinds_.push_back(api_->parameter_kind(instance_, i));
+    axes_.push_back(api_->parameter_axis(instance_, i));
   }
   for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC}) {
     if (!UsesTriad(t)) continue;

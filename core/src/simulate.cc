@@ -11,6 +11,7 @@
 
 #include "incal/atomic_output.h"
 #include "incal/errors.h"
+#include "incal/text_match.h"
 #include "incal/model.h"
 #include "incal/temperature_terms.h"
 #include "incal/yaml_util.h"

@@ -10,7 +10,7 @@ Solver::Solver(const LoadedPlugin& plugin, const OptionList& options, const std:
   CheckPluginOptionKeys(*plugin_, options_, path);
   std::vector<incal_option> c = ToCOptions(options_);
   char err[1024] = "";
-  if (plugin_->solver->validate_options(c.data(), c.size(), err, sizeof err) != 0)
+  if (plugin_->solver->validate_options && plugin_->solver->validate_options(c.data(), c.size(), err, sizeof err) != 0)
     throw ConfigError(path + "." + std::string(err));
 }
 

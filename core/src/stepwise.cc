@@ -5,18 +5,14 @@
 namespace incal {
 
 std::vector<std::vector<size_t>> StepwiseSteps(const Model& model, const CoefficientTable& t, const std::string& cfg) {
-  auto axis_of = [&](size_t i) {
-    const std::string base = t.names[i].substr(0, t.names[i].find('@'));
-    return base.empty() ? ' ' : base.back();
-  };
   std::vector<std::vector<size_t>> steps;
   for (int group : {INCAL_GROUP_GRAVITY, INCAL_GROUP_MAGNETIC})
-    for (char axis : {'x', 'y', 'z'}) {
+    for (int axis = 0; axis < 3; ++axis) {
       std::vector<size_t> step;
       bool has_scale = false;
       for (size_t i = 0; i < t.names.size(); ++i) {
         const int k = t.kinds[i];
-        if (t.groups[i] != group || axis_of(i) != axis) continue;
+        if (t.groups[i] != group || t.axes[i] != axis) continue;
         if (k != INCAL_KIND_SCALE && k != INCAL_KIND_BIAS && k != INCAL_KIND_NONLINEAR) continue;
         step.push_back(i);
         has_scale |= k == INCAL_KIND_SCALE;
@@ -24,7 +20,7 @@ std::vector<std::vector<size_t>> StepwiseSteps(const Model& model, const Coeffic
       const bool uses = model.UsesTriad(group == INCAL_GROUP_GRAVITY ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
       if (uses && !has_scale)
         throw ConfigError(cfg + ": strategy: stepwise needs a per-axis scale coefficient for every sensor; model '" +
-                          model.name() + "' has none for the " + GroupName(group) + " " + axis +
+                          model.name() + "' has none for the " + GroupName(group) + " " + "xyz"[axis] +
                           " axis (a full matrix cannot be fitted sensor by sensor; use strategy: joint)");
       if (!step.empty()) steps.push_back(step);
     }

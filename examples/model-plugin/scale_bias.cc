@@ -11,12 +11,13 @@
 class ScaleBias : public incal::sdk::ModelBase {
  public:
   explicit ScaleBias(const incal::sdk::Options&) {
-    const char* axes[] = {"x", "y", "z"};
+    const char* axes = "xyz";
     for (int t = 0; t < 2; ++t) {
       const std::string tri = t == 0 ? "G" : "B";
       const incal_group g = t == 0 ? INCAL_GROUP_GRAVITY : INCAL_GROUP_MAGNETIC;
-      for (const char* a : axes) coefficients_.push_back({"K_" + tri + a, g, INCAL_KIND_SCALE});
-      for (const char* a : axes) coefficients_.push_back({"B_" + tri + a, g, INCAL_KIND_BIAS});
+      // {name, group, kind, sensor axis (0, 1, 2 = x, y, z; -1 for none)}
+      for (int a = 0; a < 3; ++a) coefficients_.push_back({"K_" + tri + axes[a], g, INCAL_KIND_SCALE, a});
+      for (int a = 0; a < 3; ++a) coefficients_.push_back({"B_" + tri + axes[a], g, INCAL_KIND_BIAS, a});
       for (size_t i = 0; i < 6; ++i) columns_[t].push_back(6 * t + i);
     }
   }

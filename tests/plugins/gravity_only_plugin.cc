@@ -9,8 +9,11 @@
 class GravityOnly : public incal::sdk::ModelBase {
  public:
   explicit GravityOnly(const incal::sdk::Options&) {
-    for (const char* n : {"K_Gx", "K_Gy", "K_Gz"}) coefficients_.push_back({n, INCAL_GROUP_GRAVITY, INCAL_KIND_SCALE});
-    for (const char* n : {"B_Gx", "B_Gy", "B_Gz"}) coefficients_.push_back({n, INCAL_GROUP_GRAVITY, INCAL_KIND_BIAS});
+    const char* axes = "xyz";
+    for (int a = 0; a < 3; ++a)
+      coefficients_.push_back({std::string("K_G") + axes[a], INCAL_GROUP_GRAVITY, INCAL_KIND_SCALE, a});
+    for (int a = 0; a < 3; ++a)
+      coefficients_.push_back({std::string("B_G") + axes[a], INCAL_GROUP_GRAVITY, INCAL_KIND_BIAS, a});
     for (const char* n : {"Qg1", "Qg2", "Qg3"}) coefficients_.push_back({n, INCAL_GROUP_GRAVITY, INCAL_KIND_ANGLE});
     for (size_t i = 0; i < 9; ++i) columns_.push_back(i);
   }

@@ -8,6 +8,7 @@
 
 #include "incal/dataset.h"
 #include "incal/geometry.h"
+#include "incal/plugin_options.h"
 #include "incal/temperature_terms.h"
 
 namespace YAML {
@@ -15,13 +16,6 @@ class Node;
 }
 
 namespace incal {
-
-using OptionList = std::vector<std::pair<std::string, std::string>>;
-
-struct PluginChoice {
-  std::string plugin;
-  OptionList options;
-};
 
 // `solver.bounds`: a coefficient name or group -> [lower, upper].
 struct BoundSpec {

@@ -20,6 +20,7 @@ struct CoefficientTable {
   std::vector<std::string> names;
   std::vector<int> groups;
   std::vector<int> kinds;
+  std::vector<int> axes;  // sensor axis, -1 for none
 };
 CoefficientTable MakeTable(const Model& model, int temperature_order);
 

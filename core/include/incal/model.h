@@ -7,18 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "incal/fit_config.h"
 #include "incal/plugin_abi.h"
+#include "incal/plugin_options.h"
 #include "incal/plugin_registry.h"
 
 namespace incal {
-
-// Checks option keys against the plugin's list; ConfigError naming
-// `path.key` with a suggestion otherwise.
-void CheckPluginOptionKeys(const incal_plugin& plugin, const OptionList& options, const std::string& path);
-
-// C view of an option list (pointers into `options`, which must outlive it).
-std::vector<incal_option> ToCOptions(const OptionList& options);
 
 class Model {
  public:
@@ -35,6 +28,7 @@ class Model {
   const std::vector<std::string>& parameter_names() const { return names_; }
   int group(size_t i) const { return groups_[i]; }
   int kind(size_t i) const { return kinds_[i]; }
+  int axis(size_t i) const { return axes_[i]; }  // 0, 1, 2 or -1 (plugin_abi.h)
   const std::vector<size_t>& columns(int triad) const { return columns_[triad]; }
 
   const std::vector<std::string>& constant_names() const { return constant_names_; }
@@ -54,7 +48,7 @@ class Model {
   OptionList options_;
   uint32_t triads_ = 0;
   std::vector<std::string> names_;
-  std::vector<int> groups_, kinds_;
+  std::vector<int> groups_, kinds_, axes_;
   std::vector<size_t> columns_[2];
   std::vector<std::string> constant_names_;
 };

@@ -44,6 +44,7 @@ struct Coefficient {
   std::string name;
   incal_group group;
   incal_coefficient_kind kind;
+  int axis = -1;  // 0, 1, 2 for the x, y, z sensor of its triad; -1: no single axis
 };
 
 // Largest number of coefficients one triad's output may depend on.
@@ -179,6 +180,7 @@ struct ModelTable {
   }
   static int ParameterGroup(const void* p, size_t i) { return Model(p).Coefficients()[i].group; }
   static int ParameterKind(const void* p, size_t i) { return Model(p).Coefficients()[i].kind; }
+  static int ParameterAxis(const void* p, size_t i) { return Model(p).Coefficients()[i].axis; }
   static size_t TriadColumns(const void* p, int triad, const size_t** indices) {
     const auto& cols = Model(p).Columns(triad);
     *indices = cols.data();
@@ -220,9 +222,9 @@ struct ModelTable {
 
   static const incal_model_api* Api() {
     static const incal_model_api api = {
-        Create,       Destroy,      Triads,  NumParameters, ParameterName, ParameterGroup,
-        ParameterKind, TriadColumns, NumConstants, ConstantName, Prepare,   GetConstants,
-        SetConstants, Nominal,      Evaluate,      LinearInParameters};
+        Create,        Destroy,       Triads,       NumParameters, ParameterName, ParameterGroup,
+        ParameterKind, ParameterAxis, TriadColumns, NumConstants,  ConstantName,  Prepare,
+        GetConstants,  SetConstants,  Nominal,      Evaluate,      LinearInParameters};
     return &api;
   }
 };

@@ -1,17 +1,45 @@
-/* incal plugin ABI, version 1.
+/* incal plugin ABI, version 2.
  *
  * The only thing that crosses a plugin boundary. Plain C: no C++ types, no
- * exceptions, no RTTI. Every plugin shared library exports one symbol,
+ * exceptions, no RTTI. Every plugin shared library is named
+ * incal_<kind>_<name>.so (kind "model" or "solver", name as in `name` below)
+ * and exports one symbol,
  *
  *     const incal_plugin* incal_plugin_entry(void);
  *
  * The loader reads abi_version and struct_size first and refuses a library
  * whose version differs from INCAL_PLUGIN_ABI_VERSION, naming both versions.
+ * It also refuses a library whose declared name differs from its file name,
+ * and one whose tables hold NULL where an entry is required (below).
  *
- * Reentrancy: every function taking a `const void* instance` must be safe to
- * call concurrently from several threads on the same instance. Instances are
- * created and destroyed in pairs by the host; the host never unloads a library
- * while an instance from it lives.
+ * Required and optional entries. Every function pointer is required except:
+ *   - incal_plugin.option_names: NULL means the plugin takes no options;
+ *   - incal_plugin.options_help: NULL means no help text;
+ *   - incal_model_api.linear_in_parameters: NULL means "not linear";
+ *   - incal_solver_api.validate_options: NULL means every value of a declared
+ *     key is accepted (the solver checks them itself in solve);
+ *   - incal_problem.on_iteration (host side): may be NULL.
+ *   name and description must be non-NULL, non-empty strings.
+ *
+ * Lifetimes of strings. Strings in incal_plugin live as long as the library
+ * (the host never unloads one). Strings returned by an instance function
+ * (parameter_name, constant_name) stay valid until that instance is
+ * destroyed; the host copies them. Error messages are written into the
+ * caller's buffer.
+ *
+ * Reentrancy (models): every function taking a `const void* instance` must be
+ * safe to call concurrently from several threads on the same instance.
+ * Functions taking `void* instance` (prepare, set_constants, destroy) are
+ * called by one thread, with no other call on that instance in flight.
+ * Instances are created and destroyed in pairs by the host; the host never
+ * unloads a library while an instance from it lives.
+ *
+ * Reentrancy (solvers and problems): solve may run on several threads at once
+ * with different problems. Within one solve, the problem's residuals,
+ * jacobian, normal_equations and station_block callbacks may be called
+ * concurrently from several threads (ceres-lm with `threads` > 1 does); the
+ * host makes them safe for that. on_iteration is called by one thread at a
+ * time.
  *
  * Errors: functions returning int return 0 on success; on failure they write a
  * NUL-terminated message of at most err_len bytes into err.
@@ -26,7 +54,7 @@
 extern "C" {
 #endif
 
-#define INCAL_PLUGIN_ABI_VERSION 1u
+#define INCAL_PLUGIN_ABI_VERSION 2u
 #define INCAL_PLUGIN_ENTRY_SYMBOL "incal_plugin_entry"
 
 #if defined(_WIN32)
@@ -103,6 +131,10 @@ typedef struct {
   const char* (*parameter_name)(const void* instance, size_t i);
   int (*parameter_group)(const void* instance, size_t i);
   int (*parameter_kind)(const void* instance, size_t i);
+  /* The sensor axis a coefficient belongs to: 0, 1, 2 for x, y, z of its
+   * group's triad, or -1 when it belongs to no single axis (angles, matrix
+   * elements off the diagonal). Stepwise fitting groups coefficients by it. */
+  int (*parameter_axis)(const void* instance, size_t i);
 
   /* Coefficients a triad's output depends on: a list of indices into the
    * parameter vector, ascending. Returns its length; *indices stays valid

@@ -1,20 +1,31 @@
-// Finds and loads plugin shared libraries (files named incal_*.so).
+// Finds plugin shared libraries by file name and opens only those asked for.
 //
-// Search order (spec/cli.md): the directories given explicitly
-// (--plugin-path), then INCAL_PLUGIN_PATH (colon-separated), then
-// <dir of the running executable>/../lib/incal/plugins (the build tree
-// mirrors the install tree, so this one rule finds the build tree's plugins
-// before installing and the installed ones after), then the build tree's
-// plugin directory and the install prefix's, as compiled in (for programs
-// that link the library from elsewhere, such as tests).
+// A plugin of kind K and name N is the file incal_K_N.so (K = model or
+// solver). Search order (docs/cli.md, "Plugins"): the directories given
+// explicitly (--plugin-path), then INCAL_PLUGIN_PATH (colon-separated), then
+// the plugin folder of this incal: <dir of the executable>/../lib/incal/plugins
+// when it exists (the build tree mirrors the install tree, so a build-tree
+// incal finds the build tree's plugins and an installed one the installed
+// plugins), otherwise the install prefix's folder compiled in (for programs
+// that link the library from elsewhere).
 //
-// Libraries are opened RTLD_NOW | RTLD_LOCAL and never unloaded, so no
-// instance can outlive its code. A library with a wrong ABI version or no
-// entry symbol is refused and listed in Broken(); a name found twice is
-// resolved to the first in search order and reported in Warnings().
+// Constructing a registry only lists directories: no library is opened.
+// Find() opens one library, the first file of that name in search order, and
+// caches it; List() opens every library of a kind; ProbeAll() first opens
+// each library in a child process, so that a library that crashes the loader
+// (a truncated file: SIGBUS inside dlopen) is reported instead of killing the
+// caller. Libraries are opened RTLD_NOW | RTLD_LOCAL and never unloaded, so
+// no instance can outlive its code. A library with a wrong ABI version, no
+// entry symbol, a NULL in a required table entry or a declared name that
+// differs from its file name is refused and listed in Broken().
+//
+// Thread safety: Find and List may be called from several threads at once.
 #ifndef INCAL_PLUGIN_REGISTRY_H_
 #define INCAL_PLUGIN_REGISTRY_H_
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -32,9 +43,14 @@ struct BrokenPlugin {
   std::string reason;
 };
 
-// Opens one library and checks its entry point. On failure returns false and
-// sets *reason (naming the file and, for a version mismatch, both versions).
+// Opens one library and checks its entry point and tables. On failure
+// returns false and sets *reason (for a version mismatch naming both).
 bool LoadPluginFile(const std::string& path, LoadedPlugin* out, std::string* reason);
+
+// Checks a plugin description without opening anything: version, size,
+// kind, name, and that every required function pointer is set. Returns ""
+// or what is wrong.
+std::string ValidatePluginDescription(const incal_plugin& plugin);
 
 class PluginRegistry {
  public:
@@ -42,21 +58,46 @@ class PluginRegistry {
   static std::vector<std::string> SearchPath(const std::vector<std::string>& explicit_dirs = {});
 
   explicit PluginRegistry(const std::vector<std::string>& search_dirs = SearchPath());
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
+  PluginRegistry(PluginRegistry&&) = default;
 
-  // The plugin of that kind and name. Absent: ConfigError naming `key`, with
-  // what is available and a suggestion; PluginError instead when a refused
-  // library's file name carries the name (it is there but cannot be used).
+  // The plugin of that kind and name, opened on first use. Absent:
+  // ConfigError naming `key`, with what is available and a suggestion;
+  // PluginError when the library is there but refused.
   const LoadedPlugin& Find(incal_plugin_kind kind, const std::string& name, const std::string& key = "") const;
+  // Names available by file name (nothing is opened).
+  std::vector<std::string> Names(incal_plugin_kind kind) const;
+  // Opens every library of a kind in-process; refused ones go to Broken().
   std::vector<const LoadedPlugin*> List(incal_plugin_kind kind) const;
-  const std::vector<BrokenPlugin>& Broken() const { return broken_; }
+  // Opens every library, each first probed in a child process (fork), then
+  // in-process if the probe succeeded. For `incal plugins`.
+  void ProbeAll() const;
+
+  std::vector<BrokenPlugin> Broken() const;
   const std::vector<std::string>& Warnings() const { return warnings_; }
   const std::vector<std::string>& Directories() const { return dirs_; }
+  // Every library opened in this process so far, in order.
+  std::vector<std::string> Opened() const;
 
  private:
+  struct Candidate {
+    incal_plugin_kind kind;
+    std::string name, path;
+  };
+  struct Entry {
+    bool tried = false;
+    LoadedPlugin plugin;  // plugin == nullptr when refused
+    std::string reason;
+  };
+  Entry& Open(const Candidate& c, bool probe_first) const;
+
   std::vector<std::string> dirs_;
-  std::vector<LoadedPlugin> plugins_;
-  std::vector<BrokenPlugin> broken_;
+  std::vector<Candidate> candidates_;  // first per kind and name, in search order
   std::vector<std::string> warnings_;
+  mutable std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();
+  mutable std::map<std::string, Entry> entries_;  // by path
+  mutable std::vector<std::string> opened_;
 };
 
 const char* PluginKindName(incal_plugin_kind kind);

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "incal/fit_config.h"
 #include "incal/plugin_abi.h"
+#include "incal/plugin_options.h"
 #include "incal/plugin_registry.h"
 
 namespace incal {

@@ -13,9 +13,6 @@
 
 namespace incal {
 
-// The closest candidate within a small edit distance, or "".
-std::string ClosestMatch(const std::string& word, const std::vector<std::string>& candidates);
-
 class YamlReader {
  public:
   explicit YamlReader(std::string file) : file_(std::move(file)) {}

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/coefficient_tables.h"
 #include "incal/model_sdk.h"
 
 namespace {
@@ -24,20 +25,10 @@ class FullMatrix : public incal::sdk::ModelBase {
 
   explicit FullMatrix(const incal::sdk::Options& options) {
     jet_jacobian_ = options.GetChoice("jacobian", "analytic", {"analytic", "jet"}) == "jet";
-    for (int t = 0; t < 2; ++t) {
-      const char* tri = t == 0 ? "G" : "B";
-      const incal_group group = t == 0 ? INCAL_GROUP_GRAVITY : INCAL_GROUP_MAGNETIC;
-      for (int i = 1; i <= 3; ++i)
-        for (int j = 1; j <= 3; ++j)
-          coefficients_.push_back({"M_" + std::string(tri) + std::to_string(i) + std::to_string(j), group,
-                                   INCAL_KIND_MATRIX});
-      for (const char* axis : {"x", "y", "z"})
-        coefficients_.push_back({"b_" + std::string(tri) + axis, group, INCAL_KIND_BIAS});
-    }
-    for (size_t i = 0; i < 12; ++i) {
-      gravity_columns_.push_back(i);
-      magnetic_columns_.push_back(12 + i);
-    }
+    const incal::models::CoefficientLayout layout = incal::models::FullMatrixLayout();
+    coefficients_ = layout.coefficients;
+    gravity_columns_ = layout.columns[0];
+    magnetic_columns_ = layout.columns[1];
   }
 
   uint32_t Triads() const {

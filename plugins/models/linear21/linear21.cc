@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/coefficient_tables.h"
 #include "../common/triad_transforms.h"
 #include "incal/model_sdk.h"
 
@@ -31,20 +32,10 @@ class Linear21 : public incal::sdk::ModelBase {
     exact_rotation_ =
         options.GetChoice("rotation", "small-angle", {"small-angle", "exact"}) == "exact";
     jet_jacobian_ = options.GetChoice("jacobian", "analytic", {"analytic", "jet"}) == "jet";
-    const char* names[] = {"K_Gx", "K_Gy", "K_Gz", "B_Gx", "B_Gy", "B_Gz", "K_Bx",
-                           "K_By", "K_Bz", "B_Bx", "B_By", "B_Bz", "Qg1",  "Qg2",
-                           "Qg3",  "Qb1",  "Qb2",  "Qb3",  "Qr4",  "Qr5",  "Qr6"};
-    for (int i = 0; i < 21; ++i) {
-      incal_group group = i < 6 || (i >= 12 && i < 15) ? INCAL_GROUP_GRAVITY
-                          : i >= 18                    ? INCAL_GROUP_ALIGNMENT
-                                                       : INCAL_GROUP_MAGNETIC;
-      incal_coefficient_kind kind = i >= 12         ? INCAL_KIND_ANGLE
-                                    : (i % 6) < 3 ? INCAL_KIND_SCALE
-                                                  : INCAL_KIND_BIAS;
-      coefficients_.push_back({names[i], group, kind});
-    }
-    gravity_columns_ = {0, 1, 2, 3, 4, 5, 12, 13, 14};
-    magnetic_columns_ = {6, 7, 8, 9, 10, 11, 15, 16, 17, 18, 19, 20};
+    const incal::models::CoefficientLayout layout = incal::models::Linear21Layout();
+    coefficients_ = layout.coefficients;
+    gravity_columns_ = layout.columns[0];
+    magnetic_columns_ = layout.columns[1];
   }
 
   uint32_t Triads() const {

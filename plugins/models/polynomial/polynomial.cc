@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/coefficient_tables.h"
 #include "../common/triad_transforms.h"
 #include "incal/model_sdk.h"
 
@@ -35,35 +36,19 @@ class Polynomial : public incal::sdk::ModelBase {
     exact_rotation_ = options.GetChoice("rotation", "small-angle", {"small-angle", "exact"}) == "exact";
     if (full_ && options.Has("rotation"))
       throw incal::sdk::OptionError("rotation: only meaningful with matrix: triangular (a full matrix holds the rotation)");
-    if (full_) {
-      for (int t = 0; t < 2; ++t) {
-        const std::string tri = t == 0 ? "G" : "B";
-        const incal_group g = t == 0 ? INCAL_GROUP_GRAVITY : INCAL_GROUP_MAGNETIC;
-        for (int i = 1; i <= 3; ++i)
-          for (int j = 1; j <= 3; ++j) Add("M_" + tri + std::to_string(i) + std::to_string(j), g, INCAL_KIND_MATRIX);
-        for (const char* a : {"x", "y", "z"}) Add("b_" + tri + a, g, INCAL_KIND_BIAS);
-      }
-      for (size_t i = 0; i < 12; ++i) columns_[0].push_back(i), columns_[1].push_back(12 + i);
-    } else {
-      const char* names[] = {"K_Gx", "K_Gy", "K_Gz", "B_Gx", "B_Gy", "B_Gz", "K_Bx", "K_By", "K_Bz", "B_Bx", "B_By",
-                             "B_Bz", "Qg1",  "Qg2",  "Qg3",  "Qb1",  "Qb2",  "Qb3",  "Qr4",  "Qr5",  "Qr6"};
-      for (int i = 0; i < 21; ++i) {
-        const incal_group g = i < 6 || (i >= 12 && i < 15) ? INCAL_GROUP_GRAVITY
-                              : i >= 18                    ? INCAL_GROUP_ALIGNMENT
-                                                           : INCAL_GROUP_MAGNETIC;
-        Add(names[i], g, i >= 12 ? INCAL_KIND_ANGLE : (i % 6) < 3 ? INCAL_KIND_SCALE : INCAL_KIND_BIAS);
-      }
-      columns_[0] = {0, 1, 2, 3, 4, 5, 12, 13, 14};
-      columns_[1] = {6, 7, 8, 9, 10, 11, 15, 16, 17, 18, 19, 20};
-    }
+    const incal::models::CoefficientLayout layout =
+        full_ ? incal::models::FullMatrixLayout() : incal::models::Linear21Layout();
+    coefficients_ = layout.coefficients;
+    columns_[0] = layout.columns[0];
+    columns_[1] = layout.columns[1];
     base_columns_[0] = columns_[0].size();
     base_columns_[1] = columns_[1].size();
     for (int k = 2; k <= order_; ++k)
       for (int t = 0; t < 2; ++t)
-        for (const char* a : {"x", "y", "z"}) {
+        for (int a = 0; a < 3; ++a) {
           columns_[t].push_back(coefficients_.size());
-          Add("C" + std::to_string(k) + "_" + (t == 0 ? "G" : "B") + a,
-              t == 0 ? INCAL_GROUP_GRAVITY : INCAL_GROUP_MAGNETIC, INCAL_KIND_NONLINEAR);
+          coefficients_.push_back({"C" + std::to_string(k) + "_" + (t == 0 ? "G" : "B") + "xyz"[a],
+                                   t == 0 ? INCAL_GROUP_GRAVITY : INCAL_GROUP_MAGNETIC, INCAL_KIND_NONLINEAR, a});
         }
   }
 
@@ -223,7 +208,6 @@ class Polynomial : public incal::sdk::ModelBase {
   }
 
  private:
-  void Add(const std::string& name, incal_group g, incal_coefficient_kind k) { coefficients_.push_back({name, g, k}); }
 
   int order_ = 3;
   bool full_ = false, exact_rotation_ = false, jet_jacobian_ = false;
