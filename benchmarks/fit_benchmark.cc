@@ -146,7 +146,7 @@ void BM_Fit_Linear21_GaussNewton(benchmark::State& state) {
   const Bench& b = Data(state.range(0));
   for (auto _ : state) {
     FitResult r = Fit(b.fit, Plugins(), b.data);
-    if (r.status != "converged") state.SkipWithError(r.status_message.c_str());
+    if (r.status != FitStatus::kConverged) state.SkipWithError(r.status_message.c_str());
     benchmark::DoNotOptimize(r.final_params.data());
   }
   const long peak = PeakBytesDuring([&] { FitResult r = Fit(b.fit, Plugins(), b.data); });
@@ -250,7 +250,7 @@ void BM_Fit_ByCoefficientCount(benchmark::State& state) {
   int iterations = 0;
   for (auto _ : state) {
     FitResult r = Fit(fc, Plugins(), data);
-    if (r.status != "converged") state.SkipWithError(r.status_message.c_str());
+    if (r.status != FitStatus::kConverged) state.SkipWithError(r.status_message.c_str());
     P = r.coefficients.size();
     iterations = r.iterations;
   }

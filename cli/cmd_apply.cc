@@ -11,12 +11,13 @@ namespace cli {
 namespace {
 
 int RunApply(const std::vector<std::string>& argv) {
-  Args args("apply", argv, {"--coefficients", "--data", "--out", "--plugin-path"}, {});
+  Args args("apply", argv, {"--coefficients", "--data", "--out", "--plugin-path"}, {"--force"});
   args.ExpectPositionals(0, "incal apply --coefficients FILE --data CSV [--out CSV]");
   if (!args.Has("--coefficients") || !args.Has("--data"))
     throw UsageError("incal apply: --coefficients FILE and --data CSV are both required");
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
-  ApplyResult r = Apply(args.Value("--coefficients"), args.Value("--data"), plugins);
+  ApplyResult r = Apply(args.Value("--coefficients"), args.Value("--data"), plugins, args.Flag("--force"));
+  for (const auto& w : r.warnings) std::fprintf(stderr, "incal apply: warning: %s\n", w.c_str());
   const std::string csv = StationsCsv(*r.data, r.stations, nullptr);
   if (args.Has("--out")) {
     AtomicOutputSet out;
@@ -28,9 +29,9 @@ int RunApply(const std::vector<std::string>& argv) {
   }
   if (r.data->has_angles) {
     const AngleErrorStats s = SummariseErrors(r.stations.errors, r.data->has_magnetic);
-    std::fprintf(stderr, "angle errors (deg): inc rms %.4f max %.4f | tf rms %.4f max %.4f (n=%zu)", s.inc.rms,
-                 s.inc.max_abs, s.tf.rms, s.tf.max_abs, s.tf.n);
-    if (r.data->has_magnetic) std::fprintf(stderr, " | azi rms %.4f max %.4f", s.azi.rms, s.azi.max_abs);
+    std::fprintf(stderr, "angle errors (deg): DEV (inc) rms %.4f max %.4f | RB (tf) rms %.4f max %.4f (n=%zu)",
+                 s.inc.rms, s.inc.max_abs, s.tf.rms, s.tf.max_abs, s.tf.n);
+    if (r.data->has_magnetic) std::fprintf(stderr, " | AZIM (azi) rms %.4f max %.4f", s.azi.rms, s.azi.max_abs);
     std::fprintf(stderr, "\n");
   }
   return 0;
@@ -40,11 +41,14 @@ int RunApply(const std::vector<std::string>& argv) {
 
 const Command kApplyCommand = {
     "apply", "apply fitted coefficients to raw data",
-    "usage: incal apply --coefficients FILE --data CSV [--out CSV] [--plugin-path DIR]\n\n"
+    "usage: incal apply --coefficients FILE --data CSV [--out CSV] [--force] [--plugin-path DIR]\n\n"
     "Corrects every row of CSV with the coefficients a fit wrote (coefficients.yaml) and writes\n"
     "station,Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi,g_total,b_total,dip (plus *_ref and d_* columns when\n"
     "the data has stand angles) to --out, or to stdout. The data is read with the column names\n"
-    "and axis mapping the fit used. Exit codes: 0, 2 usage, 3 data error, 4 plugin load error.\n",
+    "and axis mapping the fit used. Coefficients from a fit that did not converge (status\n"
+    "not_converged or failed) are refused with exit code 2 unless --force, which warns on stderr.\n"
+    "A '# serial: ...' line in CSV that differs from the fit's tool.serial gives a warning.\n"
+    "Exit codes: 0, 2 usage or config error, 3 data error, 4 plugin load error, 5 internal error.\n",
     RunApply};
 
 }  // namespace cli

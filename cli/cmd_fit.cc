@@ -11,9 +11,11 @@ namespace cli {
 namespace {
 
 int RunFit(const std::vector<std::string>& argv) {
-  Args args("fit", argv, {"--out", "--set", "--plugin-path"}, {"--quiet", "--allow-weak"});
-  args.ExpectPositionals(1, "incal fit CONFIG [--out DIR] [--set KEY=VALUE ...]");
-  FitConfig config = LoadFitConfig(args.positionals()[0], args.Values("--set"));
+  Args args("fit", argv, {"--out", "--data", "--set", "--plugin-path"}, {"--quiet", "--allow-weak"});
+  args.ExpectPositionals(1, "incal fit CONFIG [--data CSV] [--out DIR] [--set KEY=VALUE ...]");
+  std::vector<std::string> overrides = args.Values("--set");
+  if (args.Has("--data")) overrides.push_back("dataset.path=" + args.Value("--data"));  // relative to the cwd
+  FitConfig config = LoadFitConfig(args.positionals()[0], overrides);
   if (args.Flag("--allow-weak")) config.allow_weak = true;
   if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
@@ -30,15 +32,20 @@ int RunFit(const std::vector<std::string>& argv) {
 
 const Command kFitCommand = {
     "fit", "fit one dataset as a config says",
-    "usage: incal fit CONFIG [--out DIR] [--set KEY=VALUE ...] [--allow-weak] [--plugin-path DIR] [--quiet]\n\n"
-    "Fits the dataset named in CONFIG (YAML, see configs/fit.yaml) and writes coefficients.yaml,\n"
-    "report.json and stations.csv into output.dir (or --out DIR), then prints a before/after\n"
-    "table of angle errors. --set overrides a config key by its path, e.g.\n"
-    "  --set solver.plugin=gauss-newton --set model.options.rotation=exact\n"
+    "usage: incal fit CONFIG [--data CSV] [--out DIR] [--set KEY=VALUE ...] [--allow-weak]\n"
+    "                        [--plugin-path DIR] [--quiet]\n\n"
+    "Fits the dataset named in CONFIG (YAML, see configs/fit.yaml; --data CSV fits another file)\n"
+    "and writes coefficients.yaml, report.json and stations.csv into output.dir (or --out DIR),\n"
+    "then prints a before/after table of DEV, RB and AZIM errors. --set overrides a config key by\n"
+    "its path, e.g.\n"
+    "  --set solver.plugin=ceres-lm --set model.plugin=full-matrix --set evaluation.holdout=none\n"
+    "Paths given on the command line (--data, --out, --set dataset.path=, --set output.dir=) are\n"
+    "relative to the current directory; paths inside CONFIG are relative to CONFIG's folder.\n"
     "--allow-weak (or model.allow_weak: true) holds coefficients the data do not determine at\n"
     "nominal, one at a time from the highest-order end, and says so in the report.\n"
-    "Exit codes: 0 converged; 1 not converged, failed or rank-deficient (outputs say so);\n"
-    "2 usage or config error; 3 data error; 4 plugin load error. On exit codes 2-4 nothing is written.\n",
+    "Exit codes: 0 converged; 1 not converged, failed, rank-deficient or weak coefficients (outputs\n"
+    "say so); 2 usage or config error; 3 data error; 4 plugin load error; 5 internal error.\n"
+    "On exit codes 2-5 nothing is written.\n",
     RunFit};
 
 }  // namespace cli

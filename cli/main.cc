@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "incal/errors.h"
+#include "incal/version.h"
 
 namespace incal {
 namespace cli {
@@ -28,9 +29,10 @@ void PrintHelp() {
   for (const Command* c : kCommands) std::printf("  %-10s %s\n", c->name, c->summary);
   std::printf(
       "  %-10s %s\n\n"
-      "Every command accepts --plugin-path DIR (repeatable) and --help.\n"
-      "Exit codes: 0 success, 1 fit did not converge or is rank-deficient, 2 usage or config error,\n"
-      "3 input data error, 4 plugin load error.\n",
+      "Every command accepts --plugin-path DIR (repeatable) and --help; `incal --version` prints the version.\n"
+      "Exit codes: 0 success, 1 fit did not converge, is rank-deficient or has weak coefficients,\n"
+      "2 usage or config error, 3 input data error, 4 plugin load error, 5 internal error (a bug: please\n"
+      "report it with the command and its input).\n",
       "help", "this text; `incal <command> --help` for one command");
 }
 
@@ -52,6 +54,10 @@ int main(int argc, char** argv) {
     PrintHelp();
     return argc < 2 ? incal::kExitUsage : 0;
   }
+  if (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "version") == 0) {
+    std::printf("incal %s (plugin interface %u)\n", INCAL_VERSION, INCAL_PLUGIN_ABI_VERSION);
+    return 0;
+  }
   const std::string name = argv[1];
   std::vector<std::string> args(argv + 2, argv + argc);
   for (const Command* c : kCommands) {
@@ -67,8 +73,15 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "incal %s: error: %s\n", c->name, e.what());
       return e.code();
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "incal %s: internal error: %s\n", c->name, e.what());
-      return incal::kExitNotConverged;
+      std::fprintf(stderr,
+                   "incal %s: internal error: %s\nThis is a bug in incal (or a plugin); please report it with the "
+                   "command line and its input files. Nothing was written.\n",
+                   c->name, e.what());
+      return incal::kExitInternal;
+    } catch (...) {
+      std::fprintf(stderr, "incal %s: internal error: an unknown exception\nThis is a bug; please report it.\n",
+                   c->name);
+      return incal::kExitInternal;
     }
   }
   std::fprintf(stderr, "incal: unknown command '%s'; run `incal help`\n", name.c_str());

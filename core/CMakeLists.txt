@@ -5,6 +5,7 @@ add_library(incal_core STATIC
   src/apply.cc
   src/atomic_output.cc
   src/axes.cc
+  src/coefficient_units.cc
   src/coefficients_file.cc
   src/covariance.cc
   src/dataset.cc
@@ -12,6 +13,7 @@ add_library(incal_core STATIC
   src/fit_config.cc
   src/fit_outputs.cc
   src/fit_parameters.cc
+  src/fit_types.cc
   src/geometry.cc
   src/json_writer.cc
   src/least_squares_problem.cc
@@ -26,10 +28,13 @@ add_library(incal_core STATIC
   src/solver.cc
   src/statistics.cc
   src/text_match.cc
+  src/weak_coefficients.cc
   src/stepwise.cc
   src/yaml_util.cc)
+configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/incal/version.h" @ONLY)
 target_include_directories(incal_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(incal_core PUBLIC Eigen3::Eigen yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_definitions(incal_core PRIVATE

@@ -88,11 +88,10 @@ TEST_F(Cli, FitWritesOutputsAndApplyReproducesThem) {
                      case_->path().string());
   ASSERT_EQ(a.exit_code, 0) << a.output;
   // Same corrected vectors as the fit's own stations.csv, column by column
-  // (apply has no split column).
+  // (apply has no split column and none of the fit-only columns).
   const std::string fit_csv = test::ReadFile(*case_ / "out/stations.csv");
   const std::string app_csv = test::ReadFile(*case_ / "applied.csv");
-  const std::string without_split = std::regex_replace(fit_csv, std::regex(",(fit|holdout|split),"), ",");
-  EXPECT_EQ(without_split, app_csv);
+  EXPECT_EQ(test::FitCsvAsApplyCsv(fit_csv), app_csv);
 }
 
 TEST_F(Cli, SetOverridesAConfigKey) {
@@ -233,8 +232,7 @@ TEST(TemperatureCli, SimulateFitApply) {
   const test::CommandResult a = test::RunIncal(
       "apply --coefficients out/coefficients.yaml --data data/stand.csv --out applied.csv", dir.path().string());
   ASSERT_EQ(a.exit_code, 0) << a.output;
-  EXPECT_EQ(std::regex_replace(test::ReadFile(dir / "out/stations.csv"), std::regex(",(fit|holdout|split),"), ","),
-            test::ReadFile(dir / "applied.csv"));
+  EXPECT_EQ(test::FitCsvAsApplyCsv(test::ReadFile(dir / "out/stations.csv")), test::ReadFile(dir / "applied.csv"));
   // A dataset without the temp column cannot be applied to.
   std::string no_temp = test::ReadFile(dir / "data/stand.csv");
   no_temp = std::regex_replace(no_temp, std::regex(",temp,"), ",tmp,");

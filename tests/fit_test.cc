@@ -36,7 +36,7 @@ Stand MakeStand(unsigned long seed = 1) {
 TEST(GaussNewton, ConvergesFromPoorStartToTheSameOptimum) {
   Stand s = MakeStand();
   const FitResult ref = Fit(s.fit, test::BuildPlugins(), s.data);
-  ASSERT_EQ(ref.status, "converged");
+  ASSERT_EQ(ref.status, FitStatus::kConverged);
   // Same problem through the solver interface, from a start far off: scales
   // 30% off, biases of 5% of the field, angles of 3 degrees.
   Model model(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "linear21"), {}, "t");
@@ -62,7 +62,7 @@ TEST(GaussNewton, StopsAtMaxIterationsAsNotConverged) {
   Stand s = MakeStand();
   s.fit.solver.options = {{"max_iterations", "1"}};
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
-  EXPECT_EQ(r.status, "not_converged") << r.status_message;
+  EXPECT_EQ(r.status, FitStatus::kNotConverged) << r.status_message;
   EXPECT_EQ(r.iterations, 1);
   EXPECT_EQ(r.ExitCode(), kExitNotConverged);
 }
@@ -90,7 +90,7 @@ TEST(Fit, RankDeficientStandIsReportedWithTheCoefficientsNamed) {
   s.sim_config.schedule.repeat = 40;
   s.sim = Simulate(s.sim_config, test::BuildPlugins());
   const FitResult r = Fit(test::FitConfigFor(s.sim_config), test::BuildPlugins(), std::make_shared<Dataset>(s.sim.data));
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, FitStatus::kFailed);
   EXPECT_EQ(r.ExitCode(), kExitNotConverged);
   EXPECT_LT(r.identifiability.rank, 21u);
   EXPECT_FALSE(r.identifiability.weak.empty());
@@ -102,7 +102,7 @@ TEST(Fit, FixedCoefficientsAndGroupsStayAtNominal) {
   Stand s = MakeStand();
   s.fit.fixed = {"Qr6", "alignment"};
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
-  ASSERT_EQ(r.status, "converged");
+  ASSERT_EQ(r.status, FitStatus::kConverged);
   EXPECT_EQ(r.free_names.size(), 18u);
   for (const auto& c : r.coefficients)
     if (c.group == "alignment") {
@@ -125,7 +125,7 @@ TEST(Fit, HoldoutStationsAreNotFitted) {
   s.fit.holdout.kind = HoldoutSpec::kEvery;
   s.fit.holdout.every = 4;
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
-  ASSERT_EQ(r.status, "converged");
+  ASSERT_EQ(r.status, FitStatus::kConverged);
   EXPECT_EQ(r.holdout_stations, s.data->size() / 4);
   EXPECT_EQ(r.fit_stations + r.holdout_stations, s.data->size());
   EXPECT_EQ(r.after_holdout.inc.n, r.holdout_stations);
@@ -139,7 +139,7 @@ TEST(Fit, CalibratedAnglesMatchNoiseLevel) {
   // With noise sigma_g per axis, inclination error ~ sigma_g / G rad.
   Stand s = MakeStand(4);
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
-  ASSERT_EQ(r.status, "converged");
+  ASSERT_EQ(r.status, FitStatus::kConverged);
   const double inc_expected = s.sim_config.noise_g / s.sim_config.reference.gravity * 180.0 / M_PI;
   EXPECT_NEAR(r.after_fit.inc.rms / inc_expected, 1.0, 0.25);
   EXPECT_NEAR(r.residual_rms_gravity / s.sim_config.noise_g, 1.0, 0.15);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <random>
 
 #include "incal/statistics.h"
@@ -96,12 +98,43 @@ TEST(WrapDegrees, IntoHalfOpenIntervals) {
   EXPECT_DOUBLE_EQ(WrapDegrees360(-45.0), 315.0);
 }
 
+TEST(WrapDegrees, NeverPlus180Or360OrMinusZeroByRounding) {
+  // A tiny negative angle would round to 360 after "+= 360", i.e. +180 as
+  // an error; -0 would print as "-0".
+  for (double tiny : {-1e-14, -1e-20, -0.0}) {
+    EXPECT_LT(WrapDegrees360(tiny), 360.0) << tiny;
+    EXPECT_FALSE(std::signbit(WrapDegrees360(tiny))) << tiny;
+    EXPECT_LT(WrapDegrees180(tiny - 180.0), 180.0) << tiny;
+    EXPECT_GE(WrapDegrees180(tiny - 180.0), -180.0) << tiny;
+    EXPECT_FALSE(std::signbit(WrapDegrees180(-0.0)));
+  }
+  EXPECT_EQ(WrapDegrees360(-1e-20), 0.0);
+  EXPECT_EQ(WrapDegrees180(180.0 - 1e-20), -180.0);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", WrapDegrees360(-0.0));
+  EXPECT_STREQ(buf, "0");
+  std::snprintf(buf, sizeof buf, "%.9g", WrapDegrees180(-0.0));
+  EXPECT_STREQ(buf, "0");
+}
+
+TEST(Declination, StandAzimuthsAreTrueAzimuths) {
+  // With declination D the field is the same physical field, so a tool at
+  // true azimuth A + D sees what it sees at magnetic azimuth A with D = 0.
+  ReferenceField magnetic = Field(), with_d = Field();
+  with_d.declination_deg = 7.5;
+  const StandAngles a{45.0, 30.0, 60.0}, a_true{45.0, 30.0, 67.5};
+  EXPECT_LT((ForwardMagnetic(a_true, with_d) - ForwardMagnetic(a, magnetic)).norm(), 1e-9);
+}
+
 TEST(AngleErrors, NearVerticalStationsExcludedFromToolfaceStatistics) {
   const StandAngles stand{3.0, 10.0, 20.0};
   const ComputedAngles c = InverseAngles(ForwardGravity(stand, Field()), ForwardMagnetic(stand, Field()));
   const StationErrors e = AngleErrors(c, stand, 5.0);
-  EXPECT_FALSE(e.d_tf.has_value());
-  EXPECT_FALSE(e.d_azi.has_value());
+  // Defined, so reported per station; left out of the statistics only.
+  ASSERT_TRUE(e.d_tf.has_value());
+  ASSERT_TRUE(e.d_azi.has_value());
+  EXPECT_NEAR(*e.d_tf, 0.0, 1e-9);
+  EXPECT_TRUE(e.excluded);
   const AngleErrorStats s = SummariseErrors({e, AngleErrors(c, {3.0, 10.0, 20.0}, 1.0)}, true);
   EXPECT_EQ(s.inc.n, 2u);
   EXPECT_EQ(s.tf.n, 1u);

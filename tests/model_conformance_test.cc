@@ -179,7 +179,7 @@ TEST_P(ModelConformance, RecoversSimulatedTruthWithinFourSigma) {
   for (unsigned long seed = 1; seed <= 6; ++seed) {
     Simulation sim;
     const FitResult r = FitSimulated(Stand(seed), &sim);
-    ASSERT_EQ(r.status, "converged") << r.status_message;
+    ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
     ASSERT_TRUE(r.uncertainty.valid);
     for (size_t i = 0; i < r.coefficients.size(); ++i) {
       const auto& c = r.coefficients[i];
@@ -200,7 +200,7 @@ TEST_P(ModelConformance, SigmasConsistentWithSimulatedNoise) {
     Simulation sim;
     const SimulationConfig sc = Stand(seed);
     const FitResult r = FitSimulated(sc, &sim);
-    ASSERT_EQ(r.status, "converged") << r.status_message;
+    ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
     z.resize(r.coefficients.size());
     for (size_t i = 0; i < r.coefficients.size(); ++i) {
       const double zi = (r.coefficients[i].value - sim.truth[i]) / *r.coefficients[i].sigma;

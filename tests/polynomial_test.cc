@@ -22,8 +22,8 @@ FitResult FitModel(const Simulation& sim, const SimulationConfig& sc, const std:
 
 void ExpectSameFit(const FitResult& base, const FitResult& poly, const std::vector<size_t>& scaled_g,
                    const std::vector<size_t>& scaled_b) {
-  ASSERT_EQ(base.status, "converged");
-  ASSERT_EQ(poly.status, "converged");
+  ASSERT_EQ(base.status, FitStatus::kConverged);
+  ASSERT_EQ(poly.status, FitStatus::kConverged);
   ASSERT_EQ(poly.coefficients.size(), base.coefficients.size());
   const double cg = poly.constants[0], cb = poly.constants[1];
   for (size_t i = 0; i < base.coefficients.size(); ++i) {
@@ -105,14 +105,15 @@ TEST(Polynomial, ApplyReusesTheStoredNormalisation) {
   test::WriteFile(dir / "head.csv", head);
   ASSERT_EQ(test::RunIncal("apply --coefficients out/coefficients.yaml --data head.csv --out head-applied.csv",
                            dir.path().string()).exit_code, 0);
-  std::stringstream fit_rows(test::ReadFile(dir / "out/stations.csv")), app_rows(test::ReadFile(dir / "head-applied.csv"));
+  std::stringstream fit_rows(test::FitCsvAsApplyCsv(test::ReadFile(dir / "out/stations.csv"))),
+      app_rows(test::ReadFile(dir / "head-applied.csv"));
   std::string f, a;
   std::getline(fit_rows, f);
   std::getline(app_rows, a);
   for (int i = 0; i < 10; ++i) {
     std::getline(fit_rows, f);
     std::getline(app_rows, a);
-    EXPECT_EQ(std::regex_replace(f, std::regex(",fit,"), ","), a);
+    EXPECT_EQ(f, a);
   }
 }
 

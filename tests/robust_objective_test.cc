@@ -29,7 +29,9 @@ RobustSetup Make(const std::string& kind, double a) {
   s.sim = Simulate(sc, test::BuildPlugins());
   s.model = std::make_unique<Model>(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "linear21"), OptionList{}, "t");
   s.plain = MakeReferenceObjective(s.sim.data, sc.reference, {}, true, true);
-  s.robust = MakeRobustObjective(*s.plain, {kind, 3.0}, {a, a});
+  LossSpec loss;
+  EXPECT_TRUE(FromString(kind, &loss.kind)) << kind;
+  s.robust = MakeRobustObjective(*s.plain, loss, {a, a});
   for (size_t i = 0; i < s.sim.data.size(); ++i) s.stations.push_back(i);
   return s;
 }

@@ -33,7 +33,7 @@ TEST(SingleTriad, SimulateFitAndApplyWithAnAccelerometerOnly) {
   fc.holdout.kind = HoldoutSpec::kFraction;
   fc.holdout.fraction = 0.2;
   const FitResult r = Fit(fc, Plugins());
-  ASSERT_EQ(r.status, "converged") << r.status_message;
+  ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   ASSERT_EQ(r.residual_groups.size(), 1u);
   EXPECT_EQ(r.residual_groups[0].name, "gravity");
   for (size_t i = 0; i < r.coefficients.size(); ++i)

@@ -48,7 +48,7 @@ TEST_P(SolverConformance, ReachesTheSameOptimumAndCovarianceOnEveryModel) {
       const Simulation sim = Simulate(sc, test::BuildPlugins());
       const FitResult ref = FitWith(sc, sim, "gauss-newton");
       const FitResult r = FitWith(sc, sim, GetParam());
-      ASSERT_EQ(r.status, "converged") << model << ": " << r.status_message;
+      ASSERT_EQ(r.status, FitStatus::kConverged) << model << ": " << r.status_message;
       for (size_t i = 0; i < r.coefficients.size(); ++i) {
         const double sigma = *ref.coefficients[i].sigma;
         EXPECT_LT(std::fabs(r.coefficients[i].value - ref.coefficients[i].value), 1e-3 * sigma)
@@ -72,7 +72,7 @@ TEST_P(SolverConformance, HonoursBoundsOrRefusesThem) {
     return;
   }
   const FitResult r = FitWith(sc, sim, GetParam(), bounded);
-  ASSERT_EQ(r.status, "converged") << r.status_message;
+  ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   // On the bound: never outside it, and at the bounded optimum to the same
   // 1e-3 sigma the solvers must agree to (an interior-point method stops
   // just inside an active bound).
@@ -89,7 +89,7 @@ TEST_P(SolverConformance, StopsAtMaxIterationsAsNotConverged) {
   const SimulationConfig sc = test::StandConfig("linear21", {}, 4);
   const Simulation sim = Simulate(sc, test::BuildPlugins());
   const FitResult r = FitWith(sc, sim, GetParam(), [](FitConfig* c) { c->solver.options = {{"max_iterations", "1"}}; });
-  EXPECT_EQ(r.status, "not_converged") << r.status_message;
+  EXPECT_EQ(r.status, FitStatus::kNotConverged) << r.status_message;
   EXPECT_EQ(r.ExitCode(), kExitNotConverged);
 }
 
@@ -101,7 +101,7 @@ TEST_P(SolverConformance, ReportsFailureOnARankDeficientProblem) {
   sc.schedule.repeat = 40;
   const Simulation sim = Simulate(sc, test::BuildPlugins());
   const FitResult r = FitWith(sc, sim, GetParam());
-  EXPECT_EQ(r.status, "failed") << r.status_message;
+  EXPECT_EQ(r.status, FitStatus::kFailed) << r.status_message;
   EXPECT_EQ(r.ExitCode(), kExitNotConverged);
   EXPECT_FALSE(r.identifiability.weak.empty());
   for (const auto& c : r.coefficients) EXPECT_FALSE(c.sigma.has_value());
@@ -114,10 +114,10 @@ TEST_P(SolverConformance, RobustLossRecoversTruthDespiteMisSetStations) {
   const Simulation sim = Simulate(sc, test::BuildPlugins());
   const FitResult plain = FitWith(sc, sim, GetParam());
   for (const char* kind : {"huber", "cauchy"}) {
-    auto robust_cfg = [&](FitConfig* c) { c->objective.loss = {kind, 3.0}; };
+    auto robust_cfg = [&](FitConfig* c) { ASSERT_TRUE(FromString(kind, &c->objective.loss.kind)); };
     const FitResult ref = FitWith(sc, sim, "gauss-newton", robust_cfg);
     const FitResult r = FitWith(sc, sim, GetParam(), robust_cfg);
-    ASSERT_EQ(r.status, "converged") << kind << ": " << r.status_message;
+    ASSERT_EQ(r.status, FitStatus::kConverged) << kind << ": " << r.status_message;
     double plain_worst = 0;
     for (size_t i = 0; i < r.coefficients.size(); ++i) {
       const double sigma = *r.coefficients[i].sigma;

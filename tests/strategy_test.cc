@@ -13,7 +13,7 @@ namespace {
 FitResult FitStrategy(const SimulationConfig& sc, const Simulation& sim, const std::string& strategy,
                       const HoldoutSpec& holdout = {}) {
   FitConfig fc = test::FitConfigFor(sc);
-  fc.strategy = strategy;
+  EXPECT_TRUE(FromString(strategy, &fc.strategy)) << strategy;
   fc.holdout = holdout;
   return Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
 }
@@ -30,7 +30,7 @@ TEST(Strategy, BothRecoverTheTruthOnABalancedSchedule) {
     const Simulation sim = Simulate(sc, test::BuildPlugins());
     for (const char* strategy : {"joint", "stepwise"}) {
       const FitResult r = FitStrategy(sc, sim, strategy);
-      ASSERT_EQ(r.status, "converged") << strategy << ": " << r.status_message;
+      ASSERT_EQ(r.status, FitStatus::kConverged) << strategy << ": " << r.status_message;
       for (size_t i = 0; i < r.coefficients.size(); ++i)
         EXPECT_LT(std::fabs(r.coefficients[i].value - sim.truth[i]), 4 * *r.coefficients[i].sigma)
             << strategy << " seed " << seed << " " << r.coefficients[i].name;
@@ -53,8 +53,8 @@ TEST(Strategy, JointAtLeastAsGoodOnHeldOutAnglesOnAnUnbalancedSchedule) {
     holdout.every = 4;
     const FitResult joint = FitStrategy(sc, sim, "joint", holdout);
     const FitResult stepwise = FitStrategy(sc, sim, "stepwise", holdout);
-    ASSERT_EQ(joint.status, "converged");
-    ASSERT_EQ(stepwise.status, "converged");
+    ASSERT_EQ(joint.status, FitStatus::kConverged);
+    ASSERT_EQ(stepwise.status, FitStatus::kConverged);
     EXPECT_LE(joint.after_holdout.inc.rms, stepwise.after_holdout.inc.rms) << seed;
     EXPECT_LE(joint.after_holdout.tf.rms, stepwise.after_holdout.tf.rms) << seed;
     EXPECT_LE(joint.after_holdout.azi.rms, stepwise.after_holdout.azi.rms) << seed;
@@ -80,10 +80,10 @@ TEST(Strategy, StepwiseCoversPolynomialAndTemperatureTerms) {
   sc.temperature.order = 1;
   const Simulation sim = Simulate(sc, test::BuildPlugins());
   FitConfig fc = test::FitConfigFor(sc);
-  fc.strategy = "stepwise";
+  fc.strategy = Strategy::kStepwise;
   fc.temperature = {1, 25.0};
   const FitResult r = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
-  EXPECT_EQ(r.status, "converged") << r.status_message;
+  EXPECT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   EXPECT_EQ(r.coefficients.size(), 66u);
 }
 
@@ -94,11 +94,11 @@ TEST(AllowWeak, FixesTheTemperatureTermsASingleTemperatureCannotDetermine) {
   FitConfig fc = test::FitConfigFor(sc);
   fc.temperature = {1, 25.0};
   const FitResult plain = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
-  EXPECT_EQ(plain.status, "failed");
+  EXPECT_EQ(plain.status, FitStatus::kFailed);
   EXPECT_EQ(plain.ExitCode(), kExitNotConverged);
   fc.allow_weak = true;
   const FitResult r = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
-  EXPECT_EQ(r.status, "converged") << r.status_message;
+  EXPECT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   EXPECT_EQ(r.ExitCode(), 0);
   ASSERT_EQ(r.fixed_weak.size(), 21u);
   for (const auto& name : r.fixed_weak) EXPECT_NE(name.find("@T1"), std::string::npos) << name;
@@ -123,7 +123,15 @@ TEST(AllowWeak, CubicTermsOfAnAxisThatNeverLeavesFullScale) {
   const FitResult r = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
   EXPECT_EQ(r.ExitCode(), 0) << r.status_message;
   ASSERT_FALSE(r.fixed_weak.empty());
-  for (const auto& n : r.fixed_weak) EXPECT_NE(n.find("_Gz"), std::string::npos) << n;
+  // The rank's null direction (the z accelerometer's cubic response) goes
+  // first; then terms whose sigma is physically too large (model.weak_limits):
+  // higher-order terms of axes that barely move, never the x and y
+  // accelerometer scales, which this stand does determine.
+  EXPECT_NE(r.fixed_weak.front().find("_Gz"), std::string::npos) << r.fixed_weak.front();
+  for (const auto& n : r.fixed_weak) {
+    EXPECT_NE(n, "K_Gx");
+    EXPECT_NE(n, "K_Gy");
+  }
 }
 
 }  // namespace

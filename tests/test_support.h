@@ -78,6 +78,31 @@ inline std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
+// A fit's stations.csv as `incal apply` writes it for the same data: without
+// the split column and the fit-only trailing columns (before errors and
+// normalised residuals).
+inline std::string FitCsvAsApplyCsv(const std::string& fit_csv) {
+  auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    for (size_t start = 0, comma;; start = comma + 1) {
+      comma = line.find(',', start);
+      f.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      if (comma == std::string::npos) return f;
+    }
+  };
+  std::istringstream in(fit_csv);
+  std::string line, out;
+  size_t keep = 0;
+  for (bool header = true; std::getline(in, line); header = false) {
+    const std::vector<std::string> f = split(line);
+    if (header) keep = std::find(f.begin(), f.end(), "d_inc_before") - f.begin();
+    for (size_t i = 0; i < std::min(keep, f.size()); ++i)
+      if (i != 1) out += (i == 0 ? "" : ",") + f[i];
+    out += "\n";
+  }
+  return out;
+}
+
 struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr

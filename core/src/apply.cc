@@ -4,10 +4,19 @@
 
 namespace incal {
 
-ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins) {
+ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
+                  bool force) {
   ApplyResult out;
   out.coefficients = CoefficientsFile::Read(coefficients_path);
   const CoefficientsFile& c = out.coefficients;
+  if (c.status != ToString(FitStatus::kConverged)) {
+    const std::string what = coefficients_path + ": status: the fit that wrote these coefficients is '" +
+                             (c.status.empty() ? std::string("unknown") : c.status) + "', not 'converged'";
+    if (!force)
+      throw ConfigError(what + "; its coefficients may be wrong (see its report.json). Pass --force to apply "
+                               "them anyway");
+    out.warnings.push_back(what + "; applying them anyway (--force)");
+  }
   Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"), c.model_options,
               coefficients_path + ": model.options");
 
@@ -44,7 +53,11 @@ ApplyResult Apply(const std::string& coefficients_path, const std::string& data_
   std::unique_ptr<TemperatureTerms> temperature;
   if (c.temperature.order > 0)
     temperature = std::make_unique<TemperatureTerms>(c.temperature, out.data->temp, model.num_parameters());
-  out.stations = EvaluateStations(model, p, *out.data, c.min_inclination_deg, temperature.get());
+  out.stations = EvaluateStations(model, p, *out.data, c.reference, c.min_inclination_deg, temperature.get());
+  auto serial = out.data->metadata.find("serial");
+  if (serial != out.data->metadata.end() && !c.tool.serial.empty() && serial->second != c.tool.serial)
+    out.warnings.push_back(data_path + ": the data declares serial '" + serial->second + "' but " + coefficients_path +
+                           " was fitted for tool serial '" + c.tool.serial + "'");
   return out;
 }
 

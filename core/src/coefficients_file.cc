@@ -12,7 +12,15 @@ std::string CoefficientsFile::ToYaml() const {
   e.SetDoublePrecision(17);
   e << YAML::Comment("incal calibration coefficients") << YAML::BeginMap;
   e << YAML::Key << "format_version" << YAML::Value << kFormatVersion;
+  e << YAML::Key << "incal_version" << YAML::Value << incal_version;
   e << YAML::Key << "status" << YAML::Value << status;
+  if (!tool.empty()) {
+    e << YAML::Key << "tool" << YAML::Value << YAML::BeginMap;
+    ToolMetadata copy = tool;
+    for (const auto& k : copy.Fields())
+      if (!k.second->empty()) e << YAML::Key << k.first << YAML::Value << *k.second;
+    e << YAML::EndMap;
+  }
   e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "plugin" << YAML::Value << model_plugin;
   e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
@@ -49,6 +57,8 @@ std::string CoefficientsFile::ToYaml() const {
       e << *p.sigma;
     else
       e << YAML::Null;
+    if (!p.kind.empty()) e << YAML::Key << "kind" << YAML::Value << p.kind;
+    if (!p.unit.empty()) e << YAML::Key << "unit" << YAML::Value << p.unit;
     e << YAML::EndMap;
   }
   e << YAML::EndSeq << YAML::EndMap;
@@ -58,13 +68,17 @@ std::string CoefficientsFile::ToYaml() const {
 CoefficientsFile CoefficientsFile::Read(const std::string& path) {
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader r(path);
-  r.CheckKeys(root, "", {"format_version", "status", "model", "constants", "reference", "input", "parameters"});
+  r.CheckKeys(root, "", {"format_version", "incal_version", "status", "tool", "model", "constants", "reference", "input",
+                         "parameters"});
   CoefficientsFile c;
   if (!root["format_version"]) r.Fail("format_version", "missing; is this an incal coefficients file?");
   const long v = r.Int(root["format_version"], "format_version", 0, 1000000);
-  if (v != kFormatVersion)
-    r.Fail("format_version", "this incal reads version " + std::to_string(kFormatVersion) + "; got " + std::to_string(v));
+  if (v != kFormatVersion && v != 1)
+    r.Fail("format_version", "this incal reads versions 1 and " + std::to_string(kFormatVersion) + "; got " +
+                                 std::to_string(v));
+  if (root["incal_version"]) c.incal_version = r.String(root["incal_version"], "incal_version");
   if (root["status"]) c.status = r.String(root["status"], "status");
+  c.tool = ReadTool(r, root["tool"], "tool");
   if (!root["model"]) r.Fail("model", "missing");
   r.CheckKeys(root["model"], "model", {"plugin", "options", "temperature"});
   if (const YAML::Node t = root["model"]["temperature"]) {
@@ -99,7 +113,7 @@ CoefficientsFile CoefficientsFile::Read(const std::string& path) {
   if (!ps || !ps.IsSequence()) r.Fail("parameters", "missing; expected a list of {name, value, sigma}");
   for (size_t i = 0; i < ps.size(); ++i) {
     const std::string at = "parameters[" + std::to_string(i) + "]";
-    r.CheckKeys(ps[i], at, {"name", "value", "sigma"});
+    r.CheckKeys(ps[i], at, {"name", "value", "sigma", "kind", "unit"});
     if (!ps[i]["name"] || !ps[i]["value"]) r.Fail(at, "expected name and value");
     Parameter p;
     p.name = r.String(ps[i]["name"], at + ".name");

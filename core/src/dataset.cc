@@ -45,9 +45,16 @@ Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
   std::string text;
   size_t line_no = 0;
   std::vector<std::string> header;
+  std::map<std::string, std::string> metadata;
   while (std::getline(in, text)) {
     ++line_no;
     if (line_no == 1 && text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text = text.substr(3);
+    const std::string t = Trim(text);
+    const size_t colon = t.find(':');
+    if (!t.empty() && t[0] == '#' && colon != std::string::npos) {
+      const std::string key = Trim(t.substr(1, colon - 1));
+      if (!key.empty() && key.find_first_of(" \t,") == std::string::npos) metadata[key] = Trim(t.substr(colon + 1));
+    }
     if (IsSkipped(text)) continue;
     header = SplitFields(text);
     break;
@@ -90,6 +97,7 @@ Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
 
   Dataset d;
   d.path = file;
+  d.metadata = std::move(metadata);
   std::vector<long> cg, cb, ca, ct, cs, ctime;
   d.has_gravity = find_group({"gx", "gy", "gz"}, need.gravity, "raw accelerometer readings", &cg);
   d.has_magnetic = find_group({"bx", "by", "bz"}, need.magnetic, "raw magnetometer readings", &cb);

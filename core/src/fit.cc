@@ -9,13 +9,11 @@
 #include <random>
 #include <set>
 
+#include "incal/coefficient_units.h"
 #include "incal/errors.h"
-#include "incal/solver.h"
-#include "incal/fit_parameters.h"
-#include "incal/least_squares_problem.h"
-#include "incal/objective.h"
+#include "incal/fit_stages.h"
 #include "incal/stepwise.h"
-#include "incal/yaml_util.h"
+#include "incal/weak_coefficients.h"
 
 namespace incal {
 namespace {
@@ -57,7 +55,7 @@ bool LinearLeastSquaresStart(const LeastSquaresProblem& problem, std::vector<dou
 }  // namespace
 
 int FitResult::ExitCode() const {
-  if (status != "converged") return kExitNotConverged;
+  if (status != FitStatus::kConverged) return kExitNotConverged;
   if (identifiability.rank < free_names.size()) return kExitNotConverged;
   return kExitSuccess;
 }
@@ -95,13 +93,16 @@ std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data) {
 
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
   const auto t0 = std::chrono::steady_clock::now();
+  std::string error;
+  if (!config.IsValid(&error)) throw ConfigError(error);
+  if (config.dataset.path.empty()) throw ConfigError(config.config_path + ": dataset.path: missing");
   // Requirements depend on the model, so create it first to read its triads.
   Model probe(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, config.config_path + ": model.plugin"),
               config.model.options, config.config_path + ": model.options");
   DatasetRequirements need;
   need.gravity = probe.UsesTriad(INCAL_TRIAD_GRAVITY);
   need.magnetic = probe.UsesTriad(INCAL_TRIAD_MAGNETIC);
-  need.angles = config.objective.kind == "reference";
+  need.angles = config.objective.kind == ObjectiveKind::kReference;
   need.temp = config.temperature.order > 0;
   auto data = std::make_shared<Dataset>(ReadDataset(config.dataset, need));
   FitResult r = Fit(config, plugins, data);
@@ -109,20 +110,30 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
   return r;
 }
 
-FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data) {
-  const auto t0 = std::chrono::steady_clock::now();
-  FitResult r;
-  r.config = config;
-  r.data = data;
+std::unique_ptr<LeastSquaresProblem> FitSetup::Problem(const Objective& o, const ParameterMap& m) const {
+  return std::make_unique<LeastSquaresProblem>(*data, *model, o, fit_stations, m, temperature.get());
+}
+
+FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
+                    FitResult* r) {
+  std::string error;
+  if (!config.IsValid(&error)) throw ConfigError(error);
+  FitSetup setup;
+  setup.config = &config;
+  setup.data = data;
+  r->config = config;
+  r->data = data;
   const std::string& cfg = config.config_path;
-  r.model = std::make_shared<Model>(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, cfg + ": model.plugin"),
-                                    config.model.options, cfg + ": model.options");
-  Solver solver(plugins.Find(INCAL_PLUGIN_SOLVER, config.solver.plugin, cfg + ": solver.plugin"),
-                config.solver.options, cfg + ": solver.options");
-  r.solver = solver.name();
-  Model& model = *r.model;
+  setup.model = std::make_shared<Model>(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, cfg + ": model.plugin"),
+                                        config.model.options, cfg + ": model.options");
+  setup.solver = std::make_unique<Solver>(plugins.Find(INCAL_PLUGIN_SOLVER, config.solver.plugin, cfg + ": solver.plugin"),
+                                          config.solver.options, cfg + ": solver.options");
+  r->model = setup.model;
+  r->solver = setup.solver->name();
+  Model& model = *setup.model;
   const Dataset& d = *data;
-  const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY), ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  const bool ug = setup.uses_gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
+  const bool ub = setup.uses_magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
   if ((ug && !d.has_gravity) || (ub && !d.has_magnetic))
     throw DataError(d.path + ": model '" + model.name() + "' needs " + (ug && !d.has_gravity ? "gx, gy, gz" : "bx, by, bz") +
                     " columns");
@@ -132,186 +143,243 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
       throw DataError(d.path + ":" + std::to_string(d.line[s]) + ": column 'inc': " +
                       std::to_string(d.angles[s].inc_deg) + " is outside [0, 180] degrees");
 
-  r.is_holdout = SelectHoldout(config.holdout, d);
-  std::vector<size_t> fit_idx;
+  r->is_holdout = SelectHoldout(config.holdout, d);
   for (size_t s = 0; s < d.size(); ++s)
-    if (!r.is_holdout[s]) fit_idx.push_back(s);
-  r.fit_stations = fit_idx.size();
-  r.holdout_stations = d.size() - fit_idx.size();
+    if (!r->is_holdout[s]) setup.fit_stations.push_back(s);
+  r->fit_stations = setup.fit_stations.size();
+  r->holdout_stations = d.size() - setup.fit_stations.size();
 
   model.Prepare(ug ? d.raw_g.data() : nullptr, ub ? d.raw_b.data() : nullptr, d.size());
-  r.constant_names = model.constant_names();
-  r.constants = model.constants();
-  r.scale_g = ug ? UniformScale(d.raw_g, fit_idx, config.reference.gravity, "accelerometer", d.path) : 1.0;
-  r.scale_b = ub ? UniformScale(d.raw_b, fit_idx, config.reference.field_nT, "magnetometer", d.path) : 1.0;
-  r.initial = model.Nominal(r.scale_g, r.scale_b);
-  std::unique_ptr<TemperatureTerms> temperature;
+  r->constant_names = model.constant_names();
+  r->constants = model.constants();
+  r->scale_g = ug ? UniformScale(d.raw_g, setup.fit_stations, config.reference.gravity, "accelerometer", d.path) : 1.0;
+  r->scale_b = ub ? UniformScale(d.raw_b, setup.fit_stations, config.reference.field_nT, "magnetometer", d.path) : 1.0;
+  r->initial = model.Nominal(r->scale_g, r->scale_b);
   if (config.temperature.order > 0) {
     if (!d.has_temp)
       throw DataError(d.path + ": model.temperature needs a 'temp' column (degrees C)" +
                       std::string(config.dataset.columns.count("temp") ? "; check dataset.columns.temp" : ""));
-    temperature = std::make_unique<TemperatureTerms>(config.temperature, d.temp, model.num_parameters());
-    r.initial.resize(temperature->expanded_parameters(), 0.0);  // no temperature dependence to start with
+    setup.temperature = std::make_unique<TemperatureTerms>(config.temperature, d.temp, model.num_parameters());
+    r->initial.resize(setup.temperature->expanded_parameters(), 0.0);  // no temperature dependence to start with
+    for (size_t s : setup.fit_stations)
+      setup.temperature_span = std::max(setup.temperature_span, std::fabs(setup.temperature->dT(s)));
   }
-  const CoefficientTable table = MakeTable(model, config.temperature.order);
+  setup.table = MakeTable(model, config.temperature.order);
+  setup.map = BuildParameterMap(model, setup.table, r->initial, config);
+  setup.objective = MakeReferenceObjective(d, config.reference, config.objective, ug, ub);
+  r->residual_groups = setup.objective->groups();
+  return setup;
+}
 
-  ParameterMap map = BuildParameterMap(model, table, r.initial, config);
-  auto objective = MakeReferenceObjective(d, config.reference, config.objective, ug, ub);
-  r.residual_groups = objective->groups();
-  // With allow_weak, coefficients in weak directions are fixed at nominal
-  // one at a time (from the highest-order end) and the fit is repeated.
+SolveFunction MakeSolveFunction(const FitSetup& setup, FitResult* r) {
+  return [&setup, r](const LeastSquaresProblem& lsq, std::vector<double>* xs) {
+    std::vector<double> lower, upper;
+    BuildBounds(*setup.model, setup.table, lsq.map(), *setup.config, *setup.solver, &lower, &upper);
+    SolveContext ctx;
+    ctx.on_iteration = [r](int iteration, double cost) {
+      r->cost_history.push_back({static_cast<int>(r->cost_history.size()) + 1, iteration, cost});
+      return 0;
+    };
+    incal_problem cp = lsq.CProblem(&ctx);
+    if (!setup.config->bounds.empty()) {
+      cp.lower = lower.data();
+      cp.upper = upper.data();
+    }
+    incal_solve_summary sum = setup.solver->Solve(cp, xs->data());
+    std::string msg = sum.message;
+    const std::string last = ctx.LastError();
+    if (!last.empty()) msg += " (last evaluation error: " + last + ")";
+    std::snprintf(sum.message, sizeof sum.message, "%s", msg.c_str());
+    return sum;
+  };
+}
+
+incal_solve_summary SolveFit(const FitSetup& setup, const LeastSquaresProblem& problem, const SolveFunction& solve,
+                             FitResult* r, std::vector<double>* x) {
+  // The start, moved inside any bounds.
+  std::vector<double> lower, upper;
+  BuildBounds(*setup.model, setup.table, setup.map, *setup.config, *setup.solver, &lower, &upper);
+  *x = setup.map.ToFree(r->initial);
+  r->start = "uniform scale";
+  if (setup.model->linear_in_parameters() && LinearLeastSquaresStart(problem, x)) r->start = "linear least squares";
+  for (size_t i = 0; i < x->size(); ++i) (*x)[i] = std::min(std::max((*x)[i], lower[i]), upper[i]);
+  if (setup.config->strategy == Strategy::kStepwise) return SolveStepwise(setup, problem, solve, r, x);
+  const incal_solve_summary summary = solve(problem, x);
+  r->iterations = summary.iterations;
+  r->cost_initial = summary.initial_cost;
+  return summary;
+}
+
+std::unique_ptr<LeastSquaresProblem> RobustStage(const FitSetup& setup, const LeastSquaresProblem& plain,
+                                                 const SolveFunction& solve, FitResult* r, std::vector<double>* x,
+                                                 incal_solve_summary* summary,
+                                                 std::unique_ptr<Objective>* robust_objective) {
+  const LossSpec& loss = setup.config->objective.loss;
+  if (loss.kind == LossKind::kNone || summary->status == INCAL_SOLVE_FAILED) return nullptr;
+  // Scales from the plain fit's residuals (MAD per group).
+  std::vector<double> res(plain.num_residuals());
+  plain.Residuals(x->data(), res.data());
+  std::vector<double> scales;
+  for (size_t k = 0; k < r->residual_groups.size(); ++k) {
+    std::vector<double> a;
+    for (size_t i = plain.GroupOffset(k); i < plain.GroupOffset(k + 1); ++i) a.push_back(std::fabs(res[i]));
+    const double mad = 1.4826 * Median(a);
+    r->robust_noise.push_back(mad * r->residual_groups[k].sigma);
+    scales.push_back(loss.scale * (mad > 0 ? mad : 1e-300));
+  }
+  *robust_objective = MakeRobustObjective(*setup.objective, loss, scales);
+  auto problem = setup.Problem(**robust_objective, plain.map());
+  r->plain_iterations = summary->iterations;
+  r->plain_cost = summary->final_cost;
+  *summary = solve(*problem, x);
+  r->iterations += summary->iterations;
+  return problem;
+}
+
+void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, const incal_solve_summary& summary,
+               const std::vector<double>& x, FitResult* r) {
+  r->cost_final = summary.final_cost;
+  r->status = summary.status == INCAL_SOLVE_CONVERGED       ? FitStatus::kConverged
+              : summary.status == INCAL_SOLVE_NOT_CONVERGED ? FitStatus::kNotConverged
+                                                            : FitStatus::kFailed;
+  r->status_message = summary.message;
+  r->final_params = setup.map.ToFull(x.data());
+  r->free_names.clear();
+  for (size_t i = 0; i < setup.map.free_index.size(); ++i)
+    if (setup.map.free_index[i] >= 0) r->free_names.push_back(setup.table.names[i]);
+
+  const std::vector<GroupNormalEquations> ne = final_problem.NormalEquationsByGroup(x.data());
+  Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(x.size(), x.size());
+  for (const auto& g : ne) jtj += g.jtj;
+  r->identifiability = AnalyseIdentifiability(jtj, r->free_names);
+  r->uncertainty = Uncertainty();
+  r->weak_by_sigma.clear();
+  if (r->identifiability.rank < x.size()) {
+    std::string weak;
+    for (size_t i : r->identifiability.weak) weak += (weak.empty() ? "" : ", ") + r->free_names[i];
+    r->status = FitStatus::kFailed;
+    r->status_message = "rank-deficient: " + std::to_string(x.size() - r->identifiability.rank) +
+                        " direction(s) not determined by the data, involving " + weak + "; solver said: " +
+                        r->status_message;
+    return;
+  }
+  r->uncertainty = EstimateUncertainty(ne);
+  if (!r->uncertainty.valid) return;
+  const std::vector<WeakCoefficient> weak =
+      FindWeakCoefficients(setup.table, setup.map, r->uncertainty.sigma, r->initial, setup.model->num_parameters(),
+                           setup.config->reference, setup.config->weak_limits, setup.temperature_span);
+  if (weak.empty()) return;
+  std::string list;
+  for (const auto& w : weak) {
+    r->weak_by_sigma.push_back(setup.table.names[w.index] + ": " + w.reason);
+    list += (list.empty() ? "" : "; ") + r->weak_by_sigma.back();
+  }
+  r->status = FitStatus::kFailed;
+  r->status_message = "weak: " + std::to_string(weak.size()) +
+                      " coefficient(s) not determined usefully by the data (model.weak_limits): " + list +
+                      "; solver said: " + r->status_message;
+}
+
+void EvaluateFit(const FitSetup& setup, FitResult* r) {
+  const FitConfig& config = *setup.config;
+  const Dataset& d = *setup.data;
+  const Model& model = *setup.model;
+  const bool ub = setup.uses_magnetic;
+  {
+    // Of the uncalibrated state only the statistics and angle errors are kept.
+    const StationResults before = EvaluateStations(model, r->initial, d, config.reference, config.min_inclination_deg,
+                                                   setup.temperature.get());
+    r->before_fit = SummariseErrors(before.errors, ub, r->is_holdout, false);
+    r->before_holdout = SummariseErrors(before.errors, ub, r->is_holdout, true);
+    r->qc_before = ComputeQc(before, config.reference, ub);
+    r->before_errors = before.errors;
+  }
+  r->after = EvaluateStations(model, r->final_params, d, config.reference, config.min_inclination_deg,
+                              setup.temperature.get());
+  r->after_fit = SummariseErrors(r->after.errors, ub, r->is_holdout, false);
+  r->after_holdout = SummariseErrors(r->after.errors, ub, r->is_holdout, true);
+  r->qc_after = ComputeQc(r->after, config.reference, ub);
+  if (setup.uses_gravity) r->normalised_g = NormalisedResiduals(r->after, d, config.reference, r->is_holdout, true);
+  if (ub) r->normalised_b = NormalisedResiduals(r->after, d, config.reference, r->is_holdout, false);
+  r->largest_residuals = LargestResiduals(r->normalised_g, r->normalised_b, d, r->is_holdout, 10);
+  if (setup.uses_gravity) r->residual_rms_gravity = ComponentRms(r->after, d, config.reference, setup.fit_stations, true);
+  if (ub) r->residual_rms_magnetic = ComponentRms(r->after, d, config.reference, setup.fit_stations, false);
+}
+
+namespace {
+
+void ReportCoefficients(const FitSetup& setup, FitResult* r) {
+  const size_t P = setup.model->num_parameters();
+  std::vector<std::string> weak_names;
+  for (size_t i : r->identifiability.weak) weak_names.push_back(r->free_names[i]);
+  for (size_t i = 0; i < r->final_params.size(); ++i) {
+    CoefficientReport c;
+    c.name = setup.table.names[i];
+    c.group = GroupName(setup.table.groups[i]);
+    c.kind = KindName(setup.table.kinds[i]);
+    c.unit = CoefficientUnit(setup.table.kinds[i], setup.table.groups[i], static_cast<int>(i / P),
+                             setup.config->reference);
+    c.value = r->final_params[i];
+    c.fixed = setup.map.free_index[i] < 0;
+    if (!c.fixed && r->uncertainty.valid) c.sigma = r->uncertainty.sigma[setup.map.free_index[i]];
+    c.weak = std::find(weak_names.begin(), weak_names.end(), c.name) != weak_names.end();
+    if (c.weak) c.weak_reason = "in a direction the data do not determine (rank)";
+    for (const auto& w : r->weak_by_sigma)
+      if (w.compare(0, c.name.size() + 2, c.name + ": ") == 0) c.weak = true, c.weak_reason = w.substr(c.name.size() + 2);
+    r->coefficients.push_back(c);
+  }
+}
+
+}  // namespace
+
+FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FitResult r;
+  FitSetup setup = PrepareFit(config, plugins, data, &r);
+  const SolveFunction solve = MakeSolveFunction(setup, &r);
   for (;;) {
-    r.free_names.clear();
     r.cost_history.clear();
     r.robust_noise.clear();
-    LeastSquaresProblem problem(d, model, *objective, fit_idx, map, temperature.get());
-    if (problem.num_residuals() < problem.num_parameters())
-      throw DataError(d.path + ": " + std::to_string(fit_idx.size()) + " fit stations give " +
-                      std::to_string(problem.num_residuals()) + " residuals, fewer than the " +
-                      std::to_string(problem.num_parameters()) + " free coefficients of model '" + model.name() + "'");
-    for (size_t i = 0; i < map.free_index.size(); ++i)
-      if (map.free_index[i] >= 0) r.free_names.push_back(table.names[i]);
-
-    // Solve, from the initial guess moved inside any bounds.
-    std::vector<double> lower, upper;
-    BuildBounds(model, table, map, config, solver, &lower, &upper);
-    std::vector<double> x = map.ToFree(r.initial);
-    r.start = "uniform scale";
-    if (model.linear_in_parameters() && LinearLeastSquaresStart(problem, &x)) r.start = "linear least squares";
-    for (size_t i = 0; i < x.size(); ++i) x[i] = std::min(std::max(x[i], lower[i]), upper[i]);
-    auto solve = [&](const LeastSquaresProblem& lsq, std::vector<double>* xs) {
-      SolveContext ctx;
-      ctx.on_iteration = [&](int iteration, double cost) {
-        r.cost_history.push_back({static_cast<int>(r.cost_history.size()) + 1, iteration, cost});
-        return 0;
-      };
-      incal_problem cp = lsq.CProblem(&ctx);
-      if (!config.bounds.empty()) {
-        cp.lower = lower.data();
-        cp.upper = upper.data();
-      }
-      incal_solve_summary sum = solver.Solve(cp, xs->data());
-      std::string msg = sum.message;
-      if (!ctx.last_error.empty()) msg += " (last evaluation error: " + ctx.last_error + ")";
-      std::snprintf(sum.message, sizeof sum.message, "%s", msg.c_str());
-      return sum;
-    };
+    auto problem = setup.Problem(*setup.objective, setup.map);
+    if (problem->num_residuals() < problem->num_parameters())
+      throw DataError(data->path + ": " + std::to_string(setup.fit_stations.size()) + " fit stations give " +
+                      std::to_string(problem->num_residuals()) + " residuals, fewer than the " +
+                      std::to_string(problem->num_parameters()) + " free coefficients of model '" +
+                      setup.model->name() + "'");
     const auto tf0 = std::chrono::steady_clock::now();
-    incal_solve_summary summary{};
-    if (config.strategy == "stepwise") {
-      // Each step minimises the same residuals over its own coefficients,
-      // the others held at their current values.
-      const std::vector<std::vector<size_t>> steps = StepwiseSteps(model, table, config.config_path);
-      std::vector<double> full = map.ToFull(x.data());
-      r.iterations = 0;
-      for (size_t st = 0; st < steps.size(); ++st) {
-        ParameterMap sub = ParameterMap::AllFree(full);
-        for (size_t i = 0; i < full.size(); ++i)
-          if (map.free_index[i] < 0 || std::find(steps[st].begin(), steps[st].end(), i) == steps[st].end()) sub.Fix(i);
-        if (sub.num_free == 0) continue;
-        LeastSquaresProblem step_problem(d, model, *objective, fit_idx, sub, temperature.get());
-        std::vector<double> xs = sub.ToFree(full);
-        const incal_solve_summary ss = solve(step_problem, &xs);
-        if (st == 0) r.cost_initial = ss.initial_cost;
-        r.iterations += ss.iterations;
-        full = sub.ToFull(xs.data());
-        summary = ss;
-        if (ss.status != INCAL_SOLVE_CONVERGED) break;
-      }
-      x = map.ToFree(full);
-      const auto ne_final = problem.NormalEquationsByGroup(x.data());
-      summary.final_cost = 0;
-      for (const auto& g : ne_final) summary.final_cost += 0.5 * g.rss;
-      std::snprintf(summary.message, sizeof summary.message, "stepwise, %zu steps; last step: %.400s", steps.size(),
-                    std::string(summary.message).c_str());
-    } else {
-      summary = solve(problem, &x);
-      r.iterations = summary.iterations;
-      r.cost_initial = summary.initial_cost;
-    }
-
-    // Robust loss: scales from the plain fit's residuals (MAD per group), then
-    // the robust fit from the plain solution.
-    std::unique_ptr<Objective> robust;
-    std::unique_ptr<LeastSquaresProblem> robust_problem;
-    if (config.objective.loss.kind != "none" && summary.status != INCAL_SOLVE_FAILED) {
-      std::vector<double> res(problem.num_residuals());
-      problem.Residuals(x.data(), res.data());
-      std::vector<double> scales;
-      for (size_t k = 0; k < r.residual_groups.size(); ++k) {
-        std::vector<double> a;
-        for (size_t i = problem.GroupOffset(k); i < problem.GroupOffset(k + 1); ++i) a.push_back(std::fabs(res[i]));
-        const double mad = 1.4826 * Median(a);
-        r.robust_noise.push_back(mad * r.residual_groups[k].sigma);
-        scales.push_back(config.objective.loss.scale * (mad > 0 ? mad : 1e-300));
-      }
-      robust = MakeRobustObjective(*objective, config.objective.loss, scales);
-      robust_problem = std::make_unique<LeastSquaresProblem>(d, model, *robust, fit_idx, map, temperature.get());
-      r.plain_iterations = summary.iterations;
-      r.plain_cost = summary.final_cost;
-      summary = solve(*robust_problem, &x);
-      r.iterations += summary.iterations;
-    }
-    const LeastSquaresProblem& final_problem = robust_problem ? *robust_problem : problem;
+    std::vector<double> x;
+    incal_solve_summary summary = SolveFit(setup, *problem, solve, &r, &x);
+    std::unique_ptr<Objective> robust_objective;
+    auto robust = RobustStage(setup, *problem, solve, &r, &x, &summary, &robust_objective);
     r.time_fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tf0).count();
-    r.cost_final = summary.final_cost;
-    r.status = summary.status == INCAL_SOLVE_CONVERGED       ? "converged"
-               : summary.status == INCAL_SOLVE_NOT_CONVERGED ? "not_converged"
-                                                             : "failed";
-    r.status_message = summary.message;
-    r.final_params = map.ToFull(x.data());
-
-    // Uncertainty and identifiability at the solution.
-    const std::vector<GroupNormalEquations> ne = final_problem.NormalEquationsByGroup(x.data());
-    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(x.size(), x.size());
-    for (const auto& g : ne) jtj += g.jtj;
-    r.identifiability = AnalyseIdentifiability(jtj, r.free_names);
-    if (r.identifiability.rank < x.size()) {
-      std::string weak;
-      for (size_t i : r.identifiability.weak) weak += (weak.empty() ? "" : ", ") + r.free_names[i];
-      r.status = "failed";
-      r.status_message = "rank-deficient: " + std::to_string(x.size() - r.identifiability.rank) +
-                         " direction(s) not determined by the data, involving " + weak + "; solver said: " +
-                         r.status_message;
+    AssessFit(setup, robust ? *robust : *problem, summary, x, &r);
+    // allow_weak: hold one more coefficient at nominal and fit again, the
+    // rank's weak directions first (from the highest-order end), then the
+    // coefficient whose sigma most exceeds its limit.
+    const bool rank_deficient = r.identifiability.rank < x.size();
+    if (!config.allow_weak || (!rank_deficient && r.weak_by_sigma.empty())) break;
+    size_t fix = 0;
+    if (rank_deficient) {
+      fix = CoefficientToFix(r.identifiability, setup.map);
     } else {
-      r.uncertainty = EstimateUncertainty(ne);
+      const std::string name = r.weak_by_sigma.front().substr(0, r.weak_by_sigma.front().find(':'));
+      fix = static_cast<size_t>(std::find(setup.table.names.begin(), setup.table.names.end(), name) -
+                                setup.table.names.begin());
     }
-    if (!config.allow_weak || r.identifiability.rank >= x.size()) break;
-    const size_t fix = CoefficientToFix(r.identifiability, map);
-    r.fixed_weak.push_back(table.names[fix]);
-    map.Fix(fix);
+    r.fixed_weak.push_back(setup.table.names[fix]);
+    setup.map.Fix(fix);
+    if (setup.map.num_free == 0)
+      throw DataError(data->path + ": allow_weak fixed every coefficient of model '" + setup.model->name() +
+                      "'; the data determine none of them");
   }
-  objective.reset();  // its reference vectors are not needed for the per-station results
-  if (!r.fixed_weak.empty() && r.status != "failed") {
+  setup.objective.reset();  // its reference vectors are not needed for the per-station results
+  if (!r.fixed_weak.empty() && r.status != FitStatus::kFailed) {
     std::string list;
     for (const auto& n : r.fixed_weak) list += (list.empty() ? "" : ", ") + n;
     r.status_message += "; fixed at nominal because the data do not determine them (allow_weak): " + list;
   }
-  for (size_t i = 0; i < r.final_params.size(); ++i) {
-    CoefficientReport c;
-    c.name = table.names[i];
-    c.group = GroupName(table.groups[i]);
-    c.value = r.final_params[i];
-    c.fixed = map.free_index[i] < 0;
-    if (!c.fixed && r.uncertainty.valid) c.sigma = r.uncertainty.sigma[map.free_index[i]];
-    r.coefficients.push_back(c);
-  }
-
-  // Before/after on every station.
-  {
-    // Only the statistics of the uncalibrated state are kept.
-    const StationResults before = EvaluateStations(model, r.initial, d, config.min_inclination_deg, temperature.get());
-    r.before_fit = SummariseErrors(before.errors, ub, r.is_holdout, false);
-    r.before_holdout = SummariseErrors(before.errors, ub, r.is_holdout, true);
-    r.qc_before = ComputeQc(before, config.reference, ub);
-  }
-  r.after = EvaluateStations(model, r.final_params, d, config.min_inclination_deg, temperature.get());
-  r.after_fit = SummariseErrors(r.after.errors, ub, r.is_holdout, false);
-  r.after_holdout = SummariseErrors(r.after.errors, ub, r.is_holdout, true);
-  r.qc_after = ComputeQc(r.after, config.reference, ub);
-  r.largest_residuals = LargestResiduals(r.after, d, config.reference, r.is_holdout, ug, ub, 10);
-  if (ug) r.residual_rms_gravity = ComponentRms(r.after, d, config.reference, fit_idx, true);
-  if (ub) r.residual_rms_magnetic = ComponentRms(r.after, d, config.reference, fit_idx, false);
+  ReportCoefficients(setup, &r);
+  EvaluateFit(setup, &r);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "incal/errors.h"
+#include "incal/text_match.h"
 #include "incal/yaml_util.h"
 
 namespace incal {
@@ -26,6 +27,15 @@ ReferenceField ReadReference(const YamlReader& r, const YAML::Node& node, const 
   if (node["declination_deg"])
     f.declination_deg = r.Double(node["declination_deg"], path + ".declination_deg", -180, 180);
   return f;
+}
+
+ToolMetadata ReadTool(const YamlReader& r, const YAML::Node& n, const std::string& path) {
+  ToolMetadata t;
+  if (!n.IsDefined() || n.IsNull()) return t;
+  r.CheckKeys(n, path, {"serial", "type", "operator", "stand", "date"});
+  for (const auto& k : t.Fields())
+    if (n[k.first]) *k.second = r.String(n[k.first], path + "." + k.first);
+  return t;
 }
 
 AxisMap ReadAxes(const YamlReader& r, const YAML::Node& node, const std::string& path) {
@@ -62,7 +72,7 @@ void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::str
 
 void ReadModelSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   if (!n.IsDefined()) r.Fail("model", "missing; expected model.plugin");
-  r.CheckKeys(n, "model", {"plugin", "options", "temperature", "fixed", "allow_weak"});
+  r.CheckKeys(n, "model", {"plugin", "options", "temperature", "fixed", "allow_weak", "weak_limits"});
   if (n["allow_weak"]) c->allow_weak = r.Choice(n["allow_weak"], "model.allow_weak", {"true", "false"}) == "true";
   if (!n["plugin"]) r.Fail("model.plugin", "missing; expected the name of a model plugin (see `incal plugins`)");
   c->model.plugin = r.String(n["plugin"], "model.plugin");
@@ -74,6 +84,14 @@ void ReadModelSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
     if (t["reference_c"]) c->temperature.reference_c = r.Double(t["reference_c"], "model.temperature.reference_c", -273.15, 1000);
   }
   if (n["fixed"]) c->fixed = r.StringList(n["fixed"], "model.fixed");
+  if (const YAML::Node w = n["weak_limits"]) {
+    r.CheckKeys(w, "model.weak_limits", {"scale", "bias", "nonlinear", "angle_deg"});
+    WeakLimits& l = c->weak_limits;
+    if (w["scale"]) l.scale = r.Double(w["scale"], "model.weak_limits.scale", 1e-12, 1e12);
+    if (w["bias"]) l.bias = r.Double(w["bias"], "model.weak_limits.bias", 1e-12, 1e12);
+    if (w["nonlinear"]) l.nonlinear = r.Double(w["nonlinear"], "model.weak_limits.nonlinear", 1e-12, 1e12);
+    if (w["angle_deg"]) l.angle_deg = r.Double(w["angle_deg"], "model.weak_limits.angle_deg", 1e-12, 360);
+  }
 }
 
 void ReadSolverSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
@@ -97,8 +115,9 @@ void ReadSolverSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
 void ReadObjectiveSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   if (!n.IsDefined()) return;
   r.CheckKeys(n, "objective", {"kind", "sigma", "loss", "estimate"});
-  if (n["kind"]) c->objective.kind = r.Choice(n["kind"], "objective.kind", {"reference", "invariant"});
-  if (c->objective.kind == "invariant") NotYet(r, "objective.kind", "the invariant (reference-free) objective");
+  if (n["kind"]) FromString(r.Choice(n["kind"], "objective.kind", AllStrings<ObjectiveKind>()), &c->objective.kind);
+  if (c->objective.kind == ObjectiveKind::kInvariant)
+    NotYet(r, "objective.kind", "the invariant (reference-free) objective");
   if (n["sigma"]) {
     r.CheckKeys(n["sigma"], "objective.sigma", {"gravity", "magnetic"});
     if (n["sigma"]["gravity"])
@@ -109,7 +128,7 @@ void ReadObjectiveSection(const YamlReader& r, const YAML::Node& n, FitConfig* c
   if (const YAML::Node l = n["loss"]) {
     r.CheckKeys(l, "objective.loss", {"kind", "scale"});
     if (!l["kind"]) r.Fail("objective.loss.kind", "missing; expected huber, cauchy or none");
-    c->objective.loss.kind = r.Choice(l["kind"], "objective.loss.kind", {"none", "huber", "cauchy"});
+    FromString(r.Choice(l["kind"], "objective.loss.kind", AllStrings<LossKind>()), &c->objective.loss.kind);
     if (l["scale"]) c->objective.loss.scale = r.Double(l["scale"], "objective.loss.scale", 1e-6, 1e6);
   }
   if (n["estimate"]) NotYet(r, "objective.estimate", "estimating the reference field");
@@ -122,6 +141,11 @@ void ReadEvaluationSection(const YamlReader& r, const YAML::Node& n, FitConfig* 
     c->min_inclination_deg = r.Double(n["min_inclination_deg"], "evaluation.min_inclination_deg", 0, 89);
   const YAML::Node h = n["holdout"];
   if (!h.IsDefined() || h.IsNull()) return;
+  if (h.IsScalar()) {  // `holdout: none` switches it off (e.g. --set evaluation.holdout=none)
+    if (h.Scalar() != "none")
+      r.Fail("evaluation.holdout", "expected none or a map with one of every, fraction, stations; got '" + h.Scalar() + "'");
+    return;
+  }
   r.CheckKeys(h, "evaluation.holdout", {"every", "fraction", "seed", "stations"});
   const int kinds = (h["every"] ? 1 : 0) + (h["fraction"] ? 1 : 0) + (h["stations"] ? 1 : 0);
   if (kinds != 1) r.Fail("evaluation.holdout", "expected exactly one of every, fraction or stations");
@@ -144,29 +168,78 @@ void ReadEvaluationSection(const YamlReader& r, const YAML::Node& n, FitConfig* 
 
 }  // namespace
 
+namespace {
+
+// --set values of path keys are relative to the current directory: made
+// absolute here, before the config's own folder could be applied to them.
+std::vector<std::string> AbsoluteOverridePaths(const std::vector<std::string>& overrides) {
+  std::vector<std::string> out;
+  for (const auto& o : overrides) {
+    const size_t eq = o.find('=');
+    const std::string key = eq == std::string::npos ? o : o.substr(0, eq);
+    if ((key == "dataset.path" || key == "output.dir") && eq + 1 < o.size())
+      out.push_back(key + "=" + fs::absolute(o.substr(eq + 1)).lexically_normal().string());
+    else
+      out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool FitConfig::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    if (error) *error = config_path + ": " + key + ": " + what;
+    return false;
+  };
+  if (model.plugin.empty()) return fail("model.plugin", "missing");
+  if (solver.plugin.empty()) return fail("solver.plugin", "missing");
+  if (!(reference.gravity > 0) || !(reference.field_nT > 0)) return fail("reference", "gravity and field_nT must be > 0");
+  if (!(reference.dip_deg >= -90 && reference.dip_deg <= 90)) return fail("reference.dip_deg", "expected [-90, 90]");
+  if (!(reference.declination_deg >= -180 && reference.declination_deg <= 180))
+    return fail("reference.declination_deg", "expected [-180, 180]");
+  if (temperature.order < 0 || temperature.order > 2) return fail("model.temperature.order", "expected 1 or 2");
+  if (objective.kind == ObjectiveKind::kInvariant) return fail("objective.kind", "invariant is not available yet");
+  if (strategy == Strategy::kStepwise && objective.loss.kind != LossKind::kNone)
+    return fail("objective.loss", "robust losses are available with strategy: joint only");
+  if (strategy == Strategy::kStepwise && !bounds.empty())
+    return fail("solver.bounds", "bounds are available with strategy: joint only");
+  if (!(objective.loss.scale > 0)) return fail("objective.loss.scale", "must be > 0");
+  for (const auto& b : bounds)
+    if (!(b.lower <= b.upper)) return fail("solver.bounds." + b.target, "expected lower <= upper");
+  if (holdout.kind == HoldoutSpec::kEvery && holdout.every < 2) return fail("evaluation.holdout.every", "must be >= 2");
+  if (holdout.kind == HoldoutSpec::kFraction && !(holdout.fraction > 0 && holdout.fraction <= 0.9))
+    return fail("evaluation.holdout.fraction", "expected (0, 0.9]");
+  if (!(min_inclination_deg >= 0 && min_inclination_deg <= 89))
+    return fail("evaluation.min_inclination_deg", "expected [0, 89]");
+  const WeakLimits& w = weak_limits;
+  if (!(w.scale > 0 && w.bias > 0 && w.nonlinear > 0 && w.angle_deg > 0))
+    return fail("model.weak_limits", "every limit must be > 0");
+  return true;
+}
+
 FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);
-  YamlReader::ApplyOverrides(root, overrides);
+  YamlReader::ApplyOverrides(root, AbsoluteOverridePaths(overrides));
   YamlReader r(path);
-  r.CheckKeys(root, "", {"dataset", "reference", "model", "solver", "strategy", "objective", "evaluation", "output"});
+  r.CheckKeys(root, "", {"dataset", "reference", "model", "solver", "strategy", "objective", "evaluation", "output", "tool"});
   FitConfig c;
   c.config_path = path;
   ReadDatasetSection(r, root["dataset"], path, &c);
   c.reference = ReadReference(r, root["reference"], "reference");
   ReadModelSection(r, root["model"], &c);
   ReadSolverSection(r, root["solver"], &c);
-  if (root["strategy"]) c.strategy = r.Choice(root["strategy"], "strategy", {"joint", "stepwise"});
+  if (root["strategy"]) FromString(r.Choice(root["strategy"], "strategy", AllStrings<Strategy>()), &c.strategy);
   ReadObjectiveSection(r, root["objective"], &c);
-  if (c.strategy == "stepwise" && c.objective.loss.kind != "none")
-    r.Fail("objective.loss", "robust losses are available with strategy: joint only");
-  if (c.strategy == "stepwise" && !c.bounds.empty())
-    r.Fail("solver.bounds", "bounds are available with strategy: joint only");
   ReadEvaluationSection(r, root["evaluation"], &c);
+  c.tool = ReadTool(r, root["tool"], "tool");
   c.output_dir = ResolveRelativeTo(path, "out/" + c.model.plugin);
   if (root["output"]) {
     r.CheckKeys(root["output"], "output", {"dir"});
     if (root["output"]["dir"]) c.output_dir = ResolveRelativeTo(path, r.String(root["output"]["dir"], "output.dir"));
   }
+  std::string error;
+  if (!c.IsValid(&error)) throw ConfigError(error);
   return c;
 }
 

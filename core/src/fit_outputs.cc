@@ -4,7 +4,9 @@
 #include <filesystem>
 
 #include "incal/atomic_output.h"
+#include "incal/coefficient_units.h"
 #include "incal/json_writer.h"
+#include "incal/version.h"
 
 namespace incal {
 namespace {
@@ -55,18 +57,22 @@ void WriteQc(JsonWriter& j, const FieldQc& q, bool magnetic) {
 
 }  // namespace
 
-std::string StationsCsv(const Dataset& d, const StationResults& r, const std::vector<bool>* holdout) {
+std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit) {
   const bool ref = d.has_angles;
   std::string out = "station";
-  if (holdout) out += ",split";
+  if (fit) out += ",split";
   if (ref) out += ",inc_ref,tf_ref,azi_ref";
   out += ",Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi";
   if (ref) out += ",d_inc,d_tf,d_azi";
-  out += ",g_total,b_total,dip\n";
+  out += ",g_total,b_total,dip";
+  if (ref) out += ",tf_azi_excluded";
+  if (fit && ref) out += ",d_inc_before,d_tf_before,d_azi_before,res_g,res_b";
+  out += "\n";
   const bool mag = d.has_magnetic;
+  auto norm = [](const std::vector<float>& v, size_t s) { return v.empty() ? std::string() : Num(v[s], "%.4g"); };
   for (size_t s = 0; s < d.size(); ++s) {
     std::string row = d.station[s];
-    if (holdout) row += (*holdout)[s] ? ",holdout" : ",fit";
+    if (fit) row += fit->is_holdout[s] ? ",holdout" : ",fit";
     if (ref) row += "," + Num(d.angles[s].inc_deg) + "," + Num(d.angles[s].tf_deg) + "," + Num(d.angles[s].azi_deg);
     for (int i = 0; i < 3; ++i) row += "," + Num(r.g[s][i], "%.10g");
     for (int i = 0; i < 3; ++i) row += mag ? "," + Num(r.b[s][i], "%.10g") : ",";
@@ -74,6 +80,12 @@ std::string StationsCsv(const Dataset& d, const StationResults& r, const std::ve
     row += "," + Num(a.inc_deg) + "," + Opt(a.tf_deg) + "," + Opt(a.azi_deg);
     if (ref) row += "," + Num(r.errors[s].d_inc) + "," + Opt(r.errors[s].d_tf) + "," + Opt(r.errors[s].d_azi);
     row += "," + Num(a.g_total, "%.10g") + "," + (mag ? Num(a.b_total, "%.10g") : "") + "," + Opt(a.dip_deg);
+    if (ref) row += r.errors[s].excluded ? ",1" : ",0";
+    if (fit && ref) {
+      const StationErrors& e = fit->before_errors[s];
+      row += "," + Num(e.d_inc) + "," + Opt(e.d_tf) + "," + Opt(e.d_azi) + "," + norm(fit->normalised_g, s) + "," +
+             norm(fit->normalised_b, s);
+    }
     out += row + "\n";
   }
   return out;
@@ -89,8 +101,10 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
   c.axes = r.config.dataset.axes;
   c.columns = r.config.dataset.columns;
   c.min_inclination_deg = r.config.min_inclination_deg;
-  c.status = r.status;
-  for (const auto& k : r.coefficients) c.parameters.push_back({k.name, k.value, k.sigma});
+  c.status = ToString(r.status);
+  c.incal_version = INCAL_VERSION;
+  c.tool = r.config.tool;
+  for (const auto& k : r.coefficients) c.parameters.push_back({k.name, k.value, k.sigma, k.kind, k.unit});
   return c;
 }
 
@@ -98,10 +112,17 @@ std::string ReportJson(const FitResult& r) {
   const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
   JsonWriter j;
   j.BeginObject();
-  j.Key("status").Value(r.status).Key("message").Value(r.status_message);
+  j.Key("status").Value(ToString(r.status)).Key("message").Value(r.status_message);
+  j.Key("incal_version").Value(INCAL_VERSION);
+  const ToolMetadata& tool = r.config.tool;
+  j.Key("tool").BeginObject().Key("serial").Value(tool.serial).Key("type").Value(tool.type);
+  j.Key("operator").Value(tool.operator_name).Key("stand").Value(tool.stand).Key("date").Value(tool.date).EndObject();
+  j.Key("units").BeginObject().Key("gravity").Value(GravityUnit(r.config.reference));
+  if (mag) j.Key("magnetic").Value(kMagneticUnit);
+  j.Key("angles").Value("deg").Key("time").Value("ms").EndObject();
   j.Key("model").Value(r.model->name()).Key("solver").Value(r.solver);
   j.Key("temperature_order").Value(r.config.temperature.order);
-  j.Key("strategy").Value(r.config.strategy).Key("objective").Value(r.config.objective.kind);
+  j.Key("strategy").Value(ToString(r.config.strategy)).Key("objective").Value(ToString(r.config.objective.kind));
   j.Key("dataset").Value(r.data->path);
   j.Key("stations").BeginObject().Key("fit").Value(r.fit_stations).Key("holdout").Value(r.holdout_stations).EndObject();
   j.Key("parameters").Value(r.coefficients.size());
@@ -119,8 +140,8 @@ std::string ReportJson(const FitResult& r) {
   for (size_t k = 0; k < r.uncertainty.group_sigma.size(); ++k)
     j.Key(r.residual_groups[k].name).Value(r.uncertainty.group_sigma[k] * r.residual_groups[k].sigma);
   j.EndObject();
-  j.Key("loss").BeginObject().Key("kind").Value(r.config.objective.loss.kind);
-  if (r.config.objective.loss.kind != "none") {
+  j.Key("loss").BeginObject().Key("kind").Value(ToString(r.config.objective.loss.kind));
+  if (r.config.objective.loss.kind != LossKind::kNone) {
     j.Key("scale").Value(r.config.objective.loss.scale);
     j.Key("noise_mad").BeginObject();
     for (size_t k = 0; k < r.robust_noise.size(); ++k) j.Key(r.residual_groups[k].name).Value(r.robust_noise[k]);
@@ -153,10 +174,17 @@ std::string ReportJson(const FitResult& r) {
   j.Key("fixed_weak").BeginArray();
   for (const auto& n : r.fixed_weak) j.Value(n);
   j.EndArray();
+  j.Key("weak_limits").BeginObject().Key("scale").Value(r.config.weak_limits.scale);
+  j.Key("bias").Value(r.config.weak_limits.bias).Key("nonlinear").Value(r.config.weak_limits.nonlinear);
+  j.Key("angle_deg").Value(r.config.weak_limits.angle_deg).EndObject();
   j.Key("identifiability").BeginObject();
   j.Key("rank").Value(r.identifiability.rank).Key("condition").Value(r.identifiability.condition);
-  j.Key("weak").BeginArray();
-  for (size_t i : r.identifiability.weak) j.Value(r.free_names[i]);
+  j.Key("weak").BeginArray();  // by rank, then by physical sigma
+  for (const auto& c : r.coefficients)
+    if (c.weak) j.Value(c.name);
+  j.EndArray();
+  j.Key("weak_by_sigma").BeginArray();
+  for (const auto& w : r.weak_by_sigma) j.Value(w);
   j.EndArray();
   j.Key("directions").BeginArray();
   for (const auto& d : r.identifiability.directions) j.Value(d);
@@ -164,8 +192,11 @@ std::string ReportJson(const FitResult& r) {
   j.EndObject();
   j.Key("coefficients").BeginArray();
   for (const auto& c : r.coefficients) {
-    j.BeginObject().Key("name").Value(c.name).Key("group").Value(c.group).Key("value").Value(c.value);
-    j.Key("sigma").Value(c.sigma).Key("fixed").Value(c.fixed).EndObject();
+    j.BeginObject().Key("name").Value(c.name).Key("group").Value(c.group).Key("kind").Value(c.kind);
+    j.Key("unit").Value(c.unit).Key("value").Value(c.value).Key("sigma").Value(c.sigma);
+    j.Key("value_over_sigma").Value(c.ValueOverSigma()).Key("fixed").Value(c.fixed).Key("weak").Value(c.weak);
+    if (c.weak) j.Key("weak_reason").Value(c.weak_reason);
+    j.EndObject();
   }
   j.EndArray();
   j.Key("correlations").BeginArray();
@@ -181,39 +212,45 @@ std::string SummaryText(const FitResult& r) {
   const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
   std::string s;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "incal fit: model %s, solver %s, %zu fit + %zu held-out stations\n",
-                r.model->name().c_str(), r.solver.c_str(), r.fit_stations, r.holdout_stations);
+  std::snprintf(buf, sizeof buf, "incal %s fit: model %s, solver %s, %zu fit + %zu held-out stations\n",
+                INCAL_VERSION, r.model->name().c_str(), r.solver.c_str(), r.fit_stations, r.holdout_stations);
   s += buf;
-  std::snprintf(buf, sizeof buf, "status: %s (%s)\niterations %d, cost %.6g -> %.6g\n", r.status.c_str(),
+  std::snprintf(buf, sizeof buf, "status: %s (%s)\niterations %d, cost %.6g -> %.6g\n", ToString(r.status),
                 r.status_message.c_str(), r.iterations, r.cost_initial, r.cost_final);
   s += buf;
-  s += "\nangle errors (deg)        before: rms      max |err|   after: rms      max |err|\n";
+  s += "\nangle errors (deg)             before: rms   max |err|     after: rms   max |err|\n";
   auto line = [&](const char* set, const char* angle, const SummaryStats& b, const SummaryStats& a) {
     if (b.n == 0 && a.n == 0) return;
-    std::snprintf(buf, sizeof buf, "  %-8s %-5s (n=%4zu)     %10.4f   %10.4f        %10.4f   %10.4f\n", set, angle,
-                  a.n, b.rms, b.max_abs, a.rms, a.max_abs);
+    std::snprintf(buf, sizeof buf, "  %-8s %-10s (n=%4zu)  %10.4f  %10.4f      %10.4f  %10.4f\n", set, angle, a.n,
+                  b.rms, b.max_abs, a.rms, a.max_abs);
     s += buf;
   };
   for (int h = 0; h < 2; ++h) {
     const AngleErrorStats& b = h ? r.before_holdout : r.before_fit;
     const AngleErrorStats& a = h ? r.after_holdout : r.after_fit;
     const char* set = h ? "holdout" : "fit";
-    line(set, "inc", b.inc, a.inc);
-    line(set, "tf", b.tf, a.tf);
-    if (mag) line(set, "azi", b.azi, a.azi);
+    line(set, "DEV  (inc)", b.inc, a.inc);
+    line(set, "RB   (tf)", b.tf, a.tf);
+    if (mag) line(set, "AZIM (azi)", b.azi, a.azi);
   }
-  std::snprintf(buf, sizeof buf, "  (toolface and azimuth exclude %zu fit stations within %.1f deg of vertical)\n",
+  std::snprintf(buf, sizeof buf, "  (RB and AZIM exclude %zu fit stations within %.1f deg of vertical)\n",
                 r.after_fit.tf.excluded, r.config.min_inclination_deg);
   s += buf;
-  std::snprintf(buf, sizeof buf, "\nresidual rms per component: gravity %.4g", r.residual_rms_gravity);
+  const std::string gu = GravityUnit(r.config.reference);
+  std::snprintf(buf, sizeof buf, "\nresidual rms per component: gravity %.4g %s", r.residual_rms_gravity, gu.c_str());
   s += buf;
   if (mag) {
     std::snprintf(buf, sizeof buf, ", magnetic %.4g nT", r.residual_rms_magnetic);
     s += buf;
   }
-  std::snprintf(buf, sizeof buf, "\nfield QC after: |G|-G max %.3g, |B|-B max %.3g nT, dip max %.3g deg\n",
-                r.qc_after.gravity_total.max_abs, r.qc_after.field_total.max_abs, r.qc_after.dip.max_abs);
+  std::snprintf(buf, sizeof buf, "\nfield QC after: |G|-G max %.3g %s", r.qc_after.gravity_total.max_abs, gu.c_str());
   s += buf;
+  if (mag) {
+    std::snprintf(buf, sizeof buf, ", |B|-B max %.3g nT, dip max %.3g deg", r.qc_after.field_total.max_abs,
+                  r.qc_after.dip.max_abs);
+    s += buf;
+  }
+  s += "\n";
   if (!r.largest_residuals.empty()) {
     s += "largest normalised residuals (noise sigmas; the top one is ~4 on clean data, mis-set stations stand far above):";
     for (size_t i = 0; i < r.largest_residuals.size() && i < 3; ++i) {
@@ -227,6 +264,7 @@ std::string SummaryText(const FitResult& r) {
                 r.free_names.size(), r.identifiability.condition);
   s += buf;
   for (const auto& d : r.identifiability.directions) s += "  weak direction: " + d + "\n";
+  for (const auto& w : r.weak_by_sigma) s += "  weak coefficient: " + w + "\n";
   if (!r.fixed_weak.empty()) {
     s += "fixed at nominal (allow_weak), not determined by the data:";
     for (const auto& n : r.fixed_weak) s += " " + n;
@@ -240,7 +278,7 @@ void WriteFitOutputs(const FitResult& r, const std::string& dir) {
   AtomicOutputSet out;
   out.Add((fs::path(dir) / "coefficients.yaml").string(), ToCoefficientsFile(r).ToYaml());
   out.Add((fs::path(dir) / "report.json").string(), ReportJson(r));
-  out.Add((fs::path(dir) / "stations.csv").string(), StationsCsv(*r.data, r.after, &r.is_holdout));
+  out.Add((fs::path(dir) / "stations.csv").string(), StationsCsv(*r.data, r.after, &r));
   out.Commit();
 }
 

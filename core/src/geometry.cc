@@ -19,7 +19,8 @@ Eigen::Vector3d ForwardGravity(const StandAngles& a, const ReferenceField& f) {
 Eigen::Vector3d ForwardMagnetic(const StandAngles& a, const ReferenceField& f) {
   const double si = std::sin(Deg2Rad(a.inc_deg)), ci = std::cos(Deg2Rad(a.inc_deg));
   const double st = std::sin(Deg2Rad(a.tf_deg)), ct = std::cos(Deg2Rad(a.tf_deg));
-  const double sa = std::sin(Deg2Rad(a.azi_deg)), ca = std::cos(Deg2Rad(a.azi_deg));
+  const double magnetic_azi = a.azi_deg - f.declination_deg;  // stand azimuths are true when D != 0
+  const double sa = std::sin(Deg2Rad(magnetic_azi)), ca = std::cos(Deg2Rad(magnetic_azi));
   const double sd = std::sin(Deg2Rad(f.dip_deg)), cd = std::cos(Deg2Rad(f.dip_deg));
   const double B = f.field_nT;
   return {B * (cd * (ci * ca * st + sa * ct) - sd * si * st),
@@ -50,17 +51,19 @@ ComputedAngles InverseAngles(const Eigen::Vector3d& g, const Eigen::Vector3d& b)
   return out;
 }
 
+// Both wraps go through WrapDegrees360, whose result is exactly in [0, 360):
+// a tiny negative input would otherwise round to 360 after `+= 360` (and so
+// to +180 below), and -0 would print as "-0".
 double WrapDegrees180(double deg) {
-  double w = std::fmod(deg + 180.0, 360.0);
-  if (w < 0) w += 360.0;
-  return w - 180.0;
+  const double w = WrapDegrees360(deg + 180.0) - 180.0;
+  return w + 0.0;
 }
 
 double WrapDegrees360(double deg) {
   double w = std::fmod(deg, 360.0);
   if (w < 0) w += 360.0;
-  if (w >= 360.0) w -= 360.0;
-  return w;
+  if (w >= 360.0) w = 0.0;
+  return w + 0.0;  // -0 -> +0
 }
 
 }  // namespace incal

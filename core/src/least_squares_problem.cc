@@ -136,8 +136,6 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
   Scratch::Grow(sc.out_g, 3 * nb);
   Scratch::Grow(sc.out_b, 3 * nb);
   Scratch::Grow(sc.r, max_rows * nb);
-  const size_t P = model_.num_parameters();
-  if (temperature_) Scratch::Grow(sc.params, nb * P);
   if (with_jacobian) {
     Scratch::Grow(sc.jac_g, 3 * nb * cg);
     Scratch::Grow(sc.jac_b, 3 * nb * cb);
@@ -159,20 +157,13 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
       }
     incal_model_eval req{};
     req.n = n;
-    req.params = p.data();
-    req.params_stride = 0;
-    if (temperature_) {  // each station's coefficients at its temperature
-      for (size_t i = 0; i < n; ++i) temperature_->StationParams(p.data(), idx[i], sc.params.data() + i * P);
-      req.params = sc.params.data();
-      req.params_stride = P;
-    }
     req.raw_g = !use_g ? nullptr : contiguous ? &data_.raw_g[3 * idx[0]] : raw_g;
     req.raw_b = !use_b ? nullptr : contiguous ? &data_.raw_b[3 * idx[0]] : raw_b;
     req.out_g = use_g ? out_g : nullptr;
     req.out_b = use_b ? out_b : nullptr;
     req.jac_g = with_jacobian && use_g ? jac_g : nullptr;
     req.jac_b = with_jacobian && use_b ? jac_b : nullptr;
-    model_.Evaluate(req);
+    EvaluateBatch(model_, p.data(), temperature_, idx, 0, req, &sc.params);
     ModelBatch mb{n, req.out_g, req.out_b, req.jac_g, req.jac_b, cg, cb};
     for (size_t k = 0; k < group_columns_.size(); ++k) {
       objective_.Evaluate(k, idx, mb, r, with_jacobian ? jac : nullptr);
@@ -279,7 +270,7 @@ int Guarded(void* c, F f) {
     f(*ctx->problem);
     return 0;
   } catch (const std::exception& e) {
-    ctx->last_error = e.what();
+    ctx->SetLastError(e.what());
     return 1;
   }
 }

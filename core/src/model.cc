@@ -78,4 +78,18 @@ void Model::Evaluate(const incal_model_eval& request) const {
     throw Error(kExitNotConverged, "model '" + name() + "' failed to evaluate: " + err);
 }
 
+void EvaluateBatch(const Model& model, const double* p, const TemperatureTerms* temperature, const size_t* idx,
+                   size_t first, incal_model_eval req, std::vector<double>* scratch) {
+  req.params = p;
+  req.params_stride = 0;
+  if (temperature) {
+    const size_t P = model.num_parameters();
+    if (scratch->size() < req.n * P) scratch->resize(req.n * P);
+    StationCoefficients(temperature, p, P, idx, first, req.n, scratch->data());
+    req.params = scratch->data();
+    req.params_stride = P;
+  }
+  model.Evaluate(req);
+}
+
 }  // namespace incal

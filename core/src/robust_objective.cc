@@ -9,7 +9,7 @@ namespace {
 class RobustObjective : public Objective {
  public:
   RobustObjective(const Objective& base, const LossSpec& loss, std::vector<double> scales)
-      : base_(base), cauchy_(loss.kind == "cauchy"), scales_(std::move(scales)) {}
+      : base_(base), cauchy_(loss.kind == LossKind::kCauchy), scales_(std::move(scales)) {}
 
   std::string name() const override { return base_.name(); }
   const std::vector<ResidualGroup>& groups() const override { return base_.groups(); }

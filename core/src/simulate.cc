@@ -267,12 +267,7 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
     std::mt19937_64 draw_rng = draw_state;
     sim.truth = DrawTruth(model, c, draw_rng, ideal_g, ideal_b, n);
     std::vector<double> per_station(n * model.num_parameters());
-    for (size_t s = 0; s < n; ++s) {
-      if (c.temperature.order > 0)
-        temperature->StationParams(sim.truth.data(), s, per_station.data() + s * model.num_parameters());
-      else
-        std::copy(sim.truth.begin(), sim.truth.end(), per_station.begin() + s * model.num_parameters());
-    }
+    StationCoefficients(temperature.get(), sim.truth.data(), model.num_parameters(), nullptr, 0, n, per_station.data());
     if (d.has_gravity) InvertTriad(model, per_station, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, &d.raw_g);
     if (d.has_magnetic) InvertTriad(model, per_station, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, &d.raw_b);
     if (model.constant_names().empty()) break;

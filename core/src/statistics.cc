@@ -44,9 +44,9 @@ SummaryStats Summarise(const std::vector<std::optional<double>>& values) {
 StationErrors AngleErrors(const ComputedAngles& c, const StandAngles& stand, double min_inc_deg) {
   StationErrors e;
   e.d_inc = WrapDegrees180(c.inc_deg - stand.inc_deg);
-  const bool usable = stand.inc_deg >= min_inc_deg && stand.inc_deg <= 180.0 - min_inc_deg;
-  if (usable && c.tf_deg) e.d_tf = WrapDegrees180(*c.tf_deg - stand.tf_deg);
-  if (usable && c.azi_deg) e.d_azi = WrapDegrees180(*c.azi_deg - stand.azi_deg);
+  e.excluded = !(stand.inc_deg >= min_inc_deg && stand.inc_deg <= 180.0 - min_inc_deg);
+  if (c.tf_deg) e.d_tf = WrapDegrees180(*c.tf_deg - stand.tf_deg);
+  if (c.azi_deg) e.d_azi = WrapDegrees180(*c.azi_deg - stand.azi_deg);
   return e;
 }
 
@@ -56,8 +56,8 @@ AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool w
   for (size_t i = 0; i < errors.size(); ++i) {
     if (!mask.empty() && mask[i] != select) continue;
     inc.Add(errors[i].d_inc);
-    tf.Add(errors[i].d_tf);
-    azi.Add(errors[i].d_azi);
+    tf.Add(errors[i].excluded ? std::nullopt : errors[i].d_tf);
+    azi.Add(errors[i].excluded ? std::nullopt : errors[i].d_azi);
   }
   AngleErrorStats s;
   s.inc = inc.Result();

@@ -1,5 +1,8 @@
 #include "incal/stepwise.h"
 
+#include <algorithm>
+#include <cstdio>
+
 #include "incal/errors.h"
 
 namespace incal {
@@ -43,6 +46,35 @@ std::vector<std::vector<size_t>> StepwiseSteps(const Model& model, const Coeffic
       throw ConfigError(cfg + ": strategy: stepwise has no step for coefficient '" + t.names[i] + "' of model '" +
                         model.name() + "'; use strategy: joint");
   return steps;
+}
+
+incal_solve_summary SolveStepwise(const FitSetup& setup, const LeastSquaresProblem& problem, const SolveFunction& solve,
+                                  FitResult* r, std::vector<double>* x) {
+  const ParameterMap& map = setup.map;
+  const std::vector<std::vector<size_t>> steps = StepwiseSteps(*setup.model, setup.table, setup.config->config_path);
+  std::vector<double> full = map.ToFull(x->data());
+  incal_solve_summary summary{};
+  r->iterations = 0;
+  for (size_t st = 0; st < steps.size(); ++st) {
+    ParameterMap sub = ParameterMap::AllFree(full);
+    for (size_t i = 0; i < full.size(); ++i)
+      if (map.free_index[i] < 0 || std::find(steps[st].begin(), steps[st].end(), i) == steps[st].end()) sub.Fix(i);
+    if (sub.num_free == 0) continue;
+    auto step_problem = setup.Problem(*setup.objective, sub);
+    std::vector<double> xs = sub.ToFree(full);
+    const incal_solve_summary ss = solve(*step_problem, &xs);
+    if (st == 0) r->cost_initial = ss.initial_cost;
+    r->iterations += ss.iterations;
+    full = sub.ToFull(xs.data());
+    summary = ss;
+    if (ss.status != INCAL_SOLVE_CONVERGED) break;
+  }
+  *x = map.ToFree(full);
+  summary.final_cost = 0;
+  for (const auto& g : problem.NormalEquationsByGroup(x->data())) summary.final_cost += 0.5 * g.rss;
+  std::snprintf(summary.message, sizeof summary.message, "stepwise, %zu steps; last step: %.400s", steps.size(),
+                std::string(summary.message).c_str());
+  return summary;
 }
 
 }  // namespace incal

@@ -14,12 +14,17 @@ struct ApplyResult {
   CoefficientsFile coefficients;
   std::shared_ptr<Dataset> data;
   StationResults stations;
+  std::vector<std::string> warnings;  // for stderr: forced use of a failed fit, serial mismatch
 };
 
 // Reads a coefficients.yaml and a dataset (in the layout the fit used) and
 // computes corrected vectors and angles per row, with angle errors where the
-// data has stand angles.
-ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins);
+// data has stand angles. Coefficients from a fit whose status is not
+// `converged` are refused (ConfigError, exit 2) unless `force`, and then
+// carry a warning. A `# serial:` line in the data that differs from the
+// coefficients' tool serial gives a warning.
+ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
+                  bool force = false);
 
 }  // namespace incal
 

@@ -1,5 +1,5 @@
 // coefficients.yaml: what a tool's firmware or `incal apply` needs to turn
-// raw readings into corrected vectors (formats.md, "Outputs of a fit").
+// raw readings into corrected vectors (docs/formats.md, "coefficients.yaml").
 #ifndef INCAL_COEFFICIENTS_FILE_H_
 #define INCAL_COEFFICIENTS_FILE_H_
 
@@ -16,7 +16,9 @@
 namespace incal {
 
 struct CoefficientsFile {
-  static constexpr int kFormatVersion = 1;
+  static constexpr int kFormatVersion = 2;  // reads 1 (no units, tool or version) too
+  std::string incal_version;                // of the incal that wrote it
+  ToolMetadata tool;
   std::string model_plugin;
   OptionList model_options;
   std::vector<std::pair<std::string, double>> constants;  // model's data-derived constants
@@ -30,6 +32,7 @@ struct CoefficientsFile {
     std::string name;
     double value = 0;
     std::optional<double> sigma;
+    std::string kind, unit;  // informative: apply takes neither from here
   };
   std::vector<Parameter> parameters;
 

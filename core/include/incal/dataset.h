@@ -1,5 +1,5 @@
 // A calibration dataset: raw triad readings per station, and where present
-// the stand angles, temperatures and times (spec/formats.md, "Dataset").
+// the stand angles, temperatures and times (docs/formats.md, "Dataset").
 #ifndef INCAL_DATASET_H_
 #define INCAL_DATASET_H_
 
@@ -21,6 +21,8 @@ struct Dataset {
   std::vector<double> raw_g, raw_b;  // 3 per station, tool axes (after the axis map)
   std::vector<StandAngles> angles;
   std::vector<double> temp, time;
+  // `# key: value` comment lines before the header (e.g. `# serial: MWD-0412`).
+  std::map<std::string, std::string> metadata;
 
   size_t size() const { return station.size(); }
 };

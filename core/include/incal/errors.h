@@ -1,4 +1,4 @@
-// Error types and the exit codes they map to (formats.md, "Exit codes").
+// Error types and the exit codes they map to (docs/formats.md, "Exit codes").
 #ifndef INCAL_ERRORS_H_
 #define INCAL_ERRORS_H_
 
@@ -13,6 +13,7 @@ enum ExitCode {
   kExitUsage = 2,         // usage or config error
   kExitData = 3,          // input data error
   kExitPlugin = 4,        // plugin load error
+  kExitInternal = 5,      // an unexpected exception: a bug in incal or a plugin, to be reported
 };
 
 // Base of every error incal reports to a user; the message names the place

@@ -6,10 +6,11 @@
 //   incal::WriteFitOutputs(result, config.output_dir);
 //
 // Fit is reentrant: several fits may run at once on different threads
-// sharing one registry.
+// sharing one registry. Its stages are in fit_stages.h.
 #ifndef INCAL_FIT_H_
 #define INCAL_FIT_H_
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,6 +19,7 @@
 #include "incal/covariance.h"
 #include "incal/dataset.h"
 #include "incal/fit_config.h"
+#include "incal/fit_types.h"
 #include "incal/model.h"
 #include "incal/objective.h"
 #include "incal/plugin_registry.h"
@@ -30,9 +32,18 @@ namespace incal {
 struct CoefficientReport {
   std::string name;
   std::string group;
+  std::string kind;  // scale | bias | angle | nonlinear | matrix | other
+  std::string unit;
   double value = 0;
   std::optional<double> sigma;  // empty when fixed or when the fit is rank-deficient
   bool fixed = false;
+  bool weak = false;       // named by the rank check or the physical sigma check
+  std::string weak_reason;
+  // |value| / sigma; empty without a sigma.
+  std::optional<double> ValueOverSigma() const {
+    if (!sigma || !(*sigma > 0)) return std::nullopt;
+    return std::fabs(value) / *sigma;
+  }
 };
 
 struct CostHistoryEntry {
@@ -42,7 +53,7 @@ struct CostHistoryEntry {
 };
 
 struct FitResult {
-  std::string status;  // converged | not_converged | failed
+  FitStatus status = FitStatus::kFailed;
   std::string status_message;
   FitConfig config;
   std::shared_ptr<Dataset> data;
@@ -66,18 +77,21 @@ struct FitResult {
   std::vector<FlaggedResidual> largest_residuals;  // largest first
   std::vector<CostHistoryEntry> cost_history;      // after each accepted step
   std::vector<std::string> fixed_weak;             // held at nominal by allow_weak
+  std::vector<std::string> weak_by_sigma;          // "name: reason", largest excess first
   double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
   std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
   Uncertainty uncertainty;
   std::vector<std::string> free_names;
   Identifiability identifiability;
   StationResults after;  // per station, calibrated
+  std::vector<StationErrors> before_errors;  // per station, uncalibrated ("before")
+  std::vector<float> normalised_g, normalised_b;  // per station (NormalisedResiduals); empty without the triad
   AngleErrorStats before_fit, before_holdout, after_fit, after_holdout;
   FieldQc qc_before, qc_after;
   double time_fit_ms = 0, time_total_ms = 0;
 
-  // Exit code for this result (formats.md): 0, or 1 when not converged,
-  // failed or rank-deficient.
+  // Exit code for this result (docs/formats.md): 0, or 1 when not
+  // converged, failed, rank-deficient or with weak coefficients.
   int ExitCode() const;
 };
 
@@ -86,7 +100,7 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins);
 // Fits an already-loaded dataset (for compare, batch and tests).
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data);
 
-// Which stations are held out (formats.md, evaluation.holdout).
+// Which stations are held out (docs/formats.md, evaluation.holdout).
 std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data);
 
 }  // namespace incal

@@ -1,4 +1,4 @@
-// The fit config (spec/formats.md, "Fit config"), read strictly.
+// The fit config (docs/formats.md, "Fit config"), read strictly.
 #ifndef INCAL_FIT_CONFIG_H_
 #define INCAL_FIT_CONFIG_H_
 
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "incal/dataset.h"
+#include "incal/fit_types.h"
 #include "incal/geometry.h"
 #include "incal/plugin_options.h"
 #include "incal/temperature_terms.h"
@@ -34,17 +35,38 @@ struct HoldoutSpec {
 // `objective.loss`: a robust loss on each station's residual block of a
 // group, with its scale in multiples of that group's noise level.
 struct LossSpec {
-  std::string kind = "none";  // none | huber | cauchy
+  LossKind kind = LossKind::kNone;
   double scale = 3.0;
 };
 
 struct ObjectiveSpec {
-  std::string kind = "reference";
+  ObjectiveKind kind = ObjectiveKind::kReference;
   LossSpec loss;
   // Residual scales in the reference's units; <= 0 means the default
   // (the reference total itself, so residuals are relative).
   double sigma_gravity = 0.0;
   double sigma_magnetic = 0.0;
+};
+
+// `model.weak_limits`: a coefficient whose sigma exceeds its limit is named
+// as weak (the data do not determine it usefully), like a rank deficiency.
+// Temperature terms are judged by their effect over the data's temperature
+// span, sigma * max|T - T0|^k.
+struct WeakLimits {
+  double scale = 0.01;      // sigma of a scale (or matrix element) relative to the triad's nominal scale
+  double bias = 0.01;       // sigma of a bias, as a fraction of the reference total of its triad
+  double nonlinear = 0.01;  // sigma of a higher-order term (at full scale), as a fraction of the total
+  double angle_deg = 0.2;   // sigma of an angle, degrees
+};
+
+// `tool:`: who and what was calibrated, carried into the outputs.
+struct ToolMetadata {
+  std::string serial, type, operator_name, stand, date;
+  bool empty() const { return serial.empty() && type.empty() && operator_name.empty() && stand.empty() && date.empty(); }
+  // (key, field) in file order: serial, type, operator, stand, date.
+  std::vector<std::pair<const char*, std::string*>> Fields() {
+    return {{"serial", &serial}, {"type", &type}, {"operator", &operator_name}, {"stand", &stand}, {"date", &date}};
+  }
 };
 
 struct FitConfig {
@@ -55,16 +77,25 @@ struct FitConfig {
   TemperatureSpec temperature;     // model.temperature
   std::vector<std::string> fixed;  // coefficient names or groups
   bool allow_weak = false;         // model.allow_weak / --allow-weak
+  WeakLimits weak_limits;          // model.weak_limits
   PluginChoice solver;
   std::vector<BoundSpec> bounds;
-  std::string strategy = "joint";
+  Strategy strategy = Strategy::kJoint;
   ObjectiveSpec objective;
   HoldoutSpec holdout;
   double min_inclination_deg = 5.0;
   std::string output_dir;  // resolved against the config's folder
+  ToolMetadata tool;
+
+  // What the YAML reader refuses, for configs built in code too: "" when
+  // valid, otherwise a message naming the key. Fit() calls it.
+  bool IsValid(std::string* error) const;
 };
 
-// Reads and validates a fit config; overrides are `a.b=value` (--set).
+// Reads and validates a fit config; overrides are `a.b=value` (--set). A
+// path given by an override (dataset.path, output.dir) is relative to the
+// current directory, like a path on the command line; paths in the file are
+// relative to the file.
 FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Resolves a path from a config against the config file's folder.
@@ -73,6 +104,8 @@ std::string ResolveRelativeTo(const std::string& config_path, const std::string&
 // Reads `reference:` (shared with the simulate config).
 class YamlReader;
 ReferenceField ReadReference(const YamlReader& reader, const YAML::Node& node, const std::string& path);
+// Reads `tool:` (shared with coefficients.yaml); absent: empty.
+ToolMetadata ReadTool(const YamlReader& reader, const YAML::Node& node, const std::string& path);
 // Reads `dataset.axes`: a preset name or a signed permutation list.
 AxisMap ReadAxes(const YamlReader& reader, const YAML::Node& node, const std::string& path);
 

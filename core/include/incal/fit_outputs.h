@@ -14,7 +14,9 @@ namespace incal {
 
 // One row per station. With `holdout`, a split column; with stand angles in
 // the data, *_ref and d_* columns. Undefined angles are empty fields.
-std::string StationsCsv(const Dataset& data, const StationResults& results, const std::vector<bool>* holdout);
+// One row per station (docs/formats.md, "stations.csv"). With `fit`, also
+// the split, the "before" angle errors and the normalised residuals.
+std::string StationsCsv(const Dataset& data, const StationResults& results, const FitResult* fit);
 
 CoefficientsFile ToCoefficientsFile(const FitResult& result);
 std::string ReportJson(const FitResult& result);

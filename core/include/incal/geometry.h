@@ -1,6 +1,6 @@
-// Frames and angles exactly as spec/conventions.md: earth frame NEV (North,
+// Frames and angles (docs/conventions.md): earth frame NEV (magnetic North,
 // East, Vertical down), tool frame with Z down-hole, passive rotation
-// C = Rz(tf - 90) Ry(inc) Rz(azi).
+// C = Rz(tf - 90) Ry(inc) Rz(azi_magnetic).
 #ifndef INCAL_GEOMETRY_H_
 #define INCAL_GEOMETRY_H_
 
@@ -15,6 +15,9 @@ struct ReferenceField {
   double gravity = 1.0;
   double field_nT = 50000.0;
   double dip_deg = 60.0;
+  // East of true north, degrees. With D != 0 every azimuth incal reads or
+  // writes (stand azimuths, computed azimuths) is a true azimuth:
+  // true = magnetic + D. The field is always modelled in the magnetic frame.
   double declination_deg = 0.0;
 };
 
@@ -24,7 +27,8 @@ struct StandAngles {
   double azi_deg = 0.0;
 };
 
-// Theoretical sensor vectors for a tool at the given angles.
+// Theoretical sensor vectors for a tool at the given angles (azi_deg a true
+// azimuth when the field has a declination).
 Eigen::Vector3d ForwardGravity(const StandAngles& a, const ReferenceField& f);
 Eigen::Vector3d ForwardMagnetic(const StandAngles& a, const ReferenceField& f);
 
@@ -41,9 +45,9 @@ struct ComputedAngles {
 ComputedAngles InverseAngles(const Eigen::Vector3d& g);
 ComputedAngles InverseAngles(const Eigen::Vector3d& g, const Eigen::Vector3d& b);
 
-// wrap(x) into [-180, 180).
+// wrap(x) into [-180, 180): 180 maps to -180, never +180; never -0.
 double WrapDegrees180(double deg);
-// wrap(x) into [0, 360).
+// wrap(x) into [0, 360); never -0 or 360.
 double WrapDegrees360(double deg);
 
 constexpr double kPi = 3.14159265358979323846;

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -45,10 +46,23 @@ struct GroupNormalEquations {
 class LeastSquaresProblem;
 
 // What the C callbacks reach: the problem, an optional progress callback
-// (nonzero return stops the solver) and the last evaluation error.
+// (nonzero return stops the solver) and the last evaluation error. Solvers
+// may evaluate from several threads at once (plugin_abi.h), so the error is
+// written under a lock.
 struct SolveContext {
   const LeastSquaresProblem* problem = nullptr;
   std::function<int(int, double)> on_iteration;
+  void SetLastError(const std::string& e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    last_error = e;
+  }
+  std::string LastError() const {
+    std::lock_guard<std::mutex> lock(mutex);
+    return last_error;
+  }
+
+ private:
+  mutable std::mutex mutex;
   std::string last_error;
 };
 

@@ -10,6 +10,7 @@
 #include "incal/plugin_abi.h"
 #include "incal/plugin_options.h"
 #include "incal/plugin_registry.h"
+#include "incal/temperature_terms.h"
 
 namespace incal {
 
@@ -54,6 +55,13 @@ class Model {
 };
 
 const char* GroupName(int group);
+
+// One batched evaluation of n = req.n stations (idx[i], or first + i when
+// idx is null) with coefficients p: the one vector for all stations, or,
+// with temperature terms, each station's coefficients at its temperature
+// (gathered into *scratch). The caller sets req's raw, out and jac pointers.
+void EvaluateBatch(const Model& model, const double* p, const TemperatureTerms* temperature, const size_t* idx,
+                   size_t first, incal_model_eval req, std::vector<double>* scratch);
 
 
 }  // namespace incal

@@ -23,10 +23,15 @@ struct FieldQc {
 struct StationResults {
   std::vector<Eigen::Vector3d> g, b;  // b is zero without a magnetometer
   bool magnetic = false;
+  double declination_deg = 0;  // added to computed (magnetic) azimuths: they are reported as true
   std::vector<StationErrors> errors;  // when the data has stand angles
   // Computed angles of station s, recomputed on demand rather than stored
   // (72 bytes per station saved on large fits).
-  ComputedAngles Angles(size_t s) const { return magnetic ? InverseAngles(g[s], b[s]) : InverseAngles(g[s]); }
+  ComputedAngles Angles(size_t s) const {
+    ComputedAngles a = magnetic ? InverseAngles(g[s], b[s]) : InverseAngles(g[s]);
+    if (a.azi_deg && declination_deg != 0) a.azi_deg = WrapDegrees360(*a.azi_deg + declination_deg);
+    return a;
+  }
 };
 
 struct FlaggedResidual {
@@ -36,10 +41,19 @@ struct FlaggedResidual {
   bool holdout = false;
 };
 
-// Evaluates a model on every station of a dataset.
-// With temperature terms, params is the expanded vector [p0; p1; p2].
+// Evaluates a model on every station of a dataset; angle errors against the
+// stand angles where the data has them. With temperature terms, params is
+// the expanded vector [p0; p1; p2].
 StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
-                                double min_inc_deg, const TemperatureTerms* temperature = nullptr);
+                                const ReferenceField& ref, double min_inc_deg,
+                                const TemperatureTerms* temperature = nullptr);
+
+// Per station, |corrected - reference| of one triad in units of that
+// triad's noise level (per component, 1.4826 MAD over the fit stations): for
+// clean data it follows a chi distribution with 3 degrees of freedom (mean
+// 1.6, 99.9% below 4.0). Empty when the triad is absent or noise-free.
+std::vector<float> NormalisedResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
+                                       const std::vector<bool>& holdout, bool gravity);
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
 
 // Per-component RMS of corrected minus reference vectors over `stations`,
@@ -47,12 +61,10 @@ FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magne
 double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
                     const std::vector<size_t>& stations, bool gravity);
 
-// Stations whose corrected vector is furthest from the reference, in units
-// of the triad's noise level (per component, robust MAD over fit stations):
-// for clean data |f| / sigma follows a chi distribution with 3 degrees of
-// freedom (mean 1.6, 99.9% below 4.0). Largest first, at most `count`.
-std::vector<FlaggedResidual> LargestResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
-                                              const std::vector<bool>& holdout, bool ug, bool ub, size_t count);
+// The stations of largest normalised residual (either triad), largest first,
+// at most `count`.
+std::vector<FlaggedResidual> LargestResiduals(const std::vector<float>& norm_g, const std::vector<float>& norm_b,
+                                              const Dataset& d, const std::vector<bool>& holdout, size_t count);
 
 }  // namespace incal
 

@@ -1,4 +1,4 @@
-// Angle-error statistics and field QC (conventions.md, "Angle errors and
+// Angle-error statistics (docs/conventions.md, "Angle errors and
 // statistics").
 #ifndef INCAL_STATISTICS_H_
 #define INCAL_STATISTICS_H_
@@ -39,11 +39,14 @@ struct AngleErrorStats {
 };
 
 // Per-station wrapped angle errors of computed vs stand angles. Toolface and
-// azimuth errors are empty for stations whose stand inclination is within
-// min_inc_deg of vertical (0 or 180), or whose computed angle is undefined.
+// azimuth errors are empty only where the computed angle is undefined;
+// stations whose stand inclination is within min_inc_deg of vertical (0 or
+// 180) keep their errors but are `excluded` from the toolface and azimuth
+// statistics, where sigma/(G sin I) would swamp them.
 struct StationErrors {
   double d_inc = 0;
   std::optional<double> d_tf, d_azi;
+  bool excluded = false;
 };
 StationErrors AngleErrors(const ComputedAngles& computed, const StandAngles& stand, double min_inc_deg);
 

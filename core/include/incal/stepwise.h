@@ -1,5 +1,5 @@
 // Strategy `stepwise`: the traditional method the founding paper compares
-// against (models.md, "Fitting strategies").
+// against (docs/models.md, "Fitting strategies").
 #ifndef INCAL_STEPWISE_H_
 #define INCAL_STEPWISE_H_
 
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "incal/fit_parameters.h"
+#include "incal/fit_stages.h"
 
 namespace incal {
 
@@ -18,6 +19,13 @@ namespace incal {
 // coefficient).
 std::vector<std::vector<size_t>> StepwiseSteps(const Model& model, const CoefficientTable& table,
                                                const std::string& config_path);
+
+// Runs the steps in order from *x (free coefficients of setup.map): each
+// minimises the same residuals over its own coefficients, the others held at
+// their current values. Stops at the first step that does not converge. The
+// summary's final cost is that of `problem` (all coefficients) at the end.
+incal_solve_summary SolveStepwise(const FitSetup& setup, const LeastSquaresProblem& problem, const SolveFunction& solve,
+                                  FitResult* r, std::vector<double>* x);
 
 }  // namespace incal
 

@@ -1,4 +1,4 @@
-// Temperature terms for any model (models.md): each coefficient becomes
+// Temperature terms for any model (docs/models.md): each coefficient becomes
 //   p(T) = p0 + p1 (T - T0) [+ p2 (T - T0)^2]
 // so the fitted vector is [p0 ; p1 ; p2] (model order within each block),
 // named X, X@T1, X@T2. This is generic over the coefficient vector: models
@@ -7,6 +7,7 @@
 #ifndef INCAL_TEMPERATURE_TERMS_H_
 #define INCAL_TEMPERATURE_TERMS_H_
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,20 @@ class TemperatureTerms {
   const std::vector<double>* temps_;
   size_t P_;
 };
+
+// The model's coefficients of n stations (idx[i], or first + i when idx is
+// null), P per station, into out: each at its station's temperature, or p
+// itself for every station when terms is null.
+inline void StationCoefficients(const TemperatureTerms* terms, const double* p, size_t P, const size_t* idx,
+                                size_t first, size_t n, double* out) {
+  for (size_t i = 0; i < n; ++i) {
+    const size_t s = idx ? idx[i] : first + i;
+    if (terms)
+      terms->StationParams(p, s, out + i * P);
+    else
+      std::copy(p, p + P, out + i * P);
+  }
+}
 
 }  // namespace incal
 

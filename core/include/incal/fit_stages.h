@@ -1,0 +1,68 @@
+// The stages of one fit, in the order Fit() runs them, for commands that
+// reuse parts of a fit (compare, batch) with the same numbers:
+//
+//   PrepareFit   config and data checks, holdout, model constants, the
+//                "before" coefficients, fixed coefficients, the objective
+//   SolveFit     joint or stepwise, from the starting point
+//   RobustStage  with a robust loss: scales from the plain fit, then the
+//                robust fit from the plain solution
+//   AssessFit    covariance, identifiability, weak coefficients -> status
+//   EvaluateFit  per-station results before and after, statistics, QC
+//
+// With allow_weak, Fit() repeats SolveFit..AssessFit with one more weak
+// coefficient fixed each time.
+#ifndef INCAL_FIT_STAGES_H_
+#define INCAL_FIT_STAGES_H_
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "incal/fit.h"
+#include "incal/fit_parameters.h"
+#include "incal/least_squares_problem.h"
+#include "incal/objective.h"
+#include "incal/solver.h"
+
+namespace incal {
+
+// What the stages share, built by PrepareFit.
+struct FitSetup {
+  const FitConfig* config = nullptr;
+  std::shared_ptr<Dataset> data;
+  std::shared_ptr<Model> model;
+  std::unique_ptr<Solver> solver;
+  bool uses_gravity = false, uses_magnetic = false;
+  std::vector<size_t> fit_stations;
+  std::unique_ptr<TemperatureTerms> temperature;
+  double temperature_span = 0;  // max |T - T0| over the fit stations
+  CoefficientTable table;
+  ParameterMap map;  // which coefficients are free
+  std::unique_ptr<Objective> objective;
+
+  std::unique_ptr<LeastSquaresProblem> Problem(const Objective& objective, const ParameterMap& map) const;
+};
+
+// Runs one solve of `problem` from *x with the config's bounds, recording
+// the cost history in the result.
+using SolveFunction = std::function<incal_solve_summary(const LeastSquaresProblem& problem, std::vector<double>* x)>;
+SolveFunction MakeSolveFunction(const FitSetup& setup, FitResult* r);
+
+FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
+                    FitResult* r);
+// From r->initial over setup.map: the free coefficients in *x.
+incal_solve_summary SolveFit(const FitSetup& setup, const LeastSquaresProblem& problem, const SolveFunction& solve,
+                             FitResult* r, std::vector<double>* x);
+// Returns the robust problem when a loss is configured (null otherwise);
+// *robust_objective owns what it points to.
+std::unique_ptr<LeastSquaresProblem> RobustStage(const FitSetup& setup, const LeastSquaresProblem& plain,
+                                                 const SolveFunction& solve, FitResult* r, std::vector<double>* x,
+                                                 incal_solve_summary* summary,
+                                                 std::unique_ptr<Objective>* robust_objective);
+void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, const incal_solve_summary& summary,
+               const std::vector<double>& x, FitResult* r);
+void EvaluateFit(const FitSetup& setup, FitResult* r);
+
+}  // namespace incal
+
+#endif  // INCAL_FIT_STAGES_H_
