@@ -24,46 +24,70 @@ std::vector<std::string> Lines(const char* text) {
   return out;
 }
 
+// What is listed of one plugin, gathered before anything is printed: a
+// plugin whose answers cannot be read is listed as refused instead.
+struct PluginInfo {
+  const LoadedPlugin* plugin = nullptr;
+  std::vector<std::string> options;
+  std::vector<std::pair<std::string, std::string>> coefficients;  // name, group (models, default options)
+};
+
+PluginInfo Describe(const LoadedPlugin& p, incal_plugin_kind kind) {
+  PluginInfo info;
+  info.plugin = &p;
+  info.options = Lines(p.plugin->options_help);
+  if (kind == INCAL_PLUGIN_MODEL) {
+    Model m(p, {}, "defaults");
+    for (size_t i = 0; i < m.num_parameters(); ++i) info.coefficients.emplace_back(m.parameter_names()[i], GroupName(m.group(i)));
+  }
+  return info;
+}
+
 int RunPlugins(const std::vector<std::string>& argv) {
   Args args("plugins", argv, {"--plugin-path"}, {"--json"});
   args.ExpectPositionals(0, "incal plugins [--json]");
   PluginRegistry reg(PluginRegistry::SearchPath(args.Values("--plugin-path")));
   reg.ProbeAll();  // each library first in a child process: a crashing one is reported, not fatal
+  std::vector<BrokenPlugin> broken = reg.Broken();
   JsonWriter j;
   std::string text;
   j.BeginObject().Key("plugin_abi_version").Value(static_cast<long>(INCAL_PLUGIN_ABI_VERSION));
   for (incal_plugin_kind kind : {INCAL_PLUGIN_MODEL, INCAL_PLUGIN_SOLVER}) {
     j.Key(kind == INCAL_PLUGIN_MODEL ? "models" : "solvers").BeginArray();
     text += kind == INCAL_PLUGIN_MODEL ? "models:\n" : "solvers:\n";
-    for (const LoadedPlugin* p : reg.List(kind)) {
-      j.BeginObject().Key("name").Value(p->plugin->name).Key("description").Value(p->plugin->description);
-      j.Key("file").Value(p->path);
-      text += "  " + std::string(p->plugin->name) + ": " + p->plugin->description + "\n    file: " + p->path + "\n";
+    for (const LoadedPlugin* lp : reg.List(kind)) {
+      PluginInfo info;
+      try {
+        info = Describe(*lp, kind);
+      } catch (const std::exception& e) {
+        broken.push_back({lp->path, std::string("could not be described: ") + e.what()});
+        continue;
+      }
+      const incal_plugin& p = *lp->plugin;
+      j.BeginObject().Key("name").Value(p.name).Key("description").Value(p.description).Key("file").Value(lp->path);
+      text += "  " + std::string(p.name) + ": " + p.description + "\n    file: " + lp->path + "\n";
       j.Key("options").BeginArray();
-      for (const auto& l : Lines(p->plugin->options_help)) {
+      for (const auto& l : info.options) {
         j.Value(l);
         text += "    option " + l + "\n";
       }
       j.EndArray();
       if (kind == INCAL_PLUGIN_MODEL) {
-        // Coefficients of the default configuration.
-        Model m(*p, {}, "defaults");
         j.Key("coefficients").BeginArray();
         std::string names;
-        for (size_t i = 0; i < m.num_parameters(); ++i) {
-          j.BeginObject().Key("name").Value(m.parameter_names()[i]).Key("group").Value(GroupName(m.group(i))).EndObject();
-          names += (i ? " " : "") + m.parameter_names()[i];
+        for (const auto& c : info.coefficients) {
+          j.BeginObject().Key("name").Value(c.first).Key("group").Value(c.second).EndObject();
+          names += (names.empty() ? "" : " ") + c.first;
         }
         j.EndArray();
-        text += "    coefficients (" + std::to_string(m.num_parameters()) + ", default options): " + names + "\n";
+        text += "    coefficients (" + std::to_string(info.coefficients.size()) + ", default options): " + names + "\n";
       } else {
-        j.Key("supports_bounds").Value(p->plugin->solver->supports_bounds != 0);
+        j.Key("supports_bounds").Value(p.solver->supports_bounds != 0);
       }
       j.EndObject();
     }
     j.EndArray();
   }
-  const std::vector<BrokenPlugin> broken = reg.Broken();
   j.Key("refused").BeginArray();
   for (const auto& b : broken) {
     j.BeginObject().Key("file").Value(b.path).Key("reason").Value(b.reason).EndObject();
@@ -92,8 +116,9 @@ const Command kPluginsCommand = {
     "Lists every model and solver plugin on the search path (--plugin-path, INCAL_PLUGIN_PATH,\n"
     "<bin>/../lib/incal/plugins), with coefficients and options, and any library refused\n"
     "(wrong plugin-interface version, missing entry point, NULL table entries, a name that differs\n"
-    "from the file name, a truncated file, or a library that crashes when opened: each library is\n"
-    "opened first in a child process). Exit code 4 when a library was refused.\n",
+    "from the file name, a truncated file, a library that crashes when opened, or one whose\n"
+    "description cannot be read). Each library is opened first in a child process.\n"
+    "Exit code 4 when a library was refused.\n",
     RunPlugins};
 
 }  // namespace cli

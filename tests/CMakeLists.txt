@@ -5,7 +5,7 @@ include(GoogleTest)
 # plugin folder.
 set(INCAL_BAD_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/bad-plugins")
 set(INCAL_CRASH_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/crash-plugins")
-foreach(bad badabi noentry nullentry crash)
+foreach(bad badabi noentry nullentry nullname crash)
   set(dir "${INCAL_BAD_PLUGIN_DIR}")
   if(bad STREQUAL "badabi")
     set(src plugins/bad_abi_plugin.cc)
@@ -13,6 +13,8 @@ foreach(bad badabi noentry nullentry crash)
     set(src plugins/no_entry_plugin.cc)
   elseif(bad STREQUAL "nullentry")
     set(src plugins/null_entry_plugin.cc)
+  elseif(bad STREQUAL "nullname")
+    set(src plugins/null_name_plugin.cc)
   else()
     # Kept apart: opening it in-process kills the process, by design.
     set(src plugins/crash_plugin.cc)
@@ -45,7 +47,8 @@ add_executable(incal_tests
   robust_objective_test.cc
   single_triad_test.cc
   solver_conformance_test.cc
-  strategy_test.cc)
+  strategy_test.cc
+  weak_coefficients_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
 target_compile_definitions(incal_tests PRIVATE
   INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
@@ -53,8 +56,9 @@ target_compile_definitions(incal_tests PRIVATE
   INCAL_CRASH_PLUGIN_DIR="${INCAL_CRASH_PLUGIN_DIR}"
   INCAL_TEST_PLUGIN_DIR="${INCAL_TEST_PLUGIN_DIR}"
   INCAL_CLI_PATH="$<TARGET_FILE:incal>"
-  INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_crash incal_test_gravity_only)
+  INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  INCAL_VERSION_FOR_TESTS="${PROJECT_VERSION}")
+add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_nullname incal_test_crash incal_test_gravity_only)
 gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
 
 # core/ must not link Ceres or Ipopt (STYLE.md): checked on the built library
