@@ -1,17 +1,20 @@
 // One conformance suite for every solver plugin (STYLE.md): on the same
-// simulated problems all solvers reach gauss-newton's optimum (coefficients
-// within 1e-3 sigma) with the same covariance, honour bounds, stop on
+// simulated problems every solver reaches the optimum of an independent
+// reference (a dense Gauss-Newton written here: QR of the full Jacobian, no
+// plugin, no normal equations) within 1e-3 sigma, with the same covariance, honour bounds, stop on
 // max_iterations with not_converged, report failure on a rank-deficient
 // problem, and agree on the robust optimum. A solver that was not built
 // (its engine missing) is skipped with a message, never passed silently.
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <cmath>
 #include <functional>
 #include <set>
 
 #include "incal/errors.h"
 #include "incal/fit.h"
+#include "incal/fit_stages.h"
 #include "incal/solver.h"
 #include "test_support.h"
 
@@ -35,6 +38,30 @@ class SolverConformance : public testing::TestWithParam<std::string> {
   }
 };
 
+// The optimum by dense Gauss-Newton steps solved by column-pivoted QR of the
+// Jacobian itself, from the same start a fit uses, to a step below 1e-12 of
+// the coefficients' scale.
+std::vector<double> ReferenceOptimum(const FitConfig& fc, const Simulation& sim) {
+  FitResult scratch;
+  const FitSetup setup = PrepareFit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data), &scratch);
+  const auto problem = setup.Problem(*setup.objective, setup.map);
+  std::vector<double> x = setup.map.ToFree(scratch.initial);
+  const size_t m = problem->num_residuals(), P = problem->num_parameters();
+  std::vector<double> r(m), jac(m * P);
+  for (int it = 0; it < 50; ++it) {
+    problem->Jacobian(x.data(), r.data(), jac.data());
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jac.data(), m, P);
+    const Eigen::VectorXd dx = J.colPivHouseholderQr().solve(-Eigen::Map<const Eigen::VectorXd>(r.data(), m));
+    double rel = 0;
+    for (size_t i = 0; i < P; ++i) {
+      rel = std::max(rel, std::fabs(dx[i]) / (std::fabs(x[i]) + 1e-3));
+      x[i] += dx[i];
+    }
+    if (rel < 1e-12) break;
+  }
+  return setup.map.ToFull(x.data());
+}
+
 std::vector<std::string> ModelNames() {
   std::vector<std::string> out;
   for (const LoadedPlugin* p : test::BuildPlugins().List(INCAL_PLUGIN_MODEL)) out.emplace_back(p->plugin->name);
@@ -46,14 +73,16 @@ TEST_P(SolverConformance, ReachesTheSameOptimumAndCovarianceOnEveryModel) {
     for (unsigned long seed : {1ul, 2ul}) {
       const SimulationConfig sc = test::StandConfig(model, {}, seed);
       const Simulation sim = Simulate(sc, test::BuildPlugins());
+      const std::vector<double> reference = ReferenceOptimum(test::FitConfigFor(sc, GetParam()), sim);
       const FitResult ref = FitWith(sc, sim, "gauss-newton");
       const FitResult r = FitWith(sc, sim, GetParam());
       ASSERT_EQ(r.status, FitStatus::kConverged) << model << ": " << r.status_message;
       for (size_t i = 0; i < r.coefficients.size(); ++i) {
-        const double sigma = *ref.coefficients[i].sigma;
-        EXPECT_LT(std::fabs(r.coefficients[i].value - ref.coefficients[i].value), 1e-3 * sigma)
+        const double sigma = *r.coefficients[i].sigma;
+        EXPECT_LT(std::fabs(r.coefficients[i].value - reference[i]), 1e-3 * sigma)
             << model << " seed " << seed << " " << r.coefficients[i].name;
-        EXPECT_NEAR(*r.coefficients[i].sigma / sigma, 1.0, 1e-6) << model << " " << r.coefficients[i].name;
+        // Covariance: the same at the same optimum, whichever solver found it.
+        EXPECT_NEAR(sigma / *ref.coefficients[i].sigma, 1.0, 1e-6) << model << " " << r.coefficients[i].name;
       }
     }
   }
