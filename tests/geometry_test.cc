@@ -1,4 +1,4 @@
-// Conventions (spec/conventions.md): test vectors, round trips, vertical.
+// Conventions (docs/conventions.md): test vectors, round trips, vertical.
 #include "incal/geometry.h"
 
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@ struct Vector {
   double inc, tf, az, gx, gy, gz, bx, by, bz;
 };
 
-// The table of conventions.md (G = 1, B = 50000 nT, dip 60), printed to 6 and 3 decimals.
+// The table of docs/conventions.md (G = 1, B = 50000 nT, dip 60), printed to 6 and 3 decimals.
 const Vector kVectors[] = {
     {0, 0, 0, 0, 0, 1, 0, 25000.000, 43301.270},
     {90, 0, 0, 0, -1, 0, 0, -43301.270, 25000.000},

@@ -66,7 +66,7 @@ TEST(Linear21, ExactRotationIsOrthonormalAndDiffersAtOneDegreeAsDocumented) {
   EXPECT_NEAR((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-14);
   EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
   const Eigen::Matrix3d small = MisalignmentMatrix({}, a, 0, 0);
-  // models.md: at 1 degree the small-angle form is off by ~1.5e-4 relative (a^2 / 2).
+  // docs/models.md: at 1 degree the small-angle form is off by ~1.5e-4 relative (a^2 / 2).
   EXPECT_NEAR((R - small).cwiseAbs().maxCoeff(), a * a / 2, 1e-6);
 }
 

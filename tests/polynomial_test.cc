@@ -1,5 +1,5 @@
 // polynomial: order 1 reproduces linear21 / full-matrix to rounding (with K
-// and M scaled by the normalisation c), names and counts as models.md.
+// and M scaled by the normalisation c), names and counts as docs/models.md.
 #include <gtest/gtest.h>
 
 #include <algorithm>

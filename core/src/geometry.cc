@@ -6,7 +6,7 @@
 
 namespace incal {
 namespace {
-// Below this sin(inc) toolface and azimuth are undefined (conventions.md).
+// Below this sin(inc) toolface and azimuth are undefined (docs/conventions.md).
 constexpr double kVerticalSin = 1e-9;
 }  // namespace
 

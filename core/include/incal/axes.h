@@ -1,5 +1,5 @@
 // Axis mappings: a signed permutation applied to each raw triad on input
-// (conventions.md, "Axis mappings"). `[-y, x, z]`: tool X = -raw y, ...
+// (docs/conventions.md, "Axis mappings"). `[-y, x, z]`: tool X = -raw y, ...
 #ifndef INCAL_AXES_H_
 #define INCAL_AXES_H_
 

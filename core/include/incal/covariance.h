@@ -1,4 +1,4 @@
-// Parameter uncertainty and identifiability after a fit (models.md, "What
+// Parameter uncertainty and identifiability after a fit (docs/models.md, "What
 // every fit reports").
 //
 // Covariance: C = (sum_k J_k^T J_k / s_k^2)^-1 with s_k^2 the noise variance

@@ -1,4 +1,4 @@
-// What a fit writes (formats.md, "Outputs of a fit"): coefficients.yaml,
+// What a fit writes (docs/formats.md, "Outputs of a fit"): coefficients.yaml,
 // report.json, stations.csv, all committed atomically, and the summary
 // printed on stdout.
 #ifndef INCAL_FIT_OUTPUTS_H_

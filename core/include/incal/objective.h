@@ -45,7 +45,7 @@ class Objective {
                         double* jac) const = 0;
 };
 
-// `reference` (models.md): [(G - g_ref)/sigma_G ; (F - b_ref)/sigma_B] per
+// `reference` (docs/models.md): [(G - g_ref)/sigma_G ; (F - b_ref)/sigma_B] per
 // station, with g_ref, b_ref from the stand angles and the reference field.
 std::unique_ptr<Objective> MakeReferenceObjective(const Dataset& data, const ReferenceField& reference,
                                                   const ObjectiveSpec& spec, bool gravity, bool magnetic);

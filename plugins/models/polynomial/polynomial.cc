@@ -1,4 +1,4 @@
-// polynomial: nonlinear sensor response (models.md), options `order` (1..5)
+// polynomial: nonlinear sensor response (docs/models.md), options `order` (1..5)
 // and `matrix` (triangular | full).
 //
 // Raw readings are normalised per triad, s = r / c, with c the median raw
