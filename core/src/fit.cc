@@ -54,6 +54,11 @@ bool LinearLeastSquaresStart(const LeastSquaresProblem& problem, std::vector<dou
 
 }  // namespace
 
+namespace {
+FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
+                 std::shared_ptr<Model> model);
+}  // namespace
+
 int FitResult::ExitCode() const {
   if (status != FitStatus::kConverged) return kExitNotConverged;
   if (identifiability.rank < free_names.size()) return kExitNotConverged;
@@ -96,16 +101,18 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
   std::string error;
   if (!config.IsValid(&error)) throw ConfigError(error);
   if (config.dataset.path.empty()) throw ConfigError(config.config_path + ": dataset.path: missing");
-  // Requirements depend on the model, so create it first to read its triads.
-  Model probe(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, config.config_path + ": model.plugin"),
-              config.model.options, config.config_path + ": model.options");
+  // Which columns are required depends on the model: made first, and used
+  // by the fit itself.
+  auto model = std::make_shared<Model>(
+      plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, config.config_path + ": model.plugin"),
+      config.model.options, config.config_path + ": model.options");
   DatasetRequirements need;
-  need.gravity = probe.UsesTriad(INCAL_TRIAD_GRAVITY);
-  need.magnetic = probe.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  need.gravity = model->UsesTriad(INCAL_TRIAD_GRAVITY);
+  need.magnetic = model->UsesTriad(INCAL_TRIAD_MAGNETIC);
   need.angles = config.objective.kind == ObjectiveKind::kReference;
   need.temp = config.temperature.order > 0;
   auto data = std::make_shared<Dataset>(ReadDataset(config.dataset, need));
-  FitResult r = Fit(config, plugins, data);
+  FitResult r = RunFit(config, plugins, data, model);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -115,7 +122,7 @@ std::unique_ptr<LeastSquaresProblem> FitSetup::Problem(const Objective& o, const
 }
 
 FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
-                    FitResult* r) {
+                    FitResult* r, std::shared_ptr<Model> model_in) {
   std::string error;
   if (!config.IsValid(&error)) throw ConfigError(error);
   FitSetup setup;
@@ -124,8 +131,10 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   r->config = config;
   r->data = data;
   const std::string& cfg = config.config_path;
-  setup.model = std::make_shared<Model>(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, cfg + ": model.plugin"),
-                                        config.model.options, cfg + ": model.options");
+  setup.model = model_in ? model_in
+                         : std::make_shared<Model>(
+                               plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, cfg + ": model.plugin"),
+                               config.model.options, cfg + ": model.options");
   setup.solver = std::make_unique<Solver>(plugins.Find(INCAL_PLUGIN_SOLVER, config.solver.plugin, cfg + ": solver.plugin"),
                                           config.solver.options, cfg + ": solver.options");
   r->model = setup.model;
@@ -265,17 +274,14 @@ void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, 
   }
   r->uncertainty = EstimateUncertainty(ne);
   if (!r->uncertainty.valid) return;
-  const std::vector<WeakCoefficient> weak =
+  r->weak_by_sigma =
       FindWeakCoefficients(setup.table, setup.map, r->uncertainty.sigma, r->initial, setup.model->num_parameters(),
                            setup.config->reference, setup.config->weak_limits, setup.temperature_span);
-  if (weak.empty()) return;
+  if (r->weak_by_sigma.empty()) return;
   std::string list;
-  for (const auto& w : weak) {
-    r->weak_by_sigma.push_back(setup.table.names[w.index] + ": " + w.reason);
-    list += (list.empty() ? "" : "; ") + r->weak_by_sigma.back();
-  }
+  for (const auto& w : r->weak_by_sigma) list += (list.empty() ? "" : "; ") + setup.table.names[w.index] + ": " + w.reason;
   r->status = FitStatus::kFailed;
-  r->status_message = "weak: " + std::to_string(weak.size()) +
+  r->status_message = "weak: " + std::to_string(r->weak_by_sigma.size()) +
                       " coefficient(s) not determined usefully by the data (model.weak_limits): " + list +
                       "; solver said: " + r->status_message;
 }
@@ -287,12 +293,12 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
   const bool ub = setup.uses_magnetic;
   {
     // Of the uncalibrated state only the statistics and angle errors are kept.
-    const StationResults before = EvaluateStations(model, r->initial, d, config.reference, config.min_inclination_deg,
-                                                   setup.temperature.get());
+    StationResults before = EvaluateStations(model, r->initial, d, config.reference, config.min_inclination_deg,
+                                             setup.temperature.get());
     r->before_fit = SummariseErrors(before.errors, ub, r->is_holdout, false);
     r->before_holdout = SummariseErrors(before.errors, ub, r->is_holdout, true);
     r->qc_before = ComputeQc(before, config.reference, ub);
-    r->before_errors = before.errors;
+    r->before_errors = std::move(before.errors);
   }
   r->after = EvaluateStations(model, r->final_params, d, config.reference, config.min_inclination_deg,
                               setup.temperature.get());
@@ -325,17 +331,17 @@ void ReportCoefficients(const FitSetup& setup, FitResult* r) {
     c.weak = std::find(weak_names.begin(), weak_names.end(), c.name) != weak_names.end();
     if (c.weak) c.weak_reason = "in a direction the data do not determine (rank)";
     for (const auto& w : r->weak_by_sigma)
-      if (w.compare(0, c.name.size() + 2, c.name + ": ") == 0) c.weak = true, c.weak_reason = w.substr(c.name.size() + 2);
+      if (w.index == i) c.weak = true, c.weak_reason = w.reason;
     r->coefficients.push_back(c);
   }
 }
 
-}  // namespace
-
-FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data) {
+// Fit() with the model already made (or null: made in PrepareFit).
+FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
+                 std::shared_ptr<Model> model) {
   const auto t0 = std::chrono::steady_clock::now();
   FitResult r;
-  FitSetup setup = PrepareFit(config, plugins, data, &r);
+  FitSetup setup = PrepareFit(config, plugins, data, &r, std::move(model));
   const SolveFunction solve = MakeSolveFunction(setup, &r);
   for (;;) {
     r.cost_history.clear();
@@ -358,14 +364,7 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
     // coefficient whose sigma most exceeds its limit.
     const bool rank_deficient = r.identifiability.rank < x.size();
     if (!config.allow_weak || (!rank_deficient && r.weak_by_sigma.empty())) break;
-    size_t fix = 0;
-    if (rank_deficient) {
-      fix = CoefficientToFix(r.identifiability, setup.map);
-    } else {
-      const std::string name = r.weak_by_sigma.front().substr(0, r.weak_by_sigma.front().find(':'));
-      fix = static_cast<size_t>(std::find(setup.table.names.begin(), setup.table.names.end(), name) -
-                                setup.table.names.begin());
-    }
+    const size_t fix = rank_deficient ? CoefficientToFix(r.identifiability, setup.map) : r.weak_by_sigma.front().index;
     r.fixed_weak.push_back(setup.table.names[fix]);
     setup.map.Fix(fix);
     if (setup.map.num_free == 0)
@@ -382,6 +381,12 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::share
   EvaluateFit(setup, &r);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+}  // namespace
+
+FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data) {
+  return RunFit(config, plugins, std::move(data), nullptr);
 }
 
 }  // namespace incal

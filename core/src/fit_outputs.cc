@@ -184,7 +184,7 @@ std::string ReportJson(const FitResult& r) {
     if (c.weak) j.Value(c.name);
   j.EndArray();
   j.Key("weak_by_sigma").BeginArray();
-  for (const auto& w : r.weak_by_sigma) j.Value(w);
+  for (const auto& w : r.weak_by_sigma) j.Value(r.coefficients[w.index].name + ": " + w.reason);
   j.EndArray();
   j.Key("directions").BeginArray();
   for (const auto& d : r.identifiability.directions) j.Value(d);
@@ -264,7 +264,7 @@ std::string SummaryText(const FitResult& r) {
                 r.free_names.size(), r.identifiability.condition);
   s += buf;
   for (const auto& d : r.identifiability.directions) s += "  weak direction: " + d + "\n";
-  for (const auto& w : r.weak_by_sigma) s += "  weak coefficient: " + w + "\n";
+  for (const auto& w : r.weak_by_sigma) s += "  weak coefficient: " + r.coefficients[w.index].name + ": " + w.reason + "\n";
   if (!r.fixed_weak.empty()) {
     s += "fixed at nominal (allow_weak), not determined by the data:";
     for (const auto& n : r.fixed_weak) s += " " + n;

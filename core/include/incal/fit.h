@@ -26,6 +26,7 @@
 #include "incal/station_results.h"
 #include "incal/statistics.h"
 #include "incal/temperature_terms.h"
+#include "incal/weak_coefficients.h"
 
 namespace incal {
 
@@ -77,7 +78,7 @@ struct FitResult {
   std::vector<FlaggedResidual> largest_residuals;  // largest first
   std::vector<CostHistoryEntry> cost_history;      // after each accepted step
   std::vector<std::string> fixed_weak;             // held at nominal by allow_weak
-  std::vector<std::string> weak_by_sigma;          // "name: reason", largest excess first
+  std::vector<WeakCoefficient> weak_by_sigma;      // largest excess first (weak_coefficients.h)
   double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
   std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
   Uncertainty uncertainty;

@@ -48,8 +48,10 @@ struct FitSetup {
 using SolveFunction = std::function<incal_solve_summary(const LeastSquaresProblem& problem, std::vector<double>* x)>;
 SolveFunction MakeSolveFunction(const FitSetup& setup, FitResult* r);
 
+// `model`: an instance of config.model made by the caller (e.g. to learn
+// which columns to read), or null to make one here.
 FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
-                    FitResult* r);
+                    FitResult* r, std::shared_ptr<Model> model = nullptr);
 // From r->initial over setup.map: the free coefficients in *x.
 incal_solve_summary SolveFit(const FitSetup& setup, const LeastSquaresProblem& problem, const SolveFunction& solve,
                              FitResult* r, std::vector<double>* x);
