@@ -14,6 +14,7 @@ add_library(incal_core STATIC
   src/fit_outputs.cc
   src/fit_parameters.cc
   src/fit_types.cc
+  src/input_file.cc
   src/geometry.cc
   src/json_writer.cc
   src/least_squares_problem.cc
@@ -28,6 +29,7 @@ add_library(incal_core STATIC
   src/solver.cc
   src/statistics.cc
   src/text_match.cc
+  src/utf8.cc
   src/weak_coefficients.cc
   src/stepwise.cc
   src/yaml_util.cc)

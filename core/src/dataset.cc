@@ -1,12 +1,13 @@
 #include "incal/dataset.h"
 
-#include <cerrno>
+#include <cctype>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <set>
 
 #include "incal/errors.h"
+#include "incal/input_file.h"
+#include "incal/utf8.h"
 
 namespace incal {
 namespace {
@@ -18,14 +19,53 @@ std::string Trim(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
-std::vector<std::string> SplitFields(const std::string& line) {
+// One line's fields, RFC 4180 style: a field may be quoted ("..."), with a
+// doubled quote standing for one; quotes are removed and commas inside them
+// kept. Spaces around a field are trimmed. A line break inside quotes (a
+// field spanning lines) is not supported and is refused, as is a NUL byte
+// or text that is not UTF-8.
+std::vector<std::string> SplitFields(const std::string& line, const std::string& where) {
+  if (line.find('\0') != std::string::npos)
+    throw DataError(where + ", byte " + std::to_string(line.find('\0') + 1) + ": a NUL byte; this is not a text CSV");
+  const size_t bad = InvalidUtf8Offset(line);
+  if (bad != std::string::npos)
+    throw DataError(where + ", byte " + std::to_string(bad + 1) + ": not valid UTF-8 text");
   std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    size_t comma = line.find(',', start);
-    out.push_back(Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+  size_t i = 0;
+  for (;;) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    std::string field;
+    if (i < line.size() && line[i] == '"') {
+      const size_t column = out.size() + 1;
+      for (++i;; ++i) {
+        if (i >= line.size())
+          throw DataError(where + ": field " + std::to_string(column) +
+                          ": a quoted field is not closed on this line (fields spanning lines are not supported)");
+        if (line[i] == '"') {
+          if (i + 1 < line.size() && line[i + 1] == '"') {
+            field += '"';
+            ++i;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        field += line[i];
+      }
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+      if (i < line.size() && line[i] != ',')
+        throw DataError(where + ": field " + std::to_string(column) + ": text after the closing quote");
+    } else {
+      const size_t comma = line.find(',', i);
+      field = Trim(line.substr(i, comma == std::string::npos ? std::string::npos : comma - i));
+      if (field.find('"') != std::string::npos)
+        throw DataError(where + ": field " + std::to_string(out.size() + 1) +
+                        ": a quote inside an unquoted field; quote the whole field (\"...\") and double inner quotes");
+      i = comma == std::string::npos ? line.size() : comma;
+    }
+    out.push_back(field);
+    if (i >= line.size()) break;
+    ++i;  // the comma
   }
   return out;
 }
@@ -35,18 +75,33 @@ bool IsSkipped(const std::string& line) {
   return t.empty() || t[0] == '#';
 }
 
+// A decimal number as a dataset holds it: an optional sign, digits with a
+// '.', an optional exponent. Hexadecimal floats, "inf" and "nan" are
+// refused. Returns false when the whole text is not such a number.
+bool ParseDecimal(const std::string& s, double* v) {
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (first != last && *first == '+') ++first;
+  if (first == last) return false;
+  for (const char* p = first; p != last; ++p)
+    if (!(std::isdigit(static_cast<unsigned char>(*p)) || *p == '.' || *p == 'e' || *p == 'E' || *p == '-' ||
+          *p == '+'))
+      return false;
+  const auto r = std::from_chars(first, last, *v, std::chars_format::general);
+  return r.ec == std::errc() && r.ptr == last;
+}
+
 }  // namespace
 
 Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
-  std::ifstream in(spec.path);
-  if (!in) throw DataError(spec.path + ": cannot open the dataset file");
+  InputLines in(spec.path, spec.max_bytes, "the dataset file");
   const std::string& file = spec.path;
 
   std::string text;
   size_t line_no = 0;
   std::vector<std::string> header;
   std::map<std::string, std::string> metadata;
-  while (std::getline(in, text)) {
+  while (in.Next(&text)) {
     ++line_no;
     if (line_no == 1 && text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text = text.substr(3);
     const std::string t = Trim(text);
@@ -56,7 +111,7 @@ Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
       if (!key.empty() && key.find_first_of(" \t,") == std::string::npos) metadata[key] = Trim(t.substr(colon + 1));
     }
     if (IsSkipped(text)) continue;
-    header = SplitFields(text);
+    header = SplitFields(text, file + ":" + std::to_string(line_no));
     break;
   }
   if (header.empty()) throw DataError(file + ": the file is empty; expected a header row and data rows");
@@ -110,19 +165,24 @@ Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
     const std::string& s = f[col];
     const std::string where = file + ":" + std::to_string(ln) + ": column '" + header[col] + "'";
     if (s.empty()) throw DataError(where + ": empty field; expected a number");
-    char* end = nullptr;
-    errno = 0;
-    double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end != '\0') throw DataError(where + ": '" + s + "' is not a number");
-    if (!std::isfinite(v) || errno == ERANGE)
-      throw DataError(where + ": '" + s + "' is not a finite number");
+    double v = 0;
+    if (!ParseDecimal(s, &v)) {
+      std::string lower;
+      for (char ch : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+        throw DataError(where + ": '" + s + "' is not a finite number");
+      throw DataError(where + ": '" + s + "' is not a number" +
+                      (lower.find("0x") != std::string::npos ? " (hexadecimal floats are not accepted)"
+                                                             : " (expected a decimal number such as -1.25e3)"));
+    }
+    if (!std::isfinite(v)) throw DataError(where + ": '" + s + "' is out of the range of a double");
     return v;
   };
 
-  while (std::getline(in, text)) {
+  while (in.Next(&text)) {
     ++line_no;
     if (IsSkipped(text)) continue;
-    std::vector<std::string> f = SplitFields(text);
+    std::vector<std::string> f = SplitFields(text, file + ":" + std::to_string(line_no));
     if (f.size() != header.size())
       throw DataError(file + ":" + std::to_string(line_no) + ": " + std::to_string(f.size()) +
                       " fields; expected " + std::to_string(header.size()) + " as in the header");

@@ -55,7 +55,8 @@ namespace {
 
 void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::string& config, FitConfig* c) {
   if (!n.IsDefined()) r.Fail("dataset", "missing; expected dataset.path");
-  r.CheckKeys(n, "dataset", {"path", "columns", "axes", "static"});
+  r.CheckKeys(n, "dataset", {"path", "columns", "axes", "static", "max_mb"});
+  if (n["max_mb"]) c->dataset.max_bytes = static_cast<uint64_t>(r.Int(n["max_mb"], "dataset.max_mb", 1, 1L << 30)) << 20;
   if (!n["path"]) r.Fail("dataset.path", "missing; expected the dataset CSV, relative to the config");
   c->dataset.path = ResolveRelativeTo(config, r.String(n["path"], "dataset.path"));
   if (n["columns"]) {

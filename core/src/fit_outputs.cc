@@ -6,6 +6,7 @@
 #include "incal/atomic_output.h"
 #include "incal/coefficient_units.h"
 #include "incal/json_writer.h"
+#include "incal/utf8.h"
 #include "incal/version.h"
 
 namespace incal {
@@ -17,6 +18,18 @@ std::string Num(double v, const char* fmt = "%.9g") {
   return buf;
 }
 std::string Opt(const std::optional<double>& v) { return v ? Num(*v) : ""; }
+
+// A text field as RFC 4180 wants it: quoted when it holds a comma, a quote
+// or leading/trailing space, inner quotes doubled; invalid UTF-8 replaced.
+std::string CsvText(const std::string& raw) {
+  const std::string s = ToValidUtf8(raw);
+  const bool quote = s.find_first_of(",\"\r\n") != std::string::npos ||
+                     (!s.empty() && (s.front() == ' ' || s.back() == ' ' || s.front() == '#'));
+  if (!quote) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
 
 void WriteStats(JsonWriter& j, const SummaryStats& s) {
   j.BeginObject();
@@ -71,7 +84,7 @@ std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResu
   const bool mag = d.has_magnetic;
   auto norm = [](const std::vector<float>& v, size_t s) { return v.empty() ? std::string() : Num(v[s], "%.4g"); };
   for (size_t s = 0; s < d.size(); ++s) {
-    std::string row = d.station[s];
+    std::string row = CsvText(d.station[s]);
     if (fit) row += fit->is_holdout[s] ? ",holdout" : ",fit";
     if (ref) row += "," + Num(d.angles[s].inc_deg) + "," + Num(d.angles[s].tf_deg) + "," + Num(d.angles[s].azi_deg);
     for (int i = 0; i < 3; ++i) row += "," + Num(r.g[s][i], "%.10g");

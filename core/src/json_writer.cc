@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "incal/utf8.h"
+
 namespace incal {
 
 void JsonWriter::Indent() {
@@ -87,7 +89,9 @@ JsonWriter& JsonWriter::Null() {
   return *this;
 }
 
-std::string JsonWriter::Quote(const std::string& s) {
+std::string JsonWriter::Quote(const std::string& text) {
+  // Input may carry any bytes (station names): JSON must be valid UTF-8.
+  const std::string s = ToValidUtf8(text);
   std::string o = "\"";
   for (unsigned char c : s) {
     switch (c) {

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "incal/errors.h"
+#include "incal/input_file.h"
 #include "incal/text_match.h"
 
 namespace incal {
@@ -21,15 +23,46 @@ std::string TypeName(const YAML::Node& n) {
 
 }  // namespace
 
+namespace {
+
+// yaml-cpp keeps both entries of a duplicated key and lookups see the first:
+// a silent "first wins" that hides edits. Refused, naming both lines.
+void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const std::string& file) {
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) CheckDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", file);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> seen;  // key -> line
+  for (const auto& kv : node) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(complex key)";
+    const int line = kv.first.Mark().line + 1;
+    const std::string full = path.empty() ? key : path + "." + key;
+    auto it = seen.find(key);
+    if (it != seen.end())
+      throw ConfigError(file + ":" + std::to_string(line) + ": " + full + ": duplicated key (first at line " +
+                        std::to_string(it->second) + "); remove one of them");
+    seen[key] = line;
+    CheckDuplicateKeys(kv.second, full, file);
+  }
+}
+
+}  // namespace
+
 YAML::Node YamlReader::LoadFile(const std::string& path) {
+  const std::string text = ReadInputFile(path, kMaxConfigBytes, "the YAML file", true);
+  if (text.find('\0') != std::string::npos) throw ConfigError(path + ": a NUL byte; this is not a YAML text file");
+  YAML::Node root;
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open the file");
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                       ": YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": cannot read the YAML: " + e.what());
   }
+  CheckDuplicateKeys(root, "", path);
+  return root;
 }
 
 namespace {

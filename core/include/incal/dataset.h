@@ -3,6 +3,7 @@
 #ifndef INCAL_DATASET_H_
 #define INCAL_DATASET_H_
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -36,6 +37,7 @@ struct DatasetSpec {
   std::string path;                            // absolute or relative to the working directory
   std::map<std::string, std::string> columns;  // incal name -> name in the file
   AxisMap axes;
+  uint64_t max_bytes = 4096ull << 20;  // dataset.max_mb; larger files are refused
 };
 
 // Reads a dataset CSV. Errors name the file, line and column.
