@@ -19,6 +19,7 @@ add_library(incal_core STATIC
   src/json_writer.cc
   src/least_squares_problem.cc
   src/model.cc
+  src/plausibility.cc
   src/plugin_options.cc
   src/plugin_registry.cc
   src/reference_objective.cc

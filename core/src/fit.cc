@@ -12,6 +12,7 @@
 #include "incal/coefficient_units.h"
 #include "incal/errors.h"
 #include "incal/fit_stages.h"
+#include "incal/plausibility.h"
 #include "incal/stepwise.h"
 #include "incal/weak_coefficients.h"
 
@@ -147,10 +148,7 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
     throw DataError(d.path + ": model '" + model.name() + "' needs " + (ug && !d.has_gravity ? "gx, gy, gz" : "bx, by, bz") +
                     " columns");
   if (!d.has_angles) throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi)");
-  for (size_t s = 0; s < d.size(); ++s)
-    if (d.angles[s].inc_deg < 0 || d.angles[s].inc_deg > 180)
-      throw DataError(d.path + ":" + std::to_string(d.line[s]) + ": column 'inc': " +
-                      std::to_string(d.angles[s].inc_deg) + " is outside [0, 180] degrees");
+  CheckStandData(d, config.reference, ug, ub);
 
   r->is_holdout = SelectHoldout(config.holdout, d);
   for (size_t s = 0; s < d.size(); ++s)
@@ -308,6 +306,25 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
   if (setup.uses_gravity) r->normalised_g = NormalisedResiduals(r->after, d, config.reference, r->is_holdout, true);
   if (ub) r->normalised_b = NormalisedResiduals(r->after, d, config.reference, r->is_holdout, false);
   r->largest_residuals = LargestResiduals(r->normalised_g, r->normalised_b, d, r->is_holdout, 10);
+  // A fitted station still half a field away from its reference cannot be a
+  // calibration error: a wrong reading or stand position that the fit bent
+  // itself around. Its result is not usable.
+  for (size_t s : setup.fit_stations) {
+    const double eg = setup.uses_gravity ? (r->after.g[s] - ForwardGravity(d.angles[s], config.reference)).norm() /
+                                               config.reference.gravity
+                                         : 0.0;
+    const double eb = ub ? (r->after.b[s] - ForwardMagnetic(d.angles[s], config.reference)).norm() /
+                               config.reference.field_nT
+                         : 0.0;
+    if (std::max(eg, eb) <= 0.5) continue;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s:%zu: station %s is %.2f of the %s field away from its reference after the fit",
+                  d.path.c_str(), d.line[s], d.station[s].c_str(), std::max(eg, eb), eg >= eb ? "gravity" : "magnetic");
+    r->status = FitStatus::kFailed;
+    r->status_message = std::string(buf) + "; its reading or stand angles are wrong (a calibration moves the field "
+                        "by a few percent at most); remove or correct it. Fit: " + r->status_message;
+    break;
+  }
   if (setup.uses_gravity) r->residual_rms_gravity = ComponentRms(r->after, d, config.reference, setup.fit_stations, true);
   if (ub) r->residual_rms_magnetic = ComponentRms(r->after, d, config.reference, setup.fit_stations, false);
 }
