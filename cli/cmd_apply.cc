@@ -3,7 +3,7 @@
 #include "args.h"
 #include "commands.h"
 #include "incal/apply.h"
-#include "incal/atomic_output.h"
+#include "incal/output_set.h"
 #include "incal/fit_outputs.h"
 
 namespace incal {
@@ -20,12 +20,11 @@ int RunApply(const std::vector<std::string>& argv) {
   for (const auto& w : r.warnings) std::fprintf(stderr, "incal apply: warning: %s\n", w.c_str());
   const std::string csv = StationsCsv(*r.data, r.stations, nullptr);
   if (args.Has("--out")) {
-    AtomicOutputSet out;
-    out.Add(args.Value("--out"), csv);
-    out.Commit();
+    WriteFileAtomically(args.Value("--out"), csv);
     std::fprintf(stderr, "wrote %zu rows to %s\n", r.data->size(), args.Value("--out").c_str());
   } else {
-    std::fwrite(csv.data(), 1, csv.size(), stdout);
+    if (std::fwrite(csv.data(), 1, csv.size(), stdout) != csv.size() || std::fflush(stdout) != 0)
+      throw OutputError("standard output: cannot write the corrected rows");
   }
   if (r.data->has_angles) {
     const AngleErrorStats s = SummariseErrors(r.stations.errors, r.data->has_magnetic);

@@ -3,7 +3,6 @@
 # or Ipopt (tests/core_link_test checks this).
 add_library(incal_core STATIC
   src/apply.cc
-  src/atomic_output.cc
   src/axes.cc
   src/coefficient_units.cc
   src/coefficients_file.cc
@@ -13,12 +12,14 @@ add_library(incal_core STATIC
   src/fit_config.cc
   src/fit_outputs.cc
   src/fit_parameters.cc
+  src/fault_injection.cc
   src/fit_types.cc
   src/input_file.cc
   src/geometry.cc
   src/json_writer.cc
   src/least_squares_problem.cc
   src/model.cc
+  src/output_set.cc
   src/plausibility.cc
   src/plugin_options.cc
   src/plugin_registry.cc
@@ -26,6 +27,7 @@ add_library(incal_core STATIC
   src/robust_objective.cc
   src/simulate.cc
   src/simulate_config.cc
+  src/sha256.cc
   src/station_results.cc
   src/solver.cc
   src/statistics.cc

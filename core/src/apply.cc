@@ -1,12 +1,22 @@
 #include "incal/apply.h"
 
+#include <filesystem>
+
 #include "incal/errors.h"
+#include "incal/output_set.h"
 
 namespace incal {
 
 ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
                   bool force) {
   ApplyResult out;
+  // Beside an output set's manifest the file must be the one the fit wrote.
+  const std::filesystem::path file(coefficients_path);
+  const std::string dir = file.has_parent_path() ? file.parent_path().string() : ".";
+  std::string why;
+  if (std::filesystem::exists(std::filesystem::path(dir) / kManifestName) &&
+      !VerifyOutputSet(dir, &why, file.filename().string()))
+    throw ConfigError(coefficients_path + ": not part of a complete output set: " + why);
   out.coefficients = CoefficientsFile::Read(coefficients_path);
   const CoefficientsFile& c = out.coefficients;
   if (c.status != ToString(FitStatus::kConverged)) {

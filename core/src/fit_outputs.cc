@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "incal/atomic_output.h"
+#include "incal/output_set.h"
 #include "incal/coefficient_units.h"
 #include "incal/json_writer.h"
 #include "incal/utf8.h"
@@ -286,13 +286,15 @@ std::string SummaryText(const FitResult& r) {
   return s;
 }
 
+std::vector<std::string> FitOutputNames() { return {"coefficients.yaml", "report.json", "stations.csv", "report.html"}; }
+
 void WriteFitOutputs(const FitResult& r, const std::string& dir) {
   namespace fs = std::filesystem;
-  AtomicOutputSet out;
-  out.Add((fs::path(dir) / "coefficients.yaml").string(), ToCoefficientsFile(r).ToYaml());
-  out.Add((fs::path(dir) / "report.json").string(), ReportJson(r));
-  out.Add((fs::path(dir) / "stations.csv").string(), StationsCsv(*r.data, r.after, &r));
-  out.Commit();
+  WriteOutputSet(dir,
+                 {{"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
+                  {"report.json", ReportJson(r)},
+                  {"stations.csv", StationsCsv(*r.data, r.after, &r)}},
+                 FitOutputNames());
 }
 
 }  // namespace incal

@@ -9,7 +9,7 @@
 #include <memory>
 #include <random>
 
-#include "incal/atomic_output.h"
+#include "incal/output_set.h"
 #include "incal/errors.h"
 #include "incal/text_match.h"
 #include "incal/model.h"
@@ -344,10 +344,10 @@ void WriteSimulation(const SimulationConfig& c, const Simulation& sim) {
   e << YAML::EndMap;
   e << YAML::Key << "outliers" << YAML::Value << YAML::Flow << sim.outlier_stations;
   e << YAML::EndMap;
-  AtomicOutputSet out;
-  out.Add((std::filesystem::path(c.output_dir) / c.output_file).string(), SimulationCsv(sim.data));
-  out.Add((std::filesystem::path(c.output_dir) / "truth.yaml").string(), std::string(e.c_str()) + "\n");
-  out.Commit();
+  // Each file atomically; truth.yaml last, so a dataset without its truth
+  // is the only partial state a kill can leave.
+  WriteFileAtomically((std::filesystem::path(c.output_dir) / c.output_file).string(), SimulationCsv(sim.data));
+  WriteFileAtomically((std::filesystem::path(c.output_dir) / "truth.yaml").string(), std::string(e.c_str()) + "\n");
 }
 
 }  // namespace incal

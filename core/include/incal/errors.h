@@ -14,6 +14,7 @@ enum ExitCode {
   kExitData = 3,          // input data error
   kExitPlugin = 4,        // plugin load error
   kExitInternal = 5,      // an unexpected exception: a bug in incal or a plugin, to be reported
+  kExitOutput = 6,        // outputs could not be written (I/O error, lock held, foreign files)
 };
 
 // Base of every error incal reports to a user; the message names the place
@@ -42,6 +43,10 @@ class DataError : public Error {
 class PluginError : public Error {
  public:
   explicit PluginError(const std::string& m) : Error(kExitPlugin, m) {}
+};
+class OutputError : public Error {
+ public:
+  explicit OutputError(const std::string& m) : Error(kExitOutput, m) {}
 };
 
 }  // namespace incal

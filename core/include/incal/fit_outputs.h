@@ -12,8 +12,6 @@
 
 namespace incal {
 
-// One row per station. With `holdout`, a split column; with stand angles in
-// the data, *_ref and d_* columns. Undefined angles are empty fields.
 // One row per station (docs/formats.md, "stations.csv"). With `fit`, also
 // the split, the "before" angle errors and the normalised residuals.
 std::string StationsCsv(const Dataset& data, const StationResults& results, const FitResult* fit);
@@ -23,6 +21,10 @@ std::string ReportJson(const FitResult& result);
 // Before/after table of angle statistics and the fit's status.
 std::string SummaryText(const FitResult& result);
 
+// The names a fit's output directory may hold (it is replaced as a whole).
+std::vector<std::string> FitOutputNames();
+// Writes the three outputs as one set (output_set.h): `dir` then holds the
+// previous complete set or this one, never a mix. OutputError on failure.
 void WriteFitOutputs(const FitResult& result, const std::string& dir);
 
 }  // namespace incal

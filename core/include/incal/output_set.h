@@ -1,0 +1,49 @@
+// Writing outputs so that a reader never sees a mix (docs/reliability.md).
+//
+// An output *set* (a fit's coefficients.yaml, report.json, stations.csv) is
+// the whole content of its directory. It is written into a fresh private
+// directory beside the target (mkdtemp), every file created with O_EXCL |
+// O_NOFOLLOW and fsynced, then a manifest with each file's size and SHA-256
+// last, then the directory is fsynced and atomically exchanged with the
+// target (renameat2 RENAME_EXCHANGE; a plain rename when there is none yet),
+// and the parent fsynced. At every instant the target path holds the
+// previous complete set or the new complete set. A lock file beside the
+// target (flock) makes a second concurrent writer fail at once with a clear
+// message. Temporaries of killed runs are removed by the next writer, which
+// holds the lock. Every failed system call is an OutputError (exit 6) that
+// names the file; the previous set is then untouched.
+#ifndef INCAL_OUTPUT_SET_H_
+#define INCAL_OUTPUT_SET_H_
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace incal {
+
+constexpr const char* kManifestName = "incal-manifest.json";
+
+struct OutputFile {
+  std::string name;  // a plain file name inside the set's directory
+  std::string content;
+};
+
+// Replaces directory `dir` with exactly `files` (plus the manifest). An
+// existing `dir` must hold nothing but names incal writes there
+// (`owned_names` and the manifest); anything else is refused, since the
+// directory is replaced as a whole.
+void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
+                    const std::vector<std::string>& owned_names);
+
+// One file, atomically: a private temporary in the same directory, fsynced,
+// renamed over `path`, the directory fsynced. Locked like a set.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+// Whether `dir` holds a complete set: its manifest is present and every
+// file it lists (or only the file `only`, which it must list) has the
+// listed size and SHA-256. `why` says what is wrong.
+bool VerifyOutputSet(const std::string& dir, std::string* why, const std::string& only = "");
+
+}  // namespace incal
+
+#endif  // INCAL_OUTPUT_SET_H_

@@ -1,0 +1,275 @@
+#include "incal/output_set.h"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include <yaml-cpp/yaml.h>
+
+#include "fault_injection.h"
+#include "incal/errors.h"
+#include "incal/input_file.h"
+#include "incal/json_writer.h"
+#include "incal/sha256.h"
+#include "incal/version.h"
+
+namespace incal {
+namespace fs = std::filesystem;
+using internal::InjectFault;
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& what) {
+  throw OutputError(what + ": " + std::strerror(errno) + "; the previous outputs, if any, are unchanged");
+}
+
+// The directory that holds `path` and the name in it.
+void Split(const std::string& path, std::string* parent, std::string* name) {
+  const fs::path p = fs::path(path).lexically_normal();
+  fs::path n = p.filename();
+  fs::path d = p.parent_path();
+  if (n.empty()) {  // "out/" -> "out"
+    n = d.filename();
+    d = d.parent_path();
+  }
+  *parent = d.empty() ? "." : d.string();
+  *name = n.string();
+}
+
+// Holds the writer's lock for `name` in `parent` while alive.
+class Lock {
+ public:
+  Lock(const std::string& parent, const std::string& name, const std::string& target) {
+    path_ = parent + "/." + name + ".incal-lock";
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0) Fail(path_ + ": cannot open the lock file for " + target);
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      ::close(fd_);
+      if (e == EWOULDBLOCK)
+        throw OutputError(target + ": another incal is writing these outputs now (it holds " + path_ +
+                          "); nothing was written. Run again when it has finished, or write elsewhere");
+      errno = e;
+      Fail(path_ + ": cannot lock");
+    }
+  }
+  ~Lock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+void WriteAll(int fd, const std::string& content, const std::string& what) {
+  size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t w = InjectFault("write") ? -1 : ::write(fd, content.data() + done, content.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) Fail(what + ": cannot write");
+    done += static_cast<size_t>(w);
+  }
+}
+
+void Sync(int fd, const std::string& what) {
+  if (InjectFault("fsync") || ::fsync(fd) != 0) Fail(what + ": cannot sync to disk");
+}
+
+void SyncDirectory(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) Fail(dir + ": cannot open the directory to sync it");
+  const bool failed = InjectFault("fsync") || ::fsync(fd) != 0;
+  const int e = errno;
+  ::close(fd);
+  errno = e;
+  if (failed) Fail(dir + ": cannot sync the directory to disk");
+}
+
+// A new file in directory fd `dirfd`, written, synced and closed.
+void CreateFile(int dirfd, const std::string& name, const std::string& content, const std::string& what) {
+  const int fd = InjectFault("open") ? -1
+                                     : ::openat(dirfd, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+                                                0644);
+  if (fd < 0) Fail(what + ": cannot create");
+  try {
+    WriteAll(fd, content, what);
+    Sync(fd, what);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  if (::close(fd) != 0) Fail(what + ": cannot close");
+}
+
+std::string RandomSuffix() {
+  static thread_local std::mt19937_64 rng(std::random_device{}() ^ (uint64_t(::getpid()) << 32));
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%012llx", static_cast<unsigned long long>(rng() & 0xffffffffffffull));
+  return buf;
+}
+
+// Temporaries of earlier runs that died: `.NAME.incal-new-*` and
+// `.NAME.incal-old-*` beside the target. Only called with the lock held, so
+// no live writer owns them.
+void RemoveStaleTemporaries(const std::string& parent, const std::string& name) {
+  std::error_code ec;
+  const std::string prefix_new = "." + name + ".incal-new-", prefix_old = "." + name + ".incal-old-";
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind(prefix_new, 0) == 0 || f.rfind(prefix_old, 0) == 0) fs::remove_all(e.path(), ec);
+  }
+}
+
+std::string ManifestJson(const std::vector<OutputFile>& files) {
+  JsonWriter j;
+  j.BeginObject().Key("format").Value("incal output set").Key("version").Value(1).Key("incal_version").Value(INCAL_VERSION);
+  j.Key("files").BeginArray();
+  for (const auto& f : files)
+    j.BeginObject().Key("name").Value(f.name).Key("bytes").Value(f.content.size()).Key("sha256").Value(Sha256Hex(f.content)).EndObject();
+  j.EndArray().EndObject();
+  return j.str();
+}
+
+// renameat2 with RENAME_EXCHANGE (glibc 2.28+, Linux 3.15+).
+int ExchangePaths(const std::string& a, const std::string& b) {
+  if (InjectFault("rename")) return -1;
+  return ::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE);
+}
+
+}  // namespace
+
+void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
+                    const std::vector<std::string>& owned_names) {
+  std::string parent, name;
+  Split(dir, &parent, &name);
+  std::error_code ec;
+  if (InjectFault("mkdir")) Fail(parent + ": cannot create the output folder");
+  fs::create_directories(parent, ec);
+  if (ec) throw OutputError(parent + ": cannot create the output folder: " + ec.message());
+  const std::string target = parent + "/" + name;
+  Lock lock(parent, name, target);
+  RemoveStaleTemporaries(parent, name);
+
+  // The target is replaced as a whole: it must be incal's.
+  struct stat st {};
+  const bool exists = ::lstat(target.c_str(), &st) == 0;
+  if (exists) {
+    if (S_ISLNK(st.st_mode)) throw OutputError(target + ": is a symbolic link; give the real output directory");
+    if (!S_ISDIR(st.st_mode)) throw OutputError(target + ": exists and is not a directory");
+    std::vector<std::string> foreign;
+    for (const auto& e : fs::directory_iterator(target, ec)) {
+      const std::string f = e.path().filename().string();
+      if (f != kManifestName && std::find(owned_names.begin(), owned_names.end(), f) == owned_names.end())
+        foreign.push_back(f);
+    }
+    if (ec) throw OutputError(target + ": cannot list the output directory: " + ec.message());
+    if (!foreign.empty()) {
+      std::string list;
+      for (size_t i = 0; i < foreign.size() && i < 5; ++i) list += (i ? ", " : "") + foreign[i];
+      throw OutputError(target + ": holds files incal did not write (" + list + (foreign.size() > 5 ? ", ..." : "") +
+                        "); incal replaces its output directory as a whole, so give an empty or incal-only one");
+    }
+  }
+
+  std::string temp = parent + "/." + name + ".incal-new-XXXXXX";
+  if (InjectFault("mkdir") || ::mkdtemp(&temp[0]) == nullptr) Fail(parent + ": cannot create a temporary directory");
+  try {
+    const int dfd = ::open(temp.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0) Fail(temp + ": cannot open");
+    try {
+      for (const auto& f : files) CreateFile(dfd, f.name, f.content, target + "/" + f.name);
+      CreateFile(dfd, kManifestName, ManifestJson(files), target + "/" + kManifestName);  // last
+      if (InjectFault("fsync") || ::fsync(dfd) != 0) Fail(temp + ": cannot sync the new directory");
+    } catch (...) {
+      ::close(dfd);
+      throw;
+    }
+    ::close(dfd);
+    if (::chmod(temp.c_str(), 0755) != 0) Fail(temp + ": cannot set permissions");
+    if (exists) {
+      if (ExchangePaths(temp, target) != 0) Fail(target + ": cannot put the new outputs in place");
+    } else if (InjectFault("rename") || ::rename(temp.c_str(), target.c_str()) != 0) {
+      Fail(target + ": cannot put the new outputs in place");
+    }
+  } catch (...) {
+    fs::remove_all(temp, ec);
+    throw;
+  }
+  // `temp` now holds the previous set, or nothing.
+  const std::string old = parent + "/." + name + ".incal-old-" + RandomSuffix();
+  if (exists && ::rename(temp.c_str(), old.c_str()) == 0) fs::remove_all(old, ec);
+  SyncDirectory(parent);
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  std::string parent, name;
+  Split(path, &parent, &name);
+  std::error_code ec;
+  if (InjectFault("mkdir")) Fail(parent + ": cannot create the output folder");
+  fs::create_directories(parent, ec);
+  if (ec) throw OutputError(parent + ": cannot create the output folder: " + ec.message());
+  Lock lock(parent, name, path);
+  RemoveStaleTemporaries(parent, name);
+  const int dfd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) Fail(parent + ": cannot open the output folder");
+  const std::string temp = "." + name + ".incal-new-" + RandomSuffix();
+  try {
+    CreateFile(dfd, temp, content, path);
+    if (InjectFault("rename") || ::renameat(dfd, temp.c_str(), dfd, name.c_str()) != 0)
+      Fail(path + ": cannot put the new file in place");
+  } catch (...) {
+    ::unlinkat(dfd, temp.c_str(), 0);
+    ::close(dfd);
+    throw;
+  }
+  const bool failed = InjectFault("fsync") || ::fsync(dfd) != 0;
+  const int e = errno;
+  ::close(dfd);
+  errno = e;
+  if (failed) Fail(parent + ": cannot sync the directory to disk");
+}
+
+bool VerifyOutputSet(const std::string& dir, std::string* why, const std::string& only) {
+  const std::string manifest = (fs::path(dir) / kManifestName).string();
+  YAML::Node m;  // JSON is YAML
+  try {
+    m = YAML::Load(ReadInputFile(manifest, kMaxConfigBytes, "the output manifest", true));
+  } catch (const std::exception& e) {
+    *why = manifest + ": missing or unreadable, so the set cannot be shown complete (" + e.what() + ")";
+    return false;
+  }
+  try {
+    bool listed = only.empty();
+    for (const auto& f : m["files"]) {
+      const std::string name = f["name"].as<std::string>();
+      if (!only.empty() && name != only) continue;
+      listed = true;
+      const std::string path = (fs::path(dir) / name).string();
+      const std::string content = ReadInputFile(path, UINT64_MAX, "an output file", true);
+      if (content.size() != f["bytes"].as<size_t>() || Sha256Hex(content) != f["sha256"].as<std::string>()) {
+        *why = path + ": does not match " + manifest + " (size or SHA-256): the set is not the one written";
+        return false;
+      }
+    }
+    if (!listed) {
+      *why = manifest + ": does not list " + only;
+      return false;
+    }
+  } catch (const std::exception& e) {
+    *why = dir + ": " + e.what();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace incal
