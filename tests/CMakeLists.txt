@@ -42,6 +42,7 @@ add_executable(incal_tests
   least_squares_problem_test.cc
   linear21_test.cc
   model_conformance_test.cc
+  output_set_test.cc
   plugin_loader_test.cc
   polynomial_test.cc
   robust_objective_test.cc
