@@ -146,9 +146,10 @@ TEST_F(FaultInjection, ASecondWriterIsRefusedWhileTheFirstHoldsTheLock) {
 TEST_F(FaultInjection, ConcurrentWritersEndWithOneCompleteSet) {
   for (int round = 0; round < 3; ++round) {
     fs::remove_all(dir_->path() / "out");
-    const std::string cmd = "fit fit.yaml --quiet --out out > a.log 2>&1 & '" INCAL_CLI_PATH
-                            "' fit fit.yaml --quiet --out out > b.log 2>&1 & wait";
-    Run(cmd);
+    const std::string incal = "'" INCAL_CLI_PATH "' fit fit.yaml --quiet --out out";
+    test::WriteFile(*dir_ / "race.sh", "cd '" + dir_->path().string() + "'\n" + incal + " > a.log 2>&1 &\n" + incal +
+                                           " > b.log 2>&1 &\nwait\n");
+    ASSERT_EQ(std::system(("sh '" + (*dir_ / "race.sh") + "'").c_str()), 0);
     std::string why;
     EXPECT_TRUE(VerifyOutputSet((dir_->path() / "out").string(), &why)) << why;
     for (const char* log : {"a.log", "b.log"}) {
