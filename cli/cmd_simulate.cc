@@ -1,3 +1,5 @@
+#include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 
@@ -18,9 +20,14 @@ int RunSimulate(const std::vector<std::string>& argv) {
   if (args.Has("--seed")) {
     const std::string s = args.Value("--seed");
     char* end = nullptr;
-    const unsigned long v = std::strtoul(s.c_str(), &end, 10);
-    if (s.empty() || *end != '\0' || s[0] == '-') throw UsageError("incal simulate: --seed: expected a whole number; got '" + s + "'");
-    config.seed = v;
+    errno = 0;
+    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || !std::isdigit(static_cast<unsigned char>(s[0])))
+      throw UsageError("incal simulate: --seed: expected a whole number; got '" + s + "'");
+    if (errno == ERANGE || v > 4294967295ull)
+      throw UsageError("incal simulate: --seed: " + s + " is out of range; expected 0 to 4294967295 (as the "
+                       "config's seed)");
+    config.seed = static_cast<unsigned long>(v);
   }
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   Simulation sim = Simulate(config, plugins);

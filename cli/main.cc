@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,12 @@ int main(int argc, char** argv) {
     } catch (const incal::Error& e) {
       std::fprintf(stderr, "incal %s: error: %s\n", c->name, e.what());
       return e.code();
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr,
+                   "incal %s: out of memory: the input or the requested size is too large for this machine's memory "
+                   "(see docs/formats.md, \"Input limits\"). Nothing was written.\n",
+                   c->name);
+      return incal::kExitInternal;
     } catch (const std::exception& e) {
       std::fprintf(stderr,
                    "incal %s: internal error: %s\nThis is a bug in incal (or a plugin); please report it with the "

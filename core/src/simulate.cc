@@ -188,6 +188,17 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
   std::mt19937_64 rng(c.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   Simulation sim;
+  // The size is known before anything is allocated: refuse what cannot fit.
+  const ScheduleSpec& sc = c.schedule;
+  const double stations =
+      (sc.kind == "grid" ? double(sc.inc_deg.size()) * sc.tf_deg.size() * sc.azi_deg.size() * sc.repeat
+                         : double(sc.count)) *
+      std::max<size_t>(1, c.temperature.values_c.size());
+  if (stations > kMaxSimulatedStations)
+    throw ConfigError(c.config_path + ": schedule: would make " + std::to_string(static_cast<long long>(stations)) +
+                      " stations (about " + std::to_string(static_cast<long long>(stations * 400 / 1e9)) +
+                      " GB while simulating); the limit is " + std::to_string(kMaxSimulatedStations) +
+                      ": reduce schedule.count, repeat, the grid or temperature.values_c");
   std::vector<StandAngles> recorded = MakeSchedule(c.schedule, rng);
   std::vector<double> temps;
   if (!c.temperature.values_c.empty()) {

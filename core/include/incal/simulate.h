@@ -74,6 +74,9 @@ struct SimulationConfig {
   double outlier_tf_deg = 10.0, outlier_inc_deg = 0.0;
 };
 
+// Largest schedule Simulate accepts (about 400 bytes per station while it runs).
+constexpr long kMaxSimulatedStations = 50000000;
+
 SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 
 struct Simulation {
