@@ -64,8 +64,12 @@ int RunPlugins(const std::vector<std::string>& argv) {
         continue;
       }
       const incal_plugin& p = *lp->plugin;
+      const char* concurrency = p.concurrency == INCAL_CONCURRENCY_SERIAL ? "serial" : "reentrant";
       j.BeginObject().Key("name").Value(p.name).Key("description").Value(p.description).Key("file").Value(lp->path);
-      text += "  " + std::string(p.name) + ": " + p.description + "\n    file: " + lp->path + "\n";
+      j.Key("concurrency").Value(concurrency);
+      text += "  " + std::string(p.name) + ": " + p.description + "\n    file: " + lp->path + "\n    concurrency: " +
+              concurrency + (p.concurrency == INCAL_CONCURRENCY_SERIAL ? " (one call at a time, serialised by incal)" : "") +
+              "\n";
       j.Key("options").BeginArray();
       for (const auto& l : info.options) {
         j.Value(l);

@@ -22,6 +22,7 @@ Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::s
   CheckPluginOptionKeys(*plugin_, options_, path);
   std::vector<incal_option> c = ToCOptions(options_);
   char err[1024] = "";
+  const auto serial = SerialLock(plugin_);
   instance_ = api_->create(c.data(), c.size(), err, sizeof err);
   if (instance_ == nullptr) throw ConfigError(path + "." + std::string(err));
   triads_ = api_->triads(instance_);
@@ -43,6 +44,7 @@ Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::s
 }
 
 Model::~Model() {
+  const auto serial = SerialLock(plugin_);
   if (instance_) api_->destroy(instance_);
 }
 
@@ -54,6 +56,7 @@ std::vector<double> Model::constants() const {
 
 void Model::Prepare(const double* raw_g, const double* raw_b, size_t n) {
   char err[1024] = "";
+  const auto serial = SerialLock(plugin_);
   if (api_->prepare(instance_, raw_g, raw_b, n, err, sizeof err) != 0)
     throw DataError("model '" + name() + "' cannot be prepared from this data: " + err);
 }
@@ -73,6 +76,7 @@ std::vector<double> Model::Nominal(double scale_g, double scale_b) const {
 }
 
 void Model::Evaluate(const incal_model_eval& request) const {
+  const auto serial = SerialLock(plugin_);
   char err[1024] = "";
   if (api_->evaluate(instance_, &request, err, sizeof err) != 0)
     throw Error(kExitNotConverged, "model '" + name() + "' failed to evaluate: " + err);

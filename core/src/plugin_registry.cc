@@ -84,6 +84,8 @@ std::string ValidatePluginDescription(const incal_plugin& p) {
   if (p.kind != INCAL_PLUGIN_MODEL && p.kind != INCAL_PLUGIN_SOLVER)
     return "declares an unknown plugin kind " + std::to_string(p.kind);
   if (p.name == nullptr || p.name[0] == '\0') return "has no name";
+  if (p.concurrency != INCAL_CONCURRENCY_REENTRANT && p.concurrency != INCAL_CONCURRENCY_SERIAL)
+    return "declares an unknown concurrency " + std::to_string(p.concurrency);
   if (p.description == nullptr) return "has no description";
   std::vector<std::string> missing;
   auto need = [&](const void* f, const char* entry) {
@@ -306,6 +308,15 @@ std::vector<BrokenPlugin> PluginRegistry::Broken() const {
     if (it != entries_.end() && it->second.tried && !it->second.plugin.plugin) out.push_back({c.path, it->second.reason});
   }
   return out;
+}
+
+std::mutex& SerialPluginMutex(const incal_plugin* plugin) {
+  static std::mutex guard;
+  static std::map<const incal_plugin*, std::unique_ptr<std::mutex>> mutexes;
+  std::lock_guard<std::mutex> lock(guard);
+  auto& m = mutexes[plugin];
+  if (!m) m = std::make_unique<std::mutex>();
+  return *m;
 }
 
 std::vector<std::string> PluginRegistry::Opened() const {

@@ -239,7 +239,7 @@ struct ModelTable {
     static const incal_plugin plugin = {                                                   \
         INCAL_PLUGIN_ABI_VERSION, (uint32_t)sizeof(incal_plugin), INCAL_PLUGIN_MODEL, NAME, \
         DESCRIPTION,              OPTION_NAMES,                   OPTIONS_HELP,             \
-        incal::sdk::internal::ModelTable<M>::Api(), nullptr};                              \
+        incal::sdk::internal::ModelTable<M>::Api(), nullptr, INCAL_CONCURRENCY_REENTRANT};  \
     return &plugin;                                                                        \
   }
 

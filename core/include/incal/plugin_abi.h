@@ -34,8 +34,9 @@
  * Instances are created and destroyed in pairs by the host; the host never
  * unloads a library while an instance from it lives.
  *
- * Reentrancy (solvers and problems): solve may run on several threads at once
- * with different problems. Within one solve, the problem's residuals,
+ * Reentrancy (solvers and problems): unless the plugin declares
+ * INCAL_CONCURRENCY_SERIAL, solve may run on several threads at once with
+ * different problems. Within one solve, the problem's residuals,
  * jacobian, normal_equations and station_block callbacks may be called
  * concurrently from several threads (ceres-lm with `threads` > 1 does); the
  * host makes them safe for that. on_iteration is called by one thread at a
@@ -237,9 +238,19 @@ typedef struct {
   const char* options_help;        /* one line per option: "key: values (default)" */
   const incal_model_api* model;    /* set when kind == INCAL_PLUGIN_MODEL */
   const incal_solver_api* solver;  /* set when kind == INCAL_PLUGIN_SOLVER */
+  uint32_t concurrency;            /* incal_plugin_concurrency */
 } incal_plugin;
 
 typedef const incal_plugin* (*incal_plugin_entry_fn)(void);
+
+/* incal_plugin.concurrency. A plugin built on a library that is not
+ * thread-safe (Ipopt's MUMPS) declares SERIAL: the host then never runs two
+ * of its instance or solve calls at once, process-wide, and the plugin stays
+ * usable from multithreaded hosts (batch, Python). */
+typedef enum {
+  INCAL_CONCURRENCY_REENTRANT = 0, /* the reentrancy rules above hold */
+  INCAL_CONCURRENCY_SERIAL = 1     /* one call at a time, serialised by the host */
+} incal_plugin_concurrency;
 
 #ifdef __cplusplus
 }

@@ -102,6 +102,16 @@ class PluginRegistry {
 
 const char* PluginKindName(incal_plugin_kind kind);
 
+// The process-wide lock the host holds around every call into a plugin that
+// declares INCAL_CONCURRENCY_SERIAL (plugin_abi.h).
+std::mutex& SerialPluginMutex(const incal_plugin* plugin);
+// Held around a call into `plugin`: SerialPluginMutex for a serial plugin,
+// nothing for a reentrant one.
+inline std::unique_lock<std::mutex> SerialLock(const incal_plugin* plugin) {
+  if (plugin->concurrency != INCAL_CONCURRENCY_SERIAL) return {};
+  return std::unique_lock<std::mutex>(SerialPluginMutex(plugin));
+}
+
 }  // namespace incal
 
 #endif  // INCAL_PLUGIN_REGISTRY_H_

@@ -276,7 +276,10 @@ const char* const kOptionNames[] = {"tol",         "acceptable_tol", "max_cpu_ti
 
 }  // namespace
 
-INCAL_SOLVER_PLUGIN("ipopt",
+// Serial: Ipopt's linear solver in Debian's build is MUMPS, whose
+// sequential version keeps global state (concurrent solves crash in
+// DMUMPS_LOAD_INIT). The host runs one ipopt solve at a time.
+INCAL_SOLVER_PLUGIN_WITH_CONCURRENCY("ipopt",
                     "Ipopt interior point with the Gauss-Newton Hessian J^T J (or limited-memory), with bounds",
                     kOptionNames,
       "tol: Ipopt's convergence tolerance on the column-scaled problem (default 1e-8)\n"
@@ -287,4 +290,4 @@ INCAL_SOLVER_PLUGIN("ipopt",
       "acceptable_tol, max_cpu_time: numbers passed to Ipopt\n"
       "print_level: 0..12 (default 0)\n"
       "verbose: true | false (default false; Ipopt's iteration log at print_level 5)",
-                    1, ValidateOptions, Solve)
+                    1, ValidateOptions, Solve, INCAL_CONCURRENCY_SERIAL)
