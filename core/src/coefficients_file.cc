@@ -66,7 +66,14 @@ std::string CoefficientsFile::ToYaml() const {
 }
 
 CoefficientsFile CoefficientsFile::Read(const std::string& path) {
-  YAML::Node root = YamlReader::LoadFile(path);
+  return FromYaml(YamlReader::LoadFile(path), path);
+}
+
+CoefficientsFile CoefficientsFile::FromYaml(const YAML::Node& root, const std::string& path) {
+  return YamlReader::Guarded(path, [&] { return ReadChecked(root, path); });
+}
+
+CoefficientsFile CoefficientsFile::ReadChecked(const YAML::Node& root, const std::string& path) {
   YamlReader r(path);
   r.CheckKeys(root, "", {"format_version", "incal_version", "status", "tool", "model", "constants", "reference", "input",
                          "parameters"});
@@ -92,7 +99,7 @@ CoefficientsFile CoefficientsFile::Read(const std::string& path) {
   if (root["constants"] && !root["constants"].IsNull()) {
     r.RequireMap(root["constants"], "constants");
     for (const auto& kv : root["constants"]) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = r.Key(kv.first, "constants");
       c.constants.emplace_back(k, r.Double(kv.second, "constants." + k, -1e300, 1e300));
     }
   }
@@ -103,8 +110,10 @@ CoefficientsFile CoefficientsFile::Read(const std::string& path) {
     c.axes = ReadAxes(r, in["axes"], "input.axes");
     if (in["columns"] && !in["columns"].IsNull()) {
       r.RequireMap(in["columns"], "input.columns");
-      for (const auto& kv : in["columns"])
-        c.columns[kv.first.as<std::string>()] = r.String(kv.second, "input.columns." + kv.first.as<std::string>());
+      for (const auto& kv : in["columns"]) {
+        const std::string k = r.Key(kv.first, "input.columns");
+        c.columns[k] = r.String(kv.second, "input.columns." + k);
+      }
     }
     if (in["min_inclination_deg"])
       c.min_inclination_deg = r.Double(in["min_inclination_deg"], "input.min_inclination_deg", 0, 89);

@@ -95,6 +95,10 @@ bool ParseDecimal(const std::string& s, double* v) {
 
 Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
   InputLines in(spec.path, spec.max_bytes, "the dataset file");
+  return ParseDataset(in, spec, need);
+}
+
+Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need) {
   const std::string& file = spec.path;
 
   std::string text;

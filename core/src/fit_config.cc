@@ -63,7 +63,7 @@ void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::str
     const std::vector<std::string> names = {"gx", "gy", "gz", "bx", "by", "bz", "inc", "tf", "azi", "station", "temp", "t"};
     r.CheckKeys(n["columns"], "dataset.columns", names);
     for (const auto& kv : n["columns"]) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = r.Key(kv.first, "dataset.columns");
       c->dataset.columns[k] = r.String(kv.second, "dataset.columns." + k);
     }
   }
@@ -104,7 +104,7 @@ void ReadSolverSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   if (const YAML::Node b = n["bounds"]) {
     r.RequireMap(b, "solver.bounds");
     for (const auto& kv : b) {
-      const std::string key = kv.first.as<std::string>(), path = "solver.bounds." + key;
+      const std::string key = r.Key(kv.first, "solver.bounds"), path = "solver.bounds." + key;
       const std::vector<double> v = r.DoubleList(kv.second, path);
       if (v.size() != 2 || !(v[0] <= v[1]))
         r.Fail(path, "expected [lower, upper] with lower <= upper");
@@ -222,6 +222,20 @@ bool FitConfig::IsValid(std::string* error) const {
 FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader::ApplyOverrides(root, AbsoluteOverridePaths(overrides));
+  return FitConfigFromYaml(root, path);
+}
+
+namespace {
+FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path);
+}  // namespace
+
+FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path) {
+  return YamlReader::Guarded(path, [&] { return ReadFitConfig(root, path); });
+}
+
+namespace {
+
+FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path) {
   YamlReader r(path);
   r.CheckKeys(root, "", {"dataset", "reference", "model", "solver", "strategy", "objective", "evaluation", "output", "tool"});
   FitConfig c;
@@ -244,4 +258,5 @@ FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>&
   return c;
 }
 
+}  // namespace
 }  // namespace incal

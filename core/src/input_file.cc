@@ -102,6 +102,15 @@ bool InputLines::Fill() {
   return true;
 }
 
+bool TextLines::Next(std::string* line) {
+  if (pos_ >= text_.size()) return false;
+  const size_t nl = text_.find('\n', pos_);
+  const size_t end = nl == std::string::npos ? text_.size() : nl;
+  line->assign(text_, pos_, end - pos_);
+  pos_ = end + 1;
+  return true;
+}
+
 bool InputLines::Next(std::string* line) {
   for (;;) {
     const size_t nl = buffer_.find('\n', pos_);

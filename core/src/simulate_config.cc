@@ -7,9 +7,9 @@
 
 namespace incal {
 
-SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  YAML::Node root = YamlReader::LoadFile(path);
-  YamlReader::ApplyOverrides(root, overrides);
+namespace {
+
+SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string& path) {
   YamlReader r(path);
   r.CheckKeys(root, "", {"output", "seed", "reference", "model", "raw_per_unit", "truth", "schedule", "noise", "outliers", "temperature"});
   SimulationConfig c;
@@ -52,7 +52,7 @@ SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector
     if (const YAML::Node v = t["values"]) {
       r.RequireMap(v, "truth.values");
       for (const auto& kv : v) {
-        const std::string k = kv.first.as<std::string>();
+        const std::string k = r.Key(kv.first, "truth.values");
         c.values[k] = r.Double(kv.second, "truth.values." + k, -1e300, 1e300);
       }
     }
@@ -106,6 +106,14 @@ SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector
     }
   }
   return c;
+}
+
+}  // namespace
+
+SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = YamlReader::LoadFile(path);
+  YamlReader::ApplyOverrides(root, overrides);
+  return YamlReader::Guarded(path, [&] { return ReadSimulationConfig(root, path); });
 }
 
 }  // namespace incal

@@ -50,7 +50,10 @@ void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const s
 }  // namespace
 
 YAML::Node YamlReader::LoadFile(const std::string& path) {
-  const std::string text = ReadInputFile(path, kMaxConfigBytes, "the YAML file", true);
+  return Parse(ReadInputFile(path, kMaxConfigBytes, "the YAML file", true), path);
+}
+
+YAML::Node YamlReader::Parse(const std::string& text, const std::string& path) {
   if (text.find('\0') != std::string::npos) throw ConfigError(path + ": a NUL byte; this is not a YAML text file");
   YAML::Node root;
   try {
@@ -113,6 +116,17 @@ void YamlReader::Fail(const std::string& path, const std::string& what) const {
   throw ConfigError(file_ + ": " + path + ": " + what);
 }
 
+void YamlReader::ThrowGuardFailure(const std::string& file, const YAML::Exception& e) {
+  throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": a value of an unexpected type: " + e.msg);
+}
+
+std::string YamlReader::Key(const YAML::Node& key, const std::string& path) const {
+  if (!key.IsScalar())
+    Fail(path, "a key must be plain text; got " + TypeName(key) + " (line " + std::to_string(key.Mark().line + 1) + ")");
+  return key.Scalar();
+}
+
 void YamlReader::RequireMap(const YAML::Node& node, const std::string& path) const {
   if (!node.IsMap()) Fail(path, "expected a map of keys; got " + TypeName(node));
 }
@@ -121,7 +135,7 @@ void YamlReader::CheckKeys(const YAML::Node& node, const std::string& path,
                            const std::vector<std::string>& allowed) const {
   RequireMap(node, path.empty() ? "(top level)" : path);
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = Key(kv.first, path.empty() ? "(top level)" : path);
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     const std::string full = path.empty() ? key : path + "." + key;
     std::string list;
@@ -198,7 +212,7 @@ std::vector<std::pair<std::string, std::string>> YamlReader::OptionMap(const YAM
   if (!node.IsDefined() || node.IsNull()) return out;
   RequireMap(node, path);
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = Key(kv.first, path);
     if (kv.second.IsScalar()) {
       out.emplace_back(key, kv.second.Scalar());
     } else if (kv.second.IsSequence()) {

@@ -13,6 +13,10 @@
 #include "incal/geometry.h"
 #include "incal/temperature_terms.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace incal {
 
 struct CoefficientsFile {
@@ -39,6 +43,11 @@ struct CoefficientsFile {
   std::string ToYaml() const;
   // Reads and validates; ConfigError naming the file and key otherwise.
   static CoefficientsFile Read(const std::string& path);
+  // The same from a parsed document (`path` for messages).
+  static CoefficientsFile FromYaml(const YAML::Node& root, const std::string& path);
+
+ private:
+  static CoefficientsFile ReadChecked(const YAML::Node& root, const std::string& path);
 };
 
 }  // namespace incal

@@ -42,6 +42,9 @@ struct DatasetSpec {
 
 // Reads a dataset CSV. Errors name the file, line and column.
 Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need);
+// The same from lines already open (spec.path names them in messages).
+class LineSource;
+Dataset ParseDataset(LineSource& lines, const DatasetSpec& spec, const DatasetRequirements& need);
 
 }  // namespace incal
 

@@ -97,6 +97,8 @@ struct FitConfig {
 // current directory, like a path on the command line; paths in the file are
 // relative to the file.
 FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from a parsed document; `path` names it and anchors its paths.
+FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path);
 
 // Resolves a path from a config against the config file's folder.
 std::string ResolveRelativeTo(const std::string& config_path, const std::string& path);

@@ -19,16 +19,34 @@ constexpr uint64_t kDefaultMaxDatasetBytes = 4096ull << 20;  // dataset.max_mb d
 // chosen by `config`.
 std::string ReadInputFile(const std::string& path, uint64_t max_bytes, const std::string& what, bool config);
 
+// Lines of text, one at a time, without their end of line.
+class LineSource {
+ public:
+  virtual ~LineSource() = default;
+  // The next line; false at the end.
+  virtual bool Next(std::string* line) = 0;
+};
+
+// The lines of a text in memory (parsers' tests and fuzzing).
+class TextLines : public LineSource {
+ public:
+  explicit TextLines(const std::string& text) : text_(text) {}
+  bool Next(std::string* line) override;
+
+ private:
+  const std::string& text_;
+  size_t pos_ = 0;
+};
+
 // A line-by-line reader over a checked input file: the same checks, and the
 // byte limit enforced while reading (a file that grows is stopped too).
-class InputLines {
+class InputLines : public LineSource {
  public:
   InputLines(const std::string& path, uint64_t max_bytes, const std::string& what);
-  ~InputLines();
+  ~InputLines() override;
   InputLines(const InputLines&) = delete;
   InputLines& operator=(const InputLines&) = delete;
-  // The next line without its end of line; false at the end of the file.
-  bool Next(std::string* line);
+  bool Next(std::string* line) override;
 
  private:
   bool Fill();

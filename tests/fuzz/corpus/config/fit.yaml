@@ -1,0 +1,45 @@
+# incal fit configs/fit.yaml
+# Fits the bundled example with the founding model. Paths are relative to
+# this file (paths given on the command line, --data and --set dataset.path=,
+# are relative to the current directory). Every key is described in
+# docs/formats.md; unknown keys are errors. Swap the model or solver with one
+# --set: --set model.plugin=full-matrix, --set solver.plugin=ipopt.
+dataset:
+  path: ../data/example/stand.csv
+  # columns: {gx: ax, gy: ay, gz: az}   # rename columns of other files onto incal's names
+  axes: iscwsa                # or x-reference, or a signed permutation such as [-y, x, z]
+reference:
+  gravity: 1.0                # total gravity in the corrected unit (1 = "g")
+  field_nT: 50000.0
+  dip_deg: 60.0
+  # declination_deg: 0.0      # east of true north; with it, stand and computed azimuths are true
+# tool:                       # optional, carried into coefficients.yaml and report.json
+#   serial: MWD-0412          # apply warns when a dataset's "# serial: ..." line differs
+#   type: MWD
+#   operator: A. Driller
+#   stand: lab-3
+#   date: 2026-12-13
+model:
+  plugin: linear21            # or full-matrix, polynomial (`incal plugins` lists them)
+  # options: {rotation: exact}   # options belong to the plugin; linear21's default is small-angle
+  # fixed: [Qr6]              # coefficients or groups (gravity, magnetic, alignment) held at nominal
+  # temperature: {order: 1, reference_c: 25.0}   # p(T) = p0 + p1 (T - T0); needs a temp column
+  # allow_weak: false         # true: hold coefficients the data cannot determine at nominal
+  # weak_limits: {scale: 0.01, bias: 0.01, nonlinear: 0.01, angle_deg: 0.2}
+  #                           # a coefficient whose sigma exceeds its limit is weak (exit 1):
+  #                           # scale relative to nominal; bias, nonlinear as a fraction of the
+  #                           # reference total; angles in degrees
+solver:
+  plugin: gauss-newton        # or ceres-lm, ipopt (same optimum; `incal plugins` lists options)
+  options: {max_iterations: 100}   # understood by all three solvers
+  # bounds: {Qr4: [-0.0175, 0.0175], alignment: [-0.02, 0.02]}   # ceres-lm and ipopt only
+strategy: joint               # or stepwise (the traditional method, for comparison)
+objective:
+  kind: reference
+  # sigma: {gravity: 1.0, magnetic: 50000.0}   # residual scales; default: the reference totals
+  # loss: {kind: huber, scale: 3.0}   # or cauchy: down-weights mis-set stations; scale in noise sigmas
+evaluation:
+  holdout: {every: 5}         # or {fraction: 0.2, seed: 1}, {stations: [S0001, ...]}, or none
+  min_inclination_deg: 5.0    # toolface/azimuth statistics leave out stations nearer vertical
+output:
+  dir: ../out/linear21        # or --out DIR

@@ -1,0 +1,18 @@
+// libFuzzer harness: the fit config reader (YAML, strict keys, ranges,
+// duplicate keys). Any input must be read or refused with ConfigError.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "incal/errors.h"
+#include "incal/fit_config.h"
+#include "incal/yaml_util.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    incal::FitConfigFromYaml(incal::YamlReader::Parse(text, "fuzz.yaml"), "fuzz.yaml");
+  } catch (const incal::Error&) {
+  }
+  return 0;
+}
