@@ -3,7 +3,7 @@
 # prints nothing and changes nothing when everything is already present.
 set -euo pipefail
 packages=(cmake g++ ninja-build ccache pkg-config libeigen3-dev libyaml-cpp-dev libceres-dev
-          coinor-libipopt-dev libgtest-dev libbenchmark-dev)
+          coinor-libipopt-dev libgtest-dev libbenchmark-dev clang-14 libfuzzer-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

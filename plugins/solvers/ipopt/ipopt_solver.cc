@@ -206,8 +206,11 @@ int ValidateOptions(const incal_option* options, size_t n, char* err, size_t err
 }
 
 // Creating and initialising an IpoptApplication registers hundreds of
-// options (about 1 ms); quiet solves reuse one per thread, with its options
-// cleared and set afresh each time. A verbose solve gets its own, because
+// options (about 1 ms); quiet solves reuse one for the process, with its
+// options cleared and set afresh each time. One, not one per thread: the
+// plugin is serial (MUMPS is not thread-safe), and a per-thread one would be
+// destroyed at thread exit, outside the host's lock, freeing MUMPS state
+// concurrently (a double free under AddressSanitizer). A verbose solve gets its own, because
 // the console journal's level is fixed when an application is initialised.
 Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication() {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -228,7 +231,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> ApplicationFor(bool verbose) {
     if (app->Initialize(no_file) != Ipopt::Solve_Succeeded) return nullptr;
     return app;
   }
-  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> cached = NewApplication();
+  static Ipopt::SmartPtr<Ipopt::IpoptApplication> cached = NewApplication();
   if (IsValid(cached)) cached->Options()->clear();
   return cached;
 }
