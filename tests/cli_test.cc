@@ -1,5 +1,5 @@
-// The incal executable end to end, and every reader error case: each gives
-// its exit code and a message naming the place, and no output files appear.
+// The incal executable end to end. The reader error cases are in the
+// bad-input catalogue (bad_input_catalogue_test.cc).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -100,86 +100,6 @@ TEST_F(Cli, SetOverridesAConfigKey) {
   EXPECT_NE(test::ReadFile(*case_ / "out/report.json").find("\"status\": \"not_converged\""), std::string::npos);
 }
 
-TEST_F(Cli, MissingColumn) {
-  std::string text = stand_;
-  text.replace(text.find(",bz"), 3, ",bq");
-  WriteStand(text);
-  ExpectFailure(kExitData, {"stand.csv:1", "missing column 'bz'"});
-}
-
-TEST_F(Cli, NaNValue) {
-  std::string line = ReplaceLine(stand_, 5, "S0004,15,135,0,nan,1,1,1,1,1");
-  WriteStand(line);
-  ExpectFailure(kExitData, {"stand.csv:5", "column 'gx'", "not a finite number"});
-}
-
-TEST_F(Cli, NonNumericValue) {
-  WriteStand(ReplaceLine(stand_, 7, "S0006,15,225,0,1,2,3,4,5,abc"));
-  ExpectFailure(kExitData, {"stand.csv:7", "column 'bz'", "'abc' is not a number"});
-}
-
-TEST_F(Cli, WrongFieldCount) {
-  WriteStand(ReplaceLine(stand_, 3, "S0002,15,45,0,1,2,3"));
-  ExpectFailure(kExitData, {"stand.csv:3", "7 fields; expected 10"});
-}
-
-TEST_F(Cli, DuplicatedHeader) {
-  WriteStand(ReplaceLine(stand_, 1, "station,inc,tf,azi,gx,gy,gz,bx,by,gx"));
-  ExpectFailure(kExitData, {"stand.csv:1", "duplicated column name 'gx'"});
-}
-
-TEST_F(Cli, EmptyFile) {
-  WriteStand("# only a comment\n\n");
-  ExpectFailure(kExitData, {"stand.csv", "empty"});
-}
-
-TEST_F(Cli, TooFewStations) {
-  std::stringstream in(stand_);
-  std::string l, text;
-  for (int i = 0; i < 4 && std::getline(in, l); ++i) text += l + "\n";  // header + 3 stations
-  WriteStand(text);
-  ExpectFailure(kExitData, {"stand.csv", "fewer than the 21 free coefficients"});
-}
-
-TEST_F(Cli, UnknownConfigKeySuggestsTheIntendedOne) {
-  WriteConfig(std::string(kFitConfig) + "solvr: {plugin: gauss-newton}\n");
-  ExpectFailure(kExitUsage, {"fit.yaml", "solvr", "did you mean 'solver'"});
-  WriteConfig(std::regex_replace(kFitConfig, std::regex("solver: \\{plugin: gauss-newton\\}"),
-                                 "solver: {plugin: gauss-newton, options: {max_iteratons: 3}}"));
-  ExpectFailure(kExitUsage, {"solver.options.max_iteratons", "did you mean 'max_iterations'"});
-}
-
-TEST_F(Cli, WrongType) {
-  WriteConfig(std::string(kFitConfig) + "strategy: [joint]\n");
-  ExpectFailure(kExitUsage, {"fit.yaml", "strategy", "expected a text value"});
-  WriteConfig(std::regex_replace(kFitConfig, std::regex("every: 5"), "every: five"));
-  ExpectFailure(kExitUsage, {"evaluation.holdout.every", "expected a whole number"});
-}
-
-TEST_F(Cli, UnknownPlugin) {
-  WriteConfig(std::regex_replace(kFitConfig, std::regex("plugin: linear21"), "plugin: linear22"));
-  ExpectFailure(kExitUsage, {"model.plugin", "unknown model plugin 'linear22'", "did you mean 'linear21'"});
-  WriteConfig(kFitConfig);
-  ExpectFailure(kExitUsage, {"unknown solver plugin 'gauss-newtn'"}, "--set solver.plugin=gauss-newtn");
-}
-
-TEST_F(Cli, UnknownPluginOption) {
-  ExpectFailure(kExitUsage, {"model.options.rotaton", "did you mean 'rotation'"}, "--set model.options.rotaton=exact");
-}
-
-TEST_F(Cli, BoundsNeedASolverThatSupportsThem) {
-  ExpectFailure(kExitUsage, {"solver.bounds", "gauss-newton", "does not support bounds"},
-                "--set 'solver.bounds={Qr4: [-0.01, 0.01]}'");
-  ExpectFailure(kExitUsage, {"solver.bounds.Qr7", "did you mean 'Qr4'"},
-                "--set solver.plugin=ceres-lm --set 'solver.bounds={Qr7: [-0.01, 0.01]}'");
-  ExpectFailure(kExitUsage, {"solver.bounds.Qr4", "lower <= upper"},
-                "--set solver.plugin=ipopt --set 'solver.bounds={Qr4: [0.01, -0.01]}'");
-}
-
-TEST_F(Cli, LossKindIsChecked) {
-  ExpectFailure(kExitUsage, {"objective.loss.kind", "did you mean 'huber'"}, "--set objective.loss.kind=hubre");
-}
-
 TEST_F(Cli, EverySolverFitsTheSameStand) {
   for (const char* solver : {"ceres-lm", "ipopt"}) {
     const test::CommandResult r = FitCase(std::string("--quiet --set solver.plugin=") + solver + " --out out-" + solver);
@@ -187,16 +107,6 @@ TEST_F(Cli, EverySolverFitsTheSameStand) {
     EXPECT_NE(test::ReadFile(*case_ / ("out-" + std::string(solver) + "/report.json")).find("\"solver\": \"" + std::string(solver) + "\""),
               std::string::npos);
   }
-}
-
-TEST_F(Cli, MissingDatasetFile) {
-  WriteConfig(std::regex_replace(kFitConfig, std::regex("data/stand.csv"), "data/none.csv"));
-  ExpectFailure(kExitData, {"none.csv", "cannot open"});
-}
-
-TEST_F(Cli, YamlSyntaxErrorNamesTheLine) {
-  WriteConfig("dataset: {path: data/stand.csv\nreference: [\n");
-  ExpectFailure(kExitUsage, {"fit.yaml:", "YAML syntax error"});
 }
 
 TEST_F(Cli, HelpAndUnknownCommand) {

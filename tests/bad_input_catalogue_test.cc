@@ -1,0 +1,247 @@
+// The bad-input catalogue: every bad input incal knows of, each with the
+// exit code it must give, the places its message must name, and no output
+// written. One table, so a new case is one row.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <functional>
+#include <regex>
+
+#include "incal/errors.h"
+#include "test_support.h"
+
+namespace incal {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kFitConfig = R"(dataset: {path: data/stand.csv}
+reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}
+model: {plugin: linear21}
+solver: {plugin: gauss-newton}
+evaluation: {holdout: {every: 5}}
+output: {dir: out}
+)";
+
+// What a case may change: the stand's text, the config's text, and the
+// case folder itself (for files that are not text at all).
+struct Case {
+  std::string name;
+  std::function<void(std::string* stand, std::string* config, const fs::path& dir)> edit;
+  std::string command;  // after `incal`; FIT = "fit fit.yaml"
+  int exit_code;
+  std::vector<std::string> fragments;
+};
+
+std::string Line(const std::string& text, size_t n) {
+  std::stringstream in(text);
+  std::string l;
+  for (size_t i = 1; std::getline(in, l); ++i)
+    if (i == n) return l;
+  return "";
+}
+std::string ReplaceLine(const std::string& text, size_t n, const std::string& line) {
+  std::stringstream in(text);
+  std::string out, l;
+  for (size_t i = 1; std::getline(in, l); ++i) out += (i == n ? line : l) + "\n";
+  return out;
+}
+// Field k (0-based) of line n replaced.
+std::string ReplaceField(const std::string& text, size_t n, size_t k, const std::string& value) {
+  std::string l = Line(text, n);
+  std::vector<std::string> f;
+  for (size_t s = 0, c;; s = c + 1) {
+    c = l.find(',', s);
+    f.push_back(l.substr(s, c == std::string::npos ? std::string::npos : c - s));
+    if (c == std::string::npos) break;
+  }
+  f[k] = value;
+  std::string joined;
+  for (size_t i = 0; i < f.size(); ++i) joined += (i ? "," : "") + f[i];
+  return ReplaceLine(text, n, joined);
+}
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  return std::regex_replace(s, std::regex(from), to);
+}
+void Rewrite(std::string* config, const std::string& from, const std::string& to) { *config = Replace(*config, from, to); }
+
+// Columns of the simulated stand: station,inc,tf,azi,gx,gy,gz,bx,by,bz.
+std::vector<Case> Catalogue() {
+  using S = std::string;
+  auto none = [](S*, S*, const fs::path&) {};
+  return {
+      // Dataset CSV
+      {"missing column", [](S* s, S*, const fs::path&) { s->replace(s->find(",bz"), 3, ",bq"); }, "FIT", kExitData,
+       {"stand.csv:1", "missing column 'bz'"}},
+      {"NaN value", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 5, 4, "nan"); }, "FIT", kExitData,
+       {"stand.csv:5", "column 'gx'", "not a finite number"}},
+      {"non-numeric value", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 7, 9, "abc"); }, "FIT", kExitData,
+       {"stand.csv:7", "column 'bz'", "'abc' is not a number"}},
+      {"hexadecimal float", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 6, 5, "0x1p3"); }, "FIT", kExitData,
+       {"stand.csv:6", "column 'gy'", "hexadecimal"}},
+      {"value out of double range", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 6, 5, "1e999"); }, "FIT",
+       kExitData, {"stand.csv:6", "column 'gy'"}},
+      {"wrong field count", [](S* s, S*, const fs::path&) { *s = ReplaceLine(*s, 3, "S0002,15,45,0,1,2,3"); }, "FIT",
+       kExitData, {"stand.csv:3", "7 fields; expected 10"}},
+      {"duplicated header",
+       [](S* s, S*, const fs::path&) { *s = ReplaceLine(*s, 1, "station,inc,tf,azi,gx,gy,gz,bx,by,gx"); }, "FIT",
+       kExitData, {"stand.csv:1", "duplicated column name 'gx'"}},
+      {"empty file", [](S* s, S*, const fs::path&) { *s = "# only a comment\n\n"; }, "FIT", kExitData,
+       {"stand.csv", "empty"}},
+      {"too few stations",
+       [](S* s, S*, const fs::path&) { *s = Line(*s, 1) + "\n" + Line(*s, 2) + "\n" + Line(*s, 3) + "\n" + Line(*s, 4) + "\n"; },
+       "FIT", kExitData, {"stand.csv", "fewer than the 21 free coefficients"}},
+      {"NUL inside a field", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 4, 0, std::string("S0\0003", 4)); },
+       "FIT", kExitData, {"stand.csv:4", "NUL"}},
+      {"invalid UTF-8 station name", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 4, 0, "S\xff\xfe"); }, "FIT",
+       kExitData, {"stand.csv:4", "UTF-8"}},
+      {"unclosed quote", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 4, 0, "\"S0003"); }, "FIT", kExitData,
+       {"stand.csv:4", "not closed"}},
+      {"quote inside an unquoted field", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 4, 0, "S\"3"); }, "FIT",
+       kExitData, {"stand.csv:4", "quote"}},
+      // Implausible data: would fit and be wrong.
+      {"azimuth 720", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 3, "720"); }, "FIT", kExitData,
+       {"stand.csv:8", "column 'azi'", "[0, 360]"}},
+      {"azimuth -90", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 3, "-90"); }, "FIT", kExitData,
+       {"stand.csv:8", "column 'azi'"}},
+      {"azimuth 1e300", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 3, "1e300"); }, "FIT", kExitData,
+       {"stand.csv:8", "column 'azi'"}},
+      {"toolface 720", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 9, 2, "720"); }, "FIT", kExitData,
+       {"stand.csv:9", "column 'tf'"}},
+      {"inclination 200", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 9, 1, "200"); }, "FIT", kExitData,
+       {"stand.csv:9", "column 'inc'"}},
+      {"one absurd reading (1e308)", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 10, 7, "1e308"); }, "FIT",
+       kExitData, {"stand.csv:10", "bx, by, bz", "times the median"}},
+      {"accelerometer and magnetometer columns swapped",
+       [](S* s, S*, const fs::path&) { *s = ReplaceLine(*s, 1, "station,inc,tf,azi,bx,by,bz,gx,gy,gz"); }, "FIT",
+       kExitData, {"stand.csv", "look swapped", "dataset.columns"}},
+      {"wrong axis map", none, "FIT --set 'dataset.axes=[x, -y, -z]'", kExitData, {"stand.csv", "dataset.axes"}},
+      {"a station typed 90 degrees off", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 12, 1, "105"); },
+       "FIT", kExitNotConverged, {"stand.csv:12", "away from its reference"}},
+      // Files that are not regular files, or too large.
+      {"dataset is a directory", [](S*, S* c, const fs::path& d) { fs::create_directories(d / "dir.csv"); Rewrite(c, "data/stand.csv", "dir.csv"); },
+       "FIT", kExitData, {"dir.csv", "a directory"}},
+      {"dataset is a FIFO", [](S*, S* c, const fs::path& d) { ::mkfifo((d / "fifo.csv").c_str(), 0644); Rewrite(c, "data/stand.csv", "fifo.csv"); },
+       "FIT", kExitData, {"fifo.csv", "FIFO"}},
+      {"dataset is a character device", [](S*, S* c, const fs::path&) { Rewrite(c, "data/stand.csv", "/dev/zero"); },
+       "FIT", kExitData, {"/dev/zero", "character device"}},
+      {"dataset over dataset.max_mb",
+       [](S* s, S*, const fs::path&) { *s = "#" + std::string(1100000, 'x') + "\n" + *s; }, "FIT --set dataset.max_mb=1",
+       kExitData, {"stand.csv", "limit", "dataset.max_mb"}},
+      {"missing dataset file", [](S*, S* c, const fs::path&) { Rewrite(c, "data/stand.csv", "data/none.csv"); }, "FIT",
+       kExitData, {"none.csv", "cannot open"}},
+      // Configs
+      {"config is a directory", [](S*, S*, const fs::path& d) { fs::create_directories(d / "cfg.yaml"); },
+       "fit cfg.yaml", kExitUsage, {"cfg.yaml", "a directory"}},
+      {"YAML syntax error", [](S*, S* c, const fs::path&) { *c = "dataset: {path: data/stand.csv\nreference: [\n"; },
+       "FIT", kExitUsage, {"fit.yaml:", "YAML syntax error"}},
+      {"duplicated YAML key", [](S*, S* c, const fs::path&) { *c += "solver: {plugin: ipopt}\n"; }, "FIT", kExitUsage,
+       {"fit.yaml:7", "solver", "duplicated key", "first at line 4"}},
+      {"a key that is not text", [](S*, S* c, const fs::path&) { *c += "? [a, b]\n: 1\n"; }, "FIT", kExitUsage,
+       {"fit.yaml", "plain text"}},
+      {"unknown key", [](S*, S* c, const fs::path&) { *c += "solvr: {plugin: gauss-newton}\n"; }, "FIT", kExitUsage,
+       {"fit.yaml", "solvr", "did you mean 'solver'"}},
+      {"unknown solver option", [](S*, S* c, const fs::path&) {
+         Rewrite(c, "solver: \\{plugin: gauss-newton\\}", "solver: {plugin: gauss-newton, options: {max_iteratons: 3}}");
+       }, "FIT", kExitUsage, {"solver.options.max_iteratons", "did you mean 'max_iterations'"}},
+      {"wrong type (list for text)", [](S*, S* c, const fs::path&) { *c += "strategy: [joint]\n"; }, "FIT", kExitUsage,
+       {"fit.yaml", "strategy", "expected a text value"}},
+      {"wrong type (text for number)", [](S*, S* c, const fs::path&) { Rewrite(c, "every: 5", "every: five"); }, "FIT",
+       kExitUsage, {"evaluation.holdout.every", "expected a whole number"}},
+      {"bad holdout word", none, "FIT --set evaluation.holdout=nothing", kExitUsage, {"evaluation.holdout", "none"}},
+      {"unknown model plugin", [](S*, S* c, const fs::path&) { Rewrite(c, "plugin: linear21", "plugin: linear22"); },
+       "FIT", kExitUsage, {"model.plugin", "unknown model plugin 'linear22'", "did you mean 'linear21'"}},
+      {"unknown solver plugin", none, "FIT --set solver.plugin=gauss-newtn", kExitUsage,
+       {"unknown solver plugin 'gauss-newtn'"}},
+      {"unknown plugin option", none, "FIT --set model.options.rotaton=exact", kExitUsage,
+       {"model.options.rotaton", "did you mean 'rotation'"}},
+      {"option of another plugin", none, "FIT --set model.options.rotation=exact --set model.plugin=full-matrix",
+       kExitUsage, {"model.options.rotation", "full-matrix", "--set model.options={}"}},
+      {"bounds for a solver without them", none, "FIT --set 'solver.bounds={Qr4: [-0.01, 0.01]}'", kExitUsage,
+       {"solver.bounds", "gauss-newton", "does not support bounds"}},
+      {"bounds on an unknown coefficient", none, "FIT --set solver.plugin=ceres-lm --set 'solver.bounds={Qr7: [-0.01, 0.01]}'",
+       kExitUsage, {"solver.bounds.Qr7", "did you mean 'Qr4'"}},
+      {"bounds reversed", none, "FIT --set solver.plugin=ipopt --set 'solver.bounds={Qr4: [0.01, -0.01]}'", kExitUsage,
+       {"solver.bounds.Qr4", "lower <= upper"}},
+      {"unknown loss", none, "FIT --set objective.loss.kind=hubre", kExitUsage,
+       {"objective.loss.kind", "did you mean 'huber'"}},
+      {"every coefficient fixed (gauss-newton)", none, "FIT --set 'model.fixed=[gravity, magnetic, alignment]'",
+       kExitUsage, {"model.fixed", "nothing is left to fit"}},
+      {"every coefficient fixed (ceres-lm)", none,
+       "FIT --set solver.plugin=ceres-lm --set 'model.fixed=[gravity, magnetic, alignment]'", kExitUsage,
+       {"model.fixed", "nothing is left to fit"}},
+      // Simulation
+      {"seed beyond 64 bits", none, "simulate sim.yaml --out simout --seed 123456789012345678901234567890", kExitUsage,
+       {"--seed", "out of range"}},
+      {"simulation too large", none, "simulate sim.yaml --out simout --set schedule.repeat=1000000", kExitUsage,
+       {"schedule", "would make", "limit"}},
+  };
+}
+
+class BadInput : public testing::TestWithParam<size_t> {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir("catalogue");
+    test::WriteFile(*dir_ / "sim.yaml", "output: {dir: data, file: stand.csv}\nseed: 5\n"
+                                        "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
+                                        "model: {plugin: linear21}\n");
+    ASSERT_EQ(test::RunIncal("simulate sim.yaml", dir_->path().string()).exit_code, 0);
+    stand_ = test::ReadFile(*dir_ / "data/stand.csv");
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static test::TempDir* dir_;
+  static std::string stand_;
+};
+test::TempDir* BadInput::dir_ = nullptr;
+std::string BadInput::stand_;
+
+TEST_P(BadInput, GivesItsExitCodeNamesThePlaceAndWritesNothing) {
+  const Case c = Catalogue()[GetParam()];
+  test::TempDir dir("case");
+  fs::create_directories(dir.path() / "data");
+  fs::copy_file(*dir_ / "sim.yaml", dir / "sim.yaml");
+  std::string stand = stand_, config = kFitConfig;
+  c.edit(&stand, &config, dir.path());
+  test::WriteFile(dir / "data/stand.csv", stand);
+  test::WriteFile(dir / "fit.yaml", config);
+  const std::string command = c.command.rfind("FIT", 0) == 0 ? "fit fit.yaml" + c.command.substr(3) : c.command;
+  const test::CommandResult r = test::RunIncal(command, dir.path().string());
+  EXPECT_EQ(r.exit_code, c.exit_code) << c.name << "\n" << r.output;
+  for (const auto& f : c.fragments)
+    EXPECT_NE(r.output.find(f), std::string::npos) << c.name << ": missing '" << f << "' in:\n" << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << c.name << "\n" << r.output;
+  if (c.exit_code != kExitNotConverged) {  // exit 1 writes outputs that say so
+    EXPECT_FALSE(fs::exists(dir.path() / "out")) << c.name << ": outputs appeared";
+    EXPECT_FALSE(fs::exists(dir.path() / "simout")) << c.name << ": outputs appeared";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, testing::Range<size_t>(0, Catalogue().size()),
+                         [](const testing::TestParamInfo<size_t>& info) {
+                           const std::string name = Catalogue()[info.param].name;
+                           std::string n;
+                           for (char ch : name) n += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+                           return n;
+                         });
+
+TEST(BadInputOutputs, QuotedAndOddStationNamesGiveValidJsonAndCsv) {
+  test::TempDir dir("names");
+  test::WriteFile(dir / "sim.yaml", "output: {dir: data, file: stand.csv}\nseed: 6\n"
+                                    "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
+                                    "model: {plugin: linear21}\n");
+  ASSERT_EQ(test::RunIncal("simulate sim.yaml", dir.path().string()).exit_code, 0);
+  std::string stand = test::ReadFile(dir / "data/stand.csv");
+  stand = ReplaceField(stand, 2, 0, "\"S1, \"\"top\"\" \xc3\xa9\"");  // comma, quotes, UTF-8
+  test::WriteFile(dir / "data/stand.csv", stand);
+  test::WriteFile(dir / "fit.yaml", kFitConfig);
+  const test::CommandResult r = test::RunIncal("fit fit.yaml --quiet", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = test::ReadFile(dir / "out/stations.csv");
+  EXPECT_NE(csv.find("\n\"S1, \"\"top\"\" \xc3\xa9\","), std::string::npos) << csv.substr(0, 400);
+  // The written CSV reads back with the same name (apply parses it as data).
+  EXPECT_EQ(Line(csv, 2).rfind("\"S1, ", 0), 0u);
+}
+
+}  // namespace
+}  // namespace incal
