@@ -1,4 +1,5 @@
 // incal: one executable, subcommands in a table (see commands.h).
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -69,7 +70,14 @@ int main(int argc, char** argv) {
         return 0;
       }
     try {
-      return c->run(args);
+      const int code = c->run(args);
+      // What was printed must have reached its destination (a full disk or
+      // a closed pipe is an I/O error too).
+      if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        std::fprintf(stderr, "incal %s: error: standard output: cannot write: %s\n", c->name, std::strerror(errno));
+        return incal::kExitOutput;
+      }
+      return code;
     } catch (const incal::Error& e) {
       std::fprintf(stderr, "incal %s: error: %s\n", c->name, e.what());
       return e.code();

@@ -228,6 +228,13 @@ TEST_F(Cli, NearVerticalStationsKeepTheirToolfaceErrorsAndAreFlagged) {
   EXPECT_NE(report.find("\"excluded\": " + std::to_string(excluded - excluded / 5)), std::string::npos);
 }
 
+TEST_F(Cli, AFailedWriteToStandardOutputIsAnError) {
+  const int status = std::system(("cd '" + case_->path().string() + "' && '" INCAL_CLI_PATH
+                                  "' fit fit.yaml > /dev/full 2>/dev/null").c_str());
+  EXPECT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), kExitOutput);
+}
+
 TEST_F(Cli, NoNegativeZeroInOutputs) {
   ASSERT_EQ(FitCase().exit_code, 0);
   const std::string csv = test::ReadFile(*case_ / "out/stations.csv");
