@@ -44,8 +44,9 @@ const Command kFitCommand = {
     "--allow-weak (or model.allow_weak: true) holds coefficients the data do not determine at\n"
     "nominal, one at a time from the highest-order end, and says so in the report.\n"
     "Exit codes: 0 converged; 1 not converged, failed, rank-deficient or weak coefficients (outputs\n"
-    "say so); 2 usage or config error; 3 data error; 4 plugin load error; 5 internal error.\n"
-    "On exit codes 2-5 nothing is written.\n",
+    "say so); 2 usage or config error; 3 data error; 4 plugin load error; 5 internal error;\n"
+    "6 outputs could not be written. On exit codes 2-5 nothing is written; the output directory\n"
+    "always holds the previous complete set of outputs or the new one, never a mix.\n",
     RunFit};
 
 }  // namespace cli

@@ -34,7 +34,7 @@ void PrintHelp() {
       "Every command accepts --plugin-path DIR (repeatable) and --help; `incal --version` prints the version.\n"
       "Exit codes: 0 success, 1 fit did not converge, is rank-deficient or has weak coefficients,\n"
       "2 usage or config error, 3 input data error, 4 plugin load error, 5 internal error (a bug: please\n"
-      "report it with the command and its input).\n",
+      "report it with the command and its input), 6 outputs could not be written.\n",
       "help", "this text; `incal <command> --help` for one command");
 }
 
