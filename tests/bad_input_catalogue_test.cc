@@ -16,13 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kFitConfig = R"(dataset: {path: data/stand.csv}
-reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}
-model: {plugin: linear21}
-solver: {plugin: gauss-newton}
-evaluation: {holdout: {every: 5}}
-output: {dir: out}
-)";
+const char* const kFitConfig = test::kStandFitConfig;
 
 // What a case may change: the stand's text, the config's text, and the
 // case folder itself (for files that are not text at all).

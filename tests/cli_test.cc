@@ -21,13 +21,7 @@ model: {plugin: linear21}
 noise: {gravity: 1.0e-4, magnetic: 20.0}
 )";
 
-const char* kFitConfig = R"(dataset: {path: data/stand.csv}
-reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}
-model: {plugin: linear21}
-solver: {plugin: gauss-newton}
-evaluation: {holdout: {every: 5}}
-output: {dir: out}
-)";
+const char* const kFitConfig = test::kStandFitConfig;
 
 class Cli : public testing::Test {
  protected:

@@ -78,6 +78,15 @@ inline std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
+// The fit config the CLI tests use beside a simulated stand (data/stand.csv).
+constexpr const char* kStandFitConfig = R"(dataset: {path: data/stand.csv}
+reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}
+model: {plugin: linear21}
+solver: {plugin: gauss-newton}
+evaluation: {holdout: {every: 5}}
+output: {dir: out}
+)";
+
 // A fit's stations.csv as `incal apply` writes it for the same data: without
 // the split column and the fit-only trailing columns (before errors and
 // normalised residuals).

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <random>
 
 #include <yaml-cpp/yaml.h>
@@ -146,19 +147,27 @@ int ExchangePaths(const std::string& a, const std::string& b) {
   return ::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE);
 }
 
+// Creates the folder that will hold `path`, takes the writer's lock for it
+// and removes what killed writers left. Sets *parent and *name.
+std::unique_ptr<Lock> PrepareTarget(const std::string& path, std::string* parent, std::string* name) {
+  Split(path, parent, name);
+  std::error_code ec;
+  if (InjectFault("mkdir")) Fail(*parent + ": cannot create the output folder");
+  fs::create_directories(*parent, ec);
+  if (ec) throw OutputError(*parent + ": cannot create the output folder: " + ec.message());
+  auto lock = std::make_unique<Lock>(*parent, *name, *parent + "/" + *name);
+  RemoveStaleTemporaries(*parent, *name);
+  return lock;
+}
+
 }  // namespace
 
 void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
                     const std::vector<std::string>& owned_names) {
   std::string parent, name;
-  Split(dir, &parent, &name);
-  std::error_code ec;
-  if (InjectFault("mkdir")) Fail(parent + ": cannot create the output folder");
-  fs::create_directories(parent, ec);
-  if (ec) throw OutputError(parent + ": cannot create the output folder: " + ec.message());
+  const auto lock = PrepareTarget(dir, &parent, &name);
   const std::string target = parent + "/" + name;
-  Lock lock(parent, name, target);
-  RemoveStaleTemporaries(parent, name);
+  std::error_code ec;
 
   // The target is replaced as a whole: it must be incal's.
   struct stat st {};
@@ -213,13 +222,7 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
   std::string parent, name;
-  Split(path, &parent, &name);
-  std::error_code ec;
-  if (InjectFault("mkdir")) Fail(parent + ": cannot create the output folder");
-  fs::create_directories(parent, ec);
-  if (ec) throw OutputError(parent + ": cannot create the output folder: " + ec.message());
-  Lock lock(parent, name, path);
-  RemoveStaleTemporaries(parent, name);
+  const auto lock = PrepareTarget(path, &parent, &name);
   const int dfd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd < 0) Fail(parent + ": cannot open the output folder");
   const std::string temp = "." + name + ".incal-new-" + RandomSuffix();
