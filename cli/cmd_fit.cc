@@ -22,7 +22,7 @@ int RunFit(const std::vector<std::string>& argv) {
   FitResult result = Fit(config, plugins);
   WriteFitOutputs(result, config.output_dir);
   if (!args.Flag("--quiet")) std::printf("%s", SummaryText(result).c_str());
-  std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv}\n", config.output_dir.c_str());
+  std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html}\n", config.output_dir.c_str());
   if (result.ExitCode() != 0)
     std::fprintf(stderr, "incal fit: the fit is not usable as it stands: %s\n", result.status_message.c_str());
   return result.ExitCode();
@@ -35,7 +35,7 @@ const Command kFitCommand = {
     "usage: incal fit CONFIG [--data CSV] [--out DIR] [--set KEY=VALUE ...] [--allow-weak]\n"
     "                        [--plugin-path DIR] [--quiet]\n\n"
     "Fits the dataset named in CONFIG (YAML, see configs/fit.yaml; --data CSV fits another file)\n"
-    "and writes coefficients.yaml, report.json and stations.csv into output.dir (or --out DIR),\n"
+    "and writes coefficients.yaml, report.json, stations.csv and report.html into output.dir (or --out DIR),\n"
     "then prints a before/after table of DEV, RB and AZIM errors. --set overrides a config key by\n"
     "its path, e.g.\n"
     "  --set solver.plugin=ceres-lm --set model.plugin=full-matrix --set evaluation.holdout=none\n"

@@ -6,11 +6,19 @@ add_library(incal_core STATIC
   src/axes.cc
   src/coefficient_units.cc
   src/coefficients_file.cc
+  src/compare.cc
+  src/compare_config.cc
+  src/compare_outputs.cc
+  src/compare_report_html.cc
+  src/coverage.cc
   src/covariance.cc
+  src/csv_text.cc
   src/dataset.cc
   src/fit.cc
   src/fit_config.cc
   src/fit_outputs.cc
+  src/fit_report_html.cc
+  src/html_page.cc
   src/fit_parameters.cc
   src/fault_injection.cc
   src/fit_types.cc
@@ -35,6 +43,8 @@ add_library(incal_core STATIC
   src/utf8.cc
   src/weak_coefficients.cc
   src/stepwise.cc
+  src/svg_plot.cc
+  src/validation.cc
   src/yaml_util.cc)
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/incal/version.h" @ONLY)
 target_include_directories(incal_core PUBLIC

@@ -3,7 +3,8 @@
 # prints nothing and changes nothing when everything is already present.
 set -euo pipefail
 packages=(cmake g++ ninja-build ccache pkg-config libeigen3-dev libyaml-cpp-dev libceres-dev
-          coinor-libipopt-dev libgtest-dev libbenchmark-dev clang-14 libfuzzer-14-dev)
+          coinor-libipopt-dev libgtest-dev libbenchmark-dev clang-14 libfuzzer-14-dev
+          chromium)  # chromium: renders report.html in a test (headless screenshot)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

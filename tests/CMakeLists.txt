@@ -38,6 +38,8 @@ add_executable(incal_tests
   axes_test.cc
   bad_input_catalogue_test.cc
   cli_test.cc
+  compare_test.cc
+  html_report_test.cc
   concurrency_test.cc
   fit_test.cc
   geometry_test.cc

@@ -164,6 +164,13 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
   d.has_temp = find_group({"temp"}, need.temp, "temperature in degrees C", &ct);
   d.has_time = find_group({"t"}, false, "time in seconds", &ctime);
   const long station_col = find("station");
+  std::vector<std::pair<std::vector<std::string>*, long>> text_cols;
+  for (const auto& name : spec.text_columns) {
+    auto it = index.find(name);
+    if (it == index.end())
+      throw DataError(file + ":" + std::to_string(header_line) + ": missing column '" + name + "'");
+    text_cols.emplace_back(&d.text[name], static_cast<long>(it->second));
+  }
 
   auto number = [&](const std::vector<std::string>& f, long col, size_t ln) {
     const std::string& s = f[col];
@@ -207,6 +214,7 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
       d.angles.push_back({number(f, ca[0], line_no), number(f, ca[1], line_no), number(f, ca[2], line_no)});
     if (d.has_temp) d.temp.push_back(number(f, ct[0], line_no));
     if (d.has_time) d.time.push_back(number(f, ctime[0], line_no));
+    for (auto& tc : text_cols) tc.first->push_back(f[tc.second]);
   }
   if (d.size() == 0) throw DataError(file + ": no data rows after the header");
   return d;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cmath>
 #include <numeric>
+#include <unordered_map>
 #include <random>
 #include <set>
 
@@ -83,15 +84,22 @@ std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data) {
       break;
     }
     case HoldoutSpec::kStations: {
+      std::unordered_map<std::string, std::vector<size_t>> by_id;
+      for (size_t s = 0; s < data.size(); ++s) by_id[data.station[s]].push_back(s);
       for (const auto& id : spec.stations) {
-        bool found = false;
-        for (size_t s = 0; s < data.size(); ++s)
-          if (data.station[s] == id) h[s] = found = true;
-        if (!found)
+        auto it = by_id.find(id);
+        if (it == by_id.end())
           throw ConfigError("evaluation.holdout.stations: station '" + id + "' is not in " + data.path);
+        for (size_t s : it->second) h[s] = true;
       }
       break;
     }
+    case HoldoutSpec::kMask:
+      if (spec.mask.size() != data.size())
+        throw ConfigError("evaluation.holdout: a mask of " + std::to_string(spec.mask.size()) +
+                          " stations for a dataset of " + std::to_string(data.size()));
+      h = spec.mask;
+      break;
   }
   return h;
 }

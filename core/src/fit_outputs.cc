@@ -3,8 +3,10 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "incal/html_report.h"
 #include "incal/output_set.h"
 #include "incal/coefficient_units.h"
+#include "incal/csv_text.h"
 #include "incal/json_writer.h"
 #include "incal/utf8.h"
 #include "incal/version.h"
@@ -18,18 +20,6 @@ std::string Num(double v, const char* fmt = "%.9g") {
   return buf;
 }
 std::string Opt(const std::optional<double>& v) { return v ? Num(*v) : ""; }
-
-// A text field as RFC 4180 wants it: quoted when it holds a comma, a quote
-// or leading/trailing space, inner quotes doubled; invalid UTF-8 replaced.
-std::string CsvText(const std::string& raw) {
-  const std::string s = ToValidUtf8(raw);
-  const bool quote = s.find_first_of(",\"\r\n") != std::string::npos ||
-                     (!s.empty() && (s.front() == ' ' || s.back() == ' ' || s.front() == '#'));
-  if (!quote) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 void WriteStats(JsonWriter& j, const SummaryStats& s) {
   j.BeginObject();
@@ -293,7 +283,8 @@ void WriteFitOutputs(const FitResult& r, const std::string& dir) {
   WriteOutputSet(dir,
                  {{"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
                   {"report.json", ReportJson(r)},
-                  {"stations.csv", StationsCsv(*r.data, r.after, &r)}},
+                  {"stations.csv", StationsCsv(*r.data, r.after, &r)},
+                  {"report.html", FitReportHtml(r)}},
                  FitOutputNames());
 }
 

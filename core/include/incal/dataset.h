@@ -24,6 +24,9 @@ struct Dataset {
   std::vector<double> temp, time;
   // `# key: value` comment lines before the header (e.g. `# serial: MWD-0412`).
   std::map<std::string, std::string> metadata;
+  // Further columns read as text when a job asks for them (DatasetSpec::
+  // text_columns), e.g. compare's leave-group-out `run` column.
+  std::map<std::string, std::vector<std::string>> text;
 
   size_t size() const { return station.size(); }
 };
@@ -38,6 +41,7 @@ struct DatasetSpec {
   std::map<std::string, std::string> columns;  // incal name -> name in the file
   AxisMap axes;
   uint64_t max_bytes = 4096ull << 20;  // dataset.max_mb; larger files are refused
+  std::vector<std::string> text_columns;  // required extra columns, kept as text
 };
 
 // Reads a dataset CSV. Errors name the file, line and column.

@@ -25,11 +25,13 @@ struct BoundSpec {
 };
 
 struct HoldoutSpec {
-  enum Kind { kNone, kEvery, kFraction, kStations } kind = kNone;
+  // kMask: set in code (compare's folds), not from YAML.
+  enum Kind { kNone, kEvery, kFraction, kStations, kMask } kind = kNone;
   long every = 0;            // every k-th station (1-based positions k, 2k, ...)
   double fraction = 0.0;     // random fraction...
   unsigned long seed = 1;    // ...drawn with this seed
   std::vector<std::string> stations;  // by station id
+  std::vector<bool> mask;             // per station, true = held out
 };
 
 // `objective.loss`: a robust loss on each station's residual block of a

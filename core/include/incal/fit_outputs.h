@@ -1,6 +1,6 @@
 // What a fit writes (docs/formats.md, "Outputs of a fit"): coefficients.yaml,
-// report.json, stations.csv, all committed atomically, and the summary
-// printed on stdout.
+// report.json, stations.csv and report.html, all committed atomically, and
+// the summary printed on stdout.
 #ifndef INCAL_FIT_OUTPUTS_H_
 #define INCAL_FIT_OUTPUTS_H_
 
@@ -23,7 +23,7 @@ std::string SummaryText(const FitResult& result);
 
 // The names a fit's output directory may hold (it is replaced as a whole).
 std::vector<std::string> FitOutputNames();
-// Writes the three outputs as one set (output_set.h): `dir` then holds the
+// Writes the four outputs as one set (output_set.h): `dir` then holds the
 // previous complete set or this one, never a mix. OutputError on failure.
 void WriteFitOutputs(const FitResult& result, const std::string& dir);
 

@@ -1,0 +1,76 @@
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "args.h"
+#include "commands.h"
+#include "incal/compare.h"
+#include "incal/compare_outputs.h"
+
+namespace incal {
+namespace cli {
+namespace {
+
+int ParseJobs(const Args& args) {
+  if (!args.Has("--jobs")) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::string v = args.Value("--jobs");
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || n < 1 || n > 1024)
+    throw UsageError("incal compare: --jobs " + v + ": expected a whole number from 1 to 1024");
+  return static_cast<int>(n);
+}
+
+int RunCompare(const std::vector<std::string>& argv) {
+  Args args("compare", argv, {"--out", "--jobs", "--set", "--plugin-path"}, {"--quiet"});
+  args.ExpectPositionals(1, "incal compare CONFIG [--out DIR] [--jobs N] [--set KEY=VALUE ...]");
+  const int jobs = ParseJobs(args);
+  CompareConfig config = LoadCompareConfig(args.positionals()[0], args.Values("--set"));
+  if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+
+  const bool quiet = args.Flag("--quiet");
+  const bool terminal = isatty(fileno(stderr));
+  auto last = std::chrono::steady_clock::now();
+  CompareOptions options;
+  options.jobs = jobs;
+  options.progress = [&](const CompareProgress& p) {
+    if (quiet) return;
+    const auto now = std::chrono::steady_clock::now();
+    // One line per fit on a terminal; elsewhere (logs) one every 5 s and the last.
+    if (!terminal && p.done != p.total && now - last < std::chrono::seconds(5)) return;
+    last = now;
+    std::fprintf(stderr, "[%zu/%zu%s] %s\n", p.done, p.total,
+                 p.failed ? (", " + std::to_string(p.failed) + " not converged").c_str() : "", p.last.c_str());
+  };
+  Comparison c = RunComparison(config, plugins, options);
+  WriteComparisonOutputs(c, config.output_dir);
+  if (!quiet) std::printf("%s", ComparisonSummaryText(c).c_str());
+  std::printf("wrote %s/{comparison.csv,comparison.json,comparison.md,report.html}\n", config.output_dir.c_str());
+  if (c.ExitCode() != 0)
+    std::fprintf(stderr, "incal compare: some variants are not ranked (a fit did not converge); comparison.md says why\n");
+  return c.ExitCode();
+}
+
+}  // namespace
+
+const Command kCompareCommand = {
+    "compare", "compare correction models, solvers and strategies on the same data",
+    "usage: incal compare CONFIG [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--plugin-path DIR]\n"
+    "                            [--quiet]\n\n"
+    "Fits every variant of CONFIG (YAML, see configs/compare.yaml and docs/compare.md) on every\n"
+    "dataset and validation fold, with the same fit as `incal fit`, and writes comparison.csv,\n"
+    "comparison.json, comparison.md and report.html into output.dir (or --out DIR), then prints the\n"
+    "ranked table. --jobs N runs N fits at a time (default: the hardware threads); the numbers are\n"
+    "the same for every N. A variant whose fit fails is a row with its reason, never an abort.\n"
+    "--set overrides a key of CONFIG (e.g. --set validation.k=10).\n"
+    "Exit codes: 0 every variant converged in every fold; 1 some did not (outputs say why); 2 usage\n"
+    "or config error; 3 data error; 4 plugin error; 5 internal error; 6 outputs could not be written.\n"
+    "On exit codes 2-5 nothing is written.\n",
+    RunCompare};
+
+}  // namespace cli
+}  // namespace incal

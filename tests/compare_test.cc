@@ -1,0 +1,404 @@
+// incal compare: folds, the same numbers as plain fits, failed variants,
+// coverage warnings, --jobs, the founding paper's comparison, config errors.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "incal/compare.h"
+#include "incal/compare_outputs.h"
+#include "incal/errors.h"
+#include "incal/fit_outputs.h"
+#include "incal/simulate.h"
+#include "test_support.h"
+
+namespace incal {
+namespace {
+
+using test::ReadFile;
+using test::RunIncal;
+using test::TempDir;
+using test::WriteFile;
+
+// A simulated linear21 stand written to dir/data/stand.csv, with dir/fit.yaml beside it.
+void WriteStand(const TempDir& dir, const std::vector<double>& toolfaces = {0, 45, 90, 135, 180, 225, 270, 315},
+                unsigned long seed = 7) {
+  SimulationConfig sim = test::StandConfig("linear21", {}, seed);
+  sim.schedule.tf_deg = toolfaces;
+  sim.output_dir = dir / "data";
+  WriteSimulation(sim, Simulate(sim, test::BuildPlugins()));
+  WriteFile(dir / "fit.yaml", test::kStandFitConfig);
+}
+
+Dataset StandDataset(const TempDir& dir) {
+  WriteStand(dir);
+  DatasetSpec spec;
+  spec.path = dir / "data/stand.csv";
+  return ReadDataset(spec, {});
+}
+
+std::vector<std::map<std::string, std::string>> ReadCsv(const std::string& text) {
+  // The comparison files' text fields here hold no commas or quotes except in
+  // `warnings` and `message`, which these tests do not read: split on commas
+  // outside quotes.
+  std::vector<std::map<std::string, std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f(1);
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) f.emplace_back();
+      else f.back() += c;
+    }
+    if (header.empty()) {
+      header = f;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < f.size(); ++i) row[header[i]] = f[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(Validation, KFoldDealsEveryStationIntoExactlyOneFold) {
+  TempDir dir("kfold");
+  const Dataset d = StandDataset(dir);
+  ValidationSpec v;
+  v.kind = ValidationKind::kKFold;
+  v.k = 6;
+  const std::vector<Fold> folds = MakeFolds(v, d, {}, "(test)");
+  ASSERT_EQ(folds.size(), 6u);
+  std::vector<int> seen(d.size(), 0);
+  for (const auto& f : folds) {
+    EXPECT_NEAR(static_cast<double>(f.count()), d.size() / 6.0, 1.0) << f.name;
+    for (size_t s = 0; s < d.size(); ++s) seen[s] += f.validation[s];
+  }
+  for (size_t s = 0; s < d.size(); ++s) EXPECT_EQ(seen[s], 1) << d.station[s];
+  v.seed = 2;
+  EXPECT_NE(MakeFolds(v, d, {}, "(test)")[0].validation, folds[0].validation) << "the seed shuffles";
+  v.k = static_cast<long>(d.size()) + 1;
+  EXPECT_THROW(MakeFolds(v, d, {}, "(test)"), ConfigError);
+}
+
+TEST(Validation, LeavePositionOutKindsGroupByStandPosition) {
+  TempDir dir("positions");
+  const Dataset d = StandDataset(dir);
+  ValidationSpec v;
+  v.kind = ValidationKind::kLeaveOneInclinationOut;
+  std::vector<Fold> folds = MakeFolds(v, d, {}, "(test)");
+  ASSERT_EQ(folds.size(), 7u);  // the example grid's seven inclinations
+  std::set<double> inclinations;
+  for (const auto& f : folds) {
+    std::set<double> in_fold;
+    for (size_t s = 0; s < d.size(); ++s)
+      if (f.validation[s]) in_fold.insert(d.angles[s].inc_deg);
+    ASSERT_EQ(in_fold.size(), 1u) << f.name;
+    EXPECT_EQ(f.name, "inc " + std::to_string(static_cast<int>(*in_fold.begin())));  // whole degrees here
+    inclinations.insert(*in_fold.begin());
+  }
+  EXPECT_EQ(inclinations.size(), 7u);
+
+  v.kind = ValidationKind::kLeaveToolfaceSectorOut;
+  v.sector_deg = 90;
+  folds = MakeFolds(v, d, {}, "(test)");
+  ASSERT_EQ(folds.size(), 4u);
+  EXPECT_EQ(folds[0].name, "tf 0-90");
+  EXPECT_EQ(folds[3].name, "tf 270-360");
+  for (size_t k = 0; k < folds.size(); ++k)
+    for (size_t s = 0; s < d.size(); ++s)
+      EXPECT_EQ(folds[k].validation[s], static_cast<size_t>(d.angles[s].tf_deg / 90) == k) << d.station[s];
+}
+
+TEST(Validation, LeaveGroupOutUsesTheNamedColumn) {
+  TempDir dir("groups");
+  WriteStand(dir);
+  // Add a run column: the first half of the rows run A, the rest run B.
+  std::istringstream in(ReadFile(dir / "data/stand.csv"));
+  std::string line, out;
+  for (size_t i = 0; std::getline(in, line); ++i)
+    out += line + (i == 0 ? ",run\n" : i <= 112 ? ",A\n" : ",B\n");
+  WriteFile(dir / "data/runs.csv", out);
+  DatasetSpec spec;
+  spec.path = dir / "data/runs.csv";
+  spec.text_columns = {"run"};
+  const Dataset d = ReadDataset(spec, {});
+  ValidationSpec v;
+  v.kind = ValidationKind::kLeaveGroupOut;
+  v.column = "run";
+  const std::vector<Fold> folds = MakeFolds(v, d, {}, "(test)");
+  ASSERT_EQ(folds.size(), 2u);
+  EXPECT_EQ(folds[0].name, "run A");
+  EXPECT_EQ(folds[0].count(), 112u);
+  EXPECT_EQ(folds[1].count(), d.size() - 112);
+  spec.text_columns = {"tool_run"};
+  try {
+    ReadDataset(spec, {});
+    FAIL() << "a missing group column is an error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing column 'tool_run'"), std::string::npos) << e.what();
+  }
+}
+
+// The numbers of each fold are those of a plain fit with that fold held out
+// (the same Fit, read from the file as `incal fit` reads it).
+TEST(Compare, KFoldNumbersEqualALoopOfPlainFits) {
+  TempDir dir("kfold-equal");
+  WriteStand(dir);
+  WriteFile(dir / "compare.yaml", R"(base: fit.yaml
+variants:
+  - {name: linear21}
+  - {name: full-matrix, set: {model: full-matrix}}
+validation: {kind: kfold, k: 4, seed: 3}
+)");
+  const CompareConfig config = LoadCompareConfig(dir / "compare.yaml");
+  const Comparison c = RunComparison(config, test::BuildPlugins(), {1, nullptr});
+  ASSERT_EQ(c.outcomes.size(), 2u);
+  const Dataset& d = *c.datasets[0];
+  for (const VariantOutcome& o : c.outcomes) {
+    ASSERT_EQ(o.folds.size(), 4u);
+    std::vector<StationErrors> pooled(d.size());
+    for (size_t f = 0; f < 4; ++f) {
+      std::string ids;
+      for (size_t s = 0; s < d.size(); ++s)
+        if (c.folds[0][f].validation[s]) ids += (ids.empty() ? "" : ", ") + d.station[s];
+      std::vector<std::string> set = {"evaluation.holdout={stations: [" + ids + "]}"};
+      if (o.variant == 1) set.push_back("model.plugin=full-matrix");
+      const FitResult plain = Fit(LoadFitConfig(dir / "fit.yaml", set), test::BuildPlugins());
+      const ComparisonRow& row = o.folds[f];
+      EXPECT_EQ(row.status, ToString(plain.status));
+      EXPECT_EQ(*row.cost, plain.cost_final);
+      EXPECT_EQ(*row.iterations, plain.iterations);
+      EXPECT_EQ(row.n_val, plain.holdout_stations);
+      EXPECT_EQ(row.val.inc.rms, plain.after_holdout.inc.rms);
+      EXPECT_EQ(row.val.tf.rms, plain.after_holdout.tf.rms);
+      EXPECT_EQ(row.val.azi.rms, plain.after_holdout.azi.rms);
+      EXPECT_EQ(row.val.azi.max_abs, plain.after_holdout.azi.max_abs);
+      EXPECT_EQ(row.fit.azi.rms, plain.after_fit.azi.rms);
+      for (size_t s = 0; s < d.size(); ++s)
+        if (plain.is_holdout[s]) pooled[s] = plain.after.errors[s];
+    }
+    // The summary pools each station's error from the fold that held it out.
+    const AngleErrorStats all = SummariseErrors(pooled, true);
+    EXPECT_EQ(o.summary.val.inc.rms, all.inc.rms);
+    EXPECT_EQ(o.summary.val.azi.rms, all.azi.rms);
+    EXPECT_EQ(o.summary.n_val, d.size());
+    // ... and its coefficients are those of the fit of every station.
+    std::vector<std::string> set = {"evaluation.holdout=none"};
+    if (o.variant == 1) set.push_back("model.plugin=full-matrix");
+    const FitResult whole = Fit(LoadFitConfig(dir / "fit.yaml", set), test::BuildPlugins());
+    ASSERT_TRUE(o.representative);
+    ASSERT_EQ(o.representative->coefficients.size(), whole.coefficients.size());
+    for (size_t k = 0; k < whole.coefficients.size(); ++k)
+      EXPECT_EQ(o.representative->coefficients[k].value, whole.coefficients[k].value);
+    EXPECT_EQ(*o.summary.bic, *o.summary.bic);  // defined
+  }
+}
+
+// The same through the command line: comparison.csv and report.json print
+// the same digits.
+TEST(Compare, CommandLineFoldRowMatchesIncalFit) {
+  TempDir dir("cli-equal");
+  WriteStand(dir);
+  WriteFile(dir / "compare.yaml", "base: fit.yaml\nvariants: [{name: linear21}]\nvalidation: {kind: kfold, k: 3}\n");
+  ASSERT_EQ(RunIncal("compare compare.yaml --out cmp --quiet", dir.path().string()).exit_code, 0);
+  const auto rows = ReadCsv(ReadFile(dir / "cmp/comparison.csv"));
+  ASSERT_EQ(rows.size(), 4u);  // three folds and the summary
+  EXPECT_EQ(rows[3].at("fold"), "all");
+  const std::string json = ReadFile(dir / "cmp/comparison.json");
+  // Fold 1's validation stations, as comparison.json lists them.
+  const size_t start = json.find("\"validation_stations\": [") + 24;
+  const std::string ids = json.substr(start, json.find(']', start) - start);
+  ASSERT_FALSE(ids.empty());
+  const auto fit = RunIncal("fit fit.yaml --out fold1 --quiet --set 'evaluation.holdout={stations: [" + ids + "]}'",
+                            dir.path().string());
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  const std::string report = ReadFile(dir / "fold1/report.json");
+  const size_t after = report.find("\"after\"");
+  const size_t holdout = report.find("\"holdout\"", after);
+  const size_t azi = report.find("\"azi\"", holdout);
+  const size_t rms = report.find("\"rms\": ", azi) + 7;
+  EXPECT_EQ(report.substr(rms, report.find_first_of(",}\n", rms) - rms), rows[0].at("val_rms_azi"));
+}
+
+TEST(Compare, ABrokenVariantIsAFailedRowNotAnAbort) {
+  TempDir dir("broken");
+  WriteStand(dir);
+  WriteFile(dir / "compare.yaml", R"(base: fit.yaml
+variants:
+  - {name: good}
+  - {name: no-such-model, set: {model.plugin: no-such-model}}
+  - {name: one-iteration, set: {solver.options: {max_iterations: 1}}}
+  - {name: bad-option, set: {model.options: {rotation: sideways}}}
+validation: {kind: kfold, k: 3}
+)");
+  const auto r = RunIncal("compare compare.yaml --out cmp", dir.path().string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const auto rows = ReadCsv(ReadFile(dir / "cmp/comparison.csv"));
+  std::map<std::string, std::string> status;
+  for (const auto& row : rows)
+    if (row.at("fold") == "all") status[row.at("variant")] = row.at("status");
+  EXPECT_EQ(status["good"], "converged");
+  EXPECT_EQ(status["no-such-model"], "error");
+  EXPECT_EQ(status["one-iteration"], "not_converged");
+  EXPECT_EQ(status["bad-option"], "error");
+  const std::string md = ReadFile(dir / "cmp/comparison.md");
+  EXPECT_NE(md.find("| 1 | good |"), std::string::npos) << md;
+  EXPECT_NE(md.find("no-such-model"), std::string::npos);
+  EXPECT_NE(md.find("sideways"), std::string::npos) << "the reason is given";
+}
+
+// A half-toolface stand (0-180 deg): holding toolface sectors out makes the
+// order-5 polynomial extrapolate. It must rank below linear21, with a
+// coverage warning.
+TEST(Compare, LeaveToolfaceSectorOutRanksOrder5BelowLinear21OnAHalfStand) {
+  TempDir dir("half");
+  WriteStand(dir, {0, 30, 60, 90, 120, 150, 180});
+  WriteFile(dir / "compare.yaml", R"(base: fit.yaml
+variants:
+  - {name: poly5, set: {model: {plugin: polynomial, options: {order: 5}}}}
+  - {name: linear21}
+validation: {kind: leave-toolface-sector-out, sector_deg: 60}
+)");
+  const CompareConfig config = LoadCompareConfig(dir / "compare.yaml");
+  const Comparison c = RunComparison(config, test::BuildPlugins(), {2, nullptr});
+  ASSERT_EQ(c.ranking.size(), 1u);
+  const auto& order = c.ranking[0];
+  auto position = [&](const std::string& name) {
+    for (size_t i = 0; i < order.size(); ++i)
+      if (config.variants[c.outcomes[order[i]].variant].name == name) return i;
+    return order.size();
+  };
+  EXPECT_LT(position("linear21"), position("poly5"));
+  const VariantOutcome& poly = c.outcomes[order[position("poly5")]];
+  bool input_range = false;
+  for (const auto& w : poly.summary.warnings) input_range |= w.kind == "input-range";
+  EXPECT_TRUE(input_range) << "the polynomial's inputs leave the fitted range";
+  for (const auto& w : c.outcomes[order[position("linear21")]].summary.warnings)
+    EXPECT_NE(w.kind, "input-range") << "linear21 has no nonlinear terms to extrapolate";
+}
+
+// Positions the tool will be surveyed at (coverage.schedule) that the stand
+// never reached are named; those it reached are not.
+TEST(Compare, ScheduleOutsideTheStandIsWarnedAbout) {
+  TempDir dir("schedule");
+  WriteStand(dir, {0, 30, 60, 90, 120, 150, 180});
+  WriteFile(dir / "positions.csv", "inc,tf,azi\n45,60,90\n90,270,180\n");
+  WriteFile(dir / "compare.yaml", R"(base: fit.yaml
+variants: [{name: linear21}]
+validation: {kind: none}
+coverage: {schedule: positions.csv}
+)");
+  const CompareConfig config = LoadCompareConfig(dir / "compare.yaml");
+  ASSERT_EQ(config.coverage.schedule.size(), 2u);
+  const Comparison c = RunComparison(config, test::BuildPlugins(), {1, nullptr});
+  std::vector<std::string> kinds;
+  for (const auto& w : c.outcomes[0].summary.warnings) kinds.push_back(w.kind);
+  ASSERT_EQ(kinds, std::vector<std::string>{"schedule-toolface"});
+  const std::string text = c.outcomes[0].summary.warnings[0].text;
+  EXPECT_NE(text.find("1 positions of"), std::string::npos) << text;
+  EXPECT_NE(text.find("schedule row 2 at 270"), std::string::npos) << text;
+  EXPECT_EQ(c.ExitCode(), 0) << "a warning does not unrank";
+}
+
+TEST(Compare, JobsDoNotChangeTheComparison) {
+  TempDir dir("jobs");
+  WriteStand(dir);
+  WriteFile(dir / "compare.yaml", R"(base: fit.yaml
+grid:
+  model: [linear21, full-matrix, {plugin: polynomial, options: {order: 3}}]
+  solver: [gauss-newton, ceres-lm]
+validation: {kind: kfold, k: 4}
+)");
+  ASSERT_EQ(RunIncal("compare compare.yaml --out one --jobs 1 --quiet", dir.path().string()).exit_code, 0);
+  ASSERT_EQ(RunIncal("compare compare.yaml --out two --jobs 2 --quiet", dir.path().string()).exit_code, 0);
+  auto without_time = [](std::vector<std::map<std::string, std::string>> rows) {
+    for (auto& r : rows) r.erase("time_ms");
+    return rows;
+  };
+  const auto one = without_time(ReadCsv(ReadFile(dir / "one/comparison.csv")));
+  EXPECT_EQ(one.size(), 6u * 5u);
+  EXPECT_EQ(one, without_time(ReadCsv(ReadFile(dir / "two/comparison.csv"))));
+  EXPECT_EQ(one.front().at("variant"), "linear21/gauss-newton");
+}
+
+// The founding paper's claim, on configs/paper-comparison.yaml: the joint fit
+// is at least as good as the stepwise one on validation azimuth, and within
+// 5% (or better) on DEV and RB.
+TEST(Compare, PaperComparisonJointIsNoWorseThanStepwise) {
+  TempDir dir("paper");
+  const auto r = RunIncal("compare '" INCAL_SOURCE_DIR "/configs/paper-comparison.yaml' --out '" + (dir / "out") +
+                          "' --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::map<std::string, std::map<std::string, std::string>> summary;
+  for (const auto& row : ReadCsv(ReadFile(dir / "out/comparison.csv")))
+    if (row.at("fold") == "all") summary[row.at("variant")] = row;
+  ASSERT_EQ(summary.size(), 2u);
+  auto v = [&](const std::string& variant, const std::string& col) { return std::stod(summary[variant].at(col)); };
+  EXPECT_LE(v("joint", "val_rms_azi"), v("stepwise", "val_rms_azi"));
+  EXPECT_LE(v("joint", "val_rms_inc"), 1.05 * v("stepwise", "val_rms_inc"));
+  EXPECT_LE(v("joint", "val_rms_tf"), 1.05 * v("stepwise", "val_rms_tf"));
+}
+
+// The paper-like stand is what its committed simulate config makes, and the
+// shipped compare config runs.
+TEST(Compare, ShippedConfigsRun) {
+  TempDir dir("shipped");
+  auto r = RunIncal("simulate '" INCAL_SOURCE_DIR "/configs/paper-stand.yaml' --out '" + (dir / "stand") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadFile(dir / "stand/stand.csv"), ReadFile(INCAL_SOURCE_DIR "/data/paper-stand/stand.csv"));
+  EXPECT_EQ(ReadFile(dir / "stand/truth.yaml"), ReadFile(INCAL_SOURCE_DIR "/data/paper-stand/truth.yaml"));
+  r = RunIncal("compare '" INCAL_SOURCE_DIR "/configs/compare.yaml' --out '" + (dir / "cmp") + "' --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = ReadCsv(ReadFile(dir / "cmp/comparison.csv"));
+  EXPECT_EQ(rows.size(), 7u * 6u) << "seven variants, five folds and a summary each";
+}
+
+TEST(Compare, ConfigErrorsNameTheKey) {
+  TempDir dir("errors");
+  WriteStand(dir);
+  const struct {
+    const char* yaml;
+    const char* expect;
+  } cases[] = {
+      {"base: fit.yaml\nvariants: [{name: a}]\nvalidaton: {kind: none}\n", "validaton"},
+      {"base: fit.yaml\nvariants: [{name: a, set: {dataset.path: x.csv}}]\n", "variants[0].set.dataset.path"},
+      {"base: fit.yaml\nvariants: [{name: a}, {name: a}]\n", "a second variant named 'a'"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nvalidation: {kind: kfold, k: 1}\n", "validation.k"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nvalidation: {kind: kfold, sector_deg: 30}\n", "validation.sector_deg"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nvalidation: {kind: leave-group-out}\n", "validation.column"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nrank_by: speed\n", "rank_by"},
+      {"base: fit.yaml\n", "variants: missing"},
+      {"base: missing.yaml\nvariants: [{name: a}]\n", "missing.yaml"},
+  };
+  for (const auto& c : cases) {
+    WriteFile(dir / "compare.yaml", c.yaml);
+    const auto r = RunIncal("compare compare.yaml --out cmp", dir.path().string());
+    EXPECT_EQ(r.exit_code, 2) << c.yaml << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.yaml << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "cmp")) << "nothing written on a config error";
+  }
+  // Holdout validation (the default) with a base that holds nothing out.
+  std::string none = test::kStandFitConfig;
+  none.replace(none.find("{holdout: {every: 5}}"), 21, "{holdout: none}");
+  WriteFile(dir / "none.yaml", none);
+  WriteFile(dir / "compare.yaml", "base: none.yaml\nvariants: [{name: a}]\n");
+  auto r = RunIncal("compare compare.yaml --out cmp", dir.path().string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("evaluation.holdout, which is none"), std::string::npos) << r.output;
+  r = RunIncal("compare compare.yaml --out cmp --set validation.kind=kfold", dir.path().string());
+  EXPECT_EQ(r.exit_code, 0) << "--set overrides the compare config: " << r.output;
+  // A leave-group-out column the dataset lacks is a data error (exit 3).
+  WriteFile(dir / "compare.yaml", "base: fit.yaml\nvariants: [{name: a}]\nvalidation: {leave-group-out: {column: run}}\n");
+  r = RunIncal("compare compare.yaml --out cmp3", dir.path().string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("'run'"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace incal
