@@ -2,6 +2,7 @@ add_executable(incal
   main.cc
   args.cc
   cmd_apply.cc
+  cmd_batch.cc
   cmd_compare.cc
   cmd_fit.cc
   cmd_plugins.cc

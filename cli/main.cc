@@ -22,7 +22,7 @@ PluginRegistry LoadPlugins(const std::vector<std::string>& explicit_dirs) {
 
 namespace {
 
-const Command* const kCommands[] = {&kFitCommand, &kCompareCommand, &kApplyCommand, &kSimulateCommand, &kPluginsCommand};
+const Command* const kCommands[] = {&kFitCommand, &kCompareCommand, &kBatchCommand, &kApplyCommand, &kSimulateCommand, &kPluginsCommand};
 
 void PrintHelp() {
   std::printf(

@@ -4,6 +4,9 @@
 add_library(incal_core STATIC
   src/apply.cc
   src/axes.cc
+  src/batch.cc
+  src/batch_config.cc
+  src/batch_summary.cc
   src/coefficient_units.cc
   src/coefficients_file.cc
   src/compare.cc

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "incal/csv_text.h"
 #include "incal/errors.h"
 #include "incal/input_file.h"
 #include "incal/utf8.h"
@@ -17,62 +18,6 @@ std::string Trim(const std::string& s) {
   if (a == std::string::npos) return "";
   size_t b = s.find_last_not_of(" \t\r");
   return s.substr(a, b - a + 1);
-}
-
-// One line's fields, RFC 4180 style: a field may be quoted ("..."), with a
-// doubled quote standing for one; quotes are removed and commas inside them
-// kept. Spaces around a field are trimmed. A line break inside quotes (a
-// field spanning lines) is not supported and is refused, as is a NUL byte
-// or text that is not UTF-8.
-std::vector<std::string> SplitFields(const std::string& line, const std::string& where) {
-  if (line.find('\0') != std::string::npos)
-    throw DataError(where + ", byte " + std::to_string(line.find('\0') + 1) + ": a NUL byte; this is not a text CSV");
-  const size_t bad = InvalidUtf8Offset(line);
-  if (bad != std::string::npos)
-    throw DataError(where + ", byte " + std::to_string(bad + 1) + ": not valid UTF-8 text");
-  std::vector<std::string> out;
-  size_t i = 0;
-  for (;;) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    std::string field;
-    if (i < line.size() && line[i] == '"') {
-      const size_t column = out.size() + 1;
-      for (++i;; ++i) {
-        if (i >= line.size())
-          throw DataError(where + ": field " + std::to_string(column) +
-                          ": a quoted field is not closed on this line (fields spanning lines are not supported)");
-        if (line[i] == '"') {
-          if (i + 1 < line.size() && line[i + 1] == '"') {
-            field += '"';
-            ++i;
-            continue;
-          }
-          ++i;
-          break;
-        }
-        field += line[i];
-      }
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-      if (i < line.size() && line[i] != ',')
-        throw DataError(where + ": field " + std::to_string(column) + ": text after the closing quote");
-    } else {
-      const size_t comma = line.find(',', i);
-      field = Trim(line.substr(i, comma == std::string::npos ? std::string::npos : comma - i));
-      if (field.find('"') != std::string::npos)
-        throw DataError(where + ": field " + std::to_string(out.size() + 1) +
-                        ": a quote inside an unquoted field; quote the whole field (\"...\") and double inner quotes");
-      i = comma == std::string::npos ? line.size() : comma;
-    }
-    out.push_back(field);
-    if (i >= line.size()) break;
-    ++i;  // the comma
-  }
-  return out;
-}
-
-bool IsSkipped(const std::string& line) {
-  const std::string t = Trim(line);
-  return t.empty() || t[0] == '#';
 }
 
 // A decimal number as a dataset holds it: an optional sign, digits with a
@@ -114,8 +59,8 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
       const std::string key = Trim(t.substr(1, colon - 1));
       if (!key.empty() && key.find_first_of(" \t,") == std::string::npos) metadata[key] = Trim(t.substr(colon + 1));
     }
-    if (IsSkipped(text)) continue;
-    header = SplitFields(text, file + ":" + std::to_string(line_no));
+    if (IsSkippedCsvLine(text)) continue;
+    header = SplitCsvFields(text, file + ":" + std::to_string(line_no));
     break;
   }
   if (header.empty()) throw DataError(file + ": the file is empty; expected a header row and data rows");
@@ -192,8 +137,8 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
 
   while (in.Next(&text)) {
     ++line_no;
-    if (IsSkipped(text)) continue;
-    std::vector<std::string> f = SplitFields(text, file + ":" + std::to_string(line_no));
+    if (IsSkippedCsvLine(text)) continue;
+    std::vector<std::string> f = SplitCsvFields(text, file + ":" + std::to_string(line_no));
     if (f.size() != header.size())
       throw DataError(file + ":" + std::to_string(line_no) + ": " + std::to_string(f.size()) +
                       " fields; expected " + std::to_string(header.size()) + " as in the header");

@@ -1,14 +1,22 @@
-// Text fields of the CSV files incal writes (RFC 4180).
+// Text fields of the CSV files incal reads and writes (RFC 4180).
 #ifndef INCAL_CSV_TEXT_H_
 #define INCAL_CSV_TEXT_H_
 
 #include <string>
+#include <vector>
 
 namespace incal {
 
 // Quoted when it holds a comma, a quote, a line break, leading or trailing
 // space or a leading '#'; inner quotes doubled; invalid UTF-8 replaced.
 std::string CsvText(const std::string& raw);
+
+// One line's fields: a field may be quoted ("..."), a doubled quote standing
+// for one; spaces around a field are trimmed. A quoted field spanning lines,
+// a NUL byte or text that is not UTF-8 is a DataError naming `where`.
+std::vector<std::string> SplitCsvFields(const std::string& line, const std::string& where);
+// Blank lines and lines starting with '#' (after spaces).
+bool IsSkippedCsvLine(const std::string& line);
 
 }  // namespace incal
 

@@ -1,0 +1,156 @@
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "args.h"
+#include "commands.h"
+#include "incal/batch.h"
+
+namespace incal {
+namespace cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+// The first SIGINT or SIGTERM lets running fits finish and starts no more;
+// a second one ends the process at once (the default action).
+extern "C" void OnStopSignal(int sig) {
+  g_stop.store(true);
+  signal(sig, SIG_DFL);
+}
+
+std::string Clock(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  char buf[32];
+  const long t = std::lround(s);
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
+
+int RunMerge(const Args& args) {
+  const std::vector<std::string>& dirs = args.positionals();
+  if (dirs.empty()) throw UsageError("incal batch --merge DIR... [--out DIR]: give the shards' output folders");
+  const std::vector<BatchRow> rows = MergeBatchRows(dirs);
+  const std::string out = args.Has("--out") ? args.Value("--out") : dirs.front();
+  double threshold = 3.5;
+  if (args.Has("--outlier-threshold")) {
+    const std::string v = args.Value("--outlier-threshold");
+    char* end = nullptr;
+    threshold = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end || !(threshold >= 0.5 && threshold <= 1e6))
+      throw UsageError("incal batch --merge: --outlier-threshold " + v + ": expected a number from 0.5 to 1e6");
+  }
+  WriteBatchSummary(rows, out, Shard{}, threshold);
+  size_t failed = 0;
+  for (const auto& r : rows) failed += r.exit_code != 0;
+  std::printf("merged %zu datasets (%zu failed) from %zu folder(s) into %s/summary.{csv,json}\n", rows.size(), failed,
+              dirs.size(), out.c_str());
+  return failed ? 1 : 0;
+}
+
+int RunBatch(const std::vector<std::string>& argv) {
+  Args args("batch", argv, {"--out", "--jobs", "--shard", "--shard-count", "--set", "--plugin-path", "--outlier-threshold"},
+            {"--force", "--quiet", "--merge"});
+  if (args.Flag("--merge")) return RunMerge(args);
+  args.ExpectPositionals(1, "incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--force]");
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (args.Has("--jobs")) {
+    const std::string v = args.Value("--jobs");
+    char* end = nullptr;
+    const long n = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end || n < 1 || n > 1024) throw UsageError("incal batch: --jobs " + v + ": expected 1 to 1024");
+    jobs = static_cast<int>(n);
+  }
+  const Shard shard = ResolveShard(args.Has("--shard") ? args.Value("--shard") : "",
+                                   args.Has("--shard-count") ? args.Value("--shard-count") : "");
+  BatchConfig config = LoadBatchConfig(args.positionals()[0], args.Values("--set"));
+  if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+
+  // A summary from an earlier run must not stand beside outputs this run changes.
+  const std::string stem = shard.sharded() ? "summary.shard-" + std::to_string(shard.index) + "-of-" +
+                                                 std::to_string(shard.count)
+                                           : "summary";
+  for (const std::string& f : {stem + ".csv", stem + ".json", std::string(shard.sharded() ? "" : "outliers.csv")})
+    if (!f.empty()) std::filesystem::remove(config.output_dir + "/" + f);
+
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const bool quiet = args.Flag("--quiet"), terminal = isatty(fileno(stderr));
+  auto last = std::chrono::steady_clock::now();
+  BatchOptions options;
+  options.jobs = jobs;
+  options.shard = shard;
+  options.force = args.Flag("--force");
+  options.stop = &g_stop;
+  options.progress = [&](const BatchProgress& p) {
+    if (quiet) return;
+    const auto now = std::chrono::steady_clock::now();
+    const bool end = p.done == p.total;
+    if (!end && now - last < std::chrono::milliseconds(terminal ? 100 : 5000)) return;
+    last = now;
+    const double rate = p.elapsed_s > 0 ? p.done / p.elapsed_s : 0;
+    const double eta = rate > 0 ? (p.total - p.done) / rate : NAN;
+    if (terminal) {
+      const int width = 30, filled = static_cast<int>(width * p.done / std::max<size_t>(1, p.total));
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu done, %zu failed, %zu left, %.0f/s, ETA %s ",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), p.done, p.total,
+                   p.failed, p.total - p.done, rate, Clock(eta).c_str());
+      if (end) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "incal batch: %zu/%zu done, %zu failed, %zu resumed, %.0f/s, ETA %s\n", p.done, p.total,
+                   p.failed, p.skipped, rate, Clock(eta).c_str());
+    }
+  };
+  const BatchRun run = incal::RunBatch(config, plugins, options);
+  if (run.interrupted) {
+    std::fprintf(stderr, "\nincal batch: interrupted after %zu of the shard's datasets; their outputs are complete. "
+                 "Run the same command again to resume.\n", run.rows.size());
+    return run.ExitCode();
+  }
+  WriteBatchSummary(run.rows, config.output_dir, shard, config.outlier_threshold);
+  size_t resumed = 0;
+  for (const auto& r : run.rows) resumed += r.resumed;
+  std::printf("%zu datasets: %zu fitted, %zu resumed from complete outputs, %zu failed\n", run.rows.size(),
+              run.rows.size() - resumed, resumed, run.failed);
+  size_t listed = 0;
+  for (const auto& r : run.rows)
+    if (r.exit_code != 0 && listed++ < 20) std::printf("  failed: %s: %s: %s\n", r.name.c_str(), r.status.c_str(), r.reason.c_str());
+  std::printf("wrote %s/%s.{csv,json}%s\n", config.output_dir.c_str(), stem.c_str(), shard.sharded() ? "" : " and outliers.csv");
+  return run.ExitCode();
+}
+
+}  // namespace
+
+const Command kBatchCommand = {
+    "batch", "fit many datasets with one config (a fleet), resumably and in parallel",
+    "usage: incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--shard-count N] [--force]\n"
+    "                          [--set KEY=VALUE ...] [--plugin-path DIR] [--quiet]\n"
+    "       incal batch --merge DIR... [--out DIR] [--outlier-threshold Z]\n\n"
+    "Fits every dataset CONFIG lists (a glob, a list or a manifest CSV whose columns override\n"
+    "config keys per dataset; see configs/batch.yaml and docs/batch.md) with its base fit config,\n"
+    "in one process with --jobs N threads (default: the hardware threads). Each dataset's outputs\n"
+    "go to output.dir/NAME as `incal fit` writes them; then summary.csv, summary.json and\n"
+    "outliers.csv (tools whose coefficients lie far from the fleet). A dataset that fails is a\n"
+    "summary row with its reason and never stops the others.\n"
+    "SIGINT or SIGTERM: running fits finish, no more start, exit 130; run the same command again\n"
+    "to resume (complete outputs are kept and skipped; --force refits all).\n"
+    "--shard K/N takes datasets K, K+N, K+2N, ...; without it SLURM_ARRAY_TASK_ID and\n"
+    "SLURM_ARRAY_TASK_COUNT, or JOB_COMPLETION_INDEX with --shard-count N, are used. A shard\n"
+    "writes summary.shard-K-of-N.*; --merge DIR... combines the shards' records into one summary.\n"
+    "Exit codes: 0 every dataset converged; 1 some failed (the summary says which and why);\n"
+    "2 usage or config error; 4 plugin error; 5 internal error; 6 a summary could not be written;\n"
+    "130 interrupted.\n",
+    RunBatch};
+
+}  // namespace cli
+}  // namespace incal

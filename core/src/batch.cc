@@ -1,0 +1,171 @@
+// Running a batch: a pool of threads over the shard's datasets, each fitted
+// and written exactly as `incal fit` would, each recorded in a row file once
+// its outputs are complete (docs/batch.md, "Resuming").
+#include "incal/batch.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "incal/coverage.h"
+#include "incal/errors.h"
+#include "incal/fit.h"
+#include "incal/fit_outputs.h"
+#include "incal/input_file.h"
+#include "incal/output_set.h"
+#include "incal/sha256.h"
+
+namespace incal {
+namespace fs = std::filesystem;
+namespace {
+
+std::optional<double> Rms(const SummaryStats& s) { return s.n ? std::optional<double>(s.rms) : std::nullopt; }
+
+BatchRow RowFromFit(const FitResult& r) {
+  BatchRow row;
+  row.status = ToString(r.status);
+  row.reason = r.status_message;
+  row.exit_code = r.ExitCode();
+  row.fit_stations = r.fit_stations;
+  row.holdout_stations = r.holdout_stations;
+  if (r.holdout_stations) {
+    row.val_rms_inc = Rms(r.after_holdout.inc);
+    row.val_rms_tf = Rms(r.after_holdout.tf);
+    row.val_rms_azi = Rms(r.after_holdout.azi);
+  }
+  row.fit_rms_inc = Rms(r.after_fit.inc);
+  row.fit_rms_tf = Rms(r.after_fit.tf);
+  row.fit_rms_azi = Rms(r.after_fit.azi);
+  if (r.qc_after.gravity_total.n) row.qc_gravity_max = r.qc_after.gravity_total.max_abs;
+  if (r.after.magnetic && r.qc_after.field_total.n) row.qc_field_max = r.qc_after.field_total.max_abs;
+  if (r.after.magnetic && r.qc_after.dip.n) row.qc_dip_max = r.qc_after.dip.max_abs;
+  const CoverageLimits qc;
+  for (size_t s = 0; s < r.data->size(); ++s) row.qc_failed_stations += !PassesFieldQc(r, s, qc);
+  row.time_ms = r.time_total_ms;
+  for (const auto& c : r.coefficients) {
+    row.coefficients.emplace_back(c.name, c.value);
+    row.sigmas.emplace_back(c.name, c.sigma);
+  }
+  return row;
+}
+
+std::string ReadSmall(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The row of a dataset whose outputs a previous run completed, or nothing.
+std::optional<BatchRow> Resumable(const std::string& out_dir, const std::string& row_path) {
+  std::string why;
+  if (!fs::exists(row_path) || !VerifyOutputSet(out_dir, &why)) return std::nullopt;
+  try {
+    std::string sha;
+    BatchRow row = BatchRowFromYaml(ReadSmall(row_path), row_path, &sha);
+    if (row.status == "error" || sha != Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json"))) return std::nullopt;
+    row.resumed = true;
+    return row;
+  } catch (const Error&) {
+    return std::nullopt;  // an unreadable row file: fit again
+  }
+}
+
+}  // namespace
+
+int BatchRun::ExitCode() const {
+  if (interrupted) return 130;
+  return failed ? 1 : 0;
+}
+
+BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, const BatchOptions& options) {
+  std::vector<size_t> mine;
+  for (size_t i = 0; i < config.datasets.size(); ++i)
+    if (static_cast<long>(i % options.shard.count) == options.shard.index) mine.push_back(i);
+  const std::string rows_dir = config.output_dir + "/.incal-batch/rows";
+  fs::create_directories(rows_dir);
+
+  std::vector<std::optional<BatchRow>> rows(mine.size());
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  BatchProgress progress;
+  progress.total = mine.size();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (size_t k; (k = next.fetch_add(1)) < mine.size();) {
+      if (options.stop && options.stop->load()) return;
+      const size_t i = mine[k];
+      const BatchDataset& ds = config.datasets[i];
+      const std::string out_dir = config.output_dir + "/" + ds.name;
+      const std::string row_path = rows_dir + "/" + ds.name + ".json";
+      std::optional<BatchRow> row = options.force ? std::nullopt : Resumable(out_dir, row_path);
+      if (!row) {
+        BatchRow fresh;
+        try {
+          std::vector<std::string> set = ds.overrides;
+          set.push_back("dataset.path=" + ds.path);
+          const FitResult r = Fit(LoadFitConfig(config.base_path, set), plugins);
+          WriteFitOutputs(r, out_dir);
+          fresh = RowFromFit(r);
+        } catch (const Error& e) {
+          fresh.status = "error";
+          fresh.reason = e.what();
+          fresh.exit_code = e.code();
+        } catch (const std::bad_alloc&) {
+          fresh.status = "error";
+          fresh.reason = ds.path + ": out of memory";
+          fresh.exit_code = kExitInternal;
+        } catch (const std::exception& e) {  // a bug; the other datasets go on
+          fresh.status = "error";
+          fresh.reason = ds.path + ": internal error (please report it): " + e.what();
+          fresh.exit_code = kExitInternal;
+        }
+        fresh.index = i;
+        fresh.total = config.datasets.size();
+        fresh.dataset = ds.path;
+        fresh.name = ds.name;
+        fresh.serial = ds.serial;
+        try {
+          const std::string sha =
+              fresh.status == "error" ? "" : Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json"));
+          // Written after the outputs: a row file vouches for a complete set.
+          WriteFileAtomically(row_path, BatchRowYaml(fresh, sha));
+        } catch (const Error& e) {
+          fresh.status = "error";
+          fresh.reason = std::string("the outputs were written but not its batch record (it is fitted again on "
+                                     "resume): ") + e.what();
+          fresh.exit_code = kExitOutput;
+        }
+        row = std::move(fresh);
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++progress.done;
+      if (row->resumed) ++progress.skipped;
+      if (row->exit_code != 0) ++progress.failed;
+      rows[k] = std::move(row);
+      progress.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (options.progress) options.progress(progress);
+    }
+  };
+  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(mine.size())));
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  BatchRun run;
+  for (auto& r : rows) {
+    if (!r) {
+      run.interrupted = true;
+      continue;
+    }
+    if (r->exit_code != 0) ++run.failed;
+    run.rows.push_back(std::move(*r));
+  }
+  return run;
+}
+
+}  // namespace incal

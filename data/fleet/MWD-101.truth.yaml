@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 101
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 5.0017420649607017e-05
+  K_Gy: 4.9973972727946745e-05
+  K_Gz: 4.9975627298910768e-05
+  B_Gx: 0.00063884773913790334
+  B_Gy: 0.00018262762597928554
+  B_Gz: -0.0012205071072776425
+  K_Bx: 1.9941801561601094
+  K_By: 1.9941968880219669
+  K_Bz: 2.0003683544153836
+  B_Bx: -35.22301067692149
+  B_By: 30.333357916499548
+  B_Bz: 25.074180273841186
+  Qg1: -5.9336654261795371e-05
+  Qg2: -0.0028446593170661375
+  Qg3: 0.00056745848680685943
+  Qb1: 0.0012166040499573167
+  Qb2: -0.0026391105106476674
+  Qb3: 0.00093901041605349981
+  Qr4: -6.1154717112921146e-05
+  Qr5: 0.0057580653981532306
+  Qr6: 0.005058119411125825
+outliers: []

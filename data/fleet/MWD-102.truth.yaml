@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 102
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 5.0005277285887719e-05
+  K_Gy: 5.0009962773383947e-05
+  K_Gz: 4.9970984229704923e-05
+  B_Gx: 0.00019094833330343008
+  B_Gy: 0.00077849565307060663
+  B_Gz: 0.000521370203580816
+  K_Bx: 1.9995180555482344
+  K_By: 1.9948525477265389
+  K_Bz: 2.0027231595128501
+  B_Bx: -77.295433353424897
+  B_By: -6.3647574521388588
+  B_Bz: 108.42374732405284
+  Qg1: -0.00041424216121578399
+  Qg2: 0.0023569362181093487
+  Qg3: 0.0018989404177778869
+  Qb1: -0.0039585635966781609
+  Qb2: 0.0025598090639331267
+  Qb3: 0.00086359976802454299
+  Qr4: -0.003613141683581783
+  Qr5: 0.0021068237989766781
+  Qr6: 0.0058940707743779441
+outliers: []

@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 103
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 5.0026838814484565e-05
+  K_Gy: 5.0028744421089844e-05
+  K_Gz: 5.0005275979730462e-05
+  B_Gx: -0.00053493629873946423
+  B_Gy: -0.0001680500794231028
+  B_Gz: -0.00050595601153478539
+  K_Bx: 2.0014236747209568
+  K_By: 2.0038394243246742
+  K_Bz: 2.0005876864920995
+  B_Bx: -20.781428995244358
+  B_By: -6.7723320790333341
+  B_Bz: -12.50037839178303
+  Qg1: -0.0067069674781515222
+  Qg2: -0.0027360992070475636
+  Qg3: 0.0020035028018269194
+  Qb1: 0.0046207900827310066
+  Qb2: 0.0040390322529066693
+  Qb3: -0.003197308494874815
+  Qr4: 0.0024445424041181652
+  Qr5: 0.0097465894960826107
+  Qr6: -0.0013732112453744055
+outliers: []

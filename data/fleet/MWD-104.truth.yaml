@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 104
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 5.0015632112622602e-05
+  K_Gy: 5.0055130659150316e-05
+  K_Gz: 5.0005682375372333e-05
+  B_Gx: -0.00010066125738256772
+  B_Gy: 0.00061284124067030414
+  B_Gz: -0.00057539401298176086
+  K_Bx: 1.9981211322873922
+  K_By: 2.0056099145593724
+  K_Bz: 2.0019995883451123
+  B_Bx: 41.092857889080364
+  B_By: 2.0232428381340792
+  B_Bz: 136.29620155059791
+  Qg1: -0.0037419413175088191
+  Qg2: 0.0041741585511052949
+  Qg3: 0.000884490610587441
+  Qb1: 0.0040349192588328255
+  Qb2: -0.0003285728525116643
+  Qb3: 0.0011493299815266431
+  Qr4: 0.0024386995824068215
+  Qr5: -0.0004708619862064031
+  Qr6: -0.0052153230915632188
+outliers: []

@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 105
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 4.9972012880163565e-05
+  K_Gy: 4.9946411375533606e-05
+  K_Gz: 5.0035666209127528e-05
+  B_Gx: -0.000125099748534688
+  B_Gy: -7.9140815727316889e-05
+  B_Gz: -0.00040556596643223565
+  K_Bx: 1.9936598305330733
+  K_By: 2.0001765566779848
+  K_Bz: 1.9980236063187904
+  B_Bx: -70.514369056912471
+  B_By: 49.210189358525056
+  B_Bz: -9.8167113667270751
+  Qg1: 0.0012484419892292921
+  Qg2: -0.0018774128160430562
+  Qg3: -0.0011113544474099213
+  Qb1: -0.001826246280643483
+  Qb2: 0.0025395565582398251
+  Qb3: -0.0056679918644927949
+  Qr4: -0.00075611114358338667
+  Qr5: -0.00032812256947430807
+  Qr6: 0.00091650593570024447
+outliers: []

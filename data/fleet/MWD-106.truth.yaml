@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 106
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 4.9993489444329108e-05
+  K_Gy: 5.0005660150381774e-05
+  K_Gz: 5.0002371117023139e-05
+  B_Gx: 0.00013102453896571937
+  B_Gy: 0.00030001311203522844
+  B_Gz: 0.00032017637104362994
+  K_Bx: 2.0019131085000055
+  K_By: 2.0021960134470027
+  K_Bz: 1.9948751592255223
+  B_Bx: 900
+  B_By: 28.428285667798399
+  B_Bz: -53.058928048394144
+  Qg1: -0.0015182619011078332
+  Qg2: 0.0034436835252899456
+  Qg3: 0.0030276718719893791
+  Qb1: 0.0033551632267185293
+  Qb2: -0.0026324789331856201
+  Qb3: 0.0071300265717565521
+  Qr4: 0.00044840515052602705
+  Qr5: -0.0012595130213539478
+  Qr6: -0.00039077076061300382
+outliers: []

@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 107
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 4.9991827231595408e-05
+  K_Gy: 4.9986735027572192e-05
+  K_Gz: 5.0025744854423694e-05
+  B_Gx: 0.00030932866148361505
+  B_Gy: 0.00027360869229017419
+  B_Gz: 0.00019724670881284012
+  K_Bx: 2.0028105392104942
+  K_By: 2.0031459068523096
+  K_Bz: 1.9998267040412738
+  B_Bx: -29.512130024056823
+  B_By: 30.821294878181387
+  B_Bz: -81.194141676901509
+  Qg1: 0.0014795585243005951
+  Qg2: -0.00271602050027151
+  Qg3: 0.0053293333520670789
+  Qb1: 0.0079948489333368407
+  Qb2: -0.0066590936107583454
+  Qb3: -0.00037485454838751654
+  Qr4: -0.0012183664736788015
+  Qr5: 0.00047637114906260634
+  Qr6: -0.0018807158885025014
+outliers: []

@@ -1,0 +1,43 @@
+# incal simulate: the true coefficients behind stand.csv
+dataset: stand.csv
+seed: 108
+model:
+  plugin: linear21
+  options:
+    rotation: small-angle
+reference:
+  gravity: 1
+  field_nT: 50000
+  dip_deg: 60
+raw_per_unit:
+  gravity: 20000
+  magnetic: 0.5
+noise:
+  gravity: 0.0001
+  magnetic: 20
+  stand_deg: 0.01
+constants:
+  {}
+parameters:
+  K_Gx: 5.0020620822607121e-05
+  K_Gy: 5.0014944563522781e-05
+  K_Gz: 4.9996052892755985e-05
+  B_Gx: -0.00041496545529981624
+  B_Gy: -0.0010510108332133135
+  B_Gz: 8.0766688187486116e-05
+  K_Bx: 2.0050470472638029
+  K_By: 2.0022266967268116
+  K_Bz: 2.0028546475475326
+  B_Bx: 86.274445831455367
+  B_By: -4.7495245974188656
+  B_Bz: -104.02586486947592
+  Qg1: 0.0027256949254450677
+  Qg2: 0.0062114080811104724
+  Qg3: 0.00055565173491591599
+  Qb1: -0.0026473959346932649
+  Qb2: -0.0025877390927210712
+  Qb3: -0.00087918721516811024
+  Qr4: 0.0033575665822396599
+  Qr5: -0.0040298946825994301
+  Qr6: 0.0011764474531286847
+outliers: []
