@@ -2,3 +2,9 @@ add_executable(incal_benchmarks fit_benchmark.cc)
 target_link_libraries(incal_benchmarks PRIVATE incal_core benchmark::benchmark)
 target_compile_definitions(incal_benchmarks PRIVATE INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}")
 add_dependencies(incal_benchmarks incal_model_linear21 incal_solver_gauss-newton)
+
+# Stage timings of an end-to-end fit (a plain program: it prints a table).
+add_executable(incal_pipeline_bench pipeline_bench.cc)
+target_link_libraries(incal_pipeline_bench PRIVATE incal_core)
+target_compile_definitions(incal_pipeline_bench PRIVATE INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}")
+add_dependencies(incal_pipeline_bench incal_model_linear21 incal_solver_gauss-newton)

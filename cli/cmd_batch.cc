@@ -55,7 +55,7 @@ int RunMerge(const Args& args) {
 
 int RunBatch(const std::vector<std::string>& argv) {
   Args args("batch", argv, {"--out", "--jobs", "--shard", "--shard-count", "--set", "--plugin-path", "--outlier-threshold"},
-            {"--force", "--quiet", "--merge"});
+            {"--force", "--quiet", "--merge", "--durable"});
   if (args.Flag("--merge")) return RunMerge(args);
   args.ExpectPositionals(1, "incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--force]");
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -91,6 +91,7 @@ int RunBatch(const std::vector<std::string>& argv) {
   options.jobs = jobs;
   options.shard = shard;
   options.force = args.Flag("--force");
+  options.durable = args.Flag("--durable");
   options.stop = &g_stop;
   options.progress = [&](const BatchProgress& p) {
     if (quiet) return;
@@ -133,7 +134,7 @@ int RunBatch(const std::vector<std::string>& argv) {
 
 const Command kBatchCommand = {
     "batch", "fit many datasets with one config (a fleet), resumably and in parallel",
-    "usage: incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--shard-count N] [--force]\n"
+    "usage: incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--shard-count N] [--force] [--durable]\n"
     "                          [--set KEY=VALUE ...] [--plugin-path DIR] [--quiet]\n"
     "       incal batch --merge DIR... [--out DIR] [--outlier-threshold Z]\n\n"
     "Fits every dataset CONFIG lists (a glob, a list or a manifest CSV whose columns override\n"
@@ -143,7 +144,8 @@ const Command kBatchCommand = {
     "outliers.csv (tools whose coefficients lie far from the fleet). A dataset that fails is a\n"
     "summary row with its reason and never stops the others.\n"
     "SIGINT or SIGTERM: running fits finish, no more start, exit 130; run the same command again\n"
-    "to resume (complete outputs are kept and skipped; --force refits all).\n"
+    "to resume (complete outputs are kept and skipped; --force refits all). Outputs are synced to\n"
+    "disk once at the end (--durable: every set as it is written, like `incal fit`).\n"
     "--shard K/N takes datasets K, K+N, K+2N, ...; without it SLURM_ARRAY_TASK_ID and\n"
     "SLURM_ARRAY_TASK_COUNT, or JOB_COMPLETION_INDEX with --shard-count N, are used. A shard\n"
     "writes summary.shard-K-of-N.*; --merge DIR... combines the shards' records into one summary.\n"

@@ -29,6 +29,20 @@ TEST(Sha256, KnownAnswers) {
   EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
+// Sha256Hex uses the x86 SHA extensions where present: on every length
+// around the block and padding boundaries it must equal the portable code.
+TEST(Sha256, ExtensionsAgreeWithThePortableCode) {
+  std::string data;
+  unsigned x = 12345;
+  for (size_t n = 0; n < 600; ++n) {
+    EXPECT_EQ(Sha256Hex(data), Sha256HexPortable(data)) << n;
+    x = x * 1103515245u + 12345u;
+    data += static_cast<char>(x >> 16);
+  }
+  EXPECT_EQ(Sha256HexPortable(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
 std::map<std::string, std::string> Contents(const fs::path& dir) {
   std::map<std::string, std::string> out;
   if (!fs::exists(dir)) return out;

@@ -17,6 +17,7 @@
 #include "incal/input_file.h"
 #include "incal/output_set.h"
 #include "incal/sha256.h"
+#include "incal/yaml_util.h"
 
 namespace incal {
 namespace fs = std::filesystem;
@@ -88,6 +89,11 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   const std::string rows_dir = config.output_dir + "/.incal-batch/rows";
   fs::create_directories(rows_dir);
 
+  const YAML::Node base = YamlReader::LoadFile(config.base_path);  // parsed once, copied per dataset
+  // Per-set fsyncs cost more than a small fit; one syncfs at the end makes
+  // the batch durable, and a set torn by a power failure before it fails
+  // verification on resume and is fitted again (docs/batch.md).
+  const Durability durability = options.durable ? Durability::kSyncEach : Durability::kDeferred;
   std::vector<std::optional<BatchRow>> rows(mine.size());
   std::atomic<size_t> next{0};
   std::mutex mutex;
@@ -95,6 +101,11 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   progress.total = mine.size();
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
+    YAML::Node own;  // each thread reads its own copy: yaml-cpp nodes are not safe to share
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      own = YAML::Clone(base);
+    }
     for (size_t k; (k = next.fetch_add(1)) < mine.size();) {
       if (options.stop && options.stop->load()) return;
       const size_t i = mine[k];
@@ -107,8 +118,8 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
         try {
           std::vector<std::string> set = ds.overrides;
           set.push_back("dataset.path=" + ds.path);
-          const FitResult r = Fit(LoadFitConfig(config.base_path, set), plugins);
-          WriteFitOutputs(r, out_dir);
+          const FitResult r = Fit(FitConfigWithOverrides(own, config.base_path, set), plugins);
+          WriteFitOutputs(r, out_dir, durability);
           fresh = RowFromFit(r);
         } catch (const Error& e) {
           fresh.status = "error";
@@ -132,7 +143,7 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
           const std::string sha =
               fresh.status == "error" ? "" : Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json"));
           // Written after the outputs: a row file vouches for a complete set.
-          WriteFileAtomically(row_path, BatchRowYaml(fresh, sha));
+          WriteFileAtomically(row_path, BatchRowYaml(fresh, sha), durability);
         } catch (const Error& e) {
           fresh.status = "error";
           fresh.reason = std::string("the outputs were written but not its batch record (it is fitted again on "
@@ -156,6 +167,7 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   worker();
   for (auto& t : pool) t.join();
 
+  if (!options.durable) SyncFileSystem(config.output_dir);
   BatchRun run;
   for (auto& r : rows) {
     if (!r) {

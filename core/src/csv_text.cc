@@ -4,16 +4,6 @@
 #include "incal/utf8.h"
 
 namespace incal {
-namespace {
-
-std::string TrimCsv(const std::string& s) {
-  size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  size_t b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
-
-}  // namespace
 
 
 std::string CsvText(const std::string& raw) {
@@ -26,27 +16,32 @@ std::string CsvText(const std::string& raw) {
   return out + "\"";
 }
 
+namespace {
+
 // One line's fields, RFC 4180 style: a field may be quoted ("..."), with a
 // doubled quote standing for one; quotes are removed and commas inside them
 // kept. Spaces around a field are trimmed. A line break inside quotes (a
 // field spanning lines) is not supported and is refused, as is a NUL byte
-// or text that is not UTF-8.
-std::vector<std::string> SplitCsvFields(const std::string& line, const std::string& where) {
+// or text that is not UTF-8. The field strings of *out are reused, and the
+// message naming the place is built only on an error: this runs per row.
+template <class Where>
+void Split(const std::string& line, const Where& where, std::vector<std::string>* out) {
   if (line.find('\0') != std::string::npos)
-    throw DataError(where + ", byte " + std::to_string(line.find('\0') + 1) + ": a NUL byte; this is not a text CSV");
+    throw DataError(where() + ", byte " + std::to_string(line.find('\0') + 1) + ": a NUL byte; this is not a text CSV");
   const size_t bad = InvalidUtf8Offset(line);
   if (bad != std::string::npos)
-    throw DataError(where + ", byte " + std::to_string(bad + 1) + ": not valid UTF-8 text");
-  std::vector<std::string> out;
-  size_t i = 0;
+    throw DataError(where() + ", byte " + std::to_string(bad + 1) + ": not valid UTF-8 text");
+  size_t count = 0, i = 0;
   for (;;) {
+    if (out->size() <= count) out->emplace_back();
+    std::string& field = (*out)[count];
+    field.clear();
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    std::string field;
     if (i < line.size() && line[i] == '"') {
-      const size_t column = out.size() + 1;
+      const size_t column = count + 1;
       for (++i;; ++i) {
         if (i >= line.size())
-          throw DataError(where + ": field " + std::to_string(column) +
+          throw DataError(where() + ": field " + std::to_string(column) +
                           ": a quoted field is not closed on this line (fields spanning lines are not supported)");
         if (line[i] == '"') {
           if (i + 1 < line.size() && line[i + 1] == '"') {
@@ -61,25 +56,40 @@ std::vector<std::string> SplitCsvFields(const std::string& line, const std::stri
       }
       while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
       if (i < line.size() && line[i] != ',')
-        throw DataError(where + ": field " + std::to_string(column) + ": text after the closing quote");
+        throw DataError(where() + ": field " + std::to_string(column) + ": text after the closing quote");
     } else {
-      const size_t comma = line.find(',', i);
-      field = TrimCsv(line.substr(i, comma == std::string::npos ? std::string::npos : comma - i));
+      size_t end = line.find(',', i);
+      if (end == std::string::npos) end = line.size();
+      size_t last = end;
+      while (last > i && (line[last - 1] == ' ' || line[last - 1] == '\t' || line[last - 1] == '\r')) --last;
+      field.assign(line, i, last - i);
       if (field.find('"') != std::string::npos)
-        throw DataError(where + ": field " + std::to_string(out.size() + 1) +
+        throw DataError(where() + ": field " + std::to_string(count + 1) +
                         ": a quote inside an unquoted field; quote the whole field (\"...\") and double inner quotes");
-      i = comma == std::string::npos ? line.size() : comma;
+      i = end;
     }
-    out.push_back(field);
+    ++count;
     if (i >= line.size()) break;
     ++i;  // the comma
   }
+  out->resize(count);
+}
+
+}  // namespace
+
+void SplitCsvFields(const std::string& line, const std::string& file, size_t line_no, std::vector<std::string>* out) {
+  Split(line, [&] { return file + ":" + std::to_string(line_no); }, out);
+}
+
+std::vector<std::string> SplitCsvFields(const std::string& line, const std::string& where) {
+  std::vector<std::string> out;
+  Split(line, [&] { return where; }, &out);
   return out;
 }
 
 bool IsSkippedCsvLine(const std::string& line) {
-  const std::string t = TrimCsv(line);
-  return t.empty() || t[0] == '#';
+  const size_t a = line.find_first_not_of(" \t\r");
+  return a == std::string::npos || line[a] == '#';
 }
 
 }  // namespace incal

@@ -119,9 +119,10 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
 
   auto number = [&](const std::vector<std::string>& f, long col, size_t ln) {
     const std::string& s = f[col];
+    double v = 0;
+    if (ParseDecimal(s, &v) && std::isfinite(v)) return v;  // the common case: no message built
     const std::string where = file + ":" + std::to_string(ln) + ": column '" + header[col] + "'";
     if (s.empty()) throw DataError(where + ": empty field; expected a number");
-    double v = 0;
     if (!ParseDecimal(s, &v)) {
       std::string lower;
       for (char ch : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
@@ -135,10 +136,11 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
     return v;
   };
 
+  std::vector<std::string> f;
   while (in.Next(&text)) {
     ++line_no;
     if (IsSkippedCsvLine(text)) continue;
-    std::vector<std::string> f = SplitCsvFields(text, file + ":" + std::to_string(line_no));
+    SplitCsvFields(text, file, line_no, &f);
     if (f.size() != header.size())
       throw DataError(file + ":" + std::to_string(line_no) + ": " + std::to_string(f.size()) +
                       " fields; expected " + std::to_string(header.size()) + " as in the header");

@@ -225,6 +225,13 @@ FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>&
   return FitConfigFromYaml(root, path);
 }
 
+FitConfig FitConfigWithOverrides(const YAML::Node& parsed, const std::string& path,
+                                 const std::vector<std::string>& overrides) {
+  YAML::Node root = YAML::Clone(parsed);
+  YamlReader::ApplyOverrides(root, AbsoluteOverridePaths(overrides));
+  return FitConfigFromYaml(root, path);
+}
+
 namespace {
 FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path);
 }  // namespace

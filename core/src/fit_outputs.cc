@@ -8,18 +8,12 @@
 #include "incal/coefficient_units.h"
 #include "incal/csv_text.h"
 #include "incal/json_writer.h"
+#include "incal/number_text.h"
 #include "incal/utf8.h"
 #include "incal/version.h"
 
 namespace incal {
 namespace {
-
-std::string Num(double v, const char* fmt = "%.9g") {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
-std::string Opt(const std::optional<double>& v) { return v ? Num(*v) : ""; }
 
 void WriteStats(JsonWriter& j, const SummaryStats& s) {
   j.BeginObject();
@@ -71,25 +65,38 @@ std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResu
   if (ref) out += ",tf_azi_excluded";
   if (fit && ref) out += ",d_inc_before,d_tf_before,d_azi_before,res_g,res_b";
   out += "\n";
+  out.reserve(out.size() + d.size() * (fit ? 300 : 230));
   const bool mag = d.has_magnetic;
-  auto norm = [](const std::vector<float>& v, size_t s) { return v.empty() ? std::string() : Num(v[s], "%.4g"); };
+  // Each number as printf's %.9g (%.10g for vectors and totals, %.4g for
+  // normalised residuals) would write it; empty when undefined.
+  auto num = [&out](double v, int precision = 9) {
+    out += ',';
+    AppendG(&out, v, precision);
+  };
+  auto opt = [&out, &num](const std::optional<double>& v) {
+    if (v) num(*v);
+    else out += ',';
+  };
   for (size_t s = 0; s < d.size(); ++s) {
-    std::string row = CsvText(d.station[s]);
-    if (fit) row += fit->is_holdout[s] ? ",holdout" : ",fit";
-    if (ref) row += "," + Num(d.angles[s].inc_deg) + "," + Num(d.angles[s].tf_deg) + "," + Num(d.angles[s].azi_deg);
-    for (int i = 0; i < 3; ++i) row += "," + Num(r.g[s][i], "%.10g");
-    for (int i = 0; i < 3; ++i) row += mag ? "," + Num(r.b[s][i], "%.10g") : ",";
+    out += CsvText(d.station[s]);
+    if (fit) out += fit->is_holdout[s] ? ",holdout" : ",fit";
+    if (ref) num(d.angles[s].inc_deg), num(d.angles[s].tf_deg), num(d.angles[s].azi_deg);
+    for (int i = 0; i < 3; ++i) num(r.g[s][i], 10);
+    for (int i = 0; i < 3; ++i) mag ? num(r.b[s][i], 10) : void(out += ',');
     const ComputedAngles a = r.Angles(s);
-    row += "," + Num(a.inc_deg) + "," + Opt(a.tf_deg) + "," + Opt(a.azi_deg);
-    if (ref) row += "," + Num(r.errors[s].d_inc) + "," + Opt(r.errors[s].d_tf) + "," + Opt(r.errors[s].d_azi);
-    row += "," + Num(a.g_total, "%.10g") + "," + (mag ? Num(a.b_total, "%.10g") : "") + "," + Opt(a.dip_deg);
-    if (ref) row += r.errors[s].excluded ? ",1" : ",0";
+    num(a.inc_deg), opt(a.tf_deg), opt(a.azi_deg);
+    if (ref) num(r.errors[s].d_inc), opt(r.errors[s].d_tf), opt(r.errors[s].d_azi);
+    num(a.g_total, 10);
+    mag ? num(a.b_total, 10) : void(out += ',');
+    opt(a.dip_deg);
+    if (ref) out += r.errors[s].excluded ? ",1" : ",0";
     if (fit && ref) {
       const StationErrors& e = fit->before_errors[s];
-      row += "," + Num(e.d_inc) + "," + Opt(e.d_tf) + "," + Opt(e.d_azi) + "," + norm(fit->normalised_g, s) + "," +
-             norm(fit->normalised_b, s);
+      num(e.d_inc), opt(e.d_tf), opt(e.d_azi);
+      for (const std::vector<float>* v : {&fit->normalised_g, &fit->normalised_b})
+        v->empty() ? void(out += ',') : num((*v)[s], 4);
     }
-    out += row + "\n";
+    out += '\n';
   }
   return out;
 }
@@ -278,14 +285,14 @@ std::string SummaryText(const FitResult& r) {
 
 std::vector<std::string> FitOutputNames() { return {"coefficients.yaml", "report.json", "stations.csv", "report.html"}; }
 
-void WriteFitOutputs(const FitResult& r, const std::string& dir) {
+void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability) {
   namespace fs = std::filesystem;
   WriteOutputSet(dir,
                  {{"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
                   {"report.json", ReportJson(r)},
                   {"stations.csv", StationsCsv(*r.data, r.after, &r)},
                   {"report.html", FitReportHtml(r)}},
-                 FitOutputNames());
+                 FitOutputNames(), durability);
 }
 
 }  // namespace incal

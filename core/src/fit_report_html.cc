@@ -65,10 +65,11 @@ std::string Plots(const FitResult& r, bool mag) {
     s += svg::Histogram(ids[a], names[a], "error (deg)",
                         {{"before", Values(r.before_errors, a)}, {"after", Values(r.after.errors, a)}});
   s += "</div>\n<h2>Errors after calibration against stand position</h2>\n<div class=\"plots\">\n";
+  const size_t stride = svg::ScatterStride(d.size());
   for (int x_axis = 0; x_axis < 2; ++x_axis) {
     std::vector<svg::PointSeries> series = {{"DEV", {}}, {"RB", {}}};
     if (mag) series.push_back({"AZIM", {}});
-    for (size_t st = 0; st < d.size(); ++st) {
+    for (size_t st = 0; st < d.size(); st += stride) {
       const StationErrors& e = r.after.errors[st];
       const double x = x_axis == 0 ? d.angles[st].inc_deg : WrapDegrees360(d.angles[st].tf_deg);
       const std::string where = d.station[st] + (r.is_holdout[st] ? " (holdout)" : "") + " inc " +
@@ -80,7 +81,7 @@ std::string Plots(const FitResult& r, bool mag) {
         series[2].points.push_back({x, *e.d_azi, where + ": AZIM error " + Number(*e.d_azi) + " deg", ""});
     }
     s += svg::Scatter(x_axis == 0 ? "err-vs-inc" : "err-vs-tf",
-                      x_axis == 0 ? "Error against inclination" : "Error against toolface",
+                      svg::ThinnedTitle(x_axis == 0 ? "Error against inclination" : "Error against toolface", stride),
                       x_axis == 0 ? "stand inclination (deg)" : "stand toolface (deg)", "error (deg)", series);
   }
   s += "</div>\n";
@@ -91,7 +92,8 @@ std::string Plots(const FitResult& r, bool mag) {
       if (v.empty()) continue;
       svg::PointSeries ps{t == 0 ? "accelerometer" : "magnetometer", {}};
       for (size_t st = 0; st < v.size(); ++st)
-        ps.points.push_back({static_cast<double>(st + 1), v[st],
+        if (st % stride == 0 || v[st] > kFlagLevel)
+          ps.points.push_back({static_cast<double>(st + 1), v[st],
                              d.station[st] + (r.is_holdout[st] ? " (holdout)" : "") + ": " + Number(v[st], "%.3g") + " sigma",
                              v[st] > kFlagLevel ? d.station[st] : ""});
       series.push_back(std::move(ps));
@@ -99,7 +101,7 @@ std::string Plots(const FitResult& r, bool mag) {
     s += "<h2>Normalised residual per station</h2>\n<p class=\"note\">|corrected &minus; reference| per triad in noise "
          "sigmas; clean data follow a chi distribution with 3 degrees of freedom (99.9% below 4, the dashed line). "
          "Stations above it are labelled.</p>\n<div class=\"plots\">\n" +
-         svg::Scatter("normalised-residuals", "Normalised residual per station", "station (row order)",
+         svg::Scatter("normalised-residuals", svg::ThinnedTitle("Normalised residual per station", stride), "station (row order)",
                       "residual (noise sigmas)", series, kFlagLevel) +
          "</div>\n";
   }

@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "incal/html_report.h"
+#include "incal/number_text.h"
 #include "incal/svg_plot.h"
 #include "incal/version.h"
 
@@ -8,6 +9,9 @@ namespace incal {
 namespace html {
 
 std::string Number(double v, const char* fmt) {
+  if (fmt[0] == '%' && fmt[1] == '.' && fmt[2] >= '1' && fmt[2] <= '9' && fmt[3] == 'g' && !fmt[4])
+    return FormatG(v, fmt[2] - '0');  // the common cases, without printf's cost
+  if (fmt[0] == '%' && fmt[1] == 'g' && !fmt[2]) return FormatG(v, 6);
   char buf[48];
   std::snprintf(buf, sizeof buf, fmt, v);
   return buf;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "incal/number_text.h"
 #include "incal/utf8.h"
 
 namespace incal {
@@ -62,9 +63,7 @@ JsonWriter& JsonWriter::Value(double v) {
     out_ += "null";
     return *this;
   }
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  out_ += buf;
+  AppendG(&out_, v, 12);  // as %.12g
   return *this;
 }
 JsonWriter& JsonWriter::Value(std::optional<double> v) { return v ? Value(*v) : Null(); }

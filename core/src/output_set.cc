@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <memory>
 #include <random>
 
@@ -97,14 +99,14 @@ void SyncDirectory(const std::string& dir) {
 }
 
 // A new file in directory fd `dirfd`, written, synced and closed.
-void CreateFile(int dirfd, const std::string& name, const std::string& content, const std::string& what) {
+void CreateFile(int dirfd, const std::string& name, const std::string& content, const std::string& what, Durability d) {
   const int fd = InjectFault("open") ? -1
                                      : ::openat(dirfd, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
                                                 0644);
   if (fd < 0) Fail(what + ": cannot create");
   try {
     WriteAll(fd, content, what);
-    Sync(fd, what);
+    if (d == Durability::kSyncEach) Sync(fd, what);
   } catch (...) {
     ::close(fd);
     throw;
@@ -122,13 +124,38 @@ std::string RandomSuffix() {
 // Temporaries of earlier runs that died: `.NAME.incal-new-*` and
 // `.NAME.incal-old-*` beside the target. Only called with the lock held, so
 // no live writer owns them.
+// Called with the lock of `name` held, so a temporary of `name` found here
+// is a killed writer's. Each parent folder is listed once per process: a
+// batch writes thousands of sets into one folder, and listing it for each
+// would cost time quadratic in their number. Temporaries are named
+// ".NAME.incal-new-XXXXXX" or ".NAME.incal-old-XXXXXX".
 void RemoveStaleTemporaries(const std::string& parent, const std::string& name) {
-  std::error_code ec;
-  const std::string prefix_new = "." + name + ".incal-new-", prefix_old = "." + name + ".incal-old-";
-  for (const auto& e : fs::directory_iterator(parent, ec)) {
-    const std::string f = e.path().filename().string();
-    if (f.rfind(prefix_new, 0) == 0 || f.rfind(prefix_old, 0) == 0) fs::remove_all(e.path(), ec);
+  static std::mutex mutex;
+  static std::map<std::string, std::map<std::string, std::vector<std::string>>> listed;  // parent -> name -> entries
+  std::vector<std::string> stale;
+  {
+    std::lock_guard<std::mutex> guard(mutex);
+    auto it = listed.find(parent);
+    if (it == listed.end()) {
+      it = listed.emplace(parent, std::map<std::string, std::vector<std::string>>()).first;
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(parent, ec)) {
+        const std::string f = e.path().filename().string();
+        for (const char* tag : {".incal-new-", ".incal-old-"}) {
+          const size_t at = f.rfind(tag);
+          if (f.size() > 1 && f[0] == '.' && at != std::string::npos && at > 1)
+            it->second[f.substr(1, at - 1)].push_back(e.path().string());
+        }
+      }
+    }
+    auto mine = it->second.find(name);
+    if (mine != it->second.end()) {
+      stale = std::move(mine->second);
+      it->second.erase(mine);
+    }
   }
+  std::error_code ec;
+  for (const auto& path : stale) fs::remove_all(path, ec);
 }
 
 std::string ManifestJson(const std::vector<OutputFile>& files) {
@@ -163,7 +190,8 @@ std::unique_ptr<Lock> PrepareTarget(const std::string& path, std::string* parent
 }  // namespace
 
 void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
-                    const std::vector<std::string>& owned_names) {
+                    const std::vector<std::string>& owned_names, Durability durability) {
+  const bool sync = durability == Durability::kSyncEach;
   std::string parent, name;
   const auto lock = PrepareTarget(dir, &parent, &name);
   const std::string target = parent + "/" + name;
@@ -196,9 +224,9 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
     const int dfd = ::open(temp.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd < 0) Fail(temp + ": cannot open");
     try {
-      for (const auto& f : files) CreateFile(dfd, f.name, f.content, target + "/" + f.name);
-      CreateFile(dfd, kManifestName, ManifestJson(files), target + "/" + kManifestName);  // last
-      if (InjectFault("fsync") || ::fsync(dfd) != 0) Fail(temp + ": cannot sync the new directory");
+      for (const auto& f : files) CreateFile(dfd, f.name, f.content, target + "/" + f.name, durability);
+      CreateFile(dfd, kManifestName, ManifestJson(files), target + "/" + kManifestName, durability);  // last
+      if (sync && (InjectFault("fsync") || ::fsync(dfd) != 0)) Fail(temp + ": cannot sync the new directory");
     } catch (...) {
       ::close(dfd);
       throw;
@@ -217,17 +245,27 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
   // `temp` now holds the previous set, or nothing.
   const std::string old = parent + "/." + name + ".incal-old-" + RandomSuffix();
   if (exists && ::rename(temp.c_str(), old.c_str()) == 0) fs::remove_all(old, ec);
-  SyncDirectory(parent);
+  if (sync) SyncDirectory(parent);
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
+void SyncFileSystem(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) Fail(dir + ": cannot open the output folder to sync it");
+  const bool failed = InjectFault("fsync") || ::syncfs(fd) != 0;
+  const int e = errno;
+  ::close(fd);
+  errno = e;
+  if (failed) Fail(dir + ": cannot sync the outputs to disk");
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content, Durability durability) {
   std::string parent, name;
   const auto lock = PrepareTarget(path, &parent, &name);
   const int dfd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd < 0) Fail(parent + ": cannot open the output folder");
   const std::string temp = "." + name + ".incal-new-" + RandomSuffix();
   try {
-    CreateFile(dfd, temp, content, path);
+    CreateFile(dfd, temp, content, path, durability);
     if (InjectFault("rename") || ::renameat(dfd, temp.c_str(), dfd, name.c_str()) != 0)
       Fail(path + ": cannot put the new file in place");
   } catch (...) {
@@ -235,7 +273,7 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
     ::close(dfd);
     throw;
   }
-  const bool failed = InjectFault("fsync") || ::fsync(dfd) != 0;
+  const bool failed = durability == Durability::kSyncEach && (InjectFault("fsync") || ::fsync(dfd) != 0);
   const int e = errno;
   ::close(dfd);
   errno = e;

@@ -1,5 +1,8 @@
 #include "incal/sha256.h"
 
+#include <cpuid.h>
+#include <immintrin.h>
+
 #include <cstdint>
 #include <cstdio>
 
@@ -36,22 +39,67 @@ void Block(const unsigned char* p, uint32_t* h) {
   h[0] += a, h[1] += b, h[2] += c, h[3] += d, h[4] += e, h[5] += f, h[6] += g, h[7] += k;
 }
 
-}  // namespace
+// The same compression with the x86 SHA extensions (about 8 times faster,
+// which matters: every output set is hashed). The state lives in two
+// registers as ABEF and CDGH, the order sha256rnds2 works on; each group of
+// four rounds takes four message words (byte-swapped to big-endian) plus
+// their constants, and the schedule W[t] for t >= 16 comes from sha256msg1
+// and sha256msg2.
+__attribute__((target("sha,sse4.1,ssse3"))) void BlockShaNi(const unsigned char* p, uint32_t* h) {
+  const __m128i swap = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+  __m128i dcba = _mm_loadu_si128(reinterpret_cast<const __m128i*>(h));      // lanes a b c d
+  __m128i hgfe = _mm_loadu_si128(reinterpret_cast<const __m128i*>(h + 4));  // lanes e f g h
+  dcba = _mm_shuffle_epi32(dcba, 0xB1);                                      // b a d c
+  hgfe = _mm_shuffle_epi32(hgfe, 0x1B);                                      // h g f e
+  __m128i abef = _mm_alignr_epi8(dcba, hgfe, 8);                             // f e b a
+  __m128i cdgh = _mm_blend_epi16(hgfe, dcba, 0xF0);                          // h g d c
+  const __m128i abef0 = abef, cdgh0 = cdgh;
+  __m128i m[4];
+  for (int g = 0; g < 16; ++g) {
+    __m128i& w = m[g % 4];
+    if (g < 4) {
+      w = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * g)), swap);
+    } else {
+      // Before: w = W[4g-16..], m[g+1] = W[4g-12..], m[g+2] = W[4g-8..], m[g+3] = W[4g-4..].
+      const __m128i& w3 = m[(g + 3) % 4];
+      w = _mm_sha256msg2_epu32(_mm_add_epi32(_mm_sha256msg1_epu32(w, m[(g + 1) % 4]),
+                                             _mm_alignr_epi8(w3, m[(g + 2) % 4], 4)),
+                               w3);
+    }
+    __m128i k = _mm_add_epi32(w, _mm_loadu_si128(reinterpret_cast<const __m128i*>(kK + 4 * g)));
+    cdgh = _mm_sha256rnds2_epu32(cdgh, abef, k);
+    k = _mm_shuffle_epi32(k, 0x0E);
+    abef = _mm_sha256rnds2_epu32(abef, cdgh, k);
+  }
+  abef = _mm_add_epi32(abef, abef0);
+  cdgh = _mm_add_epi32(cdgh, cdgh0);
+  const __m128i feba = _mm_shuffle_epi32(abef, 0x1B);
+  const __m128i dchg = _mm_shuffle_epi32(cdgh, 0xB1);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(h), _mm_blend_epi16(feba, dchg, 0xF0));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(h + 4), _mm_alignr_epi8(dchg, feba, 8));
+}
 
-std::string Sha256Hex(const std::string& data) {
+bool HasShaNi() {
+  unsigned a, b, c, d;
+  if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & bit_SSE4_1) || !(c & bit_SSSE3)) return false;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+  return (b & bit_SHA) != 0;
+}
+
+std::string Hash(const std::string& data, void (*block)(const unsigned char*, uint32_t*)) {
   uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
   const auto* p = reinterpret_cast<const unsigned char*>(data.data());
   size_t n = data.size(), i = 0;
-  for (; i + 64 <= n; i += 64) Block(p + i, h);
+  for (; i + 64 <= n; i += 64) block(p + i, h);
   unsigned char tail[128] = {};
   const size_t rest = n - i;
   for (size_t k = 0; k < rest; ++k) tail[k] = p[i + k];
-  tail[rest] = 0x80;
+  tail[rest % 64] = 0x80;  // rest < 64 (the % tells the compiler so)
   const size_t len = rest + 9 <= 64 ? 64 : 128;
   const uint64_t bits = static_cast<uint64_t>(n) * 8;
   for (int k = 0; k < 8; ++k) tail[len - 1 - k] = static_cast<unsigned char>(bits >> (8 * k));
-  Block(tail, h);
-  if (len == 128) Block(tail + 64, h);
+  block(tail, h);
+  if (len == 128) block(tail + 64, h);
   std::string out;
   char buf[9];
   for (uint32_t v : h) {
@@ -60,5 +108,14 @@ std::string Sha256Hex(const std::string& data) {
   }
   return out;
 }
+
+}  // namespace
+
+std::string Sha256Hex(const std::string& data) {
+  static const bool sha_ni = HasShaNi();
+  return Hash(data, sha_ni ? BlockShaNi : Block);
+}
+
+std::string Sha256HexPortable(const std::string& data) { return Hash(data, Block); }
 
 }  // namespace incal

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "incal/number_text.h"
 #include "incal/utf8.h"
 
 namespace incal {
@@ -13,10 +14,12 @@ namespace {
 constexpr double kW = 600, kH = 320;                          // plot size
 constexpr double kLeft = 64, kRight = 16, kTop = 34, kBottom = 46;  // margins
 
+// Pixel coordinates: two decimals are far below a pixel (and to_chars is
+// several times faster than snprintf, which dominated the report's cost).
 std::string N(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
+  std::string s;
+  AppendFixed(&s, v, 2);
+  return s;
 }
 std::string G(double v) {
   char buf[32];
@@ -100,12 +103,24 @@ std::string Empty(const std::string& id, const std::string& title, const std::st
 
 }  // namespace
 
+std::string ThinnedTitle(const std::string& title, size_t stride) {
+  return stride > 1 ? title + " (every " + std::to_string(stride) + "th point; labelled ones always)" : title;
+}
+
 const char* Colour(size_t i) {
   static const char* k[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442"};
   return k[i % 8];
 }
 
 std::string Escape(const std::string& raw) {
+  // Most texts are plain ASCII with nothing to escape: returned as they are.
+  bool plain = true;
+  for (unsigned char c : raw)
+    if (c >= 0x80 || c == '&' || c == '<' || c == '>' || c == '"') {
+      plain = false;
+      break;
+    }
+  if (plain) return raw;
   const std::string s = ToValidUtf8(raw);
   std::string out;
   out.reserve(s.size());
@@ -161,8 +176,22 @@ std::string Histogram(const std::string& id, const std::string& title, const std
   return s + Close(Legend(labels));
 }
 
-std::string Scatter(const std::string& id, const std::string& title, const std::string& x_label,
-                    const std::string& y_label, const std::vector<PointSeries>& series, double threshold) {
+std::string Scatter(const std::string& id, const std::string& title_in, const std::string& x_label,
+                    const std::string& y_label, const std::vector<PointSeries>& all, double threshold) {
+  size_t largest = 0;
+  for (const auto& se : all) largest = std::max(largest, se.points.size());
+  const size_t stride = ScatterStride(largest);
+  const std::string title = ThinnedTitle(title_in, stride);
+  std::vector<PointSeries> thinned;
+  if (stride > 1) {
+    for (const auto& se : all) {
+      PointSeries t{se.label, {}};
+      for (size_t i = 0; i < se.points.size(); ++i)
+        if (i % stride == 0 || !se.points[i].label.empty()) t.points.push_back(se.points[i]);
+      thinned.push_back(std::move(t));
+    }
+  }
+  const std::vector<PointSeries>& series = stride > 1 ? thinned : all;
   double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
   for (const auto& se : series)
     for (const auto& p : se.points)

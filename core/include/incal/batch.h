@@ -73,6 +73,7 @@ struct BatchOptions {
   int jobs = 1;
   Shard shard;
   bool force = false;                   // refit datasets whose outputs are complete
+  bool durable = false;                 // fsync every set as `incal fit` does (default: one syncfs at the end)
   const std::atomic<bool>* stop = nullptr;  // set by a signal: start no more datasets
   std::function<void(const BatchProgress&)> progress;  // under a lock, after each dataset
 };

@@ -15,6 +15,9 @@ std::string CsvText(const std::string& raw);
 // for one; spaces around a field are trimmed. A quoted field spanning lines,
 // a NUL byte or text that is not UTF-8 is a DataError naming `where`.
 std::vector<std::string> SplitCsvFields(const std::string& line, const std::string& where);
+// The same into *out, reusing its strings; errors name file:line_no (the
+// message is built only then: this is the per-row path of large files).
+void SplitCsvFields(const std::string& line, const std::string& file, size_t line_no, std::vector<std::string>* out);
 // Blank lines and lines starting with '#' (after spaces).
 bool IsSkippedCsvLine(const std::string& line);
 

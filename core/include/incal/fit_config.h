@@ -101,6 +101,10 @@ struct FitConfig {
 FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from a parsed document; `path` names it and anchors its paths.
 FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path);
+// LoadFitConfig of a document parsed once (a batch's base): a copy of
+// `root` with the overrides applied, then read.
+FitConfig FitConfigWithOverrides(const YAML::Node& root, const std::string& path,
+                                 const std::vector<std::string>& overrides);
 
 // Resolves a path from a config against the config file's folder.
 std::string ResolveRelativeTo(const std::string& config_path, const std::string& path);

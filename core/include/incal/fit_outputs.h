@@ -9,6 +9,7 @@
 
 #include "incal/coefficients_file.h"
 #include "incal/fit.h"
+#include "incal/output_set.h"
 
 namespace incal {
 
@@ -25,7 +26,7 @@ std::string SummaryText(const FitResult& result);
 std::vector<std::string> FitOutputNames();
 // Writes the four outputs as one set (output_set.h): `dir` then holds the
 // previous complete set or this one, never a mix. OutputError on failure.
-void WriteFitOutputs(const FitResult& result, const std::string& dir);
+void WriteFitOutputs(const FitResult& result, const std::string& dir, Durability durability = Durability::kSyncEach);
 
 }  // namespace incal
 

@@ -23,6 +23,13 @@ namespace incal {
 
 constexpr const char* kManifestName = "incal-manifest.json";
 
+// kSyncEach: every file and directory is fsynced before and after the
+// swap, so the new set is on disk when the call returns. kDeferred skips the
+// fsyncs (a batch syncs once at the end, SyncFileSystem): after a power
+// failure a set may then be torn, which VerifyOutputSet detects; kills and
+// I/O errors behave as with kSyncEach.
+enum class Durability { kSyncEach, kDeferred };
+
 struct OutputFile {
   std::string name;  // a plain file name inside the set's directory
   std::string content;
@@ -33,11 +40,15 @@ struct OutputFile {
 // (`owned_names` and the manifest); anything else is refused, since the
 // directory is replaced as a whole.
 void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
-                    const std::vector<std::string>& owned_names);
+                    const std::vector<std::string>& owned_names, Durability durability = Durability::kSyncEach);
 
 // One file, atomically: a private temporary in the same directory, fsynced,
 // renamed over `path`, the directory fsynced. Locked like a set.
-void WriteFileAtomically(const std::string& path, const std::string& content);
+void WriteFileAtomically(const std::string& path, const std::string& content,
+                         Durability durability = Durability::kSyncEach);
+// syncfs(2) of the file system holding `dir`: what kDeferred writes left
+// unsynced is on disk when it returns. OutputError on failure.
+void SyncFileSystem(const std::string& dir);
 
 // Whether `dir` holds a complete set: its manifest is present and every
 // file it lists (or only the file `only`, which it must list) has the

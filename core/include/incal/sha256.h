@@ -9,6 +9,9 @@ namespace incal {
 
 // Lower-case hex digest of `data`.
 std::string Sha256Hex(const std::string& data);
+// The same without the x86 SHA extensions, which Sha256Hex uses where the
+// processor has them (tests compare the two).
+std::string Sha256HexPortable(const std::string& data);
 
 }  // namespace incal
 

@@ -33,7 +33,15 @@ struct PointSeries {
   std::string label;
   std::vector<Point> points;
 };
-// threshold > 0 draws a dashed horizontal line at y = threshold.
+// threshold > 0 draws a dashed horizontal line at y = threshold. A series of
+// more than kMaxScatterPoints points is thinned to every k-th point (labelled
+// points are always kept) and the title says so: a report of 100 000
+// stations stays a few megabytes.
+constexpr size_t kMaxScatterPoints = 2000;
+// The thinning stride for n points, and the title that says it; callers
+// with many points thin before building them (their hover texts cost).
+inline size_t ScatterStride(size_t n) { return n > kMaxScatterPoints ? (n + kMaxScatterPoints - 1) / kMaxScatterPoints : 1; }
+std::string ThinnedTitle(const std::string& title, size_t stride);
 std::string Scatter(const std::string& id, const std::string& title, const std::string& x_label,
                     const std::string& y_label, const std::vector<PointSeries>& series, double threshold = 0);
 

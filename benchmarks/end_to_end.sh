@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# End-to-end figures for benchmarks/RESULTS.md ("End to end", "Batch"):
+# `incal fit` of 10 000 and 100 000 stations with every output written,
+# against numpy.loadtxt reading the same CSV in the same run; peak memory per
+# station; `incal apply` of 1 000 000 rows; `incal batch` fits per second of
+# 200-station datasets with 1 and 2 jobs. Needs a Release build
+# (scripts/build.sh); numpy (Debian python3-numpy) for the reference figure.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+incal="$root/build/bin/incal"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+wall_rss() { /usr/bin/time -f "%e %M" "$@" 2>&1 >/dev/null | tail -1; }  # seconds, KB
+
+fit_config() {  # csv
+  printf 'dataset: {path: %s}\nreference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\nmodel: {plugin: linear21}\nsolver: {plugin: gauss-newton}\nevaluation: {holdout: {every: 5}}\n' "$1"
+}
+echo "stations  csv_MB  numpy_loadtxt_s  incal_fit_s  ratio  peak_rss_MB  B_per_station"
+for n in 10000 100000; do
+  "$incal" simulate "$root/configs/simulate.yaml" --out "s$n" --set schedule.kind=random --set schedule.count=$n >/dev/null
+  fit_config "s$n/stand.csv" > "fit$n.yaml"
+  np="-"
+  if /usr/bin/python3 -c "import numpy" 2>/dev/null; then
+    np=$(/usr/bin/python3 -c "
+import time, numpy as np
+best = 1e9
+for _ in range(3):
+    t = time.perf_counter(); np.loadtxt('s$n/stand.csv', delimiter=',', skiprows=1, usecols=range(1, 10)); best = min(best, time.perf_counter() - t)
+print('%.3f' % best)")
+  fi
+  best=1e9; rss=0
+  for _ in 1 2 3; do
+    read -r t m < <(wall_rss "$incal" fit "fit$n.yaml" --out "out$n" --quiet)
+    best=$(python3 -c "print(min($best, $t))"); rss=$m
+  done
+  mb=$(python3 -c "import os; print('%.1f' % (os.path.getsize('s$n/stand.csv') / 1e6))")
+  ratio=$([ "$np" = "-" ] && echo "-" || python3 -c "print('%.1f' % ($best / $np))")
+  echo "$n  $mb  $np  $best  $ratio  $((rss / 1024))  $((rss * 1024 / n))"
+done
+
+echo
+echo "apply of 1 000 000 rows"
+"$incal" simulate "$root/configs/simulate.yaml" --out s1m --set schedule.kind=random --set schedule.count=1000000 >/dev/null
+read -r t m < <(wall_rss "$incal" apply --coefficients out100000/coefficients.yaml --data s1m/stand.csv --out applied.csv)
+python3 -c "import os; mb = os.path.getsize('s1m/stand.csv') / 1e6; print('  %.0f MB in %s s: %.0f MB/s, peak %d MB' % (mb, '$t', mb / $t, $m / 1024))"
+
+echo
+echo "batch of 480 datasets of 192 stations, all outputs"
+mkdir -p fleet
+for i in $(seq 1 40); do
+  "$incal" simulate "$root/configs/fleet-tool.yaml" --seed $i --out "t$i" --set 'schedule.azimuth_deg=[0,90,180,270]' >/dev/null
+  for r in $(seq 1 12); do cp "t$i/stand.csv" "fleet/t${r}_$i.csv"; done
+done
+fit_config fleet/t1_1.csv > fleetfit.yaml
+printf 'base: fleetfit.yaml\ndatasets: {glob: fleet/*.csv}\n' > batch.yaml
+for j in 1 2; do
+  read -r t m < <(wall_rss "$incal" batch batch.yaml --out "b$j" --jobs $j --quiet)
+  python3 -c "print('  --jobs $j: %.2f s, %.0f fits/s, peak %d MB' % ($t, 480 / $t, $m / 1024))"
+done

@@ -1,0 +1,32 @@
+// Numbers as text for the files incal writes: the same characters as
+// printf's %.Pg and %.Pf, from std::to_chars (several times faster; the
+// writers of large outputs spend most of their time here).
+#ifndef INCAL_NUMBER_TEXT_H_
+#define INCAL_NUMBER_TEXT_H_
+
+#include <charconv>
+#include <string>
+
+namespace incal {
+
+// printf("%.<precision>g", v).
+inline void AppendG(std::string* out, double v, int precision) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
+  out->append(buf, r.ptr);
+}
+inline std::string FormatG(double v, int precision) {
+  std::string s;
+  AppendG(&s, v, precision);
+  return s;
+}
+// printf("%.<decimals>f", v), for |v| well inside 1e300.
+inline void AppendFixed(std::string* out, double v, int decimals) {
+  char buf[400];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  out->append(buf, r.ptr);
+}
+
+}  // namespace incal
+
+#endif  // INCAL_NUMBER_TEXT_H_
