@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <memory>
 
 #include "args.h"
 #include "commands.h"
@@ -16,21 +17,31 @@ int RunApply(const std::vector<std::string>& argv) {
   if (!args.Has("--coefficients") || !args.Has("--data"))
     throw UsageError("incal apply: --coefficients FILE and --data CSV are both required");
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
-  ApplyResult r = Apply(args.Value("--coefficients"), args.Value("--data"), plugins, args.Flag("--force"));
-  for (const auto& w : r.warnings) std::fprintf(stderr, "incal apply: warning: %s\n", w.c_str());
-  const std::string csv = StationsCsv(*r.data, r.stations, nullptr);
-  if (args.Has("--out")) {
-    WriteFileAtomically(args.Value("--out"), csv);
-    std::fprintf(stderr, "wrote %zu rows to %s\n", r.data->size(), args.Value("--out").c_str());
-  } else {
-    if (std::fwrite(csv.data(), 1, csv.size(), stdout) != csv.size() || std::fflush(stdout) != 0)
+  // Streamed a block of rows at a time: memory stays constant for any size,
+  // and --out appears atomically only when every row is written.
+  std::unique_ptr<AtomicFileWriter> file;
+  if (args.Has("--out")) file = std::make_unique<AtomicFileWriter>(args.Value("--out"));
+  auto sink = [&](const std::string& text) {
+    if (file) {
+      file->Write(text);
+    } else if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size()) {
       throw OutputError("standard output: cannot write the corrected rows");
+    }
+  };
+  const ApplySummary r = ApplyStreaming(args.Value("--coefficients"), args.Value("--data"), plugins,
+                                        args.Flag("--force"), sink);
+  for (const auto& w : r.warnings) std::fprintf(stderr, "incal apply: warning: %s\n", w.c_str());
+  if (file) {
+    file->Commit();
+    std::fprintf(stderr, "wrote %zu rows to %s\n", r.rows, args.Value("--out").c_str());
+  } else if (std::fflush(stdout) != 0) {
+    throw OutputError("standard output: cannot write the corrected rows");
   }
-  if (r.data->has_angles) {
-    const AngleErrorStats s = SummariseErrors(r.stations.errors, r.data->has_magnetic);
+  if (r.has_angles) {
+    const AngleErrorStats& s = r.errors;
     std::fprintf(stderr, "angle errors (deg): DEV (inc) rms %.4f max %.4f | RB (tf) rms %.4f max %.4f (n=%zu)",
                  s.inc.rms, s.inc.max_abs, s.tf.rms, s.tf.max_abs, s.tf.n);
-    if (r.data->has_magnetic) std::fprintf(stderr, " | AZIM (azi) rms %.4f max %.4f", s.azi.rms, s.azi.max_abs);
+    if (r.has_magnetic) std::fprintf(stderr, " | AZIM (azi) rms %.4f max %.4f", s.azi.rms, s.azi.max_abs);
     std::fprintf(stderr, "\n");
   }
   return 0;

@@ -36,6 +36,7 @@ target_link_libraries(incal_test_gravity_only PRIVATE Eigen3::Eigen)
 
 add_executable(incal_tests
   axes_test.cc
+  apply_stream_test.cc
   bad_input_catalogue_test.cc
   batch_test.cc
   cli_test.cc

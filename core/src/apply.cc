@@ -1,15 +1,31 @@
 #include "incal/apply.h"
 
 #include <filesystem>
+#include <future>
 
 #include "incal/errors.h"
+#include "incal/fit_outputs.h"
+#include "incal/input_file.h"
 #include "incal/output_set.h"
 
 namespace incal {
 
-ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
-                  bool force) {
-  ApplyResult out;
+namespace {
+
+// What both forms of apply share: the checked coefficients, the model with
+// its constants, and the layout to read the data with.
+struct Prepared {
+  CoefficientsFile coefficients;
+  std::unique_ptr<Model> model;
+  std::vector<double> params;
+  DatasetSpec spec;
+  DatasetRequirements need;
+  std::vector<std::string> warnings;
+};
+
+Prepared Prepare(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
+                 bool force) {
+  Prepared out;
   // Beside an output set's manifest the file must be the one the fit wrote.
   const std::filesystem::path file(coefficients_path);
   const std::string dir = file.has_parent_path() ? file.parent_path().string() : ".";
@@ -27,8 +43,9 @@ ApplyResult Apply(const std::string& coefficients_path, const std::string& data_
                                "them anyway");
     out.warnings.push_back(what + "; applying them anyway (--force)");
   }
-  Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"), c.model_options,
-              coefficients_path + ": model.options");
+  out.model = std::make_unique<Model>(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"),
+                                      c.model_options, coefficients_path + ": model.options");
+  Model& model = *out.model;
 
   const std::vector<std::string> names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
   if (c.parameters.size() != names.size())
@@ -50,24 +67,94 @@ ApplyResult Apply(const std::string& coefficients_path, const std::string& data_
     if (!found) throw DataError(coefficients_path + ": constants." + cnames[i] + ": missing; the model needs it");
   }
   model.SetConstants(constants);
+  out.params = std::move(p);
+  out.spec.path = data_path;
+  out.spec.columns = c.columns;
+  out.spec.axes = c.axes;
+  out.need.gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
+  out.need.magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  out.need.temp = c.temperature.order > 0;
+  return out;
+}
 
-  DatasetSpec spec;
-  spec.path = data_path;
-  spec.columns = c.columns;
-  spec.axes = c.axes;
-  DatasetRequirements need;
-  need.gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
-  need.magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
-  need.temp = c.temperature.order > 0;
-  out.data = std::make_shared<Dataset>(ReadDataset(spec, need));
+void CheckSerial(const Prepared& p, const Dataset& data, const std::string& coefficients_path,
+                 std::vector<std::string>* warnings) {
+  const std::string& want = p.coefficients.tool.serial;
+  auto serial = data.metadata.find("serial");
+  if (serial != data.metadata.end() && !want.empty() && serial->second != want)
+    warnings->push_back(p.spec.path + ": the data declares serial '" + serial->second + "' but " + coefficients_path +
+                        " was fitted for tool serial '" + want + "'");
+}
+
+StationResults Evaluate(const Prepared& p, const Dataset& data) {
+  const CoefficientsFile& c = p.coefficients;
   std::unique_ptr<TemperatureTerms> temperature;
   if (c.temperature.order > 0)
-    temperature = std::make_unique<TemperatureTerms>(c.temperature, out.data->temp, model.num_parameters());
-  out.stations = EvaluateStations(model, p, *out.data, c.reference, c.min_inclination_deg, temperature.get());
-  auto serial = out.data->metadata.find("serial");
-  if (serial != out.data->metadata.end() && !c.tool.serial.empty() && serial->second != c.tool.serial)
-    out.warnings.push_back(data_path + ": the data declares serial '" + serial->second + "' but " + coefficients_path +
-                           " was fitted for tool serial '" + c.tool.serial + "'");
+    temperature = std::make_unique<TemperatureTerms>(c.temperature, data.temp, p.model->num_parameters());
+  return EvaluateStations(*p.model, p.params, data, c.reference, c.min_inclination_deg, temperature.get());
+}
+
+}  // namespace
+
+ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
+                  bool force) {
+  Prepared p = Prepare(coefficients_path, data_path, plugins, force);
+  ApplyResult out;
+  out.warnings = std::move(p.warnings);
+  out.data = std::make_shared<Dataset>(ReadDataset(p.spec, p.need));
+  out.stations = Evaluate(p, *out.data);
+  CheckSerial(p, *out.data, coefficients_path, &out.warnings);
+  out.coefficients = std::move(p.coefficients);
+  return out;
+}
+
+ApplySummary ApplyStreaming(const std::string& coefficients_path, const std::string& data_path,
+                            const PluginRegistry& plugins, bool force,
+                            const std::function<void(const std::string&)>& sink, size_t block_rows) {
+  Prepared p = Prepare(coefficients_path, data_path, plugins, force);
+  ApplySummary out;
+  out.warnings = std::move(p.warnings);
+  InputLines in(p.spec.path, p.spec.max_bytes, "the dataset file");
+  DatasetReader reader(in, p.spec, p.need);
+  CheckSerial(p, reader.Header(), coefficients_path, &out.warnings);
+  out.has_angles = reader.Header().has_angles;
+  out.has_magnetic = reader.Header().has_magnetic;
+  // Two stages in step: while one block is corrected and formatted on a
+  // second thread, the next is read; blocks reach the sink in order.
+  struct Done {
+    std::string text;
+    std::vector<StationErrors> errors;
+    size_t rows = 0;
+  };
+  auto correct = [&p](Dataset block, bool first) {
+    const StationResults r = Evaluate(p, block);
+    Done d{StationsCsv(block, r, nullptr), r.errors, block.size()};
+    if (!first) d.text.erase(0, d.text.find('\n') + 1);  // the header once
+    return d;
+  };
+  AngleErrorAccumulator errors;
+  std::future<Done> pending;
+  auto deliver = [&] {
+    Done d = pending.get();
+    sink(d.text);
+    out.rows += d.rows;
+    for (const auto& e : d.errors) errors.Add(e);
+  };
+  for (bool first = true;; first = false) {
+    Dataset block = reader.Header();
+    size_t n = 0;
+    try {
+      n = reader.ReadRows(&block, block_rows);
+    } catch (...) {
+      if (pending.valid()) pending.wait();  // the worker must not outlive what it uses
+      throw;
+    }
+    if (n == 0 && first) throw DataError(p.spec.path + ": no data rows after the header");
+    if (pending.valid()) deliver();
+    if (n == 0) break;
+    pending = std::async(std::launch::async, correct, std::move(block), first);
+  }
+  out.errors = errors.Result(out.has_magnetic);
   return out;
 }
 

@@ -43,16 +43,14 @@ Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
   return ParseDataset(in, spec, need);
 }
 
-Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need) {
+DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need)
+    : in_(in), spec_(spec) {
   const std::string& file = spec.path;
-
   std::string text;
-  size_t line_no = 0;
-  std::vector<std::string> header;
   std::map<std::string, std::string> metadata;
   while (in.Next(&text)) {
-    ++line_no;
-    if (line_no == 1 && text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text = text.substr(3);
+    ++line_no_;
+    if (line_no_ == 1 && text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text = text.substr(3);
     const std::string t = Trim(text);
     const size_t colon = t.find(':');
     if (!t.empty() && t[0] == '#' && colon != std::string::npos) {
@@ -60,19 +58,19 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
       if (!key.empty() && key.find_first_of(" \t,") == std::string::npos) metadata[key] = Trim(t.substr(colon + 1));
     }
     if (IsSkippedCsvLine(text)) continue;
-    header = SplitCsvFields(text, file + ":" + std::to_string(line_no));
+    header_ = SplitCsvFields(text, file + ":" + std::to_string(line_no_));
     break;
   }
-  if (header.empty()) throw DataError(file + ": the file is empty; expected a header row and data rows");
-  const size_t header_line = line_no;
+  if (header_.empty()) throw DataError(file + ": the file is empty; expected a header row and data rows");
+  const size_t header_line = line_no_;
 
   std::map<std::string, size_t> index;
-  for (size_t i = 0; i < header.size(); ++i) {
-    if (header[i].empty())
+  for (size_t i = 0; i < header_.size(); ++i) {
+    if (header_[i].empty())
       throw DataError(file + ":" + std::to_string(header_line) + ": column " + std::to_string(i + 1) +
                       " has an empty name");
-    if (!index.emplace(header[i], i).second)
-      throw DataError(file + ":" + std::to_string(header_line) + ": duplicated column name '" + header[i] + "'");
+    if (!index.emplace(header_[i], i).second)
+      throw DataError(file + ":" + std::to_string(header_line) + ": duplicated column name '" + header_[i] + "'");
   }
   auto file_name = [&](const std::string& name) {
     auto it = spec.columns.find(name);
@@ -99,71 +97,84 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
     return true;
   };
 
-  Dataset d;
+  Dataset& d = header_data_;
   d.path = file;
   d.metadata = std::move(metadata);
-  std::vector<long> cg, cb, ca, ct, cs, ctime;
-  d.has_gravity = find_group({"gx", "gy", "gz"}, need.gravity, "raw accelerometer readings", &cg);
-  d.has_magnetic = find_group({"bx", "by", "bz"}, need.magnetic, "raw magnetometer readings", &cb);
-  d.has_angles = find_group({"inc", "tf", "azi"}, need.angles, "stand angles in degrees", &ca);
-  d.has_temp = find_group({"temp"}, need.temp, "temperature in degrees C", &ct);
-  d.has_time = find_group({"t"}, false, "time in seconds", &ctime);
-  const long station_col = find("station");
-  std::vector<std::pair<std::vector<std::string>*, long>> text_cols;
+  d.has_gravity = find_group({"gx", "gy", "gz"}, need.gravity, "raw accelerometer readings", &cg_);
+  d.has_magnetic = find_group({"bx", "by", "bz"}, need.magnetic, "raw magnetometer readings", &cb_);
+  d.has_angles = find_group({"inc", "tf", "azi"}, need.angles, "stand angles in degrees", &ca_);
+  d.has_temp = find_group({"temp"}, need.temp, "temperature in degrees C", &ct_);
+  d.has_time = find_group({"t"}, false, "time in seconds", &ctime_);
+  station_col_ = find("station");
   for (const auto& name : spec.text_columns) {
     auto it = index.find(name);
     if (it == index.end())
       throw DataError(file + ":" + std::to_string(header_line) + ": missing column '" + name + "'");
-    text_cols.emplace_back(&d.text[name], static_cast<long>(it->second));
+    d.text[name];
+    text_cols_.emplace_back(name, static_cast<long>(it->second));
   }
+}
 
-  auto number = [&](const std::vector<std::string>& f, long col, size_t ln) {
-    const std::string& s = f[col];
-    double v = 0;
-    if (ParseDecimal(s, &v) && std::isfinite(v)) return v;  // the common case: no message built
-    const std::string where = file + ":" + std::to_string(ln) + ": column '" + header[col] + "'";
-    if (s.empty()) throw DataError(where + ": empty field; expected a number");
-    if (!ParseDecimal(s, &v)) {
-      std::string lower;
-      for (char ch : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-      if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
-        throw DataError(where + ": '" + s + "' is not a finite number");
-      throw DataError(where + ": '" + s + "' is not a number" +
-                      (lower.find("0x") != std::string::npos ? " (hexadecimal floats are not accepted)"
-                                                             : " (expected a decimal number such as -1.25e3)"));
-    }
-    if (!std::isfinite(v)) throw DataError(where + ": '" + s + "' is out of the range of a double");
-    return v;
-  };
+double DatasetReader::Number(long col) const {
+  const std::string& s = fields_[col];
+  double v = 0;
+  if (ParseDecimal(s, &v) && std::isfinite(v)) return v;  // the common case: no message built
+  const std::string where = spec_.path + ":" + std::to_string(line_no_) + ": column '" + header_[col] + "'";
+  if (s.empty()) throw DataError(where + ": empty field; expected a number");
+  if (!ParseDecimal(s, &v)) {
+    std::string lower;
+    for (char ch : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+      throw DataError(where + ": '" + s + "' is not a finite number");
+    throw DataError(where + ": '" + s + "' is not a number" +
+                    (lower.find("0x") != std::string::npos ? " (hexadecimal floats are not accepted)"
+                                                           : " (expected a decimal number such as -1.25e3)"));
+  }
+  throw DataError(where + ": '" + s + "' is out of the range of a double");
+}
 
-  std::vector<std::string> f;
-  while (in.Next(&text)) {
-    ++line_no;
+size_t DatasetReader::ReadRows(Dataset* d, size_t max_rows) {
+  const std::string& file = spec_.path;
+  std::string text;
+  size_t rows = 0;
+  std::vector<std::pair<std::vector<std::string>*, long>> text_cols;
+  for (const auto& tc : text_cols_) text_cols.emplace_back(&d->text[tc.first], tc.second);
+  while (rows < max_rows && in_.Next(&text)) {
+    ++line_no_;
     if (IsSkippedCsvLine(text)) continue;
-    SplitCsvFields(text, file, line_no, &f);
-    if (f.size() != header.size())
-      throw DataError(file + ":" + std::to_string(line_no) + ": " + std::to_string(f.size()) +
-                      " fields; expected " + std::to_string(header.size()) + " as in the header");
-    d.line.push_back(line_no);
-    d.station.push_back(station_col >= 0 ? f[station_col] : std::to_string(d.station.size() + 1));
+    SplitCsvFields(text, file, line_no_, &fields_);
+    const std::vector<std::string>& f = fields_;
+    if (f.size() != header_.size())
+      throw DataError(file + ":" + std::to_string(line_no_) + ": " + std::to_string(f.size()) +
+                      " fields; expected " + std::to_string(header_.size()) + " as in the header");
+    ++rows_read_;
+    ++rows;
+    d->line.push_back(line_no_);
+    d->station.push_back(station_col_ >= 0 ? f[station_col_] : std::to_string(rows_read_));
     double raw[3], tool[3];
-    if (d.has_gravity) {
-      for (int i = 0; i < 3; ++i) raw[i] = number(f, cg[i], line_no);
-      spec.axes.Apply(raw, tool);
-      d.raw_g.insert(d.raw_g.end(), tool, tool + 3);
+    if (d->has_gravity) {
+      for (int i = 0; i < 3; ++i) raw[i] = Number(cg_[i]);
+      spec_.axes.Apply(raw, tool);
+      d->raw_g.insert(d->raw_g.end(), tool, tool + 3);
     }
-    if (d.has_magnetic) {
-      for (int i = 0; i < 3; ++i) raw[i] = number(f, cb[i], line_no);
-      spec.axes.Apply(raw, tool);
-      d.raw_b.insert(d.raw_b.end(), tool, tool + 3);
+    if (d->has_magnetic) {
+      for (int i = 0; i < 3; ++i) raw[i] = Number(cb_[i]);
+      spec_.axes.Apply(raw, tool);
+      d->raw_b.insert(d->raw_b.end(), tool, tool + 3);
     }
-    if (d.has_angles)
-      d.angles.push_back({number(f, ca[0], line_no), number(f, ca[1], line_no), number(f, ca[2], line_no)});
-    if (d.has_temp) d.temp.push_back(number(f, ct[0], line_no));
-    if (d.has_time) d.time.push_back(number(f, ctime[0], line_no));
+    if (d->has_angles) d->angles.push_back({Number(ca_[0]), Number(ca_[1]), Number(ca_[2])});
+    if (d->has_temp) d->temp.push_back(Number(ct_[0]));
+    if (d->has_time) d->time.push_back(Number(ctime_[0]));
     for (auto& tc : text_cols) tc.first->push_back(f[tc.second]);
   }
-  if (d.size() == 0) throw DataError(file + ": no data rows after the header");
+  return rows;
+}
+
+Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need) {
+  DatasetReader reader(in, spec, need);
+  Dataset d = reader.Header();
+  reader.ReadRows(&d, static_cast<size_t>(-1));
+  if (d.size() == 0) throw DataError(spec.path + ": no data rows after the header");
   return d;
 }
 

@@ -258,26 +258,57 @@ void SyncFileSystem(const std::string& dir) {
   if (failed) Fail(dir + ": cannot sync the outputs to disk");
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& content, Durability durability) {
-  std::string parent, name;
-  const auto lock = PrepareTarget(path, &parent, &name);
-  const int dfd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd < 0) Fail(parent + ": cannot open the output folder");
-  const std::string temp = "." + name + ".incal-new-" + RandomSuffix();
-  try {
-    CreateFile(dfd, temp, content, path, durability);
-    if (InjectFault("rename") || ::renameat(dfd, temp.c_str(), dfd, name.c_str()) != 0)
-      Fail(path + ": cannot put the new file in place");
-  } catch (...) {
-    ::unlinkat(dfd, temp.c_str(), 0);
-    ::close(dfd);
-    throw;
+struct AtomicFileWriter::State {
+  std::unique_ptr<Lock> lock;
+  std::string path, parent, name, temp;
+  int dirfd = -1, fd = -1;
+  Durability durability = Durability::kSyncEach;
+  bool committed = false;
+};
+
+AtomicFileWriter::AtomicFileWriter(const std::string& path, Durability durability) : s_(std::make_unique<State>()) {
+  State& s = *s_;
+  s.path = path;
+  s.durability = durability;
+  s.lock = PrepareTarget(path, &s.parent, &s.name);
+  s.dirfd = ::open(s.parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (s.dirfd < 0) Fail(s.parent + ": cannot open the output folder");
+  s.temp = "." + s.name + ".incal-new-" + RandomSuffix();
+  s.fd = InjectFault("open") ? -1
+                             : ::openat(s.dirfd, s.temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (s.fd < 0) {
+    ::close(s.dirfd);
+    s.dirfd = -1;
+    Fail(path + ": cannot create");
   }
-  const bool failed = durability == Durability::kSyncEach && (InjectFault("fsync") || ::fsync(dfd) != 0);
-  const int e = errno;
-  ::close(dfd);
-  errno = e;
-  if (failed) Fail(parent + ": cannot sync the directory to disk");
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (!s_) return;
+  if (s_->fd >= 0) ::close(s_->fd);
+  if (!s_->committed && s_->dirfd >= 0) ::unlinkat(s_->dirfd, s_->temp.c_str(), 0);
+  if (s_->dirfd >= 0) ::close(s_->dirfd);
+}
+
+void AtomicFileWriter::Write(const std::string& chunk) { WriteAll(s_->fd, chunk, s_->path); }
+
+void AtomicFileWriter::Commit() {
+  State& s = *s_;
+  if (s.durability == Durability::kSyncEach) Sync(s.fd, s.path);
+  const int fd = s.fd;
+  s.fd = -1;
+  if (::close(fd) != 0) Fail(s.path + ": cannot close");
+  if (InjectFault("rename") || ::renameat(s.dirfd, s.temp.c_str(), s.dirfd, s.name.c_str()) != 0)
+    Fail(s.path + ": cannot put the new file in place");
+  s.committed = true;
+  const bool failed = s.durability == Durability::kSyncEach && (InjectFault("fsync") || ::fsync(s.dirfd) != 0);
+  if (failed) Fail(s.parent + ": cannot sync the directory to disk");
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content, Durability durability) {
+  AtomicFileWriter w(path, durability);
+  w.Write(content);
+  w.Commit();
 }
 
 bool VerifyOutputSet(const std::string& dir, std::string* why, const std::string& only) {

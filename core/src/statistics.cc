@@ -52,18 +52,10 @@ StationErrors AngleErrors(const ComputedAngles& c, const StandAngles& stand, dou
 
 AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth,
                                 const std::vector<bool>& mask, bool select) {
-  StatsAccumulator inc, tf, azi;
-  for (size_t i = 0; i < errors.size(); ++i) {
-    if (!mask.empty() && mask[i] != select) continue;
-    inc.Add(errors[i].d_inc);
-    tf.Add(errors[i].excluded ? std::nullopt : errors[i].d_tf);
-    azi.Add(errors[i].excluded ? std::nullopt : errors[i].d_azi);
-  }
-  AngleErrorStats s;
-  s.inc = inc.Result();
-  s.tf = tf.Result();
-  if (with_azimuth) s.azi = azi.Result();
-  return s;
+  AngleErrorAccumulator a;
+  for (size_t i = 0; i < errors.size(); ++i)
+    if (mask.empty() || mask[i] == select) a.Add(errors[i]);
+  return a.Result(with_azimuth);
 }
 
 AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth) {

@@ -2,6 +2,7 @@
 #ifndef INCAL_APPLY_H_
 #define INCAL_APPLY_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,19 @@ struct ApplyResult {
 // coefficients' tool serial gives a warning.
 ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
                   bool force = false);
+
+// The same streamed: the data is read, corrected and handed to `sink` as
+// stations.csv text (the header first) a block of `block_rows` rows at a
+// time, so memory stays constant whatever the file's size.
+struct ApplySummary {
+  size_t rows = 0;
+  bool has_angles = false, has_magnetic = false;
+  AngleErrorStats errors;  // over all rows, where the data has stand angles
+  std::vector<std::string> warnings;
+};
+ApplySummary ApplyStreaming(const std::string& coefficients_path, const std::string& data_path,
+                            const PluginRegistry& plugins, bool force,
+                            const std::function<void(const std::string&)>& sink, size_t block_rows = 16384);
 
 }  // namespace incal
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "incal/axes.h"
@@ -46,8 +47,31 @@ struct DatasetSpec {
 
 // Reads a dataset CSV. Errors name the file, line and column.
 Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need);
-// The same from lines already open (spec.path names them in messages).
+
 class LineSource;
+// A dataset read a block of rows at a time (apply streams large files):
+// the constructor reads up to the header and checks the columns.
+class DatasetReader {
+ public:
+  DatasetReader(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need);
+  // The dataset's path, flags, metadata and text columns, without rows.
+  const Dataset& Header() const { return header_data_; }
+  // Appends up to max_rows rows to *d (made from Header()); the number read,
+  // 0 at the end. Station ids default to the row number over the whole file.
+  size_t ReadRows(Dataset* d, size_t max_rows);
+
+ private:
+  double Number(long col) const;
+  LineSource& in_;
+  const DatasetSpec& spec_;
+  std::vector<std::string> header_, fields_;
+  Dataset header_data_;
+  std::vector<long> cg_, cb_, ca_, ct_, ctime_;
+  long station_col_ = -1;
+  std::vector<std::pair<std::string, long>> text_cols_;
+  size_t line_no_ = 0, rows_read_ = 0;
+};
+// The same from lines already open (spec.path names them in messages).
 Dataset ParseDataset(LineSource& lines, const DatasetSpec& spec, const DatasetRequirements& need);
 
 }  // namespace incal

@@ -15,6 +15,7 @@
 #ifndef INCAL_OUTPUT_SET_H_
 #define INCAL_OUTPUT_SET_H_
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,6 +47,24 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
 // renamed over `path`, the directory fsynced. Locked like a set.
 void WriteFileAtomically(const std::string& path, const std::string& content,
                          Durability durability = Durability::kSyncEach);
+// One file written in pieces (a stream too large to hold) and put in place
+// atomically by Commit, as WriteFileAtomically does. Destroyed without
+// Commit (an error, an exception), it leaves the previous file and no
+// temporary behind.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(const std::string& path, Durability durability = Durability::kSyncEach);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  void Write(const std::string& chunk);
+  void Commit();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
 // syncfs(2) of the file system holding `dir`: what kDeferred writes left
 // unsynced is on disk when it returns. OutputError on failure.
 void SyncFileSystem(const std::string& dir);

@@ -51,6 +51,26 @@ struct StationErrors {
 StationErrors AngleErrors(const ComputedAngles& computed, const StandAngles& stand, double min_inc_deg);
 
 AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth);
+
+// The same a station at a time (for data streamed in blocks).
+class AngleErrorAccumulator {
+ public:
+  void Add(const StationErrors& e) {
+    inc_.Add(e.d_inc);
+    tf_.Add(e.excluded ? std::nullopt : e.d_tf);
+    azi_.Add(e.excluded ? std::nullopt : e.d_azi);
+  }
+  AngleErrorStats Result(bool with_azimuth) const {
+    AngleErrorStats s;
+    s.inc = inc_.Result();
+    s.tf = tf_.Result();
+    if (with_azimuth) s.azi = azi_.Result();
+    return s;
+  }
+
+ private:
+  StatsAccumulator inc_, tf_, azi_;
+};
 // The same over the stations whose mask entry equals `select`.
 AngleErrorStats SummariseErrors(const std::vector<StationErrors>& errors, bool with_azimuth,
                                 const std::vector<bool>& mask, bool select);
