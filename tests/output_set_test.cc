@@ -39,6 +39,12 @@ TEST(Sha256, ExtensionsAgreeWithThePortableCode) {
     x = x * 1103515245u + 12345u;
     data += static_cast<char>(x >> 16);
   }
+  // Fed in pieces of every size, the incremental hash is the same.
+  for (size_t piece : {1, 3, 63, 64, 65, 200}) {
+    Sha256 h;
+    for (size_t i = 0; i < data.size(); i += piece) h.Update(data.substr(i, piece));
+    EXPECT_EQ(h.HexDigest(), Sha256Hex(data)) << piece;
+  }
   EXPECT_EQ(Sha256HexPortable(std::string(1000000, 'a')),
             "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }

@@ -175,6 +175,12 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
   Dataset d = reader.Header();
   reader.ReadRows(&d, static_cast<size_t>(-1));
   if (d.size() == 0) throw DataError(spec.path + ": no data rows after the header");
+  // Growth by doubling leaves up to half of each vector unused for the whole
+  // fit; one copy now returns it (a fit's peak memory comes later).
+  for (auto* v : {&d.raw_g, &d.raw_b, &d.temp, &d.time}) v->shrink_to_fit();
+  d.angles.shrink_to_fit();
+  d.line.shrink_to_fit();
+  d.station.shrink_to_fit();
   return d;
 }
 

@@ -1,5 +1,6 @@
 #include "incal/fit_outputs.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -54,7 +55,8 @@ void WriteQc(JsonWriter& j, const FieldQc& q, bool magnetic) {
 
 }  // namespace
 
-std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit) {
+void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit,
+                      const std::function<void(const std::string&)>& sink, size_t block_rows) {
   const bool ref = d.has_angles;
   std::string out = "station";
   if (fit) out += ",split";
@@ -65,7 +67,7 @@ std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResu
   if (ref) out += ",tf_azi_excluded";
   if (fit && ref) out += ",d_inc_before,d_tf_before,d_azi_before,res_g,res_b";
   out += "\n";
-  out.reserve(out.size() + d.size() * (fit ? 300 : 230));
+  out.reserve(out.size() + std::min(d.size(), block_rows) * (fit ? 300 : 230));
   const bool mag = d.has_magnetic;
   // Each number as printf's %.9g (%.10g for vectors and totals, %.4g for
   // normalised residuals) would write it; empty when undefined.
@@ -97,8 +99,18 @@ std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResu
         v->empty() ? void(out += ',') : num((*v)[s], 4);
     }
     out += '\n';
+    if ((s + 1) % block_rows == 0) {
+      sink(out);
+      out.clear();
+    }
   }
-  return out;
+  if (!out.empty()) sink(out);
+}
+
+std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit) {
+  std::string all;
+  WriteStationsCsv(d, r, fit, [&all](const std::string& piece) { all += piece; }, static_cast<size_t>(-1));
+  return all;
 }
 
 CoefficientsFile ToCoefficientsFile(const FitResult& r) {
@@ -290,7 +302,9 @@ void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability dura
   WriteOutputSet(dir,
                  {{"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
                   {"report.json", ReportJson(r)},
-                  {"stations.csv", StationsCsv(*r.data, r.after, &r)},
+                  {"stations.csv", OutputFile::Producer([&r](const std::function<void(const std::string&)>& write) {
+                     WriteStationsCsv(*r.data, r.after, &r, write);
+                   })},
                   {"report.html", FitReportHtml(r)}},
                  FitOutputNames(), durability);
 }

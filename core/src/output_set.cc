@@ -98,20 +98,36 @@ void SyncDirectory(const std::string& dir) {
   if (failed) Fail(dir + ": cannot sync the directory to disk");
 }
 
-// A new file in directory fd `dirfd`, written, synced and closed.
-void CreateFile(int dirfd, const std::string& name, const std::string& content, const std::string& what, Durability d) {
+struct Written {
+  size_t bytes = 0;
+  std::string sha256;
+};
+
+// A new file in directory fd `dirfd`, written (from `content`, or piece by
+// piece from `produce`), hashed as it is written, synced and closed.
+Written CreateFile(int dirfd, const OutputFile& file, const std::string& what, Durability d) {
   const int fd = InjectFault("open") ? -1
-                                     : ::openat(dirfd, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+                                     : ::openat(dirfd, file.name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
                                                 0644);
   if (fd < 0) Fail(what + ": cannot create");
+  Written w;
   try {
-    WriteAll(fd, content, what);
+    Sha256 sha;
+    auto put = [&](const std::string& piece) {
+      WriteAll(fd, piece, what);
+      sha.Update(piece);
+      w.bytes += piece.size();
+    };
+    if (file.produce) file.produce(put);
+    else put(file.content);
+    w.sha256 = sha.HexDigest();
     if (d == Durability::kSyncEach) Sync(fd, what);
   } catch (...) {
     ::close(fd);
     throw;
   }
   if (::close(fd) != 0) Fail(what + ": cannot close");
+  return w;
 }
 
 std::string RandomSuffix() {
@@ -158,12 +174,12 @@ void RemoveStaleTemporaries(const std::string& parent, const std::string& name) 
   for (const auto& path : stale) fs::remove_all(path, ec);
 }
 
-std::string ManifestJson(const std::vector<OutputFile>& files) {
+std::string ManifestJson(const std::vector<OutputFile>& files, const std::vector<Written>& written) {
   JsonWriter j;
   j.BeginObject().Key("format").Value("incal output set").Key("version").Value(1).Key("incal_version").Value(INCAL_VERSION);
   j.Key("files").BeginArray();
-  for (const auto& f : files)
-    j.BeginObject().Key("name").Value(f.name).Key("bytes").Value(f.content.size()).Key("sha256").Value(Sha256Hex(f.content)).EndObject();
+  for (size_t i = 0; i < files.size(); ++i)
+    j.BeginObject().Key("name").Value(files[i].name).Key("bytes").Value(written[i].bytes).Key("sha256").Value(written[i].sha256).EndObject();
   j.EndArray().EndObject();
   return j.str();
 }
@@ -224,8 +240,10 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
     const int dfd = ::open(temp.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd < 0) Fail(temp + ": cannot open");
     try {
-      for (const auto& f : files) CreateFile(dfd, f.name, f.content, target + "/" + f.name, durability);
-      CreateFile(dfd, kManifestName, ManifestJson(files), target + "/" + kManifestName, durability);  // last
+      std::vector<Written> written;
+      for (const auto& f : files) written.push_back(CreateFile(dfd, f, target + "/" + f.name, durability));
+      CreateFile(dfd, OutputFile(kManifestName, ManifestJson(files, written)), target + "/" + kManifestName,
+                 durability);  // last
       if (sync && (InjectFault("fsync") || ::fsync(dfd) != 0)) Fail(temp + ": cannot sync the new directory");
     } catch (...) {
       ::close(dfd);

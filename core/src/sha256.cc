@@ -3,8 +3,10 @@
 #include <cpuid.h>
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 namespace incal {
 namespace {
@@ -86,36 +88,59 @@ bool HasShaNi() {
   return (b & bit_SHA) != 0;
 }
 
-std::string Hash(const std::string& data, void (*block)(const unsigned char*, uint32_t*)) {
-  uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  const auto* p = reinterpret_cast<const unsigned char*>(data.data());
-  size_t n = data.size(), i = 0;
-  for (; i + 64 <= n; i += 64) block(p + i, h);
+}  // namespace
+
+Sha256::Sha256(bool portable) : block_(portable ? Block : PreferredBlock()) {}
+
+Sha256::BlockFunction Sha256::PreferredBlock() {
+  static const BlockFunction f = HasShaNi() ? BlockShaNi : Block;
+  return f;
+}
+
+void Sha256::Update(const char* data, size_t n) {
+  const auto* p = reinterpret_cast<const unsigned char*>(data);
+  total_ += n;
+  if (buffered_) {
+    const size_t take = std::min(n, sizeof buffer_ - buffered_);
+    std::memcpy(buffer_ + buffered_, p, take);
+    buffered_ += take, p += take, n -= take;
+    if (buffered_ < sizeof buffer_) return;
+    block_(buffer_, h_);
+    buffered_ = 0;
+  }
+  for (; n >= 64; p += 64, n -= 64) block_(p, h_);
+  std::memcpy(buffer_, p, n);
+  buffered_ = n;
+}
+
+std::string Sha256::HexDigest() {
   unsigned char tail[128] = {};
-  const size_t rest = n - i;
-  for (size_t k = 0; k < rest; ++k) tail[k] = p[i + k];
-  tail[rest % 64] = 0x80;  // rest < 64 (the % tells the compiler so)
-  const size_t len = rest + 9 <= 64 ? 64 : 128;
-  const uint64_t bits = static_cast<uint64_t>(n) * 8;
+  std::memcpy(tail, buffer_, buffered_);
+  tail[buffered_ % 64] = 0x80;  // buffered_ < 64 (the % tells the compiler so)
+  const size_t len = buffered_ + 9 <= 64 ? 64 : 128;
+  const uint64_t bits = static_cast<uint64_t>(total_) * 8;
   for (int k = 0; k < 8; ++k) tail[len - 1 - k] = static_cast<unsigned char>(bits >> (8 * k));
-  block(tail, h);
-  if (len == 128) block(tail + 64, h);
+  block_(tail, h_);
+  if (len == 128) block_(tail + 64, h_);
   std::string out;
   char buf[9];
-  for (uint32_t v : h) {
+  for (uint32_t v : h_) {
     std::snprintf(buf, sizeof buf, "%08x", v);
     out += buf;
   }
   return out;
 }
 
-}  // namespace
-
 std::string Sha256Hex(const std::string& data) {
-  static const bool sha_ni = HasShaNi();
-  return Hash(data, sha_ni ? BlockShaNi : Block);
+  Sha256 h;
+  h.Update(data);
+  return h.HexDigest();
 }
 
-std::string Sha256HexPortable(const std::string& data) { return Hash(data, Block); }
+std::string Sha256HexPortable(const std::string& data) {
+  Sha256 h(true);
+  h.Update(data);
+  return h.HexDigest();
+}
 
 }  // namespace incal

@@ -4,6 +4,7 @@
 #ifndef INCAL_FIT_OUTPUTS_H_
 #define INCAL_FIT_OUTPUTS_H_
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@ namespace incal {
 // One row per station (docs/formats.md, "stations.csv"). With `fit`, also
 // the split, the "before" angle errors and the normalised residuals.
 std::string StationsCsv(const Dataset& data, const StationResults& results, const FitResult* fit);
+// The same handed to `sink` a block of rows at a time (never held whole).
+void WriteStationsCsv(const Dataset& data, const StationResults& results, const FitResult* fit,
+                      const std::function<void(const std::string&)>& sink, size_t block_rows = 4096);
 
 CoefficientsFile ToCoefficientsFile(const FitResult& result);
 std::string ReportJson(const FitResult& result);

@@ -15,6 +15,7 @@
 #ifndef INCAL_OUTPUT_SET_H_
 #define INCAL_OUTPUT_SET_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -32,8 +33,16 @@ constexpr const char* kManifestName = "incal-manifest.json";
 enum class Durability { kSyncEach, kDeferred };
 
 struct OutputFile {
+  using Producer = std::function<void(const std::function<void(const std::string&)>&)>;
+  OutputFile(std::string file_name, std::string text) : name(std::move(file_name)), content(std::move(text)) {}
+  OutputFile(std::string file_name, Producer producer) : name(std::move(file_name)), produce(std::move(producer)) {}
+
   std::string name;  // a plain file name inside the set's directory
   std::string content;
+  // When set, the content comes from here instead, piece by piece: it is
+  // written and hashed as it comes and never held whole (stations.csv of a
+  // million stations). produce(write) calls write(piece) for each piece.
+  Producer produce;
 };
 
 // Replaces directory `dir` with exactly `files` (plus the manifest). An
