@@ -37,12 +37,20 @@ ComputedAngles InverseAngles(const Eigen::Vector3d& g) {
   return out;
 }
 
+FieldValues FieldOf(const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
+  FieldValues f;
+  f.g_total = g.norm();
+  f.b_total = b.norm();
+  if (f.g_total > 0 && f.b_total > 0) f.dip_deg = Rad2Deg(std::atan2(g.dot(b), g.cross(b).norm()));
+  return f;
+}
+
 ComputedAngles InverseAngles(const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
   ComputedAngles out = InverseAngles(g);
-  out.b_total = b.norm();
+  const FieldValues f = FieldOf(g, b);
+  out.b_total = f.b_total;
+  out.dip_deg = f.dip_deg;
   const double G = out.g_total;
-  if (G > 0 && out.b_total > 0)
-    out.dip_deg = Rad2Deg(std::atan2(g.dot(b), g.cross(b).norm()));
   if (out.tf_deg) {
     const double y = G * (g.x() * b.y() - g.y() * b.x());
     const double x = b.z() * (g.x() * g.x() + g.y() * g.y()) - g.z() * (g.x() * b.x() + g.y() * b.y());

@@ -41,9 +41,12 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic) {
   StatsAccumulator g, b, dip;
   for (size_t s = 0; s < r.g.size(); ++s) {
-    const ComputedAngles a = r.Angles(s);
+    if (!magnetic) {
+      g.Add(r.g[s].norm() - ref.gravity);
+      continue;
+    }
+    const FieldValues a = FieldOf(r.g[s], r.b[s]);
     g.Add(a.g_total - ref.gravity);
-    if (!magnetic) continue;
     b.Add(a.b_total - ref.field_nT);
     dip.Add(a.dip_deg ? std::optional<double>(*a.dip_deg - ref.dip_deg) : std::nullopt);
   }

@@ -42,6 +42,14 @@ struct ComputedAngles {
   double b_total = 0.0;
   std::optional<double> dip_deg;
 };
+// |g|, |b| and the dip angle between them (what field QC needs), exactly as
+// InverseAngles computes them, without its angles.
+struct FieldValues {
+  double g_total = 0.0, b_total = 0.0;
+  std::optional<double> dip_deg;
+};
+FieldValues FieldOf(const Eigen::Vector3d& g, const Eigen::Vector3d& b);
+
 ComputedAngles InverseAngles(const Eigen::Vector3d& g);
 ComputedAngles InverseAngles(const Eigen::Vector3d& g, const Eigen::Vector3d& b);
 
