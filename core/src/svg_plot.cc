@@ -21,9 +21,11 @@ std::string N(double v) {
   AppendFixed(&s, v, 2);
   return s;
 }
+// Tick labels and values: 4 significant digits, but whole counts up to a
+// million in full (40000, not 4e+04).
 std::string G(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
+  std::snprintf(buf, sizeof buf, std::fabs(v) < 1e6 && v == std::floor(v) ? "%.0f" : "%.4g", v);
   return buf;
 }
 
