@@ -16,7 +16,8 @@ wall_rss() { /usr/bin/time -f "%e %M" "$@" 2>&1 >/dev/null | tail -1; }  # secon
 fit_config() {  # csv
   printf 'dataset: {path: %s}\nreference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\nmodel: {plugin: linear21}\nsolver: {plugin: gauss-newton}\nevaluation: {holdout: {every: 5}}\n' "$1"
 }
-echo "stations  csv_MB  numpy_loadtxt_s  incal_fit_s  ratio  peak_rss_MB  B_per_station"
+echo "stations  csv_MB  numpy_loadtxt_s  incal_fit_s  ratio  peak_rss_MB"
+declare -A peak
 for n in 10000 100000; do
   "$incal" simulate "$root/configs/simulate.yaml" --out "s$n" --set schedule.kind=random --set schedule.count=$n >/dev/null
   fit_config "s$n/stand.csv" > "fit$n.yaml"
@@ -36,8 +37,10 @@ print('%.3f' % best)")
   done
   mb=$(python3 -c "import os; print('%.1f' % (os.path.getsize('s$n/stand.csv') / 1e6))")
   ratio=$([ "$np" = "-" ] && echo "-" || python3 -c "print('%.1f' % ($best / $np))")
-  echo "$n  $mb  $np  $best  $ratio  $((rss / 1024))  $((rss * 1024 / n))"
+  echo "$n  $mb  $np  $best  $ratio  $((rss / 1024))"
+  peak[$n]=$rss
 done
+echo "peak memory per station beyond a constant (10 000 -> 100 000): $(( (peak[100000] - peak[10000]) * 1024 / 90000 )) B"
 
 echo
 echo "apply of 1 000 000 rows"
