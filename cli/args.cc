@@ -1,5 +1,9 @@
 #include "args.h"
 
+#include <algorithm>
+#include <cstdlib>
+#include <thread>
+
 namespace incal {
 namespace cli {
 
@@ -51,6 +55,16 @@ void Args::ExpectPositionals(size_t n, const std::string& usage) const {
   if (positionals_.size() != n)
     throw UsageError("incal " + command_ + ": expected " + std::to_string(n) + " argument" + (n == 1 ? "" : "s") +
                      "; usage: " + usage);
+}
+
+int Args::Jobs() const {
+  if (!Has("--jobs")) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::string v = Value("--jobs");
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || n < 1 || n > 1024)
+    throw UsageError("incal " + command_ + ": --jobs " + v + ": expected a whole number from 1 to 1024");
+  return static_cast<int>(n);
 }
 
 }  // namespace cli

@@ -25,6 +25,8 @@ class Args {
   std::string Value(const std::string& k) const;  // last given
   std::vector<std::string> Values(const std::string& k) const;
   const std::vector<std::string>& positionals() const { return positionals_; }
+  // --jobs N (1 to 1024), or the hardware threads when it is not given.
+  int Jobs() const;
   // Exactly n positionals or a usage error mentioning `usage`.
   void ExpectPositionals(size_t n, const std::string& usage) const;
 

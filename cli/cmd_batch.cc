@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <thread>
 
 #include "args.h"
 #include "commands.h"
@@ -58,14 +57,7 @@ int RunBatch(const std::vector<std::string>& argv) {
             {"--force", "--quiet", "--merge", "--durable"});
   if (args.Flag("--merge")) return RunMerge(args);
   args.ExpectPositionals(1, "incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--force]");
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (args.Has("--jobs")) {
-    const std::string v = args.Value("--jobs");
-    char* end = nullptr;
-    const long n = std::strtol(v.c_str(), &end, 10);
-    if (v.empty() || *end || n < 1 || n > 1024) throw UsageError("incal batch: --jobs " + v + ": expected 1 to 1024");
-    jobs = static_cast<int>(n);
-  }
+  const int jobs = args.Jobs();
   const Shard shard = ResolveShard(args.Has("--shard") ? args.Value("--shard") : "",
                                    args.Has("--shard-count") ? args.Value("--shard-count") : "");
   BatchConfig config = LoadBatchConfig(args.positionals()[0], args.Values("--set"));

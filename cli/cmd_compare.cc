@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <thread>
 
 #include "args.h"
 #include "commands.h"
@@ -14,20 +13,10 @@ namespace incal {
 namespace cli {
 namespace {
 
-int ParseJobs(const Args& args) {
-  if (!args.Has("--jobs")) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const std::string v = args.Value("--jobs");
-  char* end = nullptr;
-  const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || n < 1 || n > 1024)
-    throw UsageError("incal compare: --jobs " + v + ": expected a whole number from 1 to 1024");
-  return static_cast<int>(n);
-}
-
 int RunCompare(const std::vector<std::string>& argv) {
   Args args("compare", argv, {"--out", "--jobs", "--set", "--plugin-path"}, {"--quiet"});
   args.ExpectPositionals(1, "incal compare CONFIG [--out DIR] [--jobs N] [--set KEY=VALUE ...]");
-  const int jobs = ParseJobs(args);
+  const int jobs = args.Jobs();
   CompareConfig config = LoadCompareConfig(args.positionals()[0], args.Values("--set"));
   if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));

@@ -8,7 +8,6 @@
 #include <fstream>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "incal/coverage.h"
 #include "incal/errors.h"
@@ -16,6 +15,7 @@
 #include "incal/fit_outputs.h"
 #include "incal/input_file.h"
 #include "incal/output_set.h"
+#include "incal/parallel_for.h"
 #include "incal/sha256.h"
 #include "incal/yaml_util.h"
 
@@ -95,77 +95,67 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   // verification on resume and is fitted again (docs/batch.md).
   const Durability durability = options.durable ? Durability::kSyncEach : Durability::kDeferred;
   std::vector<std::optional<BatchRow>> rows(mine.size());
-  std::atomic<size_t> next{0};
+  // Each thread reads its own copy of the base: yaml-cpp nodes are not safe to share.
+  std::vector<YAML::Node> base_copy;
+  for (int t = 0; t < ParallelThreads(options.jobs, mine.size()); ++t) base_copy.push_back(YAML::Clone(base));
   std::mutex mutex;
   BatchProgress progress;
   progress.total = mine.size();
   const auto t0 = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    YAML::Node own;  // each thread reads its own copy: yaml-cpp nodes are not safe to share
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      own = YAML::Clone(base);
-    }
-    for (size_t k; (k = next.fetch_add(1)) < mine.size();) {
-      if (options.stop && options.stop->load()) return;
-      const size_t i = mine[k];
-      const BatchDataset& ds = config.datasets[i];
-      const std::string out_dir = config.output_dir + "/" + ds.name;
-      const std::string row_path = rows_dir + "/" + ds.name + ".json";
-      std::optional<BatchRow> row = options.force ? std::nullopt : Resumable(out_dir, row_path);
-      if (!row) {
-        BatchRow fresh;
-        try {
-          std::vector<std::string> set = ds.overrides;
-          set.push_back("dataset.path=" + ds.path);
-          const FitResult r = Fit(FitConfigWithOverrides(own, config.base_path, set), plugins);
-          WriteFitOutputs(r, out_dir, durability);
-          fresh = RowFromFit(r);
-        } catch (const Error& e) {
-          fresh.status = "error";
-          fresh.reason = e.what();
-          fresh.exit_code = e.code();
-        } catch (const std::bad_alloc&) {
-          fresh.status = "error";
-          fresh.reason = ds.path + ": out of memory";
-          fresh.exit_code = kExitInternal;
-        } catch (const std::exception& e) {  // a bug; the other datasets go on
-          fresh.status = "error";
-          fresh.reason = ds.path + ": internal error (please report it): " + e.what();
-          fresh.exit_code = kExitInternal;
-        }
-        fresh.index = i;
-        fresh.total = config.datasets.size();
-        fresh.dataset = ds.path;
-        fresh.name = ds.name;
-        fresh.serial = ds.serial;
-        try {
-          const std::string sha =
-              fresh.status == "error" ? "" : Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json"));
-          // Written after the outputs: a row file vouches for a complete set.
-          WriteFileAtomically(row_path, BatchRowYaml(fresh, sha), durability);
-        } catch (const Error& e) {
-          fresh.status = "error";
-          fresh.reason = std::string("the outputs were written but not its batch record (it is fitted again on "
-                                     "resume): ") + e.what();
-          fresh.exit_code = kExitOutput;
-        }
-        row = std::move(fresh);
+  ParallelFor(options.jobs, mine.size(), [&](size_t k, int worker) {
+    if (options.stop && options.stop->load()) return;  // this dataset stays undone
+    const size_t i = mine[k];
+    const BatchDataset& ds = config.datasets[i];
+    const std::string out_dir = config.output_dir + "/" + ds.name;
+    const std::string row_path = rows_dir + "/" + ds.name + ".json";
+    std::optional<BatchRow> row = options.force ? std::nullopt : Resumable(out_dir, row_path);
+    if (!row) {
+      BatchRow fresh;
+      try {
+        std::vector<std::string> set = ds.overrides;
+        set.push_back("dataset.path=" + ds.path);
+        const FitResult r = Fit(FitConfigWithOverrides(base_copy[worker], config.base_path, set), plugins);
+        WriteFitOutputs(r, out_dir, durability);
+        fresh = RowFromFit(r);
+      } catch (const Error& e) {
+        fresh.status = "error";
+        fresh.reason = e.what();
+        fresh.exit_code = e.code();
+      } catch (const std::bad_alloc&) {
+        fresh.status = "error";
+        fresh.reason = ds.path + ": out of memory";
+        fresh.exit_code = kExitInternal;
+      } catch (const std::exception& e) {  // a bug; the other datasets go on
+        fresh.status = "error";
+        fresh.reason = ds.path + ": internal error (please report it): " + e.what();
+        fresh.exit_code = kExitInternal;
       }
-      std::lock_guard<std::mutex> lock(mutex);
-      ++progress.done;
-      if (row->resumed) ++progress.skipped;
-      if (row->exit_code != 0) ++progress.failed;
-      rows[k] = std::move(row);
-      progress.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (options.progress) options.progress(progress);
+      fresh.index = i;
+      fresh.total = config.datasets.size();
+      fresh.dataset = ds.path;
+      fresh.name = ds.name;
+      fresh.serial = ds.serial;
+      try {
+        const std::string sha =
+            fresh.status == "error" ? "" : Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json"));
+        // Written after the outputs: a row file vouches for a complete set.
+        WriteFileAtomically(row_path, BatchRowYaml(fresh, sha), durability);
+      } catch (const Error& e) {
+        fresh.status = "error";
+        fresh.reason = std::string("the outputs were written but not its batch record (it is fitted again on "
+                                   "resume): ") + e.what();
+        fresh.exit_code = kExitOutput;
+      }
+      row = std::move(fresh);
     }
-  };
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(mine.size())));
-  std::vector<std::thread> pool;
-  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+    std::lock_guard<std::mutex> lock(mutex);
+    ++progress.done;
+    if (row->resumed) ++progress.skipped;
+    if (row->exit_code != 0) ++progress.failed;
+    rows[k] = std::move(row);
+    progress.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (options.progress) options.progress(progress);
+  });
 
   if (!options.durable) SyncFileSystem(config.output_dir);
   BatchRun run;

@@ -1,14 +1,13 @@
 #include "incal/compare.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
-#include <thread>
 
 #include "incal/errors.h"
+#include "incal/parallel_for.h"
 
 namespace incal {
 namespace {
@@ -148,46 +147,38 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
   // Each fit into its own slot, so the order of completion does not matter.
   std::vector<std::shared_ptr<FitResult>> results(tasks.size());
   std::vector<std::string> errors(tasks.size());
-  std::atomic<size_t> next{0};
   std::mutex progress_mutex;
   CompareProgress progress;
   progress.total = tasks.size();
-  auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < tasks.size();) {
-      const Task& t = tasks[i];
-      const VariantOutcome& o = c.outcomes[t.outcome];
-      const CompareVariant& variant = config.variants[o.variant];
-      const std::vector<Fold>& folds = c.folds[o.dataset];
-      std::string fold_name = t.fit < folds.size() ? folds[t.fit].name : "all";
-      if (!variant.config) {
-        errors[i] = variant.error;
-      } else {
-        try {
-          FitConfig fc = *variant.config;
-          fc.dataset.path = config.datasets[o.dataset];
-          fc.holdout = HoldoutSpec();
-          if (t.fit < folds.size() && config.validation.kind != ValidationKind::kNone) {
-            fc.holdout.kind = HoldoutSpec::kMask;
-            fc.holdout.mask = folds[t.fit].validation;
-          }
-          results[i] = std::make_shared<FitResult>(Fit(fc, plugins, std::const_pointer_cast<Dataset>(c.datasets[o.dataset])));
-        } catch (const std::exception& e) {
-          errors[i] = e.what();
+  ParallelFor(options.jobs, tasks.size(), [&](size_t i, int) {
+    const Task& t = tasks[i];
+    const VariantOutcome& o = c.outcomes[t.outcome];
+    const CompareVariant& variant = config.variants[o.variant];
+    const std::vector<Fold>& folds = c.folds[o.dataset];
+    std::string fold_name = t.fit < folds.size() ? folds[t.fit].name : "all";
+    if (!variant.config) {
+      errors[i] = variant.error;
+    } else {
+      try {
+        FitConfig fc = *variant.config;
+        fc.dataset.path = config.datasets[o.dataset];
+        fc.holdout = HoldoutSpec();
+        if (t.fit < folds.size() && config.validation.kind != ValidationKind::kNone) {
+          fc.holdout.kind = HoldoutSpec::kMask;
+          fc.holdout.mask = folds[t.fit].validation;
         }
+        results[i] = std::make_shared<FitResult>(Fit(fc, plugins, std::const_pointer_cast<Dataset>(c.datasets[o.dataset])));
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
       }
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      ++progress.done;
-      const std::string status = results[i] ? ToString(results[i]->status) : "error";
-      if (status != "converged") ++progress.failed;
-      progress.last = variant.name + " / " + c.datasets[o.dataset]->path + " / fold " + fold_name + ": " + status;
-      if (options.progress) options.progress(progress);
     }
-  };
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(tasks.size())));
-  std::vector<std::thread> pool;
-  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++progress.done;
+    const std::string status = results[i] ? ToString(results[i]->status) : "error";
+    if (status != "converged") ++progress.failed;
+    progress.last = variant.name + " / " + c.datasets[o.dataset]->path + " / fold " + fold_name + ": " + status;
+    if (options.progress) options.progress(progress);
+  });
 
   // Rows and summaries, in task order.
   size_t i = 0;
