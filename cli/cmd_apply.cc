@@ -37,7 +37,7 @@ int RunApply(const std::vector<std::string>& argv) {
   } else if (std::fflush(stdout) != 0) {
     throw OutputError("standard output: cannot write the corrected rows");
   }
-  if (r.has_angles) {
+  if (r.has_angles && r.errors.inc.n > 0) {  // a magnetometer alone has no angles
     const AngleErrorStats& s = r.errors;
     std::fprintf(stderr, "angle errors (deg): DEV (inc) rms %.4f max %.4f | RB (tf) rms %.4f max %.4f (n=%zu)",
                  s.inc.rms, s.inc.max_abs, s.tf.rms, s.tf.max_abs, s.tf.n);

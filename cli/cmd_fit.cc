@@ -22,7 +22,8 @@ int RunFit(const std::vector<std::string>& argv) {
   FitResult result = Fit(config, plugins);
   WriteFitOutputs(result, config.output_dir);
   if (!args.Flag("--quiet")) std::printf("%s", SummaryText(result).c_str());
-  std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html}\n", config.output_dir.c_str());
+  std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html%s}\n", config.output_dir.c_str(),
+              result.static_detection ? ",intervals.csv" : "");
   if (result.ExitCode() != 0)
     std::fprintf(stderr, "incal fit: the fit is not usable as it stands: %s\n", result.status_message.c_str());
   return result.ExitCode();

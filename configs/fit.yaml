@@ -8,6 +8,8 @@ dataset:
   path: ../data/example/stand.csv
   # columns: {gx: ax, gy: ay, gz: az}   # rename columns of other files onto incal's names
   axes: iscwsa                # or x-reference, or a signed permutation such as [-y, x, z]
+  # static: {window_s: 1.0, threshold: auto}   # a time series (t column) -> its still intervals
+  #                           # as stations (docs/formats.md, "dataset.static")
 reference:
   gravity: 1.0                # total gravity in the corrected unit (1 = "g")
   field_nT: 50000.0
@@ -35,8 +37,9 @@ solver:
   # bounds: {Qr4: [-0.0175, 0.0175], alignment: [-0.02, 0.02]}   # ceres-lm and ipopt only
 strategy: joint               # or stepwise (the traditional method, for comparison)
 objective:
-  kind: reference
+  kind: reference             # or invariant: |G|, |B| and dip only, no stand angles (docs/invariant.md)
   # sigma: {gravity: 1.0, magnetic: 50000.0}   # residual scales; default: the reference totals
+  #                           # (invariant also dip_deg: default one radian)
   # loss: {kind: huber, scale: 3.0}   # or cauchy: down-weights mis-set stations; scale in noise sigmas
 evaluation:
   holdout: {every: 5}         # or {fraction: 0.2, seed: 1}, {stations: [S0001, ...]}, or none

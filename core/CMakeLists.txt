@@ -35,6 +35,11 @@ add_library(incal_core STATIC
   src/plugin_options.cc
   src/plugin_registry.cc
   src/reference_objective.cc
+  src/invariant_objective.cc
+  src/invariant_start.cc
+  src/invariant_gauge.cc
+  src/static_intervals.cc
+  src/static_fit.cc
   src/robust_objective.cc
   src/simulate.cc
   src/simulate_config.cc

@@ -44,6 +44,7 @@ add_executable(incal_tests
   html_report_test.cc
   concurrency_test.cc
   fit_test.cc
+  invariant_test.cc
   geometry_test.cc
   least_squares_problem_test.cc
   linear21_test.cc
@@ -54,6 +55,7 @@ add_executable(incal_tests
   robust_objective_test.cc
   single_triad_test.cc
   solver_conformance_test.cc
+  static_intervals_test.cc
   strategy_test.cc
   weak_coefficients_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)

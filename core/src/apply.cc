@@ -47,17 +47,32 @@ Prepared Prepare(const std::string& coefficients_path, const std::string& data_p
                                       c.model_options, coefficients_path + ": model.options");
   Model& model = *out.model;
 
-  const std::vector<std::string> names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
-  if (c.parameters.size() != names.size())
-    throw DataError(coefficients_path + ": parameters: " + std::to_string(c.parameters.size()) +
-                    " entries; model '" + model.name() + "' has " + std::to_string(names.size()));
-  std::vector<double> p(names.size());
-  for (size_t i = 0; i < names.size(); ++i) {
-    if (c.parameters[i].name != names[i])
-      throw DataError(coefficients_path + ": parameters[" + std::to_string(i) + "]: expected '" + names[i] +
-                      "' (the model's order); got '" + c.parameters[i].name + "'");
-    p[i] = c.parameters[i].value;
+  if (!c.triads.empty()) {
+    uint32_t present = 0;
+    for (const auto& t : c.triads)
+      present |= INCAL_TRIAD_BIT(t == "gravity" ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
+    if ((model.triads() & present) != present)
+      throw DataError(coefficients_path + ": model.triads: model '" + model.name() + "' does not correct every triad listed");
+    model.RestrictTriads(present);
   }
+  // Every coefficient the fitted triads use, in the model's order.
+  const std::vector<std::string> names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
+  const std::vector<bool> used = UsedCoefficients(model);
+  std::vector<double> p(names.size(), 0.0);
+  size_t k = 0;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (!used[i % model.num_parameters()]) continue;
+    if (k >= c.parameters.size())
+      throw DataError(coefficients_path + ": parameters: " + std::to_string(c.parameters.size()) +
+                      " entries; model '" + model.name() + "' has more (next: '" + names[i] + "')");
+    if (c.parameters[k].name != names[i])
+      throw DataError(coefficients_path + ": parameters[" + std::to_string(k) + "]: expected '" + names[i] +
+                      "' (the model's order); got '" + c.parameters[k].name + "'");
+    p[i] = c.parameters[k++].value;
+  }
+  if (k != c.parameters.size())
+    throw DataError(coefficients_path + ": parameters: " + std::to_string(c.parameters.size()) + " entries; model '" +
+                    model.name() + "' has " + std::to_string(k));
   const auto& cnames = model.constant_names();
   std::vector<double> constants(cnames.size());
   for (size_t i = 0; i < cnames.size(); ++i) {

@@ -30,6 +30,7 @@ std::string CoefficientsFile::ToYaml() const {
     e << YAML::Key << "temperature" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "order"
       << YAML::Value << temperature.order << YAML::Key << "reference_c" << YAML::Value << temperature.reference_c
       << YAML::EndMap;
+  if (!triads.empty()) e << YAML::Key << "triads" << YAML::Value << YAML::Flow << triads;
   e << YAML::EndMap;
   e << YAML::Key << "constants" << YAML::Value << YAML::BeginMap;
   for (const auto& c : constants) e << YAML::Key << c.first << YAML::Value << c.second;
@@ -87,7 +88,12 @@ CoefficientsFile CoefficientsFile::ReadChecked(const YAML::Node& root, const std
   if (root["status"]) c.status = r.String(root["status"], "status");
   c.tool = ReadTool(r, root["tool"], "tool");
   if (!root["model"]) r.Fail("model", "missing");
-  r.CheckKeys(root["model"], "model", {"plugin", "options", "temperature"});
+  r.CheckKeys(root["model"], "model", {"plugin", "options", "temperature", "triads"});
+  if (root["model"]["triads"]) {
+    for (const auto& t : r.StringList(root["model"]["triads"], "model.triads"))
+      c.triads.push_back(r.Choice(YAML::Node(t), "model.triads", {"gravity", "magnetic"}));
+    if (c.triads.empty()) r.Fail("model.triads", "expected gravity, magnetic or both");
+  }
   if (const YAML::Node t = root["model"]["temperature"]) {
     r.CheckKeys(t, "model.temperature", {"order", "reference_c"});
     c.temperature.order = static_cast<int>(r.Int(t["order"], "model.temperature.order", 1, 2));

@@ -13,12 +13,15 @@
 #include "incal/coefficient_units.h"
 #include "incal/errors.h"
 #include "incal/fit_stages.h"
+#include "incal/invariant_fit.h"
 #include "incal/plausibility.h"
 #include "incal/stepwise.h"
 #include "incal/weak_coefficients.h"
 
 namespace incal {
 namespace {
+
+constexpr int kReferenceGroup = 3;  // the objective's reference coefficients (after the plugin ABI's groups)
 
 // reference total / median raw norm over the given stations.
 double UniformScale(const std::vector<double>& raw, const std::vector<size_t>& stations, double total,
@@ -53,6 +56,63 @@ bool LinearLeastSquaresStart(const LeastSquaresProblem& problem, std::vector<dou
   return true;
 }
 
+
+// objective.estimate: what each estimated quantity needs in the data.
+void CheckEstimate(const ReferenceEstimate& e, bool invariant, bool ug, bool ub, const std::string& cfg) {
+  const std::string at = cfg + ": objective.estimate: ";
+  if (e.gravity && !ug) throw ConfigError(at + "gravity: the data have no accelerometer (gx, gy, gz)");
+  if (e.field && !ub) throw ConfigError(at + "field: the data have no magnetometer (bx, by, bz)");
+  if (e.dip && !(ub && (ug || !invariant)))
+    throw ConfigError(at + "dip: " + (invariant ? "the invariant dip needs both triads" : "the data have no magnetometer"));
+}
+
+// A total and its triad's scale are not separable: scaling both together
+// leaves every residual's zero where it is and shrinks the rest, so the fit
+// would drive both towards zero. The scale must be held at a known value.
+void CheckEstimateSeparable(const Model& model, const CoefficientTable& table, const ParameterMap& map,
+                            const ReferenceEstimate& e, const std::string& cfg) {
+  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC}) {
+    if (!(t == INCAL_TRIAD_GRAVITY ? e.gravity : e.field)) continue;
+    std::string free;
+    for (size_t c : model.columns(t)) {
+      const int kind = table.kinds[c];
+      if ((kind == INCAL_KIND_SCALE || kind == INCAL_KIND_MATRIX) && map.free_index[c] >= 0)
+        free += (free.empty() ? "" : ", ") + table.names[c];
+    }
+    if (free.empty()) continue;
+    const bool g = t == INCAL_TRIAD_GRAVITY;
+    throw ConfigError(cfg + ": objective.estimate: " + (g ? "gravity" : "field") + ": the " +
+                      (g ? "gravity" : "field") + " total is not separable from the " +
+                      (g ? "accelerometer" : "magnetometer") + "'s scale (" + free +
+                      " are free): scaling both together changes no residual's zero and shrinks the rest, so the "
+                      "fit would drive both towards zero. Hold the scale at a known value (model.fixed) or do not "
+                      "estimate the total; the dip can always be estimated");
+  }
+}
+
+// The reference field with the estimated values (objective.estimate).
+ReferenceField EstimatedReference(const CoefficientTable& table, const std::vector<double>& p, ReferenceField ref) {
+  for (size_t i = table.model_size; i < table.names.size(); ++i) {
+    if (table.names[i] == "G_ref") ref.gravity = p[i];
+    if (table.names[i] == "B_ref") ref.field_nT = p[i];
+    if (table.names[i] == "dip_ref") ref.dip_deg = p[i];
+  }
+  return ref;
+}
+
+// Coefficients of a triad the data lack, and the alignment between the
+// triads when only one is present, are held (at nominal) and not reported.
+void FixUnusedCoefficients(const Model& model, const CoefficientTable& table, ParameterMap* map, FitResult* r) {
+  const size_t P = model.num_parameters();
+  const std::vector<bool> used = UsedCoefficients(model);
+  for (size_t i = 0; i < table.model_size; ++i) {
+    if (used[i % P]) continue;
+    map->Fix(i);
+    r->unused.push_back(table.names[i]);
+  }
+  if (map->num_free == 0)
+    throw ConfigError("model '" + model.name() + "': every coefficient of the triad in the data is fixed");
+}
 
 }  // namespace
 
@@ -116,12 +176,16 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
       plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, config.config_path + ": model.plugin"),
       config.model.options, config.config_path + ": model.options");
   DatasetRequirements need;
-  need.gravity = model->UsesTriad(INCAL_TRIAD_GRAVITY);
-  need.magnetic = model->UsesTriad(INCAL_TRIAD_MAGNETIC);
-  need.angles = config.objective.kind == ObjectiveKind::kReference;
+  // A model of both triads fits whichever the data hold (PrepareFit says
+  // if neither); a single-triad model needs its own.
+  const bool both = model->UsesTriad(INCAL_TRIAD_GRAVITY) && model->UsesTriad(INCAL_TRIAD_MAGNETIC);
+  need.gravity = !both && model->UsesTriad(INCAL_TRIAD_GRAVITY);
+  need.magnetic = !both && model->UsesTriad(INCAL_TRIAD_MAGNETIC);
+  need.angles = false;  // read when present; PrepareFit says what the objective needs
   need.temp = config.temperature.order > 0;
   auto data = std::make_shared<Dataset>(ReadDataset(config.dataset, need));
-  FitResult r = RunFit(config, plugins, data, model);
+  FitResult r = config.static_intervals.enabled ? FitTimeSeries(config, plugins, *data)
+                                                : RunFit(config, plugins, data, model);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -150,13 +214,24 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   r->solver = setup.solver->name();
   Model& model = *setup.model;
   const Dataset& d = *data;
+  const bool invariant = config.objective.kind == ObjectiveKind::kInvariant;
+  // A dataset may hold one of the model's triads: only that one is fitted.
+  const uint32_t present = (d.has_gravity ? INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY) : 0u) |
+                           (d.has_magnetic ? INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC) : 0u);
+  if ((model.triads() & present) == 0)
+    throw DataError(d.path + ": model '" + model.name() + "' corrects " +
+                    (model.UsesTriad(INCAL_TRIAD_GRAVITY) && model.UsesTriad(INCAL_TRIAD_MAGNETIC)
+                         ? "an accelerometer (gx, gy, gz) or a magnetometer (bx, by, bz); the data have neither"
+                     : model.UsesTriad(INCAL_TRIAD_GRAVITY) ? "an accelerometer; the data have no gx, gy, gz columns"
+                                                            : "a magnetometer; the data have no bx, by, bz columns"));
+  model.RestrictTriads(present);
+  r->triads = model.triads();
   const bool ug = setup.uses_gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
   const bool ub = setup.uses_magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
-  if ((ug && !d.has_gravity) || (ub && !d.has_magnetic))
-    throw DataError(d.path + ": model '" + model.name() + "' needs " + (ug && !d.has_gravity ? "gx, gy, gz" : "bx, by, bz") +
-                    " columns");
-  if (!d.has_angles) throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi)");
-  CheckStandData(d, config.reference, ug, ub);
+  if (!invariant && !d.has_angles)
+    throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi); without them use "
+                    "objective.kind: invariant");
+  if (d.has_angles) CheckStandData(d, config.reference, ug, ub);
 
   r->is_holdout = SelectHoldout(config.holdout, d);
   for (size_t s = 0; s < d.size(); ++s)
@@ -180,9 +255,27 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
       setup.temperature_span = std::max(setup.temperature_span, std::fabs(setup.temperature->dT(s)));
   }
   setup.table = MakeTable(model, config.temperature.order);
+  setup.table.model_size = setup.table.names.size();
+  const ReferenceEstimate& estimate = config.objective.estimate;
+  CheckEstimate(estimate, invariant, ug, ub, cfg);
+  setup.objective = invariant ? MakeInvariantObjective(config.reference, config.objective, ug, ub, estimate)
+                              : MakeReferenceObjective(d, config.reference, config.objective, ug, ub, estimate);
+  for (const ReferenceParameter& p : setup.objective->reference_parameters()) {
+    setup.table.names.push_back(p.name);
+    setup.table.groups.push_back(kReferenceGroup);
+    setup.table.kinds.push_back(INCAL_KIND_OTHER);
+    setup.table.axes.push_back(-1);
+    r->initial.push_back(p.value);
+  }
+  r->reference = config.reference;
   setup.map = BuildParameterMap(model, setup.table, r->initial, config);
-  setup.objective = MakeReferenceObjective(d, config.reference, config.objective, ug, ub);
+  FixUnusedCoefficients(model, setup.table, &setup.map, r);
+  CheckEstimateSeparable(model, setup.table, setup.map, estimate, cfg);
   r->residual_groups = setup.objective->groups();
+  if (invariant) {
+    setup.start = InvariantStart(setup, *r, &r->start);
+    FixInvariantGauge(&setup, r);
+  }
   return setup;
 }
 
@@ -214,9 +307,13 @@ incal_solve_summary SolveFit(const FitSetup& setup, const LeastSquaresProblem& p
   // The start, moved inside any bounds.
   std::vector<double> lower, upper;
   BuildBounds(*setup.model, setup.table, setup.map, *setup.config, *setup.solver, &lower, &upper);
-  *x = setup.map.ToFree(r->initial);
-  r->start = "uniform scale";
-  if (setup.model->linear_in_parameters() && LinearLeastSquaresStart(problem, x)) r->start = "linear least squares";
+  if (!setup.start.empty()) {
+    *x = setup.map.ToFree(setup.start);  // r->start says from where
+  } else {
+    *x = setup.map.ToFree(r->initial);
+    r->start = "uniform scale";
+    if (setup.model->linear_in_parameters() && LinearLeastSquaresStart(problem, x)) r->start = "linear least squares";
+  }
   for (size_t i = 0; i < x->size(); ++i) (*x)[i] = std::min(std::max((*x)[i], lower[i]), upper[i]);
   if (setup.config->strategy == Strategy::kStepwise) return SolveStepwise(setup, problem, solve, r, x);
   const incal_solve_summary summary = solve(problem, x);
@@ -294,36 +391,43 @@ void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, 
 
 void EvaluateFit(const FitSetup& setup, FitResult* r) {
   const FitConfig& config = *setup.config;
+  r->reference = EstimatedReference(setup.table, r->final_params, config.reference);
   const Dataset& d = *setup.data;
   const Model& model = *setup.model;
   const bool ub = setup.uses_magnetic;
   {
     // Of the uncalibrated state only the statistics and angle errors are kept.
-    StationResults before = EvaluateStations(model, r->initial, d, config.reference, config.min_inclination_deg,
+    StationResults before = EvaluateStations(model, r->initial, d, r->reference, config.min_inclination_deg,
                                              setup.temperature.get());
     r->before_fit = SummariseErrors(before.errors, ub, r->is_holdout, false);
     r->before_holdout = SummariseErrors(before.errors, ub, r->is_holdout, true);
-    r->qc_before = ComputeQc(before, config.reference, ub);
+    r->qc_before = ComputeQc(before, r->reference, ub);
     r->before_errors = std::move(before.errors);
   }
-  r->after = EvaluateStations(model, r->final_params, d, config.reference, config.min_inclination_deg,
+  r->after = EvaluateStations(model, r->final_params, d, r->reference, config.min_inclination_deg,
                               setup.temperature.get());
   r->after_fit = SummariseErrors(r->after.errors, ub, r->is_holdout, false);
   r->after_holdout = SummariseErrors(r->after.errors, ub, r->is_holdout, true);
-  r->qc_after = ComputeQc(r->after, config.reference, ub);
-  if (setup.uses_gravity) r->normalised_g = NormalisedResiduals(r->after, d, config.reference, r->is_holdout, true);
-  if (ub) r->normalised_b = NormalisedResiduals(r->after, d, config.reference, r->is_holdout, false);
+  r->qc_after = ComputeQc(r->after, r->reference, ub);
+  // The invariant objective judges each station by its magnitudes alone
+  // (the stand angles, where present, only evaluate the result).
+  const bool by_vector = config.objective.kind == ObjectiveKind::kReference;
+  const bool ug = setup.uses_gravity;
+  if (ug) r->normalised_g = NormalisedResiduals(r->after, d, r->reference, r->is_holdout, true, by_vector);
+  if (ub) r->normalised_b = NormalisedResiduals(r->after, d, r->reference, r->is_holdout, false, by_vector);
   r->largest_residuals = LargestResiduals(r->normalised_g, r->normalised_b, d, r->is_holdout, 10);
   // A fitted station still half a field away from its reference cannot be a
   // calibration error: a wrong reading or stand position that the fit bent
   // itself around. Its result is not usable.
   for (size_t s : setup.fit_stations) {
-    const double eg = setup.uses_gravity ? (r->after.g[s] - ForwardGravity(d.angles[s], config.reference)).norm() /
-                                               config.reference.gravity
-                                         : 0.0;
-    const double eb = ub ? (r->after.b[s] - ForwardMagnetic(d.angles[s], config.reference)).norm() /
-                               config.reference.field_nT
-                         : 0.0;
+    auto away = [&](bool gravity) {
+      const Eigen::Vector3d& v = gravity ? r->after.g[s] : r->after.b[s];
+      const double total = gravity ? r->reference.gravity : r->reference.field_nT;
+      if (!by_vector) return std::fabs(v.norm() - total) / total;
+      return (v - (gravity ? ForwardGravity(d.angles[s], r->reference) : ForwardMagnetic(d.angles[s], r->reference)))
+                 .norm() / total;
+    };
+    const double eg = ug ? away(true) : 0.0, eb = ub ? away(false) : 0.0;
     if (std::max(eg, eb) <= 0.5) continue;
     char buf[200];
     std::snprintf(buf, sizeof buf, "%s:%zu: station %s is %.2f of the %s field away from its reference after the fit",
@@ -333,8 +437,8 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
                         "by a few percent at most); remove or correct it. Fit: " + r->status_message;
     break;
   }
-  if (setup.uses_gravity) r->residual_rms_gravity = ComponentRms(r->after, d, config.reference, setup.fit_stations, true);
-  if (ub) r->residual_rms_magnetic = ComponentRms(r->after, d, config.reference, setup.fit_stations, false);
+  if (ug) r->residual_rms_gravity = ComponentRms(r->after, d, r->reference, setup.fit_stations, true, by_vector);
+  if (ub) r->residual_rms_magnetic = ComponentRms(r->after, d, r->reference, setup.fit_stations, false, by_vector);
 }
 
 namespace {
@@ -346,12 +450,20 @@ void ReportCoefficients(const FitSetup& setup, FitResult* r) {
   for (size_t i = 0; i < r->final_params.size(); ++i) {
     CoefficientReport c;
     c.name = setup.table.names[i];
-    c.group = GroupName(setup.table.groups[i]);
-    c.kind = KindName(setup.table.kinds[i]);
-    c.unit = CoefficientUnit(setup.table.kinds[i], setup.table.groups[i], static_cast<int>(i / P),
-                             setup.config->reference);
+    if (i < setup.table.model_size) {
+      c.group = GroupName(setup.table.groups[i]);
+      c.kind = KindName(setup.table.kinds[i]);
+      c.unit = CoefficientUnit(setup.table.kinds[i], setup.table.groups[i], static_cast<int>(i / P),
+                               setup.config->reference);
+    } else {  // objective.estimate
+      c.group = "reference";
+      c.kind = "reference";
+      c.unit = c.name == "G_ref" ? GravityUnit(setup.config->reference) : c.name == "B_ref" ? "nT" : "deg";
+    }
     c.value = r->final_params[i];
     c.fixed = setup.map.free_index[i] < 0;
+    c.unused = std::find(r->unused.begin(), r->unused.end(), c.name) != r->unused.end();
+    c.gauge = std::find(r->gauge_fixed.begin(), r->gauge_fixed.end(), c.name) != r->gauge_fixed.end();
     if (!c.fixed && r->uncertainty.valid) c.sigma = r->uncertainty.sigma[setup.map.free_index[i]];
     c.weak = std::find(weak_names.begin(), weak_names.end(), c.name) != weak_names.end();
     if (c.weak) c.weak_reason = "in a direction the data do not determine (rank)";

@@ -47,10 +47,30 @@ AxisMap ReadAxes(const YamlReader& r, const YAML::Node& node, const std::string&
 
 namespace {
 
-// Keys the spec defines for capabilities this build does not have yet are
-// refused by name rather than silently ignored.
-[[noreturn]] void NotYet(const YamlReader& r, const std::string& path, const std::string& what) {
-  r.Fail(path, what + " is not available in this version of incal");
+void ReadStaticSection(const YamlReader& r, const YAML::Node& n, StaticSpec* s) {
+  s->enabled = true;
+  if (n.IsScalar() && n.Scalar() == "true") return;  // `static: true`: every default
+  r.CheckKeys(n, "dataset.static",
+              {"window_s", "threshold", "multipliers", "init_s", "min_interval_s", "min_intervals", "samples", "triad"});
+  if (n["window_s"]) s->window_s = r.Double(n["window_s"], "dataset.static.window_s", 1e-6, 1e6);
+  if (n["threshold"]) {
+    if (n["threshold"].IsScalar() && n["threshold"].Scalar() == "auto")
+      s->threshold = 0;
+    else
+      s->threshold = r.Double(n["threshold"], "dataset.static.threshold", 1e-300, 1e300);
+  }
+  if (n["multipliers"]) {
+    s->multipliers = r.DoubleList(n["multipliers"], "dataset.static.multipliers");
+    if (s->multipliers.empty()) r.Fail("dataset.static.multipliers", "expected at least one multiplier");
+    for (double m : s->multipliers)
+      if (!(m > 0)) r.Fail("dataset.static.multipliers", "every multiplier must be > 0");
+  }
+  if (n["init_s"]) s->init_s = r.Double(n["init_s"], "dataset.static.init_s", 0, 1e9);
+  if (n["min_interval_s"]) s->min_interval_s = r.Double(n["min_interval_s"], "dataset.static.min_interval_s", 0, 1e9);
+  if (n["min_intervals"])
+    s->min_intervals = static_cast<size_t>(r.Int(n["min_intervals"], "dataset.static.min_intervals", 1, 1000000));
+  if (n["samples"]) s->every_sample = r.Choice(n["samples"], "dataset.static.samples", {"means", "all"}) == "all";
+  if (n["triad"]) s->triad = r.Choice(n["triad"], "dataset.static.triad", {"gravity", "magnetic"});
 }
 
 void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::string& config, FitConfig* c) {
@@ -68,7 +88,7 @@ void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::str
     }
   }
   c->dataset.axes = ReadAxes(r, n["axes"], "dataset.axes");
-  if (n["static"]) NotYet(r, "dataset.static", "static-interval detection on time series");
+  if (const YAML::Node st = n["static"]) ReadStaticSection(r, st, &c->static_intervals);
 }
 
 void ReadModelSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
@@ -117,10 +137,13 @@ void ReadObjectiveSection(const YamlReader& r, const YAML::Node& n, FitConfig* c
   if (!n.IsDefined()) return;
   r.CheckKeys(n, "objective", {"kind", "sigma", "loss", "estimate"});
   if (n["kind"]) FromString(r.Choice(n["kind"], "objective.kind", AllStrings<ObjectiveKind>()), &c->objective.kind);
-  if (c->objective.kind == ObjectiveKind::kInvariant)
-    NotYet(r, "objective.kind", "the invariant (reference-free) objective");
   if (n["sigma"]) {
-    r.CheckKeys(n["sigma"], "objective.sigma", {"gravity", "magnetic"});
+    r.CheckKeys(n["sigma"], "objective.sigma", {"gravity", "magnetic", "dip_deg"});
+    if (n["sigma"]["dip_deg"]) {
+      if (c->objective.kind != ObjectiveKind::kInvariant)
+        r.Fail("objective.sigma.dip_deg", "only the invariant objective has a dip residual");
+      c->objective.sigma_dip_deg = r.Double(n["sigma"]["dip_deg"], "objective.sigma.dip_deg", 1e-12, 90);
+    }
     if (n["sigma"]["gravity"])
       c->objective.sigma_gravity = r.Double(n["sigma"]["gravity"], "objective.sigma.gravity", 1e-300, 1e300);
     if (n["sigma"]["magnetic"])
@@ -132,7 +155,13 @@ void ReadObjectiveSection(const YamlReader& r, const YAML::Node& n, FitConfig* c
     FromString(r.Choice(l["kind"], "objective.loss.kind", AllStrings<LossKind>()), &c->objective.loss.kind);
     if (l["scale"]) c->objective.loss.scale = r.Double(l["scale"], "objective.loss.scale", 1e-6, 1e6);
   }
-  if (n["estimate"]) NotYet(r, "objective.estimate", "estimating the reference field");
+  if (n["estimate"]) {
+    for (const auto& what : r.StringList(n["estimate"], "objective.estimate")) {
+      const std::string w = r.Choice(YAML::Node(what), "objective.estimate", {"gravity", "field", "dip"});
+      (w == "gravity" ? c->objective.estimate.gravity : w == "field" ? c->objective.estimate.field
+                                                                     : c->objective.estimate.dip) = true;
+    }
+  }
 }
 
 void ReadEvaluationSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
@@ -200,7 +229,11 @@ bool FitConfig::IsValid(std::string* error) const {
   if (!(reference.declination_deg >= -180 && reference.declination_deg <= 180))
     return fail("reference.declination_deg", "expected [-180, 180]");
   if (temperature.order < 0 || temperature.order > 2) return fail("model.temperature.order", "expected 1 or 2");
-  if (objective.kind == ObjectiveKind::kInvariant) return fail("objective.kind", "invariant is not available yet");
+  if (objective.kind == ObjectiveKind::kInvariant && strategy == Strategy::kStepwise)
+    return fail("strategy", "stepwise fits each sensor against its reference component; the invariant objective has "
+                            "none (use strategy: joint)");
+  if (strategy == Strategy::kStepwise && objective.estimate.any())
+    return fail("objective.estimate", "estimating the reference is available with strategy: joint only");
   if (strategy == Strategy::kStepwise && objective.loss.kind != LossKind::kNone)
     return fail("objective.loss", "robust losses are available with strategy: joint only");
   if (strategy == Strategy::kStepwise && !bounds.empty())

@@ -53,11 +53,39 @@ void WriteQc(JsonWriter& j, const FieldQc& q, bool magnetic) {
   j.EndObject();
 }
 
+void WriteStaticDetection(JsonWriter& j, const StaticDetection& d) {
+  j.Key("static").BeginObject();
+  j.Key("source").Value(d.source).Key("triad").Value(d.triad).Key("rows").Value(d.rows);
+  j.Key("sample_s").Value(d.sample_s).Key("window_samples").Value(d.window);
+  j.Key("noise_floor").Value(d.noise_floor).Key("threshold").Value(d.threshold);
+  j.Key("automatic").Value(d.automatic).Key("seconds").Value(d.seconds);
+  j.Key("candidates").BeginArray();
+  for (const auto& c : d.candidates) {
+    j.BeginObject().Key("multiplier").Value(c.multiplier).Key("threshold").Value(c.threshold);
+    j.Key("intervals").Value(c.intervals).Key("cost_per_residual");
+    if (c.cost_per_residual >= 0) j.Value(c.cost_per_residual);
+    else j.Null();
+    if (!c.note.empty()) j.Key("note").Value(c.note);
+    j.EndObject();
+  }
+  j.EndArray();
+  j.Key("intervals").BeginArray();
+  for (size_t k = 0; k < d.intervals.size(); ++k) {
+    const StaticInterval& iv = d.intervals[k];
+    j.BeginObject().Key("interval").Value("I" + std::to_string(k + 1)).Key("start_s").Value(iv.t_start);
+    j.Key("end_s").Value(iv.t_end).Key("samples").Value(iv.samples()).Key("first_line").Value(iv.first_line);
+    j.Key("last_line").Value(iv.last_line).EndObject();
+  }
+  j.EndArray();
+  j.EndObject();
+}
+
 }  // namespace
 
 void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit,
                       const std::function<void(const std::string&)>& sink, size_t block_rows) {
   const bool ref = d.has_angles;
+    const bool grav = r.gravity;
   std::string out = "station";
   if (fit) out += ",split";
   if (ref) out += ",inc_ref,tf_ref,azi_ref";
@@ -83,8 +111,23 @@ void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult
     out += CsvText(d.station[s]);
     if (fit) out += fit->is_holdout[s] ? ",holdout" : ",fit";
     if (ref) num(d.angles[s].inc_deg), num(d.angles[s].tf_deg), num(d.angles[s].azi_deg);
-    for (int i = 0; i < 3; ++i) num(r.g[s][i], 10);
+    for (int i = 0; i < 3; ++i) grav ? num(r.g[s][i], 10) : void(out += ',');
     for (int i = 0; i < 3; ++i) mag ? num(r.b[s][i], 10) : void(out += ',');
+    if (!grav) {  // a magnetometer alone: its total only
+      out += ",,,";
+      if (ref) out += ",,,";
+      out += ',';
+      num(r.b[s].norm(), 10);
+      out += ',';
+      if (ref) out += ',';
+      if (fit && ref) {
+        out += ",,,,";
+        fit->normalised_b.empty() ? void(out += ',') : num(fit->normalised_b[s], 4);
+      }
+      out += '\n';
+      if ((s + 1) % block_rows == 0) sink(out), out.clear();
+      continue;
+    }
     const ComputedAngles a = r.Angles(s);
     num(a.inc_deg), opt(a.tf_deg), opt(a.azi_deg);
     if (ref) num(r.errors[s].d_inc), opt(r.errors[s].d_tf), opt(r.errors[s].d_azi);
@@ -119,14 +162,18 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
   c.model_options = r.model->options();
   c.temperature = r.config.temperature;
   for (size_t i = 0; i < r.constant_names.size(); ++i) c.constants.emplace_back(r.constant_names[i], r.constants[i]);
-  c.reference = r.config.reference;
+  c.reference = r.reference;  // with objective.estimate's fitted values
   c.axes = r.config.dataset.axes;
   c.columns = r.config.dataset.columns;
   c.min_inclination_deg = r.config.min_inclination_deg;
   c.status = ToString(r.status);
   c.incal_version = INCAL_VERSION;
   c.tool = r.config.tool;
-  for (const auto& k : r.coefficients) c.parameters.push_back({k.name, k.value, k.sigma, k.kind, k.unit});
+  for (const auto& k : r.coefficients)
+    if (!k.unused && k.group != "reference") c.parameters.push_back({k.name, k.value, k.sigma, k.kind, k.unit});
+  if (!r.unused.empty())
+    for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
+      if (r.triads & INCAL_TRIAD_BIT(t)) c.triads.push_back(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
   return c;
 }
 
@@ -146,6 +193,16 @@ std::string ReportJson(const FitResult& r) {
   j.Key("temperature_order").Value(r.config.temperature.order);
   j.Key("strategy").Value(ToString(r.config.strategy)).Key("objective").Value(ToString(r.config.objective.kind));
   j.Key("dataset").Value(r.data->path);
+  // The reference the results are judged against: as configured, or as
+  // estimated (objective.estimate; the estimates are also coefficients).
+  j.Key("reference").BeginObject().Key("gravity").Value(r.reference.gravity).Key("field_nT").Value(r.reference.field_nT);
+  j.Key("dip_deg").Value(r.reference.dip_deg).Key("declination_deg").Value(r.reference.declination_deg);
+  j.Key("estimated").BeginArray();
+  const ReferenceEstimate& e = r.config.objective.estimate;
+  if (e.gravity) j.Value("gravity");
+  if (e.field) j.Value("field");
+  if (e.dip) j.Value("dip");
+  j.EndArray().EndObject();
   j.Key("stations").BeginObject().Key("fit").Value(r.fit_stations).Key("holdout").Value(r.holdout_stations).EndObject();
   j.Key("parameters").Value(r.coefficients.size());
   j.Key("free_parameters").Value(r.free_names.size());
@@ -155,7 +212,8 @@ std::string ReportJson(const FitResult& r) {
   j.Key("cost_history").BeginArray();
   for (const auto& h : r.cost_history) j.BeginArray().Value(h.iteration).Value(h.cost).EndArray();
   j.EndArray();
-  j.Key("residual_rms").BeginObject().Key("gravity").Value(r.residual_rms_gravity);
+  j.Key("residual_rms").BeginObject();  // invariant objective: of the magnitudes
+  if (r.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY)) j.Key("gravity").Value(r.residual_rms_gravity);
   if (mag) j.Key("magnetic").Value(r.residual_rms_magnetic);
   j.EndObject();
   j.Key("noise_estimate").BeginObject();
@@ -211,13 +269,26 @@ std::string ReportJson(const FitResult& r) {
   j.Key("directions").BeginArray();
   for (const auto& d : r.identifiability.directions) j.Value(d);
   j.EndArray();
+  j.Key("gauge").BeginArray();  // invariant objective: what no invariant sees, and the coefficient held
+  for (const auto& g : r.gauge) j.Value(g);
+  j.EndArray();
   j.EndObject();
+  j.Key("triads").BeginArray();
+  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
+    if (r.triads & INCAL_TRIAD_BIT(t)) j.Value(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
+  j.EndArray();
+  j.Key("unused").BeginArray();  // coefficients of a triad the data lack
+  for (const auto& n : r.unused) j.Value(n);
+  j.EndArray();
+  if (r.static_detection) WriteStaticDetection(j, *r.static_detection);
   j.Key("coefficients").BeginArray();
   for (const auto& c : r.coefficients) {
+    if (c.unused) continue;
     j.BeginObject().Key("name").Value(c.name).Key("group").Value(c.group).Key("kind").Value(c.kind);
     j.Key("unit").Value(c.unit).Key("value").Value(c.value).Key("sigma").Value(c.sigma);
     j.Key("value_over_sigma").Value(c.ValueOverSigma()).Key("fixed").Value(c.fixed).Key("weak").Value(c.weak);
     if (c.weak) j.Key("weak_reason").Value(c.weak_reason);
+    if (c.gauge) j.Key("gauge").Value(true);
     j.EndObject();
   }
   j.EndArray();
@@ -259,20 +330,41 @@ std::string SummaryText(const FitResult& r) {
                 r.after_fit.tf.excluded, r.config.min_inclination_deg);
   s += buf;
   const std::string gu = GravityUnit(r.config.reference);
-  std::snprintf(buf, sizeof buf, "\nresidual rms per component: gravity %.4g %s", r.residual_rms_gravity, gu.c_str());
-  s += buf;
-  if (mag) {
-    std::snprintf(buf, sizeof buf, ", magnetic %.4g nT", r.residual_rms_magnetic);
+  const bool grav = (r.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY)) != 0;
+  const bool invariant = r.config.objective.kind == ObjectiveKind::kInvariant;
+  s += invariant ? "\nresidual rms of the magnitudes:" : "\nresidual rms per component:";
+  if (grav) {
+    std::snprintf(buf, sizeof buf, " gravity %.4g %s", r.residual_rms_gravity, gu.c_str());
     s += buf;
   }
-  std::snprintf(buf, sizeof buf, "\nfield QC after: |G|-G max %.3g %s", r.qc_after.gravity_total.max_abs, gu.c_str());
-  s += buf;
   if (mag) {
-    std::snprintf(buf, sizeof buf, ", |B|-B max %.3g nT, dip max %.3g deg", r.qc_after.field_total.max_abs,
-                  r.qc_after.dip.max_abs);
+    std::snprintf(buf, sizeof buf, "%s magnetic %.4g nT", grav ? "," : "", r.residual_rms_magnetic);
+    s += buf;
+  }
+  s += "\nfield QC after:";
+  if (grav) {
+    std::snprintf(buf, sizeof buf, " |G|-G max %.3g %s", r.qc_after.gravity_total.max_abs, gu.c_str());
+    s += buf;
+  }
+  if (mag) {
+    std::snprintf(buf, sizeof buf, "%s |B|-B max %.3g nT", grav ? "," : "", r.qc_after.field_total.max_abs);
+    s += buf;
+  }
+  if (mag && grav) {
+    std::snprintf(buf, sizeof buf, ", dip max %.3g deg", r.qc_after.dip.max_abs);
     s += buf;
   }
   s += "\n";
+  for (const auto& g : r.gauge) s += "gauge (not seen by the invariants): " + g + "\n";
+  if (!r.unused.empty())
+    s += std::string("fitted: the ") + (grav ? "gravity" : "magnetic") + " triad only (" +
+         std::to_string(r.unused.size()) + " coefficients of the other triad and of the alignment not fitted)\n";
+  if (r.static_detection) {
+    const StaticDetection& d = *r.static_detection;
+    std::snprintf(buf, sizeof buf, "static intervals: %zu of a %zu-row series (window %zu samples, threshold %.4g%s)\n",
+                  d.intervals.size(), d.rows, d.window, d.threshold, d.automatic ? ", automatic" : "");
+    s += buf;
+  }
   if (!r.largest_residuals.empty()) {
     s += "largest normalised residuals (noise sigmas; the top one is ~4 on clean data, mis-set stations stand far above):";
     for (size_t i = 0; i < r.largest_residuals.size() && i < 3; ++i) {
@@ -295,18 +387,21 @@ std::string SummaryText(const FitResult& r) {
   return s;
 }
 
-std::vector<std::string> FitOutputNames() { return {"coefficients.yaml", "report.json", "stations.csv", "report.html"}; }
+std::vector<std::string> FitOutputNames() {
+  return {"coefficients.yaml", "report.json", "stations.csv", "report.html", "intervals.csv"};
+}
 
 void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability) {
   namespace fs = std::filesystem;
-  WriteOutputSet(dir,
-                 {{"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
-                  {"report.json", ReportJson(r)},
-                  {"stations.csv", OutputFile::Producer([&r](const std::function<void(const std::string&)>& write) {
-                     WriteStationsCsv(*r.data, r.after, &r, write);
-                   })},
-                  {"report.html", FitReportHtml(r)}},
-                 FitOutputNames(), durability);
+  std::vector<OutputFile> files = {
+      {"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
+      {"report.json", ReportJson(r)},
+      {"stations.csv", OutputFile::Producer([&r](const std::function<void(const std::string&)>& write) {
+         WriteStationsCsv(*r.data, r.after, &r, write);
+       })},
+      {"report.html", FitReportHtml(r)}};
+  if (r.static_detection) files.push_back({"intervals.csv", IntervalsCsv(*r.static_detection)});
+  WriteOutputSet(dir, std::move(files), FitOutputNames(), durability);
 }
 
 }  // namespace incal

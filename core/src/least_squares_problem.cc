@@ -51,6 +51,8 @@ LeastSquaresProblem::LeastSquaresProblem(const Dataset& data, const Model& model
       temperature_(temperature),
       stations_(std::move(stations)),
       map_(std::move(map)) {
+  // The objective's reference coefficients follow the model's (expanded) ones.
+  model_size_ = map_.base.size() - objective_.reference_parameters().size();
   for (const auto& g : objective_.groups()) {
     group_offset_.push_back(num_residuals_);
     num_residuals_ += g.rows_per_station * stations_.size();
@@ -62,6 +64,7 @@ LeastSquaresProblem::LeastSquaresProblem(const Dataset& data, const Model& model
       for (int k = 1; k <= temperature_->order(); ++k)
         for (size_t c = 0; c < base; ++c) cols.push_back(cols[c] + k * P);
     }
+    for (size_t e : g.reference_columns) cols.push_back(model_size_ + e);
     group_columns_.push_back(cols);
   }
   group_offset_.push_back(num_residuals_);
@@ -164,21 +167,23 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
     req.jac_g = with_jacobian && use_g ? jac_g : nullptr;
     req.jac_b = with_jacobian && use_b ? jac_b : nullptr;
     EvaluateBatch(model_, p.data(), temperature_, idx, 0, req, &sc.params);
-    ModelBatch mb{n, req.out_g, req.out_b, req.jac_g, req.jac_b, cg, cb};
+    ModelBatch mb{n, req.out_g, req.out_b, req.jac_g, req.jac_b, cg, cb, p.data() + model_size_};
     for (size_t k = 0; k < group_columns_.size(); ++k) {
       objective_.Evaluate(k, idx, mb, r, with_jacobian ? jac : nullptr);
       const double* jk = with_jacobian ? jac : nullptr;
-      if (with_jacobian && temperature_) {  // [J, J dT, J dT^2] row by row
+      if (with_jacobian && temperature_) {  // [J, J dT, J dT^2, reference columns] row by row
         const size_t rows = objective_.groups()[k].rows_per_station;
-        const size_t base = group_columns_[k].size() / (temperature_->order() + 1);
+        const size_t extra = objective_.groups()[k].reference_columns.size();
+        const size_t base = (group_columns_[k].size() - extra) / (temperature_->order() + 1);
         double* out = sc.jac_t.data();
         for (size_t i = 0; i < n; ++i) {
           const double d = temperature_->dT(idx[i]);
           for (size_t row = 0; row < rows; ++row) {
-            const double* in = jac + (i * rows + row) * base;
+            const double* in = jac + (i * rows + row) * (base + extra);
             double power = 1.0;
             for (int t = 0; t <= temperature_->order(); ++t, power *= d)
               for (size_t c = 0; c < base; ++c) *out++ = in[c] * power;
+            for (size_t c = 0; c < extra; ++c) *out++ = in[base + c];
           }
         }
         jk = sc.jac_t.data();

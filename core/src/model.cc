@@ -17,6 +17,14 @@ const char* GroupName(int group) {
   }
 }
 
+std::vector<bool> UsedCoefficients(const Model& model) {
+  std::vector<bool> used(model.num_parameters(), false);
+  const bool both = model.UsesTriad(INCAL_TRIAD_GRAVITY) && model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
+    for (size_t c : model.columns(t)) used[c] = both || model.group(c) != INCAL_GROUP_ALIGNMENT;
+  return used;
+}
+
 Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::string& path)
     : plugin_(plugin.plugin), api_(plugin.plugin->model), options_(options) {
   CheckPluginOptionKeys(*plugin_, options_, path);

@@ -13,11 +13,12 @@ class RobustObjective : public Objective {
 
   std::string name() const override { return base_.name(); }
   const std::vector<ResidualGroup>& groups() const override { return base_.groups(); }
+  const std::vector<ReferenceParameter>& reference_parameters() const override { return base_.reference_parameters(); }
 
   void Evaluate(size_t group, const size_t* stations, const ModelBatch& batch, double* r, double* jac) const override {
     base_.Evaluate(group, stations, batch, r, jac);
     const int rows = base_.groups()[group].rows_per_station;
-    const size_t cols = jac ? ColumnCount(group, batch) : 0;
+    const size_t cols = jac ? GroupColumns(base_.groups()[group], batch) : 0;
     const double a2 = scales_[group] * scales_[group];
     for (size_t i = 0; i < batch.n; ++i) {
       double* f = r + i * rows;
@@ -38,13 +39,6 @@ class RobustObjective : public Objective {
   }
 
  private:
-  // Columns of a group's compact Jacobian: its triads' columns, gravity first.
-  size_t ColumnCount(size_t group, const ModelBatch& b) const {
-    const uint32_t t = base_.groups()[group].triads;
-    return (t & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY) ? b.cols_g : 0) +
-           (t & INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC) ? b.cols_b : 0);
-  }
-
   void Weights(double s, double a2, double* w, double* beta) const {
     if (!cauchy_) {
       if (s <= a2) {

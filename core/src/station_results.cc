@@ -17,9 +17,12 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
   std::vector<double> og(3 * kBatch), ob(3 * kBatch), scratch;
   r.g.reserve(n);
   r.b.reserve(n);
+  r.gravity = ug;
   r.magnetic = ub;
   r.declination_deg = ref.declination_deg;
-  if (data.has_angles) r.errors.reserve(n);
+  // Angles need the accelerometer: a magnetometer alone has no inclination.
+  const bool angles = data.has_angles && ug;
+  if (angles) r.errors.reserve(n);
   for (size_t first = 0; first < n; first += kBatch) {
     incal_model_eval req{};
     req.n = std::min(kBatch, n - first);
@@ -32,7 +35,7 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
       const size_t s = first + i;
       r.g.push_back(ug ? Eigen::Vector3d(og[3 * i], og[3 * i + 1], og[3 * i + 2]) : Eigen::Vector3d::Zero());
       r.b.push_back(ub ? Eigen::Vector3d(ob[3 * i], ob[3 * i + 1], ob[3 * i + 2]) : Eigen::Vector3d::Zero());
-      if (data.has_angles) r.errors.push_back(AngleErrors(r.Angles(s), data.angles[s], min_inc_deg));
+      if (angles) r.errors.push_back(AngleErrors(r.Angles(s), data.angles[s], min_inc_deg));
     }
   }
   return r;
@@ -41,6 +44,10 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic) {
   StatsAccumulator g, b, dip;
   for (size_t s = 0; s < r.g.size(); ++s) {
+    if (!r.gravity) {
+      b.Add(r.b[s].norm() - ref.field_nT);
+      continue;
+    }
     if (!magnetic) {
       g.Add(r.g[s].norm() - ref.gravity);
       continue;
@@ -54,8 +61,13 @@ FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magne
 }
 
 double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
-                    const std::vector<size_t>& stations, bool gravity) {
+                    const std::vector<size_t>& stations, bool gravity, bool by_vector) {
   double ss = 0;
+  if (!by_vector) {
+    const double total = gravity ? ref.gravity : ref.field_nT;
+    for (size_t s : stations) ss += std::pow((gravity ? r.g[s] : r.b[s]).norm() - total, 2);
+    return stations.empty() ? 0 : std::sqrt(ss / stations.size());
+  }
   for (size_t s : stations) {
     const Eigen::Vector3d t = gravity ? ForwardGravity(d.angles[s], ref) : ForwardMagnetic(d.angles[s], ref);
     ss += ((gravity ? r.g[s] : r.b[s]) - t).squaredNorm();
@@ -64,9 +76,22 @@ double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceFi
 }
 
 std::vector<float> NormalisedResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
-                                       const std::vector<bool>& holdout, bool gravity) {
-  if (!(gravity ? d.has_gravity : res.magnetic) || !d.has_angles) return {};
+                                       const std::vector<bool>& holdout, bool gravity, bool by_vector) {
+  if (!(gravity ? d.has_gravity : res.magnetic)) return {};
   std::vector<float> norms(d.size());
+  if (!by_vector) {
+    const double total = gravity ? ref.gravity : ref.field_nT;
+    std::vector<double> fitted;
+    for (size_t s = 0; s < d.size(); ++s) {
+      norms[s] = static_cast<float>(std::fabs((gravity ? res.g[s] : res.b[s]).norm() - total));
+      if (!holdout[s]) fitted.push_back(norms[s]);
+    }
+    const double sigma = 1.4826 * Median(std::move(fitted));
+    if (!(sigma > 0)) return {};
+    for (float& v : norms) v = static_cast<float>(v / sigma);
+    return norms;
+  }
+  if (!d.has_angles) return {};
   std::vector<double> comps;
   comps.reserve(3 * d.size());
   for (size_t s = 0; s < d.size(); ++s) {

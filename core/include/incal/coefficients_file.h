@@ -32,6 +32,9 @@ struct CoefficientsFile {
   std::map<std::string, std::string> columns;   // input column renames used by the fit
   double min_inclination_deg = 5.0;
   std::string status;
+  // The triads fitted ("gravity", "magnetic"); empty: all of the model's.
+  // Parameters of the others are not listed and are not evaluated.
+  std::vector<std::string> triads;
   struct Parameter {
     std::string name;
     double value = 0;

@@ -24,6 +24,7 @@
 #include "incal/objective.h"
 #include "incal/plugin_registry.h"
 #include "incal/station_results.h"
+#include "incal/static_intervals.h"
 #include "incal/statistics.h"
 #include "incal/temperature_terms.h"
 #include "incal/weak_coefficients.h"
@@ -38,6 +39,8 @@ struct CoefficientReport {
   double value = 0;
   std::optional<double> sigma;  // empty when fixed or when the fit is rank-deficient
   bool fixed = false;
+  bool unused = false;     // of a triad the dataset lacks: not fitted, not written
+  bool gauge = false;      // held to fix a direction the invariants cannot see
   bool weak = false;       // named by the rank check or the physical sigma check
   std::string weak_reason;
   // |value| / sigma; empty without a sigma.
@@ -66,7 +69,7 @@ struct FitResult {
   std::vector<double> constants;
   double scale_g = 0, scale_b = 0;  // uniform "before" scales per triad
   std::vector<double> initial, final_params;  // full coefficient vectors ("before" and fitted)
-  std::string start;  // where the solver started: "uniform scale" or "linear least squares"
+  std::string start;  // where the solver started: "uniform scale", "linear least squares", "ellipsoid", ...
   std::vector<CoefficientReport> coefficients;
   int iterations = 0;  // all solver stages together
   double cost_initial = 0, cost_final = 0;
@@ -78,6 +81,14 @@ struct FitResult {
   std::vector<FlaggedResidual> largest_residuals;  // largest first
   std::vector<CostHistoryEntry> cost_history;      // after each accepted step
   std::vector<std::string> fixed_weak;             // held at nominal by allow_weak
+  uint32_t triads = 0;                             // INCAL_TRIAD_BIT set fitted (model's and the data's)
+  std::vector<std::string> unused;                 // coefficients of a triad the data lack
+  // invariant objective: the directions no invariant sees, and the
+  // coefficient held for each (docs/models.md, "Gauge").
+  std::vector<std::string> gauge;
+  std::vector<std::string> gauge_fixed;  // the coefficients held for them
+  std::shared_ptr<const StaticDetection> static_detection;  // dataset.static
+  ReferenceField reference;  // as configured, with objective.estimate's fitted values
   std::vector<WeakCoefficient> weak_by_sigma;      // largest excess first (weak_coefficients.h)
   double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
   std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
@@ -101,6 +112,10 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins);
 // Fits an already-loaded dataset (for compare, batch and tests).
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data);
 
+// dataset.static: finds the still intervals of a time series and fits their
+// stations; with an automatic threshold, each candidate threshold is fitted
+// and the lowest cost per residual wins (static_intervals.h).
+FitResult FitTimeSeries(const FitConfig& config, const PluginRegistry& plugins, const Dataset& series);
 // Which stations are held out (docs/formats.md, evaluation.holdout).
 std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data);
 

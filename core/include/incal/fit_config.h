@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "incal/dataset.h"
+#include "incal/static_intervals.h"
 #include "incal/fit_types.h"
 #include "incal/geometry.h"
 #include "incal/plugin_options.h"
@@ -41,6 +42,12 @@ struct LossSpec {
   double scale = 3.0;
 };
 
+// objective.estimate: which reference quantities are fitted as coefficients.
+struct ReferenceEstimate {
+  bool gravity = false, field = false, dip = false;
+  bool any() const { return gravity || field || dip; }
+};
+
 struct ObjectiveSpec {
   ObjectiveKind kind = ObjectiveKind::kReference;
   LossSpec loss;
@@ -48,6 +55,10 @@ struct ObjectiveSpec {
   // (the reference total itself, so residuals are relative).
   double sigma_gravity = 0.0;
   double sigma_magnetic = 0.0;
+  // The invariant objective's dip residual scale, degrees; <= 0: one radian
+  // (so a dip residual weighs like a relative magnitude residual).
+  double sigma_dip_deg = 0.0;
+  ReferenceEstimate estimate;
 };
 
 // `model.weak_limits`: a coefficient whose sigma exceeds its limit is named
@@ -74,6 +85,7 @@ struct ToolMetadata {
 struct FitConfig {
   std::string config_path;  // the file it came from, for messages
   DatasetSpec dataset;
+  StaticSpec static_intervals;  // dataset.static
   ReferenceField reference;
   PluginChoice model;
   TemperatureSpec temperature;     // model.temperature

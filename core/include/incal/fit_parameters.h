@@ -17,6 +17,7 @@ namespace incal {
 // The fitted coefficient vector: the model's, expanded by temperature terms
 // ([p0; p1; p2], see temperature_terms.h), with each entry's group and kind.
 struct CoefficientTable {
+  size_t model_size = 0;  // the model's (expanded) coefficients; the objective's reference ones follow
   std::vector<std::string> names;
   std::vector<int> groups;
   std::vector<int> kinds;

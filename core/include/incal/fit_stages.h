@@ -39,6 +39,7 @@ struct FitSetup {
   CoefficientTable table;
   ParameterMap map;  // which coefficients are free
   std::unique_ptr<Objective> objective;
+  std::vector<double> start;  // full vector the solve starts from (invariant: from the ellipsoid); empty: r->initial
 
   std::unique_ptr<LeastSquaresProblem> Problem(const Objective& objective, const ParameterMap& map) const;
 };

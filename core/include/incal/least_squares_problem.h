@@ -107,6 +107,7 @@ class LeastSquaresProblem {
   std::vector<size_t> stations_;
   ParameterMap map_;
   size_t num_residuals_ = 0;
+  size_t model_size_ = 0;  // the model's (expanded) coefficients; the objective's follow
   std::vector<size_t> group_offset_;
   // Per group: the model coefficients its compact Jacobian columns are.
   std::vector<std::vector<size_t>> group_columns_;

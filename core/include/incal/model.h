@@ -25,6 +25,14 @@ class Model {
   std::string name() const { return plugin_->name; }
   const OptionList& options() const { return options_; }
   bool UsesTriad(int triad) const { return (triads_ & INCAL_TRIAD_BIT(triad)) != 0; }
+  uint32_t triads() const { return triads_; }
+  // Evaluates only the triads in `present` (a dataset with one triad): the
+  // others' coefficients are then not used.
+  void RestrictTriads(uint32_t present) {
+    triads_ &= present;
+    for (int t = 0; t < 2; ++t)
+      if (!UsesTriad(t)) columns_[t].clear();
+  }
   size_t num_parameters() const { return names_.size(); }
   const std::vector<std::string>& parameter_names() const { return names_; }
   int group(size_t i) const { return groups_[i]; }
@@ -55,6 +63,11 @@ class Model {
 };
 
 const char* GroupName(int group);
+
+// Per model coefficient: whether the triads the model evaluates use it (a
+// coefficient of an absent triad, or the alignment between the triads when
+// only one is present, is not).
+std::vector<bool> UsedCoefficients(const Model& model);
 
 // One batched evaluation of n = req.n stations (idx[i], or first + i when
 // idx is null) with coefficients p: the one vector for all stations, or,

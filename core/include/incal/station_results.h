@@ -21,10 +21,10 @@ struct FieldQc {
 
 // Corrected vectors and angles of every station for one coefficient vector.
 struct StationResults {
-  std::vector<Eigen::Vector3d> g, b;  // b is zero without a magnetometer
-  bool magnetic = false;
+  std::vector<Eigen::Vector3d> g, b;  // zero without the triad
+  bool gravity = true, magnetic = false;
   double declination_deg = 0;  // added to computed (magnetic) azimuths: they are reported as true
-  std::vector<StationErrors> errors;  // when the data has stand angles
+  std::vector<StationErrors> errors;  // when the data has stand angles and an accelerometer
   // Computed angles of station s, recomputed on demand rather than stored
   // (72 bytes per station saved on large fits).
   ComputedAngles Angles(size_t s) const {
@@ -52,14 +52,17 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
 // triad's noise level (per component, 1.4826 MAD over the fit stations): for
 // clean data it follows a chi distribution with 3 degrees of freedom (mean
 // 1.6, 99.9% below 4.0). Empty when the triad is absent or noise-free.
+// by_vector false (the invariant objective): | |corrected| - total | in
+// units of the magnitude's noise level (half-normal: 99.9% below 3.3).
 std::vector<float> NormalisedResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
-                                       const std::vector<bool>& holdout, bool gravity);
+                                       const std::vector<bool>& holdout, bool gravity, bool by_vector = true);
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
 
 // Per-component RMS of corrected minus reference vectors over `stations`,
-// for the gravity (or magnetic) triad, in physical units.
+// for the gravity (or magnetic) triad, in physical units; by_vector false:
+// the RMS of |corrected| - total instead.
 double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
-                    const std::vector<size_t>& stations, bool gravity);
+                    const std::vector<size_t>& stations, bool gravity, bool by_vector = true);
 
 // The stations of largest normalised residual (either triad), largest first,
 // at most `count`.

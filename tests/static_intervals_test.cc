@@ -1,0 +1,212 @@
+// dataset.static: still intervals found in a time series, and the real-data
+// check against imu_tk on its own Xsens recording.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <random>
+
+#include "incal/errors.h"
+#include "incal/fit.h"
+#include "incal/fit_outputs.h"
+#include "test_support.h"
+
+namespace incal {
+namespace {
+
+const PluginRegistry& Plugins() {
+  static const PluginRegistry r(std::vector<std::string>{INCAL_BUILD_PLUGIN_DIR});
+  return r;
+}
+
+struct Series {
+  std::string csv;
+  std::vector<std::pair<double, double>> still;  // true still periods, seconds
+};
+
+// Still poses (the simulator's raw readings of random attitudes) joined by
+// motions: a straight move between the poses plus a wobble, at 100 Hz, with
+// per-sample noise of 2 counts.
+Series MakeSeries(size_t poses, unsigned seed) {
+  SimulationConfig sc = test::StandConfig("linear21", {}, seed);
+  sc.schedule.kind = "random";
+  sc.schedule.count = static_cast<long>(poses);
+  const Simulation sim = Simulate(sc, Plugins());
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  std::uniform_real_distribution<double> still_s(3.0, 6.0), move_s(1.0, 2.0);
+  Series s;
+  s.csv = "t,gx,gy,gz\n";
+  double t = 0;
+  char buf[160];
+  auto sample = [&](const double* g) {
+    std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,%.3f\n", t, g[0] + noise(rng), g[1] + noise(rng), g[2] + noise(rng));
+    s.csv += buf;
+    t += 0.01;
+  };
+  for (size_t p = 0; p < poses; ++p) {
+    const double* g = &sim.data.raw_g[3 * p];
+    const double start = t;
+    for (double end = t + still_s(rng); t < end;) sample(g);
+    s.still.emplace_back(start, t - 0.01);
+    if (p + 1 == poses) break;
+    const double* next = &sim.data.raw_g[3 * (p + 1)];
+    const double d = move_s(rng);
+    for (double u0 = t; t < u0 + d;) {
+      const double u = (t - u0) / d, w = 3000 * std::sin(3.14159265358979 * u);
+      const double m[3] = {g[0] + u * (next[0] - g[0]) + w, g[1] + u * (next[1] - g[1]) - w, g[2] + u * (next[2] - g[2])};
+      sample(m);
+    }
+  }
+  return s;
+}
+
+Dataset ReadSeries(const std::string& path) {
+  DatasetSpec spec;
+  spec.path = path;
+  return ReadDataset(spec, DatasetRequirements{});
+}
+
+FitConfig SeriesConfig(const std::string& path) {
+  FitConfig fc;
+  fc.config_path = "(test)";
+  fc.dataset.path = path;
+  fc.model.plugin = "linear21";
+  fc.solver.plugin = "gauss-newton";
+  fc.objective.kind = ObjectiveKind::kInvariant;
+  fc.static_intervals.enabled = true;
+  return fc;
+}
+
+TEST(StaticIntervals, FindsEveryStillPeriodAndNoneSpansAMotion) {
+  test::TempDir dir("static");
+  const Series s = MakeSeries(30, 7);
+  test::WriteFile(dir / "series.csv", s.csv);
+  const FitResult r = FitTimeSeries(SeriesConfig(dir / "series.csv"), Plugins(),
+                                    ReadSeries(dir / "series.csv"));
+  ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
+  ASSERT_TRUE(r.static_detection);
+  const StaticDetection& d = *r.static_detection;
+  EXPECT_TRUE(d.automatic);
+  EXPECT_EQ(d.window, 101u);
+  ASSERT_EQ(d.intervals.size(), s.still.size());
+  for (size_t k = 0; k < s.still.size(); ++k) {
+    const StaticInterval& iv = d.intervals[k];
+    // Inside its still period (a window's half-width of margin is lost at each end, never gained).
+    EXPECT_GE(iv.t_start, s.still[k].first - 1e-9) << k;
+    EXPECT_LE(iv.t_end, s.still[k].second + 1e-9) << k;
+    EXPECT_GE(iv.t_end - iv.t_start, s.still[k].second - s.still[k].first - 1.05) << k;
+  }
+  // Every candidate threshold is reported with its normalised cost.
+  EXPECT_EQ(d.candidates.size(), 9u);
+  // Interval means: 2 counts per sample over >= 200 samples per mean.
+  EXPECT_EQ(r.fit_stations, 30u);
+  // The stations of the written outputs are the intervals, listed in intervals.csv.
+  WriteFitOutputs(r, dir / "out");
+  const std::string csv = test::ReadFile(dir / "out/intervals.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "interval,start_s,end_s,samples,first_line,last_line,max_variance");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 31);
+  EXPECT_NE(test::ReadFile(dir / "out/report.json").find("\"static\""), std::string::npos);
+}
+
+TEST(StaticIntervals, TooFewIntervalsSaysHowManyAndTheMinimum) {
+  test::TempDir dir("static-few");
+  const Series s = MakeSeries(5, 9);
+  test::WriteFile(dir / "series.csv", s.csv);
+  try {
+    FitTimeSeries(SeriesConfig(dir / "series.csv"), Plugins(), ReadSeries(dir / "series.csv"));
+    FAIL() << "expected a DataError";
+  } catch (const DataError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("found 5 still interval(s)"), std::string::npos) << m;
+    EXPECT_NE(m.find("at least 12 are needed (dataset.static.min_intervals)"), std::string::npos) << m;
+  }
+}
+
+TEST(StaticIntervals, TimeThatDoesNotIncreaseNamesTheLine) {
+  test::TempDir dir("static-time");
+  test::WriteFile(dir / "series.csv", "t,gx,gy,gz\n0,1,2,3\n0.01,1,2,3\n0.01,1,2,3\n0.03,1,2,3\n");
+  try {
+    FitTimeSeries(SeriesConfig(dir / "series.csv"), Plugins(), ReadSeries(dir / "series.csv"));
+    FAIL() << "expected a DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("series.csv:4: column 't': time 0.01 does not increase"), std::string::npos)
+        << e.what();
+  }
+}
+
+// imu_tk's figures on its own recording (data/imu_tk_xsens/README.md).
+struct ImuTk {
+  double scale[3], bias[3], interval_rms;
+  size_t intervals;
+};
+
+ImuTk ReadImuTk() {
+  const YAML::Node j = YAML::LoadFile(std::string(INCAL_SOURCE_DIR) + "/data/imu_tk_xsens/imu_tk_results.json");
+  ImuTk t;
+  const YAML::Node a = j["accelerometer"];
+  for (int k = 0; k < 3; ++k) {
+    t.scale[k] = a["scale_m_s2_per_count"][k].as<double>();
+    t.bias[k] = a["bias_counts"][k].as<double>();
+  }
+  t.interval_rms = a["selected"]["interval_mean_magnitude_error_rms_m_s2"].as<double>();
+  t.intervals = j["static_intervals"]["selected_intervals"].as<size_t>();
+  return t;
+}
+
+// incal's accelerometer in imu_tk's convention a = T K (raw - b) with T
+// upper-triangular and unit-diagonal (docs/invariant.md): the metric
+// S = M^T M of incal's M = L diag(K) has the Cholesky factor U = T K'.
+void ToImuTkConvention(const FitResult& r, double scale[3], double bias[3]) {
+  auto value = [&](const std::string& name) {
+    for (const auto& c : r.coefficients)
+      if (c.name == name) return c.value;
+    ADD_FAILURE() << name;
+    return 0.0;
+  };
+  const Eigen::Vector3d K(value("K_Gx"), value("K_Gy"), value("K_Gz"));
+  const Eigen::Vector3d B(value("B_Gx"), value("B_Gy"), value("B_Gz"));
+  Eigen::Matrix3d L;
+  L << 1, 0, 0, value("Qg3"), 1, 0, value("Qg2"), value("Qg1"), 1;
+  const Eigen::Matrix3d M = L * K.asDiagonal();
+  const Eigen::Matrix3d U = Eigen::LLT<Eigen::Matrix3d>(M.transpose() * M).matrixU();
+  for (int k = 0; k < 3; ++k) {
+    scale[k] = U(k, k);
+    bias[k] = -B[k] / K[k];  // u = K r + B = K (r - b)
+  }
+}
+
+TEST(ImuTkXsens, SideBySideWithImuTkOnItsOwnRecording) {
+  const FitConfig fc = LoadFitConfig(std::string(INCAL_SOURCE_DIR) + "/configs/imu_tk_xsens.yaml");
+  const FitResult r = Fit(fc, Plugins());
+  ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
+  const ImuTk imu = ReadImuTk();
+  ASSERT_TRUE(r.static_detection);
+  const StaticDetection& d = *r.static_detection;
+  // The detector over imu_tk's initial 50 s gives imu_tk's variance (18.93
+  // counts^2), and at imu_tk's chosen multiplier (6) its 38 intervals.
+  EXPECT_NEAR(d.noise_floor, 18.93, 0.01);
+  bool at_six = false;
+  for (const auto& c : d.candidates)
+    if (c.multiplier == 6) {
+      at_six = true;
+      EXPECT_EQ(c.intervals, imu.intervals);
+    }
+  EXPECT_TRUE(at_six);
+  // Its own choice (lowest cost per degree of freedom) lies in imu_tk's range over the multipliers.
+  EXPECT_GE(d.intervals.size(), 38u);
+  EXPECT_LE(d.intervals.size(), 42u);
+  // |G| - g over the interval means: no worse than imu_tk's.
+  EXPECT_LE(r.residual_rms_gravity, imu.interval_rms);
+  double scale[3], bias[3];
+  ToImuTkConvention(r, scale, bias);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(scale[k] / imu.scale[k], 1.0, 1e-3) << "axis " << k;
+    EXPECT_NEAR(bias[k], imu.bias[k], 1.0) << "axis " << k;  // counts; the range is 26922-40115
+  }
+  EXPECT_EQ(r.unused.size(), 12u);  // the magnetometer and the alignment are not fitted
+}
+
+}  // namespace
+}  // namespace incal
