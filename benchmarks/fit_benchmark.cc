@@ -1,6 +1,12 @@
-// Speed and memory of linear21 + gauss-newton (issue: foundation).
+// Speed and memory (docs/bench.md, "Speed benchmarks"), one named case per
+// model, solver and station count:
 //
 //   build/bin/incal_benchmarks --benchmark_counters_tabular=true
+//   build/bin/incal_benchmarks --benchmark_filter='Solve/linear21/.*'
+//
+// Names: Solve/<model>/<solver>/<stations>, Evaluate/<model>/<what>/<stations>,
+// Fit/<model>/<solver>/<stations>, ReadCsv/<stations>, WriteStationsCsv/<stations>,
+// Batch/<datasets>x<stations>/jobs:<n>.
 //
 // Data is simulated outside the timed loops. "Solve" times the solver alone
 // on the least-squares problem (what the issue's prototypes measured);
@@ -19,7 +25,13 @@
 #include <map>
 #include <string>
 
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "incal/batch.h"
 #include "incal/fit.h"
+#include "incal/fit_outputs.h"
 #include "incal/least_squares_problem.h"
 #include "incal/model.h"
 #include "incal/solver.h"
@@ -57,8 +69,29 @@ namespace incal {
 namespace {
 
 const PluginRegistry& Plugins() {
-  static const PluginRegistry r(std::vector<std::string>{INCAL_BUILD_PLUGIN_DIR});
+  // The build tree's plugins first, then the usual search path (an
+  // installed incal_benchmarks finds the installed ones).
+  static const PluginRegistry r(PluginRegistry::SearchPath({INCAL_BUILD_PLUGIN_DIR}));
   return r;
+}
+
+// A benchmarked model: its plugin and options, and temperature terms.
+struct ModelCase {
+  std::string name;  // as in the benchmark's name
+  PluginChoice model;
+  int temperature_order = 0;
+};
+
+const std::vector<ModelCase>& Models() {
+  static const std::vector<ModelCase> m = {
+      {"linear21", {"linear21", {}}, 0},                                                    // 21
+      {"full-matrix", {"full-matrix", {}}, 0},                                              // 24
+      {"polynomial(order=3)", {"polynomial", {{"order", "3"}}}, 0},                          // 33
+      {"linear21+T1", {"linear21", {}}, 1},                                                 // 42
+      {"polynomial(order=5,matrix=full)", {"polynomial", {{"order", "5"}, {"matrix", "full"}}}, 0},  // 48
+      {"polynomial(order=3)+T1", {"polynomial", {{"order", "3"}}}, 1},                       // 66
+  };
+  return m;
 }
 
 struct Bench {
@@ -68,24 +101,32 @@ struct Bench {
   FitConfig fit;
 };
 
-const Bench& Data(long n) {
-  static std::map<long, Bench> cache;
-  auto it = cache.find(n);
+// n stations of a random schedule with the model's truth, simulated once.
+const Bench& Data(const ModelCase& m, long n, const std::string& solver = "gauss-newton") {
+  static std::map<std::string, Bench> cache;
+  const std::string key = m.name + "/" + solver + "/" + std::to_string(n);
+  auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   Bench b;
   b.sim_config.config_path = "(bench)";
-  b.sim_config.model.plugin = "linear21";
+  b.sim_config.model = m.model;
   b.sim_config.schedule.kind = "random";
-  b.sim_config.schedule.count = n;
+  b.sim_config.schedule.count = m.temperature_order ? (n + 2) / 3 : n;  // three temperatures
+  if (m.temperature_order) {
+    b.sim_config.temperature.values_c = {5, 45, 85};
+    b.sim_config.temperature.order = m.temperature_order;
+  }
   b.sim_config.seed = 42;
   b.sim = Simulate(b.sim_config, Plugins());
   b.data = std::make_shared<Dataset>(b.sim.data);
   b.fit.config_path = "(bench)";
-  b.fit.model.plugin = "linear21";
-  b.fit.solver.plugin = "gauss-newton";
+  b.fit.model = m.model;
+  b.fit.solver.plugin = solver;
   b.fit.reference = b.sim_config.reference;
-  return cache.emplace(n, std::move(b)).first->second;
+  b.fit.temperature = {m.temperature_order, 25.0};
+  return cache.emplace(key, std::move(b)).first->second;
 }
+const Bench& Data(long n) { return Data(Models()[0], n); }
 
 bool HaveSolver(const std::string& name) {
   for (const LoadedPlugin* p : Plugins().List(INCAL_PLUGIN_SOLVER))
@@ -93,15 +134,16 @@ bool HaveSolver(const std::string& name) {
   return false;
 }
 
-// One solve of linear21 from the uniform-scale start a fit uses.
-void SolveLinear21(benchmark::State& state, const std::string& solver_name, const OptionList& options) {
+// One solve from the uniform-scale start a fit uses (the solver alone).
+void Solve(benchmark::State& state, const ModelCase& m, const std::string& solver_name) {
   if (!HaveSolver(solver_name)) {
     state.SkipWithError(("solver plugin " + solver_name + " not built").c_str());
     return;
   }
-  const Bench& b = Data(state.range(0));
-  Model model(Plugins().Find(INCAL_PLUGIN_MODEL, "linear21"), {}, "bench");
-  Solver solver(Plugins().Find(INCAL_PLUGIN_SOLVER, solver_name), options, "bench");
+  const Bench& b = Data(m, state.range(0));
+  Model model(Plugins().Find(INCAL_PLUGIN_MODEL, m.model.plugin), m.model.options, "bench");
+  model.SetConstants(b.sim.constants);
+  Solver solver(Plugins().Find(INCAL_PLUGIN_SOLVER, solver_name), {}, "bench");
   auto objective = MakeReferenceObjective(*b.data, b.fit.reference, {}, true, true);
   std::vector<size_t> all(b.data->size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -127,32 +169,27 @@ void SolveLinear21(benchmark::State& state, const std::string& solver_name, cons
   state.counters["ns_per_station"] =
       benchmark::Counter(static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate |
                                                                   benchmark::Counter::kInvert);
-  state.SetComplexityN(state.range(0));
 }
 
-#define INCAL_SOLVE_BENCH(label, solver, ...)                                                              \
-  BENCHMARK_CAPTURE(SolveLinear21, label, solver, OptionList{__VA_ARGS__})                                 \
-      ->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond)->Complexity(benchmark::oN)
-INCAL_SOLVE_BENCH(gauss_newton, "gauss-newton");
-INCAL_SOLVE_BENCH(ceres_lm, "ceres-lm");
-INCAL_SOLVE_BENCH(ceres_lm_dense_qr, "ceres-lm", {"linear_solver", "dense_qr"});
-INCAL_SOLVE_BENCH(ceres_lm_one_block, "ceres-lm", {"block_stations", "0"});
-INCAL_SOLVE_BENCH(ceres_lm_block_stations_1, "ceres-lm", {"block_stations", "1"});
-INCAL_SOLVE_BENCH(ipopt, "ipopt");
-BENCHMARK_CAPTURE(SolveLinear21, ipopt_limited_memory, "ipopt", OptionList{{"hessian_approximation", "limited-memory"}})
-    ->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
-
-void BM_Fit_Linear21_GaussNewton(benchmark::State& state) {
-  const Bench& b = Data(state.range(0));
+// The whole library fit (covariance, identifiability, before/after statistics).
+void WholeFit(benchmark::State& state, const ModelCase& m, const std::string& solver) {
+  if (!HaveSolver(solver)) {
+    state.SkipWithError(("solver plugin " + solver + " not built").c_str());
+    return;
+  }
+  const Bench& b = Data(m, state.range(0), solver);
+  size_t P = 0;
   for (auto _ : state) {
     FitResult r = Fit(b.fit, Plugins(), b.data);
     if (r.status != FitStatus::kConverged) state.SkipWithError(r.status_message.c_str());
+    P = r.coefficients.size();
     benchmark::DoNotOptimize(r.final_params.data());
   }
   const long peak = PeakBytesDuring([&] { FitResult r = Fit(b.fit, Plugins(), b.data); });
-  state.counters["peak_B_per_station"] = static_cast<double>(peak) / state.range(0);
+  state.counters["coefficients"] = static_cast<double>(P);
+  state.counters["peak_B_per_station"] = static_cast<double>(peak) / b.data->size();
+  state.counters["fits_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_Fit_Linear21_GaussNewton)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 // The model alone: one batched call over all stations, values only or with
 // the Jacobian, through the plugin boundary.
@@ -171,123 +208,145 @@ void ModelEvaluate(benchmark::State& state, const OptionList& options, bool jaco
   state.counters["ns_per_station"] = benchmark::Counter(
       static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-void BM_Evaluate_Linear21_Values(benchmark::State& s) { ModelEvaluate(s, {}, false); }
-void BM_Evaluate_Linear21_AnalyticJacobian(benchmark::State& s) { ModelEvaluate(s, {}, true); }
-void BM_Evaluate_Linear21_JetJacobian(benchmark::State& s) { ModelEvaluate(s, {{"jacobian", "jet"}}, true); }
-BENCHMARK(BM_Evaluate_Linear21_Values)->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Evaluate_Linear21_AnalyticJacobian)->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Evaluate_Linear21_JetJacobian)->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 // The core's normal-equation accumulation per solver call (model + objective
 // + J^T J), the hot path of every Gauss-Newton iteration.
-void BM_NormalEquations_Linear21(benchmark::State& state) {
-  const Bench& b = Data(state.range(0));
-  Model model(Plugins().Find(INCAL_PLUGIN_MODEL, "linear21"), {}, "bench");
+void NormalEquations(benchmark::State& state, const ModelCase& m) {
+  const Bench& b = Data(m, state.range(0));
+  Model model(Plugins().Find(INCAL_PLUGIN_MODEL, m.model.plugin), m.model.options, "bench");
+  model.SetConstants(b.sim.constants);
   auto objective = MakeReferenceObjective(*b.data, b.fit.reference, {}, true, true);
+  std::unique_ptr<TemperatureTerms> terms;
+  if (m.temperature_order > 0)
+    terms = std::make_unique<TemperatureTerms>(b.fit.temperature, b.data->temp, model.num_parameters());
   std::vector<size_t> all(b.data->size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
-  LeastSquaresProblem problem(*b.data, model, *objective, all, ParameterMap::AllFree(b.sim.truth));
+  LeastSquaresProblem problem(*b.data, model, *objective, all, ParameterMap::AllFree(b.sim.truth), terms.get());
   for (auto _ : state) {
     auto ne = problem.NormalEquationsByGroup(b.sim.truth.data());
     benchmark::DoNotOptimize(ne.data());
   }
-  state.counters["ns_per_station"] = benchmark::Counter(
-      static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(BM_NormalEquations_Linear21)->Arg(100)->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
-
-}  // namespace
-}  // namespace incal
-
-
-namespace incal {
-namespace {
-
-// Cost against coefficient count: models, options and temperature terms.
-struct ModelBench {
-  const char* model;
-  OptionList options;
-  int temperature_order;
-};
-
-const ModelBench kModelBenches[] = {
-    {"linear21", {}, 0},                                       // 21
-    {"full-matrix", {}, 0},                                    // 24
-    {"polynomial", {{"order", "3"}}, 0},                       // 33
-    {"linear21", {}, 1},                                       // 42
-    {"polynomial", {{"order", "5"}, {"matrix", "full"}}, 0},   // 48
-    {"polynomial", {{"order", "3"}}, 1},                       // 66
-};
-
-const std::pair<Simulation, FitConfig>& ModelData(size_t which) {
-  static std::map<size_t, std::pair<Simulation, FitConfig>> cache;
-  auto it = cache.find(which);
-  if (it != cache.end()) return it->second;
-  const ModelBench& m = kModelBenches[which];
-  SimulationConfig sc;
-  sc.config_path = "(bench)";
-  sc.model = {m.model, m.options};
-  sc.schedule.kind = "random";
-  sc.schedule.count = m.temperature_order ? 334 : 1000;  // about 1 000 stations either way
-  if (m.temperature_order) {
-    sc.temperature.values_c = {5, 45, 85};
-    sc.temperature.order = m.temperature_order;
-  }
-  sc.seed = 7;
-  FitConfig fc;
-  fc.config_path = "(bench)";
-  fc.model = sc.model;
-  fc.solver.plugin = "gauss-newton";
-  fc.reference = sc.reference;
-  fc.temperature = {m.temperature_order, 25.0};
-  return cache.emplace(which, std::make_pair(Simulate(sc, Plugins()), fc)).first->second;
-}
-
-void BM_Fit_ByCoefficientCount(benchmark::State& state) {
-  const auto& [sim, fc] = ModelData(static_cast<size_t>(state.range(0)));
-  auto data = std::make_shared<Dataset>(sim.data);
-  size_t P = 0;
-  int iterations = 0;
-  for (auto _ : state) {
-    FitResult r = Fit(fc, Plugins(), data);
-    if (r.status != FitStatus::kConverged) state.SkipWithError(r.status_message.c_str());
-    P = r.coefficients.size();
-    iterations = r.iterations;
-  }
-  state.counters["coefficients"] = static_cast<double>(P);
-  state.counters["iterations"] = iterations;
-  state.counters["stations"] = static_cast<double>(data->size());
-  const ModelBench& m = kModelBenches[state.range(0)];
-  std::string label = m.model;
-  for (const auto& o : m.options) label += " " + o.first + "=" + o.second;
-  if (m.temperature_order) label += " +T" + std::to_string(m.temperature_order);
-  state.SetLabel(label);
-}
-BENCHMARK(BM_Fit_ByCoefficientCount)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
-
-// One normal-equation pass (model + Jacobian + accumulation) per station.
-void BM_NormalEquations_ByCoefficientCount(benchmark::State& state) {
-  const auto& [sim, fc] = ModelData(static_cast<size_t>(state.range(0)));
-  Model model(Plugins().Find(INCAL_PLUGIN_MODEL, fc.model.plugin), fc.model.options, "bench");
-  model.SetConstants(sim.constants);
-  auto objective = MakeReferenceObjective(sim.data, fc.reference, {}, true, true);
-  std::unique_ptr<TemperatureTerms> terms;
-  if (fc.temperature.order > 0)
-    terms = std::make_unique<TemperatureTerms>(fc.temperature, sim.data.temp, model.num_parameters());
-  std::vector<size_t> all(sim.data.size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
-  LeastSquaresProblem problem(sim.data, model, *objective, all, ParameterMap::AllFree(sim.truth), terms.get());
-  for (auto _ : state) {
-    auto ne = problem.NormalEquationsByGroup(sim.truth.data());
-    benchmark::DoNotOptimize(ne.data());
-  }
-  state.counters["coefficients"] = static_cast<double>(sim.truth.size());
+  state.counters["coefficients"] = static_cast<double>(b.sim.truth.size());
   state.counters["ns_per_station"] = benchmark::Counter(
       static_cast<double>(all.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_NormalEquations_ByCoefficientCount)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
+
+// A folder of its own for files the benchmarks read and write.
+std::string ScratchDir(const std::string& tag) {
+  const std::string d = (std::filesystem::temp_directory_path() / ("incal-bench-" + std::to_string(::getpid()) + "-" + tag)).string();
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// The CSV reader on a stand file of n stations (MB/s of input).
+void ReadCsv(benchmark::State& state) {
+  const Bench& b = Data(state.range(0));
+  const std::string dir = ScratchDir("read"), path = dir + "/stand.csv";
+  { std::ofstream(path) << SimulationCsv(*b.data); }
+  const auto bytes = static_cast<int64_t>(std::filesystem::file_size(path));
+  DatasetSpec spec;
+  spec.path = path;
+  for (auto _ : state) {
+    Dataset d = ReadDataset(spec, {});
+    benchmark::DoNotOptimize(d.raw_g.data());
+  }
+  state.SetBytesProcessed(state.iterations() * bytes);
+  std::filesystem::remove_all(dir);
+}
+
+// stations.csv of a fit of n stations, formatted into memory (MB/s of output).
+void WriteStationsCsvRate(benchmark::State& state) {
+  const Bench& b = Data(state.range(0));
+  const FitResult r = Fit(b.fit, Plugins(), b.data);
+  int64_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    WriteStationsCsv(*r.data, r.after, &r, [&](const std::string& piece) { bytes += piece.size(); });
+  }
+  state.SetBytesProcessed(state.iterations() * bytes);
+}
+
+// incal batch over a fleet of 200-station datasets with every output, at
+// 1 and 2 jobs (fits per second).
+void BatchThroughput(benchmark::State& state) {
+  const size_t datasets = 64;
+  const std::string dir = ScratchDir("batch-" + std::to_string(state.range(0)));
+  static std::string fleet;  // made once: datasets/*.csv and the configs
+  if (fleet.empty()) {
+    fleet = ScratchDir("fleet");
+    std::filesystem::create_directories(fleet + "/data");
+    for (size_t k = 0; k < datasets; ++k) {
+      SimulationConfig sc;
+      sc.config_path = "(bench)";
+      sc.model.plugin = "linear21";
+      sc.schedule.kind = "random";
+      sc.schedule.count = 200;
+      sc.seed = 100 + k;
+      std::ofstream(fleet + "/data/tool" + std::to_string(k) + ".csv") << SimulationCsv(Simulate(sc, Plugins()).data);
+    }
+    std::ofstream(fleet + "/fit.yaml") << "dataset: {path: data/tool0.csv}\n"
+                                          "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
+                                          "model: {plugin: linear21}\nevaluation: {holdout: {every: 5}}\n";
+    std::ofstream(fleet + "/batch.yaml") << "base: fit.yaml\ndatasets: {glob: data/*.csv}\n";
+  }
+  BatchConfig config = LoadBatchConfig(fleet + "/batch.yaml");
+  config.output_dir = dir + "/out";
+  BatchOptions options;
+  options.jobs = static_cast<int>(state.range(0));
+  options.force = true;
+  for (auto _ : state) {
+    BatchRun run = RunBatch(config, Plugins(), options);
+    benchmark::DoNotOptimize(run.rows.data());
+  }
+  state.counters["fits_per_s"] =
+      benchmark::Counter(static_cast<double>(datasets), benchmark::Counter::kIsIterationInvariantRate);
+  std::filesystem::remove_all(dir);
+}
+
+void RegisterAll() {
+  const std::vector<long> sizes = {100, 1000, 10000, 100000};
+  for (const char* solver : {"gauss-newton", "ceres-lm", "ipopt"})
+    for (size_t m = 0; m < 3; ++m) {
+      auto* b = benchmark::RegisterBenchmark(("Solve/" + Models()[m].name + "/" + solver).c_str(),
+                                             [m, solver](benchmark::State& s) { Solve(s, Models()[m], solver); });
+      for (long n : sizes) b->Arg(n);
+      b->Unit(benchmark::kMicrosecond);
+    }
+  for (const ModelCase& m : Models()) {
+    auto* f = benchmark::RegisterBenchmark(("Fit/" + m.name + "/gauss-newton").c_str(),
+                                           [&m](benchmark::State& s) { WholeFit(s, m, "gauss-newton"); });
+    f->Arg(1000)->Unit(benchmark::kMillisecond);
+    if (&m == &Models()[0]) f->Arg(100)->Arg(10000)->Arg(100000);
+    benchmark::RegisterBenchmark(("NormalEquations/" + m.name).c_str(),
+                                 [&m](benchmark::State& s) { NormalEquations(s, m); })
+        ->Arg(1000)->Unit(benchmark::kMicrosecond);
+  }
+  for (const char* solver : {"ceres-lm", "ipopt"})
+    benchmark::RegisterBenchmark((std::string("Fit/linear21/") + solver).c_str(),
+                                 [solver](benchmark::State& s) { WholeFit(s, Models()[0], solver); })
+        ->Arg(1000)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Evaluate/linear21/values", [](benchmark::State& s) { ModelEvaluate(s, {}, false); })
+      ->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Evaluate/linear21/analytic-jacobian",
+                               [](benchmark::State& s) { ModelEvaluate(s, {}, true); })
+      ->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Evaluate/linear21/jet-jacobian",
+                               [](benchmark::State& s) { ModelEvaluate(s, {{"jacobian", "jet"}}, true); })
+      ->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("ReadCsv", ReadCsv)->Arg(100000)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("WriteStationsCsv", WriteStationsCsvRate)->Arg(100000)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Batch/64x200/jobs", BatchThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+}
 
 }  // namespace
 }  // namespace incal
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  incal::RegisterAll();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -22,6 +22,7 @@ extern const Command kFitCommand;
 extern const Command kApplyCommand;
 extern const Command kCompareCommand;
 extern const Command kBatchCommand;
+extern const Command kBenchCommand;
 extern const Command kSimulateCommand;
 extern const Command kPluginsCommand;
 

@@ -22,7 +22,7 @@ PluginRegistry LoadPlugins(const std::vector<std::string>& explicit_dirs) {
 
 namespace {
 
-const Command* const kCommands[] = {&kFitCommand, &kCompareCommand, &kBatchCommand, &kApplyCommand, &kSimulateCommand, &kPluginsCommand};
+const Command* const kCommands[] = {&kFitCommand, &kCompareCommand, &kBatchCommand, &kBenchCommand, &kApplyCommand, &kSimulateCommand, &kPluginsCommand};
 
 void PrintHelp() {
   std::printf(

@@ -5,6 +5,9 @@ add_library(incal_core STATIC
   src/apply.cc
   src/axes.cc
   src/batch.cc
+  src/bench.cc
+  src/bench_config.cc
+  src/bench_outputs.cc
   src/batch_config.cc
   src/batch_summary.cc
   src/coefficient_units.cc

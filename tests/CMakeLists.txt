@@ -33,12 +33,18 @@ set_target_properties(incal_test_gravity_only PROPERTIES PREFIX "" OUTPUT_NAME "
                       LIBRARY_OUTPUT_DIRECTORY "${INCAL_TEST_PLUGIN_DIR}" CXX_VISIBILITY_PRESET hidden)
 target_include_directories(incal_test_gravity_only PRIVATE "${INCAL_SDK_INCLUDE_DIR}" "${INCAL_CERES_INCLUDE_DIR}")
 target_link_libraries(incal_test_gravity_only PRIVATE Eigen3::Eigen)
+add_library(incal_test_biased_linear21 MODULE plugins/biased_linear21_plugin.cc)
+set_target_properties(incal_test_biased_linear21 PROPERTIES PREFIX "" OUTPUT_NAME "incal_model_test-biased-linear21"
+                      LIBRARY_OUTPUT_DIRECTORY "${INCAL_TEST_PLUGIN_DIR}" CXX_VISIBILITY_PRESET hidden)
+target_include_directories(incal_test_biased_linear21 PRIVATE "${INCAL_SDK_INCLUDE_DIR}" "${INCAL_CERES_INCLUDE_DIR}")
+target_link_libraries(incal_test_biased_linear21 PRIVATE Eigen3::Eigen)
 
 add_executable(incal_tests
   axes_test.cc
   apply_stream_test.cc
   bad_input_catalogue_test.cc
   batch_test.cc
+  bench_test.cc
   cli_test.cc
   compare_test.cc
   html_report_test.cc
@@ -67,7 +73,7 @@ target_compile_definitions(incal_tests PRIVATE
   INCAL_CLI_PATH="$<TARGET_FILE:incal>"
   INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INCAL_VERSION_FOR_TESTS="${PROJECT_VERSION}")
-add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_nullname incal_test_crash incal_test_gravity_only)
+add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_nullname incal_test_crash incal_test_gravity_only incal_test_biased_linear21)
 gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
 
 # core/ must not link Ceres or Ipopt (STYLE.md): checked on the built library

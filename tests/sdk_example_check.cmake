@@ -31,6 +31,18 @@ string(FIND "${report}" "\"status\": \"converged\"" ok)
 if(ok EQUAL -1)
   message(FATAL_ERROR "the fit with the example plugin did not converge:\n${report}")
 endif()
+# It enters a benchmark leaderboard with the installed incal bench (the SDK guide's recipe).
+file(WRITE "${work}/suite.yaml" "tools: 3\nquick_tools: 2\ncontestants:\n"
+     "  - {name: linear21, model: {plugin: linear21}, solver: {plugin: gauss-newton}}\n"
+     "  - {name: example-scale-bias, model: {plugin: example-scale-bias}, solver: {plugin: gauss-newton}, scenarios: all}\n"
+     "scenarios:\n  - name: scale-bias-stand\n    contestants: [linear21]\n"
+     "    simulate: {seed: 5, reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}, model: {plugin: example-scale-bias}}\n")
+run("${prefix}/bin/incal" bench suite.yaml --quick --quiet --out bench --plugin-path "${plugin_dir}")
+file(READ "${work}/bench/bench.json" bench)
+string(FIND "${bench}" "\"contestant\": \"example-scale-bias\"" entered)
+if(entered EQUAL -1)
+  message(FATAL_ERROR "the example plugin is not in the leaderboard:\n${bench}")
+endif()
 # The model conformance suite runs on the out-of-tree plugin too.
 execute_process(COMMAND ${CMAKE_COMMAND} -E env "INCAL_TEST_PLUGIN_PATH=${plugin_dir}" "${TESTS_BIN}"
                         "--gtest_filter=AllModels/ModelConformance.*example_scale_bias*"

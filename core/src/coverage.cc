@@ -1,4 +1,5 @@
 #include "incal/coverage.h"
+#include "incal/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,11 +8,7 @@
 namespace incal {
 namespace {
 
-std::string Fmt(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
+std::string Fmt(const char* format, double v) { return FormatPrintf(format, v); }
 
 // Distance from x to the nearest of the sorted values; circular over 360 degrees when asked.
 double Nearest(const std::vector<double>& sorted, double x, bool circular) {

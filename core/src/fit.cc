@@ -57,6 +57,24 @@ bool LinearLeastSquaresStart(const LeastSquaresProblem& problem, std::vector<dou
 }
 
 
+// FitConfig::start_perturbation: a poor starting point, for testing solvers.
+void PerturbStart(const FitSetup& setup, std::vector<double>* x) {
+  std::mt19937_64 rng(setup.config->start_seed);
+  std::normal_distribution<double> n(0.0, setup.config->start_perturbation);
+  const ReferenceField& ref = setup.config->reference;
+  for (size_t i = 0; i < setup.map.free_index.size(); ++i) {
+    const int f = setup.map.free_index[i];
+    if (f < 0) continue;
+    const double total = setup.table.groups[i] == INCAL_GROUP_MAGNETIC ? ref.field_nT : ref.gravity;
+    switch (setup.table.kinds[i]) {
+      case INCAL_KIND_SCALE:
+      case INCAL_KIND_MATRIX: (*x)[f] *= 1.0 + n(rng); break;
+      case INCAL_KIND_ANGLE: (*x)[f] += n(rng); break;
+      default: (*x)[f] += n(rng) * total;
+    }
+  }
+}
+
 // objective.estimate: what each estimated quantity needs in the data.
 void CheckEstimate(const ReferenceEstimate& e, bool invariant, bool ug, bool ub, const std::string& cfg) {
   const std::string at = cfg + ": objective.estimate: ";
@@ -314,6 +332,7 @@ incal_solve_summary SolveFit(const FitSetup& setup, const LeastSquaresProblem& p
     r->start = "uniform scale";
     if (setup.model->linear_in_parameters() && LinearLeastSquaresStart(problem, x)) r->start = "linear least squares";
   }
+  if (setup.config->start_perturbation > 0) PerturbStart(setup, x);
   for (size_t i = 0; i < x->size(); ++i) (*x)[i] = std::min(std::max((*x)[i], lower[i]), upper[i]);
   if (setup.config->strategy == Strategy::kStepwise) return SolveStepwise(setup, problem, solve, r, x);
   const incal_solve_summary summary = solve(problem, x);

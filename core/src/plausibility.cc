@@ -1,4 +1,5 @@
 #include "incal/plausibility.h"
+#include "incal/number_text.h"
 
 #include <cmath>
 #include <cstdio>
@@ -13,11 +14,7 @@ namespace {
 
 std::string At(const Dataset& d, size_t s) { return d.path + ":" + std::to_string(d.line[s]); }
 
-std::string Fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+std::string Fmt(const char* format, double v) { return FormatPrintf(format, v); }
 
 void CheckAngle(const Dataset& d, size_t s, const char* column, double v, double lo, double hi, const char* hint) {
   if (v >= lo && v <= hi) return;

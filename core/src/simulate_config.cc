@@ -110,6 +110,10 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
 
 }  // namespace
 
+SimulationConfig SimulationConfigFromYaml(const YAML::Node& root, const std::string& path) {
+  return YamlReader::Guarded(path, [&] { return ReadSimulationConfig(root, path); });
+}
+
 SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader::ApplyOverrides(root, overrides);

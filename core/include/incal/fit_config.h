@@ -100,6 +100,11 @@ struct FitConfig {
   double min_inclination_deg = 5.0;
   std::string output_dir;  // resolved against the config's folder
   ToolMetadata tool;
+  // Library only (incal bench's poor-start scenario): each free coefficient's
+  // start moved by this fraction of its size (scales relative, biases of the
+  // reference total, angles in radians), with N(0, 1) draws from start_seed.
+  double start_perturbation = 0;
+  unsigned long start_seed = 0;
 
   // What the YAML reader refuses, for configs built in code too: "" when
   // valid, otherwise a message naming the key. Fit() calls it.

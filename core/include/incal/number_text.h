@@ -5,6 +5,7 @@
 #define INCAL_NUMBER_TEXT_H_
 
 #include <charconv>
+#include <cstdio>
 #include <string>
 
 namespace incal {
@@ -25,6 +26,13 @@ inline void AppendFixed(std::string* out, double v, int decimals) {
   char buf[400];
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
   out->append(buf, r.ptr);
+}
+
+// One number through a printf format ("%.3g deg"), for messages and reports.
+inline std::string FormatPrintf(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
 }
 
 }  // namespace incal

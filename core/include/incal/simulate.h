@@ -18,6 +18,10 @@
 #include "incal/fit_config.h"
 #include "incal/plugin_registry.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace incal {
 
 struct ScheduleSpec {
@@ -78,6 +82,8 @@ struct SimulationConfig {
 constexpr long kMaxSimulatedStations = 50000000;
 
 SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from a parsed document (`path` names it in messages).
+SimulationConfig SimulationConfigFromYaml(const YAML::Node& root, const std::string& path);
 
 struct Simulation {
   Dataset data;
