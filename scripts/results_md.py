@@ -35,7 +35,7 @@ def t(b, unit="us"):
     return f"{s:.3g} s"
 
 
-def main(speed_path, suite_path, bench_md_path, command):
+def main(speed_path, suite_path, bench_md_path, command, end_to_end_path=None):
     speed = load(speed_path)
     suite = load(suite_path)
     m = medians(speed)
@@ -101,6 +101,12 @@ def main(speed_path, suite_path, bench_md_path, command):
     if 1 in jobs and 2 in jobs:
         w(f"\nBatch scaling from 1 to 2 jobs: {jobs[2] / jobs[1]:.2f}x.")
     w("")
+    if end_to_end_path:
+        w("## End to end (`benchmarks/end_to_end.sh`)\n")
+        w("Whole `incal fit` processes with every output written, against numpy.loadtxt reading the same CSV")
+        w("in the same run; peak resident memory; `incal apply` and `incal batch` as a user runs them.\n")
+        with open(end_to_end_path) as f:
+            w("```\n" + f.read().rstrip() + "\n```\n")
     w("## Accuracy, honesty of sigmas, robustness (`incal bench benchmarks/suite.yaml`)\n")
     with open(bench_md_path) as f:
         md = f.read()
@@ -110,6 +116,6 @@ def main(speed_path, suite_path, bench_md_path, command):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 5:
-        sys.exit("usage: results_md.py SPEED.json BENCH.json BENCH.md COMMAND")
+    if len(sys.argv) not in (5, 6):
+        sys.exit("usage: results_md.py SPEED.json BENCH.json BENCH.md COMMAND [END_TO_END.txt]")
     main(*sys.argv[1:])

@@ -34,6 +34,8 @@ std::vector<const BenchCell*> Leaderboard(const BenchResult& r, const std::strin
   return cells;
 }
 
+}  // namespace
+
 std::string BenchJson(const BenchResult& r) {
   JsonWriter j;
   j.BeginObject();
@@ -75,6 +77,8 @@ std::string BenchJson(const BenchResult& r) {
   j.EndObject();
   return j.str();
 }
+
+namespace {
 
 std::string BenchHtml(const BenchResult& r) {
   std::string body = "<h1>incal bench</h1>\n";

@@ -100,6 +100,7 @@ BenchResult RunBench(const BenchSuite& suite, const PluginRegistry& plugins, con
 // bench.json, bench.md and bench.html, one atomic set.
 void WriteBenchOutputs(const BenchResult& r, const std::string& dir);
 std::string BenchMarkdown(const BenchResult& r);
+std::string BenchJson(const BenchResult& r);
 
 }  // namespace incal
 

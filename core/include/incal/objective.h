@@ -61,7 +61,7 @@ class Objective {
                         double* jac) const = 0;
 
  private:
-  const std::vector<ReferenceParameter> no_parameters_;
+  std::vector<ReferenceParameter> no_parameters_;  // never changed
 };
 
 // Columns of group k's compact Jacobian for a batch.

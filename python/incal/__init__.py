@@ -1,0 +1,211 @@
+"""incal from Python: the same fits as the command line, from numpy and pandas.
+
+    import incal
+    r = incal.fit("stand.csv", "configs/fit.yaml")            # or a DataFrame / dict, a config dict
+    r.coefficients                                             # DataFrame: name, value, sigma, unit, ...
+    r.write("out/linear21")                                    # the files `incal fit` writes
+
+Every call runs incal's C++ library (the same Fit(), plugins and numbers as
+`incal fit`); docs/python.md describes the API. Errors are ConfigError,
+DataError, PluginError or OutputError, all subclasses of incal.Error.
+"""
+import io
+import json
+import os
+
+import numpy as np
+
+from . import _incal
+from ._incal import ConfigError, DataError, Error, OutputError, PluginError
+
+__all__ = ["fit", "apply", "simulate", "plugins", "compare", "bench", "FitResult",
+           "Error", "ConfigError", "DataError", "PluginError", "OutputError"]
+
+def _pandas():
+    import pandas  # only when a DataFrame is asked for
+    return pandas
+
+
+def _config(config, overrides):
+    """(yaml text, path for messages and relative paths, --set overrides)."""
+    sets = [f"{k}={json.dumps(v)}" for k, v in overrides.items()]
+    if isinstance(config, (str, os.PathLike)):
+        return "", os.fspath(config), sets
+    if not isinstance(config, dict):
+        raise ConfigError(f"config: expected a dict of the fit config's keys or a YAML path; got {type(config).__name__}")
+    return json.dumps(config), os.path.join(os.getcwd(), "(python config)"), sets
+
+
+def _columns(data):
+    """A DataFrame or a dict of arrays as float64 columns (no copy where the
+    layout allows) and the station ids. A column that is not numeric is
+    passed as its dtype's name: the library refuses it, naming it, if the fit
+    uses it (extra columns are ignored, as in a CSV). NaN in a column the fit
+    uses is refused there too."""
+    if hasattr(data, "columns") and hasattr(data, "to_numpy"):  # a DataFrame
+        items = {str(c): data[c].to_numpy() for c in data.columns}
+    elif isinstance(data, dict):
+        items = {str(k): np.asarray(v) for k, v in data.items()}
+    else:
+        raise DataError(f"data: expected a pandas DataFrame, a dict of numpy arrays or a CSV path; got {type(data).__name__}")
+    columns, n = {}, None
+    for name, values in items.items():
+        if values.ndim != 1:
+            raise DataError(f"data: column '{name}': expected one dimension; got shape {values.shape}")
+        if n is None:
+            n = len(values)
+        elif len(values) != n:
+            raise DataError(f"data: column '{name}': {len(values)} rows; expected {n} as in the other columns")
+        if name == "station":
+            continue
+        columns[name] = (np.ascontiguousarray(values, dtype=np.float64) if values.dtype.kind in "iuf"
+                         else str(values.dtype))
+    if n is None or n == 0:
+        raise DataError("data: no rows")
+    station = items.get("station")
+    ids = [str(s) for s in station] if station is not None else [str(i + 1) for i in range(n)]
+    return columns, ids
+
+
+class FitResult:
+    """One fit: what `incal fit` reports, as Python objects."""
+
+    def __init__(self, native):
+        self._native = native
+        self._report = None
+
+    @property
+    def status(self):
+        """converged, not_converged or failed."""
+        return self._native.status
+
+    @property
+    def message(self):
+        return self._native.message
+
+    @property
+    def exit_code(self):
+        """What `incal fit` would exit with: 0, or 1 when not usable."""
+        return self._native.exit_code
+
+    def to_dict(self):
+        """report.json, as a dict (the same document `incal fit` writes)."""
+        if self._report is None:
+            self._report = json.loads(self._native.report_json())
+        return json.loads(json.dumps(self._report))  # a copy the caller may change
+
+    @property
+    def coefficients(self):
+        """DataFrame: name, group, kind, unit, value, sigma, value_over_sigma, fixed, weak, weak_reason."""
+        rows = self.to_dict()["coefficients"]
+        df = _pandas().DataFrame(rows)
+        if "weak_reason" not in df:
+            df["weak_reason"] = ""
+        return df
+
+    @property
+    def covariance(self):
+        """(names, matrix): the covariance of the free coefficients (empty when rank-deficient)."""
+        return list(self._native.free_names), self._native.covariance()
+
+    @property
+    def correlation(self):
+        """(names, matrix): the correlation of the free coefficients."""
+        names, c = self.covariance
+        if c.size == 0:
+            return names, c
+        d = np.sqrt(np.diag(c))
+        return names, c / np.outer(d, d)
+
+    @property
+    def stations(self):
+        """DataFrame with the columns of stations.csv, one row per station."""
+        return _pandas().read_csv(io.StringIO(self._native.stations_csv()), float_precision="round_trip",
+                                  dtype={"station": str})
+
+    @property
+    def angles(self):
+        """{before, after}: {fit, holdout}: {inc, tf, azi}: statistics (deg)."""
+        return self.to_dict()["angles"]
+
+    @property
+    def identifiability(self):
+        return self.to_dict()["identifiability"]
+
+    @property
+    def cost_history(self):
+        """[(iteration, cost)] after each accepted step."""
+        return [tuple(h) for h in self.to_dict()["cost_history"]]
+
+    @property
+    def timings(self):
+        """{fit, total} in milliseconds."""
+        return self.to_dict()["time_ms"]
+
+    def summary(self):
+        """The text `incal fit` prints."""
+        return self._native.summary()
+
+    def write(self, directory):
+        """Writes coefficients.yaml, report.json, stations.csv and report.html (one atomic set), as `incal fit`."""
+        self._native.write(os.fspath(directory))
+
+    def __repr__(self):
+        return f"<incal.FitResult {self.status}: {self.message}>"
+
+
+def fit(data, config, plugin_path=(), **overrides):
+    """Fits a dataset.
+
+    data: a pandas DataFrame or a dict of numpy arrays with the dataset's columns (gx gy gz, bx by bz,
+    inc tf azi, station, temp, t; dataset.columns renames apply), a CSV path, or None for the
+    config's dataset.path.
+    config: a dict with the fit config's keys, or a YAML path.
+    overrides: like --set, e.g. solver={"plugin": "ceres-lm"} or **{"model.fixed": ["Qr6"]}.
+    """
+    text, path, sets = _config(config, overrides)
+    if data is None or isinstance(data, (str, os.PathLike)):
+        if data is not None:
+            sets.append("dataset.path=" + os.path.abspath(os.fspath(data)))  # a path, as on the command line
+        return FitResult(_incal._fit(text, path, sets, None, [], list(plugin_path)))
+    if text:  # a dict config needs no dataset.path when the data is given
+        d = json.loads(text)
+        d.setdefault("dataset", {}).setdefault("path", "(python data)")
+        text = json.dumps(d)
+    columns, ids = _columns(data)
+    return FitResult(_incal._fit(text, path, sets, columns, ids, list(plugin_path)))
+
+
+def apply(coefficients, data, force=False, plugin_path=()):
+    """Corrected vectors and angles for every row of a CSV (DataFrame, as `incal apply` writes)."""
+    csv, warnings = _incal._apply(os.fspath(coefficients), os.fspath(data), force, list(plugin_path))
+    for w in warnings:
+        import warnings as _w
+        _w.warn(w)
+    return _pandas().read_csv(io.StringIO(csv), float_precision="round_trip", dtype={"station": str})
+
+
+def simulate(config, seed=None, plugin_path=(), **overrides):
+    """A simulated stand: (DataFrame of the dataset's columns, {coefficient: true value})."""
+    text, path, sets = _config(config, overrides)
+    if seed is not None:
+        sets.append(f"seed={int(seed)}")
+    csv, truth = _incal._simulate(text, path, sets, list(plugin_path))
+    return _pandas().read_csv(io.StringIO(csv), float_precision="round_trip", dtype={"station": str}), dict(truth)
+
+
+def plugins(plugin_path=()):
+    """The model and solver plugins: name, kind, description, options, file and (models) coefficients."""
+    return _incal._plugins(list(plugin_path))
+
+
+def compare(config, jobs=1, plugin_path=(), **overrides):
+    """Runs `incal compare` on a compare config (YAML path); returns comparison.json as a dict."""
+    sets = [f"{k}={json.dumps(v)}" for k, v in overrides.items()]
+    return json.loads(_incal._compare(os.fspath(config), sets, int(jobs), list(plugin_path)))
+
+
+def bench(suite, quick=False, jobs=1, plugin_path=(), **overrides):
+    """Runs `incal bench` on a suite (YAML path); returns bench.json as a dict."""
+    sets = [f"{k}={json.dumps(v)}" for k, v in overrides.items()]
+    return json.loads(_incal._bench(os.fspath(suite), sets, bool(quick), int(jobs), list(plugin_path)))

@@ -1,0 +1,260 @@
+// incal._incal: the library API for Python (docs/python.md). The package
+// incal/__init__.py wraps it with numpy and pandas: inputs are checked and
+// converted there, and everything here is the same Fit(), Apply() and
+// Simulate() as the command line, on the same plugins.
+#include <dlfcn.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "incal/apply.h"
+#include "incal/bench.h"
+#include "incal/compare.h"
+#include "incal/compare_outputs.h"
+#include "incal/errors.h"
+#include "incal/fit.h"
+#include "incal/fit_outputs.h"
+#include "incal/model.h"
+#include "incal/simulate.h"
+#include "incal/yaml_util.h"
+
+namespace py = pybind11;
+
+namespace incal {
+namespace {
+
+// Plugins beside this module: build/python/incal -> build/lib/incal/plugins;
+// <prefix>/lib/python3/dist-packages/incal -> <prefix>/lib/incal/plugins.
+std::vector<std::string> ModulePluginDirs() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&ModulePluginDirs), &info) == 0 || info.dli_fname == nullptr) return {};
+  const std::filesystem::path here = std::filesystem::path(info.dli_fname).parent_path();
+  std::vector<std::string> dirs;
+  for (const auto& d : {here / "../../lib/incal/plugins", here / "../../../incal/plugins"})
+    if (std::filesystem::is_directory(d)) dirs.push_back(std::filesystem::canonical(d).string());
+  return dirs;
+}
+
+const PluginRegistry& Registry(const std::vector<std::string>& extra) {
+  // One registry per distinct plugin path, kept for the process (plugins stay loaded).
+  static std::mutex mutex;
+  static std::map<std::vector<std::string>, std::unique_ptr<PluginRegistry>> registries;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& r = registries[extra];
+  if (!r) {
+    std::vector<std::string> dirs = extra;
+    for (const auto& d : ModulePluginDirs()) dirs.push_back(d);
+    r = std::make_unique<PluginRegistry>(PluginRegistry::SearchPath(dirs));
+  }
+  return *r;
+}
+
+// A config from YAML text (the package passes dicts as JSON, which is YAML)
+// or a file, with --set style overrides.
+FitConfig MakeFitConfig(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+  if (text.empty()) return LoadFitConfig(path, overrides);
+  YAML::Node root = YamlReader::Parse(text, path);
+  YamlReader::ApplyOverrides(root, overrides);
+  return FitConfigFromYaml(root, path);
+}
+
+// Columns given as float64 arrays (checked and converted by the package),
+// read like a CSV: renames and the axis map of the config applied.
+std::shared_ptr<Dataset> MakeDataset(const py::dict& columns, const std::vector<std::string>& station,
+                                     const FitConfig& config) {
+  auto d = std::make_shared<Dataset>();
+  d->path = config.dataset.path.empty() ? "(python data)" : config.dataset.path;
+  std::vector<py::array_t<double, py::array::c_style>> held;  // alive while their data is read
+  auto column = [&](const std::string& name) -> const double* {
+    auto it = config.dataset.columns.find(name);
+    const std::string key = it == config.dataset.columns.end() ? name : it->second;
+    if (!columns.contains(key)) return nullptr;
+    const py::object value = columns[key.c_str()];
+    if (py::isinstance<py::str>(value))
+      throw DataError(d->path + ": column '" + key + "': dtype " + value.cast<std::string>() + "; expected numbers");
+    held.push_back(value.cast<py::array_t<double, py::array::c_style>>());
+    const double* v = held.back().data();
+    for (size_t i = 0; i < station.size(); ++i)
+      if (!std::isfinite(v[i]))
+        throw DataError(d->path + ": column '" + key + "': row " + std::to_string(i) + ": " + std::to_string(v[i]) +
+                        " is not a finite number");
+    return v;
+  };
+  const size_t n = station.size();
+  d->station = station;
+  d->line.resize(n);
+  for (size_t i = 0; i < n; ++i) d->line[i] = i + 2;  // as if the first row followed a header
+  auto triad = [&](const char* a, const char* b, const char* c, std::vector<double>* out) {
+    const double *x = column(a), *y = column(b), *z = column(c);
+    if (!x && !y && !z) return false;
+    if (!x || !y || !z) throw DataError(d->path + ": missing column of " + a + ", " + b + ", " + c);
+    out->resize(3 * n);
+    for (size_t i = 0; i < n; ++i) {
+      const double raw[3] = {x[i], y[i], z[i]};
+      config.dataset.axes.Apply(raw, &(*out)[3 * i]);
+    }
+    return true;
+  };
+  d->has_gravity = triad("gx", "gy", "gz", &d->raw_g);
+  d->has_magnetic = triad("bx", "by", "bz", &d->raw_b);
+  const double *inc = column("inc"), *tf = column("tf"), *azi = column("azi");
+  if (inc || tf || azi) {
+    if (!inc || !tf || !azi) throw DataError(d->path + ": missing column of inc, tf, azi");
+    d->has_angles = true;
+    for (size_t i = 0; i < n; ++i) d->angles.push_back({inc[i], tf[i], azi[i]});
+  }
+  if (const double* t = column("temp")) d->has_temp = true, d->temp.assign(t, t + n);
+  if (const double* t = column("t")) d->has_time = true, d->time.assign(t, t + n);
+  return d;
+}
+
+// Runs f with the GIL released: other Python threads run meanwhile.
+template <class F>
+auto WithoutGil(F f) -> decltype(f()) {
+  py::gil_scoped_release release;
+  return f();
+}
+
+struct PyFit {
+  std::shared_ptr<FitResult> result;
+};
+
+PyFit RunFit(const std::string& config_text, const std::string& config_path, const std::vector<std::string>& overrides,
+             const py::object& columns, const std::vector<std::string>& station, const std::vector<std::string>& plugin_path) {
+  FitConfig config = MakeFitConfig(config_text, config_path, overrides);
+  const PluginRegistry& plugins = Registry(plugin_path);
+  std::shared_ptr<Dataset> data;
+  if (!columns.is_none()) data = MakeDataset(columns.cast<py::dict>(), station, config);
+  auto result = std::make_shared<FitResult>();
+  {
+    py::gil_scoped_release release;  // fits from several Python threads run in parallel
+    if (!data)
+      *result = Fit(config, plugins);
+    else if (config.static_intervals.enabled)
+      *result = FitTimeSeries(config, plugins, *data);
+    else
+      *result = Fit(config, plugins, data);
+  }
+  return {result};
+}
+
+}  // namespace
+}  // namespace incal
+
+PYBIND11_MODULE(_incal, m) {
+  using namespace incal;
+  m.doc() = "incal's library API (see the incal package)";
+  static py::exception<Error> error(m, "Error");
+  static py::exception<ConfigError> config_error(m, "ConfigError", error.ptr());
+  static py::exception<DataError> data_error(m, "DataError", error.ptr());
+  static py::exception<PluginError> plugin_error(m, "PluginError", error.ptr());
+  static py::exception<OutputError> output_error(m, "OutputError", error.ptr());
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ConfigError& e) {
+      config_error(e.what());
+    } catch (const UsageError& e) {
+      config_error(e.what());
+    } catch (const DataError& e) {
+      data_error(e.what());
+    } catch (const PluginError& e) {
+      plugin_error(e.what());
+    } catch (const OutputError& e) {
+      output_error(e.what());
+    } catch (const Error& e) {
+      error(e.what());
+    }
+  });
+
+  py::class_<PyFit>(m, "Fit")
+      .def_property_readonly("status", [](const PyFit& f) { return std::string(ToString(f.result->status)); })
+      .def_property_readonly("message", [](const PyFit& f) { return f.result->status_message; })
+      .def_property_readonly("exit_code", [](const PyFit& f) { return f.result->ExitCode(); })
+      .def("report_json", [](const PyFit& f) { return ReportJson(*f.result); })
+      .def("stations_csv", [](const PyFit& f) { return StationsCsv(*f.result->data, f.result->after, f.result.get()); })
+      .def("coefficients_yaml", [](const PyFit& f) { return ToCoefficientsFile(*f.result).ToYaml(); })
+      .def("summary", [](const PyFit& f) { return SummaryText(*f.result); })
+      .def("write", [](const PyFit& f, const std::string& dir) { WriteFitOutputs(*f.result, dir); })
+      .def("covariance", [](const PyFit& f) {
+        // Over the free coefficients, in free_names order (empty when rank-deficient).
+        const Eigen::MatrixXd& c = f.result->uncertainty.covariance;
+        py::array_t<double> a({c.rows(), c.cols()});
+        auto v = a.mutable_unchecked<2>();
+        for (Eigen::Index i = 0; i < c.rows(); ++i)
+          for (Eigen::Index j = 0; j < c.cols(); ++j) v(i, j) = c(i, j);
+        return a;
+      })
+      .def_property_readonly("free_names", [](const PyFit& f) { return f.result->free_names; });
+
+  m.def("_fit", &RunFit, py::arg("config_text"), py::arg("config_path"), py::arg("overrides"), py::arg("columns"),
+        py::arg("station"), py::arg("plugin_path"));
+
+  m.def("_apply", [](const std::string& coefficients, const std::string& data, bool force,
+                     const std::vector<std::string>& plugin_path) {
+    const ApplyResult r = WithoutGil([&] { return Apply(coefficients, data, Registry(plugin_path), force); });
+    return py::make_tuple(StationsCsv(*r.data, r.stations, nullptr), r.warnings);
+  });
+
+  m.def("_simulate", [](const std::string& text, const std::string& path, const std::vector<std::string>& overrides,
+                        const std::vector<std::string>& plugin_path) {
+    YAML::Node root = text.empty() ? YamlReader::LoadFile(path) : YamlReader::Parse(text, path);
+    YamlReader::ApplyOverrides(root, overrides);
+    const SimulationConfig config = SimulationConfigFromYaml(root, path);
+    const Simulation sim = WithoutGil([&] { return Simulate(config, Registry(plugin_path)); });
+    py::dict truth;
+    for (size_t i = 0; i < sim.names.size(); ++i) truth[py::str(sim.names[i])] = sim.truth[i];
+    return py::make_tuple(SimulationCsv(sim.data), truth);
+  });
+
+  m.def("_plugins", [](const std::vector<std::string>& plugin_path) {
+    const PluginRegistry& reg = Registry(plugin_path);
+    py::list out;
+    for (incal_plugin_kind kind : {INCAL_PLUGIN_MODEL, INCAL_PLUGIN_SOLVER})
+      for (const LoadedPlugin* lp : reg.List(kind)) {
+        py::dict d;
+        d["name"] = std::string(lp->plugin->name);
+        d["kind"] = kind == INCAL_PLUGIN_MODEL ? "model" : "solver";
+        d["description"] = std::string(lp->plugin->description);
+        d["options"] = std::string(lp->plugin->options_help ? lp->plugin->options_help : "");
+        d["file"] = lp->path;
+        if (kind == INCAL_PLUGIN_MODEL) {
+          Model model(*lp, {}, "defaults");
+          py::list coefficients;
+          for (size_t i = 0; i < model.num_parameters(); ++i) {
+            py::dict c;
+            c["name"] = model.parameter_names()[i];
+            c["group"] = std::string(GroupName(model.group(i)));
+            coefficients.append(c);
+          }
+          d["coefficients"] = coefficients;
+        }
+        out.append(d);
+      }
+    return out;
+  });
+
+  m.def("_bench", [](const std::string& path, const std::vector<std::string>& overrides, bool quick, int jobs,
+                     const std::vector<std::string>& plugin_path) {
+    const BenchSuite suite = LoadBenchSuite(path, overrides);
+    BenchOptions options;
+    options.jobs = jobs;
+    options.quick = quick;
+    options.command = "incal.bench(" + path + ")";
+    return BenchJson(WithoutGil([&] { return RunBench(suite, Registry(plugin_path), options); }));
+  });
+
+  m.def("_compare", [](const std::string& path, const std::vector<std::string>& overrides, int jobs,
+                       const std::vector<std::string>& plugin_path) {
+    const CompareConfig config = LoadCompareConfig(path, overrides);
+    CompareOptions options;
+    options.jobs = jobs;
+    return ComparisonJson(WithoutGil([&] { return RunComparison(config, Registry(plugin_path), options); }));
+  });
+}
