@@ -3,7 +3,8 @@
 # `incal fit` of 10 000 and 100 000 stations with every output written,
 # against numpy.loadtxt reading the same CSV in the same run; peak memory per
 # station; `incal apply` of 1 000 000 rows; `incal batch` fits per second of
-# 200-station datasets with 1 and 2 jobs. Needs a Release build
+# 200-station datasets with 1 and 2 jobs; the reference-free fit of imu_tk's
+# recording. Needs a Release build
 # (scripts/build.sh); numpy (Debian python3-numpy) for the reference figure.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -61,3 +62,12 @@ for j in 1 2; do
   read -r t m < <(wall_rss "$incal" batch batch.yaml --out "b$j" --jobs $j --quiet)
   python3 -c "print('  --jobs $j: %.2f s, %.0f fits/s, peak %d MB' % ($t, 480 / $t, $m / 1024))"
 done
+
+echo
+echo "imu_tk's Xsens recording (51 175 samples): static detection and 9 candidate fits, every output"
+best=1e9; rss=0
+for _ in 1 2 3; do
+  read -r t m < <(wall_rss "$incal" fit "$root/configs/imu_tk_xsens.yaml" --out imu --quiet)
+  best=$(python3 -c "print(min($best, $t))"); rss=$m
+done
+echo "  best of 3: $best s wall, peak $((rss / 1024)) MB"

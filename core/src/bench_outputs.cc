@@ -123,9 +123,9 @@ std::string BenchMarkdown(const BenchResult& r) {
   s += "Machine: " + r.machine + ". Date: " + r.date + ". Commit: " + r.commit + ". Command: `" + r.command + "`.\n\n";
   s += "Ratio: held-out RMS over the truth model's own held-out RMS on the same stations (1 is the floor). "
        "z = (estimate - truth)/sigma over every coefficient and tool, where the contestant's model is the truth's "
-       "(z std near 1: honest sigmas). Efficiency: the truth-model fit's mean reported variance over the estimates' "
-       "mean square error about the truth, averaged over coefficients (1: the reported covariance, the Cramer-Rao "
-       "proxy, is attained).\n";
+       "(z std near 1: honest sigmas). Efficiency: 1 / the mean over coefficients of the estimates' mean square "
+       "error about the truth over the truth-model fit's mean reported variance (the Cramer-Rao proxy); 1 is "
+       "efficient.\n";
   for (const auto& sc : r.suite.scenarios) {
     s += "\n## " + sc.name + "\n\n" + sc.description + "\n\n";
     s += "| contestant | converged | DEV ratio | RB ratio | AZIM ratio | z mean | z std | \\|z\\|>3 | efficiency | median ms | fits/s |\n";
