@@ -35,5 +35,17 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=INCAL_PLUGIN_PATH "${pre
 if(NOT rc EQUAL 0 OR NOT err STREQUAL "")
   message(FATAL_ERROR "installed incal fit printed to stderr or failed (${rc}):\n${err}")
 endif()
+# The installed Python package (when it was built) finds the installed plugins too.
+file(GLOB python_module "${prefix}/lib/python3/dist-packages/incal/_incal*.so")
+if(python_module AND EXISTS /usr/bin/python3)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=INCAL_PLUGIN_PATH
+                          "PYTHONPATH=${prefix}/lib/python3/dist-packages" /usr/bin/python3 -c
+                          "import incal; print([p['file'] for p in incal.plugins() if p['name'] == 'linear21'][0])"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(FIND "${out}" "${prefix}/lib/incal/plugins/incal_model_linear21.so" found)
+  if(NOT rc EQUAL 0 OR found EQUAL -1)
+    message(FATAL_ERROR "the installed Python package did not load linear21 from its prefix (${rc}):\n${out}${err}")
+  endif()
+endif()
 file(REMOVE_RECURSE "${prefix}")
 message(STATUS "installed incal finds its plugins in ${prefix}/lib/incal/plugins")

@@ -109,7 +109,7 @@ std::string BenchHtml(const BenchResult& r) {
     body += svg::Bars(id + "-accuracy", "held-out AZIM (DEV without azimuth) RMS / truth model's", "ratio (1 = floor)",
                       accuracy);
     body += svg::Bars(id + "-time", "median fit time", "ms", time);
-    if (!z.empty()) body += svg::Histogram(id + "-z", "z = (estimate - truth) / sigma", "z", z, 40);
+    if (!z.empty()) body += svg::Histogram(id + "-z", "z = (estimate - truth) / sigma", "z", z, 40, "coefficients");
   }
   return html::Page("incal bench", body);
 }

@@ -139,7 +139,7 @@ std::string Escape(const std::string& raw) {
 }
 
 std::string Histogram(const std::string& id, const std::string& title, const std::string& x_label,
-                      const std::vector<Series>& series, int bins) {
+                      const std::vector<Series>& series, int bins, const std::string& y_label) {
   double lo = 1e300, hi = -1e300;
   for (const auto& s : series)
     for (double v : s.values)
@@ -156,7 +156,7 @@ std::string Histogram(const std::string& id, const std::string& title, const std
       top = std::max(top, ++counts[k][b]);
     }
   Axis x{lo, hi, kLeft, kW - kRight}, y{0, top * 1.15, kH - kBottom, kTop};
-  std::string s = Open(id, title, "histogram") + Frame(x, y, x_label, "stations");
+  std::string s = Open(id, title, "histogram") + Frame(x, y, x_label, y_label);
   for (size_t k = 0; k < series.size(); ++k) {
     std::string path = "M" + N(x.Map(lo)) + "," + N(y.Map(0));
     for (int b = 0; b < bins; ++b) {

@@ -22,7 +22,7 @@ struct Series {
 };
 // Overlaid histograms on shared bins (outlines with a light fill).
 std::string Histogram(const std::string& id, const std::string& title, const std::string& x_label,
-                      const std::vector<Series>& series, int bins = 30);
+                      const std::vector<Series>& series, int bins = 30, const std::string& y_label = "stations");
 
 struct Point {
   double x = 0, y = 0;
