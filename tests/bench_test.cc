@@ -109,6 +109,17 @@ TEST(Bench, ABadContestantIsAConfigErrorNamingIt) {
   EXPECT_NE(r.output.find("contestant linear21"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("max_iteratons"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+
+  // An unknown truth model is caught before anything runs too.
+  suite = kSuite;
+  const std::string truth = "model: {plugin: polynomial, options: {order: 3}}\n      truth";
+  suite.replace(suite.find(truth), truth.size(), "model: {plugin: polynomal}\n      truth");
+  test::WriteFile(dir / "suite.yaml", suite);
+  const test::CommandResult t = test::RunIncal(
+      "bench suite.yaml --quick --out out --plugin-path '" + std::string(INCAL_TEST_PLUGIN_DIR) + "'", dir.path().string());
+  EXPECT_EQ(t.exit_code, 2) << t.output;
+  EXPECT_NE(t.output.find("simulate.model.plugin"), std::string::npos) << t.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 }  // namespace

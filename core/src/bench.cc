@@ -119,6 +119,8 @@ BenchResult RunBench(const BenchSuite& suite, const PluginRegistry& plugins, con
   for (size_t s = 0; s < suite.scenarios.size(); ++s) {
     const BenchScenario& sc = suite.scenarios[s];
     const std::string at = suite.path + " (scenarios[" + std::to_string(s) + "])";
+    Model(plugins.Find(INCAL_PLUGIN_MODEL, sc.simulation.model.plugin, at + ": simulate.model.plugin"),
+          sc.simulation.model.options, at + ": simulate.model.options");  // checked before anything runs
     baselines.push_back(FitConfigFromYaml(BenchFitNode(suite, sc, TruthModelNode(sc.simulation), sc.baseline), at));
     for (size_t c = 0; c < suite.contestants.size(); ++c) {
       const BenchContestant& bc = suite.contestants[c];
