@@ -9,6 +9,7 @@
 #include <fstream>
 #include <thread>
 #include <memory>
+#include <mutex>
 
 #include "incal/bench.h"
 #include "incal/errors.h"
@@ -138,7 +139,8 @@ BenchResult RunBench(const BenchSuite& suite, const PluginRegistry& plugins, con
 
   const size_t tasks = suite.scenarios.size() * M;
   std::vector<ToolRun> runs(tasks);
-  std::atomic<size_t> done{0};
+  size_t done = 0;
+  std::mutex progress_mutex;
   ParallelFor(options.jobs, tasks, [&](size_t task, int) {
     const size_t s = task / M, m = task % M;
     const BenchScenario& sc = suite.scenarios[s];
@@ -176,7 +178,10 @@ BenchResult RunBench(const BenchSuite& suite, const PluginRegistry& plugins, con
     } catch (const Error& err) {
       run.error = err.what();
     }
-    if (options.progress) options.progress(++done, tasks);
+    if (options.progress) {  // one call at a time, so the callback needs no lock of its own
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(++done, tasks);
+    }
   });
 
   for (size_t s = 0; s < suite.scenarios.size(); ++s) {

@@ -91,7 +91,7 @@ struct BenchResult {
 struct BenchOptions {
   int jobs = 1;
   bool quick = false;
-  std::function<void(size_t done, size_t total)> progress;
+  std::function<void(size_t done, size_t total)> progress;  // after each tool, under a lock
   std::string command, commit;  // for bench.json
 };
 
