@@ -35,7 +35,7 @@ struct HeldOut {
 };
 
 struct ContestantOnTool {
-  bool ran = false, converged = false, comparable = false;
+  bool converged = false, comparable = false;
   std::string reason;
   HeldOut held;
   std::vector<double> error, sigma;  // estimate - truth and sigma per coefficient (comparable models)
@@ -156,7 +156,6 @@ BenchResult RunBench(const BenchSuite& suite, const PluginRegistry& plugins, con
       for (const auto& c : base.coefficients) run.baseline_variance.push_back(c.sigma ? *c.sigma * *c.sigma : 0.0);
       for (size_t e = 0; e < entries[s].size(); ++e) {
         ContestantOnTool& o = run.contestants[e];
-        o.ran = true;
         FitConfig fc = entries[s][e].config;
         fc.start_seed = sim.seed;
         try {
