@@ -3,7 +3,9 @@
 // folder first (outside the timings). Prints a table; benchmarks/RESULTS.md
 // ("End to end") records it.
 //
-//   build/bin/incal_pipeline_bench [STATIONS] [REPEATS]
+//   build/bin/incal_pipeline_bench [STATIONS] [REPEATS] [THREADS]
+//
+// THREADS (default: the hardware threads) as `incal fit --jobs`.
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <thread>
 #include <vector>
 
 #include "incal/apply.h"
@@ -41,6 +44,7 @@ double MedianMs(int repeats, const std::function<void()>& f) {
 int main(int argc, char** argv) {
   const long stations = argc > 1 ? std::atol(argv[1]) : 100000;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("incal-pipeline-bench-" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -63,6 +67,7 @@ int main(int argc, char** argv) {
   config.solver.plugin = "gauss-newton";
   config.holdout.kind = incal::HoldoutSpec::kEvery;
   config.holdout.every = 5;
+  config.threads = threads;
 
   incal::DatasetRequirements need;
   need.gravity = need.magnetic = need.angles = true;
@@ -71,7 +76,11 @@ int main(int argc, char** argv) {
   incal::FitResult r;
   const double fit = MedianMs(repeats, [&] { r = incal::Fit(config, plugins, data); });
   std::string stations_csv, report_json, coefficients, html;
-  const double t_csv = MedianMs(repeats, [&] { stations_csv = incal::StationsCsv(*r.data, r.after, &r); });
+  const double t_csv = MedianMs(repeats, [&] {
+    stations_csv.clear();
+    incal::WriteStationsCsv(*r.data, r.after, &r, [&](const std::string& piece) { stations_csv += piece; }, 2048,
+                            threads);
+  });
   const double t_json = MedianMs(repeats, [&] { report_json = incal::ReportJson(r); });
   const double t_yaml = MedianMs(repeats, [&] { coefficients = incal::ToCoefficientsFile(r).ToYaml(); });
   const double t_html = MedianMs(repeats, [&] { html = incal::FitReportHtml(r); });
@@ -83,10 +92,11 @@ int main(int argc, char** argv) {
   });
   const double total = MedianMs(repeats, [&] {
     incal::FitResult whole = incal::Fit(config, plugins);
-    incal::WriteFitOutputs(whole, out);
+    incal::WriteFitOutputs(whole, out, incal::Durability::kSyncEach, threads);
   });
   const double mb = static_cast<double>(fs::file_size(csv)) / 1e6;
-  std::printf("incal pipeline, linear21 + gauss-newton, %ld stations (%.1f MB CSV), median of %d\n", stations, mb, repeats);
+  std::printf("incal pipeline, linear21 + gauss-newton, %ld stations (%.1f MB CSV), %d thread(s), median of %d\n",
+              stations, mb, threads, repeats);
   std::printf("  %-44s %9s\n", "stage", "ms");
   std::printf("  %-44s %9.1f  (%.0f MB/s)\n", "read CSV (ReadDataset)", read, mb / (read / 1000));
   std::printf("  %-44s %9.1f\n", "Fit on the loaded data (all stages)", fit);

@@ -11,16 +11,17 @@ namespace cli {
 namespace {
 
 int RunFit(const std::vector<std::string>& argv) {
-  Args args("fit", argv, {"--out", "--data", "--set", "--plugin-path"}, {"--quiet", "--allow-weak"});
+  Args args("fit", argv, {"--out", "--data", "--set", "--plugin-path", "--jobs"}, {"--quiet", "--allow-weak"});
   args.ExpectPositionals(1, "incal fit CONFIG [--data CSV] [--out DIR] [--set KEY=VALUE ...]");
   std::vector<std::string> overrides = args.Values("--set");
   if (args.Has("--data")) overrides.push_back("dataset.path=" + args.Value("--data"));  // relative to the cwd
   FitConfig config = LoadFitConfig(args.positionals()[0], overrides);
   if (args.Flag("--allow-weak")) config.allow_weak = true;
+  config.threads = args.Jobs();
   if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   FitResult result = Fit(config, plugins);
-  WriteFitOutputs(result, config.output_dir);
+  WriteFitOutputs(result, config.output_dir, Durability::kSyncEach, config.threads);
   if (!args.Flag("--quiet")) std::printf("%s", SummaryText(result).c_str());
   std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html%s}\n", config.output_dir.c_str(),
               result.static_detection ? ",intervals.csv" : "");
@@ -34,7 +35,7 @@ int RunFit(const std::vector<std::string>& argv) {
 const Command kFitCommand = {
     "fit", "fit one dataset as a config says",
     "usage: incal fit CONFIG [--data CSV] [--out DIR] [--set KEY=VALUE ...] [--allow-weak]\n"
-    "                        [--plugin-path DIR] [--quiet]\n\n"
+    "                        [--plugin-path DIR] [--jobs N] [--quiet]\n\n"
     "Fits the dataset named in CONFIG (YAML, see configs/fit.yaml; --data CSV fits another file)\n"
     "and writes coefficients.yaml, report.json, stations.csv and report.html into output.dir (or --out DIR),\n"
     "then prints a before/after table of DEV, RB and AZIM errors. --set overrides a config key by\n"
@@ -44,6 +45,8 @@ const Command kFitCommand = {
     "relative to the current directory; paths inside CONFIG are relative to CONFIG's folder.\n"
     "--allow-weak (or model.allow_weak: true) holds coefficients the data do not determine at\n"
     "nominal, one at a time from the highest-order end, and says so in the report.\n"
+    "--jobs N: threads for reading, evaluating the stations and writing stations.csv (default: the\n"
+    "hardware threads); the numbers and files do not depend on N.\n"
     "Exit codes: 0 converged; 1 not converged, failed, rank-deficient or weak coefficients (outputs\n"
     "say so); 2 usage or config error; 3 data error; 4 plugin load error; 5 internal error;\n"
     "6 outputs could not be written. On exit codes 2-5 nothing is written; the output directory\n"

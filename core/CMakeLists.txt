@@ -31,6 +31,8 @@ add_library(incal_core STATIC
   src/input_file.cc
   src/geometry.cc
   src/json_writer.cc
+  src/number_text.cc
+  src/ordered_blocks.cc
   src/least_squares_problem.cc
   src/model.cc
   src/output_set.cc

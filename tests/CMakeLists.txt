@@ -55,6 +55,7 @@ add_executable(incal_tests
   least_squares_problem_test.cc
   linear21_test.cc
   model_conformance_test.cc
+  number_text_test.cc
   output_set_test.cc
   plugin_loader_test.cc
   polynomial_test.cc

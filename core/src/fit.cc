@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <cstdio>
 #include <cmath>
 #include <numeric>
@@ -414,7 +415,9 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
   const Dataset& d = *setup.data;
   const Model& model = *setup.model;
   const bool ub = setup.uses_magnetic;
-  {
+  // Before and after are independent (and a model's evaluate is reentrant):
+  // on two threads when there are two.
+  auto before_stage = [&] {
     // Of the uncalibrated state only the statistics and angle errors are kept.
     StationResults before = EvaluateStations(model, r->initial, d, r->reference, config.min_inclination_deg,
                                              setup.temperature.get());
@@ -422,9 +425,18 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
     r->before_holdout = SummariseErrors(before.errors, ub, r->is_holdout, true);
     r->qc_before = ComputeQc(before, r->reference, ub);
     r->before_errors = std::move(before.errors);
+  };
+  std::future<void> before;
+  if (config.threads > 1) before = std::async(std::launch::async, before_stage);
+  else before_stage();
+  try {
+    r->after = EvaluateStations(model, r->final_params, d, r->reference, config.min_inclination_deg,
+                                setup.temperature.get());
+  } catch (...) {
+    if (before.valid()) before.wait();
+    throw;
   }
-  r->after = EvaluateStations(model, r->final_params, d, r->reference, config.min_inclination_deg,
-                              setup.temperature.get());
+  if (before.valid()) before.get();
   r->after_fit = SummariseErrors(r->after.errors, ub, r->is_holdout, false);
   r->after_holdout = SummariseErrors(r->after.errors, ub, r->is_holdout, true);
   r->qc_after = ComputeQc(r->after, r->reference, ub);
@@ -432,32 +444,25 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
   // (the stand angles, where present, only evaluate the result).
   const bool by_vector = config.objective.kind == ObjectiveKind::kReference;
   const bool ug = setup.uses_gravity;
-  if (ug) r->normalised_g = NormalisedResiduals(r->after, d, r->reference, r->is_holdout, true, by_vector);
-  if (ub) r->normalised_b = NormalisedResiduals(r->after, d, r->reference, r->is_holdout, false, by_vector);
+  ReferenceResiduals res = ResidualsAgainstReference(r->after, d, r->reference, r->is_holdout, ug, ub, by_vector);
+  r->normalised_g = std::move(res.normalised_g);
+  r->normalised_b = std::move(res.normalised_b);
   r->largest_residuals = LargestResiduals(r->normalised_g, r->normalised_b, d, r->is_holdout, 10);
   // A fitted station still half a field away from its reference cannot be a
   // calibration error: a wrong reading or stand position that the fit bent
   // itself around. Its result is not usable.
-  for (size_t s : setup.fit_stations) {
-    auto away = [&](bool gravity) {
-      const Eigen::Vector3d& v = gravity ? r->after.g[s] : r->after.b[s];
-      const double total = gravity ? r->reference.gravity : r->reference.field_nT;
-      if (!by_vector) return std::fabs(v.norm() - total) / total;
-      return (v - (gravity ? ForwardGravity(d.angles[s], r->reference) : ForwardMagnetic(d.angles[s], r->reference)))
-                 .norm() / total;
-    };
-    const double eg = ug ? away(true) : 0.0, eb = ub ? away(false) : 0.0;
-    if (std::max(eg, eb) <= 0.5) continue;
+  if (res.has_far) {
+    const size_t s = res.far_station;
     char buf[200];
     std::snprintf(buf, sizeof buf, "%s:%zu: station %s is %.2f of the %s field away from its reference after the fit",
-                  d.path.c_str(), d.line[s], d.station[s].c_str(), std::max(eg, eb), eg >= eb ? "gravity" : "magnetic");
+                  d.path.c_str(), d.line[s], d.station[s].c_str(), res.far_fraction,
+                  res.far_gravity ? "gravity" : "magnetic");
     r->status = FitStatus::kFailed;
     r->status_message = std::string(buf) + "; its reading or stand angles are wrong (a calibration moves the field "
                         "by a few percent at most); remove or correct it. Fit: " + r->status_message;
-    break;
   }
-  if (ug) r->residual_rms_gravity = ComponentRms(r->after, d, r->reference, setup.fit_stations, true, by_vector);
-  if (ub) r->residual_rms_magnetic = ComponentRms(r->after, d, r->reference, setup.fit_stations, false, by_vector);
+  if (ug) r->residual_rms_gravity = res.rms_g;
+  if (ub) r->residual_rms_magnetic = res.rms_b;
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include "incal/csv_text.h"
 #include "incal/json_writer.h"
 #include "incal/number_text.h"
+#include "incal/ordered_blocks.h"
 #include "incal/utf8.h"
 #include "incal/version.h"
 
@@ -82,20 +83,14 @@ void WriteStaticDetection(JsonWriter& j, const StaticDetection& d) {
 
 }  // namespace
 
-void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit,
-                      const std::function<void(const std::string&)>& sink, size_t block_rows) {
+namespace {
+
+// The rows [first, last) of stations.csv, appended to *out.
+void StationRows(const Dataset& d, const StationResults& r, const FitResult* fit, size_t first, size_t last,
+                 std::string* text) {
+  std::string& out = *text;
   const bool ref = d.has_angles;
-    const bool grav = r.gravity;
-  std::string out = "station";
-  if (fit) out += ",split";
-  if (ref) out += ",inc_ref,tf_ref,azi_ref";
-  out += ",Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi";
-  if (ref) out += ",d_inc,d_tf,d_azi";
-  out += ",g_total,b_total,dip";
-  if (ref) out += ",tf_azi_excluded";
-  if (fit && ref) out += ",d_inc_before,d_tf_before,d_azi_before,res_g,res_b";
-  out += "\n";
-  out.reserve(out.size() + std::min(d.size(), block_rows) * (fit ? 300 : 230));
+  const bool grav = r.gravity;
   const bool mag = d.has_magnetic;
   // Each number as printf's %.9g (%.10g for vectors and totals, %.4g for
   // normalised residuals) would write it; empty when undefined.
@@ -107,7 +102,7 @@ void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult
     if (v) num(*v);
     else out += ',';
   };
-  for (size_t s = 0; s < d.size(); ++s) {
+  for (size_t s = first; s < last; ++s) {
     out += CsvText(d.station[s]);
     if (fit) out += fit->is_holdout[s] ? ",holdout" : ",fit";
     if (ref) num(d.angles[s].inc_deg), num(d.angles[s].tf_deg), num(d.angles[s].azi_deg);
@@ -125,7 +120,6 @@ void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult
         fit->normalised_b.empty() ? void(out += ',') : num(fit->normalised_b[s], 4);
       }
       out += '\n';
-      if ((s + 1) % block_rows == 0) sink(out), out.clear();
       continue;
     }
     const ComputedAngles a = r.Angles(s);
@@ -142,12 +136,51 @@ void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult
         v->empty() ? void(out += ',') : num((*v)[s], 4);
     }
     out += '\n';
-    if ((s + 1) % block_rows == 0) {
+  }
+}
+
+}  // namespace
+
+void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit,
+                      const std::function<void(const std::string&)>& sink, size_t block_rows, int threads) {
+  const bool ref = d.has_angles;
+  std::string header = "station";
+  if (fit) header += ",split";
+  if (ref) header += ",inc_ref,tf_ref,azi_ref";
+  header += ",Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi";
+  if (ref) header += ",d_inc,d_tf,d_azi";
+  header += ",g_total,b_total,dip";
+  if (ref) header += ",tf_azi_excluded";
+  if (fit && ref) header += ",d_inc_before,d_tf_before,d_azi_before,res_g,res_b";
+  header += "\n";
+  const size_t n = d.size();
+  const size_t row_bytes = fit ? 300 : 230;
+  block_rows = std::max<size_t>(block_rows, 1);
+  const size_t blocks = n == 0 ? 0 : (n - 1) / block_rows + 1;
+  if (threads <= 1 || blocks <= 1) {
+    std::string out = std::move(header);
+    out.reserve(out.size() + std::min(n, block_rows) * row_bytes);
+    size_t first = 0;
+    do {
+      const size_t last = n - first > block_rows ? first + block_rows : n;
+      StationRows(d, r, fit, first, last, &out);
       sink(out);
       out.clear();
-    }
+      first = last;
+    } while (first < n);
+    return;
   }
-  if (!out.empty()) sink(out);
+  // Formatted on `threads` threads while this one hands the blocks to the
+  // sink in order; the text is the same as with one thread.
+  sink(header);
+  OrderedBlocks(
+      threads, blocks, 4,
+      [&](size_t i, std::string* text) {
+        text->reserve(block_rows * row_bytes);
+        const size_t first = i * block_rows;
+        StationRows(d, r, fit, first, n - first > block_rows ? first + block_rows : n, text);
+      },
+      sink);
 }
 
 std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit) {
@@ -391,13 +424,13 @@ std::vector<std::string> FitOutputNames() {
   return {"coefficients.yaml", "report.json", "stations.csv", "report.html", "intervals.csv"};
 }
 
-void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability) {
+void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability, int threads) {
   namespace fs = std::filesystem;
   std::vector<OutputFile> files = {
       {"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
       {"report.json", ReportJson(r)},
-      {"stations.csv", OutputFile::Producer([&r](const std::function<void(const std::string&)>& write) {
-         WriteStationsCsv(*r.data, r.after, &r, write);
+      {"stations.csv", OutputFile::Producer([&r, threads](const std::function<void(const std::string&)>& write) {
+         WriteStationsCsv(*r.data, r.after, &r, write, threads > 1 ? 2048 : 4096, threads);
        })},
       {"report.html", FitReportHtml(r)}};
   if (r.static_detection) files.push_back({"intervals.csv", IntervalsCsv(*r.static_detection)});

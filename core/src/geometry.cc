@@ -27,6 +27,17 @@ Eigen::Vector3d ForwardMagnetic(const StandAngles& a, const ReferenceField& f) {
           B * (cd * (ci * ca * ct - sa * st) - sd * si * ct), B * (cd * si * ca + sd * ci)};
 }
 
+StandDirections Directions(const StandAngles& a, double declination_deg) {
+  const double si = std::sin(Deg2Rad(a.inc_deg)), ci = std::cos(Deg2Rad(a.inc_deg));
+  const double st = std::sin(Deg2Rad(a.tf_deg)), ct = std::cos(Deg2Rad(a.tf_deg));
+  const double magnetic_azi = a.azi_deg - declination_deg;
+  const double sa = std::sin(Deg2Rad(magnetic_azi)), ca = std::cos(Deg2Rad(magnetic_azi));
+  return {Eigen::Vector3d(-si * st, -si * ct, ci),
+          Eigen::Vector3d(ci * ca * st + sa * ct, ci * ca * ct - sa * st, si * ca)};
+}
+
+DipTrig::DipTrig(double dip_deg) : s(std::sin(Deg2Rad(dip_deg))), c(std::cos(Deg2Rad(dip_deg))) {}
+
 ComputedAngles InverseAngles(const Eigen::Vector3d& g) {
   ComputedAngles out;
   const double gxy = std::hypot(g.x(), g.y());

@@ -29,12 +29,14 @@ double Degrees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 // Median angle between each station's raw triad and a reference vector.
 double MedianAngle(const Dataset& d, const std::vector<double>& raw, const ReferenceField& ref, bool gravity_ref) {
-  std::vector<double> angles;
+  std::vector<double> angles(d.size());
+  const DipTrig dip(ref.dip_deg);
   for (size_t s = 0; s < d.size(); ++s) {
     const Eigen::Vector3d r(raw[3 * s], raw[3 * s + 1], raw[3 * s + 2]);
-    angles.push_back(Degrees(r, gravity_ref ? ForwardGravity(d.angles[s], ref) : ForwardMagnetic(d.angles[s], ref)));
+    const StandDirections t = Directions(d.angles[s], ref.declination_deg);
+    angles[s] = Degrees(r, gravity_ref ? Eigen::Vector3d(t.down) : ForwardField(t, dip, 1.0));
   }
-  return Median(angles);
+  return Median(std::move(angles));
 }
 
 void CheckNorms(const Dataset& d, const std::vector<double>& raw, const char* columns, double factor) {

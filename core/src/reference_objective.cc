@@ -100,17 +100,11 @@ std::unique_ptr<Objective> MakeReferenceObjective(const Dataset& data, const Ref
                                                   ReferenceEstimate estimate) {
   if (!data.has_angles) throw DataError(data.path + ": the reference objective needs stand angles (inc, tf, azi)");
   std::vector<double> u, n, d;
-  ReferenceField unit = ref;
-  unit.gravity = unit.field_nT = 1.0;
-  ReferenceField north = unit, down = unit;
-  north.dip_deg = 0;
-  down.dip_deg = 90;
   for (size_t s = 0; s < data.size(); ++s) {
-    const Eigen::Vector3d gu = ForwardGravity(data.angles[s], unit), bn = ForwardMagnetic(data.angles[s], north),
-                          bd = ForwardMagnetic(data.angles[s], down);
+    const StandDirections t = Directions(data.angles[s], ref.declination_deg);
     for (int k = 0; k < 3; ++k) {
-      if (gravity) u.push_back(gu[k]);
-      if (magnetic) n.push_back(bn[k]), d.push_back(bd[k]);
+      if (gravity) u.push_back(t.down[k]);
+      if (magnetic) n.push_back(t.north[k]), d.push_back(t.down[k]);
     }
   }
   return std::make_unique<ReferenceObjective>(

@@ -60,51 +60,75 @@ FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magne
   return {g.Result(), b.Result(), dip.Result()};
 }
 
-double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
-                    const std::vector<size_t>& stations, bool gravity, bool by_vector) {
-  double ss = 0;
-  if (!by_vector) {
-    const double total = gravity ? ref.gravity : ref.field_nT;
-    for (size_t s : stations) ss += std::pow((gravity ? r.g[s] : r.b[s]).norm() - total, 2);
-    return stations.empty() ? 0 : std::sqrt(ss / stations.size());
-  }
-  for (size_t s : stations) {
-    const Eigen::Vector3d t = gravity ? ForwardGravity(d.angles[s], ref) : ForwardMagnetic(d.angles[s], ref);
-    ss += ((gravity ? r.g[s] : r.b[s]) - t).squaredNorm();
-  }
-  return stations.empty() ? 0 : std::sqrt(ss / (3.0 * stations.size()));
-}
-
-std::vector<float> NormalisedResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
-                                       const std::vector<bool>& holdout, bool gravity, bool by_vector) {
-  if (!(gravity ? d.has_gravity : res.magnetic)) return {};
-  std::vector<float> norms(d.size());
-  if (!by_vector) {
-    const double total = gravity ? ref.gravity : ref.field_nT;
-    std::vector<double> fitted;
-    for (size_t s = 0; s < d.size(); ++s) {
-      norms[s] = static_cast<float>(std::fabs((gravity ? res.g[s] : res.b[s]).norm() - total));
-      if (!holdout[s]) fitted.push_back(norms[s]);
+ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Dataset& d, const ReferenceField& ref,
+                                             const std::vector<bool>& holdout, bool gravity, bool magnetic,
+                                             bool by_vector) {
+  ReferenceResiduals out;
+  const size_t n = d.size();
+  gravity = gravity && d.has_gravity && r.gravity;
+  magnetic = magnetic && r.magnetic;
+  if (by_vector && !d.has_angles) gravity = magnetic = false;
+  if (gravity) out.normalised_g.resize(n);
+  if (magnetic) out.normalised_b.resize(n);
+  std::vector<double> comps_g, comps_b;  // |residual components| of the fit stations, for the MAD
+  double ss_g = 0, ss_b = 0;
+  size_t fitted = 0;
+  const DipTrig dip(ref.dip_deg);
+  for (size_t s = 0; s < n; ++s) {
+    const bool fit = !holdout[s];
+    fitted += fit;
+    double eg = 0, eb = 0;  // |residual| / total, for the far check
+    if (!by_vector) {
+      if (gravity) {
+        const double e = std::fabs(r.g[s].norm() - ref.gravity);
+        out.normalised_g[s] = static_cast<float>(e);
+        if (fit) comps_g.push_back(e), ss_g += e * e;
+        eg = e / ref.gravity;
+      }
+      if (magnetic) {
+        const double e = std::fabs(r.b[s].norm() - ref.field_nT);
+        out.normalised_b[s] = static_cast<float>(e);
+        if (fit) comps_b.push_back(e), ss_b += e * e;
+        eb = e / ref.field_nT;
+      }
+    } else {
+      const StandDirections t = Directions(d.angles[s], ref.declination_deg);
+      if (gravity) {
+        const Eigen::Vector3d e = r.g[s] - ref.gravity * t.down;
+        out.normalised_g[s] = static_cast<float>(e.norm());
+        if (fit) {
+          for (int k = 0; k < 3; ++k) comps_g.push_back(std::fabs(e[k]));
+          ss_g += e.squaredNorm();
+        }
+        eg = e.norm() / ref.gravity;
+      }
+      if (magnetic) {
+        const Eigen::Vector3d e = r.b[s] - ForwardField(t, dip, ref.field_nT);
+        out.normalised_b[s] = static_cast<float>(e.norm());
+        if (fit) {
+          for (int k = 0; k < 3; ++k) comps_b.push_back(std::fabs(e[k]));
+          ss_b += e.squaredNorm();
+        }
+        eb = e.norm() / ref.field_nT;
+      }
     }
-    const double sigma = 1.4826 * Median(std::move(fitted));
-    if (!(sigma > 0)) return {};
-    for (float& v : norms) v = static_cast<float>(v / sigma);
-    return norms;
+    if (fit && !out.has_far && std::max(eg, eb) > 0.5) {
+      out.has_far = true;
+      out.far_station = s;
+      out.far_fraction = std::max(eg, eb);
+      out.far_gravity = eg >= eb;
+    }
   }
-  if (!d.has_angles) return {};
-  std::vector<double> comps;
-  comps.reserve(3 * d.size());
-  for (size_t s = 0; s < d.size(); ++s) {
-    const Eigen::Vector3d e = gravity ? Eigen::Vector3d(res.g[s] - ForwardGravity(d.angles[s], ref))
-                                      : Eigen::Vector3d(res.b[s] - ForwardMagnetic(d.angles[s], ref));
-    norms[s] = static_cast<float>(e.norm());
-    if (!holdout[s])
-      for (int k = 0; k < 3; ++k) comps.push_back(std::fabs(e[k]));
-  }
-  const double sigma = 1.4826 * Median(std::move(comps));
-  if (!(sigma > 0)) return {};
-  for (float& v : norms) v = static_cast<float>(v / sigma);
-  return norms;
+  const double per = by_vector ? 3.0 : 1.0;
+  if (fitted) out.rms_g = std::sqrt(ss_g / (per * fitted)), out.rms_b = std::sqrt(ss_b / (per * fitted));
+  auto normalise = [](std::vector<float>* norms, std::vector<double> comps) {
+    const double sigma = 1.4826 * Median(std::move(comps));
+    if (!(sigma > 0)) return norms->clear();
+    for (float& v : *norms) v = static_cast<float>(v / sigma);
+  };
+  if (gravity) normalise(&out.normalised_g, std::move(comps_g));
+  if (magnetic) normalise(&out.normalised_b, std::move(comps_b));
+  return out;
 }
 
 std::vector<FlaggedResidual> LargestResiduals(const std::vector<float>& norm_g, const std::vector<float>& norm_b,

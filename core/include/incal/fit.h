@@ -97,7 +97,7 @@ struct FitResult {
   Identifiability identifiability;
   StationResults after;  // per station, calibrated
   std::vector<StationErrors> before_errors;  // per station, uncalibrated ("before")
-  std::vector<float> normalised_g, normalised_b;  // per station (NormalisedResiduals); empty without the triad
+  std::vector<float> normalised_g, normalised_b;  // per station (ResidualsAgainstReference); empty without the triad
   AngleErrorStats before_fit, before_holdout, after_fit, after_holdout;
   FieldQc qc_before, qc_after;
   double time_fit_ms = 0, time_total_ms = 0;

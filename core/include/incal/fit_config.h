@@ -105,6 +105,10 @@ struct FitConfig {
   // reference total, angles in radians), with N(0, 1) draws from start_seed.
   double start_perturbation = 0;
   unsigned long start_seed = 0;
+  // Not a YAML key (incal fit --jobs): threads for the per-station
+  // evaluation after the fit. The numbers do not depend on it; the solve's
+  // sums run on one thread, in one order.
+  int threads = 1;
 
   // What the YAML reader refuses, for configs built in code too: "" when
   // valid, otherwise a message naming the key. Fit() calls it.

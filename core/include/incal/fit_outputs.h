@@ -17,9 +17,11 @@ namespace incal {
 // One row per station (docs/formats.md, "stations.csv"). With `fit`, also
 // the split, the "before" angle errors and the normalised residuals.
 std::string StationsCsv(const Dataset& data, const StationResults& results, const FitResult* fit);
-// The same handed to `sink` a block of rows at a time (never held whole).
+// The same handed to `sink` a block of rows at a time (never held whole),
+// formatted on `threads` threads (the same text for any number).
 void WriteStationsCsv(const Dataset& data, const StationResults& results, const FitResult* fit,
-                      const std::function<void(const std::string&)>& sink, size_t block_rows = 4096);
+                      const std::function<void(const std::string&)>& sink, size_t block_rows = 4096,
+                      int threads = 1);
 
 CoefficientsFile ToCoefficientsFile(const FitResult& result);
 std::string ReportJson(const FitResult& result);
@@ -30,7 +32,9 @@ std::string SummaryText(const FitResult& result);
 std::vector<std::string> FitOutputNames();
 // Writes the four outputs as one set (output_set.h): `dir` then holds the
 // previous complete set or this one, never a mix. OutputError on failure.
-void WriteFitOutputs(const FitResult& result, const std::string& dir, Durability durability = Durability::kSyncEach);
+// `threads`: for formatting stations.csv.
+void WriteFitOutputs(const FitResult& result, const std::string& dir, Durability durability = Durability::kSyncEach,
+                     int threads = 1);
 
 }  // namespace incal
 

@@ -32,6 +32,23 @@ struct StandAngles {
 Eigen::Vector3d ForwardGravity(const StandAngles& a, const ReferenceField& f);
 Eigen::Vector3d ForwardMagnetic(const StandAngles& a, const ReferenceField& f);
 
+// The same for loops over stations, with three sincos per station: the
+// unit vectors along gravity (`down`) and towards magnetic north in the
+// horizontal plane (`north`), in tool axes. Gravity is G * down and the
+// field B * (cos(dip) * north + sin(dip) * down).
+struct StandDirections {
+  Eigen::Vector3d down, north;
+};
+StandDirections Directions(const StandAngles& a, double declination_deg);
+// sin and cos of the field's dip, once per loop.
+struct DipTrig {
+  explicit DipTrig(double dip_deg);
+  double s, c;
+};
+inline Eigen::Vector3d ForwardField(const StandDirections& t, const DipTrig& dip, double field) {
+  return field * (dip.c * t.north + dip.s * t.down);
+}
+
 // Angles computed from sensor vectors. Toolface and azimuth are empty where
 // sin(inc) < 1e-9 (undefined at vertical); azimuth is empty without B.
 struct ComputedAngles {

@@ -10,11 +10,14 @@
 
 namespace incal {
 
-// printf("%.<precision>g", v).
+// printf("%.<precision>g", v) into out[0..64), returning the end: exact
+// integer arithmetic for the common magnitudes (about 4x faster than
+// std::to_chars with a precision), std::to_chars for the rest.
+char* FormatGeneral(char* out, double v, int precision);
+
 inline void AppendG(std::string* out, double v, int precision) {
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
-  out->append(buf, r.ptr);
+  out->append(buf, FormatGeneral(buf, v, precision));
 }
 inline std::string FormatG(double v, int precision) {
   std::string s;

@@ -48,21 +48,31 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
                                 const ReferenceField& ref, double min_inc_deg,
                                 const TemperatureTerms* temperature = nullptr);
 
-// Per station, |corrected - reference| of one triad in units of that
-// triad's noise level (per component, 1.4826 MAD over the fit stations): for
-// clean data it follows a chi distribution with 3 degrees of freedom (mean
-// 1.6, 99.9% below 4.0). Empty when the triad is absent or noise-free.
-// by_vector false (the invariant objective): | |corrected| - total | in
-// units of the magnitude's noise level (half-normal: 99.9% below 3.3).
-std::vector<float> NormalisedResiduals(const StationResults& res, const Dataset& d, const ReferenceField& ref,
-                                       const std::vector<bool>& holdout, bool gravity, bool by_vector = true);
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
 
-// Per-component RMS of corrected minus reference vectors over `stations`,
-// for the gravity (or magnetic) triad, in physical units; by_vector false:
-// the RMS of |corrected| - total instead.
-double ComponentRms(const StationResults& r, const Dataset& d, const ReferenceField& ref,
-                    const std::vector<size_t>& stations, bool gravity, bool by_vector = true);
+// Each station's residual against the reference, in one pass (the stand's
+// directions computed once per station):
+// - normalised_g/_b: per station, |corrected - reference| of the triad in
+//   units of its noise level (per component, 1.4826 MAD over the fit
+//   stations): for clean data a chi distribution with 3 degrees of freedom
+//   (mean 1.6, 99.9% below 4.0). Empty when the triad is not evaluated or
+//   noise-free. by_vector false (the invariant objective):
+//   | |corrected| - total | in units of the magnitude's noise level
+//   (half-normal: 99.9% below 3.3).
+// - rms_g/_b: the per-component RMS of corrected minus reference over the
+//   fit stations, in physical units (by_vector false: of |corrected| - total).
+// - far: the first fit station whose residual exceeds half the field.
+struct ReferenceResiduals {
+  std::vector<float> normalised_g, normalised_b;
+  double rms_g = 0, rms_b = 0;
+  bool has_far = false;
+  size_t far_station = 0;
+  double far_fraction = 0;  // |residual| / total
+  bool far_gravity = true;
+};
+ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Dataset& d, const ReferenceField& ref,
+                                             const std::vector<bool>& holdout, bool gravity, bool magnetic,
+                                             bool by_vector);
 
 // The stations of largest normalised residual (either triad), largest first,
 // at most `count`.

@@ -1,0 +1,152 @@
+#include "incal/number_text.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace incal {
+namespace {
+
+using u128 = unsigned __int128;
+
+constexpr uint64_t kPow10[20] = {1ull,
+                                 10ull,
+                                 100ull,
+                                 1000ull,
+                                 10000ull,
+                                 100000ull,
+                                 1000000ull,
+                                 10000000ull,
+                                 100000000ull,
+                                 1000000000ull,
+                                 10000000000ull,
+                                 100000000000ull,
+                                 1000000000000ull,
+                                 10000000000000ull,
+                                 100000000000000ull,
+                                 1000000000000000ull,
+                                 10000000000000000ull,
+                                 100000000000000000ull,
+                                 1000000000000000000ull,
+                                 10000000000000000000ull};
+
+u128 Pow10Wide(int k) {  // k <= 38
+  return k < 20 ? u128(kPow10[k]) : u128(kPow10[19]) * kPow10[k - 19];
+}
+
+// round(m * 2^q * 10^s) to nearest, ties to even, exactly; false when the
+// operands leave 128 bits (the caller falls back).
+bool RoundScaled(uint64_t m, int q, int s, uint64_t* n) {
+  if (q >= 0 || q < -127) return false;  // |v| >= 2^52 or tiny: not the common case
+  const int k = -q;
+  if (s >= 0) {
+    if (s > 22) return false;
+    const u128 t = u128(m) * Pow10Wide(s);  // < 2^53 * 2^74
+    const u128 floor = k == 128 ? 0 : t >> k;
+    const u128 rem = t - (floor << k);
+    const u128 half = u128(1) << (k - 1);
+    u128 r = floor + (rem > half || (rem == half && (floor & 1)) ? 1 : 0);
+    if (r >> 64) return false;
+    *n = static_cast<uint64_t>(r);
+    return true;
+  }
+  // m / (2^k * 10^t)
+  const int t = -s;
+  if (t > 38 || k + 3.33 * t > 126) return false;
+  const u128 d = Pow10Wide(t) << k;
+  const u128 floor = u128(m) / d;
+  const u128 rem = u128(m) - floor * d;
+  const u128 twice = rem << 1;
+  const u128 r = floor + (twice > d || (twice == d && (floor & 1)) ? 1 : 0);
+  *n = static_cast<uint64_t>(r);
+  return true;
+}
+
+constexpr char kPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+char* WriteDigits(char* p, uint64_t n, int count) {  // exactly `count` digits, leading zeros kept
+  int i = count;
+  while (i >= 2) {
+    std::memcpy(p + i - 2, kPairs + 2 * (n % 100), 2);
+    n /= 100;
+    i -= 2;
+  }
+  if (i == 1) p[0] = static_cast<char>('0' + n);
+  return p + count;
+}
+
+}  // namespace
+
+char* FormatGeneral(char* out, double v, int precision) {
+  if (precision <= 0) precision = 1;
+  if (precision > 17 || !std::isfinite(v)) return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  char* p = out;
+  if (bits >> 63) *p++ = '-';
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  if (biased == 0) {
+    if ((bits << 1) == 0) {  // +-0
+      *p++ = '0';
+      return p;
+    }
+    return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;  // subnormal
+  }
+  const uint64_t m = (bits & ((uint64_t(1) << 52) - 1)) | (uint64_t(1) << 52);
+  const int q = biased - 1075;  // |v| = m * 2^q
+  // floor(log10 |v|), possibly one too low; corrected below.
+  // (78913 / 2^18 = log10 2 to 6e-8; exact floor for |q| < 2700.)
+  int e = ((q + 52) * 78913) >> 18;
+  uint64_t n = 0;
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == 3 || !RoundScaled(m, q, precision - 1 - e, &n))
+      return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;
+    if (n > kPow10[precision]) {
+      ++e;
+      continue;
+    }
+    if (n < kPow10[precision - 1]) {
+      --e;
+      continue;
+    }
+    break;
+  }
+  // Rounded up to 10^P (or e was one low): the same digits one decade up.
+  if (n == kPow10[precision]) n = kPow10[precision - 1], ++e;
+  // Significant digits without printf's trailing zeros (no '#' flag).
+  int digits = precision;
+  while (digits > 1 && n % 10 == 0) n /= 10, --digits;
+  if (e < -4 || e >= precision) {  // d.ddde+XX
+    *p++ = static_cast<char>('0' + n / kPow10[digits - 1]);
+    if (digits > 1) {
+      *p++ = '.';
+      p = WriteDigits(p, n % kPow10[digits - 1], digits - 1);
+    }
+    *p++ = 'e';
+    *p++ = e < 0 ? '-' : '+';
+    const int a = e < 0 ? -e : e;
+    if (a >= 100) *p++ = static_cast<char>('0' + a / 100);
+    *p++ = static_cast<char>('0' + a / 10 % 10);
+    *p++ = static_cast<char>('0' + a % 10);
+    return p;
+  }
+  if (e < 0) {  // 0.000ddd
+    *p++ = '0';
+    *p++ = '.';
+    for (int i = 0; i < -e - 1; ++i) *p++ = '0';
+    return WriteDigits(p, n, digits);
+  }
+  if (digits <= e + 1) {  // an integer: ddd000
+    p = WriteDigits(p, n, digits);
+    for (int i = digits; i < e + 1; ++i) *p++ = '0';
+    return p;
+  }
+  p = WriteDigits(p, n / kPow10[digits - e - 1], e + 1);
+  *p++ = '.';
+  return WriteDigits(p, n % kPow10[digits - e - 1], digits - e - 1);
+}
+
+}  // namespace incal

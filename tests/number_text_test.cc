@@ -1,0 +1,82 @@
+// FormatGeneral against the C library's printf("%.Pg"), the definition it
+// claims: random values over every magnitude, exact ties, the decades'
+// edges where rounding carries, and the values it hands to std::to_chars.
+#include "incal/number_text.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+
+namespace incal {
+namespace {
+
+std::string Printf(double v, int precision) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+  return buf;
+}
+
+std::string Fast(double v, int precision) {
+  char buf[64];
+  return std::string(buf, FormatGeneral(buf, v, precision));
+}
+
+TEST(FormatGeneral, MatchesPrintfOnRandomValuesOfEveryMagnitude) {
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-40, 40);
+  size_t checked = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double v = mantissa(rng) * std::pow(10.0, exponent(rng));
+    for (int precision : {1, 4, 9, 10, 12, 15, 17}) {
+      ASSERT_EQ(Fast(v, precision), Printf(v, precision)) << "value " << Printf(v, 17) << " precision " << precision;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 1400000u);
+}
+
+TEST(FormatGeneral, MatchesPrintfOnRandomBitPatterns) {
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 200000; ++i) {
+    uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    for (int precision : {1, 9, 10, 17}) ASSERT_EQ(Fast(v, precision), Printf(v, precision)) << bits;
+  }
+}
+
+TEST(FormatGeneral, MatchesPrintfOnTiesAndCarries) {
+  // Exact binary ties round to even; x.999.. carries into the next decade
+  // and may switch between fixed and exponent form.
+  const double values[] = {0.5,     1.5,      2.5,       0.125,    0.375,       1.25,    2.675,     1e-4,
+                           9.5e-5,  0.000099999999995, 9.9999999995, 99999.99999, 999999999.5, 1e9, 1e15,
+                           4.5e15,  123456789012345678.0, 9007199254740993.0, 0.1, 0.2, 0.3, 1.0 / 3,
+                           50000.0, 43301.270189221932, -25000.0, 59.99999999999, 1e-300, 5e-324, 1e300,
+                           std::numeric_limits<double>::max(), std::numeric_limits<double>::min(), 0.0, -0.0};
+  for (double v : values)
+    for (int precision = 1; precision <= 17; ++precision) {
+      EXPECT_EQ(Fast(v, precision), Printf(v, precision)) << Printf(v, 17) << " %." << precision << "g";
+      EXPECT_EQ(Fast(-v, precision), Printf(-v, precision)) << Printf(-v, 17) << " %." << precision << "g";
+    }
+  for (int k = -30; k <= 30; ++k) {
+    const double p = std::pow(10.0, k);
+    for (double v : {p, std::nextafter(p, 0.0), std::nextafter(p, 1e308), 9.5 * p, 9.95 * p, 9.9999999995 * p})
+      for (int precision : {1, 2, 4, 9, 10, 12, 17}) EXPECT_EQ(Fast(v, precision), Printf(v, precision)) << Printf(v, 17);
+  }
+}
+
+TEST(FormatGeneral, NonFiniteValuesAsToChars) {
+  // printf writes "inf"/"nan" too; to_chars' spelling is the one files had.
+  EXPECT_EQ(Fast(std::numeric_limits<double>::infinity(), 9), "inf");
+  EXPECT_EQ(Fast(-std::numeric_limits<double>::infinity(), 9), "-inf");
+  EXPECT_EQ(Fast(std::numeric_limits<double>::quiet_NaN(), 9).find("nan") != std::string::npos, true);
+}
+
+}  // namespace
+}  // namespace incal
