@@ -12,7 +12,7 @@ namespace cli {
 namespace {
 
 int RunApply(const std::vector<std::string>& argv) {
-  Args args("apply", argv, {"--coefficients", "--data", "--out", "--plugin-path"}, {"--force"});
+  Args args("apply", argv, {"--coefficients", "--data", "--out", "--plugin-path", "--jobs"}, {"--force"});
   args.ExpectPositionals(0, "incal apply --coefficients FILE --data CSV [--out CSV]");
   if (!args.Has("--coefficients") || !args.Has("--data"))
     throw UsageError("incal apply: --coefficients FILE and --data CSV are both required");
@@ -29,7 +29,7 @@ int RunApply(const std::vector<std::string>& argv) {
     }
   };
   const ApplySummary r = ApplyStreaming(args.Value("--coefficients"), args.Value("--data"), plugins,
-                                        args.Flag("--force"), sink);
+                                        args.Flag("--force"), sink, 4096, args.Jobs());
   for (const auto& w : r.warnings) std::fprintf(stderr, "incal apply: warning: %s\n", w.c_str());
   if (file) {
     file->Commit();
@@ -51,13 +51,16 @@ int RunApply(const std::vector<std::string>& argv) {
 
 const Command kApplyCommand = {
     "apply", "apply fitted coefficients to raw data",
-    "usage: incal apply --coefficients FILE --data CSV [--out CSV] [--force] [--plugin-path DIR]\n\n"
+    "usage: incal apply --coefficients FILE --data CSV [--out CSV] [--force] [--plugin-path DIR]\n"
+    "                   [--jobs N]\n\n"
     "Corrects every row of CSV with the coefficients a fit wrote (coefficients.yaml) and writes\n"
     "station,Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi,g_total,b_total,dip (plus *_ref and d_* columns when\n"
     "the data has stand angles) to --out, or to stdout. The data is read with the column names\n"
     "and axis mapping the fit used. Coefficients from a fit that did not converge (status\n"
     "not_converged or failed) are refused with exit code 2 unless --force, which warns on stderr.\n"
     "A '# serial: ...' line in CSV that differs from the fit's tool.serial gives a warning.\n"
+    "The rows are streamed in blocks, corrected and formatted on --jobs N threads (default: the\n"
+    "hardware threads); the output does not depend on N.\n"
     "Exit codes: 0, 2 usage or config error, 3 data error, 4 plugin load error, 5 internal error.\n",
     RunApply};
 

@@ -34,11 +34,12 @@ TEST(ApplyStream, BlocksJoinIntoTheSameRowsAsInMemory) {
   FitStand(dir, 50);
   const ApplyResult whole = Apply(dir / "out/coefficients.yaml", dir / "data/stand.csv", test::BuildPlugins());
   const std::string expected = StationsCsv(*whole.data, whole.stations, nullptr);
+  for (int threads : {1, 2, 3})
   for (size_t block : {1, 7, 49, 50, 51, 1000}) {
     std::string streamed;
     const ApplySummary s = ApplyStreaming(dir / "out/coefficients.yaml", dir / "data/stand.csv", test::BuildPlugins(),
-                                          false, [&](const std::string& t) { streamed += t; }, block);
-    EXPECT_EQ(streamed, expected) << "blocks of " << block;
+                                          false, [&](const std::string& t) { streamed += t; }, block, threads);
+    EXPECT_EQ(streamed, expected) << "blocks of " << block << " on " << threads << " threads";
     EXPECT_EQ(s.rows, 50u);
     const AngleErrorStats all = SummariseErrors(whole.stations.errors, true);
     EXPECT_EQ(s.errors.azi.rms, all.azi.rms);
@@ -66,12 +67,15 @@ TEST(ApplyStream, AnErrorInALateBlockLeavesNoOutput) {
   csv.replace(csv.find(',', csv.find(',', pos) + 1) + 1, 0, "x");  // the 35000th row (line 35001) gets tf "x..."
   WriteFile(dir / "bad.csv", csv);
   WriteFile(dir / "applied.csv", "the previous file\n");
-  const auto r = RunIncal("apply --coefficients out/coefficients.yaml --data bad.csv --out applied.csv",
-                          dir.path().string());
-  EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_NE(r.output.find("bad.csv:35001"), std::string::npos) << r.output;
-  EXPECT_EQ(ReadFile(dir / "applied.csv"), "the previous file\n") << "the previous output is untouched";
-  for (const auto& f : dir.Files()) EXPECT_EQ(f.find("incal-new"), std::string::npos) << f << " left behind";
+  for (const char* jobs : {"1", "2", "3"}) {  // the error is the same whichever worker read the block
+    const auto r = RunIncal("apply --coefficients out/coefficients.yaml --data bad.csv --out applied.csv --jobs " +
+                                std::string(jobs),
+                            dir.path().string());
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find("bad.csv:35001"), std::string::npos) << r.output;
+    EXPECT_EQ(ReadFile(dir / "applied.csv"), "the previous file\n") << "the previous output is untouched";
+    for (const auto& f : dir.Files()) EXPECT_EQ(f.find("incal-new"), std::string::npos) << f << " left behind";
+  }
 }
 
 }  // namespace

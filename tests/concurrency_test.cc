@@ -4,9 +4,13 @@
 // plugin declares itself serial and the host serialises its solves.)
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "incal/fit_outputs.h"
+#include "incal/ordered_blocks.h"
 #include "incal/output_set.h"
 #include "test_support.h"
 
@@ -55,6 +59,75 @@ TEST(Concurrency, EverySolverAndModelFitsFromEightThreadsAsSerially) {
       }
     }
   }
+}
+
+// Work spread over threads arrives in order, and the first error stops it.
+TEST(Concurrency, OrderedPipelineDeliversInReadOrderAndRethrows) {
+  using Item = std::pair<int, int>;  // (index, work done on it)
+  for (int threads : {1, 2, 5}) {
+    int next = 0;
+    std::vector<int> seen;
+    OrderedPipeline<Item>(
+        threads, 2,
+        [&](Item* b) {
+          if (next == 1000) return false;
+          b->first = next++;
+          return true;
+        },
+        [](Item* b) { b->second = b->first * b->first; },
+        [&](Item* b) {
+          EXPECT_EQ(b->second, b->first * b->first);
+          seen.push_back(b->first);
+        });
+    ASSERT_EQ(seen.size(), 1000u) << threads;
+    for (int i = 0; i < 1000; ++i) ASSERT_EQ(seen[i], i) << threads;
+    next = 0;
+    auto bad_read = [&](Item* b) {
+      if (next == 600) throw std::runtime_error("line 600: bad");
+      b->first = next++;
+      return true;
+    };
+    EXPECT_THROW(OrderedPipeline<Item>(
+                     threads, 2, bad_read, [](Item*) {}, [](Item*) {}),
+                 std::runtime_error);
+    next = 0;
+    int consumed = 0;
+    EXPECT_THROW(OrderedPipeline<Item>(
+                     threads, 2,
+                     [&](Item* b) {
+                       b->first = next++;
+                       return next <= 1000;
+                     },
+                     [](Item*) {},
+                     [&](Item*) {
+                       if (++consumed == 10) throw std::runtime_error("disk full");
+                     }),
+                 std::runtime_error);
+    EXPECT_EQ(consumed, 10);
+  }
+}
+
+// stations.csv formatted on several threads is the text of one thread.
+TEST(Concurrency, StationsCsvIsTheSameOnAnyNumberOfThreads) {
+  SimulationConfig sc = test::StandConfig("linear21", {}, 5);
+  sc.schedule.kind = "random";
+  sc.schedule.count = 3000;
+  test::TempDir dir("stations-threads");
+  sc.output_dir = dir / "data";
+  WriteSimulation(sc, Simulate(sc, test::BuildPlugins()));
+  FitConfig fc = test::FitConfigFor(sc, "gauss-newton");
+  fc.dataset.path = sc.output_dir + "/stand.csv";
+  const FitResult one = Fit(fc, test::BuildPlugins());
+  fc.threads = 3;
+  const FitResult three = Fit(fc, test::BuildPlugins());
+  EXPECT_EQ(one.final_params, three.final_params);
+  const std::string expected = StationsCsv(*one.data, one.after, &one);
+  for (int threads : {1, 2, 3, 8})
+    for (size_t block : {1, 100, 2999, 3000, 5000}) {
+      std::string text;
+      WriteStationsCsv(*three.data, three.after, &three, [&](const std::string& t) { text += t; }, block, threads);
+      EXPECT_EQ(text, expected) << threads << " threads, blocks of " << block;
+    }
 }
 
 }  // namespace

@@ -71,6 +71,32 @@ TEST(FormatGeneral, MatchesPrintfOnTiesAndCarries) {
   }
 }
 
+std::string PrintfFixed(double v, int decimals) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string FastFixed(double v, int decimals) {
+  char buf[400];
+  return std::string(buf, FormatFixed(buf, v, decimals));
+}
+
+TEST(FormatFixed, MatchesPrintfOnRandomValuesTiesAndSigns) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-8, 22);
+  for (int i = 0; i < 200000; ++i) {
+    const double v = mantissa(rng) * std::pow(10.0, exponent(rng));
+    for (int decimals : {0, 1, 2, 3, 6, 9})
+      ASSERT_EQ(FastFixed(v, decimals), PrintfFixed(v, decimals)) << Printf(v, 17) << " %." << decimals << "f";
+  }
+  for (double v : {0.0, -0.0, 0.5, 1.5, 2.5, -2.5, 0.125, 0.375, 1.005, 2.675, -0.001, -0.004999, 599.995, 1e18, 1e19,
+                   1e25, 123456789.125, std::numeric_limits<double>::max(), std::numeric_limits<double>::denorm_min()})
+    for (int decimals = 0; decimals <= 17; ++decimals)
+      EXPECT_EQ(FastFixed(v, decimals), PrintfFixed(v, decimals)) << Printf(v, 17) << " %." << decimals << "f";
+}
+
 TEST(FormatGeneral, NonFiniteValuesAsToChars) {
   // printf writes "inf"/"nan" too; to_chars' spelling is the one files had.
   EXPECT_EQ(Fast(std::numeric_limits<double>::infinity(), 9), "inf");

@@ -1,11 +1,11 @@
 #include "incal/apply.h"
 
 #include <filesystem>
-#include <future>
 
 #include "incal/errors.h"
 #include "incal/fit_outputs.h"
 #include "incal/input_file.h"
+#include "incal/ordered_blocks.h"
 #include "incal/output_set.h"
 
 namespace incal {
@@ -125,7 +125,7 @@ ApplyResult Apply(const std::string& coefficients_path, const std::string& data_
 
 ApplySummary ApplyStreaming(const std::string& coefficients_path, const std::string& data_path,
                             const PluginRegistry& plugins, bool force,
-                            const std::function<void(const std::string&)>& sink, size_t block_rows) {
+                            const std::function<void(const std::string&)>& sink, size_t block_rows, int threads) {
   Prepared p = Prepare(coefficients_path, data_path, plugins, force);
   ApplySummary out;
   out.warnings = std::move(p.warnings);
@@ -134,41 +134,38 @@ ApplySummary ApplyStreaming(const std::string& coefficients_path, const std::str
   CheckSerial(p, reader.Header(), coefficients_path, &out.warnings);
   out.has_angles = reader.Header().has_angles;
   out.has_magnetic = reader.Header().has_magnetic;
-  // Two stages in step: while one block is corrected and formatted on a
-  // second thread, the next is read; blocks reach the sink in order.
-  struct Done {
+  // Blocks read in order, corrected and formatted on `threads` workers,
+  // handed to the sink in order on this thread.
+  struct Block {
+    Dataset data;
+    size_t first_row = 0;
     std::string text;
     std::vector<StationErrors> errors;
-    size_t rows = 0;
   };
-  auto correct = [&p](Dataset block, bool first) {
-    const StationResults r = Evaluate(p, block);
-    Done d{StationsCsv(block, r, nullptr), r.errors, block.size()};
-    if (!first) d.text.erase(0, d.text.find('\n') + 1);  // the header once
-    return d;
-  };
+  size_t read_rows = 0;
   AngleErrorAccumulator errors;
-  std::future<Done> pending;
-  auto deliver = [&] {
-    Done d = pending.get();
-    sink(d.text);
-    out.rows += d.rows;
-    for (const auto& e : d.errors) errors.Add(e);
-  };
-  for (bool first = true;; first = false) {
-    Dataset block = reader.Header();
-    size_t n = 0;
-    try {
-      n = reader.ReadRows(&block, block_rows);
-    } catch (...) {
-      if (pending.valid()) pending.wait();  // the worker must not outlive what it uses
-      throw;
-    }
-    if (n == 0 && first) throw DataError(p.spec.path + ": no data rows after the header");
-    if (pending.valid()) deliver();
-    if (n == 0) break;
-    pending = std::async(std::launch::async, correct, std::move(block), first);
-  }
+  OrderedPipeline<Block>(
+      threads, 2,
+      [&](Block* b) {
+        b->data = reader.Header();
+        const size_t n = reader.ReadRows(&b->data, block_rows);
+        if (n == 0 && read_rows == 0) throw DataError(p.spec.path + ": no data rows after the header");
+        b->first_row = read_rows;
+        read_rows += n;
+        return n > 0;
+      },
+      [&](Block* b) {
+        const StationResults r = Evaluate(p, b->data);
+        b->text.clear();
+        WriteStationsCsv(b->data, r, nullptr, [b](const std::string& t) { b->text += t; }, b->data.size() + 1);
+        if (b->first_row > 0) b->text.erase(0, b->text.find('\n') + 1);  // the header once
+        b->errors = r.errors;
+      },
+      [&](Block* b) {
+        sink(b->text);
+        out.rows += b->data.size();
+        for (const auto& e : b->errors) errors.Add(e);
+      });
   out.errors = errors.Result(out.has_magnetic);
   return out;
 }

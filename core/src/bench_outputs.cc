@@ -111,7 +111,7 @@ std::string BenchHtml(const BenchResult& r) {
     body += svg::Bars(id + "-time", "median fit time", "ms", time);
     if (!z.empty()) body += svg::Histogram(id + "-z", "z = (estimate - truth) / sigma", "z", z, 40, "coefficients");
   }
-  return html::Page("incal bench", body);
+  return html::Page("incal bench", std::move(body));
 }
 
 }  // namespace

@@ -125,7 +125,7 @@ std::string ComparisonReportHtml(const Comparison& c) {
             " stations, " + std::to_string(c.folds[d].size()) + " fold(s).</p>\n";
     body += RankedTable(c, d) + Histograms(c, d) + FoldSpread(c, d);
   }
-  return html::Page("incal comparison", body);
+  return html::Page("incal comparison", std::move(body));
 }
 
 }  // namespace incal

@@ -1,5 +1,8 @@
 #include "incal/csv_text.h"
 
+#include <deque>
+#include <string_view>
+
 #include "incal/errors.h"
 #include "incal/utf8.h"
 
@@ -22,23 +25,26 @@ namespace {
 // doubled quote standing for one; quotes are removed and commas inside them
 // kept. Spaces around a field are trimmed. A line break inside quotes (a
 // field spanning lines) is not supported and is refused, as is a NUL byte
-// or text that is not UTF-8. The field strings of *out are reused, and the
-// message naming the place is built only on an error: this runs per row.
+// or text that is not UTF-8. Unquoted fields are views into the line,
+// quoted ones into *quoted (a deque: its strings stay put as it grows), and
+// the message naming the place is built only on an error: this runs per row.
 template <class Where>
-void Split(const std::string& line, const Where& where, std::vector<std::string>* out) {
+void Split(const std::string& line, const Where& where, std::vector<std::string_view>* out,
+           std::deque<std::string>* quoted) {
   if (line.find('\0') != std::string::npos)
     throw DataError(where() + ", byte " + std::to_string(line.find('\0') + 1) + ": a NUL byte; this is not a text CSV");
   const size_t bad = InvalidUtf8Offset(line);
   if (bad != std::string::npos)
     throw DataError(where() + ", byte " + std::to_string(bad + 1) + ": not valid UTF-8 text");
-  size_t count = 0, i = 0;
+  out->clear();
+  size_t i = 0, used = 0;
   for (;;) {
-    if (out->size() <= count) out->emplace_back();
-    std::string& field = (*out)[count];
-    field.clear();
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
     if (i < line.size() && line[i] == '"') {
-      const size_t column = count + 1;
+      const size_t column = out->size() + 1;
+      if (quoted->size() <= used) quoted->emplace_back();
+      std::string& field = (*quoted)[used++];
+      field.clear();
       for (++i;; ++i) {
         if (i >= line.size())
           throw DataError(where() + ": field " + std::to_string(column) +
@@ -57,34 +63,36 @@ void Split(const std::string& line, const Where& where, std::vector<std::string>
       while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
       if (i < line.size() && line[i] != ',')
         throw DataError(where() + ": field " + std::to_string(column) + ": text after the closing quote");
+      out->emplace_back(field);
     } else {
       size_t end = line.find(',', i);
       if (end == std::string::npos) end = line.size();
       size_t last = end;
       while (last > i && (line[last - 1] == ' ' || line[last - 1] == '\t' || line[last - 1] == '\r')) --last;
-      field.assign(line, i, last - i);
-      if (field.find('"') != std::string::npos)
-        throw DataError(where() + ": field " + std::to_string(count + 1) +
+      const std::string_view field(line.data() + i, last - i);
+      if (field.find('"') != std::string_view::npos)
+        throw DataError(where() + ": field " + std::to_string(out->size() + 1) +
                         ": a quote inside an unquoted field; quote the whole field (\"...\") and double inner quotes");
+      out->push_back(field);
       i = end;
     }
-    ++count;
     if (i >= line.size()) break;
     ++i;  // the comma
   }
-  out->resize(count);
 }
 
 }  // namespace
 
-void SplitCsvFields(const std::string& line, const std::string& file, size_t line_no, std::vector<std::string>* out) {
-  Split(line, [&] { return file + ":" + std::to_string(line_no); }, out);
+void SplitCsvFields(const std::string& line, const std::string& file, size_t line_no,
+                    std::vector<std::string_view>* out, std::deque<std::string>* quoted) {
+  Split(line, [&] { return file + ":" + std::to_string(line_no); }, out, quoted);
 }
 
 std::vector<std::string> SplitCsvFields(const std::string& line, const std::string& where) {
-  std::vector<std::string> out;
-  Split(line, [&] { return where; }, &out);
-  return out;
+  std::vector<std::string_view> views;
+  std::deque<std::string> quoted;
+  Split(line, [&] { return where; }, &views, &quoted);
+  return std::vector<std::string>(views.begin(), views.end());
 }
 
 bool IsSkippedCsvLine(const std::string& line) {

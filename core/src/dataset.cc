@@ -23,16 +23,19 @@ std::string Trim(const std::string& s) {
 // A decimal number as a dataset holds it: an optional sign, digits with a
 // '.', an optional exponent. Hexadecimal floats, "inf" and "nan" are
 // refused. Returns false when the whole text is not such a number.
-bool ParseDecimal(const std::string& s, double* v) {
+bool ParseDecimal(std::string_view s, double* v) {
   const char* first = s.data();
   const char* last = s.data() + s.size();
   if (first != last && *first == '+') ++first;
   if (first == last) return false;
+  const auto r = std::from_chars(first, last, *v, std::chars_format::general);
+  // A finite number taking the whole text: from_chars reads only digits,
+  // '.', signs and exponents then (the per-field path of large files).
+  if (r.ec == std::errc() && r.ptr == last && std::isfinite(*v)) return true;
   for (const char* p = first; p != last; ++p)
     if (!(std::isdigit(static_cast<unsigned char>(*p)) || *p == '.' || *p == 'e' || *p == 'E' || *p == '-' ||
           *p == '+'))
       return false;
-  const auto r = std::from_chars(first, last, *v, std::chars_format::general);
   return r.ec == std::errc() && r.ptr == last;
 }
 
@@ -116,9 +119,9 @@ DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const Data
 }
 
 double DatasetReader::Number(long col) const {
-  const std::string& s = fields_[col];
   double v = 0;
-  if (ParseDecimal(s, &v) && std::isfinite(v)) return v;  // the common case: no message built
+  if (ParseDecimal(fields_[col], &v) && std::isfinite(v)) return v;  // the common case: no message built
+  const std::string s(fields_[col]);
   const std::string where = spec_.path + ":" + std::to_string(line_no_) + ": column '" + header_[col] + "'";
   if (s.empty()) throw DataError(where + ": empty field; expected a number");
   if (!ParseDecimal(s, &v)) {
@@ -142,15 +145,15 @@ size_t DatasetReader::ReadRows(Dataset* d, size_t max_rows) {
   while (rows < max_rows && in_.Next(&text)) {
     ++line_no_;
     if (IsSkippedCsvLine(text)) continue;
-    SplitCsvFields(text, file, line_no_, &fields_);
-    const std::vector<std::string>& f = fields_;
+    SplitCsvFields(text, file, line_no_, &fields_, &quoted_);
+    const std::vector<std::string_view>& f = fields_;
     if (f.size() != header_.size())
       throw DataError(file + ":" + std::to_string(line_no_) + ": " + std::to_string(f.size()) +
                       " fields; expected " + std::to_string(header_.size()) + " as in the header");
     ++rows_read_;
     ++rows;
     d->line.push_back(line_no_);
-    d->station.push_back(station_col_ >= 0 ? f[station_col_] : std::to_string(rows_read_));
+    d->station.push_back(station_col_ >= 0 ? std::string(f[station_col_]) : std::to_string(rows_read_));
     double raw[3], tool[3];
     if (d->has_gravity) {
       for (int i = 0; i < 3; ++i) raw[i] = Number(cg_[i]);
@@ -165,7 +168,7 @@ size_t DatasetReader::ReadRows(Dataset* d, size_t max_rows) {
     if (d->has_angles) d->angles.push_back({Number(ca_[0]), Number(ca_[1]), Number(ca_[2])});
     if (d->has_temp) d->temp.push_back(Number(ct_[0]));
     if (d->has_time) d->time.push_back(Number(ctime_[0]));
-    for (auto& tc : text_cols) tc.first->push_back(f[tc.second]);
+    for (auto& tc : text_cols) tc.first->emplace_back(f[tc.second]);
   }
   return rows;
 }

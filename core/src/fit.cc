@@ -253,6 +253,7 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   if (d.has_angles) CheckStandData(d, config.reference, ug, ub);
 
   r->is_holdout = SelectHoldout(config.holdout, d);
+  setup.fit_stations.reserve(d.size() - static_cast<size_t>(std::count(r->is_holdout.begin(), r->is_holdout.end(), true)));
   for (size_t s = 0; s < d.size(); ++s)
     if (!r->is_holdout[s]) setup.fit_stations.push_back(s);
   r->fit_stations = setup.fit_stations.size();
@@ -419,11 +420,11 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
   // on two threads when there are two.
   auto before_stage = [&] {
     // Of the uncalibrated state only the statistics and angle errors are kept.
-    StationResults before = EvaluateStations(model, r->initial, d, r->reference, config.min_inclination_deg,
-                                             setup.temperature.get());
+    StationErrorsAndQc before = EvaluateErrorsAndQc(model, r->initial, d, r->reference, config.min_inclination_deg,
+                                                    setup.temperature.get(), ub);
     r->before_fit = SummariseErrors(before.errors, ub, r->is_holdout, false);
     r->before_holdout = SummariseErrors(before.errors, ub, r->is_holdout, true);
-    r->qc_before = ComputeQc(before, r->reference, ub);
+    r->qc_before = before.qc;
     r->before_errors = std::move(before.errors);
   };
   std::future<void> before;

@@ -174,7 +174,7 @@ void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult
   // sink in order; the text is the same as with one thread.
   sink(header);
   OrderedBlocks(
-      threads, blocks, 4,
+      threads, blocks, 2,
       [&](size_t i, std::string* text) {
         text->reserve(block_rows * row_bytes);
         const size_t first = i * block_rows;
@@ -430,7 +430,7 @@ void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability dura
       {"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
       {"report.json", ReportJson(r)},
       {"stations.csv", OutputFile::Producer([&r, threads](const std::function<void(const std::string&)>& write) {
-         WriteStationsCsv(*r.data, r.after, &r, write, threads > 1 ? 2048 : 4096, threads);
+         WriteStationsCsv(*r.data, r.after, &r, write, threads > 1 ? 1024 : 4096, threads);
        })},
       {"report.html", FitReportHtml(r)}};
   if (r.static_detection) files.push_back({"intervals.csv", IntervalsCsv(*r.static_detection)});

@@ -4,6 +4,7 @@
 
 #include "incal/coefficient_units.h"
 #include "incal/html_report.h"
+#include "incal/number_text.h"
 #include "incal/svg_plot.h"
 
 namespace incal {
@@ -50,7 +51,7 @@ std::vector<double> Values(const std::vector<StationErrors>& e, int angle) {
       continue;
     }
     if (x.excluded) continue;
-    const std::optional<double>& a = angle == 1 ? x.d_tf : x.d_azi;
+    const std::optional<double> a = angle == 1 ? x.d_tf : x.d_azi;
     if (a) v.push_back(*a);
   }
   return v;
@@ -72,13 +73,27 @@ std::string Plots(const FitResult& r, bool mag) {
     for (size_t st = 0; st < d.size(); st += stride) {
       const StationErrors& e = r.after.errors[st];
       const double x = x_axis == 0 ? d.angles[st].inc_deg : WrapDegrees360(d.angles[st].tf_deg);
-      const std::string where = d.station[st] + (r.is_holdout[st] ? " (holdout)" : "") + " inc " +
-                                Number(d.angles[st].inc_deg, "%g") + " tf " + Number(d.angles[st].tf_deg, "%g") +
-                                " azi " + Number(d.angles[st].azi_deg, "%g");
-      series[0].points.push_back({x, e.d_inc, where + ": DEV error " + Number(e.d_inc) + " deg", ""});
-      if (!e.excluded && e.d_tf) series[1].points.push_back({x, *e.d_tf, where + ": RB error " + Number(*e.d_tf) + " deg", ""});
-      if (mag && !e.excluded && e.d_azi)
-        series[2].points.push_back({x, *e.d_azi, where + ": AZIM error " + Number(*e.d_azi) + " deg", ""});
+      // Built in place: a few strings per station, the report's main cost.
+      std::string where = d.station[st];
+      if (r.is_holdout[st]) where += " (holdout)";
+      where += " inc ";
+      AppendG(&where, d.angles[st].inc_deg, 6);
+      where += " tf ";
+      AppendG(&where, d.angles[st].tf_deg, 6);
+      where += " azi ";
+      AppendG(&where, d.angles[st].azi_deg, 6);
+      auto tip = [&where](const char* what, double v) {
+        std::string t;
+        t.reserve(where.size() + 32);
+        t += where;
+        t += what;
+        AppendG(&t, v, 4);
+        t += " deg";
+        return t;
+      };
+      series[0].points.push_back({x, e.d_inc, tip(": DEV error ", e.d_inc), ""});
+      if (!e.excluded && e.d_tf) series[1].points.push_back({x, *e.d_tf, tip(": RB error ", *e.d_tf), ""});
+      if (mag && !e.excluded && e.d_azi) series[2].points.push_back({x, *e.d_azi, tip(": AZIM error ", *e.d_azi), ""});
     }
     s += svg::Scatter(x_axis == 0 ? "err-vs-inc" : "err-vs-tf",
                       svg::ThinnedTitle(x_axis == 0 ? "Error against inclination" : "Error against toolface", stride),
@@ -165,7 +180,7 @@ std::string FitReportHtml(const FitResult& r) {
           Number(r.config.min_inclination_deg, "%g") + " deg of vertical (the excl. columns).</p>\n" + AngleTable(r, mag);
   if (r.data->has_angles && !r.after.errors.empty()) body += Plots(r, mag);
   body += CoefficientsSection(r) + CorrelationMap(r);
-  return html::Page("incal fit: " + r.model->name(), body);
+  return html::Page("incal fit: " + r.model->name(), std::move(body));
 }
 
 }  // namespace incal

@@ -149,4 +149,28 @@ char* FormatGeneral(char* out, double v, int precision) {
   return WriteDigits(p, n % kPow10[digits - e - 1], digits - e - 1);
 }
 
+char* FormatFixed(char* out, double v, int decimals) {
+  if (decimals < 0) decimals = 0;
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  uint64_t n = 0;
+  const uint64_t m = (bits & ((uint64_t(1) << 52) - 1)) | (uint64_t(1) << 52);
+  const bool zero = (bits << 1) == 0;
+  if (decimals > 17 || biased == 0x7ff || (biased == 0 && !zero) ||
+      (!zero && (!RoundScaled(m, biased - 1075, decimals, &n) || n >= kPow10[19])))
+    return std::to_chars(out, out + 400, v, std::chars_format::fixed, decimals).ptr;
+  char* p = out;
+  if (bits >> 63) *p++ = '-';  // printf keeps the sign of what rounds to zero
+  const uint64_t scale = kPow10[decimals];
+  const uint64_t whole = n / scale;
+  char digits[20];
+  int count = 0;
+  for (uint64_t w = whole; count == 0 || w; w /= 10) digits[count++] = static_cast<char>('0' + w % 10);
+  while (count) *p++ = digits[--count];
+  if (decimals == 0) return p;
+  *p++ = '.';
+  return WriteDigits(p, n % scale, decimals);
+}
+
 }  // namespace incal

@@ -21,11 +21,15 @@ constexpr double kDegree = 3.14159265358979323846 / 180;
 
 class ReferenceObjective : public Objective {
  public:
+  ReferenceObjective(const ReferenceObjective&) = delete;
+  ReferenceObjective& operator=(const ReferenceObjective&) = delete;
   // u: unit down per station (gravity); n, d: unit north-horizontal and
-  // down for the field (3 per dataset station each, empty without the triad).
+  // down for the field (3 per dataset station each, empty without the
+  // triad; d empty with both triads: it is u).
   ReferenceObjective(std::string name, double G, double B, double dip_deg, double sigma_g, double sigma_b,
                      std::vector<double> u, std::vector<double> n, std::vector<double> d, ReferenceEstimate estimate)
-      : name_(std::move(name)), u_(std::move(u)), n_(std::move(n)), d_(std::move(d)) {
+      : name_(std::move(name)), u_(std::move(u)), n_(std::move(n)), d_own_(std::move(d)),
+        d_(d_own_.empty() && !n_.empty() ? u_ : d_own_) {
     auto parameter = [&](bool on, const char* name, const char* unit, double value, long* index) {
       if (!on) return;
       *index = static_cast<long>(parameters_.size());
@@ -85,7 +89,8 @@ class ReferenceObjective : public Objective {
 
  private:
   std::string name_;
-  std::vector<double> u_, n_, d_;
+  std::vector<double> u_, n_, d_own_;
+  const std::vector<double>& d_;  // d_own_, or u_ (so not copyable)
   std::vector<ReferenceParameter> parameters_;
   long gi_ = -1, bi_ = -1, di_ = -1;
   double values_[3] = {0, 0, 0};
@@ -100,11 +105,15 @@ std::unique_ptr<Objective> MakeReferenceObjective(const Dataset& data, const Ref
                                                   ReferenceEstimate estimate) {
   if (!data.has_angles) throw DataError(data.path + ": the reference objective needs stand angles (inc, tf, azi)");
   std::vector<double> u, n, d;
+  u.reserve(gravity ? 3 * data.size() : 0);  // exactly: these are the largest arrays of a fit
+  n.reserve(magnetic ? 3 * data.size() : 0);
+  d.reserve(magnetic && !gravity ? 3 * data.size() : 0);
   for (size_t s = 0; s < data.size(); ++s) {
     const StandDirections t = Directions(data.angles[s], ref.declination_deg);
     for (int k = 0; k < 3; ++k) {
       if (gravity) u.push_back(t.down[k]);
-      if (magnetic) n.push_back(t.north[k]), d.push_back(t.down[k]);
+      if (magnetic) n.push_back(t.north[k]);
+      if (magnetic && !gravity) d.push_back(t.down[k]);
     }
   }
   return std::make_unique<ReferenceObjective>(

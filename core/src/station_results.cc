@@ -6,23 +6,25 @@
 
 namespace incal {
 
-StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
-                                const ReferenceField& ref, double min_inc_deg, const TemperatureTerms* temperature) {
-  // In batches, so nothing per station is held beyond the results.
+namespace {
+
+double MedianOf(std::vector<float> v) {
+  if (v.empty()) return 0;
+  const size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  const double hi = v[m];
+  if (v.size() % 2) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
+}
+
+// fn(s, g, b) for every station with its corrected vectors (zero without the
+// triad), evaluated in batches so nothing per station is held here.
+template <class Fn>
+void ForEachCorrected(const Model& model, const std::vector<double>& params, const Dataset& data,
+                      const TemperatureTerms* temperature, bool ug, bool ub, const Fn& fn) {
   constexpr size_t kBatch = 256;
-  StationResults r;
   const size_t n = data.size();
-  const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY) && data.has_gravity;
-  const bool ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
   std::vector<double> og(3 * kBatch), ob(3 * kBatch), scratch;
-  r.g.reserve(n);
-  r.b.reserve(n);
-  r.gravity = ug;
-  r.magnetic = ub;
-  r.declination_deg = ref.declination_deg;
-  // Angles need the accelerometer: a magnetometer alone has no inclination.
-  const bool angles = data.has_angles && ug;
-  if (angles) r.errors.reserve(n);
   for (size_t first = 0; first < n; first += kBatch) {
     incal_model_eval req{};
     req.n = std::min(kBatch, n - first);
@@ -32,32 +34,81 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
     req.out_b = ub ? ob.data() : nullptr;
     EvaluateBatch(model, params.data(), temperature, nullptr, first, req, &scratch);
     for (size_t i = 0; i < req.n; ++i) {
-      const size_t s = first + i;
-      r.g.push_back(ug ? Eigen::Vector3d(og[3 * i], og[3 * i + 1], og[3 * i + 2]) : Eigen::Vector3d::Zero());
-      r.b.push_back(ub ? Eigen::Vector3d(ob[3 * i], ob[3 * i + 1], ob[3 * i + 2]) : Eigen::Vector3d::Zero());
-      if (angles) r.errors.push_back(AngleErrors(r.Angles(s), data.angles[s], min_inc_deg));
+      const Eigen::Vector3d g = ug ? Eigen::Vector3d(og[3 * i], og[3 * i + 1], og[3 * i + 2]) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d b = ub ? Eigen::Vector3d(ob[3 * i], ob[3 * i + 1], ob[3 * i + 2]) : Eigen::Vector3d::Zero();
+      fn(first + i, g, b);
     }
   }
+}
+
+}  // namespace
+
+void QcAccumulator::Add(const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
+  if (!gravity_) {
+    b_.Add(b.norm() - ref_.field_nT);
+    return;
+  }
+  if (!magnetic_) {
+    g_.Add(g.norm() - ref_.gravity);
+    return;
+  }
+  const FieldValues a = FieldOf(g, b);
+  g_.Add(a.g_total - ref_.gravity);
+  b_.Add(a.b_total - ref_.field_nT);
+  dip_.Add(a.dip_deg ? std::optional<double>(*a.dip_deg - ref_.dip_deg) : std::nullopt);
+}
+
+FieldQc QcAccumulator::Result() const { return {g_.Result(), b_.Result(), dip_.Result()}; }
+
+StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
+                                const ReferenceField& ref, double min_inc_deg, const TemperatureTerms* temperature) {
+  StationResults r;
+  const size_t n = data.size();
+  const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY) && data.has_gravity;
+  const bool ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
+  r.g.reserve(n);
+  r.b.reserve(n);
+  r.gravity = ug;
+  r.magnetic = ub;
+  r.declination_deg = ref.declination_deg;
+  // Angles need the accelerometer: a magnetometer alone has no inclination.
+  const bool angles = data.has_angles && ug;
+  if (angles) r.errors.reserve(n);
+  ForEachCorrected(model, params, data, temperature, ug, ub,
+                   [&](size_t s, const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
+                     r.g.push_back(g);
+                     r.b.push_back(b);
+                     if (angles) r.errors.push_back(AngleErrors(r.Angles(s), data.angles[s], min_inc_deg));
+                   });
   return r;
 }
 
+StationErrorsAndQc EvaluateErrorsAndQc(const Model& model, const std::vector<double>& params, const Dataset& data,
+                                       const ReferenceField& ref, double min_inc_deg,
+                                       const TemperatureTerms* temperature, bool magnetic_qc) {
+  StationErrorsAndQc out;
+  const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY) && data.has_gravity;
+  const bool ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
+  const bool angles = data.has_angles && ug;
+  if (angles) out.errors.reserve(data.size());
+  QcAccumulator qc(ref, ug, magnetic_qc);
+  ForEachCorrected(model, params, data, temperature, ug, ub,
+                   [&](size_t s, const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
+                     qc.Add(g, b);
+                     if (!angles) return;
+                     ComputedAngles a = ub ? InverseAngles(g, b) : InverseAngles(g);
+                     if (a.azi_deg && ref.declination_deg != 0)
+                       a.azi_deg = WrapDegrees360(*a.azi_deg + ref.declination_deg);
+                     out.errors.push_back(AngleErrors(a, data.angles[s], min_inc_deg));
+                   });
+  out.qc = qc.Result();
+  return out;
+}
+
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic) {
-  StatsAccumulator g, b, dip;
-  for (size_t s = 0; s < r.g.size(); ++s) {
-    if (!r.gravity) {
-      b.Add(r.b[s].norm() - ref.field_nT);
-      continue;
-    }
-    if (!magnetic) {
-      g.Add(r.g[s].norm() - ref.gravity);
-      continue;
-    }
-    const FieldValues a = FieldOf(r.g[s], r.b[s]);
-    g.Add(a.g_total - ref.gravity);
-    b.Add(a.b_total - ref.field_nT);
-    dip.Add(a.dip_deg ? std::optional<double>(*a.dip_deg - ref.dip_deg) : std::nullopt);
-  }
-  return {g.Result(), b.Result(), dip.Result()};
+  QcAccumulator qc(ref, r.gravity, magnetic);
+  for (size_t s = 0; s < r.g.size(); ++s) qc.Add(r.g[s], r.b[s]);
+  return qc.Result();
 }
 
 ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Dataset& d, const ReferenceField& ref,
@@ -70,7 +121,9 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
   if (by_vector && !d.has_angles) gravity = magnetic = false;
   if (gravity) out.normalised_g.resize(n);
   if (magnetic) out.normalised_b.resize(n);
-  std::vector<double> comps_g, comps_b;  // |residual components| of the fit stations, for the MAD
+  // |residual components| of the fit stations, for the MAD (single
+  // precision is ample for a noise scale, and halves what a large fit holds).
+  std::vector<float> comps_g, comps_b;
   double ss_g = 0, ss_b = 0;
   size_t fitted = 0;
   const DipTrig dip(ref.dip_deg);
@@ -82,13 +135,13 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
       if (gravity) {
         const double e = std::fabs(r.g[s].norm() - ref.gravity);
         out.normalised_g[s] = static_cast<float>(e);
-        if (fit) comps_g.push_back(e), ss_g += e * e;
+        if (fit) comps_g.push_back(static_cast<float>(e)), ss_g += e * e;
         eg = e / ref.gravity;
       }
       if (magnetic) {
         const double e = std::fabs(r.b[s].norm() - ref.field_nT);
         out.normalised_b[s] = static_cast<float>(e);
-        if (fit) comps_b.push_back(e), ss_b += e * e;
+        if (fit) comps_b.push_back(static_cast<float>(e)), ss_b += e * e;
         eb = e / ref.field_nT;
       }
     } else {
@@ -97,7 +150,7 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
         const Eigen::Vector3d e = r.g[s] - ref.gravity * t.down;
         out.normalised_g[s] = static_cast<float>(e.norm());
         if (fit) {
-          for (int k = 0; k < 3; ++k) comps_g.push_back(std::fabs(e[k]));
+          for (int k = 0; k < 3; ++k) comps_g.push_back(static_cast<float>(std::fabs(e[k])));
           ss_g += e.squaredNorm();
         }
         eg = e.norm() / ref.gravity;
@@ -106,7 +159,7 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
         const Eigen::Vector3d e = r.b[s] - ForwardField(t, dip, ref.field_nT);
         out.normalised_b[s] = static_cast<float>(e.norm());
         if (fit) {
-          for (int k = 0; k < 3; ++k) comps_b.push_back(std::fabs(e[k]));
+          for (int k = 0; k < 3; ++k) comps_b.push_back(static_cast<float>(std::fabs(e[k])));
           ss_b += e.squaredNorm();
         }
         eb = e.norm() / ref.field_nT;
@@ -121,8 +174,8 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
   }
   const double per = by_vector ? 3.0 : 1.0;
   if (fitted) out.rms_g = std::sqrt(ss_g / (per * fitted)), out.rms_b = std::sqrt(ss_b / (per * fitted));
-  auto normalise = [](std::vector<float>* norms, std::vector<double> comps) {
-    const double sigma = 1.4826 * Median(std::move(comps));
+  auto normalise = [](std::vector<float>* norms, std::vector<float> comps) {
+    const double sigma = 1.4826 * MedianOf(std::move(comps));
     if (!(sigma > 0)) return norms->clear();
     for (float& v : *norms) v = static_cast<float>(v / sigma);
   };

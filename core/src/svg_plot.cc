@@ -24,9 +24,22 @@ std::string N(double v) {
 // Tick labels and values: 4 significant digits, but whole counts up to a
 // million in full (40000, not 4e+04).
 std::string G(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, std::fabs(v) < 1e6 && v == std::floor(v) ? "%.0f" : "%.4g", v);
-  return buf;
+  std::string s;
+  if (std::fabs(v) < 1e6 && v == std::floor(v)) AppendFixed(&s, v, 0);
+  else AppendG(&s, v, 4);
+  return s;
+}
+
+// The hot loops (a point, a bar, a cell) append in place: the chains of
+// `+` made a temporary string per element, which cost more than the numbers.
+void AddN(std::string* s, double v) { AppendFixed(s, v, 2); }
+void AddEscaped(std::string* s, const std::string& raw) {
+  for (unsigned char c : raw)
+    if (c >= 0x80 || c == '&' || c == '<' || c == '>' || c == '"') {
+      *s += Escape(raw);
+      return;
+    }
+  *s += raw;
 }
 
 struct Axis {
@@ -161,7 +174,14 @@ std::string Histogram(const std::string& id, const std::string& title, const std
     std::string path = "M" + N(x.Map(lo)) + "," + N(y.Map(0));
     for (int b = 0; b < bins; ++b) {
       const double y_px = y.Map(static_cast<double>(counts[k][b]));
-      path += " L" + N(x.Map(lo + b * width)) + "," + N(y_px) + " L" + N(x.Map(lo + (b + 1) * width)) + "," + N(y_px);
+      path += " L";
+      AddN(&path, x.Map(lo + b * width));
+      path += ',';
+      AddN(&path, y_px);
+      path += " L";
+      AddN(&path, x.Map(lo + (b + 1) * width));
+      path += ',';
+      AddN(&path, y_px);
     }
     path += " L" + N(x.Map(hi)) + "," + N(y.Map(0)) + " Z";
     s += "<path class=\"series\" data-series=\"" + Escape(series[k].label) + "\" d=\"" + path + "\" fill=\"" + Colour(k) +
@@ -212,11 +232,16 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
     s += "<g class=\"series\" data-series=\"" + Escape(series[k].label) + "\" fill=\"" + Colour(k) + "\">\n";
     for (const auto& p : series[k].points) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-      s += "<circle cx=\"" + N(x.Map(p.x)) + "\" cy=\"" + N(y.Map(p.y)) + "\" r=\"2.6\"><title>" + Escape(p.tip) +
-           "</title></circle>";
+      s += "<circle cx=\"";
+      AddN(&s, x.Map(p.x));
+      s += "\" cy=\"";
+      AddN(&s, y.Map(p.y));
+      s += "\" r=\"2.6\"><title>";
+      AddEscaped(&s, p.tip);
+      s += "</title></circle>";
       if (!p.label.empty())
         s += "<text class=\"flag\" x=\"" + N(x.Map(p.x) + 4) + "\" y=\"" + N(y.Map(p.y) - 4) + "\">" + Escape(p.label) + "</text>";
-      s += "\n";
+      s += '\n';
     }
     s += "</g>\n";
   }
@@ -290,11 +315,25 @@ std::string HeatMap(const std::string& id, const std::string& title, const std::
       // Blue for negative, red for positive, white at zero.
       const int r = v < 0 ? static_cast<int>(255 * (1 + v)) : 255, b = v > 0 ? static_cast<int>(255 * (1 - v)) : 255;
       const int g = static_cast<int>(255 * (1 - std::fabs(v)));
-      char colour[16];
-      std::snprintf(colour, sizeof colour, "#%02x%02x%02x", r, g, b);
-      s += "<rect x=\"" + N(label + cell * j) + "\" y=\"" + N(top + cell * i) + "\" width=\"" + N(cell) + "\" height=\"" +
-           N(cell) + "\" fill=\"" + colour + "\"><title>" + Escape(names[i] + " / " + names[j]) + ": " + G(values[i][j]) +
-           "</title></rect>";
+      static const char kHex[] = "0123456789abcdef";
+      const char colour[8] = {'#', kHex[r >> 4], kHex[r & 15], kHex[g >> 4], kHex[g & 15], kHex[b >> 4], kHex[b & 15], 0};
+      s += "<rect x=\"";
+      AddN(&s, label + cell * j);
+      s += "\" y=\"";
+      AddN(&s, top + cell * i);
+      s += "\" width=\"";
+      AddN(&s, cell);
+      s += "\" height=\"";
+      AddN(&s, cell);
+      s += "\" fill=\"";
+      s += colour;
+      s += "\"><title>";
+      AddEscaped(&s, names[i]);
+      s += " / ";
+      AddEscaped(&s, names[j]);
+      s += ": ";
+      s += G(values[i][j]);
+      s += "</title></rect>";
     }
     s += "\n";
   }

@@ -1,5 +1,8 @@
 #include "incal/utf8.h"
 
+#include <cstdint>
+#include <cstring>
+
 namespace incal {
 namespace {
 
@@ -33,7 +36,14 @@ size_t SequenceLength(const std::string& s, size_t i) {
 }  // namespace
 
 size_t InvalidUtf8Offset(const std::string& s) {
-  for (size_t i = 0; i < s.size();) {
+  // Eight bytes at a time while they are ASCII (every byte of a CSV of
+  // numbers): this runs on each line read.
+  size_t i = 0;
+  for (uint64_t w; i + 8 <= s.size(); i += 8) {
+    std::memcpy(&w, s.data() + i, 8);
+    if (w & 0x8080808080808080ull) break;
+  }
+  for (; i < s.size();) {
     const size_t n = SequenceLength(s, i);
     if (n == 0) return i;
     i += n;

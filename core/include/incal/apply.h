@@ -29,7 +29,9 @@ ApplyResult Apply(const std::string& coefficients_path, const std::string& data_
 
 // The same streamed: the data is read, corrected and handed to `sink` as
 // stations.csv text (the header first) a block of `block_rows` rows at a
-// time, so memory stays constant whatever the file's size.
+// time, so memory stays constant whatever the file's size. Blocks are
+// corrected and formatted on `threads` threads (read in turn, delivered in
+// order: the text does not depend on it).
 struct ApplySummary {
   size_t rows = 0;
   bool has_angles = false, has_magnetic = false;
@@ -38,7 +40,8 @@ struct ApplySummary {
 };
 ApplySummary ApplyStreaming(const std::string& coefficients_path, const std::string& data_path,
                             const PluginRegistry& plugins, bool force,
-                            const std::function<void(const std::string&)>& sink, size_t block_rows = 16384);
+                            const std::function<void(const std::string&)>& sink, size_t block_rows = 4096,
+                            int threads = 2);
 
 }  // namespace incal
 

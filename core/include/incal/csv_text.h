@@ -2,7 +2,9 @@
 #ifndef INCAL_CSV_TEXT_H_
 #define INCAL_CSV_TEXT_H_
 
+#include <deque>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace incal {
@@ -15,9 +17,12 @@ std::string CsvText(const std::string& raw);
 // for one; spaces around a field are trimmed. A quoted field spanning lines,
 // a NUL byte or text that is not UTF-8 is a DataError naming `where`.
 std::vector<std::string> SplitCsvFields(const std::string& line, const std::string& where);
-// The same into *out, reusing its strings; errors name file:line_no (the
-// message is built only then: this is the per-row path of large files).
-void SplitCsvFields(const std::string& line, const std::string& file, size_t line_no, std::vector<std::string>* out);
+// The same as views: unquoted fields into `line`, quoted ones (unescaped)
+// into *quoted, whose strings are reused; valid until either changes.
+// Errors name file:line_no (the message is built only then: this is the
+// per-row path of large files).
+void SplitCsvFields(const std::string& line, const std::string& file, size_t line_no,
+                    std::vector<std::string_view>* out, std::deque<std::string>* quoted);
 // Blank lines and lines starting with '#' (after spaces).
 bool IsSkippedCsvLine(const std::string& line);
 

@@ -4,8 +4,10 @@
 #define INCAL_DATASET_H_
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -64,7 +66,9 @@ class DatasetReader {
   double Number(long col) const;
   LineSource& in_;
   const DatasetSpec& spec_;
-  std::vector<std::string> header_, fields_;
+  std::vector<std::string> header_;
+  std::vector<std::string_view> fields_;  // of the current line (views into it and quoted_)
+  std::deque<std::string> quoted_;
   Dataset header_data_;
   std::vector<long> cg_, cb_, ca_, ct_, ctime_;
   long station_col_ = -1;

@@ -18,7 +18,7 @@ std::string ComparisonReportHtml(const Comparison& c);
 
 namespace html {
 // The page around a body: title, the stylesheet, a footer with the version.
-std::string Page(const std::string& title, const std::string& body);
+std::string Page(const std::string& title, std::string body);
 // A table: header cells, then rows of cells (already escaped HTML).
 std::string Table(const std::string& css_class, const std::vector<std::string>& header,
                   const std::vector<std::vector<std::string>>& rows);

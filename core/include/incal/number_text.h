@@ -24,11 +24,13 @@ inline std::string FormatG(double v, int precision) {
   AppendG(&s, v, precision);
   return s;
 }
-// printf("%.<decimals>f", v), for |v| well inside 1e300.
+// printf("%.<decimals>f", v) into out[0..400), returning the end: exact
+// integer arithmetic while |v| * 10^decimals < 10^19, std::to_chars beyond.
+char* FormatFixed(char* out, double v, int decimals);
+
 inline void AppendFixed(std::string* out, double v, int decimals) {
   char buf[400];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  out->append(buf, r.ptr);
+  out->append(buf, FormatFixed(buf, v, decimals));
 }
 
 // One number through a printf format ("%.3g deg"), for messages and reports.

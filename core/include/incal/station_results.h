@@ -50,6 +50,31 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
 
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
 
+// Field QC station by station: |G| - G, |B| - B and the dip error (the
+// magnitude of the triads present; the dip with both and `magnetic`).
+class QcAccumulator {
+ public:
+  QcAccumulator(const ReferenceField& ref, bool gravity, bool magnetic)
+      : ref_(ref), gravity_(gravity), magnetic_(magnetic) {}
+  void Add(const Eigen::Vector3d& g, const Eigen::Vector3d& b);
+  FieldQc Result() const;
+
+ private:
+  ReferenceField ref_;
+  bool gravity_, magnetic_;
+  StatsAccumulator g_, b_, dip_;
+};
+
+// What a fit keeps of the uncalibrated state: the angle errors and field QC
+// of EvaluateStations, without holding the corrected vectors.
+struct StationErrorsAndQc {
+  std::vector<StationErrors> errors;
+  FieldQc qc;
+};
+StationErrorsAndQc EvaluateErrorsAndQc(const Model& model, const std::vector<double>& params, const Dataset& data,
+                                       const ReferenceField& ref, double min_inc_deg,
+                                       const TemperatureTerms* temperature, bool magnetic_qc);
+
 // Each station's residual against the reference, in one pass (the stand's
 // directions computed once per station):
 // - normalised_g/_b: per station, |corrected - reference| of the triad in

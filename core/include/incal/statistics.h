@@ -3,6 +3,7 @@
 #ifndef INCAL_STATISTICS_H_
 #define INCAL_STATISTICS_H_
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -43,9 +44,26 @@ struct AngleErrorStats {
 // stations whose stand inclination is within min_inc_deg of vertical (0 or
 // 180) keep their errors but are `excluded` from the toolface and azimuth
 // statistics, where sigma/(G sin I) would swamp them.
+// An angle that may be undefined, in 8 bytes (NaN for none) where a
+// std::optional<double> takes 16: two per station and state on large fits.
+class OptionalAngle {
+ public:
+  OptionalAngle() = default;
+  OptionalAngle(double v) : v_(v) {}  // NOLINT: an angle where an optional one is expected
+  explicit operator bool() const { return v_ == v_; }
+  bool has_value() const { return v_ == v_; }
+  double operator*() const { return v_; }
+  operator std::optional<double>() const {  // NOLINT
+    return has_value() ? std::optional<double>(v_) : std::nullopt;
+  }
+
+ private:
+  double v_ = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct StationErrors {
   double d_inc = 0;
-  std::optional<double> d_tf, d_azi;
+  OptionalAngle d_tf, d_azi;
   bool excluded = false;
 };
 StationErrors AngleErrors(const ComputedAngles& computed, const StandAngles& stand, double min_inc_deg);
@@ -57,8 +75,8 @@ class AngleErrorAccumulator {
  public:
   void Add(const StationErrors& e) {
     inc_.Add(e.d_inc);
-    tf_.Add(e.excluded ? std::nullopt : e.d_tf);
-    azi_.Add(e.excluded ? std::nullopt : e.d_azi);
+    tf_.Add(e.excluded ? std::nullopt : std::optional<double>(e.d_tf));
+    azi_.Add(e.excluded ? std::nullopt : std::optional<double>(e.d_azi));
   }
   AngleErrorStats Result(bool with_azimuth) const {
     AngleErrorStats s;
