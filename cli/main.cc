@@ -1,4 +1,6 @@
 // incal: one executable, subcommands in a table (see commands.h).
+#include <malloc.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -44,6 +46,14 @@ void PrintHelp() {
 
 int main(int argc, char** argv) {
   using namespace incal::cli;
+#ifdef __GLIBC__
+  // Arrays of 256 kB and more (the per-station vectors of a large fit) come
+  // from the system and go back to it when freed. glibc's default raises
+  // this threshold after the first such free and then keeps freed arrays in
+  // its heap, which added about 30 bytes per station to a fit's peak
+  // resident memory (docs/decisions.md).
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+#endif
   if (argc < 2 || std::strcmp(argv[1], "help") == 0 || std::strcmp(argv[1], "--help") == 0 ||
       std::strcmp(argv[1], "-h") == 0) {
     if (argc >= 3 && std::strcmp(argv[1], "help") == 0) {

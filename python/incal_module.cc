@@ -89,7 +89,7 @@ std::shared_ptr<Dataset> MakeDataset(const py::dict& columns, const std::vector<
   const size_t n = station.size();
   d->station = station;
   d->line.resize(n);
-  for (size_t i = 0; i < n; ++i) d->line[i] = i + 2;  // as if the first row followed a header
+  for (size_t i = 0; i < n; ++i) d->line[i] = static_cast<uint32_t>(i + 2);  // as if the first row followed a header
   auto triad = [&](const char* a, const char* b, const char* c, std::vector<double>* out) {
     const double *x = column(a), *y = column(b), *z = column(c);
     if (!x && !y && !z) return false;

@@ -15,16 +15,19 @@
 namespace incal {
 namespace {
 
-std::string Printf(double v, int precision) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+// The C library's text for `format` ("%.*g", "%.*f"), and ours.
+std::string Libc(const char* format, double v, int digits) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf, format, digits, v);
   return buf;
 }
-
-std::string Fast(double v, int precision) {
-  char buf[64];
-  return std::string(buf, FormatGeneral(buf, v, precision));
+std::string Ours(char* (*format)(char*, double, int), double v, int digits) {
+  char buf[400];
+  return std::string(buf, format(buf, v, digits));
 }
+
+std::string Printf(double v, int precision) { return Libc("%.*g", v, precision); }
+std::string Fast(double v, int precision) { return Ours(FormatGeneral, v, precision); }
 
 TEST(FormatGeneral, MatchesPrintfOnRandomValuesOfEveryMagnitude) {
   std::mt19937_64 rng(20261213);
@@ -71,16 +74,8 @@ TEST(FormatGeneral, MatchesPrintfOnTiesAndCarries) {
   }
 }
 
-std::string PrintfFixed(double v, int decimals) {
-  char buf[400];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string FastFixed(double v, int decimals) {
-  char buf[400];
-  return std::string(buf, FormatFixed(buf, v, decimals));
-}
+std::string PrintfFixed(double v, int decimals) { return Libc("%.*f", v, decimals); }
+std::string FastFixed(double v, int decimals) { return Ours(FormatFixed, v, decimals); }
 
 TEST(FormatFixed, MatchesPrintfOnRandomValuesTiesAndSigns) {
   std::mt19937_64 rng(11);

@@ -152,7 +152,9 @@ size_t DatasetReader::ReadRows(Dataset* d, size_t max_rows) {
                       " fields; expected " + std::to_string(header_.size()) + " as in the header");
     ++rows_read_;
     ++rows;
-    d->line.push_back(line_no_);
+    if (line_no_ > UINT32_MAX)
+      throw DataError(file + ": more than " + std::to_string(UINT32_MAX) + " lines; split the file");
+    d->line.push_back(static_cast<uint32_t>(line_no_));
     d->station.push_back(station_col_ >= 0 ? std::string(f[station_col_]) : std::to_string(rows_read_));
     double raw[3], tool[3];
     if (d->has_gravity) {

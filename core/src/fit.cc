@@ -456,7 +456,7 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
     const size_t s = res.far_station;
     char buf[200];
     std::snprintf(buf, sizeof buf, "%s:%zu: station %s is %.2f of the %s field away from its reference after the fit",
-                  d.path.c_str(), d.line[s], d.station[s].c_str(), res.far_fraction,
+                  d.path.c_str(), static_cast<size_t>(d.line[s]), d.station[s].c_str(), res.far_fraction,
                   res.far_gravity ? "gravity" : "magnetic");
     r->status = FitStatus::kFailed;
     r->status_message = std::string(buf) + "; its reading or stand angles are wrong (a calibration moves the field "
@@ -534,6 +534,7 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
                       "'; the data determine none of them");
   }
   setup.objective.reset();  // its reference vectors are not needed for the per-station results
+  std::vector<size_t>().swap(setup.fit_stations);  // nor the fit stations' indices (r.is_holdout says)
   if (!r.fixed_weak.empty() && r.status != FitStatus::kFailed) {
     std::string list;
     for (const auto& n : r.fixed_weak) list += (list.empty() ? "" : ", ") + n;

@@ -227,7 +227,7 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
   for (size_t s = 0; s < n; ++s) {
     std::snprintf(id, sizeof id, "S%04zu", s + 1);
     d.station.push_back(id);
-    d.line.push_back(s + 2);
+    d.line.push_back(static_cast<uint32_t>(s + 2));
   }
 
   // Actual positions: stand-setting noise, then gross offsets for outliers.

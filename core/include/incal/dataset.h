@@ -19,7 +19,7 @@ namespace incal {
 struct Dataset {
   std::string path;                 // where it was read from, for messages
   std::vector<std::string> station;  // station ids
-  std::vector<size_t> line;          // source line of each station
+  std::vector<uint32_t> line;        // source line of each station (4 bytes: a fit holds one per station)
   bool has_gravity = false, has_magnetic = false, has_angles = false, has_temp = false,
        has_time = false;
   std::vector<double> raw_g, raw_b;  // 3 per station, tool axes (after the axis map)
