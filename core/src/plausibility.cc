@@ -1,6 +1,7 @@
 #include "incal/plausibility.h"
 #include "incal/number_text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -22,21 +23,47 @@ void CheckAngle(const Dataset& d, size_t s, const char* column, double v, double
                   Fmt("%g", hi) + "] degrees" + hint);
 }
 
-double Degrees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+// cos of the angle between a and b, clamped; -1 (180 deg) when either is zero.
+double Cosine(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double n = a.norm() * b.norm();
-  return n > 0 ? Rad2Deg(std::acos(std::max(-1.0, std::min(1.0, a.dot(b) / n)))) : 180.0;
+  return n > 0 ? std::max(-1.0, std::min(1.0, a.dot(b) / n)) : -1.0;
 }
 
-// Median angle between each station's raw triad and a reference vector.
-double MedianAngle(const Dataset& d, const std::vector<double>& raw, const ReferenceField& ref, bool gravity_ref) {
-  std::vector<double> angles(d.size());
+// The median (as Median() takes it) of acos(c) in degrees, from the
+// cosines: acos is decreasing, so the middle angles are the acos of the
+// middle cosines, and only those one or two need it.
+double MedianDegrees(std::vector<double> c) {
+  if (c.empty()) return 0;
+  const size_t m = c.size() / 2;
+  std::nth_element(c.begin(), c.begin() + m, c.end());
+  const double at_m = Rad2Deg(std::acos(c[m]));
+  if (c.size() % 2) return at_m;
+  const double below = Rad2Deg(std::acos(*std::max_element(c.begin(), c.begin() + m)));  // the angle above at_m
+  return 0.5 * (below + at_m);
+}
+
+// Median angles between each station's raw triads and where the stand angles
+// put gravity and the field, for the pairs asked, in one pass (the stand's
+// directions computed once per station).
+struct AnglePair {
+  const std::vector<double>* raw;
+  bool gravity_ref;
+};
+std::vector<double> MedianAngles(const Dataset& d, const ReferenceField& ref, const std::vector<AnglePair>& pairs) {
+  std::vector<std::vector<double>> cosines(pairs.size(), std::vector<double>(d.size()));
   const DipTrig dip(ref.dip_deg);
   for (size_t s = 0; s < d.size(); ++s) {
-    const Eigen::Vector3d r(raw[3 * s], raw[3 * s + 1], raw[3 * s + 2]);
     const StandDirections t = Directions(d.angles[s], ref.declination_deg);
-    angles[s] = Degrees(r, gravity_ref ? Eigen::Vector3d(t.down) : ForwardField(t, dip, 1.0));
+    const Eigen::Vector3d field = ForwardField(t, dip, 1.0);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const std::vector<double>& raw = *pairs[k].raw;
+      const Eigen::Vector3d r(raw[3 * s], raw[3 * s + 1], raw[3 * s + 2]);
+      cosines[k][s] = Cosine(r, pairs[k].gravity_ref ? t.down : field);
+    }
   }
-  return Median(std::move(angles));
+  std::vector<double> out;
+  for (auto& c : cosines) out.push_back(MedianDegrees(std::move(c)));
+  return out;
 }
 
 void CheckNorms(const Dataset& d, const std::vector<double>& raw, const char* columns, double factor) {
@@ -64,14 +91,18 @@ void CheckStandData(const Dataset& d, const ReferenceField& ref, bool ug, bool u
   if (ug) CheckNorms(d, d.raw_g, "gx, gy, gz", limits.norm_factor);
   if (ub) CheckNorms(d, d.raw_b, "bx, by, bz", limits.norm_factor);
   if (!(ug && ub)) {
-    if (ug && MedianAngle(d, d.raw_g, ref, true) > limits.direction_deg)
+    if (!ug) return;
+    const double gg = MedianAngles(d, ref, {{&d.raw_g, true}})[0];
+    if (gg > limits.direction_deg)
       throw DataError(d.path + ": columns gx, gy, gz do not point where the stand angles put gravity (median " +
-                      Fmt("%.1f", MedianAngle(d, d.raw_g, ref, true)) + " deg off); check dataset.axes and columns");
+                      Fmt("%.1f", gg) + " deg off); check dataset.axes and columns");
     return;
   }
-  const double gg = MedianAngle(d, d.raw_g, ref, true), bb = MedianAngle(d, d.raw_b, ref, false);
+  const std::vector<double> direct = MedianAngles(d, ref, {{&d.raw_g, true}, {&d.raw_b, false}});
+  const double gg = direct[0], bb = direct[1];
   if (gg <= limits.direction_deg && bb <= limits.direction_deg) return;
-  const double gb = MedianAngle(d, d.raw_g, ref, false), bg = MedianAngle(d, d.raw_b, ref, true);
+  const std::vector<double> crossed = MedianAngles(d, ref, {{&d.raw_g, false}, {&d.raw_b, true}});
+  const double gb = crossed[0], bg = crossed[1];
   if (gb <= limits.direction_deg && bg <= limits.direction_deg)
     throw DataError(d.path + ": the accelerometer and magnetometer columns look swapped: gx, gy, gz point along the "
                     "magnetic field (median " + Fmt("%.1f", gb) + " deg) and bx, by, bz along gravity (median " +
