@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end figures for benchmarks/RESULTS.md ("End to end", "Batch"):
-# `incal fit` of 10 000 and 100 000 stations with every output written,
+# `incal fit` of 10 000 and 100 000 stations with every output written
+# (best of 5),
 # against numpy.loadtxt reading the same CSV in the same run; peak memory per
 # station; `incal apply` of 1 000 000 rows; `incal batch` fits per second of
 # 200-station datasets with 1 and 2 jobs; the reference-free fit of imu_tk's
@@ -27,12 +28,12 @@ for n in 10000 100000; do
     np=$(/usr/bin/python3 -c "
 import time, numpy as np
 best = 1e9
-for _ in range(3):
+for _ in range(5):
     t = time.perf_counter(); np.loadtxt('s$n/stand.csv', delimiter=',', skiprows=1, usecols=range(1, 10)); best = min(best, time.perf_counter() - t)
 print('%.3f' % best)")
   fi
   best=1e9; rss=0
-  for _ in 1 2 3; do
+  for _ in 1 2 3 4 5; do
     read -r t m < <(wall_rss "$incal" fit "fit$n.yaml" --out "out$n" --quiet)
     best=$(python3 -c "print(min($best, $t))"); rss=$m
   done
@@ -46,8 +47,14 @@ echo "peak memory per station beyond a constant (10 000 -> 100 000): $(( (peak[1
 echo
 echo "apply of 1 000 000 rows"
 "$incal" simulate "$root/configs/simulate.yaml" --out s1m --set schedule.kind=random --set schedule.count=1000000 >/dev/null
-read -r t m < <(wall_rss "$incal" apply --coefficients out100000/coefficients.yaml --data s1m/stand.csv --out applied.csv)
-python3 -c "import os; mb = os.path.getsize('s1m/stand.csv') / 1e6; print('  %.0f MB in %s s: %.0f MB/s, peak %d MB' % (mb, '$t', mb / $t, $m / 1024))"
+for j in 1 2; do
+  best=1e9
+  for _ in 1 2 3; do
+    read -r t m < <(wall_rss "$incal" apply --coefficients out100000/coefficients.yaml --data s1m/stand.csv --out applied.csv --jobs $j)
+    best=$(python3 -c "print(min($best, $t))")
+  done
+  python3 -c "import os; mb = os.path.getsize('s1m/stand.csv') / 1e6; print('  --jobs $j: %.0f MB in %s s (best of 3): %.0f MB/s, peak %d MB' % (mb, '$best', mb / $best, $m / 1024))"
+done
 
 echo
 echo "batch of 480 datasets of 192 stations, all outputs"
@@ -71,3 +78,7 @@ for _ in 1 2 3; do
   best=$(python3 -c "print(min($best, $t))"); rss=$m
 done
 echo "  best of 3: $best s wall, peak $((rss / 1024)) MB"
+
+echo
+echo "where a fit of 100 000 stations spends its time, stage by stage in one process (incal_pipeline_bench)"
+"$root/build/bin/incal_pipeline_bench" 100000 5 | sed 's/^/  /'

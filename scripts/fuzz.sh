@@ -13,9 +13,9 @@ runs="${FUZZ_RUNS:--1}"          # FUZZ_RUNS=10000000: stop after that many exec
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
   -DINCAL_FUZZ=ON -DINCAL_BUILD_TESTS=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)" >/dev/null
-declare -A corpus=([csv]=csv [config]=config [coefficients]=coefficients [plugin_description]=plugin)
+declare -A corpus=([csv]=csv [config]=config [coefficients]=coefficients [plugin_description]=plugin [number_text]=number)
 status=0
-for h in ${FUZZ_HARNESSES:-csv config coefficients plugin_description}; do
+for h in ${FUZZ_HARNESSES:-csv config coefficients plugin_description number_text}; do
   work="$build/corpus-$h"
   mkdir -p "$work"
   cp -n "$root/tests/fuzz/corpus/${corpus[$h]}/"* "$work/" 2>/dev/null || true
