@@ -410,7 +410,20 @@ void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, 
                       "; solver said: " + r->status_message;
 }
 
-void EvaluateFit(const FitSetup& setup, FitResult* r) {
+BeforeState EvaluateBefore(const FitSetup& setup, const std::vector<double>& initial,
+                           const std::vector<bool>& is_holdout, const ReferenceField& reference) {
+  const bool ub = setup.uses_magnetic;
+  StationErrorsAndQc e = EvaluateErrorsAndQc(*setup.model, initial, *setup.data, reference,
+                                             setup.config->min_inclination_deg, setup.temperature.get(), ub);
+  BeforeState out;
+  out.fit = SummariseErrors(e.errors, ub, is_holdout, false);
+  out.holdout = SummariseErrors(e.errors, ub, is_holdout, true);
+  out.qc = e.qc;
+  out.errors = std::move(e.errors);
+  return out;
+}
+
+void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* early) {
   const FitConfig& config = *setup.config;
   r->reference = EstimatedReference(setup.table, r->final_params, config.reference);
   const Dataset& d = *setup.data;
@@ -418,26 +431,25 @@ void EvaluateFit(const FitSetup& setup, FitResult* r) {
   const bool ub = setup.uses_magnetic;
   // Before and after are independent (and a model's evaluate is reentrant):
   // on two threads when there are two.
-  auto before_stage = [&] {
-    // Of the uncalibrated state only the statistics and angle errors are kept.
-    StationErrorsAndQc before = EvaluateErrorsAndQc(model, r->initial, d, r->reference, config.min_inclination_deg,
-                                                    setup.temperature.get(), ub);
-    r->before_fit = SummariseErrors(before.errors, ub, r->is_holdout, false);
-    r->before_holdout = SummariseErrors(before.errors, ub, r->is_holdout, true);
-    r->qc_before = before.qc;
-    r->before_errors = std::move(before.errors);
-  };
-  std::future<void> before;
-  if (config.threads > 1) before = std::async(std::launch::async, before_stage);
-  else before_stage();
+  std::future<BeforeState> here;
+  std::future<BeforeState>* before = early && early->valid() ? early : &here;
+  if (!before->valid()) {
+    const ReferenceField reference = r->reference;
+    auto stage = [&setup, r, reference] { return EvaluateBefore(setup, r->initial, r->is_holdout, reference); };
+    here = std::async(config.threads > 1 ? std::launch::async : std::launch::deferred, stage);
+  }
   try {
     r->after = EvaluateStations(model, r->final_params, d, r->reference, config.min_inclination_deg,
                                 setup.temperature.get());
   } catch (...) {
-    if (before.valid()) before.wait();
+    if (before->valid()) before->wait();
     throw;
   }
-  if (before.valid()) before.get();
+  BeforeState b = before->get();
+  r->before_fit = b.fit;
+  r->before_holdout = b.holdout;
+  r->qc_before = b.qc;
+  r->before_errors = std::move(b.errors);
   r->after_fit = SummariseErrors(r->after.errors, ub, r->is_holdout, false);
   r->after_holdout = SummariseErrors(r->after.errors, ub, r->is_holdout, true);
   r->qc_after = ComputeQc(r->after, r->reference, ub);
@@ -505,6 +517,15 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
   FitResult r;
   FitSetup setup = PrepareFit(config, plugins, data, &r, std::move(model));
   const SolveFunction solve = MakeSolveFunction(setup, &r);
+  // The uncalibrated state needs nothing from the solve (unless the
+  // reference totals are estimated): on a second thread meanwhile.
+  std::future<BeforeState> before;
+  if (config.threads > 1 && !config.objective.estimate.any()) {
+    const std::vector<bool> holdout = r.is_holdout;
+    before = std::async(std::launch::async, [&setup, &r, holdout] {
+      return EvaluateBefore(setup, r.initial, holdout, setup.config->reference);
+    });
+  }
   for (;;) {
     r.cost_history.clear();
     r.robust_noise.clear();
@@ -541,7 +562,7 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
     r.status_message += "; fixed at nominal because the data do not determine them (allow_weak): " + list;
   }
   ReportCoefficients(setup, &r);
-  EvaluateFit(setup, &r);
+  EvaluateFit(setup, &r, &before);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

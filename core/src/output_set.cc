@@ -113,10 +113,19 @@ Written CreateFile(int dirfd, const OutputFile& file, const std::string& what, D
   Written w;
   try {
     Sha256 sha;
+    size_t started = 0;  // bytes whose write-back has been started
     auto put = [&](const std::string& piece) {
       WriteAll(fd, piece, what);
       sha.Update(piece);
       w.bytes += piece.size();
+      // A large streamed file: start writing it back now, so that the fsync
+      // at the end waits for the last few megabytes only, not for all of it.
+      constexpr size_t kStart = 4 << 20;
+      if (d == Durability::kSyncEach && w.bytes - started >= kStart) {
+        ::sync_file_range(fd, static_cast<off_t>(started), static_cast<off_t>(w.bytes - started),
+                          SYNC_FILE_RANGE_WRITE);  // advisory: a failure shows at the fsync
+        started = w.bytes;
+      }
     };
     if (file.produce) file.produce(put);
     else put(file.content);

@@ -15,6 +15,7 @@
 #define INCAL_FIT_STAGES_H_
 
 #include <functional>
+#include <future>
 #include <memory>
 #include <vector>
 
@@ -64,7 +65,19 @@ std::unique_ptr<LeastSquaresProblem> RobustStage(const FitSetup& setup, const Le
                                                  std::unique_ptr<Objective>* robust_objective);
 void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, const incal_solve_summary& summary,
                const std::vector<double>& x, FitResult* r);
-void EvaluateFit(const FitSetup& setup, FitResult* r);
+// What is kept of the uncalibrated state (r->initial): angle errors, their
+// statistics and the field QC. It does not depend on the solve, so Fit()
+// computes it on a second thread while the solve runs (--jobs > 1).
+struct BeforeState {
+  std::vector<StationErrors> errors;
+  AngleErrorStats fit, holdout;
+  FieldQc qc;
+};
+BeforeState EvaluateBefore(const FitSetup& setup, const std::vector<double>& initial,
+                           const std::vector<bool>& is_holdout, const ReferenceField& reference);
+// `before`: EvaluateBefore's result when computed already (valid future),
+// otherwise it is computed here.
+void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* before = nullptr);
 
 }  // namespace incal
 
