@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   incal::DatasetRequirements need;
   need.gravity = need.magnetic = need.angles = true;
   std::shared_ptr<incal::Dataset> data;
-  const double read = MedianMs(repeats, [&] { data = std::make_shared<incal::Dataset>(incal::ReadDataset(config.dataset, need)); });
+  const double read = MedianMs(repeats, [&] { data = std::make_shared<incal::Dataset>(incal::ReadDataset(config.dataset, need, threads)); });
   incal::FitResult r;
   const double fit = MedianMs(repeats, [&] { r = incal::Fit(config, plugins, data); });
   std::string stations_csv, report_json, coefficients, html;

@@ -9,7 +9,10 @@
 #include <utility>
 #include <vector>
 
+#include "incal/dataset.h"
+#include "incal/errors.h"
 #include "incal/fit_outputs.h"
+#include "incal/input_file.h"
 #include "incal/ordered_blocks.h"
 #include "incal/output_set.h"
 #include "test_support.h"
@@ -104,6 +107,66 @@ TEST(Concurrency, OrderedPipelineDeliversInReadOrderAndRethrows) {
                      }),
                  std::runtime_error);
     EXPECT_EQ(consumed, 10);
+  }
+}
+
+// A dataset parsed on several threads is the dataset of one thread, and the
+// error reported is the first in the file whichever thread meets it.
+TEST(Concurrency, DatasetParsedOnThreadsEqualsOneThread) {
+  std::string csv = "# serial: T1\nstation,gx,gy,gz,bx,by,bz,inc,tf,azi,note\n";
+  for (int i = 0; i < 20000; ++i) {
+    if (i % 997 == 0) csv += "# a comment\n\n";
+    const std::string id = i % 5 == 0 ? "\"S," + std::to_string(i) + "\"" : "S" + std::to_string(i);
+    csv += id + "," + std::to_string(0.001 * i) + ",0.5,-0.25,12000.5,-3e3,45000," + std::to_string(i % 180) +
+           ",90,180.5,n" + std::to_string(i) + "\n";
+  }
+  DatasetSpec spec;
+  spec.path = "mem.csv";
+  spec.text_columns = {"note"};
+  DatasetRequirements need;
+  need.gravity = need.magnetic = need.angles = true;
+  auto parse = [&](const std::string& text, int threads) {
+    TextLines lines(text);
+    return ParseDataset(lines, spec, need, threads);
+  };
+  const Dataset one = parse(csv, 1);
+  ASSERT_EQ(one.size(), 20000u);
+  for (int threads : {2, 3, 8}) {
+    const Dataset many = parse(csv, threads);
+    EXPECT_EQ(many.station, one.station) << threads;
+    EXPECT_EQ(many.line, one.line) << threads;
+    EXPECT_EQ(many.raw_g, one.raw_g) << threads;
+    EXPECT_EQ(many.raw_b, one.raw_b) << threads;
+    ASSERT_EQ(many.angles.size(), one.angles.size());
+    for (size_t s = 0; s < one.angles.size(); s += 1000) EXPECT_EQ(many.angles[s].azi_deg, one.angles[s].azi_deg);
+    EXPECT_EQ(many.text.at("note"), one.text.at("note")) << threads;
+    EXPECT_EQ(many.metadata, one.metadata) << threads;
+  }
+  // Two bad rows far apart (different blocks, different workers): the first
+  // one is reported, as with one thread.
+  std::string bad = csv;
+  auto break_row = [&](int row, const char* with) {
+    size_t pos = bad.find("\nS" + std::to_string(row) + ",");
+    ASSERT_NE(pos, std::string::npos);
+    pos = bad.find(',', pos + 1);
+    bad.insert(pos + 1, with);
+  };
+  break_row(15001, "x");
+  break_row(4001, "y");
+  std::string expected;
+  try {
+    parse(bad, 1);
+  } catch (const DataError& e) {
+    expected = e.what();
+  }
+  ASSERT_NE(expected.find("not a number"), std::string::npos) << expected;
+  for (int threads : {2, 3, 8}) {
+    try {
+      parse(bad, threads);
+      ADD_FAILURE() << "no error on " << threads << " threads";
+    } catch (const DataError& e) {
+      EXPECT_EQ(std::string(e.what()), expected) << threads;
+    }
   }
 }
 

@@ -29,12 +29,12 @@ namespace {
 // quoted ones into *quoted (a deque: its strings stay put as it grows), and
 // the message naming the place is built only on an error: this runs per row.
 template <class Where>
-void Split(const std::string& line, const Where& where, std::vector<std::string_view>* out,
+void Split(std::string_view line, const Where& where, std::vector<std::string_view>* out,
            std::deque<std::string>* quoted) {
-  if (line.find('\0') != std::string::npos)
+  if (line.find('\0') != std::string_view::npos)
     throw DataError(where() + ", byte " + std::to_string(line.find('\0') + 1) + ": a NUL byte; this is not a text CSV");
   const size_t bad = InvalidUtf8Offset(line);
-  if (bad != std::string::npos)
+  if (bad != std::string_view::npos)
     throw DataError(where() + ", byte " + std::to_string(bad + 1) + ": not valid UTF-8 text");
   out->clear();
   size_t i = 0, used = 0;
@@ -66,7 +66,7 @@ void Split(const std::string& line, const Where& where, std::vector<std::string_
       out->emplace_back(field);
     } else {
       size_t end = line.find(',', i);
-      if (end == std::string::npos) end = line.size();
+      if (end == std::string_view::npos) end = line.size();
       size_t last = end;
       while (last > i && (line[last - 1] == ' ' || line[last - 1] == '\t' || line[last - 1] == '\r')) --last;
       const std::string_view field(line.data() + i, last - i);
@@ -83,7 +83,7 @@ void Split(const std::string& line, const Where& where, std::vector<std::string_
 
 }  // namespace
 
-void SplitCsvFields(const std::string& line, const std::string& file, size_t line_no,
+void SplitCsvFields(std::string_view line, const std::string& file, size_t line_no,
                     std::vector<std::string_view>* out, std::deque<std::string>* quoted) {
   Split(line, [&] { return file + ":" + std::to_string(line_no); }, out, quoted);
 }

@@ -3,11 +3,14 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <exception>
+#include <iterator>
 #include <set>
 
 #include "incal/csv_text.h"
 #include "incal/errors.h"
 #include "incal/input_file.h"
+#include "incal/ordered_blocks.h"
 #include "incal/utf8.h"
 
 namespace incal {
@@ -41,9 +44,9 @@ bool ParseDecimal(std::string_view s, double* v) {
 
 }  // namespace
 
-Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need) {
+Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need, int threads) {
   InputLines in(spec.path, spec.max_bytes, "the dataset file");
-  return ParseDataset(in, spec, need);
+  return ParseDataset(in, spec, need, threads);
 }
 
 DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need)
@@ -118,11 +121,11 @@ DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const Data
   }
 }
 
-double DatasetReader::Number(long col) const {
+double DatasetReader::Number(const RowScratch& row, long col, size_t line_no) const {
   double v = 0;
-  if (ParseDecimal(fields_[col], &v) && std::isfinite(v)) return v;  // the common case: no message built
-  const std::string s(fields_[col]);
-  const std::string where = spec_.path + ":" + std::to_string(line_no_) + ": column '" + header_[col] + "'";
+  if (ParseDecimal(row.fields[col], &v) && std::isfinite(v)) return v;  // the common case: no message built
+  const std::string s(row.fields[col]);
+  const std::string where = spec_.path + ":" + std::to_string(line_no) + ": column '" + header_[col] + "'";
   if (s.empty()) throw DataError(where + ": empty field; expected a number");
   if (!ParseDecimal(s, &v)) {
     std::string lower;
@@ -136,49 +139,130 @@ double DatasetReader::Number(long col) const {
   throw DataError(where + ": '" + s + "' is out of the range of a double");
 }
 
-size_t DatasetReader::ReadRows(Dataset* d, size_t max_rows) {
+void DatasetReader::ParseRow(std::string_view text, size_t line_no, size_t row_no, Dataset* d,
+                             RowScratch* row) const {
   const std::string& file = spec_.path;
+  SplitCsvFields(text, file, line_no, &row->fields, &row->quoted);
+  const std::vector<std::string_view>& f = row->fields;
+  if (f.size() != header_.size())
+    throw DataError(file + ":" + std::to_string(line_no) + ": " + std::to_string(f.size()) + " fields; expected " +
+                    std::to_string(header_.size()) + " as in the header");
+  if (line_no > UINT32_MAX)
+    throw DataError(file + ": more than " + std::to_string(UINT32_MAX) + " lines; split the file");
+  d->line.push_back(static_cast<uint32_t>(line_no));
+  d->station.push_back(station_col_ >= 0 ? std::string(f[station_col_]) : std::to_string(row_no));
+  double raw[3], tool[3];
+  if (d->has_gravity) {
+    for (int i = 0; i < 3; ++i) raw[i] = Number(*row, cg_[i], line_no);
+    spec_.axes.Apply(raw, tool);
+    d->raw_g.insert(d->raw_g.end(), tool, tool + 3);
+  }
+  if (d->has_magnetic) {
+    for (int i = 0; i < 3; ++i) raw[i] = Number(*row, cb_[i], line_no);
+    spec_.axes.Apply(raw, tool);
+    d->raw_b.insert(d->raw_b.end(), tool, tool + 3);
+  }
+  if (d->has_angles)
+    d->angles.push_back({Number(*row, ca_[0], line_no), Number(*row, ca_[1], line_no), Number(*row, ca_[2], line_no)});
+  if (d->has_temp) d->temp.push_back(Number(*row, ct_[0], line_no));
+  if (d->has_time) d->time.push_back(Number(*row, ctime_[0], line_no));
+  for (const auto& tc : text_cols_) d->text[tc.first].emplace_back(f[tc.second]);
+}
+
+size_t DatasetReader::ReadRows(Dataset* d, size_t max_rows) {
   std::string text;
   size_t rows = 0;
-  std::vector<std::pair<std::vector<std::string>*, long>> text_cols;
-  for (const auto& tc : text_cols_) text_cols.emplace_back(&d->text[tc.first], tc.second);
   while (rows < max_rows && in_.Next(&text)) {
     ++line_no_;
     if (IsSkippedCsvLine(text)) continue;
-    SplitCsvFields(text, file, line_no_, &fields_, &quoted_);
-    const std::vector<std::string_view>& f = fields_;
-    if (f.size() != header_.size())
-      throw DataError(file + ":" + std::to_string(line_no_) + ": " + std::to_string(f.size()) +
-                      " fields; expected " + std::to_string(header_.size()) + " as in the header");
     ++rows_read_;
     ++rows;
-    if (line_no_ > UINT32_MAX)
-      throw DataError(file + ": more than " + std::to_string(UINT32_MAX) + " lines; split the file");
-    d->line.push_back(static_cast<uint32_t>(line_no_));
-    d->station.push_back(station_col_ >= 0 ? std::string(f[station_col_]) : std::to_string(rows_read_));
-    double raw[3], tool[3];
-    if (d->has_gravity) {
-      for (int i = 0; i < 3; ++i) raw[i] = Number(cg_[i]);
-      spec_.axes.Apply(raw, tool);
-      d->raw_g.insert(d->raw_g.end(), tool, tool + 3);
-    }
-    if (d->has_magnetic) {
-      for (int i = 0; i < 3; ++i) raw[i] = Number(cb_[i]);
-      spec_.axes.Apply(raw, tool);
-      d->raw_b.insert(d->raw_b.end(), tool, tool + 3);
-    }
-    if (d->has_angles) d->angles.push_back({Number(ca_[0]), Number(ca_[1]), Number(ca_[2])});
-    if (d->has_temp) d->temp.push_back(Number(ct_[0]));
-    if (d->has_time) d->time.push_back(Number(ctime_[0]));
-    for (auto& tc : text_cols) tc.first->emplace_back(f[tc.second]);
+    ParseRow(text, line_no_, rows_read_, d, &scratch_);
   }
   return rows;
 }
 
-Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need) {
+void DatasetReader::ReadAllRows(Dataset* d, int threads) {
+  if (threads <= 1) {
+    ReadRows(d, static_cast<size_t>(-1));
+    return;
+  }
+  // Blocks of lines read in order (cheap: find the line ends, copy), parsed
+  // on the workers (the costly part), appended in order. An error, from
+  // reading or parsing, travels with its block and is thrown when the block
+  // is reached, so the first error in the file is the one reported.
+  struct Block {
+    std::string text;  // the block's data lines, back to back
+    std::vector<size_t> ends, lines;  // end offset in text and file line of each
+    size_t first_row = 0;
+    Dataset rows;
+    RowScratch scratch;
+    std::exception_ptr error;
+  };
+  constexpr size_t kLines = 4096;
+  bool done = false;
+  std::string line;
+  OrderedPipeline<Block>(
+      threads, 2,
+      [&](Block* b) {
+        if (done) return false;
+        b->text.clear(), b->ends.clear(), b->lines.clear(), b->error = nullptr;
+        b->first_row = rows_read_;
+        try {
+          while (b->ends.size() < kLines && in_.Next(&line)) {
+            ++line_no_;
+            if (IsSkippedCsvLine(line)) continue;
+            ++rows_read_;
+            b->text += line;
+            b->ends.push_back(b->text.size());
+            b->lines.push_back(line_no_);
+          }
+        } catch (...) {
+          b->error = std::current_exception();
+          done = true;
+          return true;
+        }
+        if (b->ends.empty()) done = true;
+        return !b->ends.empty();
+      },
+      [&](Block* b) {
+        b->rows = header_data_;
+        Dataset& r = b->rows;
+        const size_t n = b->ends.size();
+        r.line.reserve(n), r.station.reserve(n), r.angles.reserve(r.has_angles ? n : 0);
+        r.raw_g.reserve(r.has_gravity ? 3 * n : 0), r.raw_b.reserve(r.has_magnetic ? 3 * n : 0);
+        try {
+          for (size_t i = 0, start = 0; i < n; start = b->ends[i++]) {
+            if (b->error) break;
+            ParseRow(std::string_view(b->text).substr(start, b->ends[i] - start), b->lines[i], b->first_row + i + 1,
+                     &r, &b->scratch);
+          }
+        } catch (...) {
+          if (!b->error) b->error = std::current_exception();
+        }
+      },
+      [&](Block* b) {
+        if (b->error) std::rethrow_exception(b->error);
+        const Dataset& r = b->rows;
+        d->line.insert(d->line.end(), r.line.begin(), r.line.end());
+        d->station.insert(d->station.end(), std::make_move_iterator(b->rows.station.begin()),
+                          std::make_move_iterator(b->rows.station.end()));
+        d->raw_g.insert(d->raw_g.end(), r.raw_g.begin(), r.raw_g.end());
+        d->raw_b.insert(d->raw_b.end(), r.raw_b.begin(), r.raw_b.end());
+        d->angles.insert(d->angles.end(), r.angles.begin(), r.angles.end());
+        d->temp.insert(d->temp.end(), r.temp.begin(), r.temp.end());
+        d->time.insert(d->time.end(), r.time.begin(), r.time.end());
+        for (auto& tc : b->rows.text) {
+          auto& to = d->text[tc.first];
+          to.insert(to.end(), std::make_move_iterator(tc.second.begin()), std::make_move_iterator(tc.second.end()));
+        }
+      });
+}
+
+Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need, int threads) {
   DatasetReader reader(in, spec, need);
   Dataset d = reader.Header();
-  reader.ReadRows(&d, static_cast<size_t>(-1));
+  reader.ReadAllRows(&d, threads);
   if (d.size() == 0) throw DataError(spec.path + ": no data rows after the header");
   // Growth by doubling leaves up to half of each vector unused for the whole
   // fit; one copy now returns it (a fit's peak memory comes later).

@@ -202,7 +202,7 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
   need.magnetic = !both && model->UsesTriad(INCAL_TRIAD_MAGNETIC);
   need.angles = false;  // read when present; PrepareFit says what the objective needs
   need.temp = config.temperature.order > 0;
-  auto data = std::make_shared<Dataset>(ReadDataset(config.dataset, need));
+  auto data = std::make_shared<Dataset>(ReadDataset(config.dataset, need, config.threads));
   FitResult r = config.static_intervals.enabled ? FitTimeSeries(config, plugins, *data)
                                                 : RunFit(config, plugins, data, model);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -7,7 +7,7 @@ namespace incal {
 namespace {
 
 // Length of the well-formed sequence at s[i], or 0.
-size_t SequenceLength(const std::string& s, size_t i) {
+size_t SequenceLength(std::string_view s, size_t i) {
   const auto b = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
   const unsigned char c = b(i);
   if (c < 0x80) return 1;
@@ -35,7 +35,7 @@ size_t SequenceLength(const std::string& s, size_t i) {
 
 }  // namespace
 
-size_t InvalidUtf8Offset(const std::string& s) {
+size_t InvalidUtf8Offset(std::string_view s) {
   // Eight bytes at a time while they are ASCII (every byte of a CSV of
   // numbers): this runs on each line read.
   size_t i = 0;

@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (flags & 16) spec.columns["gx"] = "ax";
   try {
     incal::TextLines lines(text);
-    incal::ParseDataset(lines, spec, need);
+    incal::ParseDataset(lines, spec, need, flags & 32 ? 2 : 1);  // the parallel reader too
   } catch (const incal::DataError&) {
   }
   return 0;

@@ -21,7 +21,7 @@ std::vector<std::string> SplitCsvFields(const std::string& line, const std::stri
 // into *quoted, whose strings are reused; valid until either changes.
 // Errors name file:line_no (the message is built only then: this is the
 // per-row path of large files).
-void SplitCsvFields(const std::string& line, const std::string& file, size_t line_no,
+void SplitCsvFields(std::string_view line, const std::string& file, size_t line_no,
                     std::vector<std::string_view>* out, std::deque<std::string>* quoted);
 // Blank lines and lines starting with '#' (after spaces).
 bool IsSkippedCsvLine(const std::string& line);

@@ -47,8 +47,10 @@ struct DatasetSpec {
   std::vector<std::string> text_columns;  // required extra columns, kept as text
 };
 
-// Reads a dataset CSV. Errors name the file, line and column.
-Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need);
+// Reads a dataset CSV. Errors name the file, line and column. With
+// threads > 1 the rows are parsed on that many threads, blocks of lines read
+// in order (the same dataset, and the same first error, as with one).
+Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need, int threads = 1);
 
 class LineSource;
 // A dataset read a block of rows at a time (apply streams large files):
@@ -61,14 +63,23 @@ class DatasetReader {
   // Appends up to max_rows rows to *d (made from Header()); the number read,
   // 0 at the end. Station ids default to the row number over the whole file.
   size_t ReadRows(Dataset* d, size_t max_rows);
+  // Every remaining row, parsed on `threads` threads.
+  void ReadAllRows(Dataset* d, int threads);
+
+  // One row's fields (views into the line and `quoted`), reused row to row.
+  struct RowScratch {
+    std::vector<std::string_view> fields;
+    std::deque<std::string> quoted;
+  };
 
  private:
-  double Number(long col) const;
+  // Appends data row `text` (file line line_no, row_no-th row) to *d.
+  void ParseRow(std::string_view text, size_t line_no, size_t row_no, Dataset* d, RowScratch* scratch) const;
+  double Number(const RowScratch& row, long col, size_t line_no) const;
   LineSource& in_;
   const DatasetSpec& spec_;
   std::vector<std::string> header_;
-  std::vector<std::string_view> fields_;  // of the current line (views into it and quoted_)
-  std::deque<std::string> quoted_;
+  RowScratch scratch_;
   Dataset header_data_;
   std::vector<long> cg_, cb_, ca_, ct_, ctime_;
   long station_col_ = -1;
@@ -76,7 +87,7 @@ class DatasetReader {
   size_t line_no_ = 0, rows_read_ = 0;
 };
 // The same from lines already open (spec.path names them in messages).
-Dataset ParseDataset(LineSource& lines, const DatasetSpec& spec, const DatasetRequirements& need);
+Dataset ParseDataset(LineSource& lines, const DatasetSpec& spec, const DatasetRequirements& need, int threads = 1);
 
 }  // namespace incal
 

@@ -3,13 +3,14 @@
 #define INCAL_UTF8_H_
 
 #include <string>
+#include <string_view>
 
 namespace incal {
 
 // Offset of the first byte that does not start a well-formed UTF-8
 // sequence (overlong forms, surrogates and values past U+10FFFF count as
 // malformed), or std::string::npos when the text is valid.
-size_t InvalidUtf8Offset(const std::string& text);
+size_t InvalidUtf8Offset(std::string_view text);
 
 // The text with each malformed sequence replaced by U+FFFD.
 std::string ToValidUtf8(const std::string& text);
