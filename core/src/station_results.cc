@@ -8,15 +8,6 @@ namespace incal {
 
 namespace {
 
-double MedianOf(std::vector<float> v) {
-  if (v.empty()) return 0;
-  const size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + m, v.end());
-  const double hi = v[m];
-  if (v.size() % 2) return hi;
-  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
-}
-
 // fn(s, g, b) for every station with its corrected vectors (zero without the
 // triad), evaluated in batches so nothing per station is held here.
 template <class Fn>
@@ -175,7 +166,7 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
   const double per = by_vector ? 3.0 : 1.0;
   if (fitted) out.rms_g = std::sqrt(ss_g / (per * fitted)), out.rms_b = std::sqrt(ss_b / (per * fitted));
   auto normalise = [](std::vector<float>* norms, std::vector<float> comps) {
-    const double sigma = 1.4826 * MedianOf(std::move(comps));
+    const double sigma = 1.4826 * Median(std::move(comps));
     if (!(sigma > 0)) return norms->clear();
     for (float& v : *norms) v = static_cast<float>(v / sigma);
   };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace incal {
 
@@ -26,14 +27,20 @@ SummaryStats StatsAccumulator::Result() const {
   return s;
 }
 
-double Median(std::vector<double> v) {
+namespace {
+template <class T>
+double MedianOf(std::vector<T> v) {
   if (v.empty()) return 0;
   const size_t m = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + m, v.end());
-  double hi = v[m];
+  const double hi = v[m];
   if (v.size() % 2) return hi;
   return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
 }
+}  // namespace
+
+double Median(std::vector<double> v) { return MedianOf(std::move(v)); }
+double Median(std::vector<float> v) { return MedianOf(std::move(v)); }
 
 SummaryStats Summarise(const std::vector<std::optional<double>>& values) {
   StatsAccumulator a;

@@ -31,6 +31,8 @@ class StatsAccumulator {
 // Median (of a copy; 0 for no values; the mean of the middle two for an
 // even count).
 double Median(std::vector<double> values);
+// The same of single-precision values (a large fit's residual magnitudes).
+double Median(std::vector<float> values);
 
 // Statistics of the values that are present.
 SummaryStats Summarise(const std::vector<std::optional<double>>& values);
