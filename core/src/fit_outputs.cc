@@ -157,28 +157,15 @@ void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult
   const size_t row_bytes = fit ? 300 : 230;
   block_rows = std::max<size_t>(block_rows, 1);
   const size_t blocks = n == 0 ? 0 : (n - 1) / block_rows + 1;
-  if (threads <= 1 || blocks <= 1) {
-    std::string out = std::move(header);
-    out.reserve(out.size() + std::min(n, block_rows) * row_bytes);
-    size_t first = 0;
-    do {
-      const size_t last = n - first > block_rows ? first + block_rows : n;
-      StationRows(d, r, fit, first, last, &out);
-      sink(out);
-      out.clear();
-      first = last;
-    } while (first < n);
-    return;
-  }
-  // Formatted on `threads` threads while this one hands the blocks to the
-  // sink in order; the text is the same as with one thread.
+  // Formatted on `threads` threads (or this one) while this one hands the
+  // blocks to the sink in order; the text is the same for any number.
   sink(header);
   OrderedBlocks(
       threads, blocks, 2,
       [&](size_t i, std::string* text) {
-        text->reserve(block_rows * row_bytes);
-        const size_t first = i * block_rows;
-        StationRows(d, r, fit, first, n - first > block_rows ? first + block_rows : n, text);
+        const size_t first = i * block_rows, rows = std::min(block_rows, n - first);
+        text->reserve(rows * row_bytes);
+        StationRows(d, r, fit, first, first + rows, text);
       },
       sink);
 }

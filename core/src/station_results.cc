@@ -87,10 +87,9 @@ StationErrorsAndQc EvaluateErrorsAndQc(const Model& model, const std::vector<dou
                    [&](size_t s, const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
                      qc.Add(g, b);
                      if (!angles) return;
-                     ComputedAngles a = ub ? InverseAngles(g, b) : InverseAngles(g);
-                     if (a.azi_deg && ref.declination_deg != 0)
-                       a.azi_deg = WrapDegrees360(*a.azi_deg + ref.declination_deg);
-                     out.errors.push_back(AngleErrors(a, data.angles[s], min_inc_deg));
+                     out.errors.push_back(
+                         AngleErrors(StationResults::CorrectedAngles(g, b, ub, ref.declination_deg), data.angles[s],
+                                     min_inc_deg));
                    });
   out.qc = qc.Result();
   return out;

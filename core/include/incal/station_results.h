@@ -27,8 +27,12 @@ struct StationResults {
   std::vector<StationErrors> errors;  // when the data has stand angles and an accelerometer
   // Computed angles of station s, recomputed on demand rather than stored
   // (72 bytes per station saved on large fits).
-  ComputedAngles Angles(size_t s) const {
-    ComputedAngles a = magnetic ? InverseAngles(g[s], b[s]) : InverseAngles(g[s]);
+  ComputedAngles Angles(size_t s) const { return CorrectedAngles(g[s], b[s], magnetic, declination_deg); }
+
+  // The angles of corrected vectors, azimuth made true with the declination.
+  static ComputedAngles CorrectedAngles(const Eigen::Vector3d& g, const Eigen::Vector3d& b, bool magnetic,
+                                        double declination_deg) {
+    ComputedAngles a = magnetic ? InverseAngles(g, b) : InverseAngles(g);
     if (a.azi_deg && declination_deg != 0) a.azi_deg = WrapDegrees360(*a.azi_deg + declination_deg);
     return a;
   }
