@@ -21,6 +21,7 @@
 #include "incal/apply.h"
 #include "incal/coefficients_file.h"
 #include "incal/fit.h"
+#include "incal/fit_stages.h"
 #include "incal/fit_outputs.h"
 #include "incal/html_report.h"
 #include "incal/output_set.h"
@@ -75,6 +76,12 @@ int main(int argc, char** argv) {
   const double read = MedianMs(repeats, [&] { data = std::make_shared<incal::Dataset>(incal::ReadDataset(config.dataset, need, threads)); });
   incal::FitResult r;
   const double fit = MedianMs(repeats, [&] { r = incal::Fit(config, plugins, data); });
+  // One evaluation of the normal equations, as each solver iteration does.
+  incal::FitResult prepared;
+  const incal::FitSetup setup = incal::PrepareFit(config, plugins, data, &prepared, nullptr);
+  const auto problem = setup.Problem(*setup.objective, setup.map);
+  const std::vector<double> x0 = setup.map.ToFree(prepared.initial);
+  const double t_ne = MedianMs(4 * repeats, [&] { problem->NormalEquationsByGroup(x0.data()); });
   std::string stations_csv, report_json, coefficients, html;
   const double t_csv = MedianMs(repeats, [&] {
     stations_csv.clear();
@@ -102,6 +109,7 @@ int main(int argc, char** argv) {
   std::printf("  %-44s %9.1f\n", "Fit on the loaded data (all stages)", fit);
   std::printf("  %-44s %9.1f\n", "  of which the solver stages", r.time_fit_ms);
   std::printf("  %-44s %9.1f\n", "  of which prepare, assess, evaluate", fit - r.time_fit_ms);
+  std::printf("  %-44s %9.1f  (%d iterations)\n", "  normal equations, one evaluation", t_ne, r.iterations);
   std::printf("  %-44s %9.1f  (%.1f MB)\n", "stations.csv text", t_csv, stations_csv.size() / 1e6);
   std::printf("  %-44s %9.1f\n", "report.json text", t_json);
   std::printf("  %-44s %9.1f\n", "coefficients.yaml text", t_yaml);

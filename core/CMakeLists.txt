@@ -55,6 +55,7 @@ add_library(incal_core STATIC
   src/text_match.cc
   src/utf8.cc
   src/weak_coefficients.cc
+  src/worker_pool.cc
   src/stepwise.cc
   src/svg_plot.cc
   src/validation.cc

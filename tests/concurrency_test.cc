@@ -4,6 +4,7 @@
 // plugin declares itself serial and the host serialises its solves.)
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -14,6 +15,7 @@
 #include "incal/fit_outputs.h"
 #include "incal/input_file.h"
 #include "incal/ordered_blocks.h"
+#include "incal/parallel_for.h"
 #include "incal/output_set.h"
 #include "test_support.h"
 
@@ -191,6 +193,91 @@ TEST(Concurrency, StationsCsvIsTheSameOnAnyNumberOfThreads) {
       WriteStationsCsv(*three.data, three.after, &three, [&](const std::string& t) { text += t; }, block, threads);
       EXPECT_EQ(text, expected) << threads << " threads, blocks of " << block;
     }
+}
+
+// Every index once, from one caller or several at a time, nested or not
+// (the worker pool serves one section; the others use threads of their own),
+// and the first error is rethrown after the rest have stopped.
+TEST(Concurrency, ParallelForRunsEachIndexOnceAndRethrows) {
+  for (int threads : {1, 2, 3, 8}) {
+    std::vector<std::atomic<int>> hits(1000);
+    ParallelFor(threads, hits.size(), [&](size_t i, int worker) {
+      EXPECT_GE(worker, 0);
+      EXPECT_LT(worker, threads);
+      ++hits[i];
+    });
+    for (size_t i = 0; i < hits.size(); ++i) ASSERT_EQ(hits[i], 1) << threads << " threads, index " << i;
+
+    std::vector<std::atomic<int>> nested(40 * 50);
+    ParallelFor(threads, 40, [&](size_t i, int) {
+      ParallelFor(threads, 50, [&](size_t j, int) { ++nested[i * 50 + j]; });
+    });
+    for (size_t i = 0; i < nested.size(); ++i) ASSERT_EQ(nested[i], 1) << threads << " threads, nested " << i;
+
+    std::vector<std::atomic<int>> shared(4 * 500);
+    std::vector<std::thread> callers;
+    for (int c = 0; c < 4; ++c)
+      callers.emplace_back([&, c] { ParallelFor(threads, 500, [&](size_t i, int) { ++shared[c * 500 + i]; }); });
+    for (auto& t : callers) t.join();
+    for (size_t i = 0; i < shared.size(); ++i) ASSERT_EQ(shared[i], 1) << threads << " threads, caller index " << i;
+
+    std::atomic<int> after_error{0};
+    try {
+      ParallelFor(threads, 100000, [&](size_t i, int) {
+        if (i == 10) throw std::runtime_error("index 10");
+        if (i > 50000) ++after_error;
+      });
+      ADD_FAILURE() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "index 10");
+    }
+    EXPECT_LT(after_error, 50000) << "the indices after an error are not all run";
+  }
+}
+
+// The normal equations, the per-station evaluation and every sum over the
+// stations are taken over fixed chunks: a fit of more stations than one
+// chunk holds is the same to the bit on any number of threads.
+TEST(Concurrency, FitIsTheSameOnAnyNumberOfThreads) {
+  SimulationConfig sc = test::StandConfig("linear21", {}, 9);
+  sc.schedule.kind = "random";
+  sc.schedule.count = 30000;  // several chunks of every stage
+  test::TempDir dir("fit-threads");
+  sc.output_dir = dir / "data";
+  WriteSimulation(sc, Simulate(sc, test::BuildPlugins()));
+  FitConfig fc = test::FitConfigFor(sc, "gauss-newton");
+  fc.dataset.path = sc.output_dir + "/stand.csv";
+  fc.holdout.kind = HoldoutSpec::kEvery;
+  fc.holdout.every = 4;
+  const FitResult one = Fit(fc, test::BuildPlugins());
+  ASSERT_EQ(one.status, FitStatus::kConverged) << one.status_message;
+  const std::string csv = StationsCsv(*one.data, one.after, &one);
+  auto same_stats = [](const SummaryStats& a, const SummaryStats& b) {
+    return a.n == b.n && a.excluded == b.excluded && a.mean == b.mean && a.std == b.std && a.rms == b.rms &&
+           a.max_abs == b.max_abs;
+  };
+  for (int threads : {2, 3, 8}) {
+    fc.threads = threads;
+    const FitResult r = Fit(fc, test::BuildPlugins());
+    EXPECT_EQ(r.final_params, one.final_params) << threads;
+    EXPECT_EQ(r.iterations, one.iterations) << threads;
+    EXPECT_EQ(r.cost_final, one.cost_final) << threads;
+    ASSERT_TRUE(r.uncertainty.valid);
+    EXPECT_TRUE(r.uncertainty.sigma == one.uncertainty.sigma) << threads;
+    EXPECT_EQ(r.residual_rms_gravity, one.residual_rms_gravity) << threads;
+    EXPECT_EQ(r.residual_rms_magnetic, one.residual_rms_magnetic) << threads;
+    EXPECT_EQ(r.normalised_g, one.normalised_g) << threads;
+    EXPECT_EQ(r.normalised_b, one.normalised_b) << threads;
+    for (auto pick : {&FitResult::before_fit, &FitResult::before_holdout, &FitResult::after_fit,
+                      &FitResult::after_holdout}) {
+      EXPECT_TRUE(same_stats((r.*pick).inc, (one.*pick).inc)) << threads;
+      EXPECT_TRUE(same_stats((r.*pick).tf, (one.*pick).tf)) << threads;
+      EXPECT_TRUE(same_stats((r.*pick).azi, (one.*pick).azi)) << threads;
+    }
+    EXPECT_TRUE(same_stats(r.qc_after.field_total, one.qc_after.field_total)) << threads;
+    EXPECT_TRUE(same_stats(r.qc_before.dip, one.qc_before.dip)) << threads;
+    EXPECT_EQ(StationsCsv(*r.data, r.after, &r), csv) << threads;
+  }
 }
 
 }  // namespace

@@ -21,11 +21,11 @@ struct ProblemSetup {
   std::vector<size_t> stations;
 };
 
-ProblemSetup Make() {
+ProblemSetup Make(size_t stations = 30) {
   ProblemSetup s;
   SimulationConfig sc = test::StandConfig("linear21", {}, 3);
   sc.schedule.kind = "random";
-  sc.schedule.count = 30;
+  sc.schedule.count = stations;
   s.sim = Simulate(sc, test::BuildPlugins());
   s.model = std::make_unique<Model>(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "linear21"), OptionList{}, "t");
   s.objective = MakeReferenceObjective(s.sim.data, sc.reference, {}, true, true);
@@ -62,6 +62,55 @@ TEST(LeastSquaresProblem, NormalEquationsEqualDenseJacobianProducts) {
   EXPECT_LE((A - A_dense).norm(), 1e-12 * A_dense.norm());
   EXPECT_LE((b - J.transpose() * rv).norm(), 1e-12 * (J.transpose() * rv).norm() + 1e-300);
   EXPECT_NEAR(rss, rv.squaredNorm(), 1e-12 * rss);
+}
+
+// Summed over chunks of stations (several here), on any number of threads,
+// the normal equations are J^T J and J^T r; a repeated x gives the kept
+// result, another x a new one.
+TEST(LeastSquaresProblem, ChunkedNormalEquationsEqualDenseProductsOnAnyThreads) {
+  ProblemSetup s = Make(40000);  // 20 000 fit stations: three chunks
+  const ParameterMap map = ParameterMap::AllFree(s.sim.truth);
+  std::vector<double> x = map.ToFree(s.sim.truth), y = x;
+  x[2] *= 1.002;
+  y[5] += 1e-3;
+  LeastSquaresProblem dense(s.sim.data, *s.model, *s.objective, s.stations, map);
+  const size_t m = dense.num_residuals(), P = dense.num_parameters();
+  std::vector<double> r(m), jac(m * P);
+  dense.Jacobian(x.data(), r.data(), jac.data());
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jac.data(), m, P);
+  Eigen::Map<Eigen::VectorXd> rv(r.data(), m);
+  const Eigen::MatrixXd A_dense = J.transpose() * J;
+  const Eigen::VectorXd b_dense = J.transpose() * rv;
+  auto sum = [](const std::vector<GroupNormalEquations>& ne, Eigen::MatrixXd* A, Eigen::VectorXd* b) {
+    *A = ne[0].jtj, *b = ne[0].jtr;
+    for (size_t k = 1; k < ne.size(); ++k) *A += ne[k].jtj, *b += ne[k].jtr;
+  };
+  std::vector<GroupNormalEquations> first;
+  for (int threads : {1, 2, 3}) {
+    LeastSquaresProblem p(s.sim.data, *s.model, *s.objective, s.stations, map);
+    p.set_threads(threads);
+    const std::vector<GroupNormalEquations> ne = p.NormalEquationsByGroup(x.data());
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    sum(ne, &A, &b);
+    EXPECT_LE((A - A_dense).norm(), 1e-12 * A_dense.norm()) << threads;
+    EXPECT_LE((b - b_dense).norm(), 1e-12 * b_dense.norm()) << threads;
+    size_t rows = 0;
+    for (const auto& g : ne) rows += g.rows;
+    EXPECT_EQ(rows, m);
+    if (first.empty()) first = ne;
+    for (size_t k = 0; k < ne.size(); ++k) {  // to the bit
+      EXPECT_TRUE(ne[k].jtj == first[k].jtj) << threads;
+      EXPECT_TRUE(ne[k].jtr == first[k].jtr) << threads;
+      EXPECT_EQ(ne[k].rss, first[k].rss) << threads;
+    }
+    // Another x, then x again: each as computed afresh.
+    LeastSquaresProblem fresh(s.sim.data, *s.model, *s.objective, s.stations, map);
+    const std::vector<GroupNormalEquations> at_y = p.NormalEquationsByGroup(y.data());
+    EXPECT_FALSE(at_y[0].jtr == ne[0].jtr);
+    EXPECT_TRUE(at_y[0].jtr == fresh.NormalEquationsByGroup(y.data())[0].jtr);
+    EXPECT_TRUE(p.NormalEquationsByGroup(x.data())[1].jtj == ne[1].jtj);
+  }
 }
 
 TEST(LeastSquaresProblem, DenseJacobianMatchesFiniteDifferencesOfResiduals) {

@@ -210,7 +210,9 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
 }
 
 std::unique_ptr<LeastSquaresProblem> FitSetup::Problem(const Objective& o, const ParameterMap& m) const {
-  return std::make_unique<LeastSquaresProblem>(*data, *model, o, fit_stations, m, temperature.get());
+  auto problem = std::make_unique<LeastSquaresProblem>(*data, *model, o, fit_stations, m, temperature.get());
+  problem->set_threads(config->threads);
+  return problem;
 }
 
 FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
@@ -250,7 +252,7 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   if (!invariant && !d.has_angles)
     throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi); without them use "
                     "objective.kind: invariant");
-  if (d.has_angles) CheckStandData(d, config.reference, ug, ub);
+  if (d.has_angles) CheckStandData(d, config.reference, ug, ub, {}, config.threads);
 
   r->is_holdout = SelectHoldout(config.holdout, d);
   setup.fit_stations.reserve(d.size() - static_cast<size_t>(std::count(r->is_holdout.begin(), r->is_holdout.end(), true)));
@@ -279,7 +281,8 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   const ReferenceEstimate& estimate = config.objective.estimate;
   CheckEstimate(estimate, invariant, ug, ub, cfg);
   setup.objective = invariant ? MakeInvariantObjective(config.reference, config.objective, ug, ub, estimate)
-                              : MakeReferenceObjective(d, config.reference, config.objective, ug, ub, estimate);
+                              : MakeReferenceObjective(d, config.reference, config.objective, ug, ub, estimate,
+                                                       config.threads);
   for (const ReferenceParameter& p : setup.objective->reference_parameters()) {
     setup.table.names.push_back(p.name);
     setup.table.groups.push_back(kReferenceGroup);
@@ -440,7 +443,7 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
   }
   try {
     r->after = EvaluateStations(model, r->final_params, d, r->reference, config.min_inclination_deg,
-                                setup.temperature.get());
+                                setup.temperature.get(), config.threads);
   } catch (...) {
     if (before->valid()) before->wait();
     throw;
@@ -452,12 +455,16 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
   r->before_errors = std::move(b.errors);
   r->after_fit = SummariseErrors(r->after.errors, ub, r->is_holdout, false);
   r->after_holdout = SummariseErrors(r->after.errors, ub, r->is_holdout, true);
-  r->qc_after = ComputeQc(r->after, r->reference, ub);
+  // The field QC meanwhile on its own thread (both only read the results).
+  std::future<FieldQc> qc = std::async(config.threads > 1 ? std::launch::async : std::launch::deferred,
+                                       [r, ub] { return ComputeQc(r->after, r->reference, ub); });
   // The invariant objective judges each station by its magnitudes alone
   // (the stand angles, where present, only evaluate the result).
   const bool by_vector = config.objective.kind == ObjectiveKind::kReference;
   const bool ug = setup.uses_gravity;
-  ReferenceResiduals res = ResidualsAgainstReference(r->after, d, r->reference, r->is_holdout, ug, ub, by_vector);
+  ReferenceResiduals res =
+      ResidualsAgainstReference(r->after, d, r->reference, r->is_holdout, ug, ub, by_vector, config.threads);
+  r->qc_after = qc.get();
   r->normalised_g = std::move(res.normalised_g);
   r->normalised_b = std::move(res.normalised_b);
   r->largest_residuals = LargestResiduals(r->normalised_g, r->normalised_b, d, r->is_holdout, 10);

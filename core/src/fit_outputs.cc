@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 
 #include "incal/html_report.h"
 #include "incal/output_set.h"
@@ -413,13 +414,18 @@ std::vector<std::string> FitOutputNames() {
 
 void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability, int threads) {
   namespace fs = std::filesystem;
+  // With threads to spare report.html is made while stations.csv is
+  // written (the future's destructor waits for it on any way out).
+  std::future<std::string> html =
+      std::async(threads > 1 ? std::launch::async : std::launch::deferred, [&r] { return FitReportHtml(r); });
   std::vector<OutputFile> files = {
       {"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
       {"report.json", ReportJson(r)},
       {"stations.csv", OutputFile::Producer([&r, threads](const std::function<void(const std::string&)>& write) {
          WriteStationsCsv(*r.data, r.after, &r, write, threads > 1 ? 1024 : 4096, threads);
        })},
-      {"report.html", FitReportHtml(r)}};
+      {"report.html",
+       OutputFile::Producer([&html](const std::function<void(const std::string&)>& write) { write(html.get()); })}};
   if (r.static_detection) files.push_back({"intervals.csv", IntervalsCsv(*r.static_detection)});
   WriteOutputSet(dir, std::move(files), FitOutputNames(), durability);
 }

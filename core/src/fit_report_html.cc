@@ -45,6 +45,7 @@ std::string AngleTable(const FitResult& r, bool mag) {
 
 std::vector<double> Values(const std::vector<StationErrors>& e, int angle) {
   std::vector<double> v;
+  v.reserve(e.size());
   for (const auto& x : e) {
     if (angle == 0) {
       v.push_back(x.d_inc);
@@ -62,9 +63,12 @@ std::string Plots(const FitResult& r, bool mag) {
   std::string s = "<h2>Angle errors before and after</h2>\n<div class=\"plots\">\n";
   const char* names[] = {"DEV (inclination) error, deg", "RB (toolface) error, deg", "AZIM (azimuth) error, deg"};
   const char* ids[] = {"hist-inc", "hist-tf", "hist-azi"};
-  for (int a = 0; a < (mag ? 3 : 2); ++a)
-    s += svg::Histogram(ids[a], names[a], "error (deg)",
-                        {{"before", Values(r.before_errors, a)}, {"after", Values(r.after.errors, a)}});
+  for (int a = 0; a < (mag ? 3 : 2); ++a) {
+    std::vector<svg::Series> series(2);  // moved in: an initializer list would copy the values
+    series[0] = {"before", Values(r.before_errors, a)};
+    series[1] = {"after", Values(r.after.errors, a)};
+    s += svg::Histogram(ids[a], names[a], "error (deg)", series);
+  }
   s += "</div>\n<h2>Errors after calibration against stand position</h2>\n<div class=\"plots\">\n";
   const size_t stride = svg::ScatterStride(d.size());
   for (int x_axis = 0; x_axis < 2; ++x_axis) {

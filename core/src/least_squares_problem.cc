@@ -2,12 +2,18 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cstring>
+
+#include "incal/parallel_for.h"
 
 namespace incal {
 namespace {
 // Stations per model call: large enough that the plugin boundary costs
 // nothing measurable, small enough that scratch space stays in cache.
 constexpr size_t kBatch = 256;
+// Stations per chunk of the normal equations: the unit of their parallel
+// sum, fixed so that the sums are the same on any number of threads.
+constexpr size_t kChunk = 32 * kBatch;
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 }  // namespace
 
@@ -232,23 +238,56 @@ void LeastSquaresProblem::StationBlock(const double* x, size_t first, size_t cou
 }
 
 std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(const double* x) const {
+  const size_t P = map_.num_free;
+  {
+    std::lock_guard<std::mutex> lock(last_mutex_);
+    if (last_x_.size() == P && std::memcmp(last_x_.data(), x, P * sizeof(double)) == 0) return last_normal_equations_;
+  }
   const size_t K = group_columns_.size();
   // Accumulate in each group's compact columns, scatter to free x once.
-  std::vector<Eigen::MatrixXd> A(K);
-  std::vector<Eigen::VectorXd> b(K);
-  std::vector<GroupNormalEquations> out(K);
-  for (size_t k = 0; k < K; ++k) {
-    A[k] = Eigen::MatrixXd::Zero(group_columns_[k].size(), group_columns_[k].size());
-    b[k] = Eigen::VectorXd::Zero(group_columns_[k].size());
-  }
-  ForEachBatch(x, true, [&](size_t k, size_t, size_t n, const double* rb, const double* jb) {
-    const size_t rows = objective_.groups()[k].rows_per_station * n;
-    const size_t nc = group_columns_[k].size();
-    Accumulate(jb, rb, rows, nc, A[k], b[k]);
-    out[k].rss += Eigen::Map<const Eigen::VectorXd>(rb, rows).squaredNorm();
-    out[k].rows += rows;
+  struct Sums {
+    std::vector<Eigen::MatrixXd> A;
+    std::vector<Eigen::VectorXd> b;
+    std::vector<double> rss;
+    std::vector<size_t> rows;
+  };
+  auto zero = [&] {
+    Sums z{std::vector<Eigen::MatrixXd>(K), std::vector<Eigen::VectorXd>(K), std::vector<double>(K, 0.0),
+           std::vector<size_t>(K, 0)};
+    for (size_t k = 0; k < K; ++k) {
+      z.A[k] = Eigen::MatrixXd::Zero(group_columns_[k].size(), group_columns_[k].size());
+      z.b[k] = Eigen::VectorXd::Zero(group_columns_[k].size());
+    }
+    return z;
+  };
+  const size_t n = stations_.size();
+  const size_t chunks = n == 0 ? 0 : (n - 1) / kChunk + 1;
+  std::vector<Sums> part(chunks);
+  ParallelFor(threads_, chunks, [&](size_t c, int) {
+    Sums s = zero();
+    ForEachBatch(
+        x, true,
+        [&](size_t k, size_t, size_t m, const double* rb, const double* jb) {
+          const size_t rows = objective_.groups()[k].rows_per_station * m;
+          Accumulate(jb, rb, rows, group_columns_[k].size(), s.A[k], s.b[k]);
+          s.rss[k] += Eigen::Map<const Eigen::VectorXd>(rb, rows).squaredNorm();
+          s.rows[k] += rows;
+        },
+        c * kChunk, std::min(n, (c + 1) * kChunk));
+    part[c] = std::move(s);
   });
-  const size_t P = map_.num_free;
+  Sums total = chunks ? std::move(part[0]) : zero();
+  for (size_t c = 1; c < chunks; ++c)
+    for (size_t k = 0; k < K; ++k) {
+      total.A[k] += part[c].A[k];
+      total.b[k] += part[c].b[k];
+      total.rss[k] += part[c].rss[k];
+      total.rows[k] += part[c].rows[k];
+    }
+  std::vector<Eigen::MatrixXd>& A = total.A;
+  std::vector<Eigen::VectorXd>& b = total.b;
+  std::vector<GroupNormalEquations> out(K);
+  for (size_t k = 0; k < K; ++k) out[k].rss = total.rss[k], out[k].rows = total.rows[k];
   for (size_t k = 0; k < K; ++k) {
     const std::vector<size_t>& cols = group_columns_[k];
     const Eigen::MatrixXd& full = A[k];
@@ -264,6 +303,9 @@ std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(co
       }
     }
   }
+  std::lock_guard<std::mutex> lock(last_mutex_);
+  last_x_.assign(x, x + P);
+  last_normal_equations_ = out;
   return out;
 }
 

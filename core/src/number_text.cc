@@ -119,11 +119,16 @@ char* FormatGeneral(char* out, double v, int precision) {
   // Significant digits without printf's trailing zeros (no '#' flag).
   int digits = precision;
   while (digits > 1 && n % 10 == 0) n /= 10, --digits;
+  // The digits once (divisions by constants), then cut where the point goes:
+  // a division by a variable power of ten costs more than all the rest.
+  char d[20];
+  WriteDigits(d, n, digits);
   if (e < -4 || e >= precision) {  // d.ddde+XX
-    *p++ = static_cast<char>('0' + n / kPow10[digits - 1]);
+    *p++ = d[0];
     if (digits > 1) {
       *p++ = '.';
-      p = WriteDigits(p, n % kPow10[digits - 1], digits - 1);
+      std::memcpy(p, d + 1, digits - 1);
+      p += digits - 1;
     }
     *p++ = 'e';
     *p++ = e < 0 ? '-' : '+';
@@ -137,16 +142,20 @@ char* FormatGeneral(char* out, double v, int precision) {
     *p++ = '0';
     *p++ = '.';
     for (int i = 0; i < -e - 1; ++i) *p++ = '0';
-    return WriteDigits(p, n, digits);
+    std::memcpy(p, d, digits);
+    return p + digits;
   }
   if (digits <= e + 1) {  // an integer: ddd000
-    p = WriteDigits(p, n, digits);
+    std::memcpy(p, d, digits);
+    p += digits;
     for (int i = digits; i < e + 1; ++i) *p++ = '0';
     return p;
   }
-  p = WriteDigits(p, n / kPow10[digits - e - 1], e + 1);
+  std::memcpy(p, d, e + 1);
+  p += e + 1;
   *p++ = '.';
-  return WriteDigits(p, n % kPow10[digits - e - 1], digits - e - 1);
+  std::memcpy(p, d + e + 1, digits - e - 1);
+  return p + digits - e - 1;
 }
 
 char* FormatFixed(char* out, double v, int decimals) {

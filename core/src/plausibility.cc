@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "incal/errors.h"
+#include "incal/parallel_for.h"
 #include "incal/statistics.h"
 
 namespace incal {
@@ -49,27 +51,52 @@ struct AnglePair {
   const std::vector<double>* raw;
   bool gravity_ref;
 };
-std::vector<double> MedianAngles(const Dataset& d, const ReferenceField& ref, const std::vector<AnglePair>& pairs) {
+// fn(first, last) over [0, n) in chunks on `threads` threads.
+void ForChunks(int threads, size_t n, const std::function<void(size_t, size_t)>& fn) {
+  constexpr size_t kChunk = 8192;
+  ParallelFor(threads, n == 0 ? 0 : (n - 1) / kChunk + 1,
+              [&](size_t c, int) { fn(c * kChunk, std::min(n, (c + 1) * kChunk)); });
+}
+
+std::vector<double> MedianAngles(const Dataset& d, const ReferenceField& ref, const std::vector<AnglePair>& pairs,
+                                 int threads) {
   std::vector<std::vector<double>> cosines(pairs.size(), std::vector<double>(d.size()));
   const DipTrig dip(ref.dip_deg);
-  for (size_t s = 0; s < d.size(); ++s) {
-    const StandDirections t = Directions(d.angles[s], ref.declination_deg);
-    const Eigen::Vector3d field = ForwardField(t, dip, 1.0);
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      const std::vector<double>& raw = *pairs[k].raw;
-      const Eigen::Vector3d r(raw[3 * s], raw[3 * s + 1], raw[3 * s + 2]);
-      cosines[k][s] = Cosine(r, pairs[k].gravity_ref ? t.down : field);
+  ForChunks(threads, d.size(), [&](size_t first, size_t last) {
+    for (size_t s = first; s < last; ++s) {
+      const StandDirections t = Directions(d.angles[s], ref.declination_deg);
+      const Eigen::Vector3d field = ForwardField(t, dip, 1.0);
+      for (size_t k = 0; k < pairs.size(); ++k) {
+        const std::vector<double>& raw = *pairs[k].raw;
+        const Eigen::Vector3d r(raw[3 * s], raw[3 * s + 1], raw[3 * s + 2]);
+        cosines[k][s] = Cosine(r, pairs[k].gravity_ref ? t.down : field);
+      }
     }
-  }
-  std::vector<double> out;
-  for (auto& c : cosines) out.push_back(MedianDegrees(std::move(c)));
+  });
+  std::vector<double> out(pairs.size());
+  ParallelFor(threads, pairs.size(), [&](size_t k, int) { out[k] = MedianDegrees(std::move(cosines[k])); });
   return out;
 }
 
-void CheckNorms(const Dataset& d, const std::vector<double>& raw, const char* columns, double factor) {
-  std::vector<double> norms(d.size());
-  for (size_t s = 0; s < d.size(); ++s) norms[s] = Eigen::Vector3d(raw[3 * s], raw[3 * s + 1], raw[3 * s + 2]).norm();
-  const double m = Median(norms);
+// The norms of a triad's raw readings and their median.
+struct Norms {
+  std::vector<double> norms;
+  double median = 0;
+};
+Norms RawNorms(const Dataset& d, const std::vector<double>& raw, int threads) {
+  Norms n;
+  n.norms.resize(d.size());
+  ForChunks(threads, d.size(), [&](size_t first, size_t last) {
+    for (size_t s = first; s < last; ++s)
+      n.norms[s] = Eigen::Vector3d(raw[3 * s], raw[3 * s + 1], raw[3 * s + 2]).norm();
+  });
+  n.median = Median(n.norms);
+  return n;
+}
+
+void CheckNorms(const Dataset& d, const Norms& n, const char* columns, double factor) {
+  const double m = n.median;
+  const std::vector<double>& norms = n.norms;
   if (!(m > 0)) throw DataError(d.path + ": the raw " + std::string(columns) + " readings are all zero");
   for (size_t s = 0; s < d.size(); ++s)
     if (!(norms[s] <= m * factor && norms[s] >= m / factor))
@@ -81,27 +108,35 @@ void CheckNorms(const Dataset& d, const std::vector<double>& raw, const char* co
 
 }  // namespace
 
-void CheckStandData(const Dataset& d, const ReferenceField& ref, bool ug, bool ub, const PlausibilityLimits& limits) {
+void CheckStandData(const Dataset& d, const ReferenceField& ref, bool ug, bool ub, const PlausibilityLimits& limits,
+                    int threads) {
   for (size_t s = 0; s < d.size(); ++s) {
     const StandAngles& a = d.angles[s];
     CheckAngle(d, s, "inc", a.inc_deg, 0, 180, "");
     CheckAngle(d, s, "tf", a.tf_deg, -180, 360, " (toolface is written in [0, 360) or [-180, 180))");
     CheckAngle(d, s, "azi", a.azi_deg, 0, 360, " (azimuth is written in [0, 360))");
   }
-  if (ug) CheckNorms(d, d.raw_g, "gx, gy, gz", limits.norm_factor);
-  if (ub) CheckNorms(d, d.raw_b, "bx, by, bz", limits.norm_factor);
+  {
+    Norms g, b;  // both triads at once; checked in order
+    ParallelFor(ug && ub ? threads : 1, 2, [&](size_t k, int) {
+      if (k == 0 && ug) g = RawNorms(d, d.raw_g, 1);
+      if (k == 1 && ub) b = RawNorms(d, d.raw_b, 1);
+    });
+    if (ug) CheckNorms(d, g, "gx, gy, gz", limits.norm_factor);
+    if (ub) CheckNorms(d, b, "bx, by, bz", limits.norm_factor);
+  }
   if (!(ug && ub)) {
     if (!ug) return;
-    const double gg = MedianAngles(d, ref, {{&d.raw_g, true}})[0];
+    const double gg = MedianAngles(d, ref, {{&d.raw_g, true}}, threads)[0];
     if (gg > limits.direction_deg)
       throw DataError(d.path + ": columns gx, gy, gz do not point where the stand angles put gravity (median " +
                       Fmt("%.1f", gg) + " deg off); check dataset.axes and columns");
     return;
   }
-  const std::vector<double> direct = MedianAngles(d, ref, {{&d.raw_g, true}, {&d.raw_b, false}});
+  const std::vector<double> direct = MedianAngles(d, ref, {{&d.raw_g, true}, {&d.raw_b, false}}, threads);
   const double gg = direct[0], bb = direct[1];
   if (gg <= limits.direction_deg && bb <= limits.direction_deg) return;
-  const std::vector<double> crossed = MedianAngles(d, ref, {{&d.raw_g, false}, {&d.raw_b, true}});
+  const std::vector<double> crossed = MedianAngles(d, ref, {{&d.raw_g, false}, {&d.raw_b, true}}, threads);
   const double gb = crossed[0], bg = crossed[1];
   if (gb <= limits.direction_deg && bg <= limits.direction_deg)
     throw DataError(d.path + ": the accelerometer and magnetometer columns look swapped: gx, gy, gz point along the "

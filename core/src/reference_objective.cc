@@ -2,10 +2,12 @@
 // vectors, g_ref = G u and b_ref = B (cos dip n + sin dip d) per station,
 // with G, B and the dip optionally estimated (`objective.estimate`). The
 // invariant fit's start uses the same residuals against given vectors.
+#include <algorithm>
 #include <cmath>
 
 #include "incal/errors.h"
 #include "incal/objective.h"
+#include "incal/parallel_for.h"
 #include "incal/plugin_abi.h"
 
 namespace incal {
@@ -102,23 +104,26 @@ class ReferenceObjective : public Objective {
 
 std::unique_ptr<Objective> MakeReferenceObjective(const Dataset& data, const ReferenceField& ref,
                                                   const ObjectiveSpec& spec, bool gravity, bool magnetic,
-                                                  ReferenceEstimate estimate) {
+                                                  ReferenceEstimate estimate, int threads) {
   if (!data.has_angles) throw DataError(data.path + ": the reference objective needs stand angles (inc, tf, azi)");
-  std::vector<double> u, n, d;
-  u.reserve(gravity ? 3 * data.size() : 0);  // exactly: these are the largest arrays of a fit
-  n.reserve(magnetic ? 3 * data.size() : 0);
-  d.reserve(magnetic && !gravity ? 3 * data.size() : 0);
-  for (size_t s = 0; s < data.size(); ++s) {
-    const StandDirections t = Directions(data.angles[s], ref.declination_deg);
-    for (int k = 0; k < 3; ++k) {
-      if (gravity) u.push_back(t.down[k]);
-      if (magnetic) n.push_back(t.north[k]);
-      if (magnetic && !gravity) d.push_back(t.down[k]);
+  // Exactly sized: these are the largest arrays of a fit.
+  const size_t n = data.size();
+  std::vector<double> u(gravity ? 3 * n : 0), north(magnetic ? 3 * n : 0), d(magnetic && !gravity ? 3 * n : 0);
+  constexpr size_t kChunk = 8192;
+  ParallelFor(threads, n == 0 ? 0 : (n - 1) / kChunk + 1, [&](size_t c, int) {
+    for (size_t s = c * kChunk; s < std::min(n, (c + 1) * kChunk); ++s) {
+      const StandDirections t = Directions(data.angles[s], ref.declination_deg);
+      for (int k = 0; k < 3; ++k) {
+        if (gravity) u[3 * s + k] = t.down[k];
+        if (magnetic) north[3 * s + k] = t.north[k];
+        if (magnetic && !gravity) d[3 * s + k] = t.down[k];
+      }
     }
-  }
+  });
   return std::make_unique<ReferenceObjective>(
       "reference", ref.gravity, ref.field_nT, ref.dip_deg, spec.sigma_gravity > 0 ? spec.sigma_gravity : ref.gravity,
-      spec.sigma_magnetic > 0 ? spec.sigma_magnetic : ref.field_nT, std::move(u), std::move(n), std::move(d), estimate);
+      spec.sigma_magnetic > 0 ? spec.sigma_magnetic : ref.field_nT, std::move(u), std::move(north), std::move(d),
+      estimate);
 }
 
 std::unique_ptr<Objective> MakeTargetObjective(std::vector<double> gravity_targets, std::vector<double> magnetic_targets,

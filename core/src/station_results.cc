@@ -4,19 +4,30 @@
 #include <cmath>
 #include <cstdint>
 
+#include "incal/parallel_for.h"
+
 namespace incal {
 
 namespace {
 
-// fn(s, g, b) for every station with its corrected vectors (zero without the
-// triad), evaluated in batches so nothing per station is held here.
+// Stations per unit of parallel work. Sums over stations are taken chunk by
+// chunk and then over the chunks in order, on any number of threads, so
+// they do not depend on the number.
+constexpr size_t kChunk = 4096;
+
+size_t Chunks(size_t n) { return n == 0 ? 0 : (n - 1) / kChunk + 1; }
+
+// fn(s, g, b) for every station in [begin, end) with its corrected vectors
+// (zero without the triad), evaluated in batches so nothing per station is
+// held here.
 template <class Fn>
 void ForEachCorrected(const Model& model, const std::vector<double>& params, const Dataset& data,
-                      const TemperatureTerms* temperature, bool ug, bool ub, const Fn& fn) {
+                      const TemperatureTerms* temperature, bool ug, bool ub, const Fn& fn, size_t begin = 0,
+                      size_t end = static_cast<size_t>(-1)) {
   constexpr size_t kBatch = 256;
-  const size_t n = data.size();
+  const size_t n = std::min(end, data.size());
   std::vector<double> og(3 * kBatch), ob(3 * kBatch), scratch;
-  for (size_t first = 0; first < n; first += kBatch) {
+  for (size_t first = begin; first < n; first += kBatch) {
     incal_model_eval req{};
     req.n = std::min(kBatch, n - first);
     req.raw_g = ug ? data.raw_g.data() + 3 * first : nullptr;
@@ -49,28 +60,40 @@ void QcAccumulator::Add(const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
   dip_.Add(a.dip_deg ? std::optional<double>(*a.dip_deg - ref_.dip_deg) : std::nullopt);
 }
 
+void QcAccumulator::Add(const ComputedAngles& a) {
+  g_.Add(a.g_total - ref_.gravity);
+  if (!magnetic_) return;
+  b_.Add(a.b_total - ref_.field_nT);
+  dip_.Add(a.dip_deg ? std::optional<double>(*a.dip_deg - ref_.dip_deg) : std::nullopt);
+}
+
 FieldQc QcAccumulator::Result() const { return {g_.Result(), b_.Result(), dip_.Result()}; }
 
 StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
-                                const ReferenceField& ref, double min_inc_deg, const TemperatureTerms* temperature) {
+                                const ReferenceField& ref, double min_inc_deg, const TemperatureTerms* temperature,
+                                int threads) {
   StationResults r;
   const size_t n = data.size();
   const bool ug = model.UsesTriad(INCAL_TRIAD_GRAVITY) && data.has_gravity;
   const bool ub = model.UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
-  r.g.reserve(n);
-  r.b.reserve(n);
+  r.g.resize(n);
+  r.b.resize(n);
   r.gravity = ug;
   r.magnetic = ub;
   r.declination_deg = ref.declination_deg;
   // Angles need the accelerometer: a magnetometer alone has no inclination.
   const bool angles = data.has_angles && ug;
-  if (angles) r.errors.reserve(n);
-  ForEachCorrected(model, params, data, temperature, ug, ub,
-                   [&](size_t s, const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
-                     r.g.push_back(g);
-                     r.b.push_back(b);
-                     if (angles) r.errors.push_back(AngleErrors(r.Angles(s), data.angles[s], min_inc_deg));
-                   });
+  if (angles) r.errors.resize(n);
+  ParallelFor(threads, Chunks(n), [&](size_t c, int) {
+    ForEachCorrected(
+        model, params, data, temperature, ug, ub,
+        [&](size_t s, const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
+          r.g[s] = g;
+          r.b[s] = b;
+          if (angles) r.errors[s] = AngleErrors(r.Angles(s), data.angles[s], min_inc_deg);
+        },
+        c * kChunk, (c + 1) * kChunk);
+  });
   return r;
 }
 
@@ -85,11 +108,12 @@ StationErrorsAndQc EvaluateErrorsAndQc(const Model& model, const std::vector<dou
   QcAccumulator qc(ref, ug, magnetic_qc);
   ForEachCorrected(model, params, data, temperature, ug, ub,
                    [&](size_t s, const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
-                     qc.Add(g, b);
-                     if (!angles) return;
-                     out.errors.push_back(
-                         AngleErrors(StationResults::CorrectedAngles(g, b, ub, ref.declination_deg), data.angles[s],
-                                     min_inc_deg));
+                     if (!angles) return qc.Add(g, b);
+                     const ComputedAngles a = StationResults::CorrectedAngles(g, b, ub, ref.declination_deg);
+                     // The angles' totals and dip are the QC's (computed once).
+                     if (ub == magnetic_qc) qc.Add(a);
+                     else qc.Add(g, b);
+                     out.errors.push_back(AngleErrors(a, data.angles[s], min_inc_deg));
                    });
   out.qc = qc.Result();
   return out;
@@ -103,7 +127,7 @@ FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magne
 
 ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Dataset& d, const ReferenceField& ref,
                                              const std::vector<bool>& holdout, bool gravity, bool magnetic,
-                                             bool by_vector) {
+                                             bool by_vector, int threads) {
   ReferenceResiduals out;
   const size_t n = d.size();
   gravity = gravity && d.has_gravity && r.gravity;
@@ -111,55 +135,88 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
   if (by_vector && !d.has_angles) gravity = magnetic = false;
   if (gravity) out.normalised_g.resize(n);
   if (magnetic) out.normalised_b.resize(n);
-  // |residual components| of the fit stations, for the MAD (single
-  // precision is ample for a noise scale, and halves what a large fit holds).
-  std::vector<float> comps_g, comps_b;
-  double ss_g = 0, ss_b = 0;
-  size_t fitted = 0;
+  // Per chunk: |residual components| of the fit stations, for the MAD
+  // (single precision is ample for a noise scale, and halves what a large
+  // fit holds), sums of squares and the first station half a field away.
+  struct Part {
+    std::vector<float> comps_g, comps_b;
+    double ss_g = 0, ss_b = 0;
+    size_t fitted = 0;
+    bool has_far = false;
+    size_t far_station = 0;
+    double far_fraction = 0;
+    bool far_gravity = true;
+  };
+  std::vector<Part> parts(Chunks(n));
   const DipTrig dip(ref.dip_deg);
-  for (size_t s = 0; s < n; ++s) {
-    const bool fit = !holdout[s];
-    fitted += fit;
-    double eg = 0, eb = 0;  // |residual| / total, for the far check
-    if (!by_vector) {
-      if (gravity) {
-        const double e = std::fabs(r.g[s].norm() - ref.gravity);
-        out.normalised_g[s] = static_cast<float>(e);
-        if (fit) comps_g.push_back(static_cast<float>(e)), ss_g += e * e;
-        eg = e / ref.gravity;
-      }
-      if (magnetic) {
-        const double e = std::fabs(r.b[s].norm() - ref.field_nT);
-        out.normalised_b[s] = static_cast<float>(e);
-        if (fit) comps_b.push_back(static_cast<float>(e)), ss_b += e * e;
-        eb = e / ref.field_nT;
-      }
-    } else {
-      const StandDirections t = Directions(d.angles[s], ref.declination_deg);
-      if (gravity) {
-        const Eigen::Vector3d e = r.g[s] - ref.gravity * t.down;
-        out.normalised_g[s] = static_cast<float>(e.norm());
-        if (fit) {
-          for (int k = 0; k < 3; ++k) comps_g.push_back(static_cast<float>(std::fabs(e[k])));
-          ss_g += e.squaredNorm();
+  ParallelFor(threads, parts.size(), [&](size_t c, int) {
+    Part& p = parts[c];
+    const size_t per = by_vector ? 3 : 1, end = std::min(n, (c + 1) * kChunk);
+    p.comps_g.reserve(gravity ? per * (end - c * kChunk) : 0);
+    p.comps_b.reserve(magnetic ? per * (end - c * kChunk) : 0);
+    for (size_t s = c * kChunk; s < end; ++s) {
+      const bool fit = !holdout[s];
+      p.fitted += fit;
+      double eg = 0, eb = 0;  // |residual| / total, for the far check
+      if (!by_vector) {
+        if (gravity) {
+          const double e = std::fabs(r.g[s].norm() - ref.gravity);
+          out.normalised_g[s] = static_cast<float>(e);
+          if (fit) p.comps_g.push_back(static_cast<float>(e)), p.ss_g += e * e;
+          eg = e / ref.gravity;
         }
-        eg = e.norm() / ref.gravity;
-      }
-      if (magnetic) {
-        const Eigen::Vector3d e = r.b[s] - ForwardField(t, dip, ref.field_nT);
-        out.normalised_b[s] = static_cast<float>(e.norm());
-        if (fit) {
-          for (int k = 0; k < 3; ++k) comps_b.push_back(static_cast<float>(std::fabs(e[k])));
-          ss_b += e.squaredNorm();
+        if (magnetic) {
+          const double e = std::fabs(r.b[s].norm() - ref.field_nT);
+          out.normalised_b[s] = static_cast<float>(e);
+          if (fit) p.comps_b.push_back(static_cast<float>(e)), p.ss_b += e * e;
+          eb = e / ref.field_nT;
         }
-        eb = e.norm() / ref.field_nT;
+      } else {
+        const StandDirections t = Directions(d.angles[s], ref.declination_deg);
+        if (gravity) {
+          const Eigen::Vector3d e = r.g[s] - ref.gravity * t.down;
+          out.normalised_g[s] = static_cast<float>(e.norm());
+          if (fit) {
+            for (int k = 0; k < 3; ++k) p.comps_g.push_back(static_cast<float>(std::fabs(e[k])));
+            p.ss_g += e.squaredNorm();
+          }
+          eg = e.norm() / ref.gravity;
+        }
+        if (magnetic) {
+          const Eigen::Vector3d e = r.b[s] - ForwardField(t, dip, ref.field_nT);
+          out.normalised_b[s] = static_cast<float>(e.norm());
+          if (fit) {
+            for (int k = 0; k < 3; ++k) p.comps_b.push_back(static_cast<float>(std::fabs(e[k])));
+            p.ss_b += e.squaredNorm();
+          }
+          eb = e.norm() / ref.field_nT;
+        }
+      }
+      if (fit && !p.has_far && std::max(eg, eb) > 0.5) {
+        p.has_far = true;
+        p.far_station = s;
+        p.far_fraction = std::max(eg, eb);
+        p.far_gravity = eg >= eb;
       }
     }
-    if (fit && !out.has_far && std::max(eg, eb) > 0.5) {
+  });
+  std::vector<float> comps_g, comps_b;
+  double ss_g = 0, ss_b = 0;
+  size_t fitted = 0, count_g = 0, count_b = 0;
+  for (const Part& p : parts) count_g += p.comps_g.size(), count_b += p.comps_b.size();
+  comps_g.reserve(count_g);
+  comps_b.reserve(count_b);
+  for (Part& p : parts) {
+    comps_g.insert(comps_g.end(), p.comps_g.begin(), p.comps_g.end());
+    comps_b.insert(comps_b.end(), p.comps_b.begin(), p.comps_b.end());
+    std::vector<float>().swap(p.comps_g);
+    std::vector<float>().swap(p.comps_b);
+    ss_g += p.ss_g, ss_b += p.ss_b, fitted += p.fitted;
+    if (p.has_far && !out.has_far) {
       out.has_far = true;
-      out.far_station = s;
-      out.far_fraction = std::max(eg, eb);
-      out.far_gravity = eg >= eb;
+      out.far_station = p.far_station;
+      out.far_fraction = p.far_fraction;
+      out.far_gravity = p.far_gravity;
     }
   }
   const double per = by_vector ? 3.0 : 1.0;
@@ -169,8 +226,10 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
     if (!(sigma > 0)) return norms->clear();
     for (float& v : *norms) v = static_cast<float>(v / sigma);
   };
-  if (gravity) normalise(&out.normalised_g, std::move(comps_g));
-  if (magnetic) normalise(&out.normalised_b, std::move(comps_b));
+  ParallelFor(threads, 2, [&](size_t k, int) {  // the two medians at once
+    if (k == 0 && gravity) normalise(&out.normalised_g, std::move(comps_g));
+    if (k == 1 && magnetic) normalise(&out.normalised_b, std::move(comps_b));
+  });
   return out;
 }
 

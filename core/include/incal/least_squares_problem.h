@@ -87,8 +87,13 @@ class LeastSquaresProblem {
   // fit list (group-major within the block); r or jac may be null.
   void StationBlock(const double* x, size_t first, size_t count, double* r, double* jac) const;
   size_t residuals_per_station() const;
-  // Per-group normal equations, accumulated without storing J.
+  // Per-group normal equations, accumulated without storing J: summed over
+  // fixed chunks of stations, each on whichever of `threads` threads is
+  // free, then the chunks in order, so the sums do not depend on threads.
+  // The last result is kept: a solver's final evaluation is at the x the
+  // fit then assesses.
   std::vector<GroupNormalEquations> NormalEquationsByGroup(const double* x) const;
+  void set_threads(int threads) { threads_ = threads; }
   size_t GroupOffset(size_t group) const { return group_offset_[group]; }
 
   // The C view for solver plugins; ctx must outlive the solve.
@@ -107,10 +112,14 @@ class LeastSquaresProblem {
   std::vector<size_t> stations_;
   ParameterMap map_;
   size_t num_residuals_ = 0;
+  int threads_ = 1;
   size_t model_size_ = 0;  // the model's (expanded) coefficients; the objective's follow
   std::vector<size_t> group_offset_;
   // Per group: the model coefficients its compact Jacobian columns are.
   std::vector<std::vector<size_t>> group_columns_;
+  mutable std::mutex last_mutex_;
+  mutable std::vector<double> last_x_;
+  mutable std::vector<GroupNormalEquations> last_normal_equations_;
 };
 
 }  // namespace incal

@@ -71,10 +71,11 @@ size_t GroupColumns(const ResidualGroup& group, const ModelBatch& batch);
 // station, with g_ref, b_ref from the stand angles and the reference field.
 // With `estimate`, G_ref (g_ref = G_ref u), B_ref and dip_ref (b_ref = B_ref
 // (cos dip n + sin dip d), u, n, d the stand's down and north-horizontal
-// directions in the tool frame) are coefficients too.
+// directions in the tool frame) are coefficients too. The stations'
+// directions are computed on `threads` threads.
 std::unique_ptr<Objective> MakeReferenceObjective(const Dataset& data, const ReferenceField& reference,
                                                   const ObjectiveSpec& spec, bool gravity, bool magnetic,
-                                                  ReferenceEstimate estimate = {});
+                                                  ReferenceEstimate estimate = {}, int threads = 1);
 // Residuals (V - target)/sigma to given vectors per station (3 per dataset
 // station, either may be empty): the invariant fit's start.
 std::unique_ptr<Objective> MakeTargetObjective(std::vector<double> gravity_targets, std::vector<double> magnetic_targets,

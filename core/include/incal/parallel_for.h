@@ -1,14 +1,19 @@
 // Running independent tasks on a few threads (compare's fits, batch's
-// datasets): each index once, the caller's thread among the workers.
+// datasets, chunks of stations): each index once, the caller's thread among
+// the workers, the others from the worker pool when it is free.
 #ifndef INCAL_PARALLEL_FOR_H_
 #define INCAL_PARALLEL_FOR_H_
 
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <exception>
 #include <functional>
+#include <mutex>
 #include <thread>
 #include <vector>
+
+#include "incal/worker_pool.h"
 
 namespace incal {
 
@@ -20,18 +25,35 @@ inline int ParallelThreads(int jobs, size_t count) {
 // Calls body(index, worker) for every index in [0, count) on
 // ParallelThreads(jobs, count) threads; `worker` (0 .. threads-1) lets a task
 // use per-thread state. Results go into slots by index, so they do not depend
-// on the number of threads. body must not throw.
-
+// on the number of threads. The first exception a body throws stops the
+// indices not yet started and is rethrown here once every thread is done.
 inline void ParallelFor(int jobs, size_t count, const std::function<void(size_t index, int worker)>& body) {
   const int threads = ParallelThreads(jobs, count);
   std::atomic<size_t> next{0};
-  auto run = [&](int worker) {
-    for (size_t i; (i = next.fetch_add(1)) < count;) body(i, worker);
+  std::mutex mutex;
+  std::exception_ptr error;
+  auto guarded = [&](size_t i, int worker) {
+    try {
+      body(i, worker);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      next = count;
+    }
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run, t);
-  run(0);
-  for (auto& t : pool) t.join();
+  // Indices are handed out here too, so that an error stops the rest.
+  auto run = [&](int worker) {
+    for (size_t i; (i = next.fetch_add(1)) < count;) guarded(i, worker);
+  };
+  if (threads <= 1) {
+    run(0);
+  } else if (!RunOnWorkerPool(threads, static_cast<size_t>(threads), [&](size_t, int worker) { run(worker); })) {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(run, t);
+    run(0);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace incal

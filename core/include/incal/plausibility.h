@@ -17,8 +17,9 @@ struct PlausibilityLimits {
   double direction_deg = 20.0;    // median angle between a raw triad and its reference vector
 };
 
+// The per-station work on `threads` threads; the same result on any number.
 void CheckStandData(const Dataset& data, const ReferenceField& ref, bool gravity, bool magnetic,
-                    const PlausibilityLimits& limits = {});
+                    const PlausibilityLimits& limits = {}, int threads = 1);
 
 }  // namespace incal
 

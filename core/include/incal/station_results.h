@@ -47,10 +47,11 @@ struct FlaggedResidual {
 
 // Evaluates a model on every station of a dataset; angle errors against the
 // stand angles where the data has them. With temperature terms, params is
-// the expanded vector [p0; p1; p2].
+// the expanded vector [p0; p1; p2]. On `threads` threads: each station's
+// results go into its own slot.
 StationResults EvaluateStations(const Model& model, const std::vector<double>& params, const Dataset& data,
                                 const ReferenceField& ref, double min_inc_deg,
-                                const TemperatureTerms* temperature = nullptr);
+                                const TemperatureTerms* temperature = nullptr, int threads = 1);
 
 FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magnetic);
 
@@ -61,6 +62,10 @@ class QcAccumulator {
   QcAccumulator(const ReferenceField& ref, bool gravity, bool magnetic)
       : ref_(ref), gravity_(gravity), magnetic_(magnetic) {}
   void Add(const Eigen::Vector3d& g, const Eigen::Vector3d& b);
+  // The same from a station's computed angles, whose totals and dip are
+  // those Add would compute (with the accelerometer, and the magnetometer
+  // when the QC has it).
+  void Add(const ComputedAngles& a);
   FieldQc Result() const;
 
  private:
@@ -91,6 +96,7 @@ StationErrorsAndQc EvaluateErrorsAndQc(const Model& model, const std::vector<dou
 // - rms_g/_b: the per-component RMS of corrected minus reference over the
 //   fit stations, in physical units (by_vector false: of |corrected| - total).
 // - far: the first fit station whose residual exceeds half the field.
+// The sums are the same on any number of threads (fixed chunks, in order).
 struct ReferenceResiduals {
   std::vector<float> normalised_g, normalised_b;
   double rms_g = 0, rms_b = 0;
@@ -101,7 +107,7 @@ struct ReferenceResiduals {
 };
 ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Dataset& d, const ReferenceField& ref,
                                              const std::vector<bool>& holdout, bool gravity, bool magnetic,
-                                             bool by_vector);
+                                             bool by_vector, int threads = 1);
 
 // The stations of largest normalised residual (either triad), largest first,
 // at most `count`.
