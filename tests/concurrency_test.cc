@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -232,6 +235,25 @@ TEST(Concurrency, ParallelForRunsEachIndexOnceAndRethrows) {
       EXPECT_STREQ(e.what(), "index 10");
     }
     EXPECT_LT(after_error, 50000) << "the indices after an error are not all run";
+  }
+}
+
+// Each of `threads` indices runs on its own thread at the same time: the
+// pool's helpers join every section, its first one included.
+TEST(Concurrency, ParallelForRunsOnAsManyThreadsAsAsked) {
+  for (int threads : {2, 3, 2, 4}) {
+    std::mutex mutex;
+    std::condition_variable all_in;
+    int arrived = 0;
+    std::vector<int> saw(threads, 0);
+    ParallelFor(threads, static_cast<size_t>(threads), [&](size_t i, int) {
+      std::unique_lock<std::mutex> lock(mutex);
+      ++arrived;
+      all_in.notify_all();
+      all_in.wait_for(lock, std::chrono::seconds(20), [&] { return arrived == threads; });
+      saw[i] = arrived;
+    });
+    for (int i = 0; i < threads; ++i) EXPECT_EQ(saw[i], threads) << threads << " threads: index " << i << " ran alone";
   }
 }
 

@@ -52,9 +52,11 @@ class WorkerPool {
   }
 
  private:
+  // Called before the section's generation is published: a new helper
+  // starts from the one before it, so it joins this section too.
   void Grow(int helpers) {
     while (static_cast<int>(helpers_.size()) < helpers) {
-      helpers_.emplace_back([this] { Loop(); });
+      helpers_.emplace_back([this, seen = generation_.load()] { Loop(seen); });
       helpers_.back().detach();
     }
   }
@@ -63,8 +65,7 @@ class WorkerPool {
     for (size_t i; (i = next_.fetch_add(1)) < count_;) (*body_)(i, worker);
   }
 
-  void Loop() {
-    uint64_t seen = generation_.load();
+  void Loop(uint64_t seen) {
     for (;;) {
       const auto start = std::chrono::steady_clock::now();
       while (generation_.load() == seen && std::chrono::steady_clock::now() - start < kAwake) sched_yield();
