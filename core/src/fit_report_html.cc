@@ -1,5 +1,6 @@
 // report.html of a fit: the numbers of report.json a person reads, and the
 // founding paper's before/after error histograms.
+#include <algorithm>
 #include <cmath>
 
 #include "incal/coefficient_units.h"
@@ -58,9 +59,13 @@ std::vector<double> Values(const std::vector<StationErrors>& e, int angle) {
   return v;
 }
 
-std::string Plots(const FitResult& r, bool mag) {
+// Appended to *out (reserved for the plots' points: the report is mostly
+// these, and a string grown by doubling is copied many times over).
+void Plots(const FitResult& r, bool mag, std::string* out) {
   const Dataset& d = *r.data;
-  std::string s = "<h2>Angle errors before and after</h2>\n<div class=\"plots\">\n";
+  std::string& s = *out;
+  s.reserve(s.size() + 64 * 1024 + std::min<size_t>(d.size(), 2 * svg::kMaxScatterPoints) * 1400);
+  s += "<h2>Angle errors before and after</h2>\n<div class=\"plots\">\n";
   const char* names[] = {"DEV (inclination) error, deg", "RB (toolface) error, deg", "AZIM (azimuth) error, deg"};
   const char* ids[] = {"hist-inc", "hist-tf", "hist-azi"};
   for (int a = 0; a < (mag ? 3 : 2); ++a) {
@@ -71,33 +76,36 @@ std::string Plots(const FitResult& r, bool mag) {
   }
   s += "</div>\n<h2>Errors after calibration against stand position</h2>\n<div class=\"plots\">\n";
   const size_t stride = svg::ScatterStride(d.size());
+  // Each plotted station's hover text, once for its six points.
+  std::vector<std::string> where;
+  where.reserve(d.size() / stride + 1);
+  for (size_t st = 0; st < d.size(); st += stride) {
+    std::string w = d.station[st];
+    if (r.is_holdout[st]) w += " (holdout)";
+    w += " inc ";
+    AppendG(&w, d.angles[st].inc_deg, 6);
+    w += " tf ";
+    AppendG(&w, d.angles[st].tf_deg, 6);
+    w += " azi ";
+    AppendG(&w, d.angles[st].azi_deg, 6);
+    where.push_back(std::move(w));
+  }
   for (int x_axis = 0; x_axis < 2; ++x_axis) {
     std::vector<svg::PointSeries> series = {{"DEV", {}}, {"RB", {}}};
     if (mag) series.push_back({"AZIM", {}});
+    for (auto& se : series) se.points.reserve(where.size());
     for (size_t st = 0; st < d.size(); st += stride) {
       const StationErrors& e = r.after.errors[st];
       const double x = x_axis == 0 ? d.angles[st].inc_deg : WrapDegrees360(d.angles[st].tf_deg);
-      // Built in place: a few strings per station, the report's main cost.
-      std::string where = d.station[st];
-      if (r.is_holdout[st]) where += " (holdout)";
-      where += " inc ";
-      AppendG(&where, d.angles[st].inc_deg, 6);
-      where += " tf ";
-      AppendG(&where, d.angles[st].tf_deg, 6);
-      where += " azi ";
-      AppendG(&where, d.angles[st].azi_deg, 6);
-      auto tip = [&where](const char* what, double v) {
-        std::string t;
-        t.reserve(where.size() + 32);
-        t += where;
-        t += what;
-        AppendG(&t, v, 4);
-        t += " deg";
-        return t;
+      auto point = [&](double y, const char* what) {
+        svg::Point p;
+        p.x = x, p.y = y;
+        p.where = &where[st / stride], p.what = what, p.value = y, p.unit = " deg";
+        return p;
       };
-      series[0].points.push_back({x, e.d_inc, tip(": DEV error ", e.d_inc), ""});
-      if (!e.excluded && e.d_tf) series[1].points.push_back({x, *e.d_tf, tip(": RB error ", *e.d_tf), ""});
-      if (mag && !e.excluded && e.d_azi) series[2].points.push_back({x, *e.d_azi, tip(": AZIM error ", *e.d_azi), ""});
+      series[0].points.push_back(point(e.d_inc, ": DEV error "));
+      if (!e.excluded && e.d_tf) series[1].points.push_back(point(*e.d_tf, ": RB error "));
+      if (mag && !e.excluded && e.d_azi) series[2].points.push_back(point(*e.d_azi, ": AZIM error "));
     }
     s += svg::Scatter(x_axis == 0 ? "err-vs-inc" : "err-vs-tf",
                       svg::ThinnedTitle(x_axis == 0 ? "Error against inclination" : "Error against toolface", stride),
@@ -105,26 +113,37 @@ std::string Plots(const FitResult& r, bool mag) {
   }
   s += "</div>\n";
   if (!r.normalised_g.empty() || !r.normalised_b.empty()) {
+    std::vector<std::string> named;  // the plotted stations' ids
+    named.reserve(d.size() / stride + 1);
+    for (size_t st = 0; st < d.size(); st += stride)
+      named.push_back(d.station[st] + (r.is_holdout[st] ? " (holdout)" : ""));
     std::vector<svg::PointSeries> series;
     for (int t = 0; t < 2; ++t) {
       const std::vector<float>& v = t == 0 ? r.normalised_g : r.normalised_b;
       if (v.empty()) continue;
       svg::PointSeries ps{t == 0 ? "accelerometer" : "magnetometer", {}};
-      for (size_t st = 0; st < v.size(); ++st)
-        if (st % stride == 0 || v[st] > kFlagLevel)
-          ps.points.push_back({static_cast<double>(st + 1), v[st],
-                             d.station[st] + (r.is_holdout[st] ? " (holdout)" : "") + ": " + Number(v[st], "%.3g") + " sigma",
-                             v[st] > kFlagLevel ? d.station[st] : ""});
+      for (size_t st = 0; st < v.size(); ++st) {
+        const bool flagged = v[st] > kFlagLevel;
+        if (st % stride != 0 && !flagged) continue;
+        svg::Point p;
+        p.x = static_cast<double>(st + 1), p.y = v[st];
+        if (st % stride == 0) {
+          p.where = &named[st / stride], p.what = ": ", p.value = v[st], p.digits = 3, p.unit = " sigma";
+        } else {
+          p.tip = d.station[st] + (r.is_holdout[st] ? " (holdout)" : "") + ": " + Number(v[st], "%.3g") + " sigma";
+        }
+        if (flagged) p.label = d.station[st];
+        ps.points.push_back(std::move(p));
+      }
       series.push_back(std::move(ps));
     }
     s += "<h2>Normalised residual per station</h2>\n<p class=\"note\">|corrected &minus; reference| per triad in noise "
          "sigmas; clean data follow a chi distribution with 3 degrees of freedom (99.9% below 4, the dashed line). "
-         "Stations above it are labelled.</p>\n<div class=\"plots\">\n" +
-         svg::Scatter("normalised-residuals", svg::ThinnedTitle("Normalised residual per station", stride), "station (row order)",
-                      "residual (noise sigmas)", series, kFlagLevel) +
-         "</div>\n";
+         "Stations above it are labelled.</p>\n<div class=\"plots\">\n";
+    s += svg::Scatter("normalised-residuals", svg::ThinnedTitle("Normalised residual per station", stride),
+                      "station (row order)", "residual (noise sigmas)", series, kFlagLevel);
+    s += "</div>\n";
   }
-  return s;
 }
 
 std::string CoefficientsSection(const FitResult& r) {
@@ -182,7 +201,7 @@ std::string FitReportHtml(const FitResult& r) {
   body += "<h2>Summary</h2>\n" + html::Table("summary", {"item", "value"}, rows);
   body += "<h2>Angle errors (deg)</h2>\n<p class=\"note\">RB and AZIM leave out stations within " +
           Number(r.config.min_inclination_deg, "%g") + " deg of vertical (the excl. columns).</p>\n" + AngleTable(r, mag);
-  if (r.data->has_angles && !r.after.errors.empty()) body += Plots(r, mag);
+  if (r.data->has_angles && !r.after.errors.empty()) Plots(r, mag, &body);
   body += CoefficientsSection(r) + CorrelationMap(r);
   return html::Page("incal fit: " + r.model->name(), std::move(body));
 }

@@ -33,6 +33,10 @@ std::string G(double v) {
 // The hot loops (a point, a bar, a cell) append in place: the chains of
 // `+` made a temporary string per element, which cost more than the numbers.
 void AddN(std::string* s, double v) { AppendFixed(s, v, 2); }
+void AddG(std::string* s, double v) {
+  if (std::fabs(v) < 1e6 && v == std::floor(v)) AppendFixed(s, v, 0);
+  else AppendG(s, v, 4);
+}
 void AddEscaped(std::string* s, const std::string& raw) {
   for (unsigned char c : raw)
     if (c >= 0x80 || c == '&' || c == '<' || c == '>' || c == '"') {
@@ -170,28 +174,52 @@ std::string Histogram(const std::string& id, const std::string& title, const std
     }
   Axis x{lo, hi, kLeft, kW - kRight}, y{0, top * 1.15, kH - kBottom, kTop};
   std::string s = Open(id, title, "histogram") + Frame(x, y, x_label, y_label);
+  // The bin edges, their labels and the bars' width: formatted once for
+  // every series.
+  std::vector<std::string> edge_px(bins + 1), edge_label(bins + 1);
+  for (int b = 0; b <= bins; ++b) {
+    edge_px[b] = N(x.Map(lo + b * width));
+    edge_label[b] = G(lo + b * width);
+  }
+  const std::string bar_width = N(x.Map(lo + width) - x.Map(lo));
   for (size_t k = 0; k < series.size(); ++k) {
-    std::string path = "M" + N(x.Map(lo)) + "," + N(y.Map(0));
+    std::string path = "M" + edge_px[0] + "," + N(y.Map(0));
     for (int b = 0; b < bins; ++b) {
-      const double y_px = y.Map(static_cast<double>(counts[k][b]));
+      const std::string y_px = N(y.Map(static_cast<double>(counts[k][b])));
       path += " L";
-      AddN(&path, x.Map(lo + b * width));
+      path += edge_px[b];
       path += ',';
-      AddN(&path, y_px);
+      path += y_px;
       path += " L";
-      AddN(&path, x.Map(lo + (b + 1) * width));
+      path += edge_px[b + 1];
       path += ',';
-      AddN(&path, y_px);
+      path += y_px;
     }
     path += " L" + N(x.Map(hi)) + "," + N(y.Map(0)) + " Z";
     s += "<path class=\"series\" data-series=\"" + Escape(series[k].label) + "\" d=\"" + path + "\" fill=\"" + Colour(k) +
          "\" fill-opacity=\"" + (series.size() <= 2 ? "0.18" : "0") + "\" stroke=\"" + Colour(k) + "\" stroke-width=\"1.5\"/>\n";
-    for (int b = 0; b < bins; ++b)  // hover targets
-      if (counts[k][b])
-        s += "<rect class=\"hit\" x=\"" + N(x.Map(lo + b * width)) + "\" y=\"" + N(y.Map(static_cast<double>(counts[k][b]))) +
-             "\" width=\"" + N(x.Map(lo + width) - x.Map(lo)) + "\" height=\"" +
-             N(y.Map(0) - y.Map(static_cast<double>(counts[k][b]))) + "\"><title>" + Escape(series[k].label) + ": " +
-             std::to_string(counts[k][b]) + " in [" + G(lo + b * width) + ", " + G(lo + (b + 1) * width) + ")</title></rect>\n";
+    const std::string label = Escape(series[k].label);
+    for (int b = 0; b < bins; ++b) {  // hover targets
+      if (!counts[k][b]) continue;
+      const double top_px = y.Map(static_cast<double>(counts[k][b]));
+      s += "<rect class=\"hit\" x=\"";
+      s += edge_px[b];
+      s += "\" y=\"";
+      AddN(&s, top_px);
+      s += "\" width=\"";
+      s += bar_width;
+      s += "\" height=\"";
+      AddN(&s, y.Map(0) - top_px);
+      s += "\"><title>";
+      s += label;
+      s += ": ";
+      s += std::to_string(counts[k][b]);
+      s += " in [";
+      s += edge_label[b];
+      s += ", ";
+      s += edge_label[b + 1];
+      s += ")</title></rect>\n";
+    }
   }
   std::vector<std::string> labels;
   for (const auto& se : series) labels.push_back(se.label + " (n=" + std::to_string(se.values.size()) + ")");
@@ -224,7 +252,13 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
   Range(&xlo, &xhi, false);
   Range(&ylo, &yhi, threshold > 0);
   Axis x{xlo, xhi, kLeft, kW - kRight}, y{ylo, yhi, kH - kBottom, kTop};
-  std::string s = Open(id, title, "scatter") + Frame(x, y, x_label, y_label);
+  size_t bytes = 4096;  // frame and legend; then a point's markup and hover text
+  for (const auto& se : series)
+    for (const auto& p : se.points) bytes += 80 + (p.where ? p.where->size() + 24 : p.tip.size()) + p.label.size();
+  std::string s;
+  s.reserve(bytes);
+  s += Open(id, title, "scatter");
+  s += Frame(x, y, x_label, y_label);
   if (threshold > 0)
     s += "<line class=\"limit\" x1=\"" + N(kLeft) + "\" y1=\"" + N(y.Map(threshold)) + "\" x2=\"" + N(kW - kRight) +
          "\" y2=\"" + N(y.Map(threshold)) + "\"/>\n";
@@ -237,7 +271,14 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
       s += "\" cy=\"";
       AddN(&s, y.Map(p.y));
       s += "\" r=\"2.6\"><title>";
-      AddEscaped(&s, p.tip);
+      if (p.where) {
+        AddEscaped(&s, *p.where);
+        s += p.what;
+        AppendG(&s, p.value, p.digits);
+        s += p.unit;
+      } else {
+        AddEscaped(&s, p.tip);
+      }
       s += "</title></circle>";
       if (!p.label.empty())
         s += "<text class=\"flag\" x=\"" + N(x.Map(p.x) + 4) + "\" y=\"" + N(y.Map(p.y) - 4) + "\">" + Escape(p.label) + "</text>";
@@ -247,7 +288,8 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
   }
   std::vector<std::string> labels;
   for (const auto& se : series) labels.push_back(se.label);
-  return s + Close(Legend(labels));
+  s += Close(Legend(labels));
+  return s;
 }
 
 std::string Bars(const std::string& id, const std::string& title, const std::string& x_label,
@@ -303,6 +345,10 @@ std::string HeatMap(const std::string& id, const std::string& title, const std::
                   Escape(title) + "</title>\n<text class=\"t\" x=\"" + N(size / 2) + "\" y=\"16\" text-anchor=\"middle\">" +
                   Escape(title) + "</text>\n";
   const double top = 24 + label;
+  // Every cell's position is one of n columns and n rows: formatted once.
+  std::vector<std::string> xs(n), ys(n);
+  for (size_t k = 0; k < n; ++k) xs[k] = N(label + cell * k), ys[k] = N(top + cell * k);
+  const std::string side = N(cell);
   for (size_t i = 0; i < n; ++i) {
     if (cell >= 9) {
       s += "<text class=\"tick\" x=\"" + N(label - 3) + "\" y=\"" + N(top + cell * i + cell * 0.7) + "\" text-anchor=\"end\">" +
@@ -318,13 +364,13 @@ std::string HeatMap(const std::string& id, const std::string& title, const std::
       static const char kHex[] = "0123456789abcdef";
       const char colour[8] = {'#', kHex[r >> 4], kHex[r & 15], kHex[g >> 4], kHex[g & 15], kHex[b >> 4], kHex[b & 15], 0};
       s += "<rect x=\"";
-      AddN(&s, label + cell * j);
+      s += xs[j];
       s += "\" y=\"";
-      AddN(&s, top + cell * i);
+      s += ys[i];
       s += "\" width=\"";
-      AddN(&s, cell);
+      s += side;
       s += "\" height=\"";
-      AddN(&s, cell);
+      s += side;
       s += "\" fill=\"";
       s += colour;
       s += "\"><title>";
@@ -332,7 +378,7 @@ std::string HeatMap(const std::string& id, const std::string& title, const std::
       s += " / ";
       AddEscaped(&s, names[j]);
       s += ": ";
-      s += G(values[i][j]);
+      AddG(&s, values[i][j]);
       s += "</title></rect>";
     }
     s += "\n";

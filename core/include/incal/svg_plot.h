@@ -28,6 +28,15 @@ struct Point {
   double x = 0, y = 0;
   std::string tip;     // shown on hover
   std::string label;   // written beside the point when not empty (flagged stations)
+  // Or the hover text in parts, joined only as it is written (a report has
+  // thousands of points, whose texts would each be a string): *where
+  // (shared by the points of one station), what, the value to `digits`
+  // significant digits, unit.
+  const std::string* where = nullptr;
+  const char* what = "";
+  double value = 0;
+  int digits = 4;
+  const char* unit = "";
 };
 struct PointSeries {
   std::string label;
