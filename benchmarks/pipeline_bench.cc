@@ -80,8 +80,10 @@ int main(int argc, char** argv) {
   incal::FitResult prepared;
   const incal::FitSetup setup = incal::PrepareFit(config, plugins, data, &prepared, nullptr);
   const auto problem = setup.Problem(*setup.objective, setup.map);
-  const std::vector<double> x0 = setup.map.ToFree(prepared.initial);
-  const double t_ne = MedianMs(4 * repeats, [&] { problem->NormalEquationsByGroup(x0.data()); });
+  std::vector<double> x[2] = {setup.map.ToFree(prepared.initial), setup.map.ToFree(prepared.initial)};
+  x[1][0] *= 1.0 + 1e-9;  // alternately: the problem keeps the last x's result
+  int which = 0;
+  const double t_ne = MedianMs(4 * repeats, [&] { problem->NormalEquationsByGroup(x[which ^= 1].data()); });
   std::string stations_csv, report_json, coefficients, html;
   const double t_csv = MedianMs(repeats, [&] {
     stations_csv.clear();

@@ -2,12 +2,107 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
+#include <cmath>
+#include <optional>
+
 #include "incal/errors.h"
+#include "incal/number_text.h"
 #include "incal/yaml_util.h"
 
 namespace incal {
+namespace {
+
+// A string yaml-cpp writes as it is (no quotes, no escapes): a conservative
+// subset (letters, digits and a few marks, starting with a letter, digit or
+// underscore, in any context including a flow map) that is not one of
+// YAML's null or boolean words.
+bool Plain(const std::string& s) {
+  if (s.empty() || s.back() == ' ') return false;
+  const unsigned char first = static_cast<unsigned char>(s[0]);
+  if (!std::isalnum(first) && first != '_') return false;
+  for (unsigned char c : s)
+    if (!std::isalnum(c) && c != '_' && c != ' ' && c != '.' && c != '/' && c != '(' && c != ')' && c != '+' &&
+        c != '-')
+      return false;
+  static const char* const kWords[] = {"y",  "Y",   "yes", "Yes", "YES",  "n",    "N",    "no",    "No",
+                                       "NO", "true", "True", "TRUE", "false", "False", "FALSE", "on",   "On",
+                                       "ON", "off",  "Off", "OFF",  "null", "Null", "NULL"};
+  for (const char* w : kWords)
+    if (s == w) return false;
+  return true;
+}
+
+// yaml-cpp's text for a double at precision 17 (printf's %.17g).
+std::string Double17(double v) {
+  char buf[40];
+  return std::string(buf, FormatGeneral(buf, v, 17));
+}
+
+// The file as yaml-cpp's emitter writes it, without the emitter (whose
+// per-scalar checks cost more than a small fit in a batch), when every
+// string is plain and every number finite; nothing otherwise.
+std::optional<std::string> FastYaml(const CoefficientsFile& c) {
+  bool ok = true;
+  auto str = [&ok](const std::string& v) -> const std::string& {
+    ok = ok && Plain(v);
+    return v;
+  };
+  auto num = [&ok](double v) {
+    ok = ok && std::isfinite(v);
+    return Double17(v);
+  };
+  std::string y = "# incal calibration coefficients\nformat_version: " + std::to_string(CoefficientsFile::kFormatVersion);
+  y.reserve(4096);
+  y += "\nincal_version: " + str(c.incal_version) + "\nstatus: " + str(c.status) + "\n";
+  if (!c.tool.empty()) {
+    y += "tool:\n";
+    ToolMetadata copy = c.tool;
+    for (const auto& k : copy.Fields())
+      if (!k.second->empty()) y += std::string("  ") + k.first + ": " + str(*k.second) + "\n";
+  }
+  y += "model:\n  plugin: " + str(c.model_plugin) + "\n  options:\n";
+  if (c.model_options.empty()) y += "    {}\n";
+  for (const auto& o : c.model_options) y += "    " + str(o.first) + ": " + str(o.second) + "\n";
+  if (c.temperature.order > 0)
+    y += "  temperature: {order: " + std::to_string(c.temperature.order) +
+         ", reference_c: " + num(c.temperature.reference_c) + "}\n";
+  if (!c.triads.empty()) {
+    y += "  triads: [";
+    for (size_t i = 0; i < c.triads.size(); ++i) y += (i ? ", " : "") + str(c.triads[i]);
+    y += "]\n";
+  }
+  y += "constants:\n";
+  if (c.constants.empty()) y += "  {}\n";
+  for (const auto& k : c.constants) y += "  " + str(k.first) + ": " + num(k.second) + "\n";
+  y += "reference:\n  gravity: " + num(c.reference.gravity) + "\n  field_nT: " + num(c.reference.field_nT) +
+       "\n  dip_deg: " + num(c.reference.dip_deg) + "\n  declination_deg: " + num(c.reference.declination_deg) +
+       "\ninput:\n  axes: [";
+  const std::vector<std::string> axes = c.axes.Entries();
+  for (size_t i = 0; i < axes.size(); ++i) y += (i ? ", " : "") + str(axes[i]);
+  y += "]\n  columns:\n";
+  if (c.columns.empty()) y += "    {}\n";
+  for (const auto& k : c.columns) y += "    " + str(k.first) + ": " + str(k.second) + "\n";
+  y += "  min_inclination_deg: " + num(c.min_inclination_deg) + "\nparameters:\n";
+  if (c.parameters.empty()) return std::nullopt;
+  for (const auto& p : c.parameters) {
+    y += "  - {name: " + str(p.name) + ", value: " + num(p.value) + ", sigma: " + (p.sigma ? num(*p.sigma) : "~");
+    if (!p.kind.empty()) y += ", kind: " + str(p.kind);
+    if (!p.unit.empty()) y += ", unit: " + str(p.unit);
+    y += "}\n";
+  }
+  if (!ok) return std::nullopt;
+  return y;
+}
+
+}  // namespace
 
 std::string CoefficientsFile::ToYaml() const {
+  if (std::optional<std::string> fast = FastYaml(*this)) return *fast;
+  return ToYamlByEmitter();
+}
+
+std::string CoefficientsFile::ToYamlByEmitter() const {
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << YAML::Comment("incal calibration coefficients") << YAML::BeginMap;

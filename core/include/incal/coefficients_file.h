@@ -44,6 +44,10 @@ struct CoefficientsFile {
   std::vector<Parameter> parameters;
 
   std::string ToYaml() const;
+  // The same text through yaml-cpp's emitter, which ToYaml uses only for
+  // strings that need quoting or numbers that are not finite (tests compare
+  // the two).
+  std::string ToYamlByEmitter() const;
   // Reads and validates; ConfigError naming the file and key otherwise.
   static CoefficientsFile Read(const std::string& path);
   // The same from a parsed document (`path` for messages).
