@@ -11,6 +11,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "incal/fit_outputs.h"
+#include "test_support.h"
+
 namespace incal {
 namespace {
 
@@ -56,8 +59,10 @@ TEST(CoefficientsFile, WrittenAsTheEmitterWritesIt) {
   numbers.parameters.push_back({"zero", 0.0, -0.0, "other", ""});
   numbers.parameters.push_back({"whole", 123456789.0, 1e22, "other", ""});
   files.push_back(numbers);
-  for (const CoefficientsFile& c : files) {
+  for (size_t k = 0; k < files.size(); ++k) {
+    const CoefficientsFile& c = files[k];
     EXPECT_EQ(c.ToYaml(), c.ToYamlByEmitter());
+    EXPECT_EQ(c.ToYamlWithoutEmitter().has_value(), k != 2) << "file " << k;  // the third has a signed axis
     // And it reads back as it was written.
     const CoefficientsFile back = CoefficientsFile::FromYaml(YAML::Load(c.ToYaml()), "(test)");
     ASSERT_EQ(back.parameters.size(), c.parameters.size());
@@ -65,10 +70,27 @@ TEST(CoefficientsFile, WrittenAsTheEmitterWritesIt) {
   }
 }
 
+// A fit's own file, of every model, is written directly.
+TEST(CoefficientsFile, EveryModelsFitIsWrittenWithoutTheEmitter) {
+  test::TempDir dir("coefficients-direct");
+  for (const LoadedPlugin* model : test::BuildPlugins().List(INCAL_PLUGIN_MODEL)) {
+    SimulationConfig sc = test::StandConfig(model->plugin->name, {}, 4);
+    sc.output_dir = dir / model->plugin->name;
+    WriteSimulation(sc, Simulate(sc, test::BuildPlugins()));
+    FitConfig fc = test::FitConfigFor(sc);
+    fc.dataset.path = sc.output_dir + "/stand.csv";
+    const CoefficientsFile c = ToCoefficientsFile(Fit(fc, test::BuildPlugins()));
+    const std::optional<std::string> direct = c.ToYamlWithoutEmitter();
+    ASSERT_TRUE(direct.has_value()) << model->plugin->name;
+    EXPECT_EQ(*direct, c.ToYamlByEmitter()) << model->plugin->name;
+  }
+}
+
 TEST(CoefficientsFile, StringsThatNeedQuotesGoThroughTheEmitter) {
   for (const std::string odd : {"a: b", "x #y", "-y", "true", "null", "~", "yes", "", " lead", "trail ", "[x]",
                                 "{a}", "a,b", "quote\"d", "it's", "*ref", "&anchor", "!tag", "%x", "@x", "`x",
-                                "multi\nline", "tab\there", "ünït", "123", "1.5e3", "0x1F", ".inf", "1:2"}) {
+                                "multi\nline", "tab\there", "ünït", "123", "1.5e3", "0x1F", ".inf", "1:2", "y", "n", "Y", "N",
+                                "x", "z", "On", "NO", "Null"}) {
     for (int where = 0; where < 4; ++where) {
       CoefficientsFile c = Example();
       if (where == 0) c.tool.serial = odd;

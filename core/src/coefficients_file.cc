@@ -25,9 +25,10 @@ bool Plain(const std::string& s) {
     if (!std::isalnum(c) && c != '_' && c != ' ' && c != '.' && c != '/' && c != '(' && c != ')' && c != '+' &&
         c != '-')
       return false;
-  static const char* const kWords[] = {"y",  "Y",   "yes", "Yes", "YES",  "n",    "N",    "no",    "No",
-                                       "NO", "true", "True", "TRUE", "false", "False", "FALSE", "on",   "On",
-                                       "ON", "off",  "Off", "OFF",  "null", "Null", "NULL"};
+  // (yaml-cpp writes the one-letter y and n, axis names, as they are.)
+  static const char* const kWords[] = {"yes",  "Yes",   "YES",   "no",  "No", "NO",  "true", "True", "TRUE",
+                                       "false", "False", "FALSE", "on",  "On", "ON",  "off",  "Off",  "OFF",
+                                       "null",  "Null",  "NULL"};
   for (const char* w : kWords)
     if (s == w) return false;
   return true;
@@ -39,10 +40,10 @@ std::string Double17(double v) {
   return std::string(buf, FormatGeneral(buf, v, 17));
 }
 
-// The file as yaml-cpp's emitter writes it, without the emitter (whose
-// per-scalar checks cost more than a small fit in a batch), when every
-// string is plain and every number finite; nothing otherwise.
-std::optional<std::string> FastYaml(const CoefficientsFile& c) {
+}  // namespace
+
+std::optional<std::string> CoefficientsFile::ToYamlWithoutEmitter() const {
+  const CoefficientsFile& c = *this;
   bool ok = true;
   auto str = [&ok](const std::string& v) -> const std::string& {
     ok = ok && Plain(v);
@@ -95,10 +96,8 @@ std::optional<std::string> FastYaml(const CoefficientsFile& c) {
   return y;
 }
 
-}  // namespace
-
 std::string CoefficientsFile::ToYaml() const {
-  if (std::optional<std::string> fast = FastYaml(*this)) return *fast;
+  if (std::optional<std::string> fast = ToYamlWithoutEmitter()) return *fast;
   return ToYamlByEmitter();
 }
 

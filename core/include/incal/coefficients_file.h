@@ -48,6 +48,10 @@ struct CoefficientsFile {
   // strings that need quoting or numbers that are not finite (tests compare
   // the two).
   std::string ToYamlByEmitter() const;
+  // The emitter's text written directly (its per-scalar checks cost more
+  // than a small fit in a batch): when every string is plain and every
+  // number finite; nothing otherwise.
+  std::optional<std::string> ToYamlWithoutEmitter() const;
   // Reads and validates; ConfigError naming the file and key otherwise.
   static CoefficientsFile Read(const std::string& path);
   // The same from a parsed document (`path` for messages).
