@@ -83,9 +83,20 @@ TEST(FormatFixed, MatchesPrintfOnRandomValuesTiesAndSigns) {
   std::uniform_int_distribution<int> exponent(-8, 22);
   for (int i = 0; i < 200000; ++i) {
     const double v = mantissa(rng) * std::pow(10.0, exponent(rng));
-    for (int decimals : {0, 1, 2, 3, 6, 9})
+    for (int decimals : {0, 1, 2, 3, 4, 5, 6, 7, 9})
       ASSERT_EQ(FastFixed(v, decimals), PrintfFixed(v, decimals)) << Printf(v, 17) << " %." << decimals << "f";
   }
+  // Near ties: the double arithmetic of 0-6 decimals must hand these to the
+  // exact path. (k + 1/2) / 10^D and its neighbours a few ulps away, at
+  // plot-coordinate sizes and up to where 10^D |v| reaches 2^52.
+  for (int decimals = 0; decimals <= 6; ++decimals)
+    for (double k : {0.0, 1.0, 7.0, 42.0, 599.0, 12345.0, 987654.0, 4.5e15 / std::pow(10.0, decimals), 1e9, 3e12}) {
+      double v = (k + 0.5) / std::pow(10.0, decimals);
+      for (int step = 0; step < 8; ++step) v = std::nextafter(v, 0.0);
+      for (int step = 0; step < 16; ++step, v = std::nextafter(v, 1e300))
+        for (double sv : {v, -v})
+          ASSERT_EQ(FastFixed(sv, decimals), PrintfFixed(sv, decimals)) << Printf(sv, 17) << " %." << decimals << "f";
+    }
   for (double v : {0.0, -0.0, 0.5, 1.5, 2.5, -2.5, 0.125, 0.375, 1.005, 2.675, -0.001, -0.004999, 599.995, 1e18, 1e19,
                    1e25, 123456789.125, std::numeric_limits<double>::max(), std::numeric_limits<double>::denorm_min()})
     for (int decimals = 0; decimals <= 17; ++decimals)

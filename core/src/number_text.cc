@@ -158,8 +158,44 @@ char* FormatGeneral(char* out, double v, int precision) {
   return p + digits - e - 1;
 }
 
-char* FormatFixed(char* out, double v, int decimals) {
-  if (decimals < 0) decimals = 0;
+namespace {
+
+// 10^k exactly, for k <= 22.
+constexpr double kExact10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// %.Df of a with 0 < a < 2^52 / 10^D in double arithmetic: p = a * 10^D is
+// within half an ulp of the exact product, so unless p's fraction is that
+// close to one half, rounding p rounds the exact value; false otherwise
+// (the caller takes the exact path). The plot coordinates of the HTML
+// reports are most of these.
+template <int D>
+bool FixedFast(char* out, double a, char** end) {
+  const double p = a * kExact10[D];
+  if (!(p < 4503599627370496.0)) return false;  // 2^52
+  const double f = std::floor(p), d = p - f;
+  const double slack = p * 2.3e-16;  // > half an ulp of p
+  if (std::fabs(d - 0.5) <= slack) return false;
+  const uint64_t n = static_cast<uint64_t>(f) + (d > 0.5 ? 1 : 0);
+  constexpr uint64_t scale = static_cast<uint64_t>(kPow10[D]);
+  uint64_t whole = n / scale;
+  char digits[20];
+  int count = 0;
+  do digits[count++] = static_cast<char>('0' + whole % 10);
+  while (whole /= 10);
+  char* p_out = out;
+  while (count) *p_out++ = digits[--count];
+  if (D > 0) {
+    *p_out++ = '.';
+    p_out = WriteDigits(p_out, n % scale, D);
+  }
+  *end = p_out;
+  return true;
+}
+
+
+// printf's %.Nf exactly, for any value.
+char* FormatFixedExact(char* out, double v, int decimals) {
   uint64_t bits;
   std::memcpy(&bits, &v, sizeof bits);
   const int biased = static_cast<int>((bits >> 52) & 0x7ff);
@@ -180,6 +216,31 @@ char* FormatFixed(char* out, double v, int decimals) {
   if (decimals == 0) return p;
   *p++ = '.';
   return WriteDigits(p, n % scale, decimals);
+}
+
+}  // namespace
+
+char* FormatFixed(char* out, double v, int decimals) {
+  if (decimals < 0) decimals = 0;
+  if (v > 0 || v < 0) {  // finite or not; NaN fails both
+    char* p = out;
+    if (v < 0) *p++ = '-';
+    const double a = std::fabs(v);
+    char* end = nullptr;
+    bool done = false;
+    switch (decimals) {
+      case 0: done = FixedFast<0>(p, a, &end); break;
+      case 1: done = FixedFast<1>(p, a, &end); break;
+      case 2: done = FixedFast<2>(p, a, &end); break;
+      case 3: done = FixedFast<3>(p, a, &end); break;
+      case 4: done = FixedFast<4>(p, a, &end); break;
+      case 5: done = FixedFast<5>(p, a, &end); break;
+      case 6: done = FixedFast<6>(p, a, &end); break;
+      default: break;
+    }
+    if (done) return end;
+  }
+  return FormatFixedExact(out, v, decimals);
 }
 
 }  // namespace incal
