@@ -54,6 +54,21 @@ TEST(FormatGeneral, MatchesPrintfOnRandomBitPatterns) {
   }
 }
 
+// Near ties of the digit the precision cuts at: the double arithmetic must
+// hand these to the exact path. (k + 1/2) * 10^-s for P-digit k and its
+// neighbours a few ulps away, with 10^s a double and not.
+TEST(FormatGeneral, MatchesPrintfNextToTies) {
+  for (int precision : {1, 3, 4, 6, 9, 10, 15})
+    for (double k : {1.0, 7.0, 123456789012345.0, 987654321.0, 4503599.0, 1000000000.0})
+      for (int s = -5; s <= 26; s += 3) {
+        const double digits = std::fmod(k, std::pow(10.0, precision)) + std::pow(10.0, precision - 1);
+        double v = (digits + 0.5) / std::pow(10.0, s);
+        for (int step = 0; step < 8; ++step) v = std::nextafter(v, 0.0);
+        for (int step = 0; step < 16; ++step, v = std::nextafter(v, 1e300))
+          for (double sv : {v, -v}) ASSERT_EQ(Fast(sv, precision), Printf(sv, precision)) << Printf(sv, 17);
+      }
+}
+
 TEST(FormatGeneral, MatchesPrintfOnTiesAndCarries) {
   // Exact binary ties round to even; x.999.. carries into the next decade
   // and may switch between fixed and exponent form.

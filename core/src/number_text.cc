@@ -30,6 +30,23 @@ constexpr uint64_t kPow10[20] = {1ull,
                                  1000000000000000000ull,
                                  10000000000000000000ull};
 
+// 10^k exactly, for k <= 22.
+constexpr double kExact10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// round(a * 10^s) for a > 0 in double arithmetic, as FixedFast does: false
+// when 10^s is not a double, the product reaches 2^52 or it lies within an
+// ulp of a tie (the caller then takes the exact path).
+inline bool RoundScaledDouble(double a, int s, uint64_t* n) {
+  if (s < 0 || s > 22) return false;
+  const double p = a * kExact10[s];
+  if (!(p < 4503599627370496.0)) return false;  // 2^52
+  const double f = std::floor(p), d = p - f;
+  if (std::fabs(d - 0.5) <= p * 2.3e-16) return false;
+  *n = static_cast<uint64_t>(f) + (d > 0.5 ? 1 : 0);
+  return true;
+}
+
 u128 Pow10Wide(int k) {  // k <= 38
   return k < 20 ? u128(kPow10[k]) : u128(kPow10[19]) * kPow10[k - 19];
 }
@@ -100,9 +117,11 @@ char* FormatGeneral(char* out, double v, int precision) {
   // floor(log10 |v|), possibly one too low; corrected below.
   // (78913 / 2^18 = log10 2 to 6e-8; exact floor for |q| < 2700.)
   int e = ((q + 52) * 78913) >> 18;
+  const double magnitude = std::fabs(v);
   uint64_t n = 0;
   for (int attempt = 0;; ++attempt) {
-    if (attempt == 3 || !RoundScaled(m, q, precision - 1 - e, &n))
+    if (attempt == 3 || !(RoundScaledDouble(magnitude, precision - 1 - e, &n) ||
+                          RoundScaled(m, q, precision - 1 - e, &n)))
       return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;
     if (n > kPow10[precision]) {
       ++e;
@@ -160,9 +179,6 @@ char* FormatGeneral(char* out, double v, int precision) {
 
 namespace {
 
-// 10^k exactly, for k <= 22.
-constexpr double kExact10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
 // %.Df of a with 0 < a < 2^52 / 10^D in double arithmetic: p = a * 10^D is
 // within half an ulp of the exact product, so unless p's fraction is that
