@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end figures for benchmarks/RESULTS.md ("End to end", "Batch"):
 # `incal fit` of 10 000 and 100 000 stations with every output written
-# (best of 5),
+# (best of 7, into a new output folder and replacing the previous set),
 # against numpy.loadtxt reading the same CSV in the same run; peak memory per
 # station; `incal apply` of 1 000 000 rows; `incal batch` fits per second of
 # 200-station datasets with 1 and 2 jobs; the reference-free fit of imu_tk's
@@ -18,28 +18,50 @@ wall_rss() { /usr/bin/time -f "%e %M" "$@" 2>&1 >/dev/null | tail -1; }  # secon
 fit_config() {  # csv
   printf 'dataset: {path: %s}\nreference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\nmodel: {plugin: linear21}\nsolver: {plugin: gauss-newton}\nevaluation: {holdout: {every: 5}}\n' "$1"
 }
-echo "stations  csv_MB  numpy_loadtxt_s  incal_fit_s  ratio  peak_rss_MB"
+# fit_times RUNS OUT_DIR CMD...: the best wall time (perf_counter, not
+# time(1)'s 10 ms steps) of RUNS runs into a new output folder (removed
+# before each run, outside the timing), the best of RUNS runs replacing the
+# previous set (whose files the run unlinks), alternated so that both see
+# the same load, and the largest peak RSS (KB).
+fit_times() {
+  /usr/bin/python3 - "$@" <<'PY'
+import os, shutil, subprocess, sys, time
+runs, out, cmd = int(sys.argv[1]), sys.argv[2], sys.argv[3:]
+best, rss = {"fresh": 1e9, "replace": 1e9}, 0
+for _ in range(runs):
+    for mode in ("fresh", "replace"):
+        if mode == "fresh": shutil.rmtree(out, ignore_errors=True)
+        t = time.perf_counter()
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL)
+        _, status, usage = os.wait4(p.pid, 0)
+        best[mode] = min(best[mode], time.perf_counter() - t)
+        rss = max(rss, usage.ru_maxrss)
+        if status != 0: sys.exit("failed: " + " ".join(cmd))
+print("%.3f %.3f %d" % (best["fresh"], best["replace"], rss))
+PY
+}
+numpy_best() {  # csv: numpy.loadtxt's best of 5
+  /usr/bin/python3 -c "
+import time, numpy as np
+best = 1e9
+for _ in range(5):
+    t = time.perf_counter(); np.loadtxt('$1', delimiter=',', skiprows=1, usecols=range(1, 10)); best = min(best, time.perf_counter() - t)
+print('%.3f' % best)"
+}
+echo "stations  csv_MB  numpy_loadtxt_s  incal_fit_s(new set)  ratio  incal_fit_s(replacing a set)  ratio  peak_rss_MB"
 declare -A peak
 for n in 10000 100000; do
   "$incal" simulate "$root/configs/simulate.yaml" --out "s$n" --set schedule.kind=random --set schedule.count=$n >/dev/null
   fit_config "s$n/stand.csv" > "fit$n.yaml"
+  # numpy's best before and after incal's runs: the ratio is against its fastest.
   np="-"
-  if /usr/bin/python3 -c "import numpy" 2>/dev/null; then
-    np=$(/usr/bin/python3 -c "
-import time, numpy as np
-best = 1e9
-for _ in range(5):
-    t = time.perf_counter(); np.loadtxt('s$n/stand.csv', delimiter=',', skiprows=1, usecols=range(1, 10)); best = min(best, time.perf_counter() - t)
-print('%.3f' % best)")
-  fi
-  best=1e9; rss=0
-  for _ in 1 2 3 4 5; do
-    read -r t m < <(wall_rss "$incal" fit "fit$n.yaml" --out "out$n" --quiet)
-    best=$(python3 -c "print(min($best, $t))"); rss=$m
-  done
+  have_numpy=$(/usr/bin/python3 -c "import numpy" 2>/dev/null && echo 1 || echo 0)
+  [ "$have_numpy" = 1 ] && np=$(numpy_best "s$n/stand.csv")
+  read -r fresh replace rss < <(fit_times 7 "out$n" "$incal" fit "fit$n.yaml" --out "out$n" --quiet)
+  [ "$have_numpy" = 1 ] && np=$(python3 -c "print(min($np, $(numpy_best "s$n/stand.csv")))")
   mb=$(python3 -c "import os; print('%.1f' % (os.path.getsize('s$n/stand.csv') / 1e6))")
-  ratio=$([ "$np" = "-" ] && echo "-" || python3 -c "print('%.1f' % ($best / $np))")
-  echo "$n  $mb  $np  $best  $ratio  $((rss / 1024))"
+  ratio() { [ "$np" = "-" ] && echo "-" || python3 -c "print('%.1f' % ($1 / $np))"; }
+  echo "$n  $mb  $np  $fresh  $(ratio "$fresh")  $replace  $(ratio "$replace")  $((rss / 1024))"
   peak[$n]=$rss
 done
 echo "peak memory per station beyond a constant (10 000 -> 100 000): $(( (peak[100000] - peak[10000]) * 1024 / 90000 )) B"

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <iterator>
@@ -202,6 +203,10 @@ void DatasetReader::ReadAllRows(Dataset* d, int threads) {
   constexpr size_t kLines = 4096;
   bool done = false;
   std::string line;
+  // The rows the file will give, from the first block's bytes per row: the
+  // dataset is sized once instead of growing (and being copied) by doubling.
+  size_t expected_rows = 0;
+  const uint64_t file_bytes = in_.SizeHint();
   OrderedPipeline<Block>(
       threads, 2,
       [&](Block* b) {
@@ -223,6 +228,11 @@ void DatasetReader::ReadAllRows(Dataset* d, int threads) {
           return true;
         }
         if (b->ends.empty()) done = true;
+        if (b->first_row == 0 && !b->ends.empty() && file_bytes > 0)
+          expected_rows = static_cast<size_t>(
+              std::min<uint64_t>(file_bytes / std::max<size_t>(1, (b->text.size() + b->ends.size()) / b->ends.size()) *
+                                     21 / 20,
+                                 uint64_t(1) << 32));
         return !b->ends.empty();
       },
       [&](Block* b) {
@@ -244,6 +254,12 @@ void DatasetReader::ReadAllRows(Dataset* d, int threads) {
       [&](Block* b) {
         if (b->error) std::rethrow_exception(b->error);
         const Dataset& r = b->rows;
+        if (b->first_row == 0 && expected_rows > r.line.size()) {
+          const size_t n = expected_rows;
+          d->line.reserve(n), d->station.reserve(n), d->angles.reserve(r.angles.empty() ? 0 : n);
+          d->raw_g.reserve(r.raw_g.empty() ? 0 : 3 * n), d->raw_b.reserve(r.raw_b.empty() ? 0 : 3 * n);
+          d->temp.reserve(r.temp.empty() ? 0 : n), d->time.reserve(r.time.empty() ? 0 : n);
+        }
         d->line.insert(d->line.end(), r.line.begin(), r.line.end());
         d->station.insert(d->station.end(), std::make_move_iterator(b->rows.station.begin()),
                           std::make_move_iterator(b->rows.station.end()));

@@ -74,6 +74,11 @@ std::string ReadInputFile(const std::string& path, uint64_t max_bytes, const std
 InputLines::InputLines(const std::string& path, uint64_t max_bytes, const std::string& what)
     : path_(path), what_(what), max_bytes_(max_bytes), fd_(OpenChecked(path, max_bytes, what, false)) {}
 
+uint64_t InputLines::SizeHint() const {
+  struct stat st {};
+  return ::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode) ? static_cast<uint64_t>(st.st_size) : 0;
+}
+
 InputLines::~InputLines() {
   if (fd_ >= 0) ::close(fd_);
 }

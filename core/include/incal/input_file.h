@@ -25,6 +25,9 @@ class LineSource {
   virtual ~LineSource() = default;
   // The next line; false at the end.
   virtual bool Next(std::string* line) = 0;
+  // The size in bytes of the whole input when known (0: not known), for
+  // sizing what is read from it; never a limit.
+  virtual uint64_t SizeHint() const { return 0; }
 };
 
 // The lines of a text in memory (parsers' tests and fuzzing).
@@ -47,6 +50,7 @@ class InputLines : public LineSource {
   InputLines(const InputLines&) = delete;
   InputLines& operator=(const InputLines&) = delete;
   bool Next(std::string* line) override;
+  uint64_t SizeHint() const override;
 
  private:
   bool Fill();
