@@ -1,3 +1,5 @@
+#include <malloc.h>
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -63,6 +65,14 @@ int RunBatch(const std::vector<std::string>& argv) {
   BatchConfig config = LoadBatchConfig(args.positionals()[0], args.Values("--set"));
   if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+#ifdef __GLIBC__
+  // Many small fits on several threads: memory they free is kept for the
+  // next dataset instead of going back to the system (main.cc's threshold
+  // suits one large fit), since unmapping it interrupts the other cores to
+  // flush their TLBs. Measured: a third of the batch's system time.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
 
   // A summary from an earlier run must not stand beside outputs this run changes.
   const std::string stem = shard.sharded() ? "summary.shard-" + std::to_string(shard.index) + "-of-" +

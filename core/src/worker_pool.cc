@@ -17,7 +17,7 @@ namespace {
 // How long a helper keeps looking for the next section before it sleeps:
 // longer than the gaps between the sections of one fit, short enough that
 // an idle process stops using the core at once.
-constexpr auto kAwake = std::chrono::milliseconds(3);
+constexpr auto kAwake = std::chrono::milliseconds(1);
 
 class WorkerPool {
  public:
