@@ -1,11 +1,13 @@
 #include "incal/dataset.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <iterator>
+#include <new>
+#include <stdexcept>
 #include <set>
 
 #include "incal/csv_text.h"
@@ -255,10 +257,17 @@ void DatasetReader::ReadAllRows(Dataset* d, int threads) {
         if (b->error) std::rethrow_exception(b->error);
         const Dataset& r = b->rows;
         if (b->first_row == 0 && expected_rows > r.line.size()) {
+          // Only a hint: capacity never touched is never resident, and a
+          // file whose first rows are far shorter than the rest (an estimate
+          // too large to reserve) just grows as before.
           const size_t n = expected_rows;
-          d->line.reserve(n), d->station.reserve(n), d->angles.reserve(r.angles.empty() ? 0 : n);
-          d->raw_g.reserve(r.raw_g.empty() ? 0 : 3 * n), d->raw_b.reserve(r.raw_b.empty() ? 0 : 3 * n);
-          d->temp.reserve(r.temp.empty() ? 0 : n), d->time.reserve(r.time.empty() ? 0 : n);
+          try {
+            d->line.reserve(n), d->station.reserve(n), d->angles.reserve(r.angles.empty() ? 0 : n);
+            d->raw_g.reserve(r.raw_g.empty() ? 0 : 3 * n), d->raw_b.reserve(r.raw_b.empty() ? 0 : 3 * n);
+            d->temp.reserve(r.temp.empty() ? 0 : n), d->time.reserve(r.time.empty() ? 0 : n);
+          } catch (const std::bad_alloc&) {
+          } catch (const std::length_error&) {
+          }
         }
         d->line.insert(d->line.end(), r.line.begin(), r.line.end());
         d->station.insert(d->station.end(), std::make_move_iterator(b->rows.station.begin()),
