@@ -3,6 +3,8 @@
 // serial results exactly. (MUMPS inside Ipopt is not thread-safe: the ipopt
 // plugin declares itself serial and the host serialises its solves.)
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -255,6 +257,25 @@ TEST(Concurrency, ParallelForRunsOnAsManyThreadsAsAsked) {
     });
     for (int i = 0; i < threads; ++i) EXPECT_EQ(saw[i], threads) << threads << " threads: index " << i << " ran alone";
   }
+}
+
+// A child forked while the pool exists (Python's multiprocessing does) has
+// none of its helpers and runs on threads of its own. Not a Concurrency
+// test: ThreadSanitizer does not allow threads after a fork.
+TEST(WorkerPool, ParallelForWorksInAForkedChild) {
+  std::atomic<int> before{0};
+  ParallelFor(2, 64, [&](size_t, int) { ++before; });
+  ASSERT_EQ(before, 64);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::atomic<int> n{0};
+    ParallelFor(2, 1000, [&](size_t, int) { ++n; });
+    ::_exit(n == 1000 ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
 }
 
 // The normal equations, the per-station evaluation and every sum over the

@@ -1,5 +1,6 @@
 #include "incal/worker_pool.h"
 
+#include <pthread.h>
 #include <sched.h>
 
 #include <algorithm>
@@ -22,11 +23,17 @@ constexpr auto kAwake = std::chrono::milliseconds(1);
 class WorkerPool {
  public:
   static WorkerPool& Get() {
-    static WorkerPool* pool = new WorkerPool;  // never destroyed: helpers may outlive static destructors
+    static WorkerPool* pool = [] {
+      // A child forked from a process with helpers has none of them, and
+      // may have copies of locks they held: it runs without the pool.
+      pthread_atfork(nullptr, nullptr, [] { forked_child_ = true; });
+      return new WorkerPool;  // never destroyed: helpers may outlive static destructors
+    }();
     return *pool;
   }
 
   bool Run(int threads, size_t count, const std::function<void(size_t, int)>& body) {
+    if (forked_child_) return false;
     std::unique_lock<std::mutex> busy(busy_, std::try_to_lock);
     if (!busy.owns_lock()) return false;
     Grow(threads - 1);
@@ -84,6 +91,7 @@ class WorkerPool {
     }
   }
 
+  static inline std::atomic<bool> forked_child_{false};
   std::mutex busy_;   // held by the one section running
   std::mutex mutex_;  // guards the section's state below
   std::condition_variable wake_, left_;
