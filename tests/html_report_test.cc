@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "incal/number_text.h"
+#include "incal/svg_plot.h"
 #include "test_support.h"
 
 namespace incal {
@@ -61,6 +63,33 @@ void ExpectRendersInChromium(const std::string& html_path, size_t plots, const T
   const std::string image = ReadFile(png);
   ASSERT_GT(image.size(), 20000u) << "a rendered page with plots, not a blank one";
   EXPECT_EQ(image.substr(1, 3), "PNG");
+}
+
+// A point's hover text given in parts (where, what, value, unit) is the same
+// markup as the whole text given as `tip`, escaped where it needs to be.
+TEST(HtmlReport, ScatterHoverTextInPartsEqualsWholeText) {
+  const std::vector<std::string> where = {"S0001 inc 12.5 tf 90 azi 45", "S0002 (holdout) inc 3", "T<1> & \"q\"",
+                                          "ünïcode", std::string(300, 'x')};
+  std::vector<svg::PointSeries> parts(2), whole(2);
+  for (int k = 0; k < 2; ++k) {
+    parts[k].label = whole[k].label = k ? "RB" : "DEV";
+    for (size_t i = 0; i < 200; ++i) {
+      const double value = std::ldexp(static_cast<double>(i) - 99.5, static_cast<int>(i % 7) - 3);
+      svg::Point p;
+      p.x = static_cast<double>(i) * 0.37, p.y = value;
+      svg::Point q = p;
+      p.where = &where[i % where.size()], p.what = k ? ": RB error " : ": <DEV> ", p.value = value,
+      p.digits = 3 + static_cast<int>(i % 3), p.unit = " deg";
+      q.tip = *p.where + p.what + FormatG(value, p.digits) + p.unit;
+      if (i % 50 == 7) p.label = q.label = "flag " + std::to_string(i);
+      parts[k].points.push_back(p);
+      whole[k].points.push_back(q);
+    }
+  }
+  const std::string a = svg::Scatter("s", "title", "x", "y", parts, 2.0);
+  EXPECT_EQ(a, svg::Scatter("s", "title", "x", "y", whole, 2.0));
+  EXPECT_NE(a.find("T&lt;1&gt; &amp; &quot;q&quot;"), std::string::npos);
+  EXPECT_EQ(a.find("<DEV>"), std::string::npos);
 }
 
 TEST(HtmlReport, FitReportIsSelfContainedWithEveryPlot) {

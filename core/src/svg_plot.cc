@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <string_view>
 
 #include "incal/number_text.h"
 #include "incal/utf8.h"
@@ -36,6 +38,11 @@ void AddN(std::string* s, double v) { AppendFixed(s, v, 2); }
 void AddG(std::string* s, double v) {
   if (std::fabs(v) < 1e6 && v == std::floor(v)) AppendFixed(s, v, 0);
   else AppendG(s, v, 4);
+}
+bool NeedsEscape(std::string_view raw) {
+  for (unsigned char c : raw)
+    if (c >= 0x80 || c == '&' || c == '<' || c == '>' || c == '"') return true;
+  return false;
 }
 void AddEscaped(std::string* s, const std::string& raw) {
   for (unsigned char c : raw)
@@ -266,6 +273,32 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
     s += "<g class=\"series\" data-series=\"" + Escape(series[k].label) + "\" fill=\"" + Colour(k) + "\">\n";
     for (const auto& p : series[k].points) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+      // The common point (a shared hover text that needs no escaping, no
+      // label) in one piece: a report has thousands, and a dozen appends
+      // each cost more than its numbers.
+      const size_t what = p.where ? std::strlen(p.what) : 0, unit = p.where ? std::strlen(p.unit) : 0;
+      const double px = x.Map(p.x), py = y.Map(p.y);
+      if (p.where && p.label.empty() && p.where->size() <= 160 && what <= 40 && unit <= 40 && std::fabs(px) < 1e6 &&
+          std::fabs(py) < 1e6 && !NeedsEscape(*p.where) && !NeedsEscape(p.what) && !NeedsEscape(p.unit)) {
+        char buf[400];  // 63 of markup, two coordinates and a value (< 70), 240 of text
+        char* c = buf;
+        auto put = [&c](const char* text, size_t n) {
+          std::memcpy(c, text, n);
+          c += n;
+        };
+        put("<circle cx=\"", 12);
+        c = FormatFixed(c, px, 2);
+        put("\" cy=\"", 6);
+        c = FormatFixed(c, py, 2);
+        put("\" r=\"2.6\"><title>", 17);
+        put(p.where->data(), p.where->size());
+        put(p.what, what);
+        c = FormatGeneral(c, p.value, p.digits);
+        put(p.unit, unit);
+        put("</title></circle>\n", 18);
+        s.append(buf, static_cast<size_t>(c - buf));
+        continue;
+      }
       s += "<circle cx=\"";
       AddN(&s, x.Map(p.x));
       s += "\" cy=\"";
@@ -273,9 +306,9 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
       s += "\" r=\"2.6\"><title>";
       if (p.where) {
         AddEscaped(&s, *p.where);
-        s += p.what;
+        AddEscaped(&s, p.what);
         AppendG(&s, p.value, p.digits);
-        s += p.unit;
+        AddEscaped(&s, p.unit);
       } else {
         AddEscaped(&s, p.tip);
       }
