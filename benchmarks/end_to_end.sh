@@ -87,9 +87,14 @@ for i in $(seq 1 40); do
 done
 fit_config fleet/t1_1.csv > fleetfit.yaml
 printf 'base: fleetfit.yaml\ndatasets: {glob: fleet/*.csv}\n' > batch.yaml
-for j in 1 2; do
-  read -r t m < <(wall_rss "$incal" batch batch.yaml --out "b$j" --jobs $j --quiet)
-  python3 -c "print('  --jobs $j: %.2f s, %.0f fits/s, peak %d MB' % ($t, 480 / $t, $m / 1024))"
+for j in 1 2; do  # best of 3, each into a new output folder (a rerun would resume)
+  best=1e9; m=0
+  for _ in 1 2 3; do
+    rm -rf "b$j"
+    read -r t m < <(wall_rss "$incal" batch batch.yaml --out "b$j" --jobs $j --quiet)
+    best=$(python3 -c "print(min($best, $t))")
+  done
+  python3 -c "print('  --jobs $j: %.2f s (best of 3), %.0f fits/s, peak %d MB' % ($best, 480 / $best, $m / 1024))"
 done
 
 echo
