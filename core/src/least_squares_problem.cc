@@ -260,10 +260,9 @@ std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(co
     }
     return z;
   };
-  const size_t n = stations_.size();
-  const size_t chunks = n == 0 ? 0 : (n - 1) / kChunk + 1;
+  const size_t chunks = ChunkCount(stations_.size(), kChunk);
   std::vector<Sums> part(chunks);
-  ParallelFor(threads_, chunks, [&](size_t c, int) {
+  ParallelForChunks(threads_, stations_.size(), kChunk, [&](size_t c, size_t first, size_t last) {
     Sums s = zero();
     ForEachBatch(
         x, true,
@@ -273,7 +272,7 @@ std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(co
           s.rss[k] += Eigen::Map<const Eigen::VectorXd>(rb, rows).squaredNorm();
           s.rows[k] += rows;
         },
-        c * kChunk, std::min(n, (c + 1) * kChunk));
+        first, last);
     part[c] = std::move(s);
   });
   Sums total = chunks ? std::move(part[0]) : zero();

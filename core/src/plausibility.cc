@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -51,18 +50,13 @@ struct AnglePair {
   const std::vector<double>* raw;
   bool gravity_ref;
 };
-// fn(first, last) over [0, n) in chunks on `threads` threads.
-void ForChunks(int threads, size_t n, const std::function<void(size_t, size_t)>& fn) {
-  constexpr size_t kChunk = 8192;
-  ParallelFor(threads, n == 0 ? 0 : (n - 1) / kChunk + 1,
-              [&](size_t c, int) { fn(c * kChunk, std::min(n, (c + 1) * kChunk)); });
-}
+constexpr size_t kChunk = 8192;  // stations per unit of parallel work
 
 std::vector<double> MedianAngles(const Dataset& d, const ReferenceField& ref, const std::vector<AnglePair>& pairs,
                                  int threads) {
   std::vector<std::vector<double>> cosines(pairs.size(), std::vector<double>(d.size()));
   const DipTrig dip(ref.dip_deg);
-  ForChunks(threads, d.size(), [&](size_t first, size_t last) {
+  ParallelForChunks(threads, d.size(), kChunk, [&](size_t, size_t first, size_t last) {
     for (size_t s = first; s < last; ++s) {
       const StandDirections t = Directions(d.angles[s], ref.declination_deg);
       const Eigen::Vector3d field = ForwardField(t, dip, 1.0);
@@ -86,7 +80,7 @@ struct Norms {
 Norms RawNorms(const Dataset& d, const std::vector<double>& raw, int threads) {
   Norms n;
   n.norms.resize(d.size());
-  ForChunks(threads, d.size(), [&](size_t first, size_t last) {
+  ParallelForChunks(threads, d.size(), kChunk, [&](size_t, size_t first, size_t last) {
     for (size_t s = first; s < last; ++s)
       n.norms[s] = Eigen::Vector3d(raw[3 * s], raw[3 * s + 1], raw[3 * s + 2]).norm();
   });

@@ -109,9 +109,8 @@ std::unique_ptr<Objective> MakeReferenceObjective(const Dataset& data, const Ref
   // Exactly sized: these are the largest arrays of a fit.
   const size_t n = data.size();
   std::vector<double> u(gravity ? 3 * n : 0), north(magnetic ? 3 * n : 0), d(magnetic && !gravity ? 3 * n : 0);
-  constexpr size_t kChunk = 8192;
-  ParallelFor(threads, n == 0 ? 0 : (n - 1) / kChunk + 1, [&](size_t c, int) {
-    for (size_t s = c * kChunk; s < std::min(n, (c + 1) * kChunk); ++s) {
+  ParallelForChunks(threads, n, 8192, [&](size_t, size_t first, size_t last) {
+    for (size_t s = first; s < last; ++s) {
       const StandDirections t = Directions(data.angles[s], ref.declination_deg);
       for (int k = 0; k < 3; ++k) {
         if (gravity) u[3 * s + k] = t.down[k];

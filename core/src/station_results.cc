@@ -15,8 +15,6 @@ namespace {
 // they do not depend on the number.
 constexpr size_t kChunk = 4096;
 
-size_t Chunks(size_t n) { return n == 0 ? 0 : (n - 1) / kChunk + 1; }
-
 // fn(s, g, b) for every station in [begin, end) with its corrected vectors
 // (zero without the triad), evaluated in batches so nothing per station is
 // held here.
@@ -84,7 +82,7 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
   // Angles need the accelerometer: a magnetometer alone has no inclination.
   const bool angles = data.has_angles && ug;
   if (angles) r.errors.resize(n);
-  ParallelFor(threads, Chunks(n), [&](size_t c, int) {
+  ParallelForChunks(threads, n, kChunk, [&](size_t, size_t first, size_t last) {
     ForEachCorrected(
         model, params, data, temperature, ug, ub,
         [&](size_t s, const Eigen::Vector3d& g, const Eigen::Vector3d& b) {
@@ -92,7 +90,7 @@ StationResults EvaluateStations(const Model& model, const std::vector<double>& p
           r.b[s] = b;
           if (angles) r.errors[s] = AngleErrors(r.Angles(s), data.angles[s], min_inc_deg);
         },
-        c * kChunk, (c + 1) * kChunk);
+        first, last);
   });
   return r;
 }
@@ -147,14 +145,14 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
     double far_fraction = 0;
     bool far_gravity = true;
   };
-  std::vector<Part> parts(Chunks(n));
+  std::vector<Part> parts(ChunkCount(n, kChunk));
   const DipTrig dip(ref.dip_deg);
-  ParallelFor(threads, parts.size(), [&](size_t c, int) {
+  ParallelForChunks(threads, n, kChunk, [&](size_t c, size_t first, size_t last) {
     Part& p = parts[c];
-    const size_t per = by_vector ? 3 : 1, end = std::min(n, (c + 1) * kChunk);
-    p.comps_g.reserve(gravity ? per * (end - c * kChunk) : 0);
-    p.comps_b.reserve(magnetic ? per * (end - c * kChunk) : 0);
-    for (size_t s = c * kChunk; s < end; ++s) {
+    const size_t per = by_vector ? 3 : 1;
+    p.comps_g.reserve(gravity ? per * (last - first) : 0);
+    p.comps_b.reserve(magnetic ? per * (last - first) : 0);
+    for (size_t s = first; s < last; ++s) {
       const bool fit = !holdout[s];
       p.fitted += fit;
       double eg = 0, eb = 0;  // |residual| / total, for the far check

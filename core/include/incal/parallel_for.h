@@ -56,6 +56,19 @@ inline void ParallelFor(int jobs, size_t count, const std::function<void(size_t 
   if (error) std::rethrow_exception(error);
 }
 
+// The number of chunks of `chunk` items that cover n items.
+inline size_t ChunkCount(size_t n, size_t chunk) { return n == 0 ? 0 : (n - 1) / chunk + 1; }
+
+// fn(c, first, last) for the c-th chunk [first, last) of [0, n), chunks of
+// `chunk` items, on ParallelFor(jobs, ...) threads. The chunks do not depend
+// on the number of threads: sums taken per chunk and then over the chunks in
+// order are the same on any number.
+inline void ParallelForChunks(int jobs, size_t n, size_t chunk,
+                              const std::function<void(size_t c, size_t first, size_t last)>& fn) {
+  ParallelFor(jobs, ChunkCount(n, chunk),
+              [&](size_t c, int) { fn(c, c * chunk, std::min(n, (c + 1) * chunk)); });
+}
+
 }  // namespace incal
 
 #endif  // INCAL_PARALLEL_FOR_H_
