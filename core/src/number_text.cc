@@ -34,15 +34,17 @@ constexpr uint64_t kPow10[20] = {1ull,
 constexpr double kExact10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                  1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-// round(a * 10^s) for a > 0 in double arithmetic, as FixedFast does: false
-// when 10^s is not a double, the product reaches 2^52 or it lies within an
-// ulp of a tie (the caller then takes the exact path).
+// round(a * 10^s) for a > 0 in double arithmetic (FormatGeneral's and
+// FixedFast's first try): the product p is within half an ulp of the exact
+// value, so unless p's fraction is that close to one half, rounding p rounds
+// the exact value. False when 10^s is not a double, the product reaches 2^52
+// or it lies within an ulp of a tie (the caller then takes the exact path).
 inline bool RoundScaledDouble(double a, int s, uint64_t* n) {
   if (s < 0 || s > 22) return false;
   const double p = a * kExact10[s];
   if (!(p < 4503599627370496.0)) return false;  // 2^52
   const double f = std::floor(p), d = p - f;
-  if (std::fabs(d - 0.5) <= p * 2.3e-16) return false;
+  if (std::fabs(d - 0.5) <= p * 2.3e-16) return false;  // 2.3e-16 p > half an ulp of p
   *n = static_cast<uint64_t>(f) + (d > 0.5 ? 1 : 0);
   return true;
 }
@@ -180,19 +182,13 @@ char* FormatGeneral(char* out, double v, int precision) {
 namespace {
 
 
-// %.Df of a with 0 < a < 2^52 / 10^D in double arithmetic: p = a * 10^D is
-// within half an ulp of the exact product, so unless p's fraction is that
-// close to one half, rounding p rounds the exact value; false otherwise
-// (the caller takes the exact path). The plot coordinates of the HTML
-// reports are most of these.
+// %.Df of a > 0 by RoundScaledDouble; false where it declines (the caller
+// takes the exact path). The plot coordinates of the HTML reports are most
+// of these.
 template <int D>
 bool FixedFast(char* out, double a, char** end) {
-  const double p = a * kExact10[D];
-  if (!(p < 4503599627370496.0)) return false;  // 2^52
-  const double f = std::floor(p), d = p - f;
-  const double slack = p * 2.3e-16;  // > half an ulp of p
-  if (std::fabs(d - 0.5) <= slack) return false;
-  const uint64_t n = static_cast<uint64_t>(f) + (d > 0.5 ? 1 : 0);
+  uint64_t n = 0;
+  if (!RoundScaledDouble(a, D, &n)) return false;
   constexpr uint64_t scale = static_cast<uint64_t>(kPow10[D]);
   uint64_t whole = n / scale;
   char digits[20];
