@@ -85,7 +85,8 @@ TEST(FormatGeneral, MatchesPrintfOnTiesAndCarries) {
   for (int k = -30; k <= 30; ++k) {
     const double p = std::pow(10.0, k);
     for (double v : {p, std::nextafter(p, 0.0), std::nextafter(p, 1e308), 9.5 * p, 9.95 * p, 9.9999999995 * p})
-      for (int precision : {1, 2, 4, 9, 10, 12, 17}) EXPECT_EQ(Fast(v, precision), Printf(v, precision)) << Printf(v, 17);
+      for (int precision = 1; precision <= 17; ++precision)  // the exponent is found by comparing with 10^k
+        EXPECT_EQ(Fast(v, precision), Printf(v, precision)) << Printf(v, 17) << " %." << precision << "g";
   }
 }
 

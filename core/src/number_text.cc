@@ -34,6 +34,17 @@ constexpr uint64_t kPow10[20] = {1ull,
 constexpr double kExact10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                  1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
+// The smallest double at or above 10^k, for k in [-20, 22]: a value at or
+// above it is at or above 10^k itself, so the exponent found with it is never
+// one too high (the nearest double to 10^-6, for one, lies below 10^-6).
+constexpr double kPowers10[43] = {
+    0x1.79ca10c924224p-67, 0x1.d83c94fb6d2adp-64, 0x1.2725dd1d243acp-60, 0x1.70ef54646d497p-57, 0x1.cd2b297d889bdp-54,
+    0x1.203af9ee75616p-50, 0x1.6849b86a12b9cp-47, 0x1.c25c268497682p-44, 0x1.19799812dea12p-40, 0x1.5fd7fe1796496p-37,
+    0x1.b7cdfd9d7bdbbp-34, 0x1.12e0be826d695p-30, 0x1.5798ee2308c3ap-27, 0x1.ad7f29abcaf49p-24, 0x1.0c6f7a0b5ed8ep-20,
+    0x1.4f8b588e368f1p-17, 0x1.a36e2eb1c432dp-14, 0x1.0624dd2f1a9fcp-10, 0x1.47ae147ae147bp-7,  0x1.999999999999ap-4,
+    1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18,
+    1e19, 1e20, 1e21, 1e22};
+
 // round(a * 10^s) for a > 0 in double arithmetic (FormatGeneral's and
 // FixedFast's first try): the product p is within half an ulp of the exact
 // value, so unless p's fraction is that close to one half, rounding p rounds
@@ -43,9 +54,10 @@ inline bool RoundScaledDouble(double a, int s, uint64_t* n) {
   if (s < 0 || s > 22) return false;
   const double p = a * kExact10[s];
   if (!(p < 4503599627370496.0)) return false;  // 2^52
-  const double f = std::floor(p), d = p - f;
+  const uint64_t whole = static_cast<uint64_t>(p);  // floor: 0 <= p < 2^52 (one instruction; std::floor is several)
+  const double d = p - static_cast<double>(whole);
   if (std::fabs(d - 0.5) <= p * 2.3e-16) return false;  // 2.3e-16 p > half an ulp of p
-  *n = static_cast<uint64_t>(f) + (d > 0.5 ? 1 : 0);
+  *n = whole + (d > 0.5 ? 1 : 0);
   return true;
 }
 
@@ -120,6 +132,9 @@ char* FormatGeneral(char* out, double v, int precision) {
   // (78913 / 2^18 = log10 2 to 6e-8; exact floor for |q| < 2700.)
   int e = ((q + 52) * 78913) >> 18;
   const double magnitude = std::fabs(v);
+  // One too low about a third of the time: settled by one comparison here
+  // instead of a second rounding below.
+  if (e >= -21 && e <= 21 && magnitude >= kPowers10[e + 21]) ++e;  // 10^(e+1)
   uint64_t n = 0;
   for (int attempt = 0;; ++attempt) {
     if (attempt == 3 || !(RoundScaledDouble(magnitude, precision - 1 - e, &n) ||
