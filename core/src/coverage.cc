@@ -138,7 +138,9 @@ void CheckInputRange(const FitResult& r, const CoverageLimits& limits, std::vect
 }  // namespace
 
 bool PassesFieldQc(const FitResult& r, size_t s, const CoverageLimits& l) {
-  const ComputedAngles a = r.after.Angles(s);
+  // The totals and dip that the station's angles carry, without the angles
+  // (a batch asks this of every station of every dataset).
+  const FieldValues a = FieldOf(r.after.g[s], r.after.b[s]);
   const ReferenceField& ref = r.config.reference;
   if (!r.data->raw_g.empty() && !(std::fabs(a.g_total - ref.gravity) <= l.qc_gravity * ref.gravity)) return false;
   if (r.after.magnetic) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <future>
 
@@ -93,50 +94,64 @@ void StationRows(const Dataset& d, const StationResults& r, const FitResult* fit
   const bool ref = d.has_angles;
   const bool grav = r.gravity;
   const bool mag = d.has_magnetic;
+  // A row's numbers go into a buffer appended once: an append per number
+  // cost more than the number. At most 24 numbers of 25 characters each.
+  char row[1024];
+  char* c = row;
+  auto put = [&c](const char* text, size_t n) {
+    std::memcpy(c, text, n);
+    c += n;
+  };
   // Each number as printf's %.9g (%.10g for vectors and totals, %.4g for
   // normalised residuals) would write it; empty when undefined.
-  auto num = [&out](double v, int precision = 9) {
-    out += ',';
-    AppendG(&out, v, precision);
+  auto num = [&c](double v, int precision = 9) {
+    *c++ = ',';
+    c = FormatGeneral(c, v, precision);
   };
-  auto opt = [&out, &num](const std::optional<double>& v) {
+  auto opt = [&c, &num](const std::optional<double>& v) {
     if (v) num(*v);
-    else out += ',';
+    else *c++ = ',';
+  };
+  auto commas = [&c](int n) {
+    for (int i = 0; i < n; ++i) *c++ = ',';
   };
   for (size_t s = first; s < last; ++s) {
     out += CsvText(d.station[s]);
-    if (fit) out += fit->is_holdout[s] ? ",holdout" : ",fit";
+    c = row;
+    if (fit) fit->is_holdout[s] ? put(",holdout", 8) : put(",fit", 4);
     if (ref) num(d.angles[s].inc_deg), num(d.angles[s].tf_deg), num(d.angles[s].azi_deg);
-    for (int i = 0; i < 3; ++i) grav ? num(r.g[s][i], 10) : void(out += ',');
-    for (int i = 0; i < 3; ++i) mag ? num(r.b[s][i], 10) : void(out += ',');
+    for (int i = 0; i < 3; ++i) grav ? num(r.g[s][i], 10) : commas(1);
+    for (int i = 0; i < 3; ++i) mag ? num(r.b[s][i], 10) : commas(1);
     if (!grav) {  // a magnetometer alone: its total only
-      out += ",,,";
-      if (ref) out += ",,,";
-      out += ',';
+      commas(3);
+      if (ref) commas(3);
+      commas(1);
       num(r.b[s].norm(), 10);
-      out += ',';
-      if (ref) out += ',';
+      commas(1);
+      if (ref) commas(1);
       if (fit && ref) {
-        out += ",,,,";
-        fit->normalised_b.empty() ? void(out += ',') : num(fit->normalised_b[s], 4);
+        commas(4);
+        fit->normalised_b.empty() ? commas(1) : num(fit->normalised_b[s], 4);
       }
-      out += '\n';
+      *c++ = '\n';
+      out.append(row, static_cast<size_t>(c - row));
       continue;
     }
     const ComputedAngles a = r.Angles(s);
     num(a.inc_deg), opt(a.tf_deg), opt(a.azi_deg);
     if (ref) num(r.errors[s].d_inc), opt(r.errors[s].d_tf), opt(r.errors[s].d_azi);
     num(a.g_total, 10);
-    mag ? num(a.b_total, 10) : void(out += ',');
+    mag ? num(a.b_total, 10) : commas(1);
     opt(a.dip_deg);
-    if (ref) out += r.errors[s].excluded ? ",1" : ",0";
+    if (ref) r.errors[s].excluded ? put(",1", 2) : put(",0", 2);
     if (fit && ref) {
       const StationErrors& e = fit->before_errors[s];
       num(e.d_inc), opt(e.d_tf), opt(e.d_azi);
       for (const std::vector<float>* v : {&fit->normalised_g, &fit->normalised_b})
-        v->empty() ? void(out += ',') : num((*v)[s], 4);
+        v->empty() ? commas(1) : num((*v)[s], 4);
     }
-    out += '\n';
+    *c++ = '\n';
+    out.append(row, static_cast<size_t>(c - row));
   }
 }
 

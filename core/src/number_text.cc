@@ -205,13 +205,17 @@ bool FixedFast(char* out, double a, char** end) {
   uint64_t n = 0;
   if (!RoundScaledDouble(a, D, &n)) return false;
   constexpr uint64_t scale = static_cast<uint64_t>(kPow10[D]);
-  uint64_t whole = n / scale;
-  char digits[20];
-  int count = 0;
-  do digits[count++] = static_cast<char>('0' + whole % 10);
-  while (whole /= 10);
-  char* p_out = out;
-  while (count) *p_out++ = digits[--count];
+  const uint64_t whole = n / scale;
+  // The whole part in as many digits as it has (plot coordinates have up to
+  // four, so those are counted by comparisons).
+  int count = 1;
+  if (whole >= 10000) {
+    for (uint64_t w = whole / 10000; w; w /= 10) ++count;
+    count += 3;
+  } else {
+    count += (whole >= 10) + (whole >= 100) + (whole >= 1000);
+  }
+  char* p_out = WriteDigits(out, whole, count);
   if (D > 0) {
     *p_out++ = '.';
     p_out = WriteDigits(p_out, n % scale, D);

@@ -269,6 +269,18 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
   if (threshold > 0)
     s += "<line class=\"limit\" x1=\"" + N(kLeft) + "\" y1=\"" + N(y.Map(threshold)) + "\" x2=\"" + N(kW - kRight) +
          "\" y2=\"" + N(y.Map(threshold)) + "\"/>\n";
+  // A shared text part's length and whether it is plain, found once per
+  // part: the points of a station (and of a series) share them.
+  struct Part {
+    const void* part = nullptr;
+    std::string_view text;
+    bool plain = false;
+    const Part& Of(const void* part_in, std::string_view text_in) {
+      if (part_in != part) part = part_in, text = text_in, plain = !NeedsEscape(text_in);
+      return *this;
+    }
+    const Part& Of(const char* c) { return c == part ? *this : Of(c, c); }
+  } where_part, what_part, unit_part;
   for (size_t k = 0; k < series.size(); ++k) {
     s += "<g class=\"series\" data-series=\"" + Escape(series[k].label) + "\" fill=\"" + Colour(k) + "\">\n";
     for (const auto& p : series[k].points) {
@@ -276,10 +288,12 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
       // The common point (a shared hover text that needs no escaping, no
       // label) in one piece: a report has thousands, and a dozen appends
       // each cost more than its numbers.
-      const size_t what = p.where ? std::strlen(p.what) : 0, unit = p.where ? std::strlen(p.unit) : 0;
       const double px = x.Map(p.x), py = y.Map(p.y);
-      if (p.where && p.label.empty() && p.where->size() <= 160 && what <= 40 && unit <= 40 && std::fabs(px) < 1e6 &&
-          std::fabs(py) < 1e6 && !NeedsEscape(*p.where) && !NeedsEscape(p.what) && !NeedsEscape(p.unit)) {
+      const Part* where = p.where ? &where_part.Of(p.where, *p.where) : nullptr;
+      const Part* what = p.where ? &what_part.Of(p.what) : nullptr;
+      const Part* unit = p.where ? &unit_part.Of(p.unit) : nullptr;
+      if (where && p.label.empty() && where->text.size() <= 160 && what->text.size() <= 40 && unit->text.size() <= 40 &&
+          std::fabs(px) < 1e6 && std::fabs(py) < 1e6 && where->plain && what->plain && unit->plain) {
         char buf[400];  // 63 of markup, two coordinates and a value (< 70), 240 of text
         char* c = buf;
         auto put = [&c](const char* text, size_t n) {
@@ -291,10 +305,10 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
         put("\" cy=\"", 6);
         c = FormatFixed(c, py, 2);
         put("\" r=\"2.6\"><title>", 17);
-        put(p.where->data(), p.where->size());
-        put(p.what, what);
+        put(where->text.data(), where->text.size());
+        put(what->text.data(), what->text.size());
         c = FormatGeneral(c, p.value, p.digits);
-        put(p.unit, unit);
+        put(unit->text.data(), unit->text.size());
         put("</title></circle>\n", 18);
         s.append(buf, static_cast<size_t>(c - buf));
         continue;
@@ -378,16 +392,17 @@ std::string HeatMap(const std::string& id, const std::string& title, const std::
                   Escape(title) + "</title>\n<text class=\"t\" x=\"" + N(size / 2) + "\" y=\"16\" text-anchor=\"middle\">" +
                   Escape(title) + "</text>\n";
   const double top = 24 + label;
-  // Every cell's position is one of n columns and n rows: formatted once.
-  std::vector<std::string> xs(n), ys(n);
-  for (size_t k = 0; k < n; ++k) xs[k] = N(label + cell * k), ys[k] = N(top + cell * k);
+  // Every cell's position is one of n columns and n rows, and every name
+  // is escaped: once each. A cell is then written in one piece.
+  std::vector<std::string> xs(n), ys(n), escaped(n);
+  for (size_t k = 0; k < n; ++k) xs[k] = N(label + cell * k), ys[k] = N(top + cell * k), escaped[k] = Escape(names[k]);
   const std::string side = N(cell);
   for (size_t i = 0; i < n; ++i) {
     if (cell >= 9) {
       s += "<text class=\"tick\" x=\"" + N(label - 3) + "\" y=\"" + N(top + cell * i + cell * 0.7) + "\" text-anchor=\"end\">" +
-           Escape(names[i]) + "</text>";
+           escaped[i] + "</text>";
       s += "<text class=\"tick\" transform=\"translate(" + N(label + cell * i + cell * 0.7) + "," + N(top - 3) +
-           ") rotate(-90)\">" + Escape(names[i]) + "</text>\n";
+           ") rotate(-90)\">" + escaped[i] + "</text>\n";
     }
     for (size_t j = 0; j < n; ++j) {
       const double v = std::max(-1.0, std::min(1.0, values[i][j]));
@@ -395,24 +410,24 @@ std::string HeatMap(const std::string& id, const std::string& title, const std::
       const int r = v < 0 ? static_cast<int>(255 * (1 + v)) : 255, b = v > 0 ? static_cast<int>(255 * (1 - v)) : 255;
       const int g = static_cast<int>(255 * (1 - std::fabs(v)));
       static const char kHex[] = "0123456789abcdef";
-      const char colour[8] = {'#', kHex[r >> 4], kHex[r & 15], kHex[g >> 4], kHex[g & 15], kHex[b >> 4], kHex[b & 15], 0};
-      s += "<rect x=\"";
-      s += xs[j];
-      s += "\" y=\"";
-      s += ys[i];
-      s += "\" width=\"";
-      s += side;
-      s += "\" height=\"";
-      s += side;
-      s += "\" fill=\"";
-      s += colour;
-      s += "\"><title>";
-      AddEscaped(&s, names[i]);
-      s += " / ";
-      AddEscaped(&s, names[j]);
-      s += ": ";
-      AddG(&s, values[i][j]);
-      s += "</title></rect>";
+      const char colour[7] = {'#', kHex[r >> 4], kHex[r & 15], kHex[g >> 4], kHex[g & 15], kHex[b >> 4], kHex[b & 15]};
+      // Written through a pointer into room made for the longest cell.
+      const size_t at = s.size();
+      s.resize(at + 160 + xs[j].size() + ys[i].size() + 2 * side.size() + escaped[i].size() + escaped[j].size());
+      char* c = &s[at];
+      auto put = [&c](const char* text, size_t n) {
+        std::memcpy(c, text, n);
+        c += n;
+      };
+      auto put_s = [&put](const std::string& text) { put(text.data(), text.size()); };
+      put("<rect x=\"", 9), put_s(xs[j]), put("\" y=\"", 5), put_s(ys[i]);
+      put("\" width=\"", 9), put_s(side), put("\" height=\"", 10), put_s(side);
+      put("\" fill=\"", 8), put(colour, 7), put("\"><title>", 9), put_s(escaped[i]), put(" / ", 3);
+      put_s(escaped[j]), put(": ", 2);
+      const double value = values[i][j];  // as G(): whole values below a million in full
+      c = std::fabs(value) < 1e6 && value == std::floor(value) ? FormatFixed(c, value, 0) : FormatGeneral(c, value, 4);
+      put("</title></rect>", 15);
+      s.resize(static_cast<size_t>(c - s.data()));
     }
     s += "\n";
   }

@@ -17,7 +17,7 @@ char* FormatGeneral(char* out, double v, int precision);
 
 inline void AppendG(std::string* out, double v, int precision) {
   char buf[64];
-  out->append(buf, FormatGeneral(buf, v, precision));
+  out->append(buf, static_cast<size_t>(FormatGeneral(buf, v, precision) - buf));  // (a pointer pair takes a slower path)
 }
 inline std::string FormatG(double v, int precision) {
   std::string s;
@@ -30,7 +30,7 @@ char* FormatFixed(char* out, double v, int decimals);
 
 inline void AppendFixed(std::string* out, double v, int decimals) {
   char buf[400];
-  out->append(buf, FormatFixed(buf, v, decimals));
+  out->append(buf, static_cast<size_t>(FormatFixed(buf, v, decimals) - buf));
 }
 
 // One number through a printf format ("%.3g deg"), for messages and reports.
