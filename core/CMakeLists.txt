@@ -20,6 +20,7 @@ add_library(incal_core STATIC
   src/covariance.cc
   src/csv_text.cc
   src/dataset.cc
+  src/deferred_sync.cc
   src/fit.cc
   src/fit_config.cc
   src/fit_outputs.cc

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "incal/batch.h"
+#include "incal/errors.h"
 #include "incal/output_set.h"
 #include "incal/simulate.h"
 #include "test_support.h"
@@ -218,6 +219,23 @@ TEST(Batch, TheCommittedFleetNamesItsOddTool) {
   const std::string first = outliers.substr(outliers.find('\n') + 1, outliers.find('\n', outliers.find('\n') + 1) - outliers.find('\n') - 1);
   EXPECT_EQ(first.rfind("B_Bx,", 0), 0u) << outliers;
   EXPECT_NE(first.find("MWD-106"), std::string::npos) << outliers;
+}
+
+TEST(Batch, AFailedFinalSyncIsAnOutputErrorAndNoSummary) {
+  // The batch's first fsync-class call is its final syncfs (the sets are
+  // written without fsyncs): failing it must fail the batch before a
+  // summary vouches for outputs that may not be on disk.
+  TempDir dir("batch-sync-fails");
+  WriteFleet(dir, 3);
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/*.csv}\n");
+  const auto r = RunIncal("batch batch.yaml --out out --quiet", dir.path().string(), "INCAL_FAULT_INJECT=fsync:1:fail");
+  EXPECT_EQ(r.exit_code, kExitOutput) << r.output;
+  EXPECT_NE(r.output.find("cannot sync the outputs to disk"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out/summary.csv"));
+  // Without the fault the same batch completes, resuming the three sets.
+  const auto again = RunIncal("batch batch.yaml --out out --quiet", dir.path().string());
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_TRUE(fs::exists(dir / "out/summary.csv"));
 }
 
 TEST(Batch, ConfigErrorsNameTheKey) {

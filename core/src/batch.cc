@@ -6,10 +6,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
 #include "incal/coverage.h"
+#include "incal/deferred_sync.h"
 #include "incal/errors.h"
 #include "incal/fit.h"
 #include "incal/fit_outputs.h"
@@ -94,6 +96,8 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   // the batch durable, and a set torn by a power failure before it fails
   // verification on resume and is fitted again (docs/batch.md).
   const Durability durability = options.durable ? Durability::kSyncEach : Durability::kDeferred;
+  std::unique_ptr<DeferredSync> sync;
+  if (!options.durable) sync = std::make_unique<DeferredSync>(config.output_dir);
   std::vector<std::optional<BatchRow>> rows(mine.size());
   // Each thread reads its own copy of the base: yaml-cpp nodes are not safe to share.
   std::vector<YAML::Node> base_copy;
@@ -148,6 +152,7 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
       }
       row = std::move(fresh);
     }
+    if (sync && !row->resumed) sync->Written();
     std::lock_guard<std::mutex> lock(mutex);
     ++progress.done;
     if (row->resumed) ++progress.skipped;
@@ -157,7 +162,7 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
     if (options.progress) options.progress(progress);
   });
 
-  if (!options.durable) SyncFileSystem(config.output_dir);
+  if (sync) sync->Finish();
   BatchRun run;
   for (auto& r : rows) {
     if (!r) {

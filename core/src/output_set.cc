@@ -275,16 +275,6 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
   if (sync) SyncDirectory(parent);
 }
 
-void SyncFileSystem(const std::string& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) Fail(dir + ": cannot open the output folder to sync it");
-  const bool failed = InjectFault("fsync") || ::syncfs(fd) != 0;
-  const int e = errno;
-  ::close(fd);
-  errno = e;
-  if (failed) Fail(dir + ": cannot sync the outputs to disk");
-}
-
 struct AtomicFileWriter::State {
   std::unique_ptr<Lock> lock;
   std::string path, parent, name, temp;

@@ -27,7 +27,7 @@ constexpr const char* kManifestName = "incal-manifest.json";
 
 // kSyncEach: every file and directory is fsynced before and after the
 // swap, so the new set is on disk when the call returns. kDeferred skips the
-// fsyncs (a batch syncs once at the end, SyncFileSystem): after a power
+// fsyncs (a batch syncs once at the end, DeferredSync): after a power
 // failure a set may then be torn, which VerifyOutputSet detects; kills and
 // I/O errors behave as with kSyncEach.
 enum class Durability { kSyncEach, kDeferred };
@@ -73,10 +73,6 @@ class AtomicFileWriter {
   struct State;
   std::unique_ptr<State> s_;
 };
-
-// syncfs(2) of the file system holding `dir`: what kDeferred writes left
-// unsynced is on disk when it returns. OutputError on failure.
-void SyncFileSystem(const std::string& dir);
 
 // Whether `dir` holds a complete set: its manifest is present and every
 // file it lists (or only the file `only`, which it must list) has the
