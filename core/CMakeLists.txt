@@ -36,6 +36,7 @@ add_library(incal_core STATIC
   src/ordered_blocks.cc
   src/least_squares_problem.cc
   src/model.cc
+  src/normal_equations_kernel.cc
   src/output_set.cc
   src/plausibility.cc
   src/plugin_options.cc

@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <random>
 
+#include "../core/src/normal_equations_kernel.h"
 #include "incal/objective.h"
 #include "test_support.h"
 
@@ -111,6 +114,34 @@ TEST(LeastSquaresProblem, ChunkedNormalEquationsEqualDenseProductsOnAnyThreads) 
     EXPECT_TRUE(at_y[0].jtr == fresh.NormalEquationsByGroup(y.data())[0].jtr);
     EXPECT_TRUE(p.NormalEquationsByGroup(x.data())[1].jtj == ne[1].jtj);
   }
+}
+
+TEST(LeastSquaresProblem, NormalEquationsKernelGivesTheSameBitsOnEveryPath) {
+  // The AVX2 kernel (where the CPU has it) must add the same products in
+  // the same order as the portable one: the same bits, on every size it
+  // specialises, the dynamic sizes beyond, and blocks of any length.
+  if (!internal::NormalEquationsUseAvx2()) GTEST_LOG_(INFO) << "no AVX2 here: both calls take the portable path";
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> normal;
+  for (size_t nc = 1; nc <= 19; ++nc)
+    for (size_t rows : {1, 2, 3, 7, 768}) {
+      std::vector<double> J(rows * nc), r(rows);
+      for (double& v : J) v = normal(rng) * std::pow(10.0, static_cast<int>(rng() % 7) - 3);
+      for (double& v : r) v = normal(rng);
+      Eigen::MatrixXd A0 = Eigen::MatrixXd::Random(nc, nc);
+      A0 = (A0 * A0.transpose()).eval();
+      const Eigen::VectorXd b0 = Eigen::VectorXd::Random(nc);
+      Eigen::MatrixXd A1 = A0, A2 = A0;
+      Eigen::VectorXd b1 = b0, b2 = b0;
+      internal::AccumulateNormalEquations(J.data(), r.data(), rows, nc, A1, b1);
+      internal::AccumulateNormalEquationsPortable(J.data(), r.data(), rows, nc, A2, b2);
+      ASSERT_EQ(std::memcmp(A1.data(), A2.data(), nc * nc * sizeof(double)), 0) << nc << " columns, " << rows << " rows";
+      ASSERT_EQ(std::memcmp(b1.data(), b2.data(), nc * sizeof(double)), 0) << nc << " columns, " << rows << " rows";
+      // And both are J^T J and J^T r.
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), rows, nc);
+      const Eigen::MatrixXd expect = A0 + Jm.transpose() * Jm;
+      EXPECT_LT((A1 - expect).norm(), 1e-12 * (1 + expect.norm())) << nc << " columns, " << rows << " rows";
+    }
 }
 
 TEST(LeastSquaresProblem, DenseJacobianMatchesFiniteDifferencesOfResiduals) {

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "incal/parallel_for.h"
+#include "normal_equations_kernel.h"
 
 namespace incal {
 namespace {
@@ -88,40 +89,6 @@ struct Scratch {
   }
 };
 thread_local Scratch t_scratch;
-
-// A += J^T J and b += J^T r for `rows` rows of N columns (row-major J),
-// with fixed sizes the compiler unrolls and vectorises. The full outer
-// product is faster here than a lower-triangle one: variable-length column
-// tails defeat vectorisation (measured: 150 vs 240 ns per station).
-template <int N>
-void AccumulateFixed(const double* J, const double* r, size_t rows, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
-  Eigen::Matrix<double, N, N> a = A;
-  Eigen::Matrix<double, N, 1> g = b;
-  for (size_t i = 0; i < rows; ++i) {
-    const Eigen::Map<const Eigen::Matrix<double, N, 1>> row(J + i * N);
-    a.noalias() += row * row.transpose();
-    g.noalias() += row * r[i];
-  }
-  A = a;
-  b = g;
-}
-
-void Accumulate(const double* J, const double* r, size_t rows, size_t nc, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
-  switch (nc) {
-#define INCAL_CASE(N) \
-  case N: return AccumulateFixed<N>(J, r, rows, A, b);
-    INCAL_CASE(3) INCAL_CASE(4) INCAL_CASE(5) INCAL_CASE(6) INCAL_CASE(7) INCAL_CASE(8) INCAL_CASE(9)
-    INCAL_CASE(10) INCAL_CASE(11) INCAL_CASE(12) INCAL_CASE(13) INCAL_CASE(14) INCAL_CASE(15) INCAL_CASE(16)
-#undef INCAL_CASE
-    default: {
-      Eigen::Map<const RowMatrix> Jm(J, rows, nc);
-      Eigen::Map<const Eigen::VectorXd> rv(r, rows);
-      A.selfadjointView<Eigen::Lower>().rankUpdate(Jm.transpose());
-      A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
-      b.noalias() += Jm.transpose() * rv;
-    }
-  }
-}
 
 }  // namespace
 
@@ -268,7 +235,7 @@ std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(co
         x, true,
         [&](size_t k, size_t, size_t m, const double* rb, const double* jb) {
           const size_t rows = objective_.groups()[k].rows_per_station * m;
-          Accumulate(jb, rb, rows, group_columns_[k].size(), s.A[k], s.b[k]);
+          internal::AccumulateNormalEquations(jb, rb, rows, group_columns_[k].size(), s.A[k], s.b[k]);
           s.rss[k] += Eigen::Map<const Eigen::VectorXd>(rb, rows).squaredNorm();
           s.rows[k] += rows;
         },
