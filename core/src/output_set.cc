@@ -24,6 +24,7 @@
 #include "incal/json_writer.h"
 #include "incal/sha256.h"
 #include "incal/version.h"
+#include "writeback_starter.h"
 
 namespace incal {
 namespace fs = std::filesystem;
@@ -101,19 +102,46 @@ void SyncDirectory(const std::string& dir) {
 struct Written {
   size_t bytes = 0;
   std::string sha256;
+  int fd = -1;  // kSyncEach: still open, for SyncAndClose once every file is written
+  std::string what;  // its path, for messages
 };
 
+// The files of a set are fsynced together after the last is written: the
+// first fsync commits the journal for all of them, where one fsync per file
+// as it is written made a commit each (8 ms for the first, measured) and
+// held up the next file.
+void SyncAndClose(std::vector<Written>* files) {
+  for (Written& w : *files) {
+    if (w.fd < 0) continue;
+    const int fd = w.fd;
+    w.fd = -1;
+    const bool failed = InjectFault("fsync") || ::fsync(fd) != 0;
+    const int e = errno;
+    const bool closed = ::close(fd) == 0;
+    errno = e;
+    if (failed) Fail(w.what + ": cannot sync to disk");
+    if (!closed) Fail(w.what + ": cannot close");
+  }
+}
+void CloseAll(std::vector<Written>* files) {
+  for (Written& w : *files)
+    if (w.fd >= 0) ::close(w.fd), w.fd = -1;
+}
+
 // A new file in directory fd `dirfd`, written (from `content`, or piece by
-// piece from `produce`), hashed as it is written, synced and closed.
+// piece from `produce`) and hashed as it is written; closed, or with
+// kSyncEach left open for SyncAndClose.
 Written CreateFile(int dirfd, const OutputFile& file, const std::string& what, Durability d) {
   const int fd = InjectFault("open") ? -1
                                      : ::openat(dirfd, file.name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
                                                 0644);
   if (fd < 0) Fail(what + ": cannot create");
   Written w;
+  w.what = what;
   try {
     Sha256 sha;
-    size_t started = 0;  // bytes whose write-back has been started
+    internal::WritebackStarter writeback(fd);
+    size_t started = 0;  // bytes whose write-back has been asked for
     auto put = [&](const std::string& piece) {
       WriteAll(fd, piece, what);
       sha.Update(piece);
@@ -122,18 +150,21 @@ Written CreateFile(int dirfd, const OutputFile& file, const std::string& what, D
       // at the end waits for the last few megabytes only, not for all of it.
       constexpr size_t kStart = 4 << 20;
       if (d == Durability::kSyncEach && w.bytes - started >= kStart) {
-        ::sync_file_range(fd, static_cast<off_t>(started), static_cast<off_t>(w.bytes - started),
-                          SYNC_FILE_RANGE_WRITE);  // advisory: a failure shows at the fsync
+        writeback.Upto(w.bytes);
         started = w.bytes;
       }
     };
     if (file.produce) file.produce(put);
     else put(file.content);
+    writeback.Stop();
     w.sha256 = sha.HexDigest();
-    if (d == Durability::kSyncEach) Sync(fd, what);
   } catch (...) {
     ::close(fd);
     throw;
+  }
+  if (d == Durability::kSyncEach) {
+    w.fd = fd;
+    return w;
   }
   if (::close(fd) != 0) Fail(what + ": cannot close");
   return w;
@@ -248,13 +279,15 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
   try {
     const int dfd = ::open(temp.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd < 0) Fail(temp + ": cannot open");
+    std::vector<Written> written;
     try {
-      std::vector<Written> written;
       for (const auto& f : files) written.push_back(CreateFile(dfd, f, target + "/" + f.name, durability));
-      CreateFile(dfd, OutputFile(kManifestName, ManifestJson(files, written)), target + "/" + kManifestName,
-                 durability);  // last
+      written.push_back(CreateFile(dfd, OutputFile(kManifestName, ManifestJson(files, written)),
+                                   target + "/" + kManifestName, durability));  // last
+      SyncAndClose(&written);
       if (sync && (InjectFault("fsync") || ::fsync(dfd) != 0)) Fail(temp + ": cannot sync the new directory");
     } catch (...) {
+      CloseAll(&written);
       ::close(dfd);
       throw;
     }
