@@ -11,6 +11,7 @@
 #include "incal/errors.h"
 #include "incal/input_file.h"
 #include "incal/json_writer.h"
+#include "incal/number_text.h"
 #include "incal/output_set.h"
 #include "incal/statistics.h"
 #include "incal/version.h"
@@ -22,17 +23,15 @@ namespace {
 
 // Row files keep every bit (%.17g), so summaries made from them (resume,
 // merge) equal the ones made in memory.
-std::string Exact(double v) {
+// (FormatG writes what printf would, faster; printf itself for the rest.)
+std::string Printf(double v, int precision) {
+  if (std::isfinite(v)) return FormatG(v, precision);
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
   return buf;
 }
-std::string Print(std::optional<double> v) {
-  if (!v) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", *v);
-  return buf;
-}
+std::string Exact(double v) { return Printf(v, 17); }
+std::string Print(std::optional<double> v) { return v ? Printf(*v, 12) : ""; }
 
 struct Field {
   const char* name;

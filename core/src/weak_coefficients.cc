@@ -27,29 +27,30 @@ std::vector<WeakCoefficient> FindWeakCoefficients(const CoefficientTable& t, con
     const std::string over = power ? " over the data's temperature span" : "";
     const double total = t.groups[i] == INCAL_GROUP_MAGNETIC ? ref.field_nT : ref.gravity;
     double measure = 0, limit = 0;
+    const char* format = nullptr;  // the reason, made only for a weak one
     switch (t.kinds[i]) {
       case INCAL_KIND_SCALE:
       case INCAL_KIND_MATRIX: {
         const double scale = t.groups[i] >= 0 && t.groups[i] < 3 ? triad_scale[t.groups[i]] : 0;
         if (!(scale > 0)) continue;
         measure = s / scale, limit = limits.scale;
-        std::snprintf(buf, sizeof buf, "sigma%s is %.3g of the triad's nominal scale (limit %g)", over.c_str(),
-                      measure, limit);
+        format = "sigma%s is %.3g of the triad's nominal scale (limit %g)";
         break;
       }
       case INCAL_KIND_BIAS:
       case INCAL_KIND_NONLINEAR:
         measure = s / total, limit = t.kinds[i] == INCAL_KIND_BIAS ? limits.bias : limits.nonlinear;
-        std::snprintf(buf, sizeof buf, "sigma%s is %.3g of the reference total (limit %g)", over.c_str(), measure,
-                      limit);
+        format = "sigma%s is %.3g of the reference total (limit %g)";
         break;
       case INCAL_KIND_ANGLE:
         measure = Rad2Deg(s), limit = limits.angle_deg;
-        std::snprintf(buf, sizeof buf, "sigma%s is %.3g deg (limit %g deg)", over.c_str(), measure, limit);
+        format = "sigma%s is %.3g deg (limit %g deg)";
         break;
       default: continue;
     }
-    if (measure > limit) out.push_back({i, measure / limit, buf});
+    if (!(measure > limit)) continue;
+    std::snprintf(buf, sizeof buf, format, over.c_str(), measure, limit);
+    out.push_back({i, measure / limit, buf});
   }
   std::stable_sort(out.begin(), out.end(),
                    [](const WeakCoefficient& a, const WeakCoefficient& b) { return a.excess > b.excess; });
