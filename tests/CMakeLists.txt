@@ -52,6 +52,7 @@ add_executable(incal_tests
   concurrency_test.cc
   fit_test.cc
   invariant_test.cc
+  json_writer_test.cc
   geometry_test.cc
   least_squares_problem_test.cc
   linear21_test.cc

@@ -51,9 +51,10 @@ JsonWriter& JsonWriter::EndArray() {
   out_ += ']';
   return *this;
 }
-JsonWriter& JsonWriter::Key(const std::string& k) {
+JsonWriter& JsonWriter::Key(std::string_view k) {
   Separate();
-  out_ += Quote(k) + ": ";
+  AppendQuoted(&out_, k);
+  out_ += ": ";
   after_key_ = true;
   return *this;
 }
@@ -79,13 +80,35 @@ JsonWriter& JsonWriter::Value(bool v) {
 }
 JsonWriter& JsonWriter::Value(const std::string& v) {
   Separate();
-  out_ += Quote(v);
+  AppendQuoted(&out_, v);
+  return *this;
+}
+JsonWriter& JsonWriter::Value(const char* v) {
+  Separate();
+  AppendQuoted(&out_, v);
   return *this;
 }
 JsonWriter& JsonWriter::Null() {
   Separate();
   out_ += "null";
   return *this;
+}
+
+void JsonWriter::AppendQuoted(std::string* out, std::string_view text) {
+  // Most texts (every key) are printable ASCII with nothing to escape.
+  bool plain = true;
+  for (unsigned char c : text)
+    if (c < 0x20 || c >= 0x7f || c == '"' || c == '\\') {
+      plain = false;
+      break;
+    }
+  if (!plain) {
+    *out += Quote(std::string(text));
+    return;
+  }
+  *out += '"';
+  out->append(text.data(), text.size());
+  *out += '"';
 }
 
 std::string JsonWriter::Quote(const std::string& text) {

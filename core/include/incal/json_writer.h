@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace incal {
@@ -15,7 +16,7 @@ class JsonWriter {
   JsonWriter& EndObject();
   JsonWriter& BeginArray();
   JsonWriter& EndArray();
-  JsonWriter& Key(const std::string& k);
+  JsonWriter& Key(std::string_view k);
   JsonWriter& Value(double v);
   JsonWriter& Value(std::optional<double> v);
   JsonWriter& Value(long v);
@@ -23,7 +24,7 @@ class JsonWriter {
   JsonWriter& Value(int v) { return Value(static_cast<long>(v)); }
   JsonWriter& Value(bool v);
   JsonWriter& Value(const std::string& v);
-  JsonWriter& Value(const char* v) { return Value(std::string(v)); }
+  JsonWriter& Value(const char* v);
   JsonWriter& Null();
   const std::string& str() const { return out_; }
 
@@ -32,6 +33,7 @@ class JsonWriter {
  private:
   void Separate();
   void Indent();
+  static void AppendQuoted(std::string* out, std::string_view text);
   std::string out_;
   std::vector<bool> first_;  // per open container: nothing written yet
   bool after_key_ = false;
