@@ -24,21 +24,18 @@ std::string N(double v) {
   return s;
 }
 // Tick labels and values: 4 significant digits, but whole counts up to a
-// million in full (40000, not 4e+04).
+// million in full (40000, not 4e+04). At most 64 characters.
+char* PutG(char* out, double v) {
+  return std::fabs(v) < 1e6 && v == std::floor(v) ? FormatFixed(out, v, 0) : FormatGeneral(out, v, 4);
+}
 std::string G(double v) {
-  std::string s;
-  if (std::fabs(v) < 1e6 && v == std::floor(v)) AppendFixed(&s, v, 0);
-  else AppendG(&s, v, 4);
-  return s;
+  char buf[64];
+  return std::string(buf, PutG(buf, v));
 }
 
 // The hot loops (a point, a bar, a cell) append in place: the chains of
 // `+` made a temporary string per element, which cost more than the numbers.
 void AddN(std::string* s, double v) { AppendFixed(s, v, 2); }
-void AddG(std::string* s, double v) {
-  if (std::fabs(v) < 1e6 && v == std::floor(v)) AppendFixed(s, v, 0);
-  else AppendG(s, v, 4);
-}
 bool NeedsEscape(std::string_view raw) {
   for (unsigned char c : raw)
     if (c >= 0x80 || c == '&' || c == '<' || c == '>' || c == '"') return true;
@@ -424,8 +421,7 @@ std::string HeatMap(const std::string& id, const std::string& title, const std::
       put("\" width=\"", 9), put_s(side), put("\" height=\"", 10), put_s(side);
       put("\" fill=\"", 8), put(colour, 7), put("\"><title>", 9), put_s(escaped[i]), put(" / ", 3);
       put_s(escaped[j]), put(": ", 2);
-      const double value = values[i][j];  // as G(): whole values below a million in full
-      c = std::fabs(value) < 1e6 && value == std::floor(value) ? FormatFixed(c, value, 0) : FormatGeneral(c, value, 4);
+      c = PutG(c, values[i][j]);
       put("</title></rect>", 15);
       s.resize(static_cast<size_t>(c - s.data()));
     }
