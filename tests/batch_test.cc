@@ -238,6 +238,22 @@ TEST(Batch, AFailedFinalSyncIsAnOutputErrorAndNoSummary) {
   EXPECT_TRUE(fs::exists(dir / "out/summary.csv"));
 }
 
+TEST(Batch, DatasetFileNamesAreNamesNotYaml) {
+  // A glob's file names reach dataset.path as text: " #" would start a YAML
+  // comment and ": " a mapping.
+  TempDir dir("batch-names");
+  WriteFleet(dir, 2);
+  fs::rename(dir / "fleet/T01.csv", dir / "fleet/tool #3.csv");
+  fs::rename(dir / "fleet/T02.csv", dir / "fleet/a: b.csv");
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/*.csv}\n");
+  const auto r = RunIncal("batch batch.yaml --out out --quiet", dir.path().string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name : {"tool #3", "a: b"}) {
+    std::string why;
+    EXPECT_TRUE(VerifyOutputSet(dir / (std::string("out/") + name), &why)) << name << ": " << why;
+  }
+}
+
 TEST(Batch, ConfigErrorsNameTheKey) {
   TempDir dir("batch-errors");
   WriteFleet(dir, 1);

@@ -8,12 +8,14 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "incal/coverage.h"
 #include "incal/deferred_sync.h"
 #include "incal/errors.h"
 #include "incal/fit.h"
+#include "incal/fit_config.h"
 #include "incal/fit_outputs.h"
 #include "incal/input_file.h"
 #include "incal/output_set.h"
@@ -77,6 +79,34 @@ std::optional<BatchRow> Resumable(const std::string& out_dir, const std::string&
   }
 }
 
+// A worker's fit configs: the base with a dataset's overrides is read once
+// for a run of datasets with the same overrides (a glob's datasets all have
+// none), and only dataset.path is set per dataset, as FitConfigForDataset
+// sets it. Reading the YAML for each dataset cost more than a tenth of a
+// small fit. One entry: a manifest whose rows all differ gains nothing.
+class DatasetConfigs {
+ public:
+  DatasetConfigs(YAML::Node base, std::string base_path) : base_(std::move(base)), base_path_(std::move(base_path)) {}
+  FitConfig For(const BatchDataset& ds) {
+    if (last_ && last_overrides_ == ds.overrides) {
+      FitConfig c = *last_;
+      c.dataset.path = DatasetPathForConfig(base_path_, ds.path);
+      return c;
+    }
+    last_.reset();
+    FitConfig c = FitConfigForDataset(base_, base_path_, ds.overrides, ds.path);
+    last_ = c;
+    last_overrides_ = ds.overrides;
+    return c;
+  }
+
+ private:
+  YAML::Node base_;
+  std::string base_path_;
+  std::optional<FitConfig> last_;
+  std::vector<std::string> last_overrides_;
+};
+
 }  // namespace
 
 int BatchRun::ExitCode() const {
@@ -100,8 +130,9 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   if (!options.durable) sync = std::make_unique<DeferredSync>(config.output_dir);
   std::vector<std::optional<BatchRow>> rows(mine.size());
   // Each thread reads its own copy of the base: yaml-cpp nodes are not safe to share.
-  std::vector<YAML::Node> base_copy;
-  for (int t = 0; t < ParallelThreads(options.jobs, mine.size()); ++t) base_copy.push_back(YAML::Clone(base));
+  std::vector<DatasetConfigs> configs;
+  for (int t = 0; t < ParallelThreads(options.jobs, mine.size()); ++t)
+    configs.emplace_back(YAML::Clone(base), config.base_path);
   std::mutex mutex;
   BatchProgress progress;
   progress.total = mine.size();
@@ -116,9 +147,7 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
     if (!row) {
       BatchRow fresh;
       try {
-        std::vector<std::string> set = ds.overrides;
-        set.push_back("dataset.path=" + ds.path);
-        const FitResult r = Fit(FitConfigWithOverrides(base_copy[worker], config.base_path, set), plugins);
+        const FitResult r = Fit(configs[worker].For(ds), plugins);
         WriteFitOutputs(r, out_dir, durability);
         fresh = RowFromFit(r);
       } catch (const Error& e) {

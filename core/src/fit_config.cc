@@ -258,10 +258,19 @@ FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>&
   return FitConfigFromYaml(root, path);
 }
 
-FitConfig FitConfigWithOverrides(const YAML::Node& parsed, const std::string& path,
-                                 const std::vector<std::string>& overrides) {
+
+std::string DatasetPathForConfig(const std::string& path, const std::string& dataset) {
+  return ResolveRelativeTo(path, fs::absolute(dataset).lexically_normal().string());
+}
+
+FitConfig FitConfigForDataset(const YAML::Node& parsed, const std::string& path,
+                              const std::vector<std::string>& overrides, const std::string& dataset) {
   YAML::Node root = YAML::Clone(parsed);
   YamlReader::ApplyOverrides(root, AbsoluteOverridePaths(overrides));
+  // A document or dataset section that is not a mapping is left for the reader to report.
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (root.IsMap() && (!root["dataset"] || root["dataset"].IsMap()))
+    root["dataset"]["path"] = DatasetPathForConfig(path, dataset);
   return FitConfigFromYaml(root, path);
 }
 

@@ -122,10 +122,14 @@ struct FitConfig {
 FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from a parsed document; `path` names it and anchors its paths.
 FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path);
-// LoadFitConfig of a document parsed once (a batch's base): a copy of
-// `root` with the overrides applied, then read.
-FitConfig FitConfigWithOverrides(const YAML::Node& root, const std::string& path,
-                                 const std::vector<std::string>& overrides);
+// LoadFitConfig of a document parsed once (a batch's base) for one dataset:
+// a copy of `root` with the overrides applied (YAML values, e.g. from a
+// manifest's columns), then dataset.path set to `dataset` as text, and read.
+// A file name is not YAML: "tool #3.csv" or "a: b.csv" must stay names.
+FitConfig FitConfigForDataset(const YAML::Node& root, const std::string& path,
+                              const std::vector<std::string>& overrides, const std::string& dataset);
+// dataset.path as FitConfigForDataset sets it.
+std::string DatasetPathForConfig(const std::string& path, const std::string& dataset);
 
 // Resolves a path from a config against the config file's folder.
 std::string ResolveRelativeTo(const std::string& config_path, const std::string& path);
