@@ -59,9 +59,14 @@ std::map<std::string, std::string> Contents(const fs::path& dir) {
 TEST(OutputSet, ReplacesTheDirectoryAsAWholeAndRefusesForeignFiles) {
   test::TempDir dir("set");
   const std::string out = dir / "out";
-  WriteOutputSet(out, {{"a.txt", "one"}, {"b.txt", "two"}}, {"a.txt", "b.txt"});
+  const std::string first = WriteOutputSet(out, {{"a.txt", "one"}, {"b.txt", "two"}}, {"a.txt", "b.txt"});
   std::string why;
   EXPECT_TRUE(VerifyOutputSet(out, &why)) << why;
+  EXPECT_EQ(first, Sha256Hex(test::ReadFile(out + "/" + kManifestName)));  // the set's identity, as written
+  for (Durability d : {Durability::kSyncEach, Durability::kDeferred}) {
+    const std::string again = WriteOutputSet(out, {{"a.txt", "one"}, {"b.txt", "two"}}, {"a.txt", "b.txt"}, d);
+    EXPECT_EQ(again, first);
+  }
   WriteOutputSet(out, {{"a.txt", "three"}}, {"a.txt", "b.txt"});
   const auto c = Contents(out);
   EXPECT_EQ(c.size(), 2u);  // a.txt and the manifest: b.txt of the old set is gone

@@ -146,9 +146,10 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
     std::optional<BatchRow> row = options.force ? std::nullopt : Resumable(out_dir, row_path);
     if (!row) {
       BatchRow fresh;
+      std::string manifest_sha256;  // of the set written, which the row vouches for
       try {
         const FitResult r = Fit(configs[worker].For(ds), plugins);
-        WriteFitOutputs(r, out_dir, durability);
+        manifest_sha256 = WriteFitOutputs(r, out_dir, durability);
         fresh = RowFromFit(r);
       } catch (const Error& e) {
         fresh.status = "error";
@@ -169,10 +170,8 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
       fresh.name = ds.name;
       fresh.serial = ds.serial;
       try {
-        const std::string sha =
-            fresh.status == "error" ? "" : Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json"));
         // Written after the outputs: a row file vouches for a complete set.
-        WriteFileAtomically(row_path, BatchRowYaml(fresh, sha), durability);
+        WriteFileAtomically(row_path, BatchRowYaml(fresh, fresh.status == "error" ? "" : manifest_sha256), durability);
       } catch (const Error& e) {
         fresh.status = "error";
         fresh.reason = std::string("the outputs were written but not its batch record (it is fitted again on "

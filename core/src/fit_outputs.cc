@@ -427,7 +427,7 @@ std::vector<std::string> FitOutputNames() {
   return {"coefficients.yaml", "report.json", "stations.csv", "report.html", "intervals.csv"};
 }
 
-void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability, int threads) {
+std::string WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability, int threads) {
   namespace fs = std::filesystem;
   // With threads to spare report.html is made while stations.csv is
   // written (the future's destructor waits for it on any way out).
@@ -442,7 +442,7 @@ void WriteFitOutputs(const FitResult& r, const std::string& dir, Durability dura
       {"report.html",
        OutputFile::Producer([&html](const std::function<void(const std::string&)>& write) { write(html.get()); })}};
   if (r.static_detection) files.push_back({"intervals.csv", IntervalsCsv(*r.static_detection)});
-  WriteOutputSet(dir, std::move(files), FitOutputNames(), durability);
+  return WriteOutputSet(dir, std::move(files), FitOutputNames(), durability);
 }
 
 }  // namespace incal

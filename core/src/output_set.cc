@@ -245,8 +245,8 @@ std::unique_ptr<Lock> PrepareTarget(const std::string& path, std::string* parent
 
 }  // namespace
 
-void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
-                    const std::vector<std::string>& owned_names, Durability durability) {
+std::string WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
+                           const std::vector<std::string>& owned_names, Durability durability) {
   const bool sync = durability == Durability::kSyncEach;
   std::string parent, name;
   const auto lock = PrepareTarget(dir, &parent, &name);
@@ -276,6 +276,7 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
 
   std::string temp = parent + "/." + name + ".incal-new-XXXXXX";
   if (InjectFault("mkdir") || ::mkdtemp(&temp[0]) == nullptr) Fail(parent + ": cannot create a temporary directory");
+  std::string manifest_sha256;
   try {
     const int dfd = ::open(temp.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd < 0) Fail(temp + ": cannot open");
@@ -284,6 +285,7 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
       for (const auto& f : files) written.push_back(CreateFile(dfd, f, target + "/" + f.name, durability));
       written.push_back(CreateFile(dfd, OutputFile(kManifestName, ManifestJson(files, written)),
                                    target + "/" + kManifestName, durability));  // last
+      manifest_sha256 = written.back().sha256;
       SyncAndClose(&written);
       if (sync && (InjectFault("fsync") || ::fsync(dfd) != 0)) Fail(temp + ": cannot sync the new directory");
     } catch (...) {
@@ -306,6 +308,7 @@ void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files
   const std::string old = parent + "/." + name + ".incal-old-" + RandomSuffix();
   if (exists && ::rename(temp.c_str(), old.c_str()) == 0) fs::remove_all(old, ec);
   if (sync) SyncDirectory(parent);
+  return manifest_sha256;
 }
 
 struct AtomicFileWriter::State {

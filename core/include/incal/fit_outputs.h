@@ -32,9 +32,10 @@ std::string SummaryText(const FitResult& result);
 std::vector<std::string> FitOutputNames();
 // Writes the four outputs as one set (output_set.h): `dir` then holds the
 // previous complete set or this one, never a mix. OutputError on failure.
-// `threads`: for formatting stations.csv.
-void WriteFitOutputs(const FitResult& result, const std::string& dir, Durability durability = Durability::kSyncEach,
-                     int threads = 1);
+// `threads`: for formatting stations.csv. Returns the SHA-256 (hex) of the
+// set's manifest.
+std::string WriteFitOutputs(const FitResult& result, const std::string& dir,
+                            Durability durability = Durability::kSyncEach, int threads = 1);
 
 }  // namespace incal
 

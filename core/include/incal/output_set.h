@@ -48,9 +48,10 @@ struct OutputFile {
 // Replaces directory `dir` with exactly `files` (plus the manifest). An
 // existing `dir` must hold nothing but names incal writes there
 // (`owned_names` and the manifest); anything else is refused, since the
-// directory is replaced as a whole.
-void WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
-                    const std::vector<std::string>& owned_names, Durability durability = Durability::kSyncEach);
+// directory is replaced as a whole. Returns the SHA-256 (hex) of the
+// manifest written, which identifies the set.
+std::string WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
+                           const std::vector<std::string>& owned_names, Durability durability = Durability::kSyncEach);
 
 // One file, atomically: a private temporary in the same directory, fsynced,
 // renamed over `path`, the directory fsynced. Locked like a set.
