@@ -98,9 +98,20 @@ constexpr char kPairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-char* WriteDigits(char* p, uint64_t n, int count) {  // exactly `count` digits, leading zeros kept
+// Exactly `count` digits, leading zeros kept: groups of four from the right,
+// whose two pairs do not wait on each other (one chain of divisions by 100
+// was the longest wait of the formatters).
+char* WriteDigits(char* p, uint64_t n, int count) {
   int i = count;
-  while (i >= 2) {
+  while (i >= 4) {
+    const uint64_t q = n / 10000;
+    const uint32_t g = static_cast<uint32_t>(n - q * 10000);
+    std::memcpy(p + i - 4, kPairs + 2 * (g / 100), 2);
+    std::memcpy(p + i - 2, kPairs + 2 * (g % 100), 2);
+    n = q;
+    i -= 4;
+  }
+  if (i >= 2) {
     std::memcpy(p + i - 2, kPairs + 2 * (n % 100), 2);
     n /= 100;
     i -= 2;
