@@ -222,8 +222,14 @@ void NormalEquations(benchmark::State& state, const ModelCase& m) {
   std::vector<size_t> all(b.data->size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   LeastSquaresProblem problem(*b.data, model, *objective, all, ParameterMap::AllFree(b.sim.truth), terms.get());
+  // Two points taken in turn: the problem keeps the last result for an
+  // unchanged x (the solver's final point is assessed again), which would
+  // otherwise be all this measured.
+  std::vector<double> other = b.sim.truth;
+  other[0] += 1e-9;
+  bool flip = false;
   for (auto _ : state) {
-    auto ne = problem.NormalEquationsByGroup(b.sim.truth.data());
+    auto ne = problem.NormalEquationsByGroup((flip = !flip) ? other.data() : b.sim.truth.data());
     benchmark::DoNotOptimize(ne.data());
   }
   state.counters["coefficients"] = static_cast<double>(b.sim.truth.size());
