@@ -72,7 +72,7 @@ void Plots(const FitResult& r, bool mag, std::string* out) {
     std::vector<svg::Series> series(2);  // moved in: an initializer list would copy the values
     series[0] = {"before", Values(r.before_errors, a)};
     series[1] = {"after", Values(r.after.errors, a)};
-    s += svg::Histogram(ids[a], names[a], "error (deg)", series);
+    svg::AppendHistogram(&s, ids[a], names[a], "error (deg)", series);
   }
   s += "</div>\n<h2>Errors after calibration against stand position</h2>\n<div class=\"plots\">\n";
   const size_t stride = svg::ScatterStride(d.size());
@@ -107,9 +107,9 @@ void Plots(const FitResult& r, bool mag, std::string* out) {
       if (!e.excluded && e.d_tf) series[1].points.push_back(point(*e.d_tf, ": RB error "));
       if (mag && !e.excluded && e.d_azi) series[2].points.push_back(point(*e.d_azi, ": AZIM error "));
     }
-    s += svg::Scatter(x_axis == 0 ? "err-vs-inc" : "err-vs-tf",
-                      svg::ThinnedTitle(x_axis == 0 ? "Error against inclination" : "Error against toolface", stride),
-                      x_axis == 0 ? "stand inclination (deg)" : "stand toolface (deg)", "error (deg)", series);
+    svg::AppendScatter(&s, x_axis == 0 ? "err-vs-inc" : "err-vs-tf",
+                       svg::ThinnedTitle(x_axis == 0 ? "Error against inclination" : "Error against toolface", stride),
+                       x_axis == 0 ? "stand inclination (deg)" : "stand toolface (deg)", "error (deg)", series);
   }
   s += "</div>\n";
   if (!r.normalised_g.empty() || !r.normalised_b.empty()) {
@@ -140,8 +140,8 @@ void Plots(const FitResult& r, bool mag, std::string* out) {
     s += "<h2>Normalised residual per station</h2>\n<p class=\"note\">|corrected &minus; reference| per triad in noise "
          "sigmas; clean data follow a chi distribution with 3 degrees of freedom (99.9% below 4, the dashed line). "
          "Stations above it are labelled.</p>\n<div class=\"plots\">\n";
-    s += svg::Scatter("normalised-residuals", svg::ThinnedTitle("Normalised residual per station", stride),
-                      "station (row order)", "residual (noise sigmas)", series, kFlagLevel);
+    svg::AppendScatter(&s, "normalised-residuals", svg::ThinnedTitle("Normalised residual per station", stride),
+                       "station (row order)", "residual (noise sigmas)", series, kFlagLevel);
     s += "</div>\n";
   }
 }
@@ -159,19 +159,22 @@ std::string CoefficientsSection(const FitResult& r) {
          html::Table("coefficients", {"name", "group", "value", "sigma", "unit", "|value|/sigma", "note"}, rows);
 }
 
-std::string CorrelationMap(const FitResult& r) {
+void CorrelationMap(const FitResult& r, std::string* out) {
   const Eigen::MatrixXd& c = r.uncertainty.covariance;
   const size_t n = r.free_names.size();
-  if (!r.uncertainty.valid || static_cast<size_t>(c.rows()) != n || n == 0)
-    return "<h2>Correlations</h2>\n<p>No covariance: the fit is rank-deficient or has no free coefficients.</p>\n";
+  if (!r.uncertainty.valid || static_cast<size_t>(c.rows()) != n || n == 0) {
+    *out += "<h2>Correlations</h2>\n<p>No covariance: the fit is rank-deficient or has no free coefficients.</p>\n";
+    return;
+  }
   std::vector<std::vector<double>> m(n, std::vector<double>(n));
   for (size_t i = 0; i < n; ++i)
     for (size_t j = 0; j < n; ++j) {
       const double den = std::sqrt(c(i, i) * c(j, j));
       m[i][j] = den > 0 ? c(i, j) / den : 0;
     }
-  return "<h2>Correlations</h2>\n<div class=\"plots\">\n" +
-         svg::HeatMap("correlation", "Correlation of the free coefficients (blue -1, red +1)", r.free_names, m) + "</div>\n";
+  *out += "<h2>Correlations</h2>\n<div class=\"plots\">\n";
+  svg::AppendHeatMap(out, "correlation", "Correlation of the free coefficients (blue -1, red +1)", r.free_names, m);
+  *out += "</div>\n";
 }
 
 }  // namespace
@@ -179,7 +182,10 @@ std::string CorrelationMap(const FitResult& r) {
 std::string FitReportHtml(const FitResult& r) {
   const bool mag = r.after.magnetic;
   const std::string status_class = r.status == FitStatus::kConverged ? "good" : "bad";
-  std::string body = "<h1>incal fit: " + Escape(r.model->name()) + " with " + Escape(r.solver) + "</h1>\n";
+  // Built in place: the head first, then each part appended (a report of
+  // many stations is not copied again into a page around it).
+  std::string body = html::PageHead("incal fit: " + r.model->name());
+  body += "<h1>incal fit: " + Escape(r.model->name()) + " with " + Escape(r.solver) + "</h1>\n";
   std::vector<std::vector<std::string>> rows = {
       {"status", "<span class=\"" + status_class + "\">" + Escape(ToString(r.status)) + "</span>" +
                      Escape(r.status_message.rfind(ToString(r.status), 0) == 0
@@ -202,8 +208,10 @@ std::string FitReportHtml(const FitResult& r) {
   body += "<h2>Angle errors (deg)</h2>\n<p class=\"note\">RB and AZIM leave out stations within " +
           Number(r.config.min_inclination_deg, "%g") + " deg of vertical (the excl. columns).</p>\n" + AngleTable(r, mag);
   if (r.data->has_angles && !r.after.errors.empty()) Plots(r, mag, &body);
-  body += CoefficientsSection(r) + CorrelationMap(r);
-  return html::Page("incal fit: " + r.model->name(), std::move(body));
+  body += CoefficientsSection(r);
+  CorrelationMap(r, &body);
+  html::EndPage(&body);
+  return body;
 }
 
 }  // namespace incal

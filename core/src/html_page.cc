@@ -30,10 +30,8 @@ std::string Table(const std::string& css_class, const std::vector<std::string>& 
   return s + "</tbody>\n</table>\n";
 }
 
-std::string Page(const std::string& title, std::string body) {
-  // The head goes in front of the body in place (its spare capacity usually
-  // holds it): a report of many stations is not copied whole once more.
-  body.insert(0, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + svg::Escape(title) +
+std::string PageHead(const std::string& title) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + svg::Escape(title) +
          "</title>\n<style>\n"
          "body{font-family:sans-serif;margin:24px;color:#222;max-width:1300px}\n"
          "h1{font-size:22px}h2{font-size:18px;margin-top:28px;border-bottom:1px solid #ccc}\n"
@@ -52,11 +50,21 @@ std::string Page(const std::string& title, std::string body) {
          "figcaption.legend i{display:inline-block;width:10px;height:10px;margin-right:4px}\n"
          "table.summary td{text-align:left}table.ranking td:nth-child(2),table.ranking td:last-child{text-align:left}\n"
          "table.coefficients td:nth-child(2),table.coefficients td:last-child{text-align:left}\n"
-         "</style>\n</head>\n<body>\n");
-  body += "<p class=\"note\">Written by incal ";
-  body += INCAL_VERSION;
-  body += ". Hover over a point, bar or cell for its station or value.</p>\n</body>\n</html>\n";
-  return body;
+         "</style>\n</head>\n<body>\n";
+}
+
+void EndPage(std::string* page) {
+  *page += "<p class=\"note\">Written by incal ";
+  *page += INCAL_VERSION;
+  *page += ". Hover over a point, bar or cell for its station or value.</p>\n</body>\n</html>\n";
+}
+
+std::string Page(const std::string& title, std::string body) {
+  std::string page = PageHead(title);
+  page.reserve(page.size() + body.size() + 256);
+  page += body;
+  EndPage(&page);
+  return page;
 }
 
 }  // namespace html

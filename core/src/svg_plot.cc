@@ -159,13 +159,16 @@ std::string Escape(const std::string& raw) {
   return out;
 }
 
-std::string Histogram(const std::string& id, const std::string& title, const std::string& x_label,
-                      const std::vector<Series>& series, int bins, const std::string& y_label) {
+void AppendHistogram(std::string* out, const std::string& id, const std::string& title, const std::string& x_label,
+                     const std::vector<Series>& series, int bins, const std::string& y_label) {
   double lo = 1e300, hi = -1e300;
-  for (const auto& s : series)
-    for (double v : s.values)
+  for (const auto& se : series)
+    for (double v : se.values)
       if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  if (lo > hi) return Empty(id, title, "no values");
+  if (lo > hi) {
+    *out += Empty(id, title, "no values");
+    return;
+  }
   if (!(hi > lo)) lo -= 0.5, hi += 0.5;
   const double width = (hi - lo) / bins;
   std::vector<std::vector<size_t>> counts(series.size(), std::vector<size_t>(bins, 0));
@@ -177,7 +180,9 @@ std::string Histogram(const std::string& id, const std::string& title, const std
       top = std::max(top, ++counts[k][b]);
     }
   Axis x{lo, hi, kLeft, kW - kRight}, y{0, top * 1.15, kH - kBottom, kTop};
-  std::string s = Open(id, title, "histogram") + Frame(x, y, x_label, y_label);
+  std::string& s = *out;
+  s += Open(id, title, "histogram");
+  s += Frame(x, y, x_label, y_label);
   // The bin edges, their labels and the bars' width: formatted once for
   // every series.
   std::vector<std::string> edge_px(bins + 1), edge_label(bins + 1);
@@ -227,11 +232,18 @@ std::string Histogram(const std::string& id, const std::string& title, const std
   }
   std::vector<std::string> labels;
   for (const auto& se : series) labels.push_back(se.label + " (n=" + std::to_string(se.values.size()) + ")");
-  return s + Close(Legend(labels));
+  s += Close(Legend(labels));
 }
 
-std::string Scatter(const std::string& id, const std::string& title_in, const std::string& x_label,
-                    const std::string& y_label, const std::vector<PointSeries>& all, double threshold) {
+std::string Histogram(const std::string& id, const std::string& title, const std::string& x_label,
+                      const std::vector<Series>& series, int bins, const std::string& y_label) {
+  std::string s;
+  AppendHistogram(&s, id, title, x_label, series, bins, y_label);
+  return s;
+}
+
+void AppendScatter(std::string* out, const std::string& id, const std::string& title_in, const std::string& x_label,
+                   const std::string& y_label, const std::vector<PointSeries>& all, double threshold) {
   size_t largest = 0;
   for (const auto& se : all) largest = std::max(largest, se.points.size());
   const size_t stride = ScatterStride(largest);
@@ -251,7 +263,10 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
     for (const auto& p : se.points)
       if (std::isfinite(p.x) && std::isfinite(p.y))
         xlo = std::min(xlo, p.x), xhi = std::max(xhi, p.x), ylo = std::min(ylo, p.y), yhi = std::max(yhi, p.y);
-  if (xlo > xhi) return Empty(id, title, "no values");
+  if (xlo > xhi) {
+    *out += Empty(id, title, "no values");
+    return;
+  }
   if (threshold > 0) yhi = std::max(yhi, threshold);
   Range(&xlo, &xhi, false);
   Range(&ylo, &yhi, threshold > 0);
@@ -259,8 +274,8 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
   size_t bytes = 4096;  // frame and legend; then a point's markup and hover text
   for (const auto& se : series)
     for (const auto& p : se.points) bytes += 80 + (p.where ? p.where->size() + 24 : p.tip.size()) + p.label.size();
-  std::string s;
-  s.reserve(bytes);
+  std::string& s = *out;
+  s.reserve(s.size() + bytes);
   s += Open(id, title, "scatter");
   s += Frame(x, y, x_label, y_label);
   if (threshold > 0)
@@ -333,6 +348,12 @@ std::string Scatter(const std::string& id, const std::string& title_in, const st
   std::vector<std::string> labels;
   for (const auto& se : series) labels.push_back(se.label);
   s += Close(Legend(labels));
+}
+
+std::string Scatter(const std::string& id, const std::string& title, const std::string& x_label,
+                    const std::string& y_label, const std::vector<PointSeries>& series, double threshold) {
+  std::string s;
+  AppendScatter(&s, id, title, x_label, y_label, series, threshold);
   return s;
 }
 
@@ -378,13 +399,17 @@ std::string Bars(const std::string& id, const std::string& title, const std::str
   return s + Close();
 }
 
-std::string HeatMap(const std::string& id, const std::string& title, const std::vector<std::string>& names,
-                    const std::vector<std::vector<double>>& values) {
+void AppendHeatMap(std::string* out, const std::string& id, const std::string& title,
+                   const std::vector<std::string>& names, const std::vector<std::vector<double>>& values) {
   const size_t n = names.size();
-  if (!n) return Empty(id, title, "no free coefficients");
+  if (!n) {
+    *out += Empty(id, title, "no free coefficients");
+    return;
+  }
   const double label = 70, cell = std::max(6.0, std::min(24.0, 520.0 / n));
   const double size = label + cell * n + 20;
-  std::string s = "<figure class=\"plot\" id=\"" + Escape(id) + "\" data-kind=\"heatmap\">\n<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " +
+  std::string& s = *out;
+  s += "<figure class=\"plot\" id=\"" + Escape(id) + "\" data-kind=\"heatmap\">\n<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " +
                   N(size) + " " + N(size + 24) + "\" width=\"" + N(size) + "\" height=\"" + N(size + 24) + "\" role=\"img\">\n<title>" +
                   Escape(title) + "</title>\n<text class=\"t\" x=\"" + N(size / 2) + "\" y=\"16\" text-anchor=\"middle\">" +
                   Escape(title) + "</text>\n";
@@ -427,7 +452,14 @@ std::string HeatMap(const std::string& id, const std::string& title, const std::
     }
     s += "\n";
   }
-  return s + Close();
+  s += Close();
+}
+
+std::string HeatMap(const std::string& id, const std::string& title, const std::vector<std::string>& names,
+                    const std::vector<std::vector<double>>& values) {
+  std::string s;
+  AppendHeatMap(&s, id, title, names, values);
+  return s;
 }
 
 }  // namespace svg

@@ -19,6 +19,10 @@ std::string ComparisonReportHtml(const Comparison& c);
 namespace html {
 // The page around a body: title, the stylesheet, a footer with the version.
 std::string Page(const std::string& title, std::string body);
+// The same in two parts, for a page built in place: PageHead(title), then
+// the body appended, then EndPage(&page).
+std::string PageHead(const std::string& title);
+void EndPage(std::string* page);
 // A table: header cells, then rows of cells (already escaped HTML).
 std::string Table(const std::string& css_class, const std::vector<std::string>& header,
                   const std::vector<std::vector<std::string>>& rows);

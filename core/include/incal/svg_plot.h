@@ -23,6 +23,10 @@ struct Series {
 // Overlaid histograms on shared bins (outlines with a light fill).
 std::string Histogram(const std::string& id, const std::string& title, const std::string& x_label,
                       const std::vector<Series>& series, int bins = 30, const std::string& y_label = "stations");
+// The Append* forms append the figure to *out: a report of many points is
+// not copied once more from a figure of its own.
+void AppendHistogram(std::string* out, const std::string& id, const std::string& title, const std::string& x_label,
+                     const std::vector<Series>& series, int bins = 30, const std::string& y_label = "stations");
 
 struct Point {
   double x = 0, y = 0;
@@ -53,6 +57,8 @@ inline size_t ScatterStride(size_t n) { return n > kMaxScatterPoints ? (n + kMax
 std::string ThinnedTitle(const std::string& title, size_t stride);
 std::string Scatter(const std::string& id, const std::string& title, const std::string& x_label,
                     const std::string& y_label, const std::vector<PointSeries>& series, double threshold = 0);
+void AppendScatter(std::string* out, const std::string& id, const std::string& title, const std::string& x_label,
+                   const std::string& y_label, const std::vector<PointSeries>& series, double threshold = 0);
 
 struct Bar {
   std::string label;
@@ -67,6 +73,8 @@ std::string Bars(const std::string& id, const std::string& title, const std::str
 // A symmetric matrix with values in [-1, 1] (a correlation matrix).
 std::string HeatMap(const std::string& id, const std::string& title, const std::vector<std::string>& names,
                     const std::vector<std::vector<double>>& values);
+void AppendHeatMap(std::string* out, const std::string& id, const std::string& title,
+                   const std::vector<std::string>& names, const std::vector<std::vector<double>>& values);
 
 }  // namespace svg
 }  // namespace incal
