@@ -53,6 +53,7 @@ add_library(incal_core STATIC
   src/sha256.cc
   src/station_results.cc
   src/solver.cc
+  src/stand_directions.cc
   src/statistics.cc
   src/text_match.cc
   src/utf8.cc

@@ -6,6 +6,7 @@
 #include <future>
 #include <cstdio>
 #include <cmath>
+#include <exception>
 #include <numeric>
 #include <unordered_map>
 #include <random>
@@ -15,6 +16,7 @@
 #include "incal/errors.h"
 #include "incal/fit_stages.h"
 #include "incal/invariant_fit.h"
+#include "incal/parallel_for.h"
 #include "incal/plausibility.h"
 #include "incal/stepwise.h"
 #include "incal/weak_coefficients.h"
@@ -28,6 +30,7 @@ constexpr int kReferenceGroup = 3;  // the objective's reference coefficients (a
 double UniformScale(const std::vector<double>& raw, const std::vector<size_t>& stations, double total,
                     const std::string& what, const std::string& path) {
   std::vector<double> norms;
+  norms.reserve(stations.size());
   for (size_t s : stations) norms.push_back(Eigen::Map<const Eigen::Vector3d>(&raw[3 * s]).norm());
   const double m = Median(norms);
   if (!(m > 0)) throw DataError(path + ": the raw " + what + " readings are all zero; cannot scale them");
@@ -252,7 +255,12 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   if (!invariant && !d.has_angles)
     throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi); without them use "
                     "objective.kind: invariant");
-  if (d.has_angles) CheckStandData(d, config.reference, ug, ub, {}, config.threads);
+  // The stand's directions once, for the checks and the reference objective.
+  StandDirectionArrays directions;
+  if (d.has_angles) {
+    directions = AllStandDirections(d, config.reference.declination_deg, true, true, config.threads);
+    CheckStandData(d, config.reference, ug, ub, {}, config.threads, &directions);
+  }
 
   r->is_holdout = SelectHoldout(config.holdout, d);
   setup.fit_stations.reserve(d.size() - static_cast<size_t>(std::count(r->is_holdout.begin(), r->is_holdout.end(), true)));
@@ -264,8 +272,22 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   model.Prepare(ug ? d.raw_g.data() : nullptr, ub ? d.raw_b.data() : nullptr, d.size());
   r->constant_names = model.constant_names();
   r->constants = model.constants();
-  r->scale_g = ug ? UniformScale(d.raw_g, setup.fit_stations, config.reference.gravity, "accelerometer", d.path) : 1.0;
-  r->scale_b = ub ? UniformScale(d.raw_b, setup.fit_stations, config.reference.field_nT, "magnetometer", d.path) : 1.0;
+  {  // the two triads' scales side by side; an error is the accelerometer's first, as in sequence
+    double scale[2] = {1.0, 1.0};
+    std::exception_ptr failed[2];
+    ParallelFor(ug && ub ? config.threads : 1, 2, [&](size_t k, int) {
+      try {
+        const ReferenceField& f = config.reference;
+        if (k == 0 && ug) scale[0] = UniformScale(d.raw_g, setup.fit_stations, f.gravity, "accelerometer", d.path);
+        if (k == 1 && ub) scale[1] = UniformScale(d.raw_b, setup.fit_stations, f.field_nT, "magnetometer", d.path);
+      } catch (...) {
+        failed[k] = std::current_exception();
+      }
+    });
+    for (const std::exception_ptr& e : failed)
+      if (e) std::rethrow_exception(e);
+    r->scale_g = scale[0], r->scale_b = scale[1];
+  }
   r->initial = model.Nominal(r->scale_g, r->scale_b);
   if (config.temperature.order > 0) {
     if (!d.has_temp)
@@ -282,7 +304,7 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   CheckEstimate(estimate, invariant, ug, ub, cfg);
   setup.objective = invariant ? MakeInvariantObjective(config.reference, config.objective, ug, ub, estimate)
                               : MakeReferenceObjective(d, config.reference, config.objective, ug, ub, estimate,
-                                                       config.threads);
+                                                       config.threads, &directions);
   for (const ReferenceParameter& p : setup.objective->reference_parameters()) {
     setup.table.names.push_back(p.name);
     setup.table.groups.push_back(kReferenceGroup);

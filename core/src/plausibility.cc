@@ -53,12 +53,13 @@ struct AnglePair {
 constexpr size_t kChunk = 8192;  // stations per unit of parallel work
 
 std::vector<double> MedianAngles(const Dataset& d, const ReferenceField& ref, const std::vector<AnglePair>& pairs,
-                                 int threads) {
+                                 const StandDirectionArrays& directions, int threads) {
   std::vector<std::vector<double>> cosines(pairs.size(), std::vector<double>(d.size()));
   const DipTrig dip(ref.dip_deg);
   ParallelForChunks(threads, d.size(), kChunk, [&](size_t, size_t first, size_t last) {
     for (size_t s = first; s < last; ++s) {
-      const StandDirections t = Directions(d.angles[s], ref.declination_deg);
+      const StandDirections t{Eigen::Map<const Eigen::Vector3d>(&directions.down[3 * s]),
+                              Eigen::Map<const Eigen::Vector3d>(&directions.north[3 * s])};
       const Eigen::Vector3d field = ForwardField(t, dip, 1.0);
       for (size_t k = 0; k < pairs.size(); ++k) {
         const std::vector<double>& raw = *pairs[k].raw;
@@ -103,7 +104,7 @@ void CheckNorms(const Dataset& d, const Norms& n, const char* columns, double fa
 }  // namespace
 
 void CheckStandData(const Dataset& d, const ReferenceField& ref, bool ug, bool ub, const PlausibilityLimits& limits,
-                    int threads) {
+                    int threads, const StandDirectionArrays* given) {
   for (size_t s = 0; s < d.size(); ++s) {
     const StandAngles& a = d.angles[s];
     CheckAngle(d, s, "inc", a.inc_deg, 0, 180, "");
@@ -119,18 +120,22 @@ void CheckStandData(const Dataset& d, const ReferenceField& ref, bool ug, bool u
     if (ug) CheckNorms(d, g, "gx, gy, gz", limits.norm_factor);
     if (ub) CheckNorms(d, b, "bx, by, bz", limits.norm_factor);
   }
-  if (!(ug && ub)) {
-    if (!ug) return;
-    const double gg = MedianAngles(d, ref, {{&d.raw_g, true}}, threads)[0];
+  if (!ug) return;  // a magnetometer alone: no direction is checked
+  StandDirectionArrays own;
+  const bool complete = given && given->down.size() == 3 * d.size() && given->north.size() == 3 * d.size();
+  if (!complete) own = AllStandDirections(d, ref.declination_deg, true, true, threads);
+  const StandDirectionArrays& dirs = complete ? *given : own;
+  if (!ub) {
+    const double gg = MedianAngles(d, ref, {{&d.raw_g, true}}, dirs, threads)[0];
     if (gg > limits.direction_deg)
       throw DataError(d.path + ": columns gx, gy, gz do not point where the stand angles put gravity (median " +
                       Fmt("%.1f", gg) + " deg off); check dataset.axes and columns");
     return;
   }
-  const std::vector<double> direct = MedianAngles(d, ref, {{&d.raw_g, true}, {&d.raw_b, false}}, threads);
+  const std::vector<double> direct = MedianAngles(d, ref, {{&d.raw_g, true}, {&d.raw_b, false}}, dirs, threads);
   const double gg = direct[0], bb = direct[1];
   if (gg <= limits.direction_deg && bb <= limits.direction_deg) return;
-  const std::vector<double> crossed = MedianAngles(d, ref, {{&d.raw_g, false}, {&d.raw_b, true}}, threads);
+  const std::vector<double> crossed = MedianAngles(d, ref, {{&d.raw_g, false}, {&d.raw_b, true}}, dirs, threads);
   const double gb = crossed[0], bg = crossed[1];
   if (gb <= limits.direction_deg && bg <= limits.direction_deg)
     throw DataError(d.path + ": the accelerometer and magnetometer columns look swapped: gx, gy, gz point along the "

@@ -9,6 +9,7 @@
 #include "incal/objective.h"
 #include "incal/parallel_for.h"
 #include "incal/plugin_abi.h"
+#include "incal/stand_directions.h"
 
 namespace incal {
 
@@ -104,21 +105,20 @@ class ReferenceObjective : public Objective {
 
 std::unique_ptr<Objective> MakeReferenceObjective(const Dataset& data, const ReferenceField& ref,
                                                   const ObjectiveSpec& spec, bool gravity, bool magnetic,
-                                                  ReferenceEstimate estimate, int threads) {
+                                                  ReferenceEstimate estimate, int threads,
+                                                  StandDirectionArrays* directions) {
   if (!data.has_angles) throw DataError(data.path + ": the reference objective needs stand angles (inc, tf, azi)");
-  // Exactly sized: these are the largest arrays of a fit.
-  const size_t n = data.size();
-  std::vector<double> u(gravity ? 3 * n : 0), north(magnetic ? 3 * n : 0), d(magnetic && !gravity ? 3 * n : 0);
-  ParallelForChunks(threads, n, 8192, [&](size_t, size_t first, size_t last) {
-    for (size_t s = first; s < last; ++s) {
-      const StandDirections t = Directions(data.angles[s], ref.declination_deg);
-      for (int k = 0; k < 3; ++k) {
-        if (gravity) u[3 * s + k] = t.down[k];
-        if (magnetic) north[3 * s + k] = t.north[k];
-        if (magnetic && !gravity) d[3 * s + k] = t.down[k];
-      }
-    }
-  });
+  StandDirectionArrays own;
+  const size_t n = 3 * data.size();
+  if (!directions || directions->down.size() != n || (magnetic && directions->north.size() != n)) {
+    own = AllStandDirections(data, ref.declination_deg, true, magnetic, threads);
+    directions = &own;
+  }
+  // u is down for the accelerometer; the magnetometer alone keeps down as d.
+  std::vector<double> north = magnetic ? std::move(directions->north) : std::vector<double>();
+  std::vector<double> u, d;
+  if (gravity) u = std::move(directions->down);
+  else if (magnetic) d = std::move(directions->down);
   return std::make_unique<ReferenceObjective>(
       "reference", ref.gravity, ref.field_nT, ref.dip_deg, spec.sigma_gravity > 0 ? spec.sigma_gravity : ref.gravity,
       spec.sigma_magnetic > 0 ? spec.sigma_magnetic : ref.field_nT, std::move(u), std::move(north), std::move(d),

@@ -10,6 +10,7 @@
 
 #include "incal/dataset.h"
 #include "incal/fit_config.h"
+#include "incal/stand_directions.h"
 
 namespace incal {
 
@@ -72,10 +73,12 @@ size_t GroupColumns(const ResidualGroup& group, const ModelBatch& batch);
 // With `estimate`, G_ref (g_ref = G_ref u), B_ref and dip_ref (b_ref = B_ref
 // (cos dip n + sin dip d), u, n, d the stand's down and north-horizontal
 // directions in the tool frame) are coefficients too. The stations'
-// directions are computed on `threads` threads.
+// directions are computed on `threads` threads, or taken from `directions`
+// (AllStandDirections with down and north, moved from).
 std::unique_ptr<Objective> MakeReferenceObjective(const Dataset& data, const ReferenceField& reference,
                                                   const ObjectiveSpec& spec, bool gravity, bool magnetic,
-                                                  ReferenceEstimate estimate = {}, int threads = 1);
+                                                  ReferenceEstimate estimate = {}, int threads = 1,
+                                                  StandDirectionArrays* directions = nullptr);
 // Residuals (V - target)/sigma to given vectors per station (3 per dataset
 // station, either may be empty): the invariant fit's start.
 std::unique_ptr<Objective> MakeTargetObjective(std::vector<double> gravity_targets, std::vector<double> magnetic_targets,

@@ -8,6 +8,7 @@
 #define INCAL_PLAUSIBILITY_H_
 
 #include "incal/dataset.h"
+#include "incal/stand_directions.h"
 #include "incal/geometry.h"
 
 namespace incal {
@@ -18,8 +19,11 @@ struct PlausibilityLimits {
 };
 
 // The per-station work on `threads` threads; the same result on any number.
+// `directions`: the stations' AllStandDirections (down and north), if the
+// caller has them; computed here otherwise.
 void CheckStandData(const Dataset& data, const ReferenceField& ref, bool gravity, bool magnetic,
-                    const PlausibilityLimits& limits = {}, int threads = 1);
+                    const PlausibilityLimits& limits = {}, int threads = 1,
+                    const StandDirectionArrays* directions = nullptr);
 
 }  // namespace incal
 
