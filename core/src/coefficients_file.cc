@@ -36,7 +36,7 @@ bool Plain(const std::string& s) {
 
 // yaml-cpp's text for a double at precision 17 (printf's %.17g).
 std::string Double17(double v) {
-  char buf[40];
+  char buf[64];  // FormatGeneral's room
   return std::string(buf, FormatGeneral(buf, v, 17));
 }
 

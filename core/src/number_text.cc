@@ -168,13 +168,18 @@ char* FormatGeneral(char* out, double v, int precision) {
   while (digits > 1 && n % 10 == 0) n /= 10, --digits;
   // The digits once (divisions by constants), then cut where the point goes:
   // a division by a variable power of ten costs more than all the rest.
-  char d[20];
+  // Digits are moved 20 bytes at a time, whatever their count: a copy of
+  // known size is a few instructions, one of variable size a call. The
+  // bytes beyond a number's end land inside out[0..64) and are not part of
+  // it (at most 39 are written: sign, 17 digits, point, 20).
+  char d[40] = {};
   WriteDigits(d, n, digits);
+  auto put20 = [](char* to, const char* from) { std::memcpy(to, from, 20); };
   if (e < -4 || e >= precision) {  // d.ddde+XX
     *p++ = d[0];
     if (digits > 1) {
       *p++ = '.';
-      std::memcpy(p, d + 1, digits - 1);
+      put20(p, d + 1);
       p += digits - 1;
     }
     *p++ = 'e';
@@ -189,19 +194,19 @@ char* FormatGeneral(char* out, double v, int precision) {
     *p++ = '0';
     *p++ = '.';
     for (int i = 0; i < -e - 1; ++i) *p++ = '0';
-    std::memcpy(p, d, digits);
+    put20(p, d);
     return p + digits;
   }
   if (digits <= e + 1) {  // an integer: ddd000
-    std::memcpy(p, d, digits);
+    put20(p, d);
     p += digits;
     for (int i = digits; i < e + 1; ++i) *p++ = '0';
     return p;
   }
-  std::memcpy(p, d, e + 1);
+  put20(p, d);
   p += e + 1;
   *p++ = '.';
-  std::memcpy(p, d + e + 1, digits - e - 1);
+  put20(p, d + e + 1);
   return p + digits - e - 1;
 }
 
