@@ -50,6 +50,7 @@ add_library(incal_core STATIC
   src/robust_objective.cc
   src/simulate.cc
   src/simulate_config.cc
+  src/signalled_worker.cc
   src/sha256.cc
   src/station_results.cc
   src/solver.cc

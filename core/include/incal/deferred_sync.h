@@ -4,12 +4,15 @@
 #ifndef INCAL_DEFERRED_SYNC_H_
 #define INCAL_DEFERRED_SYNC_H_
 
-#include <condition_variable>
-#include <mutex>
+#include <atomic>
+#include <memory>
 #include <string>
-#include <thread>
 
 namespace incal {
+
+namespace internal {
+class SignalledWorker;
+}  // namespace internal
 
 class DeferredSync {
  public:
@@ -22,8 +25,8 @@ class DeferredSync {
   DeferredSync(const DeferredSync&) = delete;
   DeferredSync& operator=(const DeferredSync&) = delete;
 
-  // Something was written: the background thread syncs what is dirty at
-  // most every `interval_ms`, so that the disk works while the fits do.
+  // Something was written: a background thread syncs what is dirty, at most
+  // every kIntervalMs, so that the disk works while the fits do.
   void Written();
   // Stops the background thread and syncs the rest: every deferred write
   // is on disk when it returns. OutputError if this or any background sync
@@ -33,14 +36,12 @@ class DeferredSync {
   static constexpr int kIntervalMs = 50;
 
  private:
-  void Run();
-
   std::string dir_;
   int fd_ = -1;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool written_ = false, stop_ = false, failed_ = false;
-  std::thread thread_;
+  // Kept for Finish: a descriptor told of an error by a background sync
+  // is not told again by the final one.
+  std::atomic<bool> failed_{false};
+  std::unique_ptr<internal::SignalledWorker> worker_;
 };
 
 }  // namespace incal
