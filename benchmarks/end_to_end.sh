@@ -14,6 +14,18 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 wall_rss() { /usr/bin/time -f "%e %M" "$@" 2>&1 >/dev/null | tail -1; }  # seconds, KB
+# The same with perf_counter's wall time: time(1) counts in 10 ms steps, a
+# tenth of a batch's half second.
+wall_rss_precise() {
+  /usr/bin/python3 - "$@" <<'PY'
+import os, subprocess, sys, time
+t = time.perf_counter()
+p = subprocess.Popen(sys.argv[1:], stdout=subprocess.DEVNULL)
+_, status, usage = os.wait4(p.pid, 0)
+print("%.3f %d" % (time.perf_counter() - t, usage.ru_maxrss))
+sys.exit(1 if status else 0)
+PY
+}
 
 fit_config() {  # csv
   printf 'dataset: {path: %s}\nreference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\nmodel: {plugin: linear21}\nsolver: {plugin: gauss-newton}\nevaluation: {holdout: {every: 5}}\n' "$1"
@@ -91,10 +103,10 @@ for j in 1 2; do  # best of 3, each into a new output folder (a rerun would resu
   best=1e9; m=0
   for _ in 1 2 3; do
     rm -rf "b$j"
-    read -r t m < <(wall_rss "$incal" batch batch.yaml --out "b$j" --jobs $j --quiet)
+    read -r t m < <(wall_rss_precise "$incal" batch batch.yaml --out "b$j" --jobs $j --quiet)
     best=$(python3 -c "print(min($best, $t))")
   done
-  python3 -c "print('  --jobs $j: %.2f s (best of 3), %.0f fits/s, peak %d MB' % ($best, 480 / $best, $m / 1024))"
+  python3 -c "print('  --jobs $j: %.3f s (best of 3), %.0f fits/s, peak %d MB' % ($best, 480 / $best, $m / 1024))"
 done
 
 echo

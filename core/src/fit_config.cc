@@ -258,7 +258,6 @@ FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>&
   return FitConfigFromYaml(root, path);
 }
 
-
 std::string DatasetPathForConfig(const std::string& path, const std::string& dataset) {
   return ResolveRelativeTo(path, fs::absolute(dataset).lexically_normal().string());
 }
