@@ -254,6 +254,26 @@ TEST(Batch, DatasetFileNamesAreNamesNotYaml) {
   }
 }
 
+TEST(Batch, DurableRunsEqualDeferredOnes) {
+  // --durable syncs every set as it is written (no background or final
+  // syncfs); the sets and the summary are the same as a deferred run's.
+  TempDir dir("batch-durable");
+  WriteFleet(dir, 3);
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/*.csv}\n");
+  const auto deferred = RunIncal("batch batch.yaml --out a --quiet", dir.path().string());
+  const auto durable = RunIncal("batch batch.yaml --out b --quiet --durable", dir.path().string());
+  ASSERT_EQ(deferred.exit_code, 0) << deferred.output;
+  ASSERT_EQ(durable.exit_code, 0) << durable.output;
+  for (const char* name : {"T01", "T02", "T03"}) {
+    std::string why;
+    EXPECT_TRUE(VerifyOutputSet(dir / (std::string("b/") + name), &why)) << name << ": " << why;
+    EXPECT_EQ(ReadFile(dir / (std::string("a/") + name + "/stations.csv")),
+              ReadFile(dir / (std::string("b/") + name + "/stations.csv")));
+  }
+  EXPECT_EQ(WithoutColumn(ReadFile(dir / "a/summary.csv"), "time_ms"),
+            WithoutColumn(ReadFile(dir / "b/summary.csv"), "time_ms"));
+}
+
 TEST(Batch, ConfigErrorsNameTheKey) {
   TempDir dir("batch-errors");
   WriteFleet(dir, 1);
