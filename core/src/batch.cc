@@ -90,7 +90,7 @@ class DatasetConfigs {
   FitConfig For(const BatchDataset& ds) {
     if (last_ && last_overrides_ == ds.overrides) {
       FitConfig c = *last_;
-      c.dataset.path = DatasetPathForConfig(base_path_, ds.path);
+      c.dataset.path = AbsoluteNormalPath(ds.path);
       return c;
     }
     last_.reset();

@@ -208,7 +208,7 @@ std::vector<std::string> AbsoluteOverridePaths(const std::vector<std::string>& o
     const size_t eq = o.find('=');
     const std::string key = eq == std::string::npos ? o : o.substr(0, eq);
     if ((key == "dataset.path" || key == "output.dir") && eq + 1 < o.size())
-      out.push_back(key + "=" + fs::absolute(o.substr(eq + 1)).lexically_normal().string());
+      out.push_back(key + "=" + AbsoluteNormalPath(o.substr(eq + 1)));
     else
       out.push_back(o);
   }
@@ -258,9 +258,7 @@ FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>&
   return FitConfigFromYaml(root, path);
 }
 
-std::string DatasetPathForConfig(const std::string& path, const std::string& dataset) {
-  return ResolveRelativeTo(path, fs::absolute(dataset).lexically_normal().string());
-}
+std::string AbsoluteNormalPath(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
 
 FitConfig FitConfigForDataset(const YAML::Node& parsed, const std::string& path,
                               const std::vector<std::string>& overrides, const std::string& dataset) {
@@ -269,7 +267,7 @@ FitConfig FitConfigForDataset(const YAML::Node& parsed, const std::string& path,
   // A document or dataset section that is not a mapping is left for the reader to report.
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (root.IsMap() && (!root["dataset"] || root["dataset"].IsMap()))
-    root["dataset"]["path"] = DatasetPathForConfig(path, dataset);
+    root["dataset"]["path"] = AbsoluteNormalPath(dataset);
   return FitConfigFromYaml(root, path);
 }
 
