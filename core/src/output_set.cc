@@ -115,12 +115,13 @@ void SyncAndClose(std::vector<Written>* files) {
     if (w.fd < 0) continue;
     const int fd = w.fd;
     w.fd = -1;
-    const bool failed = InjectFault("fsync") || ::fsync(fd) != 0;
-    const int e = errno;
-    const bool closed = ::close(fd) == 0;
-    errno = e;
-    if (failed) Fail(w.what + ": cannot sync to disk");
-    if (!closed) Fail(w.what + ": cannot close");
+    try {
+      Sync(fd, w.what);
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+    if (::close(fd) != 0) Fail(w.what + ": cannot close");
   }
 }
 void CloseAll(std::vector<Written>* files) {
