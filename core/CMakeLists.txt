@@ -48,6 +48,7 @@ add_library(incal_core STATIC
   src/static_intervals.cc
   src/static_fit.cc
   src/robust_objective.cc
+  src/robust_covariance.cc
   src/simulate.cc
   src/simulate_config.cc
   src/signalled_worker.cc

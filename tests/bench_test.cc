@@ -98,6 +98,30 @@ TEST(Bench, QuickSuiteScoresHonestSigmasTheFloorAndABiasedContestant) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
 }
 
+// The shipped suite's mis-set-stations scenario at its full 20 tools: the
+// robust contestant's sigmas are honest (z std within 0.9-1.1; over 420 z
+// values the std's own standard error is about 0.035), and, being the same
+// fit as the floor, its efficiency is about 1. The plain sigma formula read
+// 0.36 and 12.9 here.
+TEST(Bench, ShippedSuiteRobustSigmasAreHonestOnMisSetStations) {
+  test::TempDir dir("bench-shipped");
+  const test::CommandResult r =
+      test::RunIncal("bench '" + std::string(INCAL_SOURCE_DIR) + "/benchmarks/suite.yaml' --jobs 2 --quiet --out out",
+                     dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const YAML::Node j = YAML::LoadFile(dir / "out/bench.json");
+  YAML::Node c;
+  ASSERT_TRUE(Cell(j["cells"], "mis-set-stations", "linear21+cauchy/gauss-newton", &c));
+  EXPECT_EQ(c["converged"].as<int>(), 20);
+  ASSERT_TRUE(c["sigmas"]["comparable"].as<bool>());
+  EXPECT_EQ(c["sigmas"]["count"].as<int>(), 20 * 21);
+  const double z_std = c["sigmas"]["z_std"].as<double>();
+  EXPECT_GE(z_std, 0.9);
+  EXPECT_LE(z_std, 1.1);
+  EXPECT_GT(c["efficiency"].as<double>(), 0.8);
+  EXPECT_LT(c["efficiency"].as<double>(), 1.25);
+}
+
 TEST(Bench, ABadContestantIsAConfigErrorNamingIt) {
   test::TempDir dir("bench-bad");
   std::string suite = kSuite;

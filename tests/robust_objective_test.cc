@@ -8,6 +8,7 @@
 
 #include "incal/least_squares_problem.h"
 #include "incal/objective.h"
+#include "incal/robust_covariance.h"
 #include "test_support.h"
 
 namespace incal {
@@ -73,7 +74,44 @@ TEST_P(RobustObjectiveTest, JacobianMatchesCentralDifferences) {
   test::ExpectJacobianMatchesCentralDifferences(p, s.sim.truth, 1e-5);
 }
 
+// The loss's derivatives, which the robust covariance uses, against central
+// differences of rho itself, below and above the scale.
+TEST_P(RobustObjectiveTest, LossDerivativesMatchCentralDifferences) {
+  LossKind kind;
+  ASSERT_TRUE(FromString(GetParam(), &kind));
+  const double a = 3e-4, a2 = a * a;
+  for (double s : {0.2 * a2, 0.9 * a2, 1.5 * a2, 10 * a2, 1e4 * a2}) {
+    const double h = 1e-5 * s;
+    const LossValue v = EvaluateLoss(kind, s, a2), p = EvaluateLoss(kind, s + h, a2), m = EvaluateLoss(kind, s - h, a2);
+    EXPECT_NEAR(v.rho, Rho(GetParam(), s, a), 1e-14 * v.rho) << s / a2;
+    EXPECT_NEAR(v.d1, (p.rho - m.rho) / (2 * h), 1e-7 * v.d1) << s / a2;
+    EXPECT_NEAR(v.d2, (p.d1 - m.d1) / (2 * h), 1e-6 * std::fabs(v.d2) + 1e-12 / a2) << s / a2;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Losses, RobustObjectiveTest, testing::Values("huber", "cauchy"));
+
+// Without a loss, Huber's M-estimator covariance is the plain formula
+// exactly for one residual group (a = 1, b = RSS / (n - h)).
+TEST(RobustCovariance, WithoutALossItIsThePlainCovarianceForOneGroup) {
+  SimulationConfig sc = test::StandConfig("linear21", {}, 8);
+  const Simulation sim = Simulate(sc, test::BuildPlugins());
+  Model model(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "linear21"), OptionList{}, "t");
+  model.RestrictTriads(INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY));
+  const auto objective = MakeReferenceObjective(sim.data, sc.reference, {}, true, false);
+  std::vector<size_t> stations(sim.data.size());
+  for (size_t i = 0; i < stations.size(); ++i) stations[i] = i;
+  ParameterMap map = ParameterMap::AllFree(sim.truth);
+  for (size_t i = 0; i < sim.truth.size(); ++i)
+    if (model.group(i) != INCAL_GROUP_GRAVITY) map.Fix(i);
+  LeastSquaresProblem p(sim.data, model, *objective, stations, map);
+  const std::vector<double> x = map.ToFree(sim.truth);
+  const Uncertainty plain = EstimateUncertainty(p.NormalEquationsByGroup(x.data()));
+  const Uncertainty robust = EstimateRobustUncertainty(p, x.data(), LossKind::kNone, {1.0});
+  ASSERT_TRUE(plain.valid && robust.valid);
+  for (Eigen::Index i = 0; i < plain.sigma.size(); ++i) EXPECT_NEAR(robust.sigma[i], plain.sigma[i], 1e-10 * plain.sigma[i]);
+  EXPECT_NEAR(robust.group_sigma[0], plain.group_sigma[0], 1e-10 * plain.group_sigma[0]);
+}
 
 }  // namespace
 }  // namespace incal

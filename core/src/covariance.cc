@@ -1,5 +1,6 @@
 #include "incal/covariance.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -59,6 +60,33 @@ Identifiability AnalyseIdentifiability(const Eigen::MatrixXd& jtj, const std::ve
   return id;
 }
 
+bool InvertPositiveDefinite(const Eigen::MatrixXd& m, Eigen::MatrixXd* inverse) {
+  const Eigen::Index P = m.rows();
+  Eigen::VectorXd d(P);
+  for (Eigen::Index i = 0; i < P; ++i) {
+    if (!(m(i, i) > 0)) return false;
+    d[i] = 1.0 / std::sqrt(m(i, i));
+  }
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(d.asDiagonal() * m * d.asDiagonal());
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-14)) return false;
+  *inverse = d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(P, P)) * d.asDiagonal();
+  return true;
+}
+
+std::vector<Correlation> StrongestCorrelations(const Eigen::MatrixXd& c, const Eigen::VectorXd& sigma, size_t max) {
+  std::vector<Correlation> out;
+  const Eigen::Index P = c.rows();
+  for (Eigen::Index i = 0; i < P; ++i)
+    for (Eigen::Index j = i + 1; j < P; ++j) {
+      const double den = sigma[i] * sigma[j];
+      if (den > 0) out.push_back({static_cast<size_t>(i), static_cast<size_t>(j), c(i, j) / den});
+    }
+  std::sort(out.begin(), out.end(),
+            [](const Correlation& a, const Correlation& b) { return std::fabs(a.value) > std::fabs(b.value); });
+  if (out.size() > max) out.resize(max);
+  return out;
+}
+
 Uncertainty EstimateUncertainty(const std::vector<GroupNormalEquations>& groups, size_t max_correlations) {
   Uncertainty u;
   if (groups.empty()) return u;
@@ -71,14 +99,7 @@ Uncertainty EstimateUncertainty(const std::vector<GroupNormalEquations>& groups,
     Eigen::MatrixXd info = Eigen::MatrixXd::Zero(P, P);
     for (size_t k = 0; k < K; ++k)
       if (s2[k] > 0) info += groups[k].jtj / s2[k];
-    Eigen::VectorXd d(P);
-    for (Eigen::Index i = 0; i < P; ++i) {
-      if (!(info(i, i) > 0)) return u;
-      d[i] = 1.0 / std::sqrt(info(i, i));
-    }
-    Eigen::LDLT<Eigen::MatrixXd> ldlt(d.asDiagonal() * info * d.asDiagonal());
-    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-14)) return u;
-    C = d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(P, P)) * d.asDiagonal();
+    if (!InvertPositiveDefinite(info, &C)) return u;
     double change = 0;
     for (size_t k = 0; k < K; ++k) {
       if (s2[k] <= 0) continue;
@@ -97,14 +118,7 @@ Uncertainty EstimateUncertainty(const std::vector<GroupNormalEquations>& groups,
     u.group_sigma.push_back(std::sqrt(s2[k]));
     u.group_dof.push_back(static_cast<double>(groups[k].rows) - h[k]);
   }
-  for (Eigen::Index i = 0; i < P; ++i)
-    for (Eigen::Index j = i + 1; j < P; ++j) {
-      const double den = u.sigma[i] * u.sigma[j];
-      if (den > 0) u.strongest.push_back({static_cast<size_t>(i), static_cast<size_t>(j), C(i, j) / den});
-    }
-  std::sort(u.strongest.begin(), u.strongest.end(),
-            [](const Correlation& a, const Correlation& b) { return std::fabs(a.value) > std::fabs(b.value); });
-  if (u.strongest.size() > max_correlations) u.strongest.resize(max_correlations);
+  u.strongest = StrongestCorrelations(C, u.sigma, max_correlations);
   return u;
 }
 

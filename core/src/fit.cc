@@ -18,6 +18,7 @@
 #include "incal/invariant_fit.h"
 #include "incal/parallel_for.h"
 #include "incal/plausibility.h"
+#include "incal/robust_covariance.h"
 #include "incal/stepwise.h"
 #include "incal/weak_coefficients.h"
 
@@ -368,34 +369,33 @@ incal_solve_summary SolveFit(const FitSetup& setup, const LeastSquaresProblem& p
   return summary;
 }
 
-std::unique_ptr<LeastSquaresProblem> RobustStage(const FitSetup& setup, const LeastSquaresProblem& plain,
-                                                 const SolveFunction& solve, FitResult* r, std::vector<double>* x,
-                                                 incal_solve_summary* summary,
-                                                 std::unique_ptr<Objective>* robust_objective) {
+RobustFit RobustStage(const FitSetup& setup, const LeastSquaresProblem& plain, const SolveFunction& solve,
+                      FitResult* r, std::vector<double>* x, incal_solve_summary* summary) {
+  RobustFit robust;
   const LossSpec& loss = setup.config->objective.loss;
-  if (loss.kind == LossKind::kNone || summary->status == INCAL_SOLVE_FAILED) return nullptr;
+  if (loss.kind == LossKind::kNone || summary->status == INCAL_SOLVE_FAILED) return robust;
   // Scales from the plain fit's residuals (MAD per group).
   std::vector<double> res(plain.num_residuals());
   plain.Residuals(x->data(), res.data());
-  std::vector<double> scales;
   for (size_t k = 0; k < r->residual_groups.size(); ++k) {
     std::vector<double> a;
     for (size_t i = plain.GroupOffset(k); i < plain.GroupOffset(k + 1); ++i) a.push_back(std::fabs(res[i]));
     const double mad = 1.4826 * Median(a);
     r->robust_noise.push_back(mad * r->residual_groups[k].sigma);
-    scales.push_back(loss.scale * (mad > 0 ? mad : 1e-300));
+    robust.scales.push_back(loss.scale * (mad > 0 ? mad : 1e-300));
   }
-  *robust_objective = MakeRobustObjective(*setup.objective, loss, scales);
-  auto problem = setup.Problem(**robust_objective, plain.map());
+  robust.objective = MakeRobustObjective(*setup.objective, loss, robust.scales);
+  robust.problem = setup.Problem(*robust.objective, plain.map());
   r->plain_iterations = summary->iterations;
   r->plain_cost = summary->final_cost;
-  *summary = solve(*problem, x);
+  *summary = solve(*robust.problem, x);
   r->iterations += summary->iterations;
-  return problem;
+  return robust;
 }
 
-void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, const incal_solve_summary& summary,
-               const std::vector<double>& x, FitResult* r) {
+void AssessFit(const FitSetup& setup, const LeastSquaresProblem& plain, const RobustFit& robust,
+               const incal_solve_summary& summary, const std::vector<double>& x, FitResult* r) {
+  const LeastSquaresProblem& final_problem = robust.problem ? *robust.problem : plain;
   r->cost_final = summary.final_cost;
   r->status = summary.status == INCAL_SOLVE_CONVERGED       ? FitStatus::kConverged
               : summary.status == INCAL_SOLVE_NOT_CONVERGED ? FitStatus::kNotConverged
@@ -421,7 +421,9 @@ void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, 
                         r->status_message;
     return;
   }
-  r->uncertainty = EstimateUncertainty(ne);
+  r->uncertainty = robust.problem ? EstimateRobustUncertainty(plain, x.data(), setup.config->objective.loss.kind,
+                                                               robust.scales)
+                                  : EstimateUncertainty(ne);
   if (!r->uncertainty.valid) return;
   r->weak_by_sigma =
       FindWeakCoefficients(setup.table, setup.map, r->uncertainty.sigma, r->initial, setup.model->num_parameters(),
@@ -567,10 +569,9 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
     const auto tf0 = std::chrono::steady_clock::now();
     std::vector<double> x;
     incal_solve_summary summary = SolveFit(setup, *problem, solve, &r, &x);
-    std::unique_ptr<Objective> robust_objective;
-    auto robust = RobustStage(setup, *problem, solve, &r, &x, &summary, &robust_objective);
+    const RobustFit robust = RobustStage(setup, *problem, solve, &r, &x, &summary);
     r.time_fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tf0).count();
-    AssessFit(setup, robust ? *robust : *problem, summary, x, &r);
+    AssessFit(setup, *problem, robust, summary, x, &r);
     // allow_weak: hold one more coefficient at nominal and fit again, the
     // rank's weak directions first (from the highest-order end), then the
     // coefficient whose sigma most exceeds its limit.

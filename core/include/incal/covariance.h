@@ -50,6 +50,15 @@ Identifiability AnalyseIdentifiability(const Eigen::MatrixXd& jtj, const std::ve
 
 Uncertainty EstimateUncertainty(const std::vector<GroupNormalEquations>& groups, size_t max_correlations = 10);
 
+// The inverse of a symmetric positive definite matrix, by LDLT of its
+// column-scaled form (D M D, D = diag(M)^-1/2); false when M is not
+// numerically positive definite (reciprocal condition <= 1e-14).
+bool InvertPositiveDefinite(const Eigen::MatrixXd& m, Eigen::MatrixXd* inverse);
+
+// The `max` largest |correlations| of covariance c (sigma: its diagonal's
+// square roots), largest first.
+std::vector<Correlation> StrongestCorrelations(const Eigen::MatrixXd& c, const Eigen::VectorXd& sigma, size_t max);
+
 }  // namespace incal
 
 #endif  // INCAL_COVARIANCE_H_

@@ -57,14 +57,23 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
 // From r->initial over setup.map: the free coefficients in *x.
 incal_solve_summary SolveFit(const FitSetup& setup, const LeastSquaresProblem& problem, const SolveFunction& solve,
                              FitResult* r, std::vector<double>* x);
-// Returns the robust problem when a loss is configured (null otherwise);
-// *robust_objective owns what it points to.
-std::unique_ptr<LeastSquaresProblem> RobustStage(const FitSetup& setup, const LeastSquaresProblem& plain,
-                                                 const SolveFunction& solve, FitResult* r, std::vector<double>* x,
-                                                 incal_solve_summary* summary,
-                                                 std::unique_ptr<Objective>* robust_objective);
-void AssessFit(const FitSetup& setup, const LeastSquaresProblem& final_problem, const incal_solve_summary& summary,
-               const std::vector<double>& x, FitResult* r);
+// The robust stage's problem, its objective (which the problem refers to)
+// and the loss scale of each residual group, in residual units.
+struct RobustFit {
+  std::unique_ptr<Objective> objective;
+  std::unique_ptr<LeastSquaresProblem> problem;
+  std::vector<double> scales;
+};
+// With a robust loss configured, solves the robust problem from *x (the
+// plain solution) and returns it; otherwise returns an empty RobustFit.
+RobustFit RobustStage(const FitSetup& setup, const LeastSquaresProblem& plain, const SolveFunction& solve,
+                      FitResult* r, std::vector<double>* x, incal_solve_summary* summary);
+// `plain`: the problem without a loss; `robust`: RobustStage's result (its
+// problem null without a loss). The rank check uses the problem solved
+// last; the covariance is Huber's for an M-estimator with a loss
+// (robust_covariance.h), the plain one otherwise.
+void AssessFit(const FitSetup& setup, const LeastSquaresProblem& plain, const RobustFit& robust,
+               const incal_solve_summary& summary, const std::vector<double>& x, FitResult* r);
 // What is kept of the uncalibrated state (r->initial): angle errors, their
 // statistics and the field QC. It does not depend on the solve, so Fit()
 // computes it on a second thread while the solve runs (--jobs > 1).
