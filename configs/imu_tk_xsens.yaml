@@ -17,9 +17,7 @@ dataset:
     min_interval_s: 1.0       # imu_tk uses intervals of >= 100 samples
     min_intervals: 12
 reference:
-  gravity: 9.81744            # m/s^2, as imu_tk uses
-  field_nT: 50000.0           # unused: no magnetometer
-  dip_deg: 60.0
+  gravity: 9.81744            # m/s^2, as imu_tk uses; no magnetometer, so no field_nT or dip_deg
 model:
   plugin: linear21            # only its accelerometer coefficients are fitted
 solver:

@@ -53,6 +53,7 @@ add_library(incal_core STATIC
   src/simulate_config.cc
   src/signalled_worker.cc
   src/sha256.cc
+  src/station_columns.cc
   src/station_results.cc
   src/solver.cc
   src/stand_directions.cc

@@ -7,7 +7,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -21,7 +23,9 @@
 #include "incal/fit.h"
 #include "incal/fit_outputs.h"
 #include "incal/model.h"
+#include "incal/number_text.h"
 #include "incal/simulate.h"
+#include "incal/station_columns.h"
 #include "incal/yaml_util.h"
 
 namespace py = pybind11;
@@ -66,10 +70,15 @@ FitConfig MakeFitConfig(const std::string& text, const std::string& path, const 
 
 // Columns given as float64 arrays (checked and converted by the package),
 // read like a CSV: renames and the axis map of the config applied.
-std::shared_ptr<Dataset> MakeDataset(const py::dict& columns, const std::vector<std::string>& station,
-                                     const FitConfig& config) {
+// `source` names the data in messages ("the DataFrame", "the dict"): not the
+// config's dataset.path, which was not read.
+// `station`: the station ids (any sequence; each made text with str()), or
+// None for 1, 2, ...; `n` rows.
+std::shared_ptr<Dataset> MakeDataset(const py::dict& columns, const py::object& station, size_t n,
+                                     const FitConfig& config, const std::string& source) {
   auto d = std::make_shared<Dataset>();
-  d->path = config.dataset.path.empty() ? "(python data)" : config.dataset.path;
+  d->path = source;
+  d->in_memory = true;
   std::vector<py::array_t<double, py::array::c_style>> held;  // alive while their data is read
   auto column = [&](const std::string& name) -> const double* {
     auto it = config.dataset.columns.find(name);
@@ -77,19 +86,26 @@ std::shared_ptr<Dataset> MakeDataset(const py::dict& columns, const std::vector<
     if (!columns.contains(key)) return nullptr;
     const py::object value = columns[key.c_str()];
     if (py::isinstance<py::str>(value))
-      throw DataError(d->path + ": column '" + key + "': dtype " + value.cast<std::string>() + "; expected numbers");
+      throw DataError(source + ": column '" + key + "': dtype " + value.cast<std::string>() + "; expected numbers");
     held.push_back(value.cast<py::array_t<double, py::array::c_style>>());
     const double* v = held.back().data();
-    for (size_t i = 0; i < station.size(); ++i)
+    for (size_t i = 0; i < n; ++i)
       if (!std::isfinite(v[i]))
-        throw DataError(d->path + ": column '" + key + "': row " + std::to_string(i) + ": " + std::to_string(v[i]) +
+        throw DataError(source + ": row " + std::to_string(i) + ": column '" + key + "': " + FormatG(v[i], 9) +
                         " is not a finite number");
     return v;
   };
-  const size_t n = station.size();
-  d->station = station;
+  // Straight into the dataset: a list of ids beside it would cost 40 bytes a row.
+  d->station.reserve(n);
+  if (station.is_none()) {
+    for (size_t i = 0; i < n; ++i) d->station.push_back(std::to_string(i + 1));
+  } else {
+    for (const py::handle id : station) d->station.push_back(py::str(id).cast<std::string>());
+    if (d->station.size() != n) throw DataError(source + ": column 'station': " + std::to_string(d->station.size()) +
+                                                " rows; expected " + std::to_string(n) + " as in the other columns");
+  }
   d->line.resize(n);
-  for (size_t i = 0; i < n; ++i) d->line[i] = static_cast<uint32_t>(i + 2);  // as if the first row followed a header
+  for (size_t i = 0; i < n; ++i) d->line[i] = static_cast<uint32_t>(i);  // rows, 0-based
   auto triad = [&](const char* a, const char* b, const char* c, std::vector<double>* out) {
     const double *x = column(a), *y = column(b), *z = column(c);
     if (!x && !y && !z) return false;
@@ -107,10 +123,78 @@ std::shared_ptr<Dataset> MakeDataset(const py::dict& columns, const std::vector<
   if (inc || tf || azi) {
     if (!inc || !tf || !azi) throw DataError(d->path + ": missing column of inc, tf, azi");
     d->has_angles = true;
+    d->angles.reserve(n);
     for (size_t i = 0; i < n; ++i) d->angles.push_back({inc[i], tf[i], azi[i]});
   }
   if (const double* t = column("temp")) d->has_temp = true, d->temp.assign(t, t + n);
   if (const double* t = column("t")) d->has_time = true, d->time.assign(t, t + n);
+  return d;
+}
+
+// A JSON document as Python objects: numbers as the doubles themselves.
+py::object ToPython(const JsonValue& v) {
+  switch (v.kind) {
+    case JsonValue::kNull: return py::none();
+    case JsonValue::kBool: return py::bool_(v.boolean);
+    case JsonValue::kInt: return py::int_(v.integer);
+    case JsonValue::kDouble: return py::float_(v.number);
+    case JsonValue::kString: return py::str(v.text);
+    case JsonValue::kArray: {
+      py::list l;
+      for (const JsonValue& i : v.items) l.append(ToPython(i));
+      return std::move(l);
+    }
+    case JsonValue::kObject: {
+      py::dict d;
+      for (const auto& m : v.members) d[py::str(m.first)] = ToPython(m.second);
+      return std::move(d);
+    }
+  }
+  return py::none();
+}
+
+// A vector's doubles as a numpy array that owns them (no copy).
+py::array_t<double> OwnedArray(std::vector<double>&& values) {
+  auto* held = new std::vector<double>(std::move(values));
+  py::capsule owner(held, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>({held->size()}, {sizeof(double)}, held->data(), owner);
+}
+
+// StationsAsColumns as {name: array or list of str}, in stations.csv's order.
+py::dict ColumnsToPython(StationColumns&& c) {
+  py::dict d;
+  d["station"] = py::cast(c.station);
+  if (!c.split.empty()) d["split"] = py::cast(c.split);
+  for (size_t k = 0; k < c.names.size(); ++k) d[py::str(c.names[k])] = OwnedArray(std::move(c.values[k]));
+  return d;
+}
+
+// A simulated dataset as the CSV `incal simulate` writes holds it: each
+// value rounded to the file's precision, so that fitting these columns and
+// fitting the file give the same numbers.
+py::dict SimulationToPython(const Dataset& data) {
+  auto rounded = [](double v, int precision) {
+    const std::string text = FormatG(v, precision);
+    return std::strtod(text.c_str(), nullptr);
+  };
+  const size_t n = data.size();
+  py::dict d;
+  d["station"] = py::cast(data.station);
+  auto column = [&](const char* name, auto value, int precision) {
+    std::vector<double> v(n);
+    for (size_t s = 0; s < n; ++s) v[s] = rounded(value(s), precision);
+    d[name] = OwnedArray(std::move(v));
+  };
+  column("inc", [&](size_t s) { return data.angles[s].inc_deg; }, 10);
+  column("tf", [&](size_t s) { return data.angles[s].tf_deg; }, 10);
+  column("azi", [&](size_t s) { return data.angles[s].azi_deg; }, 10);
+  if (data.has_temp) column("temp", [&](size_t s) { return data.temp[s]; }, 10);
+  const char* names[2][3] = {{"gx", "gy", "gz"}, {"bx", "by", "bz"}};
+  for (int t = 0; t < 2; ++t) {
+    if (!(t == 0 ? data.has_gravity : data.has_magnetic)) continue;
+    const std::vector<double>& raw = t == 0 ? data.raw_g : data.raw_b;
+    for (int k = 0; k < 3; ++k) column(names[t][k], [&](size_t s) { return raw[3 * s + k]; }, 15);
+  }
   return d;
 }
 
@@ -125,14 +209,43 @@ struct PyFit {
   std::shared_ptr<FitResult> result;
 };
 
+// What the stop hook saw, for the tests: how often it ran and how often the
+// thread running the fit held the GIL then (never, if fits release it).
+std::atomic<long> g_hook_calls{0}, g_hook_calls_with_gil{0};
+// Tests: raise SIGINT at the hook's N-th call (0: never), as a Ctrl-C would.
+std::atomic<long> g_sigint_at_call{0};
+unsigned long g_main_thread = 0;  // Python's main thread, where Ctrl-C arrives
+
+// FitConfig::stop_requested for a fit run from Python: between solver
+// iterations, the main thread takes the GIL for a moment to run Python's
+// signal handlers, so Ctrl-C stops the fit; *pending keeps the
+// KeyboardInterrupt for the caller. Other threads get no signals to check.
+std::function<bool()> StopOnPythonSignal(std::shared_ptr<py::object> pending) {
+  const bool main = PyThread_get_thread_ident() == g_main_thread;
+  return [main, pending] {
+    const long call = ++g_hook_calls;
+    if (PyGILState_Check()) ++g_hook_calls_with_gil;
+    if (call == g_sigint_at_call.load()) std::raise(SIGINT);
+    if (!main) return false;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    py::error_already_set e;  // takes the KeyboardInterrupt out of the thread's state
+    *pending = e.value();
+    return true;
+  };
+}
+
 PyFit RunFit(const std::string& config_text, const std::string& config_path, const std::vector<std::string>& overrides,
-             const py::object& columns, const std::vector<std::string>& station, const std::vector<std::string>& plugin_path) {
+             const py::object& columns, const py::object& station, size_t rows, const std::string& source,
+             const std::vector<std::string>& plugin_path) {
   FitConfig config = MakeFitConfig(config_text, config_path, overrides);
   const PluginRegistry& plugins = Registry(plugin_path);
   std::shared_ptr<Dataset> data;
-  if (!columns.is_none()) data = MakeDataset(columns.cast<py::dict>(), station, config);
+  if (!columns.is_none()) data = MakeDataset(columns.cast<py::dict>(), station, rows, config, source);
   auto result = std::make_shared<FitResult>();
-  {
+  auto pending = std::make_shared<py::object>();
+  config.stop_requested = StopOnPythonSignal(pending);
+  try {
     py::gil_scoped_release release;  // fits from several Python threads run in parallel
     if (!data)
       *result = Fit(config, plugins);
@@ -140,7 +253,11 @@ PyFit RunFit(const std::string& config_text, const std::string& config_path, con
       *result = FitTimeSeries(config, plugins, *data);
     else
       *result = Fit(config, plugins, data);
+  } catch (const Interrupted&) {
+    PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(pending->ptr())), pending->ptr());
+    throw py::error_already_set();
   }
+  result->config.stop_requested = nullptr;  // holds a Python object; the result does not need it
   return {result};
 }
 
@@ -178,7 +295,11 @@ PYBIND11_MODULE(_incal, m) {
       .def_property_readonly("message", [](const PyFit& f) { return f.result->status_message; })
       .def_property_readonly("exit_code", [](const PyFit& f) { return f.result->ExitCode(); })
       .def("report_json", [](const PyFit& f) { return ReportJson(*f.result); })
+      .def("report", [](const PyFit& f) { return ToPython(ReportTree(*f.result)); })
       .def("stations_csv", [](const PyFit& f) { return StationsCsv(*f.result->data, f.result->after, f.result.get()); })
+      .def("stations", [](const PyFit& f) {
+        return ColumnsToPython(StationsAsColumns(*f.result->data, f.result->after, f.result.get()));
+      })
       .def("coefficients_yaml", [](const PyFit& f) { return ToCoefficientsFile(*f.result).ToYaml(); })
       .def("summary", [](const PyFit& f) { return SummaryText(*f.result); })
       .def("write", [](const PyFit& f, const std::string& dir) { WriteFitOutputs(*f.result, dir); })
@@ -193,13 +314,18 @@ PYBIND11_MODULE(_incal, m) {
       })
       .def_property_readonly("free_names", [](const PyFit& f) { return f.result->free_names; });
 
+  g_main_thread = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  m.def("_stop_hook_calls", [] { return py::make_tuple(g_hook_calls.load(), g_hook_calls_with_gil.load()); },
+        "Tests: (calls of the stop hook, of them with the GIL held by the fitting thread).");
+  m.def("_raise_sigint_at_hook_call", [](long n) { g_sigint_at_call = n > 0 ? g_hook_calls.load() + n : 0; },
+        "Tests: raise SIGINT at the stop hook's n-th call from now on counting (0: never).");
   m.def("_fit", &RunFit, py::arg("config_text"), py::arg("config_path"), py::arg("overrides"), py::arg("columns"),
-        py::arg("station"), py::arg("plugin_path"));
+        py::arg("station"), py::arg("rows"), py::arg("source"), py::arg("plugin_path"));
 
   m.def("_apply", [](const std::string& coefficients, const std::string& data, bool force,
                      const std::vector<std::string>& plugin_path) {
     const ApplyResult r = WithoutGil([&] { return Apply(coefficients, data, Registry(plugin_path), force); });
-    return py::make_tuple(StationsCsv(*r.data, r.stations, nullptr), r.warnings);
+    return py::make_tuple(ColumnsToPython(StationsAsColumns(*r.data, r.stations, nullptr)), r.warnings);
   });
 
   m.def("_simulate", [](const std::string& text, const std::string& path, const std::vector<std::string>& overrides,
@@ -210,7 +336,7 @@ PYBIND11_MODULE(_incal, m) {
     const Simulation sim = WithoutGil([&] { return Simulate(config, Registry(plugin_path)); });
     py::dict truth;
     for (size_t i = 0; i < sim.names.size(); ++i) truth[py::str(sim.names[i])] = sim.truth[i];
-    return py::make_tuple(SimulationCsv(sim.data), truth);
+    return py::make_tuple(SimulationToPython(sim.data), truth);
   });
 
   m.def("_plugins", [](const std::vector<std::string>& plugin_path) {
@@ -247,7 +373,7 @@ PYBIND11_MODULE(_incal, m) {
     options.jobs = jobs;
     options.quick = quick;
     options.command = "incal.bench(" + path + ")";
-    return BenchJson(WithoutGil([&] { return RunBench(suite, Registry(plugin_path), options); }));
+    return ToPython(BenchTree(WithoutGil([&] { return RunBench(suite, Registry(plugin_path), options); })));
   });
 
   m.def("_compare", [](const std::string& path, const std::vector<std::string>& overrides, int jobs,
@@ -255,6 +381,6 @@ PYBIND11_MODULE(_incal, m) {
     const CompareConfig config = LoadCompareConfig(path, overrides);
     CompareOptions options;
     options.jobs = jobs;
-    return ComparisonJson(WithoutGil([&] { return RunComparison(config, Registry(plugin_path), options); }));
+    return ToPython(ComparisonTree(WithoutGil([&] { return RunComparison(config, Registry(plugin_path), options); })));
   });
 }

@@ -63,6 +63,7 @@ add_executable(incal_tests
   polynomial_test.cc
   robust_objective_test.cc
   single_triad_test.cc
+  station_columns_test.cc
   solver_conformance_test.cc
   static_intervals_test.cc
   strategy_test.cc
@@ -77,7 +78,7 @@ target_compile_definitions(incal_tests PRIVATE
   INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INCAL_VERSION_FOR_TESTS="${PROJECT_VERSION}")
 add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_nullname incal_test_crash incal_test_gravity_only incal_test_biased_linear21)
-gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # core/ must not link Ceres or Ipopt (STYLE.md): checked on the built library
 # and executable.

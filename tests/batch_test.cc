@@ -116,26 +116,6 @@ TEST(Batch, FailedDatasetsAreRowsAndGoodOnesEqualPlainFits) {
   EXPECT_FALSE(fs::exists(dir / "out/T04")) << "nothing written for a data error";
 }
 
-// Starts incal in `cwd` and returns its pid.
-pid_t Start(const std::vector<std::string>& args, const std::string& cwd) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(cwd.c_str()) != 0) _exit(127);
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    std::vector<char*> argv{const_cast<char*>(INCAL_CLI_PATH)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(INCAL_CLI_PATH, argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-int Wait(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 size_t Records(const std::string& dir) {
   size_t n = 0;
   if (fs::is_directory(dir))
@@ -145,20 +125,18 @@ size_t Records(const std::string& dir) {
 
 TEST(Batch, InterruptedRunResumesToTheSameResult) {
   TempDir dir("batch-resume");
-  WriteFleet(dir, 24, 24);  // 1152 stations per tool: long enough to interrupt
+  WriteFleet(dir, 24);
   WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/*.csv}\n");
   ASSERT_EQ(RunIncal("batch batch.yaml --out whole --jobs 1 --quiet", dir.path().string()).exit_code, 0);
 
-  const pid_t pid = Start({"batch", "batch.yaml", "--out", "part", "--jobs", "1"}, dir.path().string());
-  const auto t0 = std::chrono::steady_clock::now();
-  while (Records(dir / "part/.incal-batch/rows") < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  kill(pid, SIGINT);
-  const int code = Wait(pid);
+  // A Ctrl-C at a known point, not after a sleep: SIGINT at the 7th rename,
+  // the 4th dataset's set (each dataset renames its set, then its record).
+  // The running fit finishes, no other starts.
+  const auto stopped = RunIncal("batch batch.yaml --out part --jobs 1 --quiet", dir.path().string(),
+                                "INCAL_FAULT_INJECT=rename:7:sigint");
+  EXPECT_EQ(stopped.exit_code, 130) << stopped.output;
   const size_t done = Records(dir / "part/.incal-batch/rows");
-  if (code == 0) GTEST_SKIP() << "the batch finished before SIGINT arrived";
-  EXPECT_EQ(code, 130);
-  EXPECT_LT(done, 24u) << "it stopped early";
+  EXPECT_EQ(done, 4u) << "the dataset being written when Ctrl-C came finishes; no more start";
   EXPECT_FALSE(fs::exists(dir / "part/summary.csv")) << "no summary that looks complete";
   // Every folder present is a complete set (the unfinished ones were never started).
   for (const auto& e : fs::directory_iterator(dir / "part")) {

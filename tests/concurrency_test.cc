@@ -252,7 +252,9 @@ TEST(Concurrency, ParallelForRunsOnAsManyThreadsAsAsked) {
       std::unique_lock<std::mutex> lock(mutex);
       ++arrived;
       all_in.notify_all();
-      all_in.wait_for(lock, std::chrono::seconds(20), [&] { return arrived == threads; });
+      // No clock: an index left to run alone would wait here for ever, and
+      // ctest's timeout (tests/CMakeLists.txt) reports the hang.
+      all_in.wait(lock, [&] { return arrived == threads; });
       saw[i] = arrived;
     });
     for (int i = 0; i < threads; ++i) EXPECT_EQ(saw[i], threads) << threads << " threads: index " << i << " ran alone";

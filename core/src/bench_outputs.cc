@@ -36,8 +36,8 @@ std::vector<const BenchCell*> Leaderboard(const BenchResult& r, const std::strin
 
 }  // namespace
 
-std::string BenchJson(const BenchResult& r) {
-  JsonWriter j;
+namespace {
+void WriteBenchJson(JsonWriter& j, const BenchResult& r) {
   j.BeginObject();
   j.Key("incal_version").Value(INCAL_VERSION).Key("suite").Value(r.suite.path);
   j.Key("machine").Value(r.machine).Key("date").Value(r.date).Key("commit").Value(r.commit);
@@ -75,7 +75,20 @@ std::string BenchJson(const BenchResult& r) {
   }
   j.EndArray();
   j.EndObject();
+}
+}  // namespace
+
+std::string BenchJson(const BenchResult& r) {
+  JsonWriter j;
+  WriteBenchJson(j, r);
   return j.str();
+}
+
+JsonValue BenchTree(const BenchResult& r) {
+  JsonValue tree;
+  JsonWriter j(&tree);
+  WriteBenchJson(j, r);
+  return tree;
 }
 
 namespace {

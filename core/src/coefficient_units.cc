@@ -8,6 +8,7 @@
 namespace incal {
 
 std::string GravityUnit(const ReferenceField& ref) {
+  if (!ref.has_gravity) return "";  // a magnetometer alone
   if (std::fabs(ref.gravity - 1.0) < 0.05) return "g";
   if (std::fabs(ref.gravity - 9.80665) < 0.1) return "m/s^2";
   char buf[64];

@@ -76,9 +76,12 @@ std::optional<std::string> CoefficientsFile::ToYamlWithoutEmitter() const {
   y += "constants:\n";
   if (c.constants.empty()) y += "  {}\n";
   for (const auto& k : c.constants) y += "  " + str(k.first) + ": " + num(k.second) + "\n";
-  y += "reference:\n  gravity: " + num(c.reference.gravity) + "\n  field_nT: " + num(c.reference.field_nT) +
-       "\n  dip_deg: " + num(c.reference.dip_deg) + "\n  declination_deg: " + num(c.reference.declination_deg) +
-       "\ninput:\n  axes: [";
+  // Only what the fit's config gave (a single-triad fit needs only its own).
+  y += "reference:\n";
+  if (c.reference.has_gravity) y += "  gravity: " + num(c.reference.gravity) + "\n";
+  if (c.reference.has_field) y += "  field_nT: " + num(c.reference.field_nT) + "\n";
+  if (c.reference.has_dip) y += "  dip_deg: " + num(c.reference.dip_deg) + "\n";
+  y += "  declination_deg: " + num(c.reference.declination_deg) + "\ninput:\n  axes: [";
   const std::vector<std::string> axes = c.axes.Entries();
   for (size_t i = 0; i < axes.size(); ++i) y += (i ? ", " : "") + str(axes[i]);
   y += "]\n  columns:\n";
@@ -130,9 +133,9 @@ std::string CoefficientsFile::ToYamlByEmitter() const {
   for (const auto& c : constants) e << YAML::Key << c.first << YAML::Value << c.second;
   e << YAML::EndMap;
   e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "gravity" << YAML::Value << reference.gravity;
-  e << YAML::Key << "field_nT" << YAML::Value << reference.field_nT;
-  e << YAML::Key << "dip_deg" << YAML::Value << reference.dip_deg;
+  if (reference.has_gravity) e << YAML::Key << "gravity" << YAML::Value << reference.gravity;
+  if (reference.has_field) e << YAML::Key << "field_nT" << YAML::Value << reference.field_nT;
+  if (reference.has_dip) e << YAML::Key << "dip_deg" << YAML::Value << reference.dip_deg;
   e << YAML::Key << "declination_deg" << YAML::Value << reference.declination_deg;
   e << YAML::EndMap;
   e << YAML::Key << "input" << YAML::Value << YAML::BeginMap;
@@ -203,7 +206,7 @@ CoefficientsFile CoefficientsFile::ReadChecked(const YAML::Node& root, const std
       c.constants.emplace_back(k, r.Double(kv.second, "constants." + k, -1e300, 1e300));
     }
   }
-  c.reference = ReadReference(r, root["reference"], "reference");
+  c.reference = ReadReference(r, root["reference"], "reference", false);
   if (root["input"]) {
     const YAML::Node in = root["input"];
     r.CheckKeys(in, "input", {"axes", "columns", "min_inclination_deg"});

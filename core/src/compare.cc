@@ -90,6 +90,38 @@ struct Task {
   size_t outcome, fit;  // fit == folds.size(): the fit of all stations
 };
 
+// What a comparison keeps of one fit, taken as soon as it ends, so that the
+// fits' per-station results are never all held at once (5 000 variants x 6
+// fits of 224 stations held 1.8 GB).
+struct FitDigest {
+  bool fitted = false;
+  ComparisonRow row;
+  std::vector<std::pair<size_t, StationErrors>> validation;  // held-out stations' errors
+  size_t qc_pass = 0;  // of them, within the field QC limits
+  std::shared_ptr<FitResult> kept;  // the representative fit, without its per-station results
+};
+
+FitDigest Digest(std::shared_ptr<FitResult> r, bool representative, const CoverageLimits& limits) {
+  FitDigest d;
+  d.fitted = true;
+  d.row = RowFromFit(*r, limits);
+  if (!r->after.errors.empty())
+    for (size_t s = 0; s < r->data->size(); ++s)
+      if (r->is_holdout[s]) {
+        d.validation.emplace_back(s, r->after.errors[s]);
+        d.qc_pass += PassesFieldQc(*r, s, limits);
+      }
+  if (representative) {
+    // The reports take its coefficients and schedule only.
+    r->after = StationResults();
+    std::vector<StationErrors>().swap(r->before_errors);
+    std::vector<float>().swap(r->normalised_g);
+    std::vector<float>().swap(r->normalised_b);
+    d.kept = std::move(r);
+  }
+  return d;
+}
+
 }  // namespace
 
 std::optional<double> ComparisonRow::Column(const std::string& c) const {
@@ -144,8 +176,8 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
       for (size_t f = 0; f < fits; ++f) tasks.push_back({c.outcomes.size() - 1, f});
     }
 
-  // Each fit into its own slot, so the order of completion does not matter.
-  std::vector<std::shared_ptr<FitResult>> results(tasks.size());
+  // Each fit's digest into its own slot, so the order of completion does not matter.
+  std::vector<FitDigest> results(tasks.size());
   std::vector<std::string> errors(tasks.size());
   std::mutex progress_mutex;
   CompareProgress progress;
@@ -167,14 +199,16 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
           fc.holdout.kind = HoldoutSpec::kMask;
           fc.holdout.mask = folds[t.fit].validation;
         }
-        results[i] = std::make_shared<FitResult>(Fit(fc, plugins, std::const_pointer_cast<Dataset>(c.datasets[o.dataset])));
+        auto r = std::make_shared<FitResult>(Fit(fc, plugins, std::const_pointer_cast<Dataset>(c.datasets[o.dataset])));
+        const bool representative = all_fit ? t.fit == folds.size() : true;
+        results[i] = Digest(std::move(r), representative, config.coverage);
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }
     }
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++progress.done;
-    const std::string status = results[i] ? ToString(results[i]->status) : "error";
+    const std::string status = results[i].fitted ? results[i].row.status : "error";
     if (status != "converged") ++progress.failed;
     progress.last = variant.name + " / " + c.datasets[o.dataset]->path + " / fold " + fold_name + ": " + status;
     if (options.progress) options.progress(progress);
@@ -192,27 +226,27 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
     size_t qc_pass = 0, qc_n = 0;
     std::string fold_problems;
     for (size_t f = 0; f < folds.size(); ++f, ++i) {
-      ComparisonRow row = results[i] ? RowFromFit(*results[i], config.coverage) : ErrorRow(errors[i]);
+      FitDigest& digest = results[i];
+      ComparisonRow row = digest.fitted ? std::move(digest.row) : ErrorRow(errors[i]);
       row.variant = variant;
       row.dataset = data.path;
       row.fold = folds[f].name;
       if (row.status != "converged")
         fold_problems += (fold_problems.empty() ? "" : "; ") + ("fold " + row.fold + ": " + row.status + " (" + row.message + ")");
-      if (results[i] && !results[i]->after.errors.empty())
-        for (size_t s = 0; s < data.size(); ++s)
-          if (results[i]->is_holdout[s]) {
-            pooled[s] = results[i]->after.errors[s];
-            present[s] = true;
-            o.validation_errors[s] = pooled[s];
-            ++qc_n;
-            qc_pass += PassesFieldQc(*results[i], s, config.coverage);
-          }
-      if (!all_fit && results[i]) o.representative = results[i];
+      for (const auto& [s, e] : digest.validation) {
+        pooled[s] = e;
+        present[s] = true;
+        o.validation_errors[s] = e;
+        ++qc_n;
+      }
+      qc_pass += digest.qc_pass;
+      if (!all_fit && digest.kept) o.representative = digest.kept;
       o.folds.push_back(std::move(row));
     }
     if (all_fit) {
-      ComparisonRow s = results[i] ? RowFromFit(*results[i], config.coverage) : ErrorRow(errors[i]);
-      if (results[i]) o.representative = results[i];
+      FitDigest& digest = results[i];
+      ComparisonRow s = digest.fitted ? std::move(digest.row) : ErrorRow(errors[i]);
+      if (digest.kept) o.representative = digest.kept;
       ++i;
       s.warnings = Aggregate(o.folds);
       const bool magnetic = !c.datasets[o.dataset]->raw_b.empty();

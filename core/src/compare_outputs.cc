@@ -125,9 +125,9 @@ std::string ComparisonCsv(const Comparison& c) {
   return out;
 }
 
-std::string ComparisonJson(const Comparison& c) {
+namespace {
+void WriteComparisonJson(JsonWriter& j, const Comparison& c) {
   const CompareConfig& cfg = *c.config;
-  JsonWriter j;
   j.BeginObject();
   j.Key("incal_version").Value(INCAL_VERSION).Key("config").Value(cfg.path).Key("base").Value(cfg.base_path);
   j.Key("validation").BeginObject().Key("kind").Value(ToString(cfg.validation.kind));
@@ -174,7 +174,20 @@ std::string ComparisonJson(const Comparison& c) {
     }
   j.EndArray();
   j.EndObject();
+}
+}  // namespace
+
+std::string ComparisonJson(const Comparison& c) {
+  JsonWriter j;
+  WriteComparisonJson(j, c);
   return j.str();
+}
+
+JsonValue ComparisonTree(const Comparison& c) {
+  JsonValue tree;
+  JsonWriter j(&tree);
+  WriteComparisonJson(j, c);
+  return tree;
 }
 
 std::string ComparisonMarkdown(const Comparison& c) {

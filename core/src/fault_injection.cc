@@ -39,6 +39,10 @@ bool InjectFault(const char* op) {
   std::lock_guard<std::mutex> lock(m);
   if (++plan->count != plan->n) return false;
   if (plan->action == "kill") std::raise(SIGKILL);
+  if (plan->action == "sigint") {  // a Ctrl-C at a known point; the call itself goes ahead
+    std::raise(SIGINT);
+    return false;
+  }
   errno = EIO;
   return true;
 }

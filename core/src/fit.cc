@@ -80,6 +80,18 @@ void PerturbStart(const FitSetup& setup, std::vector<double>* x) {
   }
 }
 
+// The reference values the fitted triads and the objective use must be
+// given; the others may be left out (a single-triad fit).
+void CheckReferenceField(const ReferenceField& f, bool ug, bool ub, bool invariant, const std::string& cfg) {
+  const std::string at = cfg + ": reference.";
+  if (ug && !f.has_gravity) throw ConfigError(at + "gravity: missing; the data have an accelerometer (gx, gy, gz)");
+  if (ub && !f.has_field) throw ConfigError(at + "field_nT: missing; the data have a magnetometer (bx, by, bz)");
+  if (ub && !f.has_dip && !invariant)
+    throw ConfigError(at + "dip_deg: missing; the reference objective needs it for the magnetometer's reference vector");
+  if (ub && ug && !f.has_dip && invariant)
+    throw ConfigError(at + "dip_deg: missing; the invariant objective's dip residual needs it with both triads");
+}
+
 // objective.estimate: what each estimated quantity needs in the data.
 void CheckEstimate(const ReferenceEstimate& e, bool invariant, bool ug, bool ub, const std::string& cfg) {
   const std::string at = cfg + ": objective.estimate: ";
@@ -253,6 +265,7 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   r->triads = model.triads();
   const bool ug = setup.uses_gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
   const bool ub = setup.uses_magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  CheckReferenceField(config.reference, ug, ub, invariant, cfg);
   if (!invariant && !d.has_angles)
     throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi); without them use "
                     "objective.kind: invariant");
@@ -330,9 +343,12 @@ SolveFunction MakeSolveFunction(const FitSetup& setup, FitResult* r) {
     std::vector<double> lower, upper;
     BuildBounds(*setup.model, setup.table, lsq.map(), *setup.config, *setup.solver, &lower, &upper);
     SolveContext ctx;
-    ctx.on_iteration = [r](int iteration, double cost) {
+    bool stopped = false;
+    const std::function<bool()>& stop = setup.config->stop_requested;
+    ctx.on_iteration = [r, &stop, &stopped](int iteration, double cost) {
       r->cost_history.push_back({static_cast<int>(r->cost_history.size()) + 1, iteration, cost});
-      return 0;
+      stopped = stop && stop();
+      return stopped ? 1 : 0;
     };
     incal_problem cp = lsq.CProblem(&ctx);
     if (!setup.config->bounds.empty()) {
@@ -340,6 +356,7 @@ SolveFunction MakeSolveFunction(const FitSetup& setup, FitResult* r) {
       cp.upper = upper.data();
     }
     incal_solve_summary sum = setup.solver->Solve(cp, xs->data());
+    if (stopped) throw Interrupted();
     std::string msg = sum.message;
     const std::string last = ctx.LastError();
     if (!last.empty()) msg += " (last evaluation error: " + last + ")";
@@ -498,9 +515,8 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
   if (res.has_far) {
     const size_t s = res.far_station;
     char buf[200];
-    std::snprintf(buf, sizeof buf, "%s:%zu: station %s is %.2f of the %s field away from its reference after the fit",
-                  d.path.c_str(), static_cast<size_t>(d.line[s]), d.station[s].c_str(), res.far_fraction,
-                  res.far_gravity ? "gravity" : "magnetic");
+    std::snprintf(buf, sizeof buf, "%s: station %s is %.2f of the %s field away from its reference after the fit",
+                  d.Where(s).c_str(), d.station[s].c_str(), res.far_fraction, res.far_gravity ? "gravity" : "magnetic");
     r->status = FitStatus::kFailed;
     r->status_message = std::string(buf) + "; its reading or stand angles are wrong (a calibration moves the field "
                         "by a few percent at most); remove or correct it. Fit: " + r->status_message;
@@ -557,7 +573,11 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
       return EvaluateBefore(setup, r.initial, holdout, setup.config->reference);
     });
   }
+  auto check_stop = [&config] {
+    if (config.stop_requested && config.stop_requested()) throw Interrupted();
+  };
   for (;;) {
+    check_stop();
     r.cost_history.clear();
     r.robust_noise.clear();
     auto problem = setup.Problem(*setup.objective, setup.map);
@@ -592,6 +612,7 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
     r.status_message += "; fixed at nominal because the data do not determine them (allow_weak): " + list;
   }
   ReportCoefficients(setup, &r);
+  check_stop();
   EvaluateFit(setup, &r, &before);
   r.time_total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;

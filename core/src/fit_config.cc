@@ -1,5 +1,6 @@
 #include "incal/fit_config.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include "incal/errors.h"
@@ -15,15 +16,24 @@ std::string ResolveRelativeTo(const std::string& config_path, const std::string&
   return (fs::path(config_path).parent_path() / p).lexically_normal().string();
 }
 
-ReferenceField ReadReference(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+ReferenceField ReadReference(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                             bool require_all) {
   ReferenceField f;
-  if (!node.IsDefined()) r.Fail(path, "missing; expected gravity, field_nT and dip_deg");
+  if (!node.IsDefined()) {
+    if (require_all) r.Fail(path, "missing; expected gravity, field_nT and dip_deg");
+    r.Fail(path, "missing; expected gravity (with an accelerometer), field_nT and dip_deg (with a magnetometer)");
+  }
   r.CheckKeys(node, path, {"gravity", "field_nT", "dip_deg", "declination_deg"});
-  for (const char* k : {"gravity", "field_nT", "dip_deg"})
-    if (!node[k]) r.Fail(path + "." + k, "missing");
-  f.gravity = r.Double(node["gravity"], path + ".gravity", 1e-12, 1e12);
-  f.field_nT = r.Double(node["field_nT"], path + ".field_nT", 1e-6, 1e9);
-  f.dip_deg = r.Double(node["dip_deg"], path + ".dip_deg", -90, 90);
+  if (require_all)
+    for (const char* k : {"gravity", "field_nT", "dip_deg"})
+      if (!node[k]) r.Fail(path + "." + k, "missing");
+  // What is not given is NaN, so that a use of it could not pass unseen.
+  f.has_gravity = static_cast<bool>(node["gravity"]);
+  f.has_field = static_cast<bool>(node["field_nT"]);
+  f.has_dip = static_cast<bool>(node["dip_deg"]);
+  f.gravity = f.has_gravity ? r.Double(node["gravity"], path + ".gravity", 1e-12, 1e12) : NAN;
+  f.field_nT = f.has_field ? r.Double(node["field_nT"], path + ".field_nT", 1e-6, 1e9) : NAN;
+  f.dip_deg = f.has_dip ? r.Double(node["dip_deg"], path + ".dip_deg", -90, 90) : NAN;
   if (node["declination_deg"])
     f.declination_deg = r.Double(node["declination_deg"], path + ".declination_deg", -180, 180);
   return f;
@@ -224,8 +234,11 @@ bool FitConfig::IsValid(std::string* error) const {
   };
   if (model.plugin.empty()) return fail("model.plugin", "missing");
   if (solver.plugin.empty()) return fail("solver.plugin", "missing");
-  if (!(reference.gravity > 0) || !(reference.field_nT > 0)) return fail("reference", "gravity and field_nT must be > 0");
-  if (!(reference.dip_deg >= -90 && reference.dip_deg <= 90)) return fail("reference.dip_deg", "expected [-90, 90]");
+  if (reference.has_gravity && !(reference.gravity > 0)) return fail("reference.gravity", "must be > 0");
+  if (reference.has_field && !(reference.field_nT > 0)) return fail("reference.field_nT", "must be > 0");
+  if (reference.has_dip && !(reference.dip_deg >= -90 && reference.dip_deg <= 90))
+    return fail("reference.dip_deg", "expected [-90, 90]");
+  if (!reference.has_gravity && !reference.has_field) return fail("reference", "expected gravity or field_nT");
   if (!(reference.declination_deg >= -180 && reference.declination_deg <= 180))
     return fail("reference.declination_deg", "expected [-180, 180]");
   if (temperature.order < 0 || temperature.order > 2) return fail("model.temperature.order", "expected 1 or 2");
@@ -287,7 +300,7 @@ FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path) {
   FitConfig c;
   c.config_path = path;
   ReadDatasetSection(r, root["dataset"], path, &c);
-  c.reference = ReadReference(r, root["reference"], "reference");
+  c.reference = ReadReference(r, root["reference"], "reference", false);
   ReadModelSection(r, root["model"], &c);
   ReadSolverSection(r, root["solver"], &c);
   if (root["strategy"]) FromString(r.Choice(root["strategy"], "strategy", AllStrings<Strategy>()), &c.strategy);

@@ -157,17 +157,24 @@ void StationRows(const Dataset& d, const StationResults& r, const FitResult* fit
 
 }  // namespace
 
+std::vector<std::string> StationsCsvColumns(const Dataset& d, bool fit) {
+  const bool ref = d.has_angles;
+  std::vector<std::string> c = {"station"};
+  auto add = [&c](std::initializer_list<const char*> names) { c.insert(c.end(), names.begin(), names.end()); };
+  if (fit) add({"split"});
+  if (ref) add({"inc_ref", "tf_ref", "azi_ref"});
+  add({"Gx", "Gy", "Gz", "Bx", "By", "Bz", "inc", "tf", "azi"});
+  if (ref) add({"d_inc", "d_tf", "d_azi"});
+  add({"g_total", "b_total", "dip"});
+  if (ref) add({"tf_azi_excluded"});
+  if (fit && ref) add({"d_inc_before", "d_tf_before", "d_azi_before", "res_g", "res_b"});
+  return c;
+}
+
 void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit,
                       const std::function<void(const std::string&)>& sink, size_t block_rows, int threads) {
-  const bool ref = d.has_angles;
-  std::string header = "station";
-  if (fit) header += ",split";
-  if (ref) header += ",inc_ref,tf_ref,azi_ref";
-  header += ",Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi";
-  if (ref) header += ",d_inc,d_tf,d_azi";
-  header += ",g_total,b_total,dip";
-  if (ref) header += ",tf_azi_excluded";
-  if (fit && ref) header += ",d_inc_before,d_tf_before,d_azi_before,res_g,res_b";
+  std::string header;
+  for (const std::string& name : StationsCsvColumns(d, fit != nullptr)) header += (header.empty() ? "" : ",") + name;
   header += "\n";
   const size_t n = d.size();
   const size_t row_bytes = fit ? 300 : 230;
@@ -213,16 +220,17 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
   return c;
 }
 
-std::string ReportJson(const FitResult& r) {
+namespace {
+void WriteReportJson(JsonWriter& j, const FitResult& r) {
   const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
-  JsonWriter j;
   j.BeginObject();
   j.Key("status").Value(ToString(r.status)).Key("message").Value(r.status_message);
   j.Key("incal_version").Value(INCAL_VERSION);
   const ToolMetadata& tool = r.config.tool;
   j.Key("tool").BeginObject().Key("serial").Value(tool.serial).Key("type").Value(tool.type);
   j.Key("operator").Value(tool.operator_name).Key("stand").Value(tool.stand).Key("date").Value(tool.date).EndObject();
-  j.Key("units").BeginObject().Key("gravity").Value(GravityUnit(r.config.reference));
+  j.Key("units").BeginObject();
+  if (r.config.reference.has_gravity) j.Key("gravity").Value(GravityUnit(r.config.reference));
   if (mag) j.Key("magnetic").Value(kMagneticUnit);
   j.Key("angles").Value("deg").Key("time").Value("ms").EndObject();
   j.Key("model").Value(r.model->name()).Key("solver").Value(r.solver);
@@ -334,7 +342,20 @@ std::string ReportJson(const FitResult& r) {
   j.EndArray();
   j.Key("time_ms").BeginObject().Key("fit").Value(r.time_fit_ms).Key("total").Value(r.time_total_ms).EndObject();
   j.EndObject();
+}
+}  // namespace
+
+std::string ReportJson(const FitResult& r) {
+  JsonWriter j;
+  WriteReportJson(j, r);
   return j.str();
+}
+
+JsonValue ReportTree(const FitResult& r) {
+  JsonValue tree;
+  JsonWriter j(&tree);
+  WriteReportJson(j, r);
+  return tree;
 }
 
 std::string SummaryText(const FitResult& r) {
@@ -347,26 +368,36 @@ std::string SummaryText(const FitResult& r) {
   std::snprintf(buf, sizeof buf, "status: %s (%s)\niterations %d, cost %.6g -> %.6g\n", ToString(r.status),
                 r.status_message.c_str(), r.iterations, r.cost_initial, r.cost_final);
   s += buf;
-  s += "\nangle errors (deg)             before: rms   max |err|     after: rms   max |err|\n";
   auto line = [&](const char* set, const char* angle, const SummaryStats& b, const SummaryStats& a) {
     if (b.n == 0 && a.n == 0) return;
     std::snprintf(buf, sizeof buf, "  %-8s %-10s (n=%4zu)  %10.4f  %10.4f      %10.4f  %10.4f\n", set, angle, a.n,
                   b.rms, b.max_abs, a.rms, a.max_abs);
     s += buf;
   };
-  for (int h = 0; h < 2; ++h) {
-    const AngleErrorStats& b = h ? r.before_holdout : r.before_fit;
-    const AngleErrorStats& a = h ? r.after_holdout : r.after_fit;
-    const char* set = h ? "holdout" : "fit";
-    line(set, "DEV  (inc)", b.inc, a.inc);
-    line(set, "RB   (tf)", b.tf, a.tf);
-    if (mag) line(set, "AZIM (azi)", b.azi, a.azi);
-  }
-  std::snprintf(buf, sizeof buf, "  (RB and AZIM exclude %zu fit stations within %.1f deg of vertical)\n",
-                r.after_fit.tf.excluded, r.config.min_inclination_deg);
-  s += buf;
   const std::string gu = GravityUnit(r.config.reference);
   const bool grav = (r.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY)) != 0;
+  // Angles need the stand's angles and an accelerometer; without either,
+  // the field errors are what the fit can be judged by.
+  const bool angles = r.after_fit.inc.n + r.after_holdout.inc.n + r.before_fit.inc.n + r.before_holdout.inc.n > 0;
+  if (angles) {
+    s += "\nangle errors (deg)             before: rms   max |err|     after: rms   max |err|\n";
+    for (int h = 0; h < 2; ++h) {
+      const AngleErrorStats& b = h ? r.before_holdout : r.before_fit;
+      const AngleErrorStats& a = h ? r.after_holdout : r.after_fit;
+      const char* set = h ? "holdout" : "fit";
+      line(set, "DEV  (inc)", b.inc, a.inc);
+      line(set, "RB   (tf)", b.tf, a.tf);
+      if (mag) line(set, "AZIM (azi)", b.azi, a.azi);
+    }
+    std::snprintf(buf, sizeof buf, "  (RB and AZIM exclude %zu fit stations within %.1f deg of vertical)\n",
+                  r.after_fit.tf.excluded, r.config.min_inclination_deg);
+    s += buf;
+  } else {
+    s += "\nfield errors, all stations     before: rms   max |err|     after: rms   max |err|\n";
+    if (grav) line("|G| - G", ("(" + gu + ")").c_str(), r.qc_before.gravity_total, r.qc_after.gravity_total);
+    if (mag) line("|B| - B", "(nT)", r.qc_before.field_total, r.qc_after.field_total);
+    if (mag && grav) line("dip", "(deg)", r.qc_before.dip, r.qc_after.dip);
+  }
   const bool invariant = r.config.objective.kind == ObjectiveKind::kInvariant;
   s += invariant ? "\nresidual rms of the magnitudes:" : "\nresidual rms per component:";
   if (grav) {

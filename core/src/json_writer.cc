@@ -8,6 +8,23 @@
 
 namespace incal {
 
+JsonValue* JsonWriter::Place(JsonValue::Kind kind) {
+  JsonValue* v = tree_;
+  if (!open_.empty()) {
+    JsonValue* c = open_.back();
+    if (c->kind == JsonValue::kObject) {
+      c->members.emplace_back(std::move(key_), JsonValue());
+      key_.clear();
+      v = &c->members.back().second;
+    } else {
+      c->items.emplace_back();
+      v = &c->items.back();
+    }
+  }
+  v->kind = kind;
+  return v;
+}
+
 void JsonWriter::Indent() {
   out_ += '\n';
   out_.append(2 * first_.size(), ' ');
@@ -25,12 +42,20 @@ void JsonWriter::Separate() {
 }
 
 JsonWriter& JsonWriter::BeginObject() {
+  if (tree_) {
+    open_.push_back(Place(JsonValue::kObject));
+    return *this;
+  }
   Separate();
   out_ += '{';
   first_.push_back(true);
   return *this;
 }
 JsonWriter& JsonWriter::EndObject() {
+  if (tree_) {
+    open_.pop_back();
+    return *this;
+  }
   const bool empty = first_.back();
   first_.pop_back();
   if (!empty) Indent();
@@ -39,12 +64,20 @@ JsonWriter& JsonWriter::EndObject() {
   return *this;
 }
 JsonWriter& JsonWriter::BeginArray() {
+  if (tree_) {
+    open_.push_back(Place(JsonValue::kArray));
+    return *this;
+  }
   Separate();
   out_ += '[';
   first_.push_back(true);
   return *this;
 }
 JsonWriter& JsonWriter::EndArray() {
+  if (tree_) {
+    open_.pop_back();
+    return *this;
+  }
   const bool empty = first_.back();
   first_.pop_back();
   if (!empty) Indent();
@@ -52,6 +85,10 @@ JsonWriter& JsonWriter::EndArray() {
   return *this;
 }
 JsonWriter& JsonWriter::Key(std::string_view k) {
+  if (tree_) {
+    key_.assign(k.data(), k.size());
+    return *this;
+  }
   Separate();
   AppendQuoted(&out_, k);
   out_ += ": ";
@@ -59,6 +96,11 @@ JsonWriter& JsonWriter::Key(std::string_view k) {
   return *this;
 }
 JsonWriter& JsonWriter::Value(double v) {
+  if (tree_) {
+    if (std::isfinite(v)) Place(JsonValue::kDouble)->number = v;
+    else Place(JsonValue::kNull);
+    return *this;
+  }
   Separate();
   if (!std::isfinite(v)) {
     out_ += "null";
@@ -69,26 +111,46 @@ JsonWriter& JsonWriter::Value(double v) {
 }
 JsonWriter& JsonWriter::Value(std::optional<double> v) { return v ? Value(*v) : Null(); }
 JsonWriter& JsonWriter::Value(long v) {
+  if (tree_) {
+    Place(JsonValue::kInt)->integer = v;
+    return *this;
+  }
   Separate();
   out_ += std::to_string(v);
   return *this;
 }
 JsonWriter& JsonWriter::Value(bool v) {
+  if (tree_) {
+    Place(JsonValue::kBool)->boolean = v;
+    return *this;
+  }
   Separate();
   out_ += v ? "true" : "false";
   return *this;
 }
 JsonWriter& JsonWriter::Value(const std::string& v) {
+  if (tree_) {
+    Place(JsonValue::kString)->text = ToValidUtf8(v);
+    return *this;
+  }
   Separate();
   AppendQuoted(&out_, v);
   return *this;
 }
 JsonWriter& JsonWriter::Value(const char* v) {
+  if (tree_) {
+    Place(JsonValue::kString)->text = ToValidUtf8(v);
+    return *this;
+  }
   Separate();
   AppendQuoted(&out_, v);
   return *this;
 }
 JsonWriter& JsonWriter::Null() {
+  if (tree_) {
+    Place(JsonValue::kNull);
+    return *this;
+  }
   Separate();
   out_ += "null";
   return *this;

@@ -14,7 +14,7 @@
 namespace incal {
 namespace {
 
-std::string At(const Dataset& d, size_t s) { return d.path + ":" + std::to_string(d.line[s]); }
+std::string At(const Dataset& d, size_t s) { return d.Where(s); }
 
 std::string Fmt(const char* format, double v) { return FormatPrintf(format, v); }
 

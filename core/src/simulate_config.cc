@@ -21,7 +21,7 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
     if (root["output"]["file"]) c.output_file = r.String(root["output"]["file"], "output.file");
   }
   if (root["seed"]) c.seed = static_cast<unsigned long>(r.Int(root["seed"], "seed", 0, 4294967295L));
-  c.reference = ReadReference(r, root["reference"], "reference");
+  c.reference = ReadReference(r, root["reference"], "reference", true);
   if (!root["model"]) r.Fail("model", "missing; expected model.plugin");
   r.CheckKeys(root["model"], "model", {"plugin", "options"});
   if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");

@@ -68,7 +68,7 @@ void PrepareStaticDetection(const Dataset& d, const StaticSpec& spec, StaticDete
   for (size_t i = 1; i < d.size(); ++i) {
     const double dt = d.time[i] - d.time[i - 1];
     if (!(dt > 0))
-      throw DataError(d.path + ":" + std::to_string(d.line[i]) + ": column 't': time " + FormatG(d.time[i], 9) +
+      throw DataError(d.Where(i) + ": column 't': time " + FormatG(d.time[i], 9) +
                       " does not increase (previous row " + FormatG(d.time[i - 1], 9) + ")");
     steps.push_back(dt);
   }

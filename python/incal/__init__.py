@@ -9,7 +9,7 @@ Every call runs incal's C++ library (the same Fit(), plugins and numbers as
 `incal fit`); docs/python.md describes the API. Errors are ConfigError,
 DataError, PluginError or OutputError, all subclasses of incal.Error.
 """
-import io
+import copy
 import json
 import os
 
@@ -26,19 +26,43 @@ def _pandas():
     return pandas
 
 
+def _plain(value):
+    """json.dumps' fallback: numpy scalars and arrays as the Python numbers and lists they hold."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise ConfigError(f"config: a value of type {type(value).__name__} ({value!r}); expected numbers, text, "
+                      "lists or dicts")
+
+
+def _dumps(value):
+    return json.dumps(value, default=_plain)
+
+
+def _sets(overrides):
+    """Keyword overrides as --set strings."""
+    return [f"{k}={_dumps(v)}" for k, v in overrides.items()]
+
+
 def _config(config, overrides):
     """(yaml text, path for messages and relative paths, --set overrides)."""
-    sets = [f"{k}={json.dumps(v)}" for k, v in overrides.items()]
+    sets = _sets(overrides)
     if isinstance(config, (str, os.PathLike)):
         return "", os.fspath(config), sets
     if not isinstance(config, dict):
         raise ConfigError(f"config: expected a dict of the fit config's keys or a YAML path; got {type(config).__name__}")
-    return json.dumps(config), os.path.join(os.getcwd(), "(python config)"), sets
+    return _dumps(config), os.path.join(os.getcwd(), "(python config)"), sets
+
+
+def _source(data):
+    """What messages call data passed in (not a file: no file name applies)."""
+    return "the DataFrame" if hasattr(data, "columns") and hasattr(data, "to_numpy") else "the dict"
 
 
 def _columns(data):
     """A DataFrame or a dict of arrays as float64 columns (no copy where the
-    layout allows) and the station ids. A column that is not numeric is
+    layout allows), the station ids (or None) and the number of rows. A column that is not numeric is
     passed as its dtype's name: the library refuses it, naming it, if the fit
     uses it (extra columns are ignored, as in a CSV). NaN in a column the fit
     uses is refused there too."""
@@ -47,24 +71,33 @@ def _columns(data):
     elif isinstance(data, dict):
         items = {str(k): np.asarray(v) for k, v in data.items()}
     else:
-        raise DataError(f"data: expected a pandas DataFrame, a dict of numpy arrays or a CSV path; got {type(data).__name__}")
+        raise DataError(f"data: expected a pandas DataFrame, a dict of numpy arrays or a CSV path; got "
+                        f"{type(data).__name__}")
+    source = _source(data)
     columns, n = {}, None
     for name, values in items.items():
         if values.ndim != 1:
-            raise DataError(f"data: column '{name}': expected one dimension; got shape {values.shape}")
+            raise DataError(f"{source}: column '{name}': expected one dimension; got shape {values.shape}")
         if n is None:
             n = len(values)
         elif len(values) != n:
-            raise DataError(f"data: column '{name}': {len(values)} rows; expected {n} as in the other columns")
+            raise DataError(f"{source}: column '{name}': {len(values)} rows; expected {n} as in the other columns")
         if name == "station":
             continue
         columns[name] = (np.ascontiguousarray(values, dtype=np.float64) if values.dtype.kind in "iuf"
                          else str(values.dtype))
     if n is None or n == 0:
-        raise DataError("data: no rows")
-    station = items.get("station")
-    ids = [str(s) for s in station] if station is not None else [str(i + 1) for i in range(n)]
-    return columns, ids
+        raise DataError(f"{source}: no rows")
+    return columns, items.get("station"), n
+
+
+def _frame(columns):
+    """A DataFrame from the library's columns (numpy arrays and lists of str), in their order.
+    tf_azi_excluded is 0/1 as in the CSV: integers where no row lacks it."""
+    excluded = columns.get("tf_azi_excluded")
+    if excluded is not None and not np.isnan(excluded).any():
+        columns["tf_azi_excluded"] = excluded.astype(np.int64)
+    return _pandas().DataFrame(columns, copy=False)
 
 
 class FitResult:
@@ -89,10 +122,11 @@ class FitResult:
         return self._native.exit_code
 
     def to_dict(self):
-        """report.json, as a dict (the same document `incal fit` writes)."""
+        """report.json, as a dict (the same document `incal fit` writes; its numbers are the doubles
+        themselves, where the file prints 12 significant digits)."""
         if self._report is None:
-            self._report = json.loads(self._native.report_json())
-        return json.loads(json.dumps(self._report))  # a copy the caller may change
+            self._report = self._native.report()
+        return copy.deepcopy(self._report)  # a copy the caller may change
 
     @property
     def coefficients(self):
@@ -119,9 +153,9 @@ class FitResult:
 
     @property
     def stations(self):
-        """DataFrame with the columns of stations.csv, one row per station."""
-        return _pandas().read_csv(io.StringIO(self._native.stations_csv()), float_precision="round_trip",
-                                  dtype={"station": str})
+        """DataFrame with the columns of stations.csv, one row per station (the doubles themselves;
+        NaN where the CSV leaves a cell empty)."""
+        return _frame(self._native.stations())
 
     @property
     def angles(self):
@@ -167,22 +201,22 @@ def fit(data, config, plugin_path=(), **overrides):
     if data is None or isinstance(data, (str, os.PathLike)):
         if data is not None:
             sets.append("dataset.path=" + os.path.abspath(os.fspath(data)))  # a path, as on the command line
-        return FitResult(_incal._fit(text, path, sets, None, [], list(plugin_path)))
+        return FitResult(_incal._fit(text, path, sets, None, None, 0, "", list(plugin_path)))
     if text:  # a dict config needs no dataset.path when the data is given
         d = json.loads(text)
         d.setdefault("dataset", {}).setdefault("path", "(python data)")
-        text = json.dumps(d)
-    columns, ids = _columns(data)
-    return FitResult(_incal._fit(text, path, sets, columns, ids, list(plugin_path)))
+        text = _dumps(d)
+    columns, station, rows = _columns(data)
+    return FitResult(_incal._fit(text, path, sets, columns, station, rows, _source(data), list(plugin_path)))
 
 
 def apply(coefficients, data, force=False, plugin_path=()):
     """Corrected vectors and angles for every row of a CSV (DataFrame, as `incal apply` writes)."""
-    csv, warnings = _incal._apply(os.fspath(coefficients), os.fspath(data), force, list(plugin_path))
+    columns, warnings = _incal._apply(os.fspath(coefficients), os.fspath(data), force, list(plugin_path))
     for w in warnings:
         import warnings as _w
         _w.warn(w)
-    return _pandas().read_csv(io.StringIO(csv), float_precision="round_trip", dtype={"station": str})
+    return _frame(columns)
 
 
 def simulate(config, seed=None, plugin_path=(), **overrides):
@@ -190,8 +224,8 @@ def simulate(config, seed=None, plugin_path=(), **overrides):
     text, path, sets = _config(config, overrides)
     if seed is not None:
         sets.append(f"seed={int(seed)}")
-    csv, truth = _incal._simulate(text, path, sets, list(plugin_path))
-    return _pandas().read_csv(io.StringIO(csv), float_precision="round_trip", dtype={"station": str}), dict(truth)
+    columns, truth = _incal._simulate(text, path, sets, list(plugin_path))
+    return _frame(columns), dict(truth)
 
 
 def plugins(plugin_path=()):
@@ -200,12 +234,14 @@ def plugins(plugin_path=()):
 
 
 def compare(config, jobs=1, plugin_path=(), **overrides):
-    """Runs `incal compare` on a compare config (YAML path); returns comparison.json as a dict."""
-    sets = [f"{k}={json.dumps(v)}" for k, v in overrides.items()]
-    return json.loads(_incal._compare(os.fspath(config), sets, int(jobs), list(plugin_path)))
+    """Runs `incal compare` on a compare config (YAML path); returns comparison.json as a dict
+    (its numbers the doubles themselves)."""
+    sets = _sets(overrides)
+    return _incal._compare(os.fspath(config), sets, int(jobs), list(plugin_path))
 
 
 def bench(suite, quick=False, jobs=1, plugin_path=(), **overrides):
-    """Runs `incal bench` on a suite (YAML path); returns bench.json as a dict."""
-    sets = [f"{k}={json.dumps(v)}" for k, v in overrides.items()]
-    return json.loads(_incal._bench(os.fspath(suite), sets, bool(quick), int(jobs), list(plugin_path)))
+    """Runs `incal bench` on a suite (YAML path); returns bench.json as a dict (its numbers the
+    doubles themselves)."""
+    sets = _sets(overrides)
+    return _incal._bench(os.fspath(suite), sets, bool(quick), int(jobs), list(plugin_path))

@@ -2,9 +2,9 @@
 import concurrent.futures
 import json
 import os
+import re
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pandas as pd
@@ -32,10 +32,59 @@ def cli_fit(tmp_path_factory):
         return out, json.load(f)
 
 
-def without_times(report):
-    report = dict(report)
-    report.pop("time_ms")
-    return report
+# What differs from run to run (wall-clock figures) or between the CLI and Python (how it was run).
+TIMES = {"time_ms", "seconds", "speed", "median_ms", "fits_per_s", "date", "command", "machine", "commit"}
+
+
+def without_times(doc):
+    """A document without its run-specific figures."""
+    if isinstance(doc, dict):
+        return {k: without_times(v) for k, v in doc.items() if k not in TIMES}
+    if isinstance(doc, list):
+        return [without_times(v) for v in doc]
+    return doc
+
+
+def as_printed(doc, digits=12):
+    """A document with every float as a JSON file prints it (%.12g)."""
+    if isinstance(doc, dict):
+        return {k: as_printed(v, digits) for k, v in doc.items()}
+    if isinstance(doc, list):
+        return [as_printed(v, digits) for v in doc]
+    if isinstance(doc, float):
+        return float(f"{doc:.{digits}g}")
+    return doc
+
+
+def yaml_parameters(path):
+    """{name: (value, sigma)} from coefficients.yaml, whose numbers have 17 digits (round trip)."""
+    out = {}
+    for m in re.finditer(r"\{name: ([^,]+), value: ([^,]+), sigma: ([^,]+),", path.read_text()):
+        out[m.group(1)] = (float(m.group(2)), None if m.group(3) == "null" else float(m.group(3)))
+    return out
+
+
+def stations_as_printed(frame):
+    """stations.csv's text from the stations DataFrame: each number at the CSV's precision."""
+    def precision(column):
+        if column in ("Gx", "Gy", "Gz", "Bx", "By", "Bz", "g_total", "b_total"):
+            return 10
+        return 4 if column.startswith("res_") else 9
+
+    lines = [",".join(frame.columns)]
+    columns = [(c, frame[c].tolist()) for c in frame.columns]
+    for i in range(len(frame)):
+        cells = []
+        for c, values in columns:
+            v = values[i]
+            if isinstance(v, str):
+                cells.append(v)
+            elif c == "tf_azi_excluded":
+                cells.append("" if v != v else str(int(v)))
+            else:
+                cells.append("" if v != v else f"{v:.{precision(c)}g}")
+        lines.append(",".join(cells))
+    return "\n".join(lines) + "\n"
 
 
 def test_fit_of_the_bundled_example_equals_incal_fit_to_the_last_bit(cli_fit, tmp_path):
@@ -43,28 +92,32 @@ def test_fit_of_the_bundled_example_equals_incal_fit_to_the_last_bit(cli_fit, tm
     r = incal.fit(EXAMPLE, CONFIG)
     assert r.status == "converged" and r.exit_code == 0
     mine = r.to_dict()
-    assert [c["value"] for c in mine["coefficients"]] == [c["value"] for c in report["coefficients"]]
-    assert [c["sigma"] for c in mine["coefficients"]] == [c["sigma"] for c in report["coefficients"]]
-    assert without_times(mine) == without_times(report)  # every statistic, as report.json has it
+    # Numbers cross as float64, never through text: the coefficients are
+    # coefficients.yaml's (17 digits) to the bit, and the report printed at
+    # report.json's 12 digits is report.json.
+    parameters = yaml_parameters(out / "coefficients.yaml")
+    coefficients = r.coefficients
+    assert len(parameters) == 21
+    for name, value, sigma in zip(coefficients["name"], coefficients["value"], coefficients["sigma"]):
+        assert (value, sigma) == parameters[name], name
+    assert as_printed(without_times(mine)) == without_times(report)  # every statistic
+    assert mine["coefficients"][0]["value"] != float(f"{mine['coefficients'][0]['value']:.12g}")  # not rounded
     r.write(tmp_path / "py")
     with open(tmp_path / "py" / "report.json") as f:
-        assert json.load(f) == r.to_dict()  # to_dict() is report.json
+        assert without_times(json.load(f)) == as_printed(without_times(r.to_dict()))
     for name in ["coefficients.yaml", "stations.csv"]:
         assert (tmp_path / "py" / name).read_bytes() == (out / name).read_bytes(), name
     # The Python views of the same result.
-    coefficients = r.coefficients
     assert list(coefficients["name"])[:3] == ["K_Gx", "K_Gy", "K_Gz"]
-    assert coefficients["value"].tolist() == [c["value"] for c in report["coefficients"]]
     names, cov = r.covariance
     assert len(names) == 21 and cov.shape == (21, 21)
-    assert np.allclose(np.sqrt(np.diag(cov)), coefficients["sigma"].to_numpy(), rtol=1e-12)
+    assert (np.sqrt(np.diag(cov)) == coefficients["sigma"].to_numpy()).all()
     _, corr = r.correlation
     assert np.allclose(np.diag(corr), 1.0)
     stations = r.stations
-    assert list(stations.columns) == pd.read_csv(out / "stations.csv").columns.tolist()
-    assert len(stations) == 224
-    assert r.angles["after"]["holdout"]["azi"]["rms"] == report["angles"]["after"]["holdout"]["azi"]["rms"]
-    assert r.cost_history[-1][1] == report["cost_history"][-1][1]
+    assert len(stations) == 224 and stations["inc"].dtype == np.float64
+    assert stations_as_printed(stations) == (out / "stations.csv").read_text()
+    assert r.cost_history[-1][1] == mine["cost_history"][-1][1]
     assert set(r.timings) == {"fit", "total"}
 
 
@@ -87,24 +140,43 @@ def test_dataframe_and_dict_inputs_equal_csv_input():
 
 
 def test_bad_data_raises_data_error_naming_the_column():
+    # Data passed in are named as what they are: not the config's dataset.path, which was not read.
     df = example_frame()
-    with pytest.raises(incal.DataError, match="bz"):
+    with pytest.raises(incal.DataError, match=r"^the DataFrame: missing column of bx, by, bz$"):
         incal.fit(df.drop(columns=["bz"]), CONFIG)
+    with pytest.raises(incal.DataError, match=r"^the dict: missing column of bx, by, bz$"):
+        incal.fit({c: df[c].to_numpy() for c in df.columns if c != "bz"}, CONFIG)
     nan = df.copy()
     nan.loc[3, "gx"] = np.nan
-    with pytest.raises(incal.DataError, match="column 'gx': row 3"):
+    with pytest.raises(incal.DataError, match=r"^the DataFrame: row 3: column 'gx': nan is not a finite number"):
         incal.fit(nan, CONFIG)
     text = df.copy()
     text["gy"] = text["gy"].astype(str)
-    with pytest.raises(incal.DataError, match="column 'gy': dtype object"):
+    with pytest.raises(incal.DataError, match="^the DataFrame: column 'gy': dtype object"):
         incal.fit(text, CONFIG)
     ragged = {c: df[c].to_numpy() for c in df.columns}
     ragged["gz"] = ragged["gz"][:-1]
-    with pytest.raises(incal.DataError, match="column 'gz': 223 rows"):
+    with pytest.raises(incal.DataError, match="^the dict: column 'gz': 223 rows"):
         incal.fit(ragged, CONFIG)
     with pytest.raises(incal.DataError, match="shape"):
         incal.fit({"gx": np.zeros((3, 2))}, CONFIG)
+    # A station the checks refuse is named by its row too (0-based, as df.iloc counts).
+    typo = df.copy()
+    typo.loc[7, "bx"] *= 1e6
+    with pytest.raises(incal.DataError, match=r"^the DataFrame: row 7: columns bx, by, bz"):
+        incal.fit(typo, CONFIG)
     assert issubclass(incal.DataError, incal.Error)
+
+
+def test_numpy_scalars_in_a_config_dict_are_numbers():
+    config = {"dataset": {"axes": "iscwsa"}, "model": {"plugin": "linear21"},
+              "reference": {"gravity": np.float32(1.0), "field_nT": np.float64(50000.0), "dip_deg": np.int64(60)},
+              "evaluation": {"holdout": {"every": np.int64(5)}}}
+    r = incal.fit(example_frame(), config, solver={"options": {"max_iterations": np.int32(50)}})
+    assert r.status == "converged"
+    assert r.to_dict()["reference"]["dip_deg"] == 60.0
+    with pytest.raises(incal.ConfigError, match="type object"):
+        incal.fit(example_frame(), dict(config, tool={"serial": object()}))
 
 
 def test_bad_config_raises_config_error_with_the_suggestion():
@@ -117,31 +189,34 @@ def test_bad_config_raises_config_error_with_the_suggestion():
         incal.fit(example_frame(), CONFIG, model={"plugin": "no-such-model"})
 
 
-def test_four_threads_give_the_results_of_four_sequential_fits_at_the_same_time():
+def test_four_threads_fit_without_the_gil_and_give_the_sequential_results():
     frames = [incal.simulate(os.path.join(SOURCE, "configs", "simulate.yaml"), seed=s,
                              schedule={"kind": "random", "count": 20000})[0] for s in (1, 2, 3, 4)]
-    t0 = time.perf_counter()
     sequential = [incal.fit(f, CONFIG).to_dict() for f in frames]
-    t_sequential = time.perf_counter() - t0
-
-    spans = [None] * 4
-
-    def run(i):
-        start = time.perf_counter()
-        r = incal.fit(frames[i], CONFIG).to_dict()
-        spans[i] = (start, time.perf_counter())
-        return r
-
-    t0 = time.perf_counter()
+    calls_before, with_gil_before = incal._incal._stop_hook_calls()
     with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
-        parallel = list(pool.map(run, range(4)))
-    t_parallel = time.perf_counter() - t0
+        parallel = list(pool.map(lambda f: incal.fit(f, CONFIG).to_dict(), frames))
+    calls, with_gil = incal._incal._stop_hook_calls()
     for a, b in zip(sequential, parallel):
         assert [c["value"] for c in a["coefficients"]] == [c["value"] for c in b["coefficients"]]
-    # The fits ran at once (the GIL is released while they run): every fit
-    # started before any had finished. A held GIL would serialise them.
-    assert max(s for s, _ in spans) < min(e for _, e in spans), spans
-    print(f"four fits of 20 000 stations: sequential {t_sequential:.3f} s, four threads {t_parallel:.3f} s")
+    # The library asks its stop hook before each stage and after each solver
+    # iteration, from the thread running the fit, and records whether that
+    # thread holds the GIL (PyGILState_Check): it never does, so other
+    # Python threads run meanwhile. No clock is involved.
+    assert calls - calls_before >= 4 * 3
+    assert with_gil == with_gil_before
+
+
+def test_ctrl_c_stops_a_fit_between_iterations_with_keyboard_interrupt():
+    frame = incal.simulate(os.path.join(SOURCE, "configs", "simulate.yaml"), seed=7,
+                           schedule={"kind": "random", "count": 20000})[0]
+    incal._incal._raise_sigint_at_hook_call(2)  # a Ctrl-C after the first solver iteration
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            incal.fit(frame, CONFIG)
+    finally:
+        incal._incal._raise_sigint_at_hook_call(0)
+    assert incal.fit(frame, CONFIG).status == "converged"  # the next fit runs as usual
 
 
 def test_simulate_apply_and_plugins(tmp_path):
@@ -160,18 +235,31 @@ def test_simulate_apply_and_plugins(tmp_path):
     assert {p["name"] for p in incal.plugins() if p["kind"] == "solver"} >= {"gauss-newton", "ceres-lm", "ipopt"}
 
 
-def test_compare_returns_comparison_json():
-    c = incal.compare(os.path.join(SOURCE, "configs", "compare.yaml"), jobs=2, **{"validation.k": 3})
+def test_compare_returns_comparison_json_as_doubles(tmp_path):
+    config = os.path.join(SOURCE, "configs", "compare.yaml")
+    c = incal.compare(config, jobs=2, **{"validation.k": 3})
     variants = c["variants"]
     assert len(variants) >= 3 and variants[0]["rank"] == 1
     assert {"name", "summary", "folds", "coefficients"} <= set(variants[0])
+    subprocess.run([CLI, "compare", config, "--out", str(tmp_path / "cmp"), "--jobs", "2", "--set", "validation.k=3",
+                    "--quiet"], check=True, capture_output=True)
+    with open(tmp_path / "cmp" / "comparison.json") as f:
+        written = json.load(f)
+    written.pop("config", None), c.pop("config", None)
+    assert as_printed(without_times(c)) == without_times(written)
 
 
-def test_bench_returns_bench_json():
-    b = incal.bench(os.path.join(SOURCE, "benchmarks", "suite.yaml"), quick=True, jobs=2)
+def test_bench_returns_bench_json_as_doubles(tmp_path):
+    suite = os.path.join(SOURCE, "benchmarks", "suite.yaml")
+    b = incal.bench(suite, quick=True, jobs=2)
     assert b["quick"] and len(b["cells"]) > 10
     cell = next(c for c in b["cells"] if c["scenario"] == "full-stand" and c["contestant"] == "linear21/gauss-newton")
     assert cell["converged"] == cell["tools"]
+    subprocess.run([CLI, "bench", suite, "--quick", "--jobs", "2", "--out", str(tmp_path / "bench"), "--quiet"],
+                   check=True, capture_output=True)
+    with open(tmp_path / "bench" / "bench.json") as f:
+        written = json.load(f)
+    assert as_printed(without_times(b)) == without_times(written)
 
 
 def test_the_example_script_runs_and_writes_its_figure(tmp_path):

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "incal/json_writer.h"
 #include "incal/plugin_registry.h"
 #include "incal/simulate.h"
 
@@ -101,6 +102,8 @@ BenchResult RunBench(const BenchSuite& suite, const PluginRegistry& plugins, con
 void WriteBenchOutputs(const BenchResult& r, const std::string& dir);
 std::string BenchMarkdown(const BenchResult& r);
 std::string BenchJson(const BenchResult& r);
+// The same document as values, numbers as the doubles themselves (Python).
+JsonValue BenchTree(const BenchResult& r);
 
 }  // namespace incal
 

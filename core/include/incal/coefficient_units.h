@@ -10,7 +10,8 @@
 namespace incal {
 
 // The corrected gravity unit: "g" when the reference gravity is 1,
-// "m/s^2" when it is near 9.8, otherwise "gravity unit (G = <value>)".
+// "m/s^2" when it is near 9.8, otherwise "gravity unit (G = <value>)"; ""
+// when the config gives no gravity (a magnetometer alone).
 std::string GravityUnit(const ReferenceField& ref);
 constexpr const char* kMagneticUnit = "nT";
 

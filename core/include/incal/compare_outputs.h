@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "incal/compare.h"
+#include "incal/json_writer.h"
 
 namespace incal {
 
@@ -14,6 +15,8 @@ namespace incal {
 const std::vector<std::string>& ComparisonColumns();
 std::string ComparisonCsv(const Comparison& c);
 std::string ComparisonJson(const Comparison& c);
+// The same document as values, numbers as the doubles themselves (Python).
+JsonValue ComparisonTree(const Comparison& c);
 std::string ComparisonMarkdown(const Comparison& c);
 // The ranked table printed on stdout (one block per dataset).
 std::string ComparisonSummaryText(const Comparison& c);

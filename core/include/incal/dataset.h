@@ -20,6 +20,9 @@ struct Dataset {
   std::string path;                 // where it was read from, for messages
   std::vector<std::string> station;  // station ids
   std::vector<uint32_t> line;        // source line of each station (4 bytes: a fit holds one per station)
+  // Given as arrays (Python), not read from a file: `path` names the source
+  // ("the DataFrame") and `line` holds each station's 0-based row.
+  bool in_memory = false;
   bool has_gravity = false, has_magnetic = false, has_angles = false, has_temp = false,
        has_time = false;
   std::vector<double> raw_g, raw_b;  // 3 per station, tool axes (after the axis map)
@@ -32,6 +35,10 @@ struct Dataset {
   std::map<std::string, std::vector<std::string>> text;
 
   size_t size() const { return station.size(); }
+  // Station s's place for messages: "file:line", or "the DataFrame: row 7".
+  std::string Where(size_t s) const {
+    return path + (in_memory ? ": row " : ":") + std::to_string(line[s]);
+  }
 };
 
 // Which columns a job needs; a missing required column is a DataError.

@@ -49,6 +49,15 @@ class OutputError : public Error {
   explicit OutputError(const std::string& m) : Error(kExitOutput, m) {}
 };
 
+// A fit stopped because FitConfig::stop_requested said so (Python's Ctrl-C).
+// Not an Error: code that turns a failed part of a job into data (a
+// candidate threshold, a compare variant, a batch dataset) must let it
+// through.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
 }  // namespace incal
 
 #endif  // INCAL_ERRORS_H_

@@ -2,6 +2,7 @@
 #ifndef INCAL_FIT_CONFIG_H_
 #define INCAL_FIT_CONFIG_H_
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -109,6 +110,10 @@ struct FitConfig {
   // evaluation after the fit. The numbers do not depend on it; the solve's
   // sums run on one thread, in one order.
   int threads = 1;
+  // Library only: asked by the thread running the fit before each stage and
+  // after each solver iteration; true stops the fit by throwing Interrupted
+  // (errors.h), with nothing written. Python's Ctrl-C (docs/python.md).
+  std::function<bool()> stop_requested;
 
   // What the YAML reader refuses, for configs built in code too: "" when
   // valid, otherwise a message naming the key. Fit() calls it.
@@ -136,9 +141,12 @@ std::string AbsoluteNormalPath(const std::string& path);
 // Resolves a path from a config against the config file's folder.
 std::string ResolveRelativeTo(const std::string& config_path, const std::string& path);
 
-// Reads `reference:` (shared with the simulate config).
+// Reads `reference:` (shared with the simulate config and coefficients.yaml).
+// require_all: gravity, field_nT and dip_deg must all be given (a
+// simulation); otherwise each may be left out (ReferenceField::has_*).
 class YamlReader;
-ReferenceField ReadReference(const YamlReader& reader, const YAML::Node& node, const std::string& path);
+ReferenceField ReadReference(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+                             bool require_all);
 // Reads `tool:` (shared with coefficients.yaml); absent: empty.
 ToolMetadata ReadTool(const YamlReader& reader, const YAML::Node& node, const std::string& path);
 // Reads `dataset.axes`: a preset name or a signed permutation list.

@@ -10,10 +10,14 @@
 
 #include "incal/coefficients_file.h"
 #include "incal/fit.h"
+#include "incal/json_writer.h"
 #include "incal/output_set.h"
 
 namespace incal {
 
+// stations.csv's column names, in order (`fit`: a fit's, with its split,
+// "before" errors and normalised residuals; otherwise apply's).
+std::vector<std::string> StationsCsvColumns(const Dataset& data, bool fit);
 // One row per station (docs/formats.md, "stations.csv"). With `fit`, also
 // the split, the "before" angle errors and the normalised residuals.
 std::string StationsCsv(const Dataset& data, const StationResults& results, const FitResult* fit);
@@ -25,6 +29,8 @@ void WriteStationsCsv(const Dataset& data, const StationResults& results, const 
 
 CoefficientsFile ToCoefficientsFile(const FitResult& result);
 std::string ReportJson(const FitResult& result);
+// The same document as values, numbers as the doubles themselves (Python).
+JsonValue ReportTree(const FitResult& result);
 // Before/after table of angle statistics and the fit's status.
 std::string SummaryText(const FitResult& result);
 

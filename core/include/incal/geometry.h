@@ -19,6 +19,12 @@ struct ReferenceField {
   // writes (stand azimuths, computed azimuths) is a true azimuth:
   // true = magnetic + D. The field is always modelled in the magnetic frame.
   double declination_deg = 0.0;
+  // Which of the three a config gave (NaN stands for the others). A fit
+  // needs only those its triads and objective use: gravity with an
+  // accelerometer, field_nT with a magnetometer, dip_deg with a
+  // magnetometer on the reference objective or both triads on the
+  // invariant one (CheckReferenceField, fit.cc).
+  bool has_gravity = true, has_field = true, has_dip = true;
 };
 
 struct StandAngles {
