@@ -131,26 +131,47 @@ std::shared_ptr<Dataset> MakeDataset(const py::dict& columns, const py::object& 
   return d;
 }
 
-// A JSON document as Python objects: numbers as the doubles themselves.
-py::object ToPython(const JsonValue& v) {
-  switch (v.kind) {
-    case JsonValue::kNull: return py::none();
-    case JsonValue::kBool: return py::bool_(v.boolean);
-    case JsonValue::kInt: return py::int_(v.integer);
-    case JsonValue::kDouble: return py::float_(v.number);
-    case JsonValue::kString: return py::str(v.text);
-    case JsonValue::kArray: {
-      py::list l;
-      for (const JsonValue& i : v.items) l.append(ToPython(i));
-      return std::move(l);
-    }
-    case JsonValue::kObject: {
-      py::dict d;
-      for (const auto& m : v.members) d[py::str(m.first)] = ToPython(m.second);
-      return std::move(d);
+// A JSON document built as Python objects as the writer goes, numbers as
+// the doubles themselves (no text, and no tree of C++ values in between).
+class PythonBuilder : public JsonSink {
+ public:
+  void BeginObject() override { Open(py::dict()); }
+  void EndObject() override { Close(); }
+  void BeginArray() override { Open(py::list()); }
+  void EndArray() override { Close(); }
+  void Key(std::string_view key) override { key_ = py::str(key.data(), key.size()); }
+  void Number(double v) override { Put(py::float_(v)); }
+  void Integer(long v) override { Put(py::int_(v)); }
+  void Boolean(bool v) override { Put(py::bool_(v)); }
+  void Text(const std::string& utf8) override { Put(py::str(utf8)); }
+  void Null() override { Put(py::none()); }
+  py::object Document() const { return root_; }
+
+ private:
+  void Put(py::object v) {
+    if (open_.empty()) {
+      root_ = std::move(v);
+    } else if (py::isinstance<py::dict>(open_.back())) {
+      open_.back()[key_] = std::move(v);
+    } else {
+      open_.back().cast<py::list>().append(std::move(v));
     }
   }
-  return py::none();
+  void Open(py::object container) {
+    Put(container);
+    open_.push_back(std::move(container));
+  }
+  void Close() { open_.pop_back(); }
+  py::object root_;
+  std::vector<py::object> open_;
+  py::str key_;
+};
+
+template <class Write>
+py::object DocumentOf(Write write) {
+  PythonBuilder builder;
+  write(&builder);
+  return builder.Document();
 }
 
 // A vector's doubles as a numpy array that owns them (no copy).
@@ -295,7 +316,7 @@ PYBIND11_MODULE(_incal, m) {
       .def_property_readonly("message", [](const PyFit& f) { return f.result->status_message; })
       .def_property_readonly("exit_code", [](const PyFit& f) { return f.result->ExitCode(); })
       .def("report_json", [](const PyFit& f) { return ReportJson(*f.result); })
-      .def("report", [](const PyFit& f) { return ToPython(ReportTree(*f.result)); })
+      .def("report", [](const PyFit& f) { return DocumentOf([&](JsonSink* j) { ReportJson(*f.result, j); }); })
       .def("stations_csv", [](const PyFit& f) { return StationsCsv(*f.result->data, f.result->after, f.result.get()); })
       .def("stations", [](const PyFit& f) {
         return ColumnsToPython(StationsAsColumns(*f.result->data, f.result->after, f.result.get()));
@@ -373,7 +394,8 @@ PYBIND11_MODULE(_incal, m) {
     options.jobs = jobs;
     options.quick = quick;
     options.command = "incal.bench(" + path + ")";
-    return ToPython(BenchTree(WithoutGil([&] { return RunBench(suite, Registry(plugin_path), options); })));
+    const BenchResult r = WithoutGil([&] { return RunBench(suite, Registry(plugin_path), options); });
+    return DocumentOf([&](JsonSink* j) { BenchJson(r, j); });
   });
 
   m.def("_compare", [](const std::string& path, const std::vector<std::string>& overrides, int jobs,
@@ -381,6 +403,7 @@ PYBIND11_MODULE(_incal, m) {
     const CompareConfig config = LoadCompareConfig(path, overrides);
     CompareOptions options;
     options.jobs = jobs;
-    return ToPython(ComparisonTree(WithoutGil([&] { return RunComparison(config, Registry(plugin_path), options); })));
+    const Comparison c = WithoutGil([&] { return RunComparison(config, Registry(plugin_path), options); });
+    return DocumentOf([&](JsonSink* j) { ComparisonJson(c, j); });
   });
 }

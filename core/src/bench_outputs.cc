@@ -84,11 +84,9 @@ std::string BenchJson(const BenchResult& r) {
   return j.str();
 }
 
-JsonValue BenchTree(const BenchResult& r) {
-  JsonValue tree;
-  JsonWriter j(&tree);
+void BenchJson(const BenchResult& r, JsonSink* sink) {
+  JsonWriter j(sink);
   WriteBenchJson(j, r);
-  return tree;
 }
 
 namespace {

@@ -183,11 +183,9 @@ std::string ComparisonJson(const Comparison& c) {
   return j.str();
 }
 
-JsonValue ComparisonTree(const Comparison& c) {
-  JsonValue tree;
-  JsonWriter j(&tree);
+void ComparisonJson(const Comparison& c, JsonSink* sink) {
+  JsonWriter j(sink);
   WriteComparisonJson(j, c);
-  return tree;
 }
 
 std::string ComparisonMarkdown(const Comparison& c) {

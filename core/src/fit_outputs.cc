@@ -351,11 +351,9 @@ std::string ReportJson(const FitResult& r) {
   return j.str();
 }
 
-JsonValue ReportTree(const FitResult& r) {
-  JsonValue tree;
-  JsonWriter j(&tree);
+void ReportJson(const FitResult& r, JsonSink* sink) {
+  JsonWriter j(sink);
   WriteReportJson(j, r);
-  return tree;
 }
 
 std::string SummaryText(const FitResult& r) {

@@ -8,23 +8,6 @@
 
 namespace incal {
 
-JsonValue* JsonWriter::Place(JsonValue::Kind kind) {
-  JsonValue* v = tree_;
-  if (!open_.empty()) {
-    JsonValue* c = open_.back();
-    if (c->kind == JsonValue::kObject) {
-      c->members.emplace_back(std::move(key_), JsonValue());
-      key_.clear();
-      v = &c->members.back().second;
-    } else {
-      c->items.emplace_back();
-      v = &c->items.back();
-    }
-  }
-  v->kind = kind;
-  return v;
-}
-
 void JsonWriter::Indent() {
   out_ += '\n';
   out_.append(2 * first_.size(), ' ');
@@ -42,8 +25,8 @@ void JsonWriter::Separate() {
 }
 
 JsonWriter& JsonWriter::BeginObject() {
-  if (tree_) {
-    open_.push_back(Place(JsonValue::kObject));
+  if (sink_) {
+    sink_->BeginObject();
     return *this;
   }
   Separate();
@@ -52,8 +35,8 @@ JsonWriter& JsonWriter::BeginObject() {
   return *this;
 }
 JsonWriter& JsonWriter::EndObject() {
-  if (tree_) {
-    open_.pop_back();
+  if (sink_) {
+    sink_->EndObject();
     return *this;
   }
   const bool empty = first_.back();
@@ -64,8 +47,8 @@ JsonWriter& JsonWriter::EndObject() {
   return *this;
 }
 JsonWriter& JsonWriter::BeginArray() {
-  if (tree_) {
-    open_.push_back(Place(JsonValue::kArray));
+  if (sink_) {
+    sink_->BeginArray();
     return *this;
   }
   Separate();
@@ -74,8 +57,8 @@ JsonWriter& JsonWriter::BeginArray() {
   return *this;
 }
 JsonWriter& JsonWriter::EndArray() {
-  if (tree_) {
-    open_.pop_back();
+  if (sink_) {
+    sink_->EndArray();
     return *this;
   }
   const bool empty = first_.back();
@@ -85,8 +68,8 @@ JsonWriter& JsonWriter::EndArray() {
   return *this;
 }
 JsonWriter& JsonWriter::Key(std::string_view k) {
-  if (tree_) {
-    key_.assign(k.data(), k.size());
+  if (sink_) {
+    sink_->Key(k);
     return *this;
   }
   Separate();
@@ -96,9 +79,8 @@ JsonWriter& JsonWriter::Key(std::string_view k) {
   return *this;
 }
 JsonWriter& JsonWriter::Value(double v) {
-  if (tree_) {
-    if (std::isfinite(v)) Place(JsonValue::kDouble)->number = v;
-    else Place(JsonValue::kNull);
+  if (sink_) {
+    std::isfinite(v) ? sink_->Number(v) : sink_->Null();
     return *this;
   }
   Separate();
@@ -111,8 +93,8 @@ JsonWriter& JsonWriter::Value(double v) {
 }
 JsonWriter& JsonWriter::Value(std::optional<double> v) { return v ? Value(*v) : Null(); }
 JsonWriter& JsonWriter::Value(long v) {
-  if (tree_) {
-    Place(JsonValue::kInt)->integer = v;
+  if (sink_) {
+    sink_->Integer(v);
     return *this;
   }
   Separate();
@@ -120,8 +102,8 @@ JsonWriter& JsonWriter::Value(long v) {
   return *this;
 }
 JsonWriter& JsonWriter::Value(bool v) {
-  if (tree_) {
-    Place(JsonValue::kBool)->boolean = v;
+  if (sink_) {
+    sink_->Boolean(v);
     return *this;
   }
   Separate();
@@ -129,8 +111,8 @@ JsonWriter& JsonWriter::Value(bool v) {
   return *this;
 }
 JsonWriter& JsonWriter::Value(const std::string& v) {
-  if (tree_) {
-    Place(JsonValue::kString)->text = ToValidUtf8(v);
+  if (sink_) {
+    sink_->Text(ToValidUtf8(v));
     return *this;
   }
   Separate();
@@ -138,8 +120,8 @@ JsonWriter& JsonWriter::Value(const std::string& v) {
   return *this;
 }
 JsonWriter& JsonWriter::Value(const char* v) {
-  if (tree_) {
-    Place(JsonValue::kString)->text = ToValidUtf8(v);
+  if (sink_) {
+    sink_->Text(ToValidUtf8(v));
     return *this;
   }
   Separate();
@@ -147,8 +129,8 @@ JsonWriter& JsonWriter::Value(const char* v) {
   return *this;
 }
 JsonWriter& JsonWriter::Null() {
-  if (tree_) {
-    Place(JsonValue::kNull);
+  if (sink_) {
+    sink_->Null();
     return *this;
   }
   Separate();

@@ -102,8 +102,8 @@ BenchResult RunBench(const BenchSuite& suite, const PluginRegistry& plugins, con
 void WriteBenchOutputs(const BenchResult& r, const std::string& dir);
 std::string BenchMarkdown(const BenchResult& r);
 std::string BenchJson(const BenchResult& r);
-// The same document as values, numbers as the doubles themselves (Python).
-JsonValue BenchTree(const BenchResult& r);
+// The same document handed to a sink, numbers as the doubles themselves.
+void BenchJson(const BenchResult& r, JsonSink* sink);
 
 }  // namespace incal
 

@@ -15,8 +15,8 @@ namespace incal {
 const std::vector<std::string>& ComparisonColumns();
 std::string ComparisonCsv(const Comparison& c);
 std::string ComparisonJson(const Comparison& c);
-// The same document as values, numbers as the doubles themselves (Python).
-JsonValue ComparisonTree(const Comparison& c);
+// The same document handed to a sink, numbers as the doubles themselves.
+void ComparisonJson(const Comparison& c, JsonSink* sink);
 std::string ComparisonMarkdown(const Comparison& c);
 // The ranked table printed on stdout (one block per dataset).
 std::string ComparisonSummaryText(const Comparison& c);

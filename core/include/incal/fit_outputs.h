@@ -29,8 +29,8 @@ void WriteStationsCsv(const Dataset& data, const StationResults& results, const 
 
 CoefficientsFile ToCoefficientsFile(const FitResult& result);
 std::string ReportJson(const FitResult& result);
-// The same document as values, numbers as the doubles themselves (Python).
-JsonValue ReportTree(const FitResult& result);
+// The same document handed to a sink, numbers as the doubles themselves.
+void ReportJson(const FitResult& result, JsonSink* sink);
 // Before/after table of angle statistics and the fit's status.
 std::string SummaryText(const FitResult& result);
 

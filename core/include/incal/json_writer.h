@@ -1,7 +1,6 @@
 // A minimal streaming JSON writer (objects, arrays, numbers, strings).
-// Non-finite numbers are written as null: JSON has no NaN. In tree mode it
-// builds the same document as values instead of text, numbers as the
-// doubles themselves (for the Python module: numbers never cross as text).
+// Non-finite numbers are written as null: JSON has no NaN. In sink mode it
+// hands the same document to a JsonSink instead of writing text.
 #ifndef INCAL_JSON_WRITER_H_
 #define INCAL_JSON_WRITER_H_
 
@@ -12,23 +11,30 @@
 
 namespace incal {
 
-// One JSON value; a document is a tree of them.
-struct JsonValue {
-  enum Kind { kNull, kBool, kInt, kDouble, kString, kArray, kObject } kind = kNull;
-  bool boolean = false;
-  long integer = 0;
-  double number = 0;
-  std::string text;                                          // kString (valid UTF-8)
-  std::vector<JsonValue> items;                              // kArray
-  std::vector<std::pair<std::string, JsonValue>> members;    // kObject, in order
+// Receives a document as events instead of text (JsonWriter's sink mode),
+// numbers as the doubles themselves: for callers that build values of their
+// own from it (the Python module), so no number crosses as text.
+class JsonSink {
+ public:
+  virtual ~JsonSink() = default;
+  virtual void BeginObject() = 0;
+  virtual void EndObject() = 0;
+  virtual void BeginArray() = 0;
+  virtual void EndArray() = 0;
+  virtual void Key(std::string_view key) = 0;  // the next value's, in an object
+  virtual void Number(double v) = 0;          // finite (a non-finite one comes as Null)
+  virtual void Integer(long v) = 0;
+  virtual void Boolean(bool v) = 0;
+  virtual void Text(const std::string& utf8) = 0;  // valid UTF-8
+  virtual void Null() = 0;
 };
 
 class JsonWriter {
  public:
   JsonWriter() = default;
-  // Tree mode: the document goes into *tree (which must outlive the writer);
+  // Sink mode: the document goes to *sink (which must outlive the writer);
   // str() stays empty.
-  explicit JsonWriter(JsonValue* tree) : tree_(tree) {}
+  explicit JsonWriter(JsonSink* sink) : sink_(sink) {}
 
   JsonWriter& BeginObject();
   JsonWriter& EndObject();
@@ -51,11 +57,7 @@ class JsonWriter {
  private:
   void Separate();
   void Indent();
-  // Tree mode: where the next value goes (after its key, or appended).
-  JsonValue* Place(JsonValue::Kind kind);
-  JsonValue* tree_ = nullptr;
-  std::vector<JsonValue*> open_;  // tree mode: the open containers
-  std::string key_;               // tree mode: the key of the next member
+  JsonSink* sink_ = nullptr;
   static void AppendQuoted(std::string* out, std::string_view text);
   std::string out_;
   std::vector<bool> first_;  // per open container: nothing written yet
