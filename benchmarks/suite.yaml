@@ -112,6 +112,9 @@ scenarios:
       The full stand with 6 stations set 10 deg off in toolface: without and with a robust loss.
     contestants: [linear21/gauss-newton, linear21+cauchy/gauss-newton, linear21/stepwise]
     baseline: {objective: {loss: {kind: cauchy, scale: 3.0}}}   # the floor: the truth model, robust
+    # Without a loss such a fit fails (exit 1, naming the stations); the limit is lifted here so
+    # that the benchmark measures what the outliers do to a fit that ignores them.
+    fit: {evaluation: {max_normalised_residual: none}}
     simulate:
       seed: 707
       reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}

@@ -44,5 +44,7 @@ objective:
 evaluation:
   holdout: {every: 5}         # or {fraction: 0.2, seed: 1}, {stations: [S0001, ...]}, or none
   min_inclination_deg: 5.0    # toolface/azimuth statistics leave out stations nearer vertical
+  # max_normalised_residual: 25   # a station this many noise sigmas off fails a fit without a
+  #                           # robust loss (none: no limit)
 output:
   dir: ../out/linear21        # or --out DIR

@@ -65,7 +65,7 @@ FitConfig MakeFitConfig(const std::string& text, const std::string& path, const 
   if (text.empty()) return LoadFitConfig(path, overrides);
   YAML::Node root = YamlReader::Parse(text, path);
   YamlReader::ApplyOverrides(root, overrides);
-  return FitConfigFromYaml(root, path);
+  return FitConfigFromYaml(root, path, overrides);
 }
 
 // Columns given as float64 arrays (checked and converted by the package),

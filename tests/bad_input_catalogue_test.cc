@@ -55,10 +55,38 @@ std::string ReplaceField(const std::string& text, size_t n, size_t k, const std:
   for (size_t i = 0; i < f.size(); ++i) joined += (i ? "," : "") + f[i];
   return ReplaceLine(text, n, joined);
 }
+// Field k (0-based) of line n.
+std::string Field(const std::string& text, size_t n, size_t k) {
+  const std::string l = Line(text, n);
+  size_t start = 0;
+  for (size_t i = 0; i < k; ++i) start = l.find(',', start) + 1;
+  return l.substr(start, l.find(',', start) - start);
+}
+std::string Scaled(const std::string& number, double factor) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.15g", std::stod(number) * factor);
+  return buf;
+}
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   return std::regex_replace(s, std::regex(from), to);
 }
 void Rewrite(std::string* config, const std::string& from, const std::string& to) { *config = Replace(*config, from, to); }
+
+// Nine levels of aliases, each ten of the one before: 10^9 nodes in 330 bytes.
+std::string AliasBomb() {
+  std::string s = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 9; ++level) {
+    const std::string prev = "*a" + std::to_string(level - 1);
+    s += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [" + prev;
+    for (int k = 1; k < 10; ++k) s += ", " + prev;
+    s += "]\n";
+  }
+  return s;
+}
+// A case's edit writing a YAML file whose first line holds an alias cycle.
+std::function<void(std::string*, std::string*, const fs::path&)> WriteCycle(const std::string& name) {
+  return [name](std::string*, std::string*, const fs::path& d) { test::WriteFile((d / name).string(), "x: &a [*a]\n"); };
+}
 
 // Columns of the simulated stand: station,inc,tf,azi,gx,gy,gz,bx,by,bz.
 std::vector<Case> Catalogue() {
@@ -113,6 +141,26 @@ std::vector<Case> Catalogue() {
       {"wrong axis map", none, "FIT --set 'dataset.axes=[x, -y, -z]'", kExitData, {"stand.csv", "dataset.axes"}},
       {"a station typed 90 degrees off", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 12, 1, "105"); },
        "FIT", kExitNotConverged, {"stand.csv:12", "away from its reference"}},
+      // One bad station among 224 (line 8: S0007, inclination 15, toolface 270, a fit station): within
+      // the plausibility limits and less than half a field off, so the fit bent itself round it and
+      // exited 0. Its normalised residual is hundreds of noise sigmas, beyond
+      // evaluation.max_normalised_residual. An inclination 45 degrees off moves gravity by 0.77 of
+      // the field, which the half-a-field check already caught.
+      {"one station with gx = 0", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 4, "0"); }, "FIT",
+       kExitNotConverged, {"stand.csv:8", "station S0007", "noise sigmas", "robust loss"}},
+      {"one station with a denormal gx", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 4, "4.9e-324"); },
+       "FIT", kExitNotConverged, {"stand.csv:8", "station S0007", "noise sigmas"}},
+      {"one station with gx halved",
+       [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 4, Scaled(Field(*s, 8, 4), 0.5)); }, "FIT",
+       kExitNotConverged, {"stand.csv:8", "station S0007", "noise sigmas"}},
+      {"a toolface typed 10 degrees off", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 2, "280"); },
+       "FIT", kExitNotConverged, {"stand.csv:8", "station S0007", "noise sigmas"}},
+      {"a toolface typed 45 degrees off", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 2, "315"); },
+       "FIT", kExitNotConverged, {"stand.csv:8", "station S0007", "noise sigmas"}},
+      {"an inclination typed 10 degrees off", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 1, "25"); },
+       "FIT", kExitNotConverged, {"stand.csv:8", "station S0007", "noise sigmas"}},
+      {"an inclination typed 45 degrees off", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 1, "60"); },
+       "FIT", kExitNotConverged, {"stand.csv:8", "station S0007", "away from its reference"}},
       // Files that are not regular files, or too large.
       {"dataset is a directory", [](S*, S* c, const fs::path& d) { fs::create_directories(d / "dir.csv"); Rewrite(c, "data/stand.csv", "dir.csv"); },
        "FIT", kExitData, {"dir.csv", "a directory"}},
@@ -134,6 +182,24 @@ std::vector<Case> Catalogue() {
        {"fit.yaml:7", "solver", "duplicated key", "first at line 4"}},
       {"a key that is not text", [](S*, S* c, const fs::path&) { *c += "? [a, b]\n: 1\n"; }, "FIT", kExitUsage,
        {"fit.yaml", "plain text"}},
+      // YAML aliases: one inside its own anchor's node made every reader recurse without end
+      // (SIGSEGV); nested ones multiplied (480 bytes took more than 20 s).
+      {"YAML alias cycle", [](S*, S* c, const fs::path&) { *c += "x: &a [*a]\n"; }, "FIT", kExitUsage,
+       {"fit.yaml:7", "cycle"}},
+      {"YAML alias bomb", [](S*, S* c, const fs::path&) { *c += AliasBomb(); }, "FIT", kExitUsage,
+       {"fit.yaml:", "alias bomb"}},
+      {"YAML alias cycle in a --set value", none, "FIT --set 'tool.serial=&a [*a]'", kExitUsage, {"--set", "cycle"}},
+      {"YAML alias cycle in a simulate config", WriteCycle("cycle.yaml"), "simulate cycle.yaml --out simout",
+       kExitUsage, {"cycle.yaml:1", "cycle"}},
+      {"YAML alias cycle in a compare config", WriteCycle("cycle.yaml"), "compare cycle.yaml --out simout",
+       kExitUsage, {"cycle.yaml:1", "cycle"}},
+      {"YAML alias cycle in a batch config", WriteCycle("cycle.yaml"), "batch cycle.yaml --out simout", kExitUsage,
+       {"cycle.yaml:1", "cycle"}},
+      {"YAML alias cycle in a bench suite", WriteCycle("cycle.yaml"), "bench cycle.yaml --out simout", kExitUsage,
+       {"cycle.yaml:1", "cycle"}},
+      {"YAML alias bomb in a coefficients file",
+       [](S*, S*, const fs::path& d) { test::WriteFile((d / "bomb.yaml").string(), AliasBomb()); },
+       "apply --coefficients bomb.yaml --data data/stand.csv --out simout.csv", kExitUsage, {"bomb.yaml:", "alias bomb"}},
       {"dataset.static without a time column", none, "FIT --set dataset.static=true", kExitData,
        {"stand.csv", "dataset.static needs a time column 't'"}},
       {"dataset.static: unknown samples", none, "FIT --set dataset.static.samples=some", kExitUsage,
@@ -231,6 +297,26 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, testing::Range<size_t>(0, Catalogu
                            for (char ch : name) n += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
                            return n;
                          });
+
+// The same bad station with a robust loss is no failure: the loss
+// down-weights it, and the outputs say so.
+TEST(BadInputOutputs, ABadStationWithARobustLossIsReportedAsDownWeighted) {
+  test::TempDir dir("down-weighted");
+  test::WriteFile(dir / "sim.yaml", "output: {dir: data, file: stand.csv}\nseed: 5\n"
+                                    "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
+                                    "model: {plugin: linear21}\n");
+  ASSERT_EQ(test::RunIncal("simulate sim.yaml", dir.path().string()).exit_code, 0);
+  test::WriteFile(dir / "data/stand.csv", ReplaceField(test::ReadFile(dir / "data/stand.csv"), 8, 2, "280"));
+  test::WriteFile(dir / "fit.yaml", kFitConfig);
+  const test::CommandResult r = test::RunIncal("fit fit.yaml --set objective.loss.kind=cauchy", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("down-weighted by the robust loss, beyond 25 noise sigmas (2): S0007"), std::string::npos)
+      << r.output;
+  const std::string report = test::ReadFile(dir / "out/report.json");
+  const size_t at = report.find("\"down_weighted\": [");
+  ASSERT_NE(at, std::string::npos) << report;
+  EXPECT_NE(report.find("\"station\": \"S0007\"", at), std::string::npos);
+}
 
 TEST(BadInputOutputs, QuotedAndOddStationNamesGiveValidJsonAndCsv) {
   test::TempDir dir("names");

@@ -100,7 +100,8 @@ TEST(HtmlReport, FitReportIsSelfContainedWithEveryPlot) {
   sim.outlier_tf_deg = 3.0;
   WriteSimulation(sim, Simulate(sim, test::BuildPlugins()));
   WriteFile(dir / "fit.yaml", test::kStandFitConfig);
-  ASSERT_EQ(RunIncal("fit fit.yaml --quiet", dir.path().string()).exit_code, 0);
+  // The fit fails because of that station (exit 1), and writes its report.
+  ASSERT_EQ(RunIncal("fit fit.yaml --quiet", dir.path().string()).exit_code, 1);
   const std::string html = ReadFile(dir / "out/report.html");
   // Three histograms, error against inclination and toolface, the normalised
   // residuals and the correlation heat map.

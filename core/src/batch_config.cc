@@ -89,8 +89,9 @@ std::vector<BatchDataset> FromGlob(const YamlReader& r, const std::string& confi
   return out;
 }
 
-BatchConfig ReadBatchConfig(const YAML::Node& root, const std::string& path) {
-  YamlReader r(path);
+BatchConfig ReadBatchConfig(const YAML::Node& root, const std::string& path,
+                            const std::vector<std::string>& overrides) {
+  YamlReader r(path, overrides);
   r.CheckKeys(root, "", {"base", "datasets", "output", "outliers"});
   BatchConfig c;
   c.path = path;
@@ -142,7 +143,7 @@ long ParseCount(const std::string& text, const std::string& what, long min) {
 BatchConfig LoadBatchConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader::ApplyOverrides(root, overrides);
-  return YamlReader::Guarded(path, [&] { return ReadBatchConfig(root, path); });
+  return YamlReader::Guarded(path, [&] { return ReadBatchConfig(root, path, overrides); });
 }
 
 Shard ResolveShard(const std::string& option, const std::string& count_option) {

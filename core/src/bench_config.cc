@@ -48,7 +48,7 @@ BenchSuite LoadBenchSuite(const std::string& path, const std::vector<std::string
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader::ApplyOverrides(root, overrides);
   return YamlReader::Guarded(path, [&] {
-    YamlReader r(path);
+    YamlReader r(path, overrides);
     r.CheckKeys(root, "", {"tools", "quick_tools", "seed", "holdout_fraction", "scenarios", "contestants", "output"});
     BenchSuite s;
     s.path = path;

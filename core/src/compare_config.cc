@@ -192,8 +192,9 @@ CoverageLimits ReadCoverage(const YamlReader& r, const YAML::Node& n, const std:
   return c;
 }
 
-CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path) {
-  YamlReader r(path);
+CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
+                                const std::vector<std::string>& overrides) {
+  YamlReader r(path, overrides);
   r.CheckKeys(root, "", {"base", "datasets", "variants", "grid", "validation", "coverage", "rank_by", "output"});
   CompareConfig c;
   c.path = path;
@@ -286,7 +287,7 @@ const std::vector<std::string>& RankableColumns() {
 CompareConfig LoadCompareConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader::ApplyOverrides(root, overrides);
-  return YamlReader::Guarded(path, [&] { return ReadCompareConfig(root, path); });
+  return YamlReader::Guarded(path, [&] { return ReadCompareConfig(root, path, overrides); });
 }
 
 }  // namespace incal

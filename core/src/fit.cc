@@ -467,6 +467,47 @@ BeforeState EvaluateBefore(const FitSetup& setup, const std::vector<double>& ini
   return out;
 }
 
+namespace {
+
+// Stations beyond evaluation.max_normalised_residual: noise does not put a
+// station there (docs/decisions.md, "Outlier stations"); a wrong reading or
+// stand position does, and without a robust loss it bends the fit.
+void JudgeOutliers(const FitSetup& setup, FitResult* r) {
+  const FitConfig& config = *setup.config;
+  const double limit = config.max_normalised_residual;
+  if (!(limit > 0)) return;
+  std::vector<FlaggedResidual> beyond =
+      LargestResiduals(r->normalised_g, r->normalised_b, *setup.data, r->is_holdout, static_cast<size_t>(-1), limit);
+  if (beyond.empty()) return;
+  if (config.objective.loss.kind != LossKind::kNone) {
+    r->down_weighted = std::move(beyond);
+    return;
+  }
+  const FlaggedResidual& worst = beyond.front();
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "%s: station %s (%s) is %.0f noise sigmas from its %s reference after the fit, where clean data "
+                "stay below about 5 (the limit is %g, evaluation.max_normalised_residual)",
+                setup.data->Where(worst.index).c_str(), worst.station.c_str(), worst.holdout ? "held out" : "fitted",
+                worst.normalised, worst.group.c_str(), limit);
+  std::string others;
+  if (beyond.size() > 1) others = " (and " + std::to_string(beyond.size() - 1) + " more beyond the limit)";
+  // A few stations far off are wrong data; many are a model that does not
+  // describe the sensors (or a noise far from the normal).
+  const size_t blocks = r->normalised_g.size() + r->normalised_b.size();
+  const bool many = beyond.size() > std::max<size_t>(3, blocks / 20);
+  const std::string why =
+      many ? "; so many stations this far off suggest a model that does not describe these sensors (see incal "
+             "compare) or heavy-tailed noise, rather than bad stations; a robust loss (objective.loss: {kind: "
+             "cauchy, scale: 3}) would down-weight them"
+           : "; its reading or stand angles are wrong: remove or correct it, or fit with a robust loss "
+             "(objective.loss: {kind: cauchy, scale: 3}), which down-weights it";
+  r->status = FitStatus::kFailed;
+  r->status_message = std::string(buf) + others + why + ". Fit: " + r->status_message;
+}
+
+}  // namespace
+
 void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* early) {
   const FitConfig& config = *setup.config;
   r->reference = EstimatedReference(setup.table, r->final_params, config.reference);
@@ -520,6 +561,8 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
     r->status = FitStatus::kFailed;
     r->status_message = std::string(buf) + "; its reading or stand angles are wrong (a calibration moves the field "
                         "by a few percent at most); remove or correct it. Fit: " + r->status_message;
+  } else {
+    JudgeOutliers(setup, r);
   }
   if (ug) r->residual_rms_gravity = res.rms_g;
   if (ub) r->residual_rms_magnetic = res.rms_b;

@@ -176,9 +176,15 @@ void ReadObjectiveSection(const YamlReader& r, const YAML::Node& n, FitConfig* c
 
 void ReadEvaluationSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   if (!n.IsDefined()) return;
-  r.CheckKeys(n, "evaluation", {"holdout", "min_inclination_deg"});
+  r.CheckKeys(n, "evaluation", {"holdout", "min_inclination_deg", "max_normalised_residual"});
   if (n["min_inclination_deg"])
     c->min_inclination_deg = r.Double(n["min_inclination_deg"], "evaluation.min_inclination_deg", 0, 89);
+  if (const YAML::Node m = n["max_normalised_residual"]) {
+    if (m.IsScalar() && m.Scalar() == "none")
+      c->max_normalised_residual = 0;
+    else
+      c->max_normalised_residual = r.Double(m, "evaluation.max_normalised_residual", 5, 1e12);
+  }
   const YAML::Node h = n["holdout"];
   if (!h.IsDefined() || h.IsNull()) return;
   if (h.IsScalar()) {  // `holdout: none` switches it off (e.g. --set evaluation.holdout=none)
@@ -259,6 +265,8 @@ bool FitConfig::IsValid(std::string* error) const {
     return fail("evaluation.holdout.fraction", "expected (0, 0.9]");
   if (!(min_inclination_deg >= 0 && min_inclination_deg <= 89))
     return fail("evaluation.min_inclination_deg", "expected [0, 89]");
+  if (!(max_normalised_residual == 0 || max_normalised_residual >= 5))
+    return fail("evaluation.max_normalised_residual", "expected none or at least 5 (clean data reach about 4)");
   const WeakLimits& w = weak_limits;
   if (!(w.scale > 0 && w.bias > 0 && w.nonlinear > 0 && w.angle_deg > 0))
     return fail("model.weak_limits", "every limit must be > 0");
@@ -268,7 +276,7 @@ bool FitConfig::IsValid(std::string* error) const {
 FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader::ApplyOverrides(root, AbsoluteOverridePaths(overrides));
-  return FitConfigFromYaml(root, path);
+  return FitConfigFromYaml(root, path, overrides);
 }
 
 std::string AbsoluteNormalPath(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
@@ -285,17 +293,17 @@ FitConfig FitConfigForDataset(const YAML::Node& parsed, const std::string& path,
 }
 
 namespace {
-FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path);
+FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path, const std::vector<std::string>& overrides);
 }  // namespace
 
-FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path) {
-  return YamlReader::Guarded(path, [&] { return ReadFitConfig(root, path); });
+FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path, const std::vector<std::string>& overrides) {
+  return YamlReader::Guarded(path, [&] { return ReadFitConfig(root, path, overrides); });
 }
 
 namespace {
 
-FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path) {
-  YamlReader r(path);
+FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path, const std::vector<std::string>& overrides) {
+  YamlReader r(path, overrides);
   r.CheckKeys(root, "", {"dataset", "reference", "model", "solver", "strategy", "objective", "evaluation", "output", "tool"});
   FitConfig c;
   c.config_path = path;

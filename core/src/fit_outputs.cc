@@ -273,11 +273,14 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
     j.Key("plain_fit").BeginObject().Key("iterations").Value(r.plain_iterations).Key("cost").Value(r.plain_cost).EndObject();
   }
   j.EndObject();
-  j.Key("largest_residuals").BeginArray();
-  for (const auto& f : r.largest_residuals)
-    j.BeginObject().Key("station").Value(f.station).Key("group").Value(f.group).Key("normalised").Value(f.normalised)
-        .Key("split").Value(f.holdout ? "holdout" : "fit").EndObject();
-  j.EndArray();
+  for (const auto* list : {&r.largest_residuals, &r.down_weighted}) {
+    j.Key(list == &r.down_weighted ? "down_weighted" : "largest_residuals").BeginArray();
+    for (const auto& f : *list)
+      j.BeginObject().Key("station").Value(f.station).Key("group").Value(f.group).Key("normalised").Value(f.normalised)
+          .Key("split").Value(f.holdout ? "holdout" : "fit").EndObject();
+    j.EndArray();
+  }
+  j.Key("max_normalised_residual").Value(r.config.max_normalised_residual);
   j.Key("angles").BeginObject();
   j.Key("before").BeginObject().Key("fit");
   WriteAngleStats(j, r.before_fit, mag);
@@ -438,6 +441,17 @@ std::string SummaryText(const FitResult& r) {
       s += buf;
     }
     s += "\n";
+  }
+  if (!r.down_weighted.empty()) {
+    std::snprintf(buf, sizeof buf, "down-weighted by the robust loss, beyond %g noise sigmas (%zu):",
+                  r.config.max_normalised_residual, r.down_weighted.size());
+    s += buf;
+    for (size_t i = 0; i < r.down_weighted.size() && i < 5; ++i) {
+      std::snprintf(buf, sizeof buf, " %s %s %.0f", r.down_weighted[i].station.c_str(),
+                    r.down_weighted[i].group.c_str(), r.down_weighted[i].normalised);
+      s += buf;
+    }
+    s += r.down_weighted.size() > 5 ? " ...\n" : "\n";
   }
   std::snprintf(buf, sizeof buf, "identifiability: rank %zu of %zu, condition %.3g\n", r.identifiability.rank,
                 r.free_names.size(), r.identifiability.condition);

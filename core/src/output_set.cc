@@ -23,6 +23,7 @@
 #include "incal/input_file.h"
 #include "incal/json_writer.h"
 #include "incal/sha256.h"
+#include "incal/yaml_util.h"
 #include "incal/version.h"
 #include "writeback_starter.h"
 
@@ -369,7 +370,7 @@ bool VerifyOutputSet(const std::string& dir, std::string* why, const std::string
   const std::string manifest = (fs::path(dir) / kManifestName).string();
   YAML::Node m;  // JSON is YAML
   try {
-    m = YAML::Load(ReadInputFile(manifest, kMaxConfigBytes, "the output manifest", true));
+    m = YamlReader::Parse(ReadInputFile(manifest, kMaxConfigBytes, "the output manifest", true), manifest);
   } catch (const std::exception& e) {
     *why = manifest + ": missing or unreadable, so the set cannot be shown complete (" + e.what() + ")";
     return false;

@@ -9,8 +9,9 @@ namespace incal {
 
 namespace {
 
-SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string& path) {
-  YamlReader r(path);
+SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string& path,
+                                      const std::vector<std::string>& overrides = {}) {
+  YamlReader r(path, overrides);
   r.CheckKeys(root, "", {"output", "seed", "reference", "model", "raw_per_unit", "truth", "schedule", "noise", "outliers", "temperature"});
   SimulationConfig c;
   c.config_path = path;
@@ -117,7 +118,7 @@ SimulationConfig SimulationConfigFromYaml(const YAML::Node& root, const std::str
 SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader::ApplyOverrides(root, overrides);
-  return YamlReader::Guarded(path, [&] { return ReadSimulationConfig(root, path); });
+  return YamlReader::Guarded(path, [&] { return ReadSimulationConfig(root, path, overrides); });
 }
 
 }  // namespace incal

@@ -232,7 +232,8 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
 }
 
 std::vector<FlaggedResidual> LargestResiduals(const std::vector<float>& norm_g, const std::vector<float>& norm_b,
-                                              const Dataset& d, const std::vector<bool>& holdout, size_t count) {
+                                              const Dataset& d, const std::vector<bool>& holdout, size_t count,
+                                              double above) {
   // 8 bytes per station and triad; records are made only for the top few.
   struct Candidate {
     float normalised;
@@ -240,15 +241,17 @@ std::vector<FlaggedResidual> LargestResiduals(const std::vector<float>& norm_g, 
   };
   std::vector<Candidate> all;
   all.reserve(norm_g.size() + norm_b.size());
-  for (size_t s = 0; s < norm_g.size(); ++s) all.push_back({norm_g[s], static_cast<uint32_t>(2 * s)});
-  for (size_t s = 0; s < norm_b.size(); ++s) all.push_back({norm_b[s], static_cast<uint32_t>(2 * s + 1)});
+  for (size_t s = 0; s < norm_g.size(); ++s)
+    if (norm_g[s] > above) all.push_back({norm_g[s], static_cast<uint32_t>(2 * s)});
+  for (size_t s = 0; s < norm_b.size(); ++s)
+    if (norm_b[s] > above) all.push_back({norm_b[s], static_cast<uint32_t>(2 * s + 1)});
   const size_t k = std::min(count, all.size());
   std::partial_sort(all.begin(), all.begin() + k, all.end(),
                     [](const Candidate& a, const Candidate& b) { return a.normalised > b.normalised; });
   std::vector<FlaggedResidual> out;
   for (size_t i = 0; i < k; ++i) {
     const size_t s = all[i].station_triad / 2;
-    out.push_back({d.station[s], all[i].station_triad % 2 == 0 ? "gravity" : "magnetic", all[i].normalised, holdout[s]});
+    out.push_back({d.station[s], all[i].station_triad % 2 == 0 ? "gravity" : "magnetic", all[i].normalised, holdout[s], s});
   }
   return out;
 }

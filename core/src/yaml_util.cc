@@ -1,8 +1,11 @@
 #include "incal/yaml_util.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include "incal/errors.h"
 #include "incal/input_file.h"
@@ -47,6 +50,95 @@ void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const s
   }
 }
 
+// What aliases may do, checked on the parser's events before yaml-cpp builds
+// the document: an alias inside its own anchor's node is a cycle (yaml-cpp
+// builds a node that contains itself, and every reader recursing into it
+// overflows its stack); and nested aliases can each multiply what they
+// expand to (ten levels of ten: a 480-byte file of 10^10 nodes). So a cycle
+// is refused, and aliases may add at most kMaxAliasNodes nodes to the
+// document or nest it deeper than kMaxDepth.
+class AliasLimits : public YAML::EventHandler {
+ public:
+  static constexpr uint64_t kMaxAliasNodes = 1000000;
+  static constexpr size_t kMaxDepth = 100;
+
+  explicit AliasLimits(std::string path) : path_(std::move(path)) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { Leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    Leaf(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    auto it = closed_.find(anchor);
+    if (it == closed_.end())
+      Fail(mark, "an alias inside the node its anchor names (a cycle: the node would contain itself)");
+    aliased_ += it->second.nodes;
+    Add(mark, it->second);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    Open(mark, anchor);
+  }
+  void OnSequenceEnd() override { Close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    Open(mark, anchor);
+  }
+  void OnMapEnd() override { Close(); }
+
+ private:
+  struct Size {
+    uint64_t nodes = 1;  // with every alias expanded
+    size_t height = 1;
+  };
+  struct Container {
+    YAML::anchor_t anchor;
+    Size size;
+    YAML::Mark mark;
+  };
+
+  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& what) const {
+    throw ConfigError(path_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": " + what);
+  }
+  void Add(const YAML::Mark& mark, const Size& child) {
+    if (aliased_ > kMaxAliasNodes)
+      Fail(mark, "aliases expand the document by more than " + std::to_string(kMaxAliasNodes) +
+                     " nodes (an alias bomb?); write the values out or use fewer nested aliases");
+    if (open_.size() + child.height > kMaxDepth)
+      Fail(mark, "the document nests deeper than " + std::to_string(kMaxDepth) + " levels with its aliases expanded");
+    if (open_.empty()) return;
+    Size& parent = open_.back().size;
+    parent.nodes += child.nodes;
+    parent.height = std::max(parent.height, child.height + 1);
+  }
+  void Leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (anchor) closed_[anchor] = Size();
+    Add(mark, Size());
+  }
+  void Open(const YAML::Mark& mark, YAML::anchor_t anchor) { open_.push_back({anchor, Size(), mark}); }
+  void Close() {
+    const Container c = open_.back();
+    open_.pop_back();
+    if (c.anchor) closed_[c.anchor] = c.size;
+    Add(c.mark, c.size);
+  }
+
+  std::string path_;
+  std::vector<Container> open_;
+  std::map<YAML::anchor_t, Size> closed_;  // an anchor's node once complete
+  uint64_t aliased_ = 0;                   // nodes the aliases added
+};
+
+void CheckAliases(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  AliasLimits limits(path);
+  while (parser.HandleNextDocument(limits)) {
+  }
+}
+
 }  // namespace
 
 YAML::Node YamlReader::LoadFile(const std::string& path) {
@@ -57,6 +149,7 @@ YAML::Node YamlReader::Parse(const std::string& text, const std::string& path) {
   if (text.find('\0') != std::string::npos) throw ConfigError(path + ": a NUL byte; this is not a YAML text file");
   YAML::Node root;
   try {
+    CheckAliases(text, path);
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
@@ -103,6 +196,7 @@ void YamlReader::ApplyOverrides(YAML::Node& root, const std::vector<std::string>
     }
     YAML::Node value;
     try {
+      CheckAliases(o.substr(eq + 1), "--set " + o);
       value = YAML::Load(o.substr(eq + 1));
     } catch (const YAML::Exception& e) {
       throw UsageError("--set " + o + ": the value is not valid YAML: " + e.msg);
@@ -113,6 +207,11 @@ void YamlReader::ApplyOverrides(YAML::Node& root, const std::vector<std::string>
 }
 
 void YamlReader::Fail(const std::string& path, const std::string& what) const {
+  for (const std::string& o : overrides_) {
+    const std::string key = o.substr(0, o.find('='));
+    if (path == key || path.rfind(key + ".", 0) == 0 || path.rfind(key + "[", 0) == 0)
+      throw ConfigError("--set " + o + ": " + path + ": " + what);
+  }
   throw ConfigError(file_ + ": " + path + ": " + what);
 }
 

@@ -179,6 +179,19 @@ def test_numpy_scalars_in_a_config_dict_are_numbers():
         incal.fit(example_frame(), dict(config, tool={"serial": object()}))
 
 
+def test_yaml_alias_cycles_and_bombs_are_config_errors_not_a_dead_interpreter(tmp_path):
+    cycle = tmp_path / "cycle.yaml"
+    cycle.write_text("x: &a [*a]\n")
+    with pytest.raises(incal.ConfigError, match="cycle"):
+        incal.fit(example_frame(), cycle)
+    bomb = tmp_path / "bomb.yaml"
+    levels = ["a0: &a0 [" + ", ".join(["x"] * 10) + "]"]
+    levels += [f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]" for i in range(1, 9)]
+    bomb.write_text("\n".join(levels) + "\n")
+    with pytest.raises(incal.ConfigError, match="alias bomb"):
+        incal.simulate(bomb)
+
+
 def test_bad_config_raises_config_error_with_the_suggestion():
     config = {"reference": REFERENCE, "model": {"plugin": "linear21"}, "solvr": {"plugin": "gauss-newton"}}
     with pytest.raises(incal.ConfigError, match="did you mean 'solver'"):

@@ -79,6 +79,9 @@ struct FitResult {
   double plain_cost = 0;
   std::vector<double> robust_noise;
   std::vector<FlaggedResidual> largest_residuals;  // largest first
+  // Stations beyond evaluation.max_normalised_residual that a robust loss
+  // down-weighted (without a loss they fail the fit), largest first.
+  std::vector<FlaggedResidual> down_weighted;
   std::vector<CostHistoryEntry> cost_history;      // after each accepted step
   std::vector<std::string> fixed_weak;             // held at nominal by allow_weak
   uint32_t triads = 0;                             // INCAL_TRIAD_BIT set fitted (model's and the data's)

@@ -99,6 +99,13 @@ struct FitConfig {
   ObjectiveSpec objective;
   HoldoutSpec holdout;
   double min_inclination_deg = 5.0;
+  // evaluation.max_normalised_residual: a station whose normalised residual
+  // (|corrected - reference| in noise sigmas) exceeds it fails a fit
+  // without a robust loss, and is reported as down-weighted with one. 0: no
+  // limit. Noise alone never gets there (P(chi_3 > 10) = 2e-21); the margin
+  // above 10 is for a model that does not describe the data, which stretches
+  // its residuals' tail (docs/decisions.md, "Outlier stations").
+  double max_normalised_residual = 25.0;
   std::string output_dir;  // resolved against the config's folder
   ToolMetadata tool;
   // Library only (incal bench's poor-start scenario): each free coefficient's
@@ -126,7 +133,10 @@ struct FitConfig {
 // relative to the file.
 FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from a parsed document; `path` names it and anchors its paths.
-FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path);
+// `overrides`: the --set strings already applied to it, which an error in
+// their keys then names instead of the file.
+FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path,
+                            const std::vector<std::string>& overrides = {});
 // LoadFitConfig of a document parsed once (a batch's base) for one dataset:
 // a copy of `root` with the overrides applied (YAML values, e.g. from a
 // manifest's columns), then dataset.path set to `dataset` as text, and read.

@@ -43,6 +43,7 @@ struct FlaggedResidual {
   std::string group;  // gravity | magnetic
   double normalised = 0;  // |corrected - reference| / per-component noise level
   bool holdout = false;
+  size_t index = 0;  // in the dataset
 };
 
 // Evaluates a model on every station of a dataset; angle errors against the
@@ -110,9 +111,10 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
                                              bool by_vector, int threads = 1);
 
 // The stations of largest normalised residual (either triad), largest first,
-// at most `count`.
+// at most `count`, of those above `above`.
 std::vector<FlaggedResidual> LargestResiduals(const std::vector<float>& norm_g, const std::vector<float>& norm_b,
-                                              const Dataset& d, const std::vector<bool>& holdout, size_t count);
+                                              const Dataset& d, const std::vector<bool>& holdout, size_t count,
+                                              double above = -1.0);
 
 }  // namespace incal
 

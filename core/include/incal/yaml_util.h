@@ -15,7 +15,10 @@ namespace incal {
 
 class YamlReader {
  public:
-  explicit YamlReader(std::string file) : file_(std::move(file)) {}
+  // `overrides`: the `--set KEY=VALUE` strings applied to the document; an
+  // error at or below an overridden key names that --set, not the file.
+  explicit YamlReader(std::string file, std::vector<std::string> overrides = {})
+      : file_(std::move(file)), overrides_(std::move(overrides)) {}
 
   // Loads a file (bounded, regular files only); a parse error names the
   // line and column; a duplicated key names both lines.
@@ -56,6 +59,7 @@ class YamlReader {
  private:
   [[noreturn]] static void ThrowGuardFailure(const std::string& file, const YAML::Exception& e);
   std::string file_;
+  std::vector<std::string> overrides_;
 };
 
 }  // namespace incal
