@@ -252,14 +252,19 @@ std::vector<Case> Catalogue() {
   };
 }
 
+// dir/sim.yaml and the stand it simulates, dir/data/stand.csv.
+void SimulateStand(const test::TempDir& dir, int seed) {
+  test::WriteFile(dir / "sim.yaml", "output: {dir: data, file: stand.csv}\nseed: " + std::to_string(seed) +
+                                        "\nreference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
+                                        "model: {plugin: linear21}\n");
+  ASSERT_EQ(test::RunIncal("simulate sim.yaml", dir.path().string()).exit_code, 0);
+}
+
 class BadInput : public testing::TestWithParam<size_t> {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("catalogue");
-    test::WriteFile(*dir_ / "sim.yaml", "output: {dir: data, file: stand.csv}\nseed: 5\n"
-                                        "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
-                                        "model: {plugin: linear21}\n");
-    ASSERT_EQ(test::RunIncal("simulate sim.yaml", dir_->path().string()).exit_code, 0);
+    SimulateStand(*dir_, 5);
     stand_ = test::ReadFile(*dir_ / "data/stand.csv");
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -302,10 +307,7 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, testing::Range<size_t>(0, Catalogu
 // down-weights it, and the outputs say so.
 TEST(BadInputOutputs, ABadStationWithARobustLossIsReportedAsDownWeighted) {
   test::TempDir dir("down-weighted");
-  test::WriteFile(dir / "sim.yaml", "output: {dir: data, file: stand.csv}\nseed: 5\n"
-                                    "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
-                                    "model: {plugin: linear21}\n");
-  ASSERT_EQ(test::RunIncal("simulate sim.yaml", dir.path().string()).exit_code, 0);
+  SimulateStand(dir, 5);
   test::WriteFile(dir / "data/stand.csv", ReplaceField(test::ReadFile(dir / "data/stand.csv"), 8, 2, "280"));
   test::WriteFile(dir / "fit.yaml", kFitConfig);
   const test::CommandResult r = test::RunIncal("fit fit.yaml --set objective.loss.kind=cauchy", dir.path().string());
@@ -320,10 +322,7 @@ TEST(BadInputOutputs, ABadStationWithARobustLossIsReportedAsDownWeighted) {
 
 TEST(BadInputOutputs, QuotedAndOddStationNamesGiveValidJsonAndCsv) {
   test::TempDir dir("names");
-  test::WriteFile(dir / "sim.yaml", "output: {dir: data, file: stand.csv}\nseed: 6\n"
-                                    "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
-                                    "model: {plugin: linear21}\n");
-  ASSERT_EQ(test::RunIncal("simulate sim.yaml", dir.path().string()).exit_code, 0);
+  SimulateStand(dir, 6);
   std::string stand = test::ReadFile(dir / "data/stand.csv");
   stand = ReplaceField(stand, 2, 0, "\"S1, \"\"top\"\" \xc3\xa9\"");  // comma, quotes, UTF-8
   test::WriteFile(dir / "data/stand.csv", stand);
