@@ -11,6 +11,7 @@
 #include "args.h"
 #include "commands.h"
 #include "incal/batch.h"
+#include "incal/output_set.h"
 
 namespace incal {
 namespace cli {
@@ -78,8 +79,9 @@ int RunBatch(const std::vector<std::string>& argv) {
   const std::string stem = shard.sharded() ? "summary.shard-" + std::to_string(shard.index) + "-of-" +
                                                  std::to_string(shard.count)
                                            : "summary";
+  EnsureWritableFolder(config.output_dir);
   for (const std::string& f : {stem + ".csv", stem + ".json", std::string(shard.sharded() ? "" : "outliers.csv")})
-    if (!f.empty()) std::filesystem::remove(config.output_dir + "/" + f);
+    if (!f.empty()) RemoveFileIfPresent(config.output_dir + "/" + f);
 
   struct sigaction sa {};
   sa.sa_handler = OnStopSignal;
@@ -125,7 +127,11 @@ int RunBatch(const std::vector<std::string>& argv) {
   for (const auto& r : run.rows) resumed += r.resumed;
   std::printf("%zu datasets: %zu fitted, %zu resumed from complete outputs, %zu failed\n", run.rows.size(),
               run.rows.size() - resumed, resumed, run.failed);
-  size_t listed = 0;
+  size_t listed = 0, refitted = 0;
+  for (const auto& r : run.rows)
+    if (!r.refit_reason.empty() && refitted++ < 20)
+      std::printf("  fitted again: %s: %s\n", r.name.c_str(), r.refit_reason.c_str());
+  if (refitted > 20) std::printf("  ... and %zu more fitted again (summary.json says why)\n", refitted - 20);
   for (const auto& r : run.rows)
     if (r.exit_code != 0 && listed++ < 20) std::printf("  failed: %s: %s: %s\n", r.name.c_str(), r.status.c_str(), r.reason.c_str());
   std::printf("wrote %s/%s.{csv,json}%s\n", config.output_dir.c_str(), stem.c_str(), shard.sharded() ? "" : " and outliers.csv");

@@ -5,11 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
-#include <thread>
+#include <tuple>
 
 #include "incal/batch.h"
 #include "incal/errors.h"
@@ -266,6 +266,15 @@ TEST(Batch, ConfigErrorsNameTheKey) {
       {"base: fit.yaml\ndatasets: {manifest: m.csv}\n", "serial\nX\n", "no 'path' column"},
       {"base: fit.yaml\ndatasets: {list: [fleet/T01.csv, other/T01.csv]}\n", "", "would both write to the folder 'T01'"},
       {"base: fit.yaml\ndatasets: {glob: fleet/*.csv, list: [a.csv]}\n", "", "exactly one of"},
+      // Manifests: a column twice, or two columns for one key (serial is tool.serial), used one
+      // value in summary.csv and another in coefficients.yaml.
+      {"base: fit.yaml\ndatasets: {manifest: m.csv}\n", "path,gravity,gravity\nfleet/T01.csv,1,1.1\n",
+       "columns 'gravity' and 'gravity' both set reference.gravity (a duplicated column)"},
+      {"base: fit.yaml\ndatasets: {manifest: m.csv}\n", "path,serial,tool.serial\nfleet/T01.csv,A,B\n",
+       "columns 'serial' and 'tool.serial' both set tool.serial"},
+      // "..csv" names the output folder itself, "...csv" its parent.
+      {"base: fit.yaml\ndatasets: {list: [fleet/..csv]}\n", "", "must not begin with a dot"},
+      {"base: fit.yaml\ndatasets: {list: [fleet/...csv]}\n", "", "must not begin with a dot"},
   };
   for (const auto& c : cases) {
     WriteFile(dir / "batch.yaml", c.yaml);
@@ -278,6 +287,122 @@ TEST(Batch, ConfigErrorsNameTheKey) {
   EXPECT_EQ(RunIncal("batch batch.yaml --out out --shard 3/3", dir.path().string()).exit_code, 2);
   EXPECT_EQ(RunIncal("batch batch.yaml --out out", dir.path().string(), "JOB_COMPLETION_INDEX=0").exit_code, 2)
       << "an indexed job needs --shard-count";
+}
+
+// An output folder incal cannot write is exit 6 naming it, before any fit:
+// it was exit 5, "internal error: filesystem error". As root, permissions
+// are tried as the user nobody.
+TEST(Batch, OutputFoldersItCannotWriteAreExit6NamingThem) {
+  TempDir dir("batch-unwritable");
+  WriteFleet(dir, 2);
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/*.csv}\n");
+  fs::permissions(dir.path(), fs::perms::all);  // nobody may reach it
+  const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  auto batch = [&](const std::string& args) {
+    const std::string log = dir / "log.txt";
+    const int status = std::system(("cd '" + dir.path().string() + "' && " + as_user + "'" INCAL_CLI_PATH "' batch " +
+                                    "batch.yaml --quiet " + args + " > '" + log + "' 2>&1").c_str());
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFile(log));
+  };
+  WriteFile(dir / "afile", "");
+  auto [code, output] = batch("--out afile");
+  EXPECT_EQ(code, 6) << output;
+  EXPECT_NE(output.find("afile: the output folder is a file"), std::string::npos) << output;
+  EXPECT_EQ(output.find("internal error"), std::string::npos) << output;
+
+  fs::create_directories(dir / "readonly");
+  fs::permissions(dir / "readonly", fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                                        fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  for (const char* extra : {"", " --force"}) {
+    std::tie(code, output) = batch(std::string("--out readonly") + extra);
+    EXPECT_EQ(code, 6) << output;
+    EXPECT_NE(output.find("readonly: cannot write into the output folder"), std::string::npos) << output;
+  }
+  std::tie(code, output) = batch("--out readonly/sub");
+  EXPECT_EQ(code, 6) << output;
+  EXPECT_NE(output.find("readonly/sub: cannot create the output folder"), std::string::npos) << output;
+
+  // A complete batch made read-only: resuming it cannot write its summary.
+  ASSERT_EQ(RunIncal("batch batch.yaml --quiet --out done", dir.path().string()).exit_code, 0);
+  for (const auto& e : fs::recursive_directory_iterator(dir / "done"))
+    fs::permissions(e.path(), fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                    fs::perm_options::remove);
+  fs::permissions(dir / "done", fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                  fs::perm_options::remove);
+  std::tie(code, output) = batch("--out done");
+  EXPECT_EQ(code, 6) << output;
+  EXPECT_NE(output.find("done: cannot write into the output folder"), std::string::npos) << output;
+  fs::permissions(dir / "done", fs::perms::owner_all, fs::perm_options::add);
+}
+
+// A record vouches for a set only while what it was made from is the same:
+// the base config, the dataset and the plugins. A rerun after an edit
+// "resumed" every set and reported the old coefficients with exit 0.
+TEST(Batch, ARecordVouchesForASetOnlyWhileItsInputsAreUnchanged) {
+  TempDir dir("batch-inputs");
+  WriteFleet(dir, 3);
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/*.csv}\noutput: {dir: out}\n");
+  ASSERT_EQ(RunIncal("batch batch.yaml --quiet", dir.path().string()).exit_code, 0);
+  auto resumed = RunIncal("batch batch.yaml --quiet", dir.path().string());
+  EXPECT_NE(resumed.output.find("3 datasets: 0 fitted, 3 resumed"), std::string::npos) << resumed.output;
+
+  // Another model in the base config: every set is fitted again, with its coefficients.
+  std::string fit = ReadFile(dir / "fit.yaml");
+  fit.replace(fit.find("plugin: linear21"), 16, "plugin: full-matrix");
+  WriteFile(dir / "fit.yaml", fit);
+  const auto changed = RunIncal("batch batch.yaml --quiet", dir.path().string());
+  ASSERT_EQ(changed.exit_code, 0) << changed.output;
+  EXPECT_NE(changed.output.find("3 datasets: 3 fitted, 0 resumed"), std::string::npos) << changed.output;
+  EXPECT_NE(changed.output.find("fitted again: T01: the base config or the dataset's manifest settings changed"),
+            std::string::npos) << changed.output;
+  EXPECT_NE(ReadFile(dir / "out/T01/coefficients.yaml").find("plugin: full-matrix"), std::string::npos);
+  const std::string summary = ReadFile(dir / "out/summary.json");
+  EXPECT_NE(summary.find("\"refit_reason\": \"the base config"), std::string::npos) << summary.substr(0, 2000);
+
+  // One dataset edited: that one alone.
+  std::string t2 = ReadFile(dir / "fleet/T02.csv");
+  t2.insert(t2.find('\n') + 1, "# an edit\n");
+  WriteFile(dir / "fleet/T02.csv", t2);
+  const auto edited = RunIncal("batch batch.yaml --quiet", dir.path().string());
+  EXPECT_NE(edited.output.find("3 datasets: 1 fitted, 2 resumed"), std::string::npos) << edited.output;
+  EXPECT_NE(edited.output.find("fitted again: T02: the dataset changed"), std::string::npos) << edited.output;
+
+  // A record of an incal that did not hash its inputs vouches for nothing.
+  std::string record = ReadFile(dir / "out/.incal-batch/rows/T03.json");
+  record.erase(record.find(", \"base_sha256\""), record.find(", \"val_rms") - record.find(", \"base_sha256\""));
+  WriteFile(dir / "out/.incal-batch/rows/T03.json", record);
+  const auto old = RunIncal("batch batch.yaml --quiet", dir.path().string());
+  EXPECT_NE(old.output.find("fitted again: T03: its record was made by an incal that did not record its inputs"),
+            std::string::npos) << old.output;
+}
+
+// Shards merge only when they were made with one base config: linear21 and
+// full-matrix shards were merged into one summary.
+TEST(Batch, MergeRefusesShardsMadeWithDifferentConfigs) {
+  TempDir dir("batch-merge-configs");
+  WriteFleet(dir, 4);
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/*.csv}\n");
+  ASSERT_EQ(RunIncal("batch batch.yaml --quiet --out s0 --shard 0/2", dir.path().string()).exit_code, 0);
+  std::string fit = ReadFile(dir / "fit.yaml");
+  fit.replace(fit.find("plugin: linear21"), 16, "plugin: full-matrix");
+  WriteFile(dir / "fit.yaml", fit);
+  ASSERT_EQ(RunIncal("batch batch.yaml --quiet --out s1 --shard 1/2", dir.path().string()).exit_code, 0);
+  const auto merged = RunIncal("batch --merge s0 s1 --out all", dir.path().string());
+  EXPECT_EQ(merged.exit_code, 2) << merged.output;
+  EXPECT_NE(merged.output.find("was made with another base config"), std::string::npos) << merged.output;
+  EXPECT_FALSE(fs::exists(dir / "all/summary.csv"));
+}
+
+// A manifest saved with a UTF-8 byte order mark (as spreadsheets do) is read
+// like a dataset CSV with one: the mark is not part of the first column's name.
+TEST(Batch, AManifestWithAByteOrderMarkIsRead) {
+  TempDir dir("batch-bom");
+  WriteFleet(dir, 2);
+  WriteFile(dir / "m.csv", "\xEF\xBB\xBFpath,serial\nfleet/T01.csv,A\nfleet/T02.csv,B\n");
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {manifest: m.csv}\n");
+  const auto r = RunIncal("batch batch.yaml --quiet --out out", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(ReadFile(dir / "out/summary.csv").find(",T02,B,"), std::string::npos);
 }
 
 }  // namespace

@@ -4,8 +4,10 @@
 #include "incal/batch.h"
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -20,7 +22,9 @@
 #include "incal/input_file.h"
 #include "incal/output_set.h"
 #include "incal/parallel_for.h"
+#include "incal/plugin_registry.h"
 #include "incal/sha256.h"
+#include "incal/version.h"
 #include "incal/yaml_util.h"
 
 namespace incal {
@@ -64,19 +68,83 @@ std::string ReadSmall(const std::string& path) {
   return ss.str();
 }
 
-// The row of a dataset whose outputs a previous run completed, or nothing.
-std::optional<BatchRow> Resumable(const std::string& out_dir, const std::string& row_path) {
-  std::string why;
-  if (!fs::exists(row_path) || !VerifyOutputSet(out_dir, &why)) return std::nullopt;
+// The row of a dataset whose outputs a previous run completed from the
+// same inputs, or nothing; *why says why a recorded set is fitted again.
+std::optional<BatchRow> Resumable(const std::string& out_dir, const std::string& row_path, const BatchRow& inputs,
+                                  std::string* why) {
+  if (!fs::exists(row_path)) return std::nullopt;
+  std::string broken;
+  if (!VerifyOutputSet(out_dir, &broken)) {
+    *why = "its outputs are not a complete set (" + broken + ")";
+    return std::nullopt;
+  }
   try {
     std::string sha;
     BatchRow row = BatchRowFromYaml(ReadSmall(row_path), row_path, &sha);
-    if (row.status == "error" || sha != Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json"))) return std::nullopt;
+    if (row.status == "error") return std::nullopt;  // always fitted again
+    if (sha != Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json")))
+      *why = "its outputs are not the set its record vouches for";
+    else if (row.config_sha256.empty())
+      *why = "its record was made by an incal that did not record its inputs";
+    else if (row.data_sha256 != inputs.data_sha256)
+      *why = "the dataset changed since its outputs were written";
+    else if (row.config_sha256 != inputs.config_sha256)
+      *why = "the base config or the dataset's manifest settings changed";
+    else if (row.plugins_sha256 != inputs.plugins_sha256)
+      *why = "the model or solver plugin, or incal, changed";
+    if (!why->empty()) return std::nullopt;
     row.resumed = true;
     return row;
   } catch (const Error&) {
-    return std::nullopt;  // an unreadable row file: fit again
+    *why = "its record cannot be read";
+    return std::nullopt;
   }
+}
+
+// The SHA-256 of each plugin library a batch uses, hashed once.
+class PluginHashes {
+ public:
+  explicit PluginHashes(const PluginRegistry& plugins) : plugins_(plugins) {}
+  // incal's version and the model's and solver's libraries; an error (an
+  // unknown plugin) is left for the fit to report, and hashes as such.
+  std::string Of(const FitConfig& c) {
+    std::string text = std::string(INCAL_VERSION) + "\n";
+    for (auto [kind, name] : {std::pair{INCAL_PLUGIN_MODEL, c.model.plugin}, {INCAL_PLUGIN_SOLVER, c.solver.plugin}}) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::string& hash = by_name_[std::to_string(kind) + ":" + name];
+      if (hash.empty()) {
+        try {
+          hash = Sha256Hex(ReadInputFile(plugins_.Find(kind, name).path, UINT64_MAX, "a plugin library", true));
+        } catch (const Error& e) {
+          hash = std::string("unavailable: ") + e.what();
+        }
+      }
+      text += name + " " + hash + "\n";
+    }
+    return Sha256Hex(text);
+  }
+
+ private:
+  const PluginRegistry& plugins_;
+  std::mutex mutex_;
+  std::map<std::string, std::string> by_name_;
+};
+
+// What dataset `ds` is fitted from, as BatchRow's hashes.
+BatchRow InputsOf(const BatchDataset& ds, const FitConfig& config, const std::string& base_text,
+                  PluginHashes* plugins) {
+  BatchRow in;
+  in.base_sha256 = Sha256Hex(base_text);
+  std::string text = base_text;
+  for (const auto& o : ds.overrides) text += "\n--set " + o;
+  in.config_sha256 = Sha256Hex(text);
+  try {
+    in.data_sha256 = Sha256Hex(ReadInputFile(ds.path, config.dataset.max_bytes, "the dataset", true));
+  } catch (const Error& e) {
+    in.data_sha256 = "unreadable";  // the fit says why
+  }
+  in.plugins_sha256 = plugins->Of(config);
+  return in;
 }
 
 // A worker's fit configs: the base with a dataset's overrides is read once
@@ -119,9 +187,12 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   for (size_t i = 0; i < config.datasets.size(); ++i)
     if (static_cast<long>(i % options.shard.count) == options.shard.index) mine.push_back(i);
   const std::string rows_dir = config.output_dir + "/.incal-batch/rows";
-  fs::create_directories(rows_dir);
+  EnsureWritableFolder(config.output_dir);  // before any fit: a folder incal cannot write is exit 6 at once
+  EnsureWritableFolder(rows_dir);
 
-  const YAML::Node base = YamlReader::LoadFile(config.base_path);  // parsed once, copied per dataset
+  const std::string base_text = ReadInputFile(config.base_path, kMaxConfigBytes, "the YAML file", true);
+  const YAML::Node base = YamlReader::Parse(base_text, config.base_path);  // parsed once, copied per dataset
+  PluginHashes plugin_hashes(plugins);
   // Per-set fsyncs cost more than a small fit; one syncfs at the end makes
   // the batch durable, and a set torn by a power failure before it fails
   // verification on resume and is fitted again (docs/batch.md).
@@ -143,12 +214,22 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
     const BatchDataset& ds = config.datasets[i];
     const std::string out_dir = config.output_dir + "/" + ds.name;
     const std::string row_path = rows_dir + "/" + ds.name + ".json";
-    std::optional<BatchRow> row = options.force ? std::nullopt : Resumable(out_dir, row_path);
+    BatchRow inputs;
+    std::optional<FitConfig> fit_config;
+    try {
+      fit_config = configs[worker].For(ds);
+      inputs = InputsOf(ds, *fit_config, base_text, &plugin_hashes);
+    } catch (const Error&) {
+      // a config error of this dataset (a manifest value): the fit below reports it
+    }
+    std::string refit_reason;
+    std::optional<BatchRow> row =
+        options.force || !fit_config ? std::nullopt : Resumable(out_dir, row_path, inputs, &refit_reason);
     if (!row) {
       BatchRow fresh;
       std::string manifest_sha256;  // of the set written, which the row vouches for
       try {
-        const FitResult r = Fit(configs[worker].For(ds), plugins);
+        const FitResult r = Fit(fit_config ? *fit_config : configs[worker].For(ds), plugins);
         manifest_sha256 = WriteFitOutputs(r, out_dir, durability);
         fresh = RowFromFit(r);
       } catch (const Error& e) {
@@ -169,6 +250,10 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
       fresh.dataset = ds.path;
       fresh.name = ds.name;
       fresh.serial = ds.serial;
+      fresh.base_sha256 = inputs.base_sha256;
+      fresh.config_sha256 = inputs.config_sha256;
+      fresh.data_sha256 = inputs.data_sha256;
+      fresh.plugins_sha256 = inputs.plugins_sha256;
       try {
         // Written after the outputs: a row file vouches for a complete set.
         WriteFileAtomically(row_path, BatchRowYaml(fresh, fresh.status == "error" ? "" : manifest_sha256), durability);
@@ -178,6 +263,7 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
                                    "resume): ") + e.what();
         fresh.exit_code = kExitOutput;
       }
+      fresh.refit_reason = std::move(refit_reason);
       row = std::move(fresh);
     }
     if (sync && !row->resumed) sync->Written();

@@ -39,13 +39,20 @@ std::vector<BatchDataset> FromManifest(const std::string& path) {
   std::vector<std::string> keys;  // per column: the config key it sets ("" for path)
   while (lines.Next(&text)) {
     ++line_no;
+    if (line_no == 1 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text = text.substr(3);  // a UTF-8 BOM, as in datasets
     if (IsSkippedCsvLine(text)) continue;
     const std::string where = path + ":" + std::to_string(line_no);
     std::vector<std::string> f = SplitCsvFields(text, where);
     if (header.empty()) {
       header = f;
+      std::map<std::string, std::string> key_column;  // config key -> the column that sets it
       for (size_t i = 0; i < header.size(); ++i) {
         const std::string& h = header[i];
+        const std::string key = h == "path" ? "path" : ManifestKeys().count(h) ? ManifestKeys().at(h) : h;
+        auto [it, fresh] = key_column.emplace(key, h);
+        if (!fresh)
+          throw ConfigError(where + ": columns '" + it->second + "' and '" + h + "' both set " + key +
+                            (it->second == h ? " (a duplicated column)" : "") + "; keep one");
         if (h == "path") {
           path_col = static_cast<long>(i);
           keys.push_back("");
@@ -112,6 +119,11 @@ BatchConfig ReadBatchConfig(const YAML::Node& root, const std::string& path,
   std::map<std::string, std::string> names;
   for (auto& ds : c.datasets) {
     ds.name = fs::path(ds.path).stem().string();
+    // "..csv" would write into output.dir itself, "...csv" into its parent;
+    // names with a leading dot are incal's own (.incal-batch).
+    if (ds.name.empty() || ds.name[0] == '.')
+      throw ConfigError(path + ": dataset '" + ds.path + "': its output folder would be named '" + ds.name +
+                        "'; a dataset's file name must not begin with a dot (rename it)");
     auto [it, fresh] = names.emplace(ds.name, ds.path);
     if (!fresh)
       throw ConfigError(path + ": datasets '" + it->second + "' and '" + ds.path + "' would both write to the folder '" +

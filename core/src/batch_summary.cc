@@ -62,7 +62,11 @@ std::string BatchRowYaml(const BatchRow& r, const std::string& manifest_sha) {
                   ", \"fit_stations\": " + std::to_string(r.fit_stations) +
                   ", \"holdout_stations\": " + std::to_string(r.holdout_stations) +
                   ", \"qc_failed_stations\": " + std::to_string(r.qc_failed_stations) + ", \"time_ms\": " + Exact(r.time_ms) +
-                  ", \"manifest_sha256\": " + JsonWriter::Quote(manifest_sha);
+                  ", \"manifest_sha256\": " + JsonWriter::Quote(manifest_sha) +
+                  ", \"base_sha256\": " + JsonWriter::Quote(r.base_sha256) +
+                  ", \"config_sha256\": " + JsonWriter::Quote(r.config_sha256) +
+                  ", \"data_sha256\": " + JsonWriter::Quote(r.data_sha256) +
+                  ", \"plugins_sha256\": " + JsonWriter::Quote(r.plugins_sha256);
   for (const Field& f : kStatFields)
     if (r.*f.member) s += ", \"" + std::string(f.name) + "\": " + Exact(*(r.*f.member));
   s += ", \"coefficients\": [";
@@ -89,6 +93,10 @@ BatchRow BatchRowFromYaml(const std::string& text, const std::string& path, std:
     r.qc_failed_stations = n["qc_failed_stations"].as<size_t>();
     r.time_ms = n["time_ms"].as<double>();
     if (sha) *sha = n["manifest_sha256"].as<std::string>();
+    // Absent in records of incal before 0.3: then empty, which vouches for nothing.
+    for (auto [key, member] : {std::pair{"base_sha256", &BatchRow::base_sha256}, {"config_sha256", &BatchRow::config_sha256},
+                               {"data_sha256", &BatchRow::data_sha256}, {"plugins_sha256", &BatchRow::plugins_sha256}})
+      if (n[key]) r.*member = n[key].as<std::string>();
     for (const Field& f : kStatFields)
       if (n[f.name]) r.*f.member = n[f.name].as<double>();
     for (const auto& c : n["coefficients"]) {
@@ -162,6 +170,7 @@ std::string BatchSummaryJson(const std::vector<BatchRow>& rows, double threshold
     j.Key("fit_stations").Value(r.fit_stations).Key("holdout_stations").Value(r.holdout_stations);
     for (const Field& f : kStatFields) j.Key(f.name).Value(r.*f.member);
     j.Key("qc_failed_stations").Value(r.qc_failed_stations).Key("time_ms").Value(r.time_ms);
+    j.Key("resumed").Value(r.resumed).Key("refit_reason").Value(r.refit_reason);
     j.Key("coefficients").BeginObject();
     for (size_t i = 0; i < r.coefficients.size(); ++i)
       j.Key(r.coefficients[i].first).BeginObject().Key("value").Value(r.coefficients[i].second)
@@ -183,7 +192,7 @@ void WriteBatchSummary(const std::vector<BatchRow>& rows, const std::string& dir
   const std::string stem = shard.sharded() ? "summary.shard-" + std::to_string(shard.index) + "-of-" +
                                                  std::to_string(shard.count)
                                            : "summary";
-  fs::create_directories(dir);
+  EnsureWritableFolder(dir);
   std::string outliers = "coefficient,dataset,serial,value,fleet_median,robust_z\n";
   for (const auto& o : FleetOutliers(rows, threshold))
     outliers += CsvText(o.coefficient) + "," + CsvText(o.dataset) + "," + CsvText(o.serial) + "," + Print(o.value) +
@@ -210,6 +219,14 @@ std::vector<BatchRow> MergeBatchRows(const std::vector<std::string>& dirs) {
         throw UsageError("incal batch --merge: " + f.string() + " belongs to a batch of " + std::to_string(r.total) +
                          " datasets, the others to one of " + std::to_string(total));
       total = r.total;
+      if (r.base_sha256.empty())
+        throw UsageError("incal batch --merge: " + f.string() + " was made by an incal that did not record its base "
+                         "config, so the shards cannot be shown to share one; run that shard again");
+      if (!by_index.empty() && by_index.begin()->second.base_sha256 != r.base_sha256)
+        throw UsageError("incal batch --merge: " + f.string() + " was made with another base config than " +
+                         by_index.begin()->second.dataset + "'s record (SHA-256 " + r.base_sha256.substr(0, 12) +
+                         " against " + by_index.begin()->second.base_sha256.substr(0, 12) +
+                         "); shards of one batch share its config");
       auto [it, fresh] = by_index.emplace(r.index, r);
       if (!fresh && it->second.dataset != r.dataset)
         throw UsageError("incal batch --merge: two records for dataset number " + std::to_string(r.index) + ": " +

@@ -366,6 +366,23 @@ void WriteFileAtomically(const std::string& path, const std::string& content, Du
   w.Commit();
 }
 
+void EnsureWritableFolder(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw OutputError(dir + ": the output folder is a file (or something else); give a folder");
+  if (InjectFault("mkdir")) Fail(dir + ": cannot create the output folder");
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError(dir + ": cannot create the output folder: " + ec.message());
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw OutputError(dir + ": cannot write into the output folder: " + std::strerror(errno));
+}
+
+void RemoveFileIfPresent(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) throw OutputError(path + ": cannot remove it: " + ec.message());
+}
+
 bool VerifyOutputSet(const std::string& dir, std::string* why, const std::string& only) {
   const std::string manifest = (fs::path(dir) / kManifestName).string();
   YAML::Node m;  // JSON is YAML

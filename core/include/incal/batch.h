@@ -61,7 +61,13 @@ struct BatchRow {
   double time_ms = 0;
   std::vector<std::pair<std::string, double>> coefficients;  // name, value
   std::vector<std::pair<std::string, std::optional<double>>> sigmas;
-  bool resumed = false;  // taken from a previous run's complete outputs
+  // What the set was made from (SHA-256, hex), recorded so that a resumed
+  // run takes the set only when all of it is unchanged: the base fit config
+  // alone, with the dataset's manifest settings, the dataset file, and the
+  // model and solver libraries with incal's version.
+  std::string base_sha256, config_sha256, data_sha256, plugins_sha256;
+  bool resumed = false;      // taken from a previous run's complete outputs
+  std::string refit_reason;  // why a recorded set was fitted again (not recorded)
 };
 
 struct BatchProgress {
@@ -104,7 +110,8 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows);
 std::string BatchSummaryJson(const std::vector<BatchRow>& rows, double outlier_threshold);
 
 // `incal batch --merge DIR...`: the rows recorded in each DIR (by every
-// shard that wrote there); refuses a set that misses or repeats datasets.
+// shard that wrote there); refuses a set that misses or repeats datasets,
+// or whose records were made with different base configs.
 std::vector<BatchRow> MergeBatchRows(const std::vector<std::string>& dirs);
 
 // The row file of a dataset's outputs (in output.dir/.incal-batch/rows).

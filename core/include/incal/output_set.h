@@ -75,6 +75,13 @@ class AtomicFileWriter {
   std::unique_ptr<State> s_;
 };
 
+// Creates folder `dir` (and its parents) if it is not there and checks that
+// this process may create files in it: an OutputError naming it otherwise
+// (a file in its place, a read-only folder or file system, no permission).
+void EnsureWritableFolder(const std::string& dir);
+// Removes file `path` if it is there; an OutputError naming it when that fails.
+void RemoveFileIfPresent(const std::string& path);
+
 // Whether `dir` holds a complete set: its manifest is present and every
 // file it lists (or only the file `only`, which it must list) has the
 // listed size and SHA-256. `why` says what is wrong.
