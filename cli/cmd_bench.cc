@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <regex>
 
 #include "args.h"
 #include "commands.h"
 #include "incal/bench.h"
 #include "incal/errors.h"
+#include "incal/output_set.h"
 
 namespace incal {
 namespace cli {
@@ -31,6 +33,28 @@ std::string GitCommit(const std::string& suite_path) {
 // incal_benchmarks; --out FILE keeps their JSON.
 int RunSpeed(const Args& args) {
   args.ExpectPositionals(0, "incal bench --speed [--out FILE.json] [--filter REGEX]");
+  std::vector<std::string> argv = {"", "--benchmark_counters_tabular=true"};  // [0]: below
+  if (args.Has("--filter")) {
+    // Google Benchmark reports a bad pattern and exits 0 with nothing run: checked here
+    // the way it compiles it (POSIX extended; a leading '-' negates).
+    const std::string filter = args.Value("--filter");
+    try {
+      std::regex(filter.rfind('-', 0) == 0 ? filter.substr(1) : filter, std::regex::extended);
+    } catch (const std::regex_error& e) {
+      throw UsageError("incal bench --speed: --filter '" + filter + "': not a valid regular expression (" + e.what() +
+                       ")");
+    }
+    argv.push_back("--benchmark_filter=" + filter);
+  }
+  if (args.Has("--out")) {
+    // Its folder is made as for every --out; one that cannot be is exit 6 before anything runs.
+    const std::filesystem::path out = std::filesystem::absolute(args.Value("--out"));
+    EnsureWritableFolder(out.parent_path().string());
+    if (std::filesystem::is_directory(out))
+      throw OutputError(out.string() + ": is a folder; --out names the JSON file to write");
+    argv.push_back("--benchmark_out=" + out.string());
+    argv.push_back("--benchmark_out_format=json");
+  }
   char self[4096];
   const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
   if (n <= 0) throw UsageError("incal bench --speed: cannot find the incal executable's folder");
@@ -38,12 +62,7 @@ int RunSpeed(const Args& args) {
   const std::filesystem::path exe = std::filesystem::path(self).parent_path() / "incal_benchmarks";
   if (!std::filesystem::exists(exe))
     throw UsageError("incal bench --speed: " + exe.string() + " is not installed (build the benchmarks target)");
-  std::vector<std::string> argv = {exe.string(), "--benchmark_counters_tabular=true"};
-  if (args.Has("--filter")) argv.push_back("--benchmark_filter=" + args.Value("--filter"));
-  if (args.Has("--out")) {
-    argv.push_back("--benchmark_out=" + std::filesystem::absolute(args.Value("--out")).string());
-    argv.push_back("--benchmark_out_format=json");
-  }
+  argv[0] = exe.string();
   std::vector<char*> c;
   for (auto& a : argv) c.push_back(a.data());
   c.push_back(nullptr);

@@ -72,6 +72,35 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 }
 void Rewrite(std::string* config, const std::string& from, const std::string& to) { *config = Replace(*config, from, to); }
 
+// A case's edit writing a one-scenario bench suite, with `contestant` added
+// to its contestants, `simulate` to its simulate config and `scenario` to
+// its scenario's keys.
+std::function<void(std::string*, std::string*, const fs::path&)> BenchSuite(const std::string& contestant,
+                                                                              const std::string& scenario,
+                                                                              const std::string& simulate = "") {
+  return [=](std::string*, std::string*, const fs::path& d) {
+    test::WriteFile((d / "suite.yaml").string(),
+                    "tools: 3\nquick_tools: 2\ncontestants:\n  - {name: a, model: {plugin: linear21}}\n" + contestant +
+                        "scenarios:\n  - name: s\n    simulate: {seed: 1, reference: {gravity: 1.0, field_nT: "
+                        "50000.0, dip_deg: 60.0}, model: {plugin: linear21}" + simulate + "}\n" + scenario);
+  };
+}
+
+// A fit of the case's stand into d/cal, then its coefficients.yaml with
+// coefficient `name` set to `value` by hand and the set's manifest removed.
+void EditedCoefficients(const std::string& stand, const std::string& config, const fs::path& d, const std::string& name,
+                        const std::string& value) {
+  test::WriteFile((d / "data/stand.csv").string(), stand);  // the case's files are written after its edit
+  test::WriteFile((d / "fit.yaml").string(), config);
+  ASSERT_EQ(test::RunIncal("fit fit.yaml --out cal --quiet", d.string()).exit_code, 0);
+  std::string c = test::ReadFile((d / "cal/coefficients.yaml").string());
+  const std::string key = "{name: " + name + ", value: ";
+  const size_t at = c.find(key) + key.size();
+  c.replace(at, c.find(',', at) - at, value);
+  test::WriteFile((d / "cal/coefficients.yaml").string(), c);
+  fs::remove(d / "cal/incal-manifest.json");
+}
+
 // Nine levels of aliases, each ten of the one before: 10^9 nodes in 330 bytes.
 std::string AliasBomb() {
   std::string s = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
@@ -197,6 +226,44 @@ std::vector<Case> Catalogue() {
        {"cycle.yaml:1", "cycle"}},
       {"YAML alias cycle in a bench suite", WriteCycle("cycle.yaml"), "bench cycle.yaml --out simout", kExitUsage,
        {"cycle.yaml:1", "cycle"}},
+      // compare: a variant's holdout was silently replaced by the comparison's folds.
+      {"a compare variant setting evaluation.holdout",
+       [](S*, S*, const fs::path& d) {
+         test::WriteFile((d / "cmp.yaml").string(), "base: fit.yaml\nvalidation: {kind: kfold, k: 3}\n"
+                                                    "variants: [{name: a, set: {evaluation.holdout: {every: 3}}}]\n");
+       },
+       "compare cmp.yaml --out out", kExitUsage, {"cmp.yaml", "variants[0].set.evaluation.holdout", "same stations"}},
+      {"a compare grid over evaluation with a holdout",
+       [](S*, S*, const fs::path& d) {
+         test::WriteFile((d / "cmp.yaml").string(), "base: fit.yaml\nvalidation: {kind: kfold, k: 3}\n"
+                                                    "grid: {evaluation: [{holdout: none}]}\n");
+       },
+       "compare cmp.yaml --out out", kExitUsage, {"cmp.yaml", "grid.evaluation", "same stations"}},
+      // bench: mistakes found only while fitting were failed contestants with exit 1.
+      {"a bench contestant with every coefficient fixed",
+       BenchSuite("  - {name: fixed, model: {plugin: linear21, fixed: [gravity, magnetic, alignment]}}\n", ""),
+       "bench suite.yaml --quick --out out", kExitUsage, {"contestant fixed", "nothing is left to fit"}},
+      {"a bench scenario of too many stations",
+       BenchSuite("", "", ", schedule: {kind: random, count: 60000000}"), "bench suite.yaml --quick --out out",
+       kExitUsage, {"suite.yaml", "would make 60000000 stations"}},
+      {"a bench baseline with an unknown solver", BenchSuite("", "    baseline: {solver: {plugin: nope}}\n"),
+       "bench suite.yaml --quick --out out", kExitUsage, {"baseline", "unknown solver plugin 'nope'"}},
+      {"a bench scenario setting the dataset", BenchSuite("", "    fit: {dataset: {path: x.csv}}\n"),
+       "bench suite.yaml --quick --out out", kExitUsage, {"scenarios[0].fit.dataset", "simulates each tool's data"}},
+      {"bench --speed with a bad filter", none, "bench --speed --filter '(['", kExitUsage,
+       {"--filter '(['", "not a valid regular expression"}},
+      {"bench --speed --out under a file",
+       [](S*, S*, const fs::path& d) { test::WriteFile((d / "afile").string(), ""); }, "bench --speed --out afile/x.json",
+       kExitOutput, {"afile", "is a file"}},
+      // apply
+      {"a coefficient of 1e300 (forced past its checksum)",
+       [](S* s, S* c, const fs::path& d) { EditedCoefficients(*s, *c, d, "K_Gx", "1e300"); },
+       "apply --coefficients cal/coefficients.yaml --data data/stand.csv --force --out simout.csv", kExitData,
+       {"cal/coefficients.yaml", "K_Gx = 1e+300", "infinite"}},
+      {"a hand-edited coefficients file without its manifest",
+       [](S* s, S* c, const fs::path& d) { EditedCoefficients(*s, *c, d, "B_Bx", "-60"); },
+       "apply --coefficients cal/coefficients.yaml --data data/stand.csv --out simout.csv", kExitUsage,
+       {"cal/coefficients.yaml", "values_sha256", "changed after incal wrote it", "--force"}},
       {"YAML alias bomb in a coefficients file",
        [](S*, S*, const fs::path& d) { test::WriteFile((d / "bomb.yaml").string(), AliasBomb()); },
        "apply --coefficients bomb.yaml --data data/stand.csv --out simout.csv", kExitUsage, {"bomb.yaml:", "alias bomb"}},
@@ -292,6 +359,7 @@ TEST_P(BadInput, GivesItsExitCodeNamesThePlaceAndWritesNothing) {
   if (c.exit_code != kExitNotConverged) {  // exit 1 writes outputs that say so
     EXPECT_FALSE(fs::exists(dir.path() / "out")) << c.name << ": outputs appeared";
     EXPECT_FALSE(fs::exists(dir.path() / "simout")) << c.name << ": outputs appeared";
+    EXPECT_FALSE(fs::exists(dir.path() / "simout.csv")) << c.name << ": outputs appeared";
   }
 }
 

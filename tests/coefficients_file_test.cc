@@ -67,7 +67,30 @@ TEST(CoefficientsFile, WrittenAsTheEmitterWritesIt) {
     const CoefficientsFile back = CoefficientsFile::FromYaml(YAML::Load(c.ToYaml()), "(test)");
     ASSERT_EQ(back.parameters.size(), c.parameters.size());
     for (size_t i = 0; i < c.parameters.size(); ++i) EXPECT_EQ(back.parameters[i].value, c.parameters[i].value);
+    // What it reads is what was written: its checksum holds.
+    EXPECT_FALSE(back.EditedAfterWriting()) << "file " << k;
+    EXPECT_EQ(back.ToYaml(), c.ToYaml()) << "file " << k;
   }
+}
+
+// The file carries the SHA-256 of its values, so an edit is seen even
+// without the set's manifest (a hand-edited copy was applied with exit 0).
+TEST(CoefficientsFile, AnEditedValueIsSeenByItsChecksum) {
+  const std::string text = Example().ToYaml();
+  auto read = [](const std::string& t) { return CoefficientsFile::FromYaml(YAML::Load(t), "(test)"); };
+  EXPECT_FALSE(read(text).EditedAfterWriting());
+  EXPECT_FALSE(read("# a comment added by hand\n" + text).EditedAfterWriting()) << "a comment is no value";
+  std::string edited = text;
+  edited.replace(edited.find("-106.24400018363487"), 19, "-106.24400018363488");
+  EXPECT_TRUE(read(edited).EditedAfterWriting());
+  std::string unit = text;
+  unit.replace(unit.find("unit: nT"), 8, "unit: uT");
+  EXPECT_TRUE(read(unit).EditedAfterWriting());
+  const std::string without = text.substr(0, text.find("values_sha256:"));
+  EXPECT_TRUE(read(without).EditedAfterWriting()) << "format 3 without its checksum";
+  std::string v2 = without;
+  v2.replace(v2.find("format_version: 3"), 17, "format_version: 2");
+  EXPECT_FALSE(read(v2).EditedAfterWriting()) << "an older file has none to check";
 }
 
 // A fit's own file, of every model, is written directly.

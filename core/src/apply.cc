@@ -1,10 +1,12 @@
 #include "incal/apply.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include "incal/errors.h"
 #include "incal/fit_outputs.h"
 #include "incal/input_file.h"
+#include "incal/number_text.h"
 #include "incal/ordered_blocks.h"
 #include "incal/output_set.h"
 
@@ -18,6 +20,7 @@ struct Prepared {
   CoefficientsFile coefficients;
   std::unique_ptr<Model> model;
   std::vector<double> params;
+  std::vector<std::string> names;  // of params
   DatasetSpec spec;
   DatasetRequirements need;
   std::vector<std::string> warnings;
@@ -35,6 +38,15 @@ Prepared Prepare(const std::string& coefficients_path, const std::string& data_p
     throw ConfigError(coefficients_path + ": not part of a complete output set: " + why);
   out.coefficients = CoefficientsFile::Read(coefficients_path);
   const CoefficientsFile& c = out.coefficients;
+  // Without the manifest (a file copied out of its set), the file's own
+  // checksum still shows an edit.
+  if (c.EditedAfterWriting()) {
+    const std::string what = coefficients_path + ": values_sha256: " +
+                             (c.values_sha256.empty() ? std::string("missing") : "does not match the values") +
+                             ": the file was changed after incal wrote it";
+    if (!force) throw ConfigError(what + "; pass --force to apply it anyway");
+    out.warnings.push_back(what + "; applying it anyway (--force)");
+  }
   if (c.status != ToString(FitStatus::kConverged)) {
     const std::string what = coefficients_path + ": status: the fit that wrote these coefficients is '" +
                              (c.status.empty() ? std::string("unknown") : c.status) + "', not 'converged'";
@@ -83,6 +95,7 @@ Prepared Prepare(const std::string& coefficients_path, const std::string& data_p
   }
   model.SetConstants(constants);
   out.params = std::move(p);
+  out.names = names;
   out.spec.path = data_path;
   out.spec.columns = c.columns;
   out.spec.axes = c.axes;
@@ -101,12 +114,61 @@ void CheckSerial(const Prepared& p, const Dataset& data, const std::string& coef
                         " was fitted for tool serial '" + want + "'");
 }
 
-StationResults Evaluate(const Prepared& p, const Dataset& data) {
+StationResults EvaluateWith(const Prepared& p, const std::vector<double>& params, const Dataset& data) {
   const CoefficientsFile& c = p.coefficients;
   std::unique_ptr<TemperatureTerms> temperature;
   if (c.temperature.order > 0)
     temperature = std::make_unique<TemperatureTerms>(c.temperature, data.temp, p.model->num_parameters());
-  return EvaluateStations(*p.model, p.params, data, c.reference, c.min_inclination_deg, temperature.get());
+  return EvaluateStations(*p.model, params, data, c.reference, c.min_inclination_deg, temperature.get());
+}
+
+bool Finite(const Eigen::Vector3d& v) { return std::isfinite(v.squaredNorm()); }
+
+// Station s of d alone.
+Dataset OneStation(const Dataset& d, size_t s) {
+  Dataset one = d;
+  one.station = {d.station[s]};
+  one.line = {d.line[s]};
+  if (d.has_gravity) one.raw_g.assign(d.raw_g.begin() + 3 * s, d.raw_g.begin() + 3 * s + 3);
+  if (d.has_magnetic) one.raw_b.assign(d.raw_b.begin() + 3 * s, d.raw_b.begin() + 3 * s + 3);
+  if (d.has_angles) one.angles = {d.angles[s]};
+  if (d.has_temp) one.temp = {d.temp[s]};
+  if (d.has_time) one.time = {d.time[s]};
+  return one;
+}
+
+// A coefficient far out of range (1e300 passes the file's range check) makes
+// corrected vectors or their totals infinite, and the angles nonsense: the
+// first such station is refused, naming the coefficients that do it (those
+// that, reset to nominal, make that station finite).
+void CheckFinite(const Prepared& p, const Dataset& data, const StationResults& r, const std::string& coefficients_path) {
+  const bool mag = p.model->UsesTriad(INCAL_TRIAD_MAGNETIC) && data.has_magnetic;
+  size_t s = 0;
+  while (s < data.size() && (!r.gravity || Finite(r.g[s])) && (!mag || Finite(r.b[s]))) ++s;
+  if (s == data.size()) return;
+  const Dataset one = OneStation(data, s);
+  const std::vector<double> nominal = p.model->Nominal(1.0, 1.0);
+  std::string culprits;
+  for (size_t i = 0; i < p.params.size(); ++i) {
+    const double reset = i < nominal.size() ? nominal[i] : 0.0;
+    if (p.params[i] == reset) continue;
+    std::vector<double> q = p.params;
+    q[i] = reset;
+    const StationResults t = EvaluateWith(p, q, one);
+    if ((!t.gravity || Finite(t.g[0])) && (!mag || Finite(t.b[0])))
+      culprits += (culprits.empty() ? "" : ", ") + p.names[i] + " = " + FormatG(p.params[i], 6);
+  }
+  throw DataError(coefficients_path + ": parameters: " +
+                  (culprits.empty() ? std::string("the coefficients together make")
+                                    : culprits + (culprits.find(',') == std::string::npos ? " makes" : " make")) +
+                  " the corrected field of " + data.Where(s) + " (station " + data.station[s] +
+                  ") infinite or not a number; a calibration coefficient of that size is no calibration");
+}
+
+StationResults Evaluate(const Prepared& p, const Dataset& data, const std::string& coefficients_path) {
+  StationResults r = EvaluateWith(p, p.params, data);
+  CheckFinite(p, data, r, coefficients_path);
+  return r;
 }
 
 }  // namespace
@@ -117,7 +179,7 @@ ApplyResult Apply(const std::string& coefficients_path, const std::string& data_
   ApplyResult out;
   out.warnings = std::move(p.warnings);
   out.data = std::make_shared<Dataset>(ReadDataset(p.spec, p.need));
-  out.stations = Evaluate(p, *out.data);
+  out.stations = Evaluate(p, *out.data, coefficients_path);
   CheckSerial(p, *out.data, coefficients_path, &out.warnings);
   out.coefficients = std::move(p.coefficients);
   return out;
@@ -155,7 +217,7 @@ ApplySummary ApplyStreaming(const std::string& coefficients_path, const std::str
         return n > 0;
       },
       [&](Block* b) {
-        const StationResults r = Evaluate(p, b->data);
+        const StationResults r = Evaluate(p, b->data, coefficients_path);
         b->text.clear();
         WriteStationsCsv(b->data, r, nullptr, [b](const std::string& t) { b->text += t; }, b->data.size() + 1);
         if (b->first_row > 0) b->text.erase(0, b->text.find('\n') + 1);  // the header once

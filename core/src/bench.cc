@@ -120,19 +120,19 @@ BenchResult RunBench(const BenchSuite& suite, const PluginRegistry& plugins, con
   for (size_t s = 0; s < suite.scenarios.size(); ++s) {
     const BenchScenario& sc = suite.scenarios[s];
     const std::string at = suite.path + " (scenarios[" + std::to_string(s) + "])";
+    // Every config is checked before anything runs: a mistake is exit 2, not a failed contestant.
     Model(plugins.Find(INCAL_PLUGIN_MODEL, sc.simulation.model.plugin, at + ": simulate.model.plugin"),
-          sc.simulation.model.options, at + ": simulate.model.options");  // checked before anything runs
-    baselines.push_back(FitConfigFromYaml(BenchFitNode(suite, sc, TruthModelNode(sc.simulation), sc.baseline), at));
+          sc.simulation.model.options, at + ": simulate.model.options");
+    CheckSimulationConfig(sc.simulation, plugins);
+    baselines.push_back(
+        FitConfigFromYaml(BenchFitNode(suite, sc, TruthModelNode(sc.simulation), sc.baseline), at + " baseline"));
+    CheckFitConfig(baselines.back(), plugins);
     for (size_t c = 0; c < suite.contestants.size(); ++c) {
       const BenchContestant& bc = suite.contestants[c];
       if (!Enters(bc, sc)) continue;
       FitConfig fc = FitConfigFromYaml(BenchFitNode(suite, sc, bc.fit, sc.fit), at + " x contestant " + bc.name);
       fc.start_perturbation = sc.start_perturbation;
-      // Plugins and their options are checked before anything runs.
-      Model(plugins.Find(INCAL_PLUGIN_MODEL, fc.model.plugin, fc.config_path + ": model.plugin"), fc.model.options,
-            fc.config_path + ": model.options");
-      Solver(plugins.Find(INCAL_PLUGIN_SOLVER, fc.solver.plugin, fc.config_path + ": solver.plugin"), fc.solver.options,
-             fc.config_path + ": solver.options");
+      CheckFitConfig(fc, plugins);
       entries[s].push_back({c, fc});
     }
   }

@@ -100,6 +100,15 @@ BenchSuite LoadBenchSuite(const std::string& path, const std::vector<std::string
         for (const auto& n : sc.contestants)
           if (!names.count(n)) r.Fail(at + ".contestants", "no contestant named '" + n + "'");
       }
+      for (const char* part : {"fit", "baseline"}) {
+        const YAML::Node settings = ss[i][part];
+        if (!settings) continue;
+        r.RequireMap(settings, at + "." + part);
+        for (const char* owned : {"dataset", "output"})
+          if (settings[owned])
+            r.Fail(at + "." + part + "." + owned, "the benchmark simulates each tool's data and writes its own "
+                                                  "outputs; a scenario cannot set " + std::string(owned) + ".*");
+      }
       // Every contestant's config for this scenario is checked now.
       for (const auto& c : s.contestants) {
         if (!Enters(c, sc)) continue;

@@ -8,6 +8,7 @@
 
 #include "incal/errors.h"
 #include "incal/number_text.h"
+#include "incal/sha256.h"
 #include "incal/yaml_util.h"
 
 namespace incal {
@@ -42,7 +43,7 @@ std::string Double17(double v) {
 
 }  // namespace
 
-std::optional<std::string> CoefficientsFile::ToYamlWithoutEmitter() const {
+std::optional<std::string> CoefficientsFile::BodyWithoutEmitter() const {
   const CoefficientsFile& c = *this;
   bool ok = true;
   auto str = [&ok](const std::string& v) -> const std::string& {
@@ -99,12 +100,28 @@ std::optional<std::string> CoefficientsFile::ToYamlWithoutEmitter() const {
   return y;
 }
 
-std::string CoefficientsFile::ToYaml() const {
-  if (std::optional<std::string> fast = ToYamlWithoutEmitter()) return *fast;
-  return ToYamlByEmitter();
+std::string CoefficientsFile::Body() const {
+  if (std::optional<std::string> fast = BodyWithoutEmitter()) return *fast;
+  return BodyByEmitter();
 }
 
-std::string CoefficientsFile::ToYamlByEmitter() const {
+std::string CoefficientsFile::WithChecksum(const std::string& body) {
+  return body + "values_sha256: " + Sha256Hex(body) + "\n";
+}
+
+std::string CoefficientsFile::ValuesSha256() const { return Sha256Hex(Body()); }
+
+std::string CoefficientsFile::ToYaml() const { return WithChecksum(Body()); }
+
+std::string CoefficientsFile::ToYamlByEmitter() const { return WithChecksum(BodyByEmitter()); }
+
+std::optional<std::string> CoefficientsFile::ToYamlWithoutEmitter() const {
+  std::optional<std::string> body = BodyWithoutEmitter();
+  if (!body) return std::nullopt;
+  return WithChecksum(*body);
+}
+
+std::string CoefficientsFile::BodyByEmitter() const {
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << YAML::Comment("incal calibration coefficients") << YAML::BeginMap;
@@ -174,13 +191,15 @@ CoefficientsFile CoefficientsFile::FromYaml(const YAML::Node& root, const std::s
 CoefficientsFile CoefficientsFile::ReadChecked(const YAML::Node& root, const std::string& path) {
   YamlReader r(path);
   r.CheckKeys(root, "", {"format_version", "incal_version", "status", "tool", "model", "constants", "reference", "input",
-                         "parameters"});
+                         "parameters", "values_sha256"});
   CoefficientsFile c;
   if (!root["format_version"]) r.Fail("format_version", "missing; is this an incal coefficients file?");
   const long v = r.Int(root["format_version"], "format_version", 0, 1000000);
-  if (v != kFormatVersion && v != 1)
-    r.Fail("format_version", "this incal reads versions 1 and " + std::to_string(kFormatVersion) + "; got " +
+  if (v < 1 || v > kFormatVersion)
+    r.Fail("format_version", "this incal reads versions 1 to " + std::to_string(kFormatVersion) + "; got " +
                                  std::to_string(v));
+  c.format_version = static_cast<int>(v);
+  if (root["values_sha256"]) c.values_sha256 = r.String(root["values_sha256"], "values_sha256");
   if (root["incal_version"]) c.incal_version = r.String(root["incal_version"], "incal_version");
   if (root["status"]) c.status = r.String(root["status"], "status");
   c.tool = ReadTool(r, root["tool"], "tool");
@@ -231,6 +250,8 @@ CoefficientsFile CoefficientsFile::ReadChecked(const YAML::Node& root, const std
     p.name = r.String(ps[i]["name"], at + ".name");
     p.value = r.Double(ps[i]["value"], at + ".value", -1e300, 1e300);
     if (ps[i]["sigma"] && !ps[i]["sigma"].IsNull()) p.sigma = r.Double(ps[i]["sigma"], at + ".sigma", 0, 1e300);
+    if (ps[i]["kind"]) p.kind = r.String(ps[i]["kind"], at + ".kind");
+    if (ps[i]["unit"]) p.unit = r.String(ps[i]["unit"], at + ".unit");
     c.parameters.push_back(p);
   }
   return c;

@@ -101,12 +101,19 @@ std::string SettingsText(const std::vector<std::pair<std::string, YAML::Node>>& 
   return s.empty() ? "(the base config)" : s;
 }
 
-// Keys a variant may not set: the datasets and outputs are the comparison's.
-void CheckSettable(const YamlReader& r, const std::string& key, const std::string& path) {
+// Keys a variant may not set: the datasets, outputs and validation
+// stations are the comparison's.
+void CheckSettable(const YamlReader& r, const std::string& key, const YAML::Node& value, const std::string& path) {
   const std::string top = key.substr(0, key.find('.'));
   if (top == "dataset" || top == "output")
     r.Fail(path + "." + key, "a variant cannot set " + top + ".*; list datasets under `datasets:` and the "
                                                             "output directory under `output.dir`");
+  const bool holdout = key == "evaluation.holdout" || key.rfind("evaluation.holdout.", 0) == 0 ||
+                       (key == "evaluation" && value.IsMap() && value["holdout"]);
+  if (holdout)
+    r.Fail(path + "." + key, "a variant cannot set evaluation.holdout: every variant is validated on the same "
+                             "stations, those the compare config's `validation:` holds out (kind holdout: the "
+                             "base's evaluation.holdout)");
 }
 
 CompareVariant MakeVariant(const YAML::Node& base_root, const std::string& base_path, const std::string& name,
@@ -226,7 +233,7 @@ CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
         r.RequireMap(s, where + ".set");
         for (const auto& kv : s) {
           const std::string key = r.Key(kv.first, where + ".set");
-          CheckSettable(r, key, where + ".set");
+          CheckSettable(r, key, kv.second, where + ".set");
           set.emplace_back(key, kv.second);
         }
       }
@@ -239,8 +246,8 @@ CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
     size_t total = 1;
     for (const auto& kv : g) {
       const std::string key = r.Key(kv.first, "grid");
-      CheckSettable(r, key, "grid");
       if (!kv.second.IsSequence() || kv.second.size() == 0) r.Fail("grid." + key, "expected a non-empty list of values");
+      for (const auto& value : kv.second) CheckSettable(r, key, value, "grid");
       std::vector<YAML::Node> values(kv.second.begin(), kv.second.end());
       total *= values.size();
       if (total > 10000) r.Fail("grid", "more than 10000 combinations");

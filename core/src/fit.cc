@@ -200,6 +200,22 @@ std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data) {
 }
 
 
+void CheckFitConfig(const FitConfig& config, const PluginRegistry& plugins) {
+  std::string error;
+  if (!config.IsValid(&error)) throw ConfigError(error);
+  const std::string& cfg = config.config_path;
+  const Model model(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, cfg + ": model.plugin"),
+                    config.model.options, cfg + ": model.options");
+  const Solver solver(plugins.Find(INCAL_PLUGIN_SOLVER, config.solver.plugin, cfg + ": solver.plugin"),
+                      config.solver.options, cfg + ": solver.options");
+  const CoefficientTable table = MakeTable(model, config.temperature.order);
+  std::vector<double> p0 = model.Nominal(1.0, 1.0);
+  p0.resize(table.names.size(), 0.0);
+  const ParameterMap map = BuildParameterMap(model, table, p0, config);
+  std::vector<double> lower, upper;
+  BuildBounds(model, table, map, config, solver, &lower, &upper);
+}
+
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string error;

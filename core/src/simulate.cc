@@ -180,14 +180,7 @@ void InvertTriad(const Model& m, const std::vector<double>& p, int triad, const 
                                        "); are the true coefficients far from nominal?");
 }
 
-}  // namespace
-
-Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
-  Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model.plugin, c.config_path + ": model.plugin"), c.model.options,
-              c.config_path + ": model.options");
-  std::mt19937_64 rng(c.seed);
-  std::normal_distribution<double> n01(0.0, 1.0);
-  Simulation sim;
+void CheckSimulationSize(const SimulationConfig& c) {
   // The size is known before anything is allocated: refuse what cannot fit.
   const ScheduleSpec& sc = c.schedule;
   const double stations =
@@ -199,6 +192,23 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
                       " stations (about " + std::to_string(static_cast<long long>(stations * 400 / 1e9)) +
                       " GB while simulating); the limit is " + std::to_string(kMaxSimulatedStations) +
                       ": reduce schedule.count, repeat, the grid or temperature.values_c");
+}
+
+}  // namespace
+
+void CheckSimulationConfig(const SimulationConfig& c, const PluginRegistry& plugins) {
+  Model(plugins.Find(INCAL_PLUGIN_MODEL, c.model.plugin, c.config_path + ": model.plugin"), c.model.options,
+        c.config_path + ": model.options");
+  CheckSimulationSize(c);
+}
+
+Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
+  Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model.plugin, c.config_path + ": model.plugin"), c.model.options,
+              c.config_path + ": model.options");
+  std::mt19937_64 rng(c.seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Simulation sim;
+  CheckSimulationSize(c);
   std::vector<StandAngles> recorded = MakeSchedule(c.schedule, rng);
   std::vector<double> temps;
   if (!c.temperature.values_c.empty()) {

@@ -20,7 +20,9 @@ class Node;
 namespace incal {
 
 struct CoefficientsFile {
-  static constexpr int kFormatVersion = 2;  // reads 1 (no units, tool or version) too
+  // 3 adds values_sha256; reads 2 and 1 (no units, tool or version) too.
+  static constexpr int kFormatVersion = 3;
+  int format_version = kFormatVersion;      // as read
   std::string incal_version;                // of the incal that wrote it
   ToolMetadata tool;
   std::string model_plugin;
@@ -42,8 +44,17 @@ struct CoefficientsFile {
     std::string kind, unit;  // informative: apply takes neither from here
   };
   std::vector<Parameter> parameters;
+  // As read: the file's `values_sha256` (empty when absent). The file ends
+  // with the SHA-256 of everything above it as incal writes it, so that an
+  // edit of any value is seen even without the set's manifest.
+  std::string values_sha256;
 
   std::string ToYaml() const;
+  // The SHA-256 (hex) of these values as ToYaml writes them, its last line aside.
+  std::string ValuesSha256() const;
+  // Read from a file of format 3 or later whose values are not those its
+  // values_sha256 was made of (or that lacks one): edited by hand.
+  bool EditedAfterWriting() const { return format_version >= 3 && values_sha256 != ValuesSha256(); }
   // The same text through yaml-cpp's emitter, which ToYaml uses only for
   // strings that need quoting or numbers that are not finite (tests compare
   // the two).
@@ -59,6 +70,11 @@ struct CoefficientsFile {
 
  private:
   static CoefficientsFile ReadChecked(const YAML::Node& root, const std::string& path);
+  // Everything but the last line, values_sha256, by either writer.
+  std::string Body() const;
+  std::string BodyByEmitter() const;
+  std::optional<std::string> BodyWithoutEmitter() const;
+  static std::string WithChecksum(const std::string& body);
 };
 
 }  // namespace incal

@@ -110,6 +110,11 @@ struct FitResult {
   int ExitCode() const;
 };
 
+// What can be checked of a config without its data, as Fit() checks it:
+// IsValid, the model and solver plugins and their options, model.fixed
+// (known names, something left to fit) and solver.bounds. ConfigError (or
+// PluginError) naming the key.
+void CheckFitConfig(const FitConfig& config, const PluginRegistry& plugins);
 // Reads the dataset the config names and fits it.
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins);
 // Fits an already-loaded dataset (for compare, batch and tests).

@@ -95,6 +95,9 @@ struct Simulation {
 };
 
 Simulation Simulate(const SimulationConfig& config, const PluginRegistry& plugins);
+// What Simulate refuses before it starts (the model plugin and its options,
+// the size), for jobs that check every config before running any.
+void CheckSimulationConfig(const SimulationConfig& config, const PluginRegistry& plugins);
 
 // stand CSV and truth.yaml into config.output_dir, atomically.
 void WriteSimulation(const SimulationConfig& config, const Simulation& sim);
