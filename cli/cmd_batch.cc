@@ -66,6 +66,7 @@ int RunBatch(const std::vector<std::string>& argv) {
   BatchConfig config = LoadBatchConfig(args.positionals()[0], args.Values("--set"));
   if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+  OpenPluginsOf(LoadFitConfig(config.base_path), plugins);  // a manifest's other plugins open unprobed
 #ifdef __GLIBC__
   // Many small fits on several threads: memory they free is kept for the
   // next dataset instead of going back to the system (main.cc's threshold

@@ -20,6 +20,8 @@ int RunCompare(const std::vector<std::string>& argv) {
   CompareConfig config = LoadCompareConfig(args.positionals()[0], args.Values("--set"));
   if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+  for (const CompareVariant& v : config.variants)
+    if (v.config) OpenPluginsOf(*v.config, plugins);
 
   const bool quiet = args.Flag("--quiet");
   const bool terminal = isatty(fileno(stderr));

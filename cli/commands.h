@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "incal/fit_config.h"
 #include "incal/plugin_registry.h"
 
 namespace incal {
@@ -29,6 +30,11 @@ extern const Command kPluginsCommand;
 // The plugin registry with --plugin-path entries first; prints its warnings
 // (a plugin file found in two directories) to stderr. Opens nothing.
 PluginRegistry LoadPlugins(const std::vector<std::string>& explicit_dirs);
+// Opens the model and solver plugins a config names, while the process has
+// one thread, so that each is probed in a child first (a library that
+// crashes while opening is refused, not fatal). A plugin that cannot be
+// opened is left for the fit to report.
+void OpenPluginsOf(const FitConfig& config, const PluginRegistry& plugins);
 
 }  // namespace cli
 }  // namespace incal

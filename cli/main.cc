@@ -19,7 +19,18 @@ namespace cli {
 PluginRegistry LoadPlugins(const std::vector<std::string>& explicit_dirs) {
   PluginRegistry registry(PluginRegistry::SearchPath(explicit_dirs));
   for (const auto& w : registry.Warnings()) std::fprintf(stderr, "incal: warning: %s\n", w.c_str());
+  registry.set_probe_in_child(true);  // a library that crashes while opening is refused, not fatal
   return registry;
+}
+
+void OpenPluginsOf(const FitConfig& config, const PluginRegistry& plugins) {
+  for (auto [kind, name] : {std::pair{INCAL_PLUGIN_MODEL, config.model.plugin}, {INCAL_PLUGIN_SOLVER, config.solver.plugin}}) {
+    try {
+      plugins.Find(kind, name);
+    } catch (const Error&) {
+      // reported where the config is used, with its key
+    }
+  }
 }
 
 namespace {

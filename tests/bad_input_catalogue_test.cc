@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <regex>
+#include <set>
 
 #include "incal/errors.h"
 #include "test_support.h"
@@ -71,6 +73,18 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   return std::regex_replace(s, std::regex(from), to);
 }
 void Rewrite(std::string* config, const std::string& from, const std::string& to) { *config = Replace(*config, from, to); }
+
+// A copy of linear21's library whose ELF header says AArch64 (or x86-64 on
+// an AArch64 host): a plugin built for another machine.
+void OtherArchitecturePlugin(const fs::path& dir, const std::string& file) {
+  fs::create_directories(dir);
+  std::string elf = test::ReadFile(INCAL_BUILD_PLUGIN_DIR "/incal_model_linear21.so");
+  ASSERT_GT(elf.size(), 20u);
+  const uint16_t machine = static_cast<unsigned char>(elf[18]) | static_cast<unsigned char>(elf[19]) << 8;
+  const uint16_t other = machine == 183 ? 62 : 183;  // EM_AARCH64, EM_X86_64
+  elf[18] = static_cast<char>(other & 0xff), elf[19] = static_cast<char>(other >> 8);
+  std::ofstream((dir / file).string(), std::ios::binary) << elf;
+}
 
 // A case's edit writing a one-scenario bench suite, with `contestant` added
 // to its contestants, `simulate` to its simulate config and `scenario` to
@@ -151,6 +165,14 @@ std::vector<Case> Catalogue() {
        {"stand.csv:4", "not closed"}},
       {"quote inside an unquoted field", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 4, 0, "S\"3"); }, "FIT",
        kExitData, {"stand.csv:4", "quote"}},
+      {"CR-only line endings", [](S* s, S*, const fs::path&) { std::replace(s->begin(), s->end(), '\n', '\r'); },
+       "FIT", kExitData, {"stand.csv:1", "CR alone"}},
+      {"CR-only line endings in a batch manifest",
+       [](S*, S*, const fs::path& d) {
+         test::WriteFile((d / "m.csv").string(), "path,serial\rdata/stand.csv,A\r");
+         test::WriteFile((d / "batch.yaml").string(), "base: fit.yaml\ndatasets: {manifest: m.csv}\n");
+       },
+       "batch batch.yaml --out simout", kExitData, {"m.csv:1", "CR alone"}},
       // Implausible data: would fit and be wrong.
       {"azimuth 720", [](S* s, S*, const fs::path&) { *s = ReplaceField(*s, 8, 3, "720"); }, "FIT", kExitData,
        {"stand.csv:8", "column 'azi'", "[0, 360]"}},
@@ -311,12 +333,46 @@ std::vector<Case> Catalogue() {
       {"every coefficient fixed (ceres-lm)", none,
        "FIT --set solver.plugin=ceres-lm --set 'model.fixed=[gravity, magnetic, alignment]'", kExitUsage,
        {"model.fixed", "nothing is left to fit"}},
+      // Plugins: one whose initialisation crashes killed `incal fit` (only `incal plugins` probed in a
+      // child); one for another architecture gave the loader's "No such file or directory".
+      {"a plugin whose initialisation crashes (fit)", none,
+       "FIT --plugin-path '" INCAL_CRASH_PLUGIN_DIR "' --set model.plugin=crash", kExitPlugin,
+       {"incal_model_crash.so", "crashed the loader with signal"}},
+      {"a plugin whose initialisation crashes (batch)",
+       [](S*, S* c, const fs::path& d) {
+         Rewrite(c, "plugin: linear21", "plugin: crash");
+         test::WriteFile((d / "batch.yaml").string(), "base: fit.yaml\ndatasets: {list: [data/stand.csv]}\n");
+       },
+       "batch batch.yaml --plugin-path '" INCAL_CRASH_PLUGIN_DIR "' --out simout", kExitNotConverged,
+       {"incal_model_crash.so", "crashed the loader with signal"}},
+      {"a plugin built for another architecture",
+       [](S*, S*, const fs::path& d) { OtherArchitecturePlugin(d / "arm", "incal_model_armed.so"); },
+       "FIT --plugin-path arm --set model.plugin=armed", kExitPlugin,
+       {"incal_model_armed.so", "built for another architecture"}},
+      // Outputs: a refused run leaves nothing behind, not even a lock file.
+      {"output.dir: /", [](S*, S* c, const fs::path&) { Rewrite(c, "dir: out", "dir: /"); }, "FIT", kExitOutput,
+       {"/: cannot be an output"}},
+      {"an output folder holding another program's files",
+       [](S*, S* c, const fs::path& d) {
+         fs::create_directories(d / "theirs");
+         test::WriteFile((d / "theirs/notes.txt").string(), "mine\n");
+         Rewrite(c, "dir: out", "dir: theirs");
+       },
+       "FIT", kExitOutput, {"theirs", "holds files incal did not write (notes.txt)"}},
       // Simulation
       {"seed beyond 64 bits", none, "simulate sim.yaml --out simout --seed 123456789012345678901234567890", kExitUsage,
        {"--seed", "out of range"}},
       {"simulation too large", none, "simulate sim.yaml --out simout --set schedule.repeat=1000000", kExitUsage,
        {"schedule", "would make", "limit"}},
   };
+}
+
+// The writers' lock files below `dir`.
+std::set<std::string> LockFiles(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".incal-lock") != std::string::npos) out.insert(e.path().string());
+  return out;
 }
 
 // dir/sim.yaml and the stand it simulates, dir/data/stand.csv.
@@ -351,11 +407,16 @@ TEST_P(BadInput, GivesItsExitCodeNamesThePlaceAndWritesNothing) {
   test::WriteFile(dir / "data/stand.csv", stand);
   test::WriteFile(dir / "fit.yaml", config);
   const std::string command = c.command.rfind("FIT", 0) == 0 ? "fit fit.yaml" + c.command.substr(3) : c.command;
+  const std::set<std::string> locks_before = LockFiles(dir.path());
   const test::CommandResult r = test::RunIncal(command, dir.path().string());
   EXPECT_EQ(r.exit_code, c.exit_code) << c.name << "\n" << r.output;
   for (const auto& f : c.fragments)
     EXPECT_NE(r.output.find(f), std::string::npos) << c.name << ": missing '" << f << "' in:\n" << r.output;
   EXPECT_EQ(r.output.find("internal error"), std::string::npos) << c.name << "\n" << r.output;
+  if (c.exit_code >= kExitUsage) {  // nothing written: no lock file either
+    EXPECT_EQ(LockFiles(dir.path()), locks_before) << c.name;
+    EXPECT_FALSE(fs::exists("/..incal-lock")) << c.name;
+  }
   if (c.exit_code != kExitNotConverged) {  // exit 1 writes outputs that say so
     EXPECT_FALSE(fs::exists(dir.path() / "out")) << c.name << ": outputs appeared";
     EXPECT_FALSE(fs::exists(dir.path() / "simout")) << c.name << ": outputs appeared";

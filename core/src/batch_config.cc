@@ -40,8 +40,9 @@ std::vector<BatchDataset> FromManifest(const std::string& path) {
   while (lines.Next(&text)) {
     ++line_no;
     if (line_no == 1 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text = text.substr(3);  // a UTF-8 BOM, as in datasets
-    if (IsSkippedCsvLine(text)) continue;
     const std::string where = path + ":" + std::to_string(line_no);
+    if (header.empty()) RefuseCrLineEndings(text, where);
+    if (IsSkippedCsvLine(text)) continue;
     std::vector<std::string> f = SplitCsvFields(text, where);
     if (header.empty()) {
       header = f;

@@ -100,4 +100,11 @@ bool IsSkippedCsvLine(const std::string& line) {
   return a == std::string::npos || line[a] == '#';
 }
 
+void RefuseCrLineEndings(const std::string& line, const std::string& where) {
+  const size_t cr = line.find('\r');
+  if (cr == std::string::npos || cr + 1 == line.size()) return;  // none, or the CR of CR LF
+  throw DataError(where + ": the lines end with CR alone (classic Mac OS line endings); incal reads LF or CR LF "
+                  "line endings: convert the file, e.g. tr '\\r' '\\n' < old.csv > new.csv");
+}
+
 }  // namespace incal

@@ -66,6 +66,7 @@ DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const Data
       const std::string key = Trim(t.substr(1, colon - 1));
       if (!key.empty() && key.find_first_of(" \t,") == std::string::npos) metadata[key] = Trim(t.substr(colon + 1));
     }
+    RefuseCrLineEndings(text, file + ":" + std::to_string(line_no_));
     if (IsSkippedCsvLine(text)) continue;
     header_ = SplitCsvFields(text, file + ":" + std::to_string(line_no_));
     break;

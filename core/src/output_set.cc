@@ -51,29 +51,48 @@ void Split(const std::string& path, std::string* parent, std::string* name) {
 }
 
 // Holds the writer's lock for `name` in `parent` while alive.
+// A lock file this run created is removed again unless the run wrote
+// something (Kept): a refused run leaves nothing behind. Since a lock file
+// can so disappear, a lock counts only while its path still names the file
+// locked; otherwise the file is opened again.
 class Lock {
  public:
   Lock(const std::string& parent, const std::string& name, const std::string& target) {
     path_ = parent + "/." + name + ".incal-lock";
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd_ < 0) Fail(path_ + ": cannot open the lock file for " + target);
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int e = errno;
-      ::close(fd_);
-      if (e == EWOULDBLOCK)
-        throw OutputError(target + ": another incal is writing these outputs now (it holds " + path_ +
-                          "); nothing was written. Run again when it has finished, or write elsewhere");
-      errno = e;
-      Fail(path_ + ": cannot lock");
+    for (;;) {
+      fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+      created_ = fd_ >= 0;
+      if (!created_ && errno == EEXIST) fd_ = ::open(path_.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+      if (fd_ < 0) Fail(path_ + ": cannot open the lock file for " + target);
+      if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        const int e = errno;
+        ::close(fd_);
+        fd_ = -1;
+        if (e == EWOULDBLOCK)
+          throw OutputError(target + ": another incal is writing these outputs now (it holds " + path_ +
+                            "); nothing was written. Run again when it has finished, or write elsewhere");
+        errno = e;
+        Fail(path_ + ": cannot lock");
+      }
+      struct stat held {}, now {};
+      if (::fstat(fd_, &held) == 0 && ::lstat(path_.c_str(), &now) == 0 && held.st_ino == now.st_ino &&
+          held.st_dev == now.st_dev)
+        return;
+      ::close(fd_);  // removed by a refused writer meanwhile: try again
+      fd_ = -1;
     }
   }
   ~Lock() {
+    if (created_) ::unlink(path_.c_str());  // still holding it, so no writer relies on this file
     if (fd_ >= 0) ::close(fd_);
   }
+  // Something was written under this lock: its file stays, as every lock file does.
+  void Kept() { created_ = false; }
 
  private:
   std::string path_;
   int fd_ = -1;
+  bool created_ = false;
 };
 
 void WriteAll(int fd, const std::string& content, const std::string& what) {
@@ -236,6 +255,9 @@ int ExchangePaths(const std::string& a, const std::string& b) {
 // and removes what killed writers left. Sets *parent and *name.
 std::unique_ptr<Lock> PrepareTarget(const std::string& path, std::string* parent, std::string* name) {
   Split(path, parent, name);
+  if (name->empty() || *name == "." || *name == "..")
+    throw OutputError(path + ": cannot be an output (it names the root or no folder of its own); give a folder "
+                      "inside another");
   std::error_code ec;
   if (InjectFault("mkdir")) Fail(*parent + ": cannot create the output folder");
   fs::create_directories(*parent, ec);
@@ -306,6 +328,7 @@ std::string WriteOutputSet(const std::string& dir, const std::vector<OutputFile>
     fs::remove_all(temp, ec);
     throw;
   }
+  lock->Kept();
   // `temp` now holds the previous set, or nothing.
   const std::string old = parent + "/." + name + ".incal-old-" + RandomSuffix();
   if (exists && ::rename(temp.c_str(), old.c_str()) == 0) fs::remove_all(old, ec);
@@ -356,6 +379,7 @@ void AtomicFileWriter::Commit() {
   if (InjectFault("rename") || ::renameat(s.dirfd, s.temp.c_str(), s.dirfd, s.name.c_str()) != 0)
     Fail(s.path + ": cannot put the new file in place");
   s.committed = true;
+  s.lock->Kept();
   const bool failed = s.durability == Durability::kSyncEach && (InjectFault("fsync") || ::fsync(s.dirfd) != 0);
   if (failed) Fail(s.parent + ": cannot sync the directory to disk");
 }

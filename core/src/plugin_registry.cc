@@ -19,6 +19,18 @@
 namespace incal {
 namespace fs = std::filesystem;
 
+namespace {
+// fork() copies only the calling thread; with others running, the child may
+// inherit a lock one of them held (the loader's, malloc's) and hang in dlopen.
+bool OneThread() {
+  std::error_code ec;
+  size_t threads = 0;
+  for (auto it = fs::directory_iterator("/proc/self/task", ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+    ++threads;
+  return !ec && threads == 1;
+}
+}  // namespace
+
 const char* PluginKindName(incal_plugin_kind kind) {
   return kind == INCAL_PLUGIN_MODEL ? "model" : "solver";
 }
@@ -28,6 +40,20 @@ namespace {
 // A truncated or cut-short shared library makes dlopen fault (SIGBUS) while
 // mapping it, which no caller can catch. Every part the loader maps must lie
 // inside the file: checked from the ELF headers before dlopen.
+// The ELF header's class, byte order and machine of this process's own
+// executable: a library built for another architecture is refused by name
+// (dlopen says "No such file or directory" of it).
+bool OwnElfHeader(Elf64_Ehdr* out) {
+  static const std::pair<bool, Elf64_Ehdr> own = [] {
+    Elf64_Ehdr eh{};
+    std::ifstream in("/proc/self/exe", std::ios::binary);
+    const bool ok = in.read(reinterpret_cast<char*>(&eh), sizeof eh) && std::memcmp(eh.e_ident, ELFMAG, SELFMAG) == 0;
+    return std::make_pair(ok, eh);
+  }();
+  *out = own.second;
+  return own.first;
+}
+
 std::string CheckElfExtent(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return "cannot be read";
@@ -38,6 +64,13 @@ std::string CheckElfExtent(const std::string& path) {
   if (size < sizeof eh || !in.read(reinterpret_cast<char*>(&eh), sizeof eh) ||
       std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0)
     return "is not an ELF shared library";
+  Elf64_Ehdr own{};
+  if (OwnElfHeader(&own) && (eh.e_ident[EI_CLASS] != own.e_ident[EI_CLASS] ||
+                             eh.e_ident[EI_DATA] != own.e_ident[EI_DATA] || eh.e_machine != own.e_machine))
+    return "was built for another architecture (ELF " +
+           std::string(eh.e_ident[EI_CLASS] == ELFCLASS32 ? "32" : "64") + "-bit, machine " +
+           std::to_string(eh.e_machine) + "; this incal is machine " + std::to_string(own.e_machine) +
+           "); rebuild the plugin for this one";
   if (eh.e_ident[EI_CLASS] != ELFCLASS64) return "is not a 64-bit ELF library";
   auto beyond = [&](uint64_t offset, uint64_t length) { return offset > size || length > size - offset; };
   if (beyond(eh.e_phoff, uint64_t(eh.e_phnum) * eh.e_phentsize) ||
@@ -261,7 +294,7 @@ const LoadedPlugin& PluginRegistry::Find(incal_plugin_kind kind, const std::stri
   for (const auto& c : candidates_) {
     if (c.kind != kind || c.name != name) continue;
     std::lock_guard<std::mutex> lock(*mutex_);
-    const Entry& e = Open(c, false);
+    const Entry& e = Open(c, probe_in_child_ && OneThread());
     if (e.plugin.plugin) return e.plugin;
     throw PluginError(where + PluginKindName(kind) + " plugin '" + name + "': refused " + c.path + ": " + e.reason);
   }

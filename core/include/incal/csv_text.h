@@ -25,6 +25,10 @@ void SplitCsvFields(std::string_view line, const std::string& file, size_t line_
                     std::vector<std::string_view>* out, std::deque<std::string>* quoted);
 // Blank lines and lines starting with '#' (after spaces).
 bool IsSkippedCsvLine(const std::string& line);
+// A line holding a CR before its end is a file whose lines end with CR
+// alone (classic Mac OS): read as one line, it would give nonsense columns.
+// A DataError naming `where`, saying so.
+void RefuseCrLineEndings(const std::string& line, const std::string& where);
 
 }  // namespace incal
 

@@ -73,6 +73,14 @@ class PluginRegistry {
   // Opens every library, each first probed in a child process (fork), then
   // in-process if the probe succeeded. For `incal plugins`.
   void ProbeAll() const;
+  // With it set, Find probes a library in a child process the first time it
+  // opens it, as ProbeAll does, so that a library whose initialisation
+  // crashes is refused (PluginError) instead of killing the caller; but
+  // only while this process has a single thread, since a child forked from
+  // several threads may hang in the loader. The command line sets it and
+  // opens its plugins before it starts any thread; the library leaves it
+  // unset for its host programs (Python, which has threads of its own).
+  void set_probe_in_child(bool on) { probe_in_child_ = on; }
 
   std::vector<BrokenPlugin> Broken() const;
   const std::vector<std::string>& Warnings() const { return warnings_; }
@@ -98,6 +106,7 @@ class PluginRegistry {
   mutable std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();
   mutable std::map<std::string, Entry> entries_;  // by path
   mutable std::vector<std::string> opened_;
+  bool probe_in_child_ = false;
 };
 
 const char* PluginKindName(incal_plugin_kind kind);
