@@ -195,6 +195,24 @@ bool LoadPluginFile(const std::string& path, LoadedPlugin* out, std::string* rea
   return true;
 }
 
+namespace {
+
+// This incal's own plugin folder: beside its executable, else the install
+// prefix's compiled in ("" when neither).
+std::string OwnPluginDirectory() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path own = ec ? fs::path() : (exe.parent_path() / ".." / "lib" / "incal" / "plugins").lexically_normal();
+  if (!own.empty() && fs::is_directory(own, ec)) return own.string();
+#ifdef INCAL_INSTALL_PLUGIN_DIR
+  return INCAL_INSTALL_PLUGIN_DIR;
+#else
+  return "";
+#endif
+}
+
+}  // namespace
+
 std::vector<std::string> PluginRegistry::SearchPath(const std::vector<std::string>& explicit_dirs) {
   std::vector<std::string> dirs = explicit_dirs;
   if (const char* env = std::getenv("INCAL_PLUGIN_PATH")) {
@@ -205,20 +223,15 @@ std::vector<std::string> PluginRegistry::SearchPath(const std::vector<std::strin
       if (colon > start) dirs.push_back(s.substr(start, colon - start));
     }
   }
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  const fs::path own = ec ? fs::path() : (exe.parent_path() / ".." / "lib" / "incal" / "plugins").lexically_normal();
-  if (!own.empty() && fs::is_directory(own, ec)) {
-    dirs.push_back(own.string());
-  } else {
-#ifdef INCAL_INSTALL_PLUGIN_DIR
-    dirs.push_back(INCAL_INSTALL_PLUGIN_DIR);
-#endif
-  }
+  const std::string own = OwnPluginDirectory();
+  if (!own.empty()) dirs.push_back(own);
   return dirs;
 }
 
 PluginRegistry::PluginRegistry(const std::vector<std::string>& search_dirs) {
+  std::error_code own_ec;
+  const std::string own_dir = OwnPluginDirectory();
+  const fs::path own = own_dir.empty() ? fs::path() : fs::weakly_canonical(own_dir, own_ec);
   std::set<std::string> seen_dirs;
   std::map<std::string, size_t> first_of_file;  // file name -> candidate index
   for (const auto& d : search_dirs) {
@@ -226,6 +239,7 @@ PluginRegistry::PluginRegistry(const std::vector<std::string>& search_dirs) {
     const fs::path canon = fs::weakly_canonical(d, ec);
     if (!seen_dirs.insert(ec ? d : canon.string()).second) continue;
     dirs_.push_back(d);
+    const bool is_own = !own.empty() && !ec && canon == own;
     if (!fs::is_directory(d, ec)) continue;
     std::vector<std::string> files;
     for (const auto& e : fs::directory_iterator(d, ec)) files.push_back(e.path().filename().string());
@@ -234,6 +248,7 @@ PluginRegistry::PluginRegistry(const std::vector<std::string>& search_dirs) {
       Candidate c;
       if (!ParseFileName(f, &c.kind, &c.name)) continue;
       c.path = (fs::path(d) / f).string();
+      c.own = is_own;
       auto it = first_of_file.find(f);
       if (it != first_of_file.end()) {
         warnings_.push_back(std::string(PluginKindName(c.kind)) + " plugin '" + c.name + "' is in both " +
@@ -294,7 +309,7 @@ const LoadedPlugin& PluginRegistry::Find(incal_plugin_kind kind, const std::stri
   for (const auto& c : candidates_) {
     if (c.kind != kind || c.name != name) continue;
     std::lock_guard<std::mutex> lock(*mutex_);
-    const Entry& e = Open(c, probe_in_child_ && OneThread());
+    const Entry& e = Open(c, probe_in_child_ && !c.own && OneThread());
     if (e.plugin.plugin) return e.plugin;
     throw PluginError(where + PluginKindName(kind) + " plugin '" + name + "': refused " + c.path + ": " + e.reason);
   }

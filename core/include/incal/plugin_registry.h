@@ -77,9 +77,11 @@ class PluginRegistry {
   // opens it, as ProbeAll does, so that a library whose initialisation
   // crashes is refused (PluginError) instead of killing the caller; but
   // only while this process has a single thread, since a child forked from
-  // several threads may hang in the loader. The command line sets it and
-  // opens its plugins before it starts any thread; the library leaves it
-  // unset for its host programs (Python, which has threads of its own).
+  // several threads may hang in the loader, and only for libraries from
+  // outside incal's own plugin folder (those built and installed with it
+  // cost no probe: 4 ms of a 25 ms fit). The command line sets it and opens
+  // its plugins before it starts any thread; the library leaves it unset
+  // for its host programs (Python, which has threads of its own).
   void set_probe_in_child(bool on) { probe_in_child_ = on; }
 
   std::vector<BrokenPlugin> Broken() const;
@@ -92,6 +94,7 @@ class PluginRegistry {
   struct Candidate {
     incal_plugin_kind kind;
     std::string name, path;
+    bool own = false;  // in this incal's own plugin folder, installed with it
   };
   struct Entry {
     bool tried = false;
