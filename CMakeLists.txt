@@ -66,6 +66,9 @@ if(NOT INCAL_FUZZ)  # a fuzzing build needs the core library only
   add_subdirectory(cli)
 endif()
 
+if(NOT INCAL_FUZZ)
+  add_subdirectory(examples/library)
+endif()
 if(INCAL_FUZZ)
   add_subdirectory(tests/fuzz)
 elseif(INCAL_BUILD_TESTS)

@@ -21,6 +21,7 @@ contestants:
      objective: {loss: {kind: cauchy, scale: 3.0}}}
   - {name: full-matrix/gauss-newton, model: {plugin: full-matrix}, solver: {plugin: gauss-newton}}
   - {name: polynomial3/gauss-newton, model: {plugin: polynomial, options: {order: 3}}, solver: {plugin: gauss-newton}}
+  # - {name: mine, model: {plugin: my-model}, solver: {plugin: ceres-lm}, scenarios: all}   # enters every scenario
 
 scenarios:
   - name: paper-lab-stand

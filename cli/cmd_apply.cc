@@ -54,14 +54,17 @@ const Command kApplyCommand = {
     "usage: incal apply --coefficients FILE --data CSV [--out CSV] [--force] [--plugin-path DIR]\n"
     "                   [--jobs N]\n\n"
     "Corrects every row of CSV with the coefficients a fit wrote (coefficients.yaml) and writes\n"
-    "station,Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi,g_total,b_total,dip (plus *_ref and d_* columns when\n"
-    "the data has stand angles) to --out, or to stdout. The data is read with the column names\n"
-    "and axis mapping the fit used. Coefficients from a fit that did not converge (status\n"
-    "not_converged or failed) are refused with exit code 2 unless --force, which warns on stderr.\n"
+    "station,Gx,Gy,Gz,Bx,By,Bz,inc,tf,azi,g_total,b_total,dip (plus inc_ref, tf_ref, azi_ref,\n"
+    "d_inc, d_tf, d_azi and tf_azi_excluded when the data has stand angles) to --out, or to\n"
+    "stdout. The data is read with the column names and axis mapping the fit used. Coefficients\n"
+    "from a fit that did not converge (status not_converged or failed), and a coefficients file\n"
+    "changed after incal wrote it (its values_sha256 or its set's manifest does not match), are\n"
+    "refused with exit code 2 unless --force, which warns on stderr.\n"
     "A '# serial: ...' line in CSV that differs from the fit's tool.serial gives a warning.\n"
     "The rows are streamed in blocks, corrected and formatted on --jobs N threads (default: the\n"
     "hardware threads); the output does not depend on N.\n"
-    "Exit codes: 0, 2 usage or config error, 3 data error, 4 plugin load error, 5 internal error.\n",
+    "Exit codes: 0; 2 usage or config error; 3 data error (also coefficients that make a corrected\n"
+    "field infinite); 4 plugin load error; 5 internal error; 6 --out could not be written.\n",
     RunApply};
 
 }  // namespace cli

@@ -34,19 +34,23 @@ std::string Clock(double s) {
   return buf;
 }
 
+// --outlier-threshold Z, or `otherwise`.
+double OutlierThreshold(const Args& args, double otherwise) {
+  if (!args.Has("--outlier-threshold")) return otherwise;
+  const std::string v = args.Value("--outlier-threshold");
+  char* end = nullptr;
+  const double threshold = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !(threshold >= 0.5 && threshold <= 1e6))
+    throw UsageError("incal batch: --outlier-threshold " + v + ": expected a number from 0.5 to 1e6");
+  return threshold;
+}
+
 int RunMerge(const Args& args) {
   const std::vector<std::string>& dirs = args.positionals();
   if (dirs.empty()) throw UsageError("incal batch --merge DIR... [--out DIR]: give the shards' output folders");
+  const double threshold = OutlierThreshold(args, 3.5);
   const std::vector<BatchRow> rows = MergeBatchRows(dirs);
   const std::string out = args.Has("--out") ? args.Value("--out") : dirs.front();
-  double threshold = 3.5;
-  if (args.Has("--outlier-threshold")) {
-    const std::string v = args.Value("--outlier-threshold");
-    char* end = nullptr;
-    threshold = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end || !(threshold >= 0.5 && threshold <= 1e6))
-      throw UsageError("incal batch --merge: --outlier-threshold " + v + ": expected a number from 0.5 to 1e6");
-  }
   WriteBatchSummary(rows, out, Shard{}, threshold);
   size_t failed = 0;
   for (const auto& r : rows) failed += r.exit_code != 0;
@@ -64,6 +68,7 @@ int RunBatch(const std::vector<std::string>& argv) {
   const Shard shard = ResolveShard(args.Has("--shard") ? args.Value("--shard") : "",
                                    args.Has("--shard-count") ? args.Value("--shard-count") : "");
   BatchConfig config = LoadBatchConfig(args.positionals()[0], args.Values("--set"));
+  config.outlier_threshold = OutlierThreshold(args, config.outlier_threshold);
   if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   OpenPluginsOf(LoadFitConfig(config.base_path), plugins);  // a manifest's other plugins open unprobed
@@ -144,7 +149,7 @@ int RunBatch(const std::vector<std::string>& argv) {
 const Command kBatchCommand = {
     "batch", "fit many datasets with one config (a fleet), resumably and in parallel",
     "usage: incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--shard-count N] [--force] [--durable]\n"
-    "                          [--set KEY=VALUE ...] [--plugin-path DIR] [--quiet]\n"
+    "                          [--set KEY=VALUE ...] [--outlier-threshold Z] [--plugin-path DIR] [--quiet]\n"
     "       incal batch --merge DIR... [--out DIR] [--outlier-threshold Z]\n\n"
     "Fits every dataset CONFIG lists (a glob, a list or a manifest CSV whose columns override\n"
     "config keys per dataset; see configs/batch.yaml and docs/batch.md) with its base fit config,\n"
@@ -153,14 +158,16 @@ const Command kBatchCommand = {
     "outliers.csv (tools whose coefficients lie far from the fleet). A dataset that fails is a\n"
     "summary row with its reason and never stops the others.\n"
     "SIGINT or SIGTERM: running fits finish, no more start, exit 130; run the same command again\n"
-    "to resume (complete outputs are kept and skipped; --force refits all). Outputs are synced to\n"
+    "to resume (complete outputs made from the same config, data and plugins are kept and\n"
+    "skipped; --force refits all). Outputs are synced to\n"
     "disk once at the end (--durable: every set as it is written, like `incal fit`).\n"
     "--shard K/N takes datasets K, K+N, K+2N, ...; without it SLURM_ARRAY_TASK_ID and\n"
     "SLURM_ARRAY_TASK_COUNT, or JOB_COMPLETION_INDEX with --shard-count N, are used. A shard\n"
     "writes summary.shard-K-of-N.*; --merge DIR... combines the shards' records into one summary.\n"
+    "--outlier-threshold Z: the robust z beyond which a tool is named (default: the config's, 3.5).\n"
     "Exit codes: 0 every dataset converged; 1 some failed (the summary says which and why);\n"
-    "2 usage or config error; 4 plugin error; 5 internal error; 6 a summary could not be written;\n"
-    "130 interrupted.\n",
+    "2 usage or config error; 3 a manifest that cannot be read; 4 plugin error; 5 internal error;\n"
+    "6 the output folder cannot be written, or a summary; 130 interrupted.\n",
     RunBatch};
 
 }  // namespace cli

@@ -97,7 +97,7 @@ int RunBenchCommand(const std::vector<std::string>& argv) {
   const BenchResult r = RunBench(suite, plugins, options);
   WriteBenchOutputs(r, suite.output_dir);
   if (!quiet) std::printf("%s", BenchMarkdown(r).c_str());
-  std::printf("wrote %s/{bench.json,bench.md,bench.html}\n", suite.output_dir.c_str());
+  if (!quiet) std::printf("wrote %s/{bench.json,bench.md,bench.html}\n", suite.output_dir.c_str());
   if (r.ExitCode() != 0) std::fprintf(stderr, "incal bench: some contestants failed on some tools; bench.md says why\n");
   return r.ExitCode();
 }

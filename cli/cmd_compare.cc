@@ -40,7 +40,7 @@ int RunCompare(const std::vector<std::string>& argv) {
   Comparison c = RunComparison(config, plugins, options);
   WriteComparisonOutputs(c, config.output_dir);
   if (!quiet) std::printf("%s", ComparisonSummaryText(c).c_str());
-  std::printf("wrote %s/{comparison.csv,comparison.json,comparison.md,report.html}\n", config.output_dir.c_str());
+  if (!quiet) std::printf("wrote %s/{comparison.csv,comparison.json,comparison.md,report.html}\n", config.output_dir.c_str());
   if (c.ExitCode() != 0)
     std::fprintf(stderr, "incal compare: some variants are not ranked (a fit did not converge); comparison.md says why\n");
   return c.ExitCode();

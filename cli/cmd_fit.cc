@@ -22,9 +22,11 @@ int RunFit(const std::vector<std::string>& argv) {
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   FitResult result = Fit(config, plugins);
   WriteFitOutputs(result, config.output_dir, Durability::kSyncEach, config.threads);
-  if (!args.Flag("--quiet")) std::printf("%s", SummaryText(result).c_str());
-  std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html%s}\n", config.output_dir.c_str(),
-              result.static_detection ? ",intervals.csv" : "");
+  if (!args.Flag("--quiet")) {  // --quiet: nothing on stdout; errors still on stderr
+    std::printf("%s", SummaryText(result).c_str());
+    std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html%s}\n", config.output_dir.c_str(),
+                result.static_detection ? ",intervals.csv" : "");
+  }
   if (result.ExitCode() != 0)
     std::fprintf(stderr, "incal fit: the fit is not usable as it stands: %s\n", result.status_message.c_str());
   return result.ExitCode();

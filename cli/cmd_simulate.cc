@@ -14,7 +14,7 @@ namespace {
 
 int RunSimulate(const std::vector<std::string>& argv) {
   Args args("simulate", argv, {"--out", "--seed", "--set", "--plugin-path"}, {});
-  args.ExpectPositionals(1, "incal simulate CONFIG [--out DIR] [--seed N]");
+  args.ExpectPositionals(1, "incal simulate CONFIG [--out DIR] [--seed N] [--set KEY=VALUE ...]");
   SimulationConfig config = LoadSimulationConfig(args.positionals()[0], args.Values("--set"));
   if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
   if (args.Has("--seed")) {
@@ -46,7 +46,8 @@ const Command kSimulateCommand = {
     "Writes a stand dataset (CSV) and truth.yaml (the true coefficients by name) into output.dir\n"
     "(or --out DIR), as CONFIG says (see configs/simulate.yaml): a stand schedule, a true model\n"
     "(drawn with ISCWSA-like magnitudes or given), sensor noise, stand-angle noise and outliers.\n"
-    "Exit codes: 0, 2 usage or config error, 4 plugin load error.\n",
+    "Exit codes: 0; 2 usage or config error; 4 plugin load error; 5 internal error; 6 the outputs\n"
+    "could not be written.\n",
     RunSimulate};
 
 }  // namespace cli

@@ -6,7 +6,7 @@
 base: fit.yaml                # the fit config every dataset is fitted with
 datasets:
   manifest: ../data/fleet/manifest.csv   # path,serial,field_nT,dip_deg,... per dataset
-  # glob: ../data/fleet/*.csv            # or every file a pattern matches
+  # glob: ../data/fleet/MWD-*.csv        # or every file a pattern matches (*.csv would take manifest.csv too)
   # list: [../data/fleet/MWD-101.csv]    # or a list
 outliers:
   threshold: 3.5              # robust z-score beyond which a tool is named

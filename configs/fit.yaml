@@ -8,8 +8,17 @@ dataset:
   path: ../data/example/stand.csv
   # columns: {gx: ax, gy: ay, gz: az}   # rename columns of other files onto incal's names
   axes: iscwsa                # or x-reference, or a signed permutation such as [-y, x, z]
-  # static: {window_s: 1.0, threshold: auto}   # a time series (t column) -> its still intervals
-  #                           # as stations (docs/formats.md, "dataset.static")
+  # max_mb: 4096              # the largest dataset file accepted, in MiB
+  # static:                   # a time series (t column) -> its still intervals as stations
+  #                           # (docs/formats.md, "dataset.static"); `static: true` takes every default
+  #   window_s: 1.0           # variance window, seconds
+  #   threshold: auto         # a variance norm (raw units^2), or auto: the candidates below
+  #   multipliers: [2, 3, 4, 5, 6, 7, 8, 9, 10]   # auto: candidate thresholds x the noise floor
+  #   init_s: 0.0             # auto: the noise floor over the first init_s seconds (0: 10th percentile)
+  #   min_interval_s: 1.0     # shorter still runs are not stations
+  #   min_intervals: 12       # fewer is an error
+  #   samples: means          # or all: every still sample a station
+  #   triad: gravity          # whose variance: gravity (default when present) or magnetic
 reference:
   gravity: 1.0                # total gravity in the corrected unit (1 = "g")
   field_nT: 50000.0
@@ -41,6 +50,7 @@ objective:
   # sigma: {gravity: 1.0, magnetic: 50000.0}   # residual scales; default: the reference totals
   #                           # (invariant also dip_deg: default one radian)
   # loss: {kind: huber, scale: 3.0}   # or cauchy: down-weights mis-set stations; scale in noise sigmas
+  # estimate: [dip]           # reference quantities fitted too: dip (G_ref, B_ref need their scale fixed)
 evaluation:
   holdout: {every: 5}         # or {fraction: 0.2, seed: 1}, {stations: [S0001, ...]}, or none
   min_inclination_deg: 5.0    # toolface/azimuth statistics leave out stations nearer vertical

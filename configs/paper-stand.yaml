@@ -2,8 +2,8 @@
 # A simulated stand resembling the founding paper's (Yu et al. 2012): a lab
 # stand that turns the tool through inclination and toolface but reaches only
 # a few azimuths, a dipmeter with installation errors (non-orthogonality and
-# misalignment) that give angle errors within about +-1 degree before
-# calibration. Makes data/paper-stand/stand.csv and truth.yaml, used by
+# misalignment) that give angle errors before calibration of up to about 2
+# degrees in toolface and azimuth and 0.3 degrees in inclination. Makes data/paper-stand/stand.csv and truth.yaml, used by
 # configs/paper-comparison.yaml. Keys as in configs/simulate.yaml.
 output:
   dir: ../data/paper-stand

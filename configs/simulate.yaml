@@ -30,7 +30,8 @@ truth:
     angle_deg: 0.2            # non-orthogonality and misalignment
     nonlinear_ppm: 100        # higher-order terms (polynomial C2..C5): each drawn so its RMS effect
                               # on the corrected vectors is this fraction of the triad's total
-  values: {}                  # explicit truth by name, e.g. {Qr4: 0.003, C3_Gx: 2e-4}, overrides the draw
+  values: {}                  # explicit truth by name, e.g. {Qr4: 0.003, B_Bx: 40.0}, overrides the draw
+                              # (a polynomial model's terms too: {C3_Gx: 2e-4} with plugin: polynomial)
 schedule:
   kind: grid                  # grid: every inclination x azimuth x toolface, in that nesting order
   inclination_deg: [15, 45, 75, 90, 105, 135, 165]

@@ -40,6 +40,11 @@ if(INCAL_BUILD_TESTS)
                                      "${CMAKE_CURRENT_SOURCE_DIR}/tests")
     set_tests_properties(Python.Api PROPERTIES ENVIRONMENT
       "PYTHONPATH=${INCAL_PYTHON_DIR};INCAL_CLI=$<TARGET_FILE:incal>;INCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+    # The docs check finds a wrong quoted number, key or flag (it runs the blocks with the module).
+    add_test(NAME DocsCheck.FindsWhatItIsFor COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider
+                                                     "${PROJECT_SOURCE_DIR}/tests/docs")
+    set_tests_properties(DocsCheck.FindsWhatItIsFor PROPERTIES ENVIRONMENT
+      "INCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR};INCAL_BUILD_DIR=${PROJECT_BINARY_DIR}")
   else()
     message(STATUS "pytest, pandas or numpy missing for ${Python3_EXECUTABLE}: the Python API is not tested")
   endif()

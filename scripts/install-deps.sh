@@ -5,7 +5,8 @@ set -euo pipefail
 packages=(cmake g++ ninja-build ccache pkg-config libeigen3-dev libyaml-cpp-dev libceres-dev
           coinor-libipopt-dev libgtest-dev libbenchmark-dev clang-14 libfuzzer-14-dev
           chromium  # chromium: renders report.html in a test (headless screenshot)
-          pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib)  # the Python API
+          pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib  # the Python API
+          python3-yaml)  # scripts/check_docs.py
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -103,3 +103,9 @@ add_test(NAME ExamplePluginBuildsAgainstInstalledSdk
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -DGENERATOR=${CMAKE_GENERATOR} -DTESTS_BIN=$<TARGET_FILE:incal_tests>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example_check.cmake)
+
+# README's library example, as shown there, fits the bundled example.
+add_test(NAME LibraryExampleFitsTheExample
+  COMMAND $<TARGET_FILE:incal_library_example> "${PROJECT_SOURCE_DIR}/configs/fit.yaml"
+          "${CMAKE_CURRENT_BINARY_DIR}/library-example-out")
+set_tests_properties(LibraryExampleFitsTheExample PROPERTIES PASS_REGULAR_EXPRESSION "^converged: .*, 21 coefficients")

@@ -231,6 +231,8 @@ std::vector<Case> Catalogue() {
        "FIT", kExitUsage, {"fit.yaml:", "YAML syntax error"}},
       {"duplicated YAML key", [](S*, S* c, const fs::path&) { *c += "solver: {plugin: ipopt}\n"; }, "FIT", kExitUsage,
        {"fit.yaml:7", "solver", "duplicated key", "first at line 4"}},
+      {"a config section of the wrong shape", [](S*, S* c, const fs::path&) { *c = "dataset: [1, 2]\n"; }, "FIT",
+       kExitUsage, {"fit.yaml:1", "dataset: expected a map of keys; got a list"}},
       {"a key that is not text", [](S*, S* c, const fs::path&) { *c += "? [a, b]\n: 1\n"; }, "FIT", kExitUsage,
        {"fit.yaml", "plain text"}},
       // YAML aliases: one inside its own anchor's node made every reader recurse without end

@@ -179,8 +179,8 @@ TEST_F(FaultInjection, ConcurrentWritersEndWithOneCompleteSet) {
     EXPECT_TRUE(VerifyOutputSet((dir_->path() / "out").string(), &why)) << why;
     for (const char* log : {"a.log", "b.log"}) {
       const std::string text = test::ReadFile(*dir_ / log);
-      // Each either wrote its set or was refused cleanly.
-      EXPECT_TRUE(text.find("wrote ") == 0 || text.find("another incal is writing") != std::string::npos) << text;
+      // Each either wrote its set (quietly) or was refused cleanly.
+      EXPECT_TRUE(text.empty() || text.find("another incal is writing") != std::string::npos) << text;
     }
   }
 }

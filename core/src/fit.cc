@@ -200,14 +200,27 @@ std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data) {
 }
 
 
+namespace {
+
+// The config's model and solver, an error naming the key (or its --set).
+std::shared_ptr<Model> MakeModel(const FitConfig& config, const PluginRegistry& plugins) {
+  return std::make_shared<Model>(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, config.Where("model.plugin")),
+                                 config.model.options, config.Where("model.options"));
+}
+std::unique_ptr<Solver> MakeSolver(const FitConfig& config, const PluginRegistry& plugins) {
+  return std::make_unique<Solver>(plugins.Find(INCAL_PLUGIN_SOLVER, config.solver.plugin, config.Where("solver.plugin")),
+                                  config.solver.options, config.Where("solver.options"));
+}
+
+}  // namespace
+
 void CheckFitConfig(const FitConfig& config, const PluginRegistry& plugins) {
   std::string error;
   if (!config.IsValid(&error)) throw ConfigError(error);
-  const std::string& cfg = config.config_path;
-  const Model model(plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, cfg + ": model.plugin"),
-                    config.model.options, cfg + ": model.options");
-  const Solver solver(plugins.Find(INCAL_PLUGIN_SOLVER, config.solver.plugin, cfg + ": solver.plugin"),
-                      config.solver.options, cfg + ": solver.options");
+  const std::shared_ptr<Model> model_made = MakeModel(config, plugins);
+  const std::unique_ptr<Solver> solver_made = MakeSolver(config, plugins);
+  const Model& model = *model_made;
+  const Solver& solver = *solver_made;
   const CoefficientTable table = MakeTable(model, config.temperature.order);
   std::vector<double> p0 = model.Nominal(1.0, 1.0);
   p0.resize(table.names.size(), 0.0);
@@ -223,9 +236,7 @@ FitResult Fit(const FitConfig& config, const PluginRegistry& plugins) {
   if (config.dataset.path.empty()) throw ConfigError(config.config_path + ": dataset.path: missing");
   // Which columns are required depends on the model: made first, and used
   // by the fit itself.
-  auto model = std::make_shared<Model>(
-      plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, config.config_path + ": model.plugin"),
-      config.model.options, config.config_path + ": model.options");
+  auto model = MakeModel(config, plugins);
   DatasetRequirements need;
   // A model of both triads fits whichever the data hold (PrepareFit says
   // if neither); a single-triad model needs its own.
@@ -257,12 +268,8 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   r->config = config;
   r->data = data;
   const std::string& cfg = config.config_path;
-  setup.model = model_in ? model_in
-                         : std::make_shared<Model>(
-                               plugins.Find(INCAL_PLUGIN_MODEL, config.model.plugin, cfg + ": model.plugin"),
-                               config.model.options, cfg + ": model.options");
-  setup.solver = std::make_unique<Solver>(plugins.Find(INCAL_PLUGIN_SOLVER, config.solver.plugin, cfg + ": solver.plugin"),
-                                          config.solver.options, cfg + ": solver.options");
+  setup.model = model_in ? model_in : MakeModel(config, plugins);
+  setup.solver = MakeSolver(config, plugins);
   r->model = setup.model;
   r->solver = setup.solver->name();
   Model& model = *setup.model;

@@ -233,9 +233,17 @@ std::vector<std::string> AbsoluteOverridePaths(const std::vector<std::string>& o
 
 }  // namespace
 
+std::string FitConfig::Where(const std::string& key) const {
+  for (const std::string& o : overrides) {
+    const std::string set = o.substr(0, o.find('='));
+    if (key == set || key.rfind(set + ".", 0) == 0 || set.rfind(key + ".", 0) == 0) return "--set " + o + ": " + key;
+  }
+  return config_path + ": " + key;
+}
+
 bool FitConfig::IsValid(std::string* error) const {
   auto fail = [&](const std::string& key, const std::string& what) {
-    if (error) *error = config_path + ": " + key + ": " + what;
+    if (error) *error = Where(key) + ": " + what;
     return false;
   };
   if (model.plugin.empty()) return fail("model.plugin", "missing");
@@ -307,6 +315,7 @@ FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path, const s
   r.CheckKeys(root, "", {"dataset", "reference", "model", "solver", "strategy", "objective", "evaluation", "output", "tool"});
   FitConfig c;
   c.config_path = path;
+  c.overrides = overrides;
   ReadDatasetSection(r, root["dataset"], path, &c);
   c.reference = ReadReference(r, root["reference"], "reference", false);
   ReadModelSection(r, root["model"], &c);

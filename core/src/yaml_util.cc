@@ -206,13 +206,16 @@ void YamlReader::ApplyOverrides(YAML::Node& root, const std::vector<std::string>
   }
 }
 
-void YamlReader::Fail(const std::string& path, const std::string& what) const {
+void YamlReader::Fail(const std::string& path, const std::string& what) const { FailAt(YAML::Node(), path, what); }
+
+void YamlReader::FailAt(const YAML::Node& node, const std::string& path, const std::string& what) const {
   for (const std::string& o : overrides_) {
     const std::string key = o.substr(0, o.find('='));
     if (path == key || path.rfind(key + ".", 0) == 0 || path.rfind(key + "[", 0) == 0)
       throw ConfigError("--set " + o + ": " + path + ": " + what);
   }
-  throw ConfigError(file_ + ": " + path + ": " + what);
+  const int line = node.IsDefined() ? node.Mark().line : -1;
+  throw ConfigError(file_ + (line >= 0 ? ":" + std::to_string(line + 1) : "") + ": " + path + ": " + what);
 }
 
 void YamlReader::ThrowGuardFailure(const std::string& file, const YAML::Exception& e) {
@@ -222,12 +225,12 @@ void YamlReader::ThrowGuardFailure(const std::string& file, const YAML::Exceptio
 
 std::string YamlReader::Key(const YAML::Node& key, const std::string& path) const {
   if (!key.IsScalar())
-    Fail(path, "a key must be plain text; got " + TypeName(key) + " (line " + std::to_string(key.Mark().line + 1) + ")");
+    FailAt(key, path, "a key must be plain text; got " + TypeName(key));
   return key.Scalar();
 }
 
 void YamlReader::RequireMap(const YAML::Node& node, const std::string& path) const {
-  if (!node.IsMap()) Fail(path, "expected a map of keys; got " + TypeName(node));
+  if (!node.IsMap()) FailAt(node, path, "expected a map of keys; got " + TypeName(node));
 }
 
 void YamlReader::CheckKeys(const YAML::Node& node, const std::string& path,
@@ -240,43 +243,43 @@ void YamlReader::CheckKeys(const YAML::Node& node, const std::string& path,
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
     const std::string close = ClosestMatch(key, allowed);
-    Fail(full, "unknown key" + (close.empty() ? "" : "; did you mean '" + close + "'?") + " (allowed: " + list + ")");
+    FailAt(kv.first, full, "unknown key" + (close.empty() ? "" : "; did you mean '" + close + "'?") + " (allowed: " + list + ")");
   }
 }
 
 double YamlReader::Double(const YAML::Node& node, const std::string& path, double min, double max) const {
   double v = 0;
-  if (!node.IsScalar()) Fail(path, "expected a number; got " + TypeName(node));
+  if (!node.IsScalar()) FailAt(node, path, "expected a number; got " + TypeName(node));
   try {
     v = node.as<double>();
   } catch (const YAML::Exception&) {
-    Fail(path, "expected a number; got " + TypeName(node));
+    FailAt(node, path, "expected a number; got " + TypeName(node));
   }
-  if (!std::isfinite(v)) Fail(path, "expected a finite number; got " + node.Scalar());
+  if (!std::isfinite(v)) FailAt(node, path, "expected a finite number; got " + node.Scalar());
   if (v < min || v > max) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "expected a value in [%g, %g]; got %s", min, max, node.Scalar().c_str());
-    Fail(path, buf);
+    FailAt(node, path, buf);
   }
   return v;
 }
 
 long YamlReader::Int(const YAML::Node& node, const std::string& path, long min, long max) const {
   long v = 0;
-  if (!node.IsScalar()) Fail(path, "expected a whole number; got " + TypeName(node));
+  if (!node.IsScalar()) FailAt(node, path, "expected a whole number; got " + TypeName(node));
   try {
     v = node.as<long>();
   } catch (const YAML::Exception&) {
-    Fail(path, "expected a whole number; got " + TypeName(node));
+    FailAt(node, path, "expected a whole number; got " + TypeName(node));
   }
   if (v < min || v > max)
-    Fail(path, "expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]; got " +
-                   node.Scalar());
+    FailAt(node, path, "expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]; got " +
+                           node.Scalar());
   return v;
 }
 
 std::string YamlReader::String(const YAML::Node& node, const std::string& path) const {
-  if (!node.IsScalar()) Fail(path, "expected a text value; got " + TypeName(node));
+  if (!node.IsScalar()) FailAt(node, path, "expected a text value; got " + TypeName(node));
   return node.Scalar();
 }
 
@@ -287,18 +290,18 @@ std::string YamlReader::Choice(const YAML::Node& node, const std::string& path,
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
   const std::string close = ClosestMatch(v, allowed);
-  Fail(path, "expected one of " + list + "; got '" + v + "'" + (close.empty() ? "" : " (did you mean '" + close + "'?)"));
+  FailAt(node, path, "expected one of " + list + "; got '" + v + "'" + (close.empty() ? "" : " (did you mean '" + close + "'?)"));
 }
 
 std::vector<std::string> YamlReader::StringList(const YAML::Node& node, const std::string& path) const {
-  if (!node.IsSequence()) Fail(path, "expected a list; got " + TypeName(node));
+  if (!node.IsSequence()) FailAt(node, path, "expected a list; got " + TypeName(node));
   std::vector<std::string> out;
   for (size_t i = 0; i < node.size(); ++i) out.push_back(String(node[i], path + "[" + std::to_string(i) + "]"));
   return out;
 }
 
 std::vector<double> YamlReader::DoubleList(const YAML::Node& node, const std::string& path) const {
-  if (!node.IsSequence()) Fail(path, "expected a list of numbers; got " + TypeName(node));
+  if (!node.IsSequence()) FailAt(node, path, "expected a list of numbers; got " + TypeName(node));
   std::vector<double> out;
   for (size_t i = 0; i < node.size(); ++i)
     out.push_back(Double(node[i], path + "[" + std::to_string(i) + "]", -1e300, 1e300));
@@ -319,7 +322,7 @@ std::vector<std::pair<std::string, std::string>> YamlReader::OptionMap(const YAM
       e << YAML::Flow << kv.second;
       out.emplace_back(key, e.c_str());
     } else {
-      Fail(path + "." + key, "expected a value or a list; got " + TypeName(kv.second));
+      FailAt(kv.second, path + "." + key, "expected a value or a list; got " + TypeName(kv.second));
     }
   }
   return out;

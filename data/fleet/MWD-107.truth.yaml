@@ -7,8 +7,8 @@ model:
     rotation: small-angle
 reference:
   gravity: 1
-  field_nT: 50000
-  dip_deg: 60
+  field_nT: 48500
+  dip_deg: 58.5
 raw_per_unit:
   gravity: 20000
   magnetic: 0.5

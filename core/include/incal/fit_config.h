@@ -122,9 +122,16 @@ struct FitConfig {
   // (errors.h), with nothing written. Python's Ctrl-C (docs/python.md).
   std::function<bool()> stop_requested;
 
+  // Not a YAML key: the --set strings applied to the file, so that a
+  // message about a key they set names them (Where).
+  std::vector<std::string> overrides;
+
   // What the YAML reader refuses, for configs built in code too: "" when
   // valid, otherwise a message naming the key. Fit() calls it.
   bool IsValid(std::string* error) const;
+  // Where `key` (a dotted path) came from, for messages: "--set K=V: key"
+  // when an override set it or a map above it, else "config_path: key".
+  std::string Where(const std::string& key) const;
 };
 
 // Reads and validates a fit config; overrides are `a.b=value` (--set). A

@@ -55,6 +55,8 @@ class YamlReader {
     }
   }
   [[noreturn]] void Fail(const std::string& path, const std::string& what) const;
+  // The same naming the node's line too ("file:12: path: what"), when it has one.
+  [[noreturn]] void FailAt(const YAML::Node& node, const std::string& path, const std::string& what) const;
 
  private:
   [[noreturn]] static void ThrowGuardFailure(const std::string& file, const YAML::Exception& e);
