@@ -43,7 +43,7 @@ find_path(INCAL_CERES_INCLUDE_DIR ceres/jet.h REQUIRED)
 set(INCAL_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/incal/plugins")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 set(INCAL_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/lib/incal/plugins")
-set(INCAL_SDK_INCLUDE_DIR "${PROJECT_SOURCE_DIR}/core/include")
+set(INCAL_SDK_INCLUDE_DIR "${PROJECT_SOURCE_DIR}/core/sdk")  # the plugin SDK alone: plugins see nothing else
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
@@ -52,7 +52,7 @@ include(IncalPlugin)
 # The plugin SDK as a CMake package: find_package(incal) for plugins built
 # outside this tree (examples/model-plugin/).
 include(CMakePackageConfigHelpers)
-file(STRINGS "${PROJECT_SOURCE_DIR}/core/include/incal/plugin_abi.h" _abi REGEX "define INCAL_PLUGIN_ABI_VERSION")
+file(STRINGS "${PROJECT_SOURCE_DIR}/core/sdk/incal/plugin_abi.h" _abi REGEX "define INCAL_PLUGIN_ABI_VERSION")
 string(REGEX MATCH "[0-9]+" INCAL_PLUGIN_ABI_VERSION "${_abi}")
 configure_package_config_file(cmake/incalConfig.cmake.in "${PROJECT_BINARY_DIR}/incalConfig.cmake"
   INSTALL_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/incal" PATH_VARS CMAKE_INSTALL_INCLUDEDIR)

@@ -29,15 +29,16 @@
 
 #include <filesystem>
 
-#include "incal/batch.h"
-#include "incal/fit.h"
-#include "incal/fit_outputs.h"
-#include "incal/least_squares_problem.h"
-#include "incal/model.h"
-#include "incal/solver.h"
-#include "incal/objective.h"
-#include "incal/simulate.h"
-#include "incal/temperature_terms.h"
+#include "jobs/batch.h"
+#include "fit/fit.h"
+#include "outputs/fit_outputs.h"
+#include "problem/least_squares_problem.h"
+#include "plugin_host/model.h"
+#include "plugin_host/solver.h"
+#include "problem/objective.h"
+#include "jobs/simulate.h"
+#include "plugin_host/temperature_terms.h"
+#include "problem/reference_objective.h"
 
 namespace {
 

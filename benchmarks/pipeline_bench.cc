@@ -18,14 +18,14 @@
 #include <thread>
 #include <vector>
 
-#include "incal/apply.h"
-#include "incal/coefficients_file.h"
-#include "incal/fit.h"
-#include "incal/fit_stages.h"
-#include "incal/fit_outputs.h"
-#include "incal/html_report.h"
-#include "incal/output_set.h"
-#include "incal/simulate.h"
+#include "jobs/apply.h"
+#include "outputs/coefficients_file.h"
+#include "fit/fit.h"
+#include "fit/fit_stages.h"
+#include "outputs/fit_outputs.h"
+#include "outputs/html_report.h"
+#include "io/output_set.h"
+#include "jobs/simulate.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "incal/errors.h"
+#include "base/errors.h"
 
 namespace incal {
 namespace cli {

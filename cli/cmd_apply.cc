@@ -3,9 +3,9 @@
 
 #include "args.h"
 #include "commands.h"
-#include "incal/apply.h"
-#include "incal/output_set.h"
-#include "incal/fit_outputs.h"
+#include "jobs/apply.h"
+#include "io/output_set.h"
+#include "outputs/fit_outputs.h"
 
 namespace incal {
 namespace cli {

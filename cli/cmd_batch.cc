@@ -10,8 +10,8 @@
 
 #include "args.h"
 #include "commands.h"
-#include "incal/batch.h"
-#include "incal/output_set.h"
+#include "jobs/batch.h"
+#include "io/output_set.h"
 
 namespace incal {
 namespace cli {

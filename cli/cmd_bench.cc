@@ -7,9 +7,9 @@
 
 #include "args.h"
 #include "commands.h"
-#include "incal/bench.h"
-#include "incal/errors.h"
-#include "incal/output_set.h"
+#include "jobs/bench.h"
+#include "base/errors.h"
+#include "io/output_set.h"
 
 namespace incal {
 namespace cli {

@@ -6,8 +6,8 @@
 
 #include "args.h"
 #include "commands.h"
-#include "incal/compare.h"
-#include "incal/compare_outputs.h"
+#include "jobs/compare.h"
+#include "jobs/compare_outputs.h"
 
 namespace incal {
 namespace cli {

@@ -3,8 +3,8 @@
 
 #include "args.h"
 #include "commands.h"
-#include "incal/fit.h"
-#include "incal/fit_outputs.h"
+#include "fit/fit.h"
+#include "outputs/fit_outputs.h"
 
 namespace incal {
 namespace cli {

@@ -3,9 +3,9 @@
 
 #include "args.h"
 #include "commands.h"
-#include "incal/errors.h"
-#include "incal/json_writer.h"
-#include "incal/model.h"
+#include "base/errors.h"
+#include "base/json_writer.h"
+#include "plugin_host/model.h"
 
 namespace incal {
 namespace cli {

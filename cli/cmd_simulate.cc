@@ -5,8 +5,8 @@
 
 #include "args.h"
 #include "commands.h"
-#include "incal/errors.h"
-#include "incal/simulate.h"
+#include "base/errors.h"
+#include "jobs/simulate.h"
 
 namespace incal {
 namespace cli {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "incal/fit_config.h"
-#include "incal/plugin_registry.h"
+#include "fit/fit_config.h"
+#include "plugin_host/plugin_registry.h"
 
 namespace incal {
 namespace cli {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "incal/errors.h"
+#include "base/errors.h"
 #include "incal/version.h"
 
 namespace incal {

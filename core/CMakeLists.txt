@@ -1,84 +1,98 @@
-# incal_core: geometry, datasets, configs, plugin loading, objectives, fits
-# and outputs. Links Eigen, yaml-cpp and the dynamic loader only: never Ceres
-# or Ipopt (tests/core_link_test checks this).
+# incal_core: the library, in layers (docs/architecture.md), each a folder
+# whose sources sit beside their headers; a layer includes only the layers
+# below it (tests/architecture_check.py checks every include). Links Eigen,
+# yaml-cpp and the dynamic loader only: never Ceres or Ipopt (the test
+# CoreLinksNeitherCeresNorIpopt checks this).
+set(INCAL_CORE_LAYERS base io geometry data plugin_host problem fit outputs jobs PARENT_SCOPE)
 add_library(incal_core STATIC
-  src/apply.cc
-  src/axes.cc
-  src/batch.cc
-  src/bench.cc
-  src/bench_config.cc
-  src/bench_outputs.cc
-  src/batch_config.cc
-  src/batch_summary.cc
-  src/coefficient_units.cc
-  src/coefficients_file.cc
-  src/compare.cc
-  src/compare_config.cc
-  src/compare_outputs.cc
-  src/compare_report_html.cc
-  src/coverage.cc
-  src/covariance.cc
-  src/csv_text.cc
-  src/dataset.cc
-  src/deferred_sync.cc
-  src/fit.cc
-  src/fit_config.cc
-  src/fit_outputs.cc
-  src/fit_report_html.cc
-  src/html_page.cc
-  src/fit_parameters.cc
-  src/fault_injection.cc
-  src/fit_types.cc
-  src/input_file.cc
-  src/geometry.cc
-  src/json_writer.cc
-  src/number_text.cc
-  src/ordered_blocks.cc
-  src/least_squares_problem.cc
-  src/model.cc
-  src/normal_equations_kernel.cc
-  src/output_set.cc
-  src/plausibility.cc
-  src/plugin_options.cc
-  src/plugin_registry.cc
-  src/reference_objective.cc
-  src/invariant_objective.cc
-  src/invariant_start.cc
-  src/invariant_gauge.cc
-  src/static_intervals.cc
-  src/static_fit.cc
-  src/robust_objective.cc
-  src/robust_covariance.cc
-  src/simulate.cc
-  src/simulate_config.cc
-  src/signalled_worker.cc
-  src/sha256.cc
-  src/station_columns.cc
-  src/station_results.cc
-  src/solver.cc
-  src/stand_directions.cc
-  src/statistics.cc
-  src/text_match.cc
-  src/utf8.cc
-  src/weak_coefficients.cc
-  src/worker_pool.cc
-  src/stepwise.cc
-  src/svg_plot.cc
-  src/validation.cc
-  src/yaml_util.cc)
+  # base: text, numbers, JSON, hashing, threads
+  base/csv_text.cc
+  base/json_writer.cc
+  base/number_text.cc
+  base/ordered_blocks.cc
+  base/sha256.cc
+  base/text_match.cc
+  base/utf8.cc
+  base/worker_pool.cc
+  # io: input files, YAML, atomic output sets
+  io/deferred_sync.cc
+  io/fault_injection.cc
+  io/input_file.cc
+  io/output_set.cc
+  io/signalled_worker.cc
+  io/yaml_util.cc
+  # geometry: frames, angles, statistics
+  geometry/axes.cc
+  geometry/geometry.cc
+  geometry/statistics.cc
+  # data: datasets, still intervals, plausibility
+  data/dataset.cc
+  data/plausibility.cc
+  data/stand_directions.cc
+  data/static_intervals.cc
+  # plugin_host: loading plugins, the model and solver wrappers
+  plugin_host/coefficient_units.cc
+  plugin_host/model.cc
+  plugin_host/plugin_options.cc
+  plugin_host/plugin_registry.cc
+  plugin_host/solver.cc
+  # problem: objectives, the least-squares problem, covariance
+  problem/covariance.cc
+  problem/invariant_objective.cc
+  problem/least_squares_problem.cc
+  problem/normal_equations_kernel.cc
+  problem/objective.cc
+  problem/objective_spec.cc
+  problem/reference_objective.cc
+  problem/robust_covariance.cc
+  problem/robust_objective.cc
+  # fit: the fit config, the fit and its stages
+  fit/fit.cc
+  fit/fit_config.cc
+  fit/fit_parameters.cc
+  fit/fit_stages.cc
+  fit/fit_types.cc
+  fit/invariant_gauge.cc
+  fit/invariant_start.cc
+  fit/static_fit.cc
+  fit/station_results.cc
+  fit/stepwise.cc
+  fit/weak_coefficients.cc
+  # outputs: coefficients.yaml, report.json, stations.csv, report.html
+  outputs/coefficients_file.cc
+  outputs/fit_outputs.cc
+  outputs/fit_report_html.cc
+  outputs/html_page.cc
+  outputs/station_columns.cc
+  outputs/svg_plot.cc
+  # jobs: apply, simulate, compare, batch, bench
+  jobs/apply.cc
+  jobs/batch.cc
+  jobs/batch_config.cc
+  jobs/batch_summary.cc
+  jobs/bench.cc
+  jobs/bench_config.cc
+  jobs/bench_outputs.cc
+  jobs/compare.cc
+  jobs/compare_config.cc
+  jobs/compare_outputs.cc
+  jobs/compare_report_html.cc
+  jobs/coverage.cc
+  jobs/simulate.cc
+  jobs/simulate_config.cc
+  jobs/validation.cc)
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/incal/version.h" @ONLY)
+# Includes name a layer's folder ("fit/fit.h"); the SDK keeps its install path ("incal/plugin_abi.h").
 target_include_directories(incal_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sdk>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(incal_core PUBLIC Eigen3::Eigen yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_definitions(incal_core PRIVATE
   INCAL_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${INCAL_PLUGIN_SUBDIR}")
 
-# The plugin SDK: the C ABI and the header-only C++ helpers.
-install(FILES
-  include/incal/plugin_abi.h
-  include/incal/sdk_options.h
-  include/incal/model_sdk.h
-  include/incal/solver_sdk.h
-  DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/incal")
+# The plugin SDK (core/sdk/incal/): the C ABI and the header-only C++ helpers.
+set(INCAL_SDK_HEADERS plugin_abi.h sdk_options.h model_sdk.h solver_sdk.h)
+list(TRANSFORM INCAL_SDK_HEADERS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/sdk/incal/" OUTPUT_VARIABLE _sdk_files)
+install(FILES ${_sdk_files} DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/incal")

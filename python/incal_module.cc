@@ -15,18 +15,19 @@
 #include <memory>
 #include <mutex>
 
-#include "incal/apply.h"
-#include "incal/bench.h"
-#include "incal/compare.h"
-#include "incal/compare_outputs.h"
-#include "incal/errors.h"
-#include "incal/fit.h"
-#include "incal/fit_outputs.h"
-#include "incal/model.h"
-#include "incal/number_text.h"
-#include "incal/simulate.h"
-#include "incal/station_columns.h"
-#include "incal/yaml_util.h"
+#include "jobs/apply.h"
+#include "jobs/bench.h"
+#include "jobs/compare.h"
+#include "jobs/compare_outputs.h"
+#include "base/errors.h"
+#include "fit/fit.h"
+#include "fit/static_fit.h"
+#include "outputs/fit_outputs.h"
+#include "plugin_host/model.h"
+#include "base/number_text.h"
+#include "jobs/simulate.h"
+#include "outputs/station_columns.h"
+#include "io/yaml_util.h"
 
 namespace py = pybind11;
 

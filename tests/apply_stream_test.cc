@@ -5,9 +5,9 @@
 
 #include <filesystem>
 
-#include "incal/apply.h"
-#include "incal/fit_outputs.h"
-#include "incal/simulate.h"
+#include "jobs/apply.h"
+#include "outputs/fit_outputs.h"
+#include "jobs/simulate.h"
 #include "test_support.h"
 
 namespace incal {

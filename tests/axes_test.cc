@@ -1,8 +1,8 @@
-#include "incal/axes.h"
+#include "geometry/axes.h"
 
 #include <gtest/gtest.h>
 
-#include "incal/errors.h"
+#include "base/errors.h"
 
 namespace incal {
 namespace {

@@ -10,7 +10,7 @@
 #include <regex>
 #include <set>
 
-#include "incal/errors.h"
+#include "base/errors.h"
 #include "test_support.h"
 
 namespace incal {

@@ -11,10 +11,10 @@
 #include <sstream>
 #include <tuple>
 
-#include "incal/batch.h"
-#include "incal/errors.h"
-#include "incal/output_set.h"
-#include "incal/simulate.h"
+#include "jobs/batch.h"
+#include "base/errors.h"
+#include "io/output_set.h"
+#include "jobs/simulate.h"
 #include "test_support.h"
 
 namespace incal {

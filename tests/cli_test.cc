@@ -8,7 +8,7 @@
 #include <yaml-cpp/yaml.h>
 #include <cmath>
 
-#include "incal/errors.h"
+#include "base/errors.h"
 #include "test_support.h"
 
 namespace incal {

@@ -1,7 +1,7 @@
 // coefficients.yaml is written without yaml-cpp's emitter when every string
 // is plain: the text is the emitter's to the byte, for every section and
 // value kind, and whatever needs quoting still goes through the emitter.
-#include "incal/coefficients_file.h"
+#include "outputs/coefficients_file.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "incal/fit_outputs.h"
+#include "outputs/fit_outputs.h"
 #include "test_support.h"
 
 namespace incal {

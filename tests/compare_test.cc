@@ -7,11 +7,11 @@
 #include <set>
 #include <sstream>
 
-#include "incal/compare.h"
-#include "incal/compare_outputs.h"
-#include "incal/errors.h"
-#include "incal/fit_outputs.h"
-#include "incal/simulate.h"
+#include "jobs/compare.h"
+#include "jobs/compare_outputs.h"
+#include "base/errors.h"
+#include "outputs/fit_outputs.h"
+#include "jobs/simulate.h"
 #include "test_support.h"
 
 namespace incal {

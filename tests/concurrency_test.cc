@@ -15,13 +15,13 @@
 #include <utility>
 #include <vector>
 
-#include "incal/dataset.h"
-#include "incal/errors.h"
-#include "incal/fit_outputs.h"
-#include "incal/input_file.h"
-#include "incal/ordered_blocks.h"
-#include "incal/parallel_for.h"
-#include "incal/output_set.h"
+#include "data/dataset.h"
+#include "base/errors.h"
+#include "outputs/fit_outputs.h"
+#include "io/input_file.h"
+#include "base/ordered_blocks.h"
+#include "base/parallel_for.h"
+#include "io/output_set.h"
 #include "test_support.h"
 
 namespace incal {

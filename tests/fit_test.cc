@@ -1,18 +1,19 @@
 // Fits through the library API: solver behaviour (poor start, iteration
 // limit, rank deficiency), fixed coefficients, holdout, statistics.
-#include "incal/fit.h"
+#include "fit/fit.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <thread>
 
-#include "incal/errors.h"
-#include "incal/least_squares_problem.h"
-#include "incal/model.h"
-#include "incal/solver.h"
-#include "incal/objective.h"
+#include "base/errors.h"
+#include "problem/least_squares_problem.h"
+#include "plugin_host/model.h"
+#include "plugin_host/solver.h"
+#include "problem/objective.h"
 #include "test_support.h"
+#include "problem/reference_objective.h"
 
 namespace incal {
 namespace {

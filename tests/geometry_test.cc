@@ -1,5 +1,5 @@
 // Conventions (docs/conventions.md): test vectors, round trips, vertical.
-#include "incal/geometry.h"
+#include "geometry/geometry.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "incal/statistics.h"
+#include "geometry/statistics.h"
 
 namespace incal {
 namespace {

@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "incal/number_text.h"
-#include "incal/svg_plot.h"
+#include "base/number_text.h"
+#include "outputs/svg_plot.h"
 #include "test_support.h"
 
 namespace incal {

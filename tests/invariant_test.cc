@@ -8,10 +8,10 @@
 #include <Eigen/LU>
 #include <cmath>
 
-#include "incal/errors.h"
-#include "incal/fit.h"
-#include "incal/fit_outputs.h"
-#include "incal/fit_stages.h"
+#include "base/errors.h"
+#include "fit/fit.h"
+#include "outputs/fit_outputs.h"
+#include "fit/fit_stages.h"
 #include "test_support.h"
 
 namespace incal {

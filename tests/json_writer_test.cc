@@ -1,7 +1,7 @@
 // JsonWriter's strings: printable ASCII is written as it is (the fast path
 // every key takes), anything else is escaped and made valid UTF-8 exactly as
 // Quote does.
-#include "incal/json_writer.h"
+#include "base/json_writer.h"
 
 #include <gtest/gtest.h>
 

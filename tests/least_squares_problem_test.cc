@@ -1,7 +1,7 @@
 // The problem the solvers see: dense Jacobian against finite differences of
 // the residuals, normal equations against J^T J of the dense Jacobian, and
 // fixed coefficients leaving their columns out.
-#include "incal/least_squares_problem.h"
+#include "problem/least_squares_problem.h"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,10 @@
 #include <cstring>
 #include <random>
 
-#include "../core/src/normal_equations_kernel.h"
-#include "incal/objective.h"
+#include "problem/normal_equations_kernel.h"
+#include "problem/objective.h"
 #include "test_support.h"
+#include "problem/reference_objective.h"
 
 namespace incal {
 namespace {

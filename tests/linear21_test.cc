@@ -5,9 +5,9 @@
 #include <Eigen/LU>
 #include <cmath>
 
-#include "incal/errors.h"
-#include "incal/model.h"
-#include "incal/simulate.h"
+#include "base/errors.h"
+#include "plugin_host/model.h"
+#include "jobs/simulate.h"
 #include "test_support.h"
 
 namespace incal {

@@ -9,9 +9,9 @@
 #include <map>
 #include <random>
 
-#include "incal/fit.h"
-#include "incal/model.h"
-#include "incal/simulate.h"
+#include "fit/fit.h"
+#include "plugin_host/model.h"
+#include "jobs/simulate.h"
 #include "test_support.h"
 
 namespace incal {

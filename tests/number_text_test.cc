@@ -1,7 +1,7 @@
 // FormatGeneral against the C library's printf("%.Pg"), the definition it
 // claims: random values over every magnitude, exact ties, the decades'
 // edges where rounding carries, and the values it hands to std::to_chars.
-#include "incal/number_text.h"
+#include "base/number_text.h"
 
 #include <gtest/gtest.h>
 

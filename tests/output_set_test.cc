@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <map>
 
-#include "incal/errors.h"
-#include "incal/output_set.h"
-#include "incal/sha256.h"
+#include "base/errors.h"
+#include "io/output_set.h"
+#include "base/sha256.h"
 #include "test_support.h"
 
 namespace incal {

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <set>
 
-#include "incal/errors.h"
-#include "incal/plugin_registry.h"
+#include "base/errors.h"
+#include "plugin_host/plugin_registry.h"
 #include "test_support.h"
 
 namespace incal {

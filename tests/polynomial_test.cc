@@ -7,8 +7,8 @@
 #include <regex>
 #include <sstream>
 
-#include "incal/fit.h"
-#include "incal/model.h"
+#include "fit/fit.h"
+#include "plugin_host/model.h"
 #include "test_support.h"
 
 namespace incal {

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "incal/least_squares_problem.h"
-#include "incal/objective.h"
-#include "incal/robust_covariance.h"
+#include "problem/least_squares_problem.h"
+#include "problem/objective.h"
+#include "problem/robust_covariance.h"
 #include "test_support.h"
+#include "problem/reference_objective.h"
+#include "problem/robust_objective.h"
 
 namespace incal {
 namespace {

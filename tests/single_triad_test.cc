@@ -6,9 +6,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "incal/apply.h"
-#include "incal/fit.h"
-#include "incal/fit_outputs.h"
+#include "jobs/apply.h"
+#include "fit/fit.h"
+#include "outputs/fit_outputs.h"
 #include "test_support.h"
 
 namespace incal {

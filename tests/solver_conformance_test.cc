@@ -12,10 +12,10 @@
 #include <functional>
 #include <set>
 
-#include "incal/errors.h"
-#include "incal/fit.h"
-#include "incal/fit_stages.h"
-#include "incal/solver.h"
+#include "base/errors.h"
+#include "fit/fit.h"
+#include "fit/fit_stages.h"
+#include "plugin_host/solver.h"
 #include "test_support.h"
 
 namespace incal {

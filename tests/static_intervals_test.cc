@@ -7,9 +7,10 @@
 #include <cmath>
 #include <random>
 
-#include "incal/errors.h"
-#include "incal/fit.h"
-#include "incal/fit_outputs.h"
+#include "base/errors.h"
+#include "fit/fit.h"
+#include "fit/static_fit.h"
+#include "outputs/fit_outputs.h"
 #include "test_support.h"
 
 namespace incal {

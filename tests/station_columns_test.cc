@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "incal/fit_outputs.h"
-#include "incal/station_columns.h"
+#include "outputs/fit_outputs.h"
+#include "outputs/station_columns.h"
 #include "test_support.h"
 
 namespace incal {

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "incal/errors.h"
-#include "incal/fit.h"
+#include "base/errors.h"
+#include "fit/fit.h"
 #include "test_support.h"
 
 namespace incal {

@@ -15,11 +15,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "incal/fit.h"
-#include "incal/least_squares_problem.h"
-#include "incal/model.h"
-#include "incal/plugin_registry.h"
-#include "incal/simulate.h"
+#include "fit/fit.h"
+#include "problem/least_squares_problem.h"
+#include "plugin_host/model.h"
+#include "plugin_host/plugin_registry.h"
+#include "jobs/simulate.h"
 
 namespace incal {
 namespace test {

@@ -2,8 +2,8 @@
 // what their sigmas mean physically, even when the Jacobian has full rank.
 #include <gtest/gtest.h>
 
-#include "incal/errors.h"
-#include "incal/weak_coefficients.h"
+#include "base/errors.h"
+#include "fit/weak_coefficients.h"
 #include "test_support.h"
 
 namespace incal {

@@ -2,11 +2,11 @@
 //   build/bin/incal_library_example configs/fit.yaml out/library
 #include <cstdio>
 
-#include "incal/errors.h"
-#include "incal/fit.h"
-#include "incal/fit_config.h"
-#include "incal/fit_outputs.h"
-#include "incal/plugin_registry.h"
+#include "base/errors.h"
+#include "fit/fit.h"
+#include "fit/fit_config.h"
+#include "outputs/fit_outputs.h"
+#include "plugin_host/plugin_registry.h"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

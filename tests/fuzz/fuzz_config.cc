@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string>
 
-#include "incal/errors.h"
-#include "incal/fit_config.h"
-#include "incal/yaml_util.h"
+#include "base/errors.h"
+#include "fit/fit_config.h"
+#include "io/yaml_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string>
 
-#include "incal/dataset.h"
-#include "incal/errors.h"
-#include "incal/input_file.h"
+#include "data/dataset.h"
+#include "base/errors.h"
+#include "io/input_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <string>
 
-#include "incal/number_text.h"
+#include "base/number_text.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 9) return 0;

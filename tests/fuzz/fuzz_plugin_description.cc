@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "incal/errors.h"
-#include "incal/plugin_options.h"
-#include "incal/plugin_registry.h"
+#include "base/errors.h"
+#include "plugin_host/plugin_options.h"
+#include "plugin_host/plugin_registry.h"
 
 namespace {
 void* Create(const incal_option*, size_t, char*, size_t) { return nullptr; }

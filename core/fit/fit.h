@@ -1,0 +1,128 @@
+// Fitting one dataset in-process: the library API behind `incal fit`.
+//
+//   incal::PluginRegistry plugins;
+//   incal::FitConfig config = incal::LoadFitConfig("configs/fit.yaml");
+//   incal::FitResult result = incal::Fit(config, plugins);
+//   incal::WriteFitOutputs(result, config.output_dir);
+//
+// Fit is reentrant: several fits may run at once on different threads
+// sharing one registry. Its stages are in fit_stages.h.
+#ifndef INCAL_FIT_H_
+#define INCAL_FIT_H_
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "problem/covariance.h"
+#include "data/dataset.h"
+#include "fit/fit_config.h"
+#include "fit/fit_types.h"
+#include "plugin_host/model.h"
+#include "problem/objective.h"
+#include "plugin_host/plugin_registry.h"
+#include "fit/station_results.h"
+#include "data/static_intervals.h"
+#include "geometry/statistics.h"
+#include "plugin_host/temperature_terms.h"
+#include "fit/weak_coefficients.h"
+
+namespace incal {
+
+struct CoefficientReport {
+  std::string name;
+  std::string group;
+  std::string kind;  // scale | bias | angle | nonlinear | matrix | other
+  std::string unit;
+  double value = 0;
+  std::optional<double> sigma;  // empty when fixed or when the fit is rank-deficient
+  bool fixed = false;
+  bool unused = false;     // of a triad the dataset lacks: not fitted, not written
+  bool gauge = false;      // held to fix a direction the invariants cannot see
+  bool weak = false;       // named by the rank check or the physical sigma check
+  std::string weak_reason;
+  // |value| / sigma; empty without a sigma.
+  std::optional<double> ValueOverSigma() const {
+    if (!sigma || !(*sigma > 0)) return std::nullopt;
+    return std::fabs(value) / *sigma;
+  }
+};
+
+struct CostHistoryEntry {
+  int step = 0;       // accepted steps over all solver stages, 1-based
+  int iteration = 0;  // the solver's own iteration number
+  double cost = 0;
+};
+
+struct FitResult {
+  FitStatus status = FitStatus::kFailed;
+  std::string status_message;
+  FitConfig config;
+  std::shared_ptr<Dataset> data;
+  std::shared_ptr<Model> model;
+  std::string solver;
+  std::vector<bool> is_holdout;  // per station
+  size_t fit_stations = 0, holdout_stations = 0;
+  std::vector<std::string> constant_names;
+  std::vector<double> constants;
+  double scale_g = 0, scale_b = 0;  // uniform "before" scales per triad
+  std::vector<double> initial, final_params;  // full coefficient vectors ("before" and fitted)
+  std::string start;  // where the solver started: "uniform scale", "linear least squares", "ellipsoid", ...
+  std::vector<CoefficientReport> coefficients;
+  int iterations = 0;  // all solver stages together
+  double cost_initial = 0, cost_final = 0;
+  // With a robust loss: the first (plain) stage, and the per-group noise
+  // levels (physical units, MAD) the loss scales were set from.
+  int plain_iterations = 0;
+  double plain_cost = 0;
+  std::vector<double> robust_noise;
+  std::vector<FlaggedResidual> largest_residuals;  // largest first
+  // Stations beyond evaluation.max_normalised_residual that a robust loss
+  // down-weighted (without a loss they fail the fit), largest first.
+  std::vector<FlaggedResidual> down_weighted;
+  std::vector<CostHistoryEntry> cost_history;      // after each accepted step
+  std::vector<std::string> fixed_weak;             // held at nominal by allow_weak
+  uint32_t triads = 0;                             // INCAL_TRIAD_BIT set fitted (model's and the data's)
+  std::vector<std::string> unused;                 // coefficients of a triad the data lack
+  // invariant objective: the directions no invariant sees, and the
+  // coefficient held for each (docs/models.md, "Gauge").
+  std::vector<std::string> gauge;
+  std::vector<std::string> gauge_fixed;  // the coefficients held for them
+  std::shared_ptr<const StaticDetection> static_detection;  // dataset.static
+  ReferenceField reference;  // as configured, with objective.estimate's fitted values
+  std::vector<WeakCoefficient> weak_by_sigma;      // largest excess first (weak_coefficients.h)
+  double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
+  std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
+  Uncertainty uncertainty;
+  std::vector<std::string> free_names;
+  Identifiability identifiability;
+  StationResults after;  // per station, calibrated
+  std::vector<StationErrors> before_errors;  // per station, uncalibrated ("before")
+  std::vector<float> normalised_g, normalised_b;  // per station (ResidualsAgainstReference); empty without the triad
+  AngleErrorStats before_fit, before_holdout, after_fit, after_holdout;
+  FieldQc qc_before, qc_after;
+  double time_fit_ms = 0, time_total_ms = 0;
+
+  // Exit code for this result (docs/formats.md): 0, or 1 when not
+  // converged, failed, rank-deficient or with weak coefficients.
+  int ExitCode() const;
+};
+
+// What can be checked of a config without its data, as Fit() checks it:
+// IsValid, the model and solver plugins and their options, model.fixed
+// (known names, something left to fit) and solver.bounds. ConfigError (or
+// PluginError) naming the key.
+void CheckFitConfig(const FitConfig& config, const PluginRegistry& plugins);
+// Reads the dataset the config names and fits it.
+FitResult Fit(const FitConfig& config, const PluginRegistry& plugins);
+// Fits an already-loaded dataset (for compare, batch and tests).
+FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data);
+
+// Which stations are held out (docs/formats.md, evaluation.holdout).
+std::vector<bool> SelectHoldout(const HoldoutSpec& spec, const Dataset& data);
+
+}  // namespace incal
+
+#endif  // INCAL_FIT_H_

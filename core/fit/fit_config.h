@@ -1,0 +1,149 @@
+// The fit config (docs/formats.md, "Fit config"), read strictly.
+#ifndef INCAL_FIT_CONFIG_H_
+#define INCAL_FIT_CONFIG_H_
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "data/dataset.h"
+#include "data/static_intervals.h"
+#include "fit/fit_types.h"
+#include "problem/objective_spec.h"
+#include "geometry/geometry.h"
+#include "plugin_host/plugin_options.h"
+#include "plugin_host/temperature_terms.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace incal {
+
+// `solver.bounds`: a coefficient name or group -> [lower, upper].
+struct BoundSpec {
+  std::string target;
+  double lower = 0, upper = 0;
+};
+
+struct HoldoutSpec {
+  // kMask: set in code (compare's folds), not from YAML.
+  enum Kind { kNone, kEvery, kFraction, kStations, kMask } kind = kNone;
+  long every = 0;            // every k-th station (1-based positions k, 2k, ...)
+  double fraction = 0.0;     // random fraction...
+  unsigned long seed = 1;    // ...drawn with this seed
+  std::vector<std::string> stations;  // by station id
+  std::vector<bool> mask;             // per station, true = held out
+};
+
+// `model.weak_limits`: a coefficient whose sigma exceeds its limit is named
+// as weak (the data do not determine it usefully), like a rank deficiency.
+// Temperature terms are judged by their effect over the data's temperature
+// span, sigma * max|T - T0|^k.
+struct WeakLimits {
+  double scale = 0.01;      // sigma of a scale (or matrix element) relative to the triad's nominal scale
+  double bias = 0.01;       // sigma of a bias, as a fraction of the reference total of its triad
+  double nonlinear = 0.01;  // sigma of a higher-order term (at full scale), as a fraction of the total
+  double angle_deg = 0.2;   // sigma of an angle, degrees
+};
+
+// `tool:`: who and what was calibrated, carried into the outputs.
+struct ToolMetadata {
+  std::string serial, type, operator_name, stand, date;
+  bool empty() const { return serial.empty() && type.empty() && operator_name.empty() && stand.empty() && date.empty(); }
+  // (key, field) in file order: serial, type, operator, stand, date.
+  std::vector<std::pair<const char*, std::string*>> Fields() {
+    return {{"serial", &serial}, {"type", &type}, {"operator", &operator_name}, {"stand", &stand}, {"date", &date}};
+  }
+};
+
+struct FitConfig {
+  std::string config_path;  // the file it came from, for messages
+  DatasetSpec dataset;
+  StaticSpec static_intervals;  // dataset.static
+  ReferenceField reference;
+  PluginChoice model;
+  TemperatureSpec temperature;     // model.temperature
+  std::vector<std::string> fixed;  // coefficient names or groups
+  bool allow_weak = false;         // model.allow_weak / --allow-weak
+  WeakLimits weak_limits;          // model.weak_limits
+  PluginChoice solver;
+  std::vector<BoundSpec> bounds;
+  Strategy strategy = Strategy::kJoint;
+  ObjectiveSpec objective;
+  HoldoutSpec holdout;
+  double min_inclination_deg = 5.0;
+  // evaluation.max_normalised_residual: a station whose normalised residual
+  // (|corrected - reference| in noise sigmas) exceeds it fails a fit
+  // without a robust loss, and is reported as down-weighted with one. 0: no
+  // limit. Noise alone never gets there (P(chi_3 > 10) = 2e-21); the margin
+  // above 10 is for a model that does not describe the data, which stretches
+  // its residuals' tail (docs/decisions.md, "Outlier stations").
+  double max_normalised_residual = 25.0;
+  std::string output_dir;  // resolved against the config's folder
+  ToolMetadata tool;
+  // Library only (incal bench's poor-start scenario): each free coefficient's
+  // start moved by this fraction of its size (scales relative, biases of the
+  // reference total, angles in radians), with N(0, 1) draws from start_seed.
+  double start_perturbation = 0;
+  unsigned long start_seed = 0;
+  // Not a YAML key (incal fit --jobs): threads for the per-station
+  // evaluation after the fit. The numbers do not depend on it; the solve's
+  // sums run on one thread, in one order.
+  int threads = 1;
+  // Library only: asked by the thread running the fit before each stage and
+  // after each solver iteration; true stops the fit by throwing Interrupted
+  // (errors.h), with nothing written. Python's Ctrl-C (docs/python.md).
+  std::function<bool()> stop_requested;
+
+  // Not a YAML key: the --set strings applied to the file, so that a
+  // message about a key they set names them (Where).
+  std::vector<std::string> overrides;
+
+  // What the YAML reader refuses, for configs built in code too: "" when
+  // valid, otherwise a message naming the key. Fit() calls it.
+  bool IsValid(std::string* error) const;
+  // Where `key` (a dotted path) came from, for messages: "--set K=V: key"
+  // when an override set it or a map above it, else "config_path: key".
+  std::string Where(const std::string& key) const;
+};
+
+// Reads and validates a fit config; overrides are `a.b=value` (--set). A
+// path given by an override (dataset.path, output.dir) is relative to the
+// current directory, like a path on the command line; paths in the file are
+// relative to the file.
+FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from a parsed document; `path` names it and anchors its paths.
+// `overrides`: the --set strings already applied to it, which an error in
+// their keys then names instead of the file.
+FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path,
+                            const std::vector<std::string>& overrides = {});
+// LoadFitConfig of a document parsed once (a batch's base) for one dataset:
+// a copy of `root` with the overrides applied (YAML values, e.g. from a
+// manifest's columns), then dataset.path set to `dataset` as text, and read.
+// A file name is not YAML: "tool #3.csv" or "a: b.csv" must stay names.
+FitConfig FitConfigForDataset(const YAML::Node& root, const std::string& path,
+                              const std::vector<std::string>& overrides, const std::string& dataset);
+// A path given on the command line or by a batch (relative to the current
+// directory) as a config holds it: absolute and normalised (--set
+// dataset.path and output.dir, and the dataset.path FitConfigForDataset sets).
+std::string AbsoluteNormalPath(const std::string& path);
+
+// Resolves a path from a config against the config file's folder.
+std::string ResolveRelativeTo(const std::string& config_path, const std::string& path);
+
+// Reads `reference:` (shared with the simulate config and coefficients.yaml).
+// require_all: gravity, field_nT and dip_deg must all be given (a
+// simulation); otherwise each may be left out (ReferenceField::has_*).
+class YamlReader;
+ReferenceField ReadReference(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+                             bool require_all);
+// Reads `tool:` (shared with coefficients.yaml); absent: empty.
+ToolMetadata ReadTool(const YamlReader& reader, const YAML::Node& node, const std::string& path);
+// Reads `dataset.axes`: a preset name or a signed permutation list.
+AxisMap ReadAxes(const YamlReader& reader, const YAML::Node& node, const std::string& path);
+
+}  // namespace incal
+
+#endif  // INCAL_FIT_CONFIG_H_

@@ -1,0 +1,98 @@
+// dataset.static: a time series becomes stations (its still intervals)
+// before the fit. The automatic threshold tries each candidate and keeps the
+// one whose fit has the lowest cost per degree of freedom: a total cost
+// would favour the threshold that finds the fewest residuals.
+#include <chrono>
+#include <limits>
+
+#include "base/errors.h"
+#include "fit/static_fit.h"
+#include "base/number_text.h"
+
+namespace incal {
+namespace {
+
+std::string TooFew(const StaticDetection& det, const StaticSpec& spec, size_t found, double threshold) {
+  return det.source + ": dataset.static: found " + std::to_string(found) + " still interval(s) of at least " +
+         FormatG(spec.min_interval_s, 6) + " s (window " + std::to_string(det.window) + " samples, threshold " +
+         FormatG(threshold, 6) + "); at least " + std::to_string(spec.min_intervals) +
+         " are needed (dataset.static.min_intervals)";
+}
+
+}  // namespace
+
+FitResult FitTimeSeries(const FitConfig& config, const PluginRegistry& plugins, const Dataset& series) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const StaticSpec& spec = config.static_intervals;
+  auto det = std::make_shared<StaticDetection>();
+  std::vector<double> variance;
+  PrepareStaticDetection(series, spec, det.get(), &variance);
+  auto intervals_at = [&](double threshold) {
+    std::vector<StaticInterval> iv = FindStaticIntervals(series.time, variance, threshold, spec.min_interval_s);
+    for (auto& i : iv) i.first_line = series.line[i.first], i.last_line = series.line[i.last];
+    return iv;
+  };
+  auto fit = [&](const std::vector<StaticInterval>& iv) {
+    return Fit(config, plugins, std::make_shared<Dataset>(StationsFromIntervals(series, iv, spec.every_sample)));
+  };
+  FitResult best;
+  if (!det->automatic) {
+    det->intervals = intervals_at(spec.threshold);
+    if (det->intervals.size() < spec.min_intervals)
+      throw DataError(TooFew(*det, spec, det->intervals.size(), spec.threshold));
+    best = fit(det->intervals);
+  } else {
+    double best_cost = std::numeric_limits<double>::infinity();
+    size_t most = 0;
+    for (double m : spec.multipliers) {
+      StaticCandidate c;
+      c.multiplier = m;
+      c.threshold = m * det->noise_floor;
+      c.cost_per_residual = -1;
+      std::vector<StaticInterval> iv = intervals_at(c.threshold);
+      c.intervals = iv.size();
+      most = std::max(most, iv.size());
+      if (iv.size() < spec.min_intervals) {
+        c.note = "fewer than min_intervals";
+        det->candidates.push_back(c);
+        continue;
+      }
+      try {
+        FitResult r = fit(iv);
+        size_t rows = 0;
+        for (const auto& g : r.residual_groups) rows += g.rows_per_station;
+        const double dof = static_cast<double>(rows * r.fit_stations) - static_cast<double>(r.free_names.size());
+        if (r.status != FitStatus::kConverged || !(dof > 0)) {
+          c.note = std::string("fit ") + ToString(r.status) + ": " + r.status_message;
+        } else {
+          c.cost_per_residual = 2 * r.cost_final / dof;
+          if (c.cost_per_residual < best_cost) {
+            best_cost = c.cost_per_residual;
+            det->threshold = c.threshold;
+            det->intervals = iv;
+            best = std::move(r);
+          }
+        }
+      } catch (const Error& e) {
+        c.note = e.what();
+      }
+      det->candidates.push_back(c);
+    }
+    if (!(best_cost < std::numeric_limits<double>::infinity())) {
+      std::string why;
+      for (const auto& c : det->candidates)
+        why += "\n  x" + FormatG(c.multiplier, 4) + ": " + std::to_string(c.intervals) + " intervals" +
+               (c.note.empty() ? "" : ", " + c.note);
+      if (most < spec.min_intervals)
+        throw DataError(TooFew(*det, spec, most, det->noise_floor * spec.multipliers.back()) +
+                        "; no candidate threshold found enough:" + why);
+      throw DataError(det->source + ": dataset.static: no candidate threshold gave a converged fit:" + why);
+    }
+  }
+  det->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  best.static_detection = det;
+  best.time_total_ms = 1e3 * det->seconds;
+  return best;
+}
+
+}  // namespace incal

@@ -1,0 +1,292 @@
+// Running a batch: a pool of threads over the shard's datasets, each fitted
+// and written exactly as `incal fit` would, each recorded in a row file once
+// its outputs are complete (docs/batch.md, "Resuming").
+#include "jobs/batch.h"
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+
+#include "jobs/coverage.h"
+#include "io/deferred_sync.h"
+#include "base/errors.h"
+#include "fit/fit.h"
+#include "fit/fit_config.h"
+#include "outputs/fit_outputs.h"
+#include "io/input_file.h"
+#include "io/output_set.h"
+#include "base/parallel_for.h"
+#include "plugin_host/plugin_registry.h"
+#include "base/sha256.h"
+#include "incal/version.h"
+#include "io/yaml_util.h"
+
+namespace incal {
+namespace fs = std::filesystem;
+namespace {
+
+std::optional<double> Rms(const SummaryStats& s) { return s.n ? std::optional<double>(s.rms) : std::nullopt; }
+
+BatchRow RowFromFit(const FitResult& r) {
+  BatchRow row;
+  row.status = ToString(r.status);
+  row.reason = r.status_message;
+  row.exit_code = r.ExitCode();
+  row.fit_stations = r.fit_stations;
+  row.holdout_stations = r.holdout_stations;
+  if (r.holdout_stations) {
+    row.val_rms_inc = Rms(r.after_holdout.inc);
+    row.val_rms_tf = Rms(r.after_holdout.tf);
+    row.val_rms_azi = Rms(r.after_holdout.azi);
+  }
+  row.fit_rms_inc = Rms(r.after_fit.inc);
+  row.fit_rms_tf = Rms(r.after_fit.tf);
+  row.fit_rms_azi = Rms(r.after_fit.azi);
+  if (r.qc_after.gravity_total.n) row.qc_gravity_max = r.qc_after.gravity_total.max_abs;
+  if (r.after.magnetic && r.qc_after.field_total.n) row.qc_field_max = r.qc_after.field_total.max_abs;
+  if (r.after.magnetic && r.qc_after.dip.n) row.qc_dip_max = r.qc_after.dip.max_abs;
+  const CoverageLimits qc;
+  for (size_t s = 0; s < r.data->size(); ++s) row.qc_failed_stations += !PassesFieldQc(r, s, qc);
+  row.time_ms = r.time_total_ms;
+  for (const auto& c : r.coefficients) {
+    row.coefficients.emplace_back(c.name, c.value);
+    row.sigmas.emplace_back(c.name, c.sigma);
+  }
+  return row;
+}
+
+std::string ReadSmall(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The row of a dataset whose outputs a previous run completed from the
+// same inputs, or nothing; *why says why a recorded set is fitted again.
+std::optional<BatchRow> Resumable(const std::string& out_dir, const std::string& row_path, const BatchRow& inputs,
+                                  std::string* why) {
+  if (!fs::exists(row_path)) return std::nullopt;
+  std::string broken;
+  if (!VerifyOutputSet(out_dir, &broken)) {
+    *why = "its outputs are not a complete set (" + broken + ")";
+    return std::nullopt;
+  }
+  try {
+    std::string sha;
+    BatchRow row = BatchRowFromYaml(ReadSmall(row_path), row_path, &sha);
+    if (row.status == "error") return std::nullopt;  // always fitted again
+    if (sha != Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json")))
+      *why = "its outputs are not the set its record vouches for";
+    else if (row.config_sha256.empty())
+      *why = "its record was made by an incal that did not record its inputs";
+    else if (row.data_sha256 != inputs.data_sha256)
+      *why = "the dataset changed since its outputs were written";
+    else if (row.config_sha256 != inputs.config_sha256)
+      *why = "the base config or the dataset's manifest settings changed";
+    else if (row.plugins_sha256 != inputs.plugins_sha256)
+      *why = "the model or solver plugin, or incal, changed";
+    if (!why->empty()) return std::nullopt;
+    row.resumed = true;
+    return row;
+  } catch (const Error&) {
+    *why = "its record cannot be read";
+    return std::nullopt;
+  }
+}
+
+// The SHA-256 of each plugin library a batch uses, hashed once.
+class PluginHashes {
+ public:
+  explicit PluginHashes(const PluginRegistry& plugins) : plugins_(plugins) {}
+  // incal's version and the model's and solver's libraries; an error (an
+  // unknown plugin) is left for the fit to report, and hashes as such.
+  std::string Of(const FitConfig& c) {
+    std::string text = std::string(INCAL_VERSION) + "\n";
+    for (auto [kind, name] : {std::pair{INCAL_PLUGIN_MODEL, c.model.plugin}, {INCAL_PLUGIN_SOLVER, c.solver.plugin}}) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::string& hash = by_name_[std::to_string(kind) + ":" + name];
+      if (hash.empty()) {
+        try {
+          hash = Sha256Hex(ReadInputFile(plugins_.Find(kind, name).path, UINT64_MAX, "a plugin library", true));
+        } catch (const Error& e) {
+          hash = std::string("unavailable: ") + e.what();
+        }
+      }
+      text += name + " " + hash + "\n";
+    }
+    return Sha256Hex(text);
+  }
+
+ private:
+  const PluginRegistry& plugins_;
+  std::mutex mutex_;
+  std::map<std::string, std::string> by_name_;
+};
+
+// What dataset `ds` is fitted from, as BatchRow's hashes.
+BatchRow InputsOf(const BatchDataset& ds, const FitConfig& config, const std::string& base_text,
+                  PluginHashes* plugins) {
+  BatchRow in;
+  in.base_sha256 = Sha256Hex(base_text);
+  std::string text = base_text;
+  for (const auto& o : ds.overrides) text += "\n--set " + o;
+  in.config_sha256 = Sha256Hex(text);
+  try {
+    in.data_sha256 = Sha256Hex(ReadInputFile(ds.path, config.dataset.max_bytes, "the dataset", true));
+  } catch (const Error& e) {
+    in.data_sha256 = "unreadable";  // the fit says why
+  }
+  in.plugins_sha256 = plugins->Of(config);
+  return in;
+}
+
+// A worker's fit configs: the base with a dataset's overrides is read once
+// for a run of datasets with the same overrides (a glob's datasets all have
+// none), and only dataset.path is set per dataset, as FitConfigForDataset
+// sets it. Reading the YAML for each dataset cost more than a tenth of a
+// small fit. One entry: a manifest whose rows all differ gains nothing.
+class DatasetConfigs {
+ public:
+  DatasetConfigs(YAML::Node base, std::string base_path) : base_(std::move(base)), base_path_(std::move(base_path)) {}
+  FitConfig For(const BatchDataset& ds) {
+    if (last_ && last_overrides_ == ds.overrides) {
+      FitConfig c = *last_;
+      c.dataset.path = AbsoluteNormalPath(ds.path);
+      return c;
+    }
+    last_.reset();
+    FitConfig c = FitConfigForDataset(base_, base_path_, ds.overrides, ds.path);
+    last_ = c;
+    last_overrides_ = ds.overrides;
+    return c;
+  }
+
+ private:
+  YAML::Node base_;
+  std::string base_path_;
+  std::optional<FitConfig> last_;
+  std::vector<std::string> last_overrides_;
+};
+
+}  // namespace
+
+int BatchRun::ExitCode() const {
+  if (interrupted) return 130;
+  return failed ? 1 : 0;
+}
+
+BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, const BatchOptions& options) {
+  std::vector<size_t> mine;
+  for (size_t i = 0; i < config.datasets.size(); ++i)
+    if (static_cast<long>(i % options.shard.count) == options.shard.index) mine.push_back(i);
+  const std::string rows_dir = config.output_dir + "/.incal-batch/rows";
+  EnsureWritableFolder(config.output_dir);  // before any fit: a folder incal cannot write is exit 6 at once
+  EnsureWritableFolder(rows_dir);
+
+  const std::string base_text = ReadInputFile(config.base_path, kMaxConfigBytes, "the YAML file", true);
+  const YAML::Node base = YamlReader::Parse(base_text, config.base_path);  // parsed once, copied per dataset
+  PluginHashes plugin_hashes(plugins);
+  // Per-set fsyncs cost more than a small fit; one syncfs at the end makes
+  // the batch durable, and a set torn by a power failure before it fails
+  // verification on resume and is fitted again (docs/batch.md).
+  const Durability durability = options.durable ? Durability::kSyncEach : Durability::kDeferred;
+  std::unique_ptr<DeferredSync> sync;
+  if (!options.durable) sync = std::make_unique<DeferredSync>(config.output_dir);
+  std::vector<std::optional<BatchRow>> rows(mine.size());
+  // Each thread reads its own copy of the base: yaml-cpp nodes are not safe to share.
+  std::vector<DatasetConfigs> configs;
+  for (int t = 0; t < ParallelThreads(options.jobs, mine.size()); ++t)
+    configs.emplace_back(YAML::Clone(base), config.base_path);
+  std::mutex mutex;
+  BatchProgress progress;
+  progress.total = mine.size();
+  const auto t0 = std::chrono::steady_clock::now();
+  ParallelFor(options.jobs, mine.size(), [&](size_t k, int worker) {
+    if (options.stop && options.stop->load()) return;  // this dataset stays undone
+    const size_t i = mine[k];
+    const BatchDataset& ds = config.datasets[i];
+    const std::string out_dir = config.output_dir + "/" + ds.name;
+    const std::string row_path = rows_dir + "/" + ds.name + ".json";
+    BatchRow inputs;
+    std::optional<FitConfig> fit_config;
+    try {
+      fit_config = configs[worker].For(ds);
+      inputs = InputsOf(ds, *fit_config, base_text, &plugin_hashes);
+    } catch (const Error&) {
+      // a config error of this dataset (a manifest value): the fit below reports it
+    }
+    std::string refit_reason;
+    std::optional<BatchRow> row =
+        options.force || !fit_config ? std::nullopt : Resumable(out_dir, row_path, inputs, &refit_reason);
+    if (!row) {
+      BatchRow fresh;
+      std::string manifest_sha256;  // of the set written, which the row vouches for
+      try {
+        const FitResult r = Fit(fit_config ? *fit_config : configs[worker].For(ds), plugins);
+        manifest_sha256 = WriteFitOutputs(r, out_dir, durability);
+        fresh = RowFromFit(r);
+      } catch (const Error& e) {
+        fresh.status = "error";
+        fresh.reason = e.what();
+        fresh.exit_code = e.code();
+      } catch (const std::bad_alloc&) {
+        fresh.status = "error";
+        fresh.reason = ds.path + ": out of memory";
+        fresh.exit_code = kExitInternal;
+      } catch (const std::exception& e) {  // a bug; the other datasets go on
+        fresh.status = "error";
+        fresh.reason = ds.path + ": internal error (please report it): " + e.what();
+        fresh.exit_code = kExitInternal;
+      }
+      fresh.index = i;
+      fresh.total = config.datasets.size();
+      fresh.dataset = ds.path;
+      fresh.name = ds.name;
+      fresh.serial = ds.serial;
+      fresh.base_sha256 = inputs.base_sha256;
+      fresh.config_sha256 = inputs.config_sha256;
+      fresh.data_sha256 = inputs.data_sha256;
+      fresh.plugins_sha256 = inputs.plugins_sha256;
+      try {
+        // Written after the outputs: a row file vouches for a complete set.
+        WriteFileAtomically(row_path, BatchRowYaml(fresh, fresh.status == "error" ? "" : manifest_sha256), durability);
+      } catch (const Error& e) {
+        fresh.status = "error";
+        fresh.reason = std::string("the outputs were written but not its batch record (it is fitted again on "
+                                   "resume): ") + e.what();
+        fresh.exit_code = kExitOutput;
+      }
+      fresh.refit_reason = std::move(refit_reason);
+      row = std::move(fresh);
+    }
+    if (sync && !row->resumed) sync->Written();
+    std::lock_guard<std::mutex> lock(mutex);
+    ++progress.done;
+    if (row->resumed) ++progress.skipped;
+    if (row->exit_code != 0) ++progress.failed;
+    rows[k] = std::move(row);
+    progress.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (options.progress) options.progress(progress);
+  });
+
+  if (sync) sync->Finish();
+  BatchRun run;
+  for (auto& r : rows) {
+    if (!r) {
+      run.interrupted = true;
+      continue;
+    }
+    if (r->exit_code != 0) ++run.failed;
+    run.rows.push_back(std::move(*r));
+  }
+  return run;
+}
+
+}  // namespace incal

@@ -1,0 +1,292 @@
+#include "jobs/compare.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "base/errors.h"
+#include "base/parallel_for.h"
+
+namespace incal {
+namespace {
+
+// Gaussian log-likelihood of the fit stations' residuals with one noise
+// variance per triad, each at its maximum-likelihood value RSS/n: then
+// -2 ln L = sum over triads of n (ln(2 pi RSS/n) + 1). The parameters are
+// the free coefficients plus one variance per triad.
+void InformationCriteria(const FitResult& r, ComparisonRow* row) {
+  double m2logl = 0, n_total = 0;
+  int groups = 0;
+  for (int t = 0; t < 2; ++t) {
+    const double rms = t == 0 ? r.residual_rms_gravity : r.residual_rms_magnetic;
+    const bool present = t == 0 ? !r.data->raw_g.empty() && r.residual_rms_gravity > 0 : r.after.magnetic;
+    if (!present || !(rms > 0)) continue;
+    const double n = 3.0 * static_cast<double>(r.fit_stations);
+    m2logl += n * (std::log(2 * M_PI * rms * rms) + 1);
+    n_total += n;
+    ++groups;
+  }
+  if (!groups) return;
+  const double k = static_cast<double>(r.free_names.size()) + groups;
+  row->aic = m2logl + 2 * k;
+  row->bic = m2logl + k * std::log(n_total);
+}
+
+ComparisonRow RowFromFit(const FitResult& r, const CoverageLimits& limits) {
+  ComparisonRow row;
+  row.status = ToString(r.status);
+  row.message = r.status_message;
+  row.coefficients = static_cast<double>(r.free_names.size());
+  row.iterations = r.iterations;
+  row.time_ms = r.time_total_ms;
+  row.cost = r.cost_final;
+  InformationCriteria(r, &row);
+  row.n_fit = r.fit_stations;
+  row.n_val = r.holdout_stations;
+  if (!r.data->raw_g.empty()) row.res_rms_g = r.residual_rms_gravity;
+  if (r.after.magnetic) row.res_rms_b = r.residual_rms_magnetic;
+  row.fit = r.after_fit;
+  row.val = r.after_holdout;
+  row.has_val = r.holdout_stations > 0;
+  size_t pass = 0, n = 0;
+  for (size_t s = 0; s < r.data->size(); ++s)
+    if (r.is_holdout[s] == row.has_val) ++n, pass += PassesFieldQc(r, s, limits);
+  if (n) row.qc_pass_rate = static_cast<double>(pass) / static_cast<double>(n);
+  for (const auto& c : r.coefficients)
+    if (c.weak) row.weak.push_back(c.name);
+  row.warnings = CoverageWarnings(r, limits);
+  return row;
+}
+
+ComparisonRow ErrorRow(const std::string& message) {
+  ComparisonRow row;
+  row.status = "error";
+  row.message = message;
+  return row;
+}
+
+// One warning per kind over the folds: the worst, with the count of folds.
+std::vector<CoverageWarning> Aggregate(const std::vector<ComparisonRow>& folds) {
+  std::vector<CoverageWarning> out;
+  for (const auto& f : folds)
+    for (const auto& w : f.warnings) {
+      auto it = std::find_if(out.begin(), out.end(), [&](const CoverageWarning& o) { return o.kind == w.kind; });
+      if (it == out.end()) {
+        out.push_back(w);
+        out.back().text = "fold " + f.fold + ": " + w.text;
+        continue;
+      }
+      ++it->folds;
+      if (w.excess > it->excess) it->excess = w.excess, it->text = "fold " + f.fold + ": " + w.text;
+    }
+  for (auto& w : out)
+    if (folds.size() > 1) w.text = "[" + std::to_string(w.folds) + " of " + std::to_string(folds.size()) + " folds] " + w.text;
+  return out;
+}
+
+struct Task {
+  size_t outcome, fit;  // fit == folds.size(): the fit of all stations
+};
+
+// What a comparison keeps of one fit, taken as soon as it ends, so that the
+// fits' per-station results are never all held at once (5 000 variants x 6
+// fits of 224 stations held 1.8 GB).
+struct FitDigest {
+  bool fitted = false;
+  ComparisonRow row;
+  std::vector<std::pair<size_t, StationErrors>> validation;  // held-out stations' errors
+  size_t qc_pass = 0;  // of them, within the field QC limits
+  std::shared_ptr<FitResult> kept;  // the representative fit, without its per-station results
+};
+
+FitDigest Digest(std::shared_ptr<FitResult> r, bool representative, const CoverageLimits& limits) {
+  FitDigest d;
+  d.fitted = true;
+  d.row = RowFromFit(*r, limits);
+  if (!r->after.errors.empty())
+    for (size_t s = 0; s < r->data->size(); ++s)
+      if (r->is_holdout[s]) {
+        d.validation.emplace_back(s, r->after.errors[s]);
+        d.qc_pass += PassesFieldQc(*r, s, limits);
+      }
+  if (representative) {
+    // The reports take its coefficients and schedule only.
+    r->after = StationResults();
+    std::vector<StationErrors>().swap(r->before_errors);
+    std::vector<float>().swap(r->normalised_g);
+    std::vector<float>().swap(r->normalised_b);
+    d.kept = std::move(r);
+  }
+  return d;
+}
+
+}  // namespace
+
+std::optional<double> ComparisonRow::Column(const std::string& c) const {
+  auto stat = [](const SummaryStats& s, bool max) -> std::optional<double> {
+    if (!s.n) return std::nullopt;
+    return max ? s.max_abs : s.rms;
+  };
+  if (c == "val_rms_inc") return has_val ? stat(val.inc, false) : std::nullopt;
+  if (c == "val_rms_tf") return has_val ? stat(val.tf, false) : std::nullopt;
+  if (c == "val_rms_azi") return has_val ? stat(val.azi, false) : std::nullopt;
+  if (c == "val_max_inc") return has_val ? stat(val.inc, true) : std::nullopt;
+  if (c == "val_max_tf") return has_val ? stat(val.tf, true) : std::nullopt;
+  if (c == "val_max_azi") return has_val ? stat(val.azi, true) : std::nullopt;
+  if (c == "fit_rms_inc") return stat(fit.inc, false);
+  if (c == "fit_rms_tf") return stat(fit.tf, false);
+  if (c == "fit_rms_azi") return stat(fit.azi, false);
+  if (c == "aic") return aic;
+  if (c == "bic") return bic;
+  if (c == "cost") return cost;
+  if (c == "time_ms") return time_ms;
+  return std::nullopt;
+}
+
+int Comparison::ExitCode() const {
+  for (const auto& o : outcomes)
+    if (!o.ranked) return 1;
+  return 0;
+}
+
+Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plugins, const CompareOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Comparison c;
+  c.config = &config;
+  const bool all_fit = config.validation.kind != ValidationKind::kHoldout && config.validation.kind != ValidationKind::kNone;
+  for (const auto& path : config.datasets) {
+    DatasetSpec spec = config.base.dataset;
+    spec.path = path;
+    if (config.validation.kind == ValidationKind::kLeaveGroupOut) spec.text_columns.push_back(config.validation.column);
+    auto data = std::make_shared<Dataset>(ReadDataset(spec, DatasetRequirements{}));
+    if (!data->has_angles) throw DataError(path + ": compare needs the stand angles (inc, tf, azi) to judge the variants");
+    c.folds.push_back(MakeFolds(config.validation, *data, config.base.holdout, config.path));
+    c.datasets.push_back(data);
+  }
+  std::vector<Task> tasks;
+  for (size_t d = 0; d < config.datasets.size(); ++d)
+    for (size_t v = 0; v < config.variants.size(); ++v) {
+      VariantOutcome o;
+      o.variant = v;
+      o.dataset = d;
+      c.outcomes.push_back(std::move(o));
+      const size_t fits = c.folds[d].size() + (all_fit ? 1 : 0);
+      for (size_t f = 0; f < fits; ++f) tasks.push_back({c.outcomes.size() - 1, f});
+    }
+
+  // Each fit's digest into its own slot, so the order of completion does not matter.
+  std::vector<FitDigest> results(tasks.size());
+  std::vector<std::string> errors(tasks.size());
+  std::mutex progress_mutex;
+  CompareProgress progress;
+  progress.total = tasks.size();
+  ParallelFor(options.jobs, tasks.size(), [&](size_t i, int) {
+    const Task& t = tasks[i];
+    const VariantOutcome& o = c.outcomes[t.outcome];
+    const CompareVariant& variant = config.variants[o.variant];
+    const std::vector<Fold>& folds = c.folds[o.dataset];
+    std::string fold_name = t.fit < folds.size() ? folds[t.fit].name : "all";
+    if (!variant.config) {
+      errors[i] = variant.error;
+    } else {
+      try {
+        FitConfig fc = *variant.config;
+        fc.dataset.path = config.datasets[o.dataset];
+        fc.holdout = HoldoutSpec();
+        if (t.fit < folds.size() && config.validation.kind != ValidationKind::kNone) {
+          fc.holdout.kind = HoldoutSpec::kMask;
+          fc.holdout.mask = folds[t.fit].validation;
+        }
+        auto r = std::make_shared<FitResult>(Fit(fc, plugins, std::const_pointer_cast<Dataset>(c.datasets[o.dataset])));
+        const bool representative = all_fit ? t.fit == folds.size() : true;
+        results[i] = Digest(std::move(r), representative, config.coverage);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    }
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++progress.done;
+    const std::string status = results[i].fitted ? results[i].row.status : "error";
+    if (status != "converged") ++progress.failed;
+    progress.last = variant.name + " / " + c.datasets[o.dataset]->path + " / fold " + fold_name + ": " + status;
+    if (options.progress) options.progress(progress);
+  });
+
+  // Rows and summaries, in task order.
+  size_t i = 0;
+  for (auto& o : c.outcomes) {
+    const std::vector<Fold>& folds = c.folds[o.dataset];
+    const Dataset& data = *c.datasets[o.dataset];
+    const std::string variant = config.variants[o.variant].name;
+    o.validation_errors.assign(data.size(), std::nullopt);
+    std::vector<StationErrors> pooled(data.size());
+    std::vector<bool> present(data.size(), false);
+    size_t qc_pass = 0, qc_n = 0;
+    std::string fold_problems;
+    for (size_t f = 0; f < folds.size(); ++f, ++i) {
+      FitDigest& digest = results[i];
+      ComparisonRow row = digest.fitted ? std::move(digest.row) : ErrorRow(errors[i]);
+      row.variant = variant;
+      row.dataset = data.path;
+      row.fold = folds[f].name;
+      if (row.status != "converged")
+        fold_problems += (fold_problems.empty() ? "" : "; ") + ("fold " + row.fold + ": " + row.status + " (" + row.message + ")");
+      for (const auto& [s, e] : digest.validation) {
+        pooled[s] = e;
+        present[s] = true;
+        o.validation_errors[s] = e;
+        ++qc_n;
+      }
+      qc_pass += digest.qc_pass;
+      if (!all_fit && digest.kept) o.representative = digest.kept;
+      o.folds.push_back(std::move(row));
+    }
+    if (all_fit) {
+      FitDigest& digest = results[i];
+      ComparisonRow s = digest.fitted ? std::move(digest.row) : ErrorRow(errors[i]);
+      if (digest.kept) o.representative = digest.kept;
+      ++i;
+      s.warnings = Aggregate(o.folds);
+      const bool magnetic = !c.datasets[o.dataset]->raw_b.empty();
+      s.val = SummariseErrors(pooled, magnetic, present, true);
+      s.has_val = qc_n > 0;
+      s.n_val = qc_n;
+      s.qc_pass_rate = qc_n ? std::optional<double>(static_cast<double>(qc_pass) / qc_n) : std::nullopt;
+      o.summary = std::move(s);
+    } else {
+      o.summary = o.folds.front();
+      if (config.validation.kind == ValidationKind::kNone) o.validation_errors.assign(data.size(), std::nullopt);
+    }
+    o.summary.variant = variant;
+    o.summary.dataset = data.path;
+    o.summary.fold = "all";
+    o.summary.summary = true;
+    if (o.representative) {
+      auto sched = ScheduleWarnings(*o.representative, config.coverage);
+      o.summary.warnings.insert(o.summary.warnings.end(), sched.begin(), sched.end());
+    }
+    o.ranked = o.summary.status == "converged" && fold_problems.empty();
+    if (o.summary.status != "converged")
+      o.not_ranked_reason = o.summary.status + ": " + o.summary.message;
+    else if (!fold_problems.empty())
+      o.not_ranked_reason = fold_problems;
+  }
+
+  c.ranking.resize(config.datasets.size());
+  for (size_t k = 0; k < c.outcomes.size(); ++k) c.ranking[c.outcomes[k].dataset].push_back(k);
+  for (auto& order : c.ranking)
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      const VariantOutcome& x = c.outcomes[a];
+      const VariantOutcome& y = c.outcomes[b];
+      if (x.ranked != y.ranked) return x.ranked;
+      const auto vx = x.summary.Column(config.rank_by), vy = y.summary.Column(config.rank_by);
+      if (vx.has_value() != vy.has_value()) return vx.has_value();
+      return vx && *vx < *vy;
+    });
+  c.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return c;
+}
+
+}  // namespace incal

@@ -1,0 +1,106 @@
+// Comparing correction models on the same data (`incal compare`,
+// docs/compare.md): variants of one base fit config, each fitted per dataset
+// and per validation fold by the same Fit() as `incal fit`.
+//
+//   incal::CompareConfig config = incal::LoadCompareConfig("configs/compare.yaml");
+//   incal::Comparison c = incal::RunComparison(config, plugins, {2, nullptr});
+//   incal::WriteComparisonOutputs(c, config.output_dir);
+#ifndef INCAL_COMPARE_H_
+#define INCAL_COMPARE_H_
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jobs/coverage.h"
+#include "fit/fit.h"
+#include "fit/fit_config.h"
+#include "jobs/validation.h"
+
+namespace incal {
+
+struct CompareVariant {
+  std::string name;
+  std::string settings;  // what it sets, as text for the reports
+  std::optional<FitConfig> config;  // empty when its settings do not make a valid config...
+  std::string error;                // ...and then why
+};
+
+struct CompareConfig {
+  std::string path;
+  std::string base_path;
+  FitConfig base;
+  std::vector<std::string> datasets;  // resolved paths
+  std::vector<CompareVariant> variants;
+  ValidationSpec validation;
+  CoverageLimits coverage;
+  std::string rank_by = "val_rms_azi";  // a numeric column of comparison.csv; smaller is better
+  std::string output_dir;
+};
+
+CompareConfig LoadCompareConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+// The numeric columns rank_by may name.
+const std::vector<std::string>& RankableColumns();
+
+// One row of comparison.csv: a fit of one fold, or a variant's summary over
+// its folds (fold "all").
+struct ComparisonRow {
+  std::string variant, dataset, fold;
+  std::string status;   // a FitStatus name, or "error" when there is no fit
+  std::string message;  // the fit's status message or the error
+  std::optional<double> coefficients, iterations, time_ms, cost, aic, bic;
+  size_t n_fit = 0, n_val = 0;
+  std::optional<double> res_rms_g, res_rms_b;  // per component, physical units
+  AngleErrorStats fit, val;
+  bool has_val = false;
+  std::optional<double> qc_pass_rate;  // over validation stations (fit stations without validation)
+  std::vector<std::string> weak;
+  std::vector<CoverageWarning> warnings;
+  bool summary = false;
+  // A numeric column by its comparison.csv name (RankableColumns()).
+  std::optional<double> Column(const std::string& name) const;
+};
+
+// Everything about one variant on one dataset.
+struct VariantOutcome {
+  size_t variant = 0, dataset = 0;
+  std::vector<ComparisonRow> folds;
+  ComparisonRow summary;
+  // The fit whose coefficients represent the variant (all stations, or the
+  // holdout fit), when there is one; and the pooled validation errors per
+  // station (each station's error from the fold that held it out).
+  std::shared_ptr<FitResult> representative;
+  std::vector<std::optional<StationErrors>> validation_errors;
+  bool ranked = false;  // converged in every fit, so it enters the ranking
+  std::string not_ranked_reason;
+};
+
+struct Comparison {
+  const CompareConfig* config = nullptr;
+  std::vector<std::shared_ptr<const Dataset>> datasets;
+  std::vector<std::vector<Fold>> folds;  // per dataset
+  std::vector<VariantOutcome> outcomes;  // dataset-major, in variant order
+  // Per dataset: outcome indices, best first by config.rank_by, then the
+  // unranked ones.
+  std::vector<std::vector<size_t>> ranking;
+  double time_ms = 0;
+  int ExitCode() const;  // 0 when every variant was ranked, else 1
+};
+
+struct CompareProgress {
+  size_t done = 0, total = 0, failed = 0;
+  std::string last;  // "variant / dataset / fold: status"
+};
+
+struct CompareOptions {
+  int jobs = 1;
+  std::function<void(const CompareProgress&)> progress;  // called under a lock after each fit
+};
+
+Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plugins, const CompareOptions& options);
+
+}  // namespace incal
+
+#endif  // INCAL_COMPARE_H_

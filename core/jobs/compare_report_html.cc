@@ -1,0 +1,131 @@
+// report.html of a comparison: the ranked table, the variants' validation
+// error histograms overlaid, the spread over folds and the information
+// criteria, with each coverage warning beside its variant.
+#include <algorithm>
+#include <cmath>
+
+#include "jobs/compare.h"
+#include "outputs/html_report.h"
+#include "outputs/svg_plot.h"
+
+namespace incal {
+namespace {
+
+using html::Number;
+using svg::Escape;
+
+constexpr size_t kMaxOverlaid = 6;  // more histograms on one plot are unreadable
+
+std::string Opt(std::optional<double> v, const char* fmt = "%.4f") { return v ? Number(*v, fmt) : ""; }
+
+std::string RankedTable(const Comparison& c, size_t d) {
+  const CompareConfig& cfg = *c.config;
+  std::vector<std::vector<std::string>> rows;
+  for (size_t rank = 0; rank < c.ranking[d].size(); ++rank) {
+    const VariantOutcome& o = c.outcomes[c.ranking[d][rank]];
+    const ComparisonRow& r = o.summary;
+    std::string notes;
+    if (!o.ranked) notes += "<div class=\"bad\">not ranked: " + Escape(o.not_ranked_reason) + "</div>";
+    if (!r.weak.empty()) {
+      std::string w;
+      for (const auto& n : r.weak) w += (w.empty() ? "" : ", ") + n;
+      notes += "<div class=\"bad\">weak: " + Escape(w) + "</div>";
+    }
+    for (const auto& w : r.warnings) notes += "<div class=\"warn\">&#9888; " + Escape(w.text) + "</div>";
+    rows.push_back({o.ranked ? std::to_string(rank + 1) : "&ndash;", Escape(cfg.variants[o.variant].name),
+                    Escape(r.status), Opt(r.coefficients, "%.0f"), Opt(r.Column("val_rms_inc")),
+                    Opt(r.Column("val_rms_tf")), Opt(r.Column("val_rms_azi")), Opt(r.Column("val_max_azi")),
+                    Opt(r.Column("fit_rms_azi")), Opt(r.aic, "%.1f"), Opt(r.bic, "%.1f"),
+                    Opt(r.qc_pass_rate ? std::optional<double>(100 * *r.qc_pass_rate) : std::nullopt, "%.0f%%"),
+                    Opt(r.time_ms, "%.1f"), notes});
+  }
+  return html::Table("ranking",
+                     {"rank", "variant", "status", "coefs", "val DEV rms", "val RB rms", "val AZIM rms", "val AZIM max",
+                      "fit AZIM rms", "AIC", "BIC", "QC pass", "ms", "warnings and reasons"},
+                     rows);
+}
+
+std::string Histograms(const Comparison& c, size_t d) {
+  const bool mag = !c.datasets[d]->raw_b.empty();
+  const char* titles[] = {"Validation DEV errors", "Validation RB errors", "Validation AZIM errors"};
+  const char* ids[] = {"inc", "tf", "azi"};
+  std::string s;
+  for (int a = 0; a < (mag ? 3 : 2); ++a) {
+    std::vector<svg::Series> series;
+    for (size_t idx : c.ranking[d]) {
+      const VariantOutcome& o = c.outcomes[idx];
+      if (series.size() == kMaxOverlaid) break;
+      svg::Series se{c.config->variants[o.variant].name, {}};
+      for (const auto& e : o.validation_errors) {
+        if (!e) continue;
+        if (a == 0) se.values.push_back(e->d_inc);
+        else if (!e->excluded && (a == 1 ? e->d_tf : e->d_azi)) se.values.push_back(*(a == 1 ? e->d_tf : e->d_azi));
+      }
+      if (!se.values.empty()) series.push_back(std::move(se));
+    }
+    if (series.empty()) continue;
+    s += svg::Histogram("hist-" + std::to_string(d) + "-" + ids[a], titles[a], "error (deg)", series);
+  }
+  return s.empty() ? "<p>No validation stations: nothing held out.</p>\n" : "<div class=\"plots\">\n" + s + "</div>\n";
+}
+
+std::string FoldSpread(const Comparison& c, size_t d) {
+  const std::string col = c.config->rank_by.rfind("val_", 0) == 0 ? c.config->rank_by : "val_rms_azi";
+  std::vector<svg::Bar> bars;
+  for (size_t idx : c.ranking[d]) {
+    const VariantOutcome& o = c.outcomes[idx];
+    svg::Bar b;
+    b.label = c.config->variants[o.variant].name;
+    const auto v = o.summary.Column(col);
+    b.value = v ? *v : NAN;
+    b.low = b.high = b.value;
+    std::string tip = b.label + ": " + col + " " + (v ? Number(*v) : "n/a");
+    bool first = true;
+    for (const auto& f : o.folds) {
+      const auto fv = f.Column(col);
+      if (!fv) continue;
+      if (first) b.low = b.high = *fv, first = false;
+      b.low = std::min(b.low, *fv), b.high = std::max(b.high, *fv);
+      tip += "; fold " + f.fold + " " + Number(*fv);
+    }
+    b.tip = tip;
+    bars.push_back(b);
+  }
+  std::vector<svg::Bar> bic;
+  for (size_t idx : c.ranking[d]) {
+    const VariantOutcome& o = c.outcomes[idx];
+    svg::Bar b;
+    b.label = c.config->variants[o.variant].name;
+    b.value = o.summary.bic ? *o.summary.bic : NAN;
+    b.low = b.high = b.value;
+    b.tip = b.label + ": BIC " + Opt(o.summary.bic, "%.1f") + ", AIC " + Opt(o.summary.aic, "%.1f");
+    bic.push_back(b);
+  }
+  return "<div class=\"plots\">\n" +
+         svg::Bars("folds-" + std::to_string(d), col + " (summary; whisker: spread over folds)", col + " (deg)", bars) +
+         svg::Bars("bic-" + std::to_string(d), "BIC of the fit of all stations (smaller is better)", "BIC", bic) +
+         "</div>\n";
+}
+
+}  // namespace
+
+std::string ComparisonReportHtml(const Comparison& c) {
+  const CompareConfig& cfg = *c.config;
+  std::string body = "<h1>incal comparison</h1>\n<p>Config " + Escape(cfg.path) + ", base " + Escape(cfg.base_path) +
+                     ". Validation: <b>" + ToString(cfg.validation.kind) + "</b>" +
+                     (cfg.validation.LeavesPositionsOut()
+                          ? " (whole stand positions are held out, so these numbers show how each model extrapolates)"
+                          : " (validation stations share the fit's stand positions: extrapolation is not tested)") +
+                     ". Ranked by <code>" + Escape(cfg.rank_by) +
+                     "</code>, smaller is better; only variants whose every fit converged are ranked. Angles in "
+                     "degrees. AIC and BIC: Gaussian likelihood with one noise variance per triad estimated from the "
+                     "fit stations' residuals.</p>\n";
+  for (size_t d = 0; d < c.ranking.size(); ++d) {
+    body += "<h2>" + Escape(c.datasets[d]->path) + "</h2>\n<p class=\"note\">" + std::to_string(c.datasets[d]->size()) +
+            " stations, " + std::to_string(c.folds[d].size()) + " fold(s).</p>\n";
+    body += RankedTable(c, d) + Histograms(c, d) + FoldSpread(c, d);
+  }
+  return html::Page("incal comparison", std::move(body));
+}
+
+}  // namespace incal

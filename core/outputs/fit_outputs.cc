@@ -1,0 +1,491 @@
+#include "outputs/fit_outputs.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <future>
+
+#include "outputs/html_report.h"
+#include "io/output_set.h"
+#include "plugin_host/coefficient_units.h"
+#include "base/csv_text.h"
+#include "base/json_writer.h"
+#include "base/number_text.h"
+#include "base/ordered_blocks.h"
+#include "base/utf8.h"
+#include "incal/version.h"
+
+namespace incal {
+namespace {
+
+void WriteStats(JsonWriter& j, const SummaryStats& s) {
+  j.BeginObject();
+  j.Key("n").Value(s.n).Key("excluded").Value(s.excluded);
+  if (s.n) {
+    j.Key("mean").Value(s.mean).Key("std").Value(s.std).Key("rms").Value(s.rms).Key("max_abs").Value(s.max_abs);
+  } else {
+    j.Key("mean").Null().Key("std").Null().Key("rms").Null().Key("max_abs").Null();
+  }
+  j.EndObject();
+}
+
+void WriteAngleStats(JsonWriter& j, const AngleErrorStats& a, bool azimuth) {
+  j.BeginObject();
+  j.Key("inc");
+  WriteStats(j, a.inc);
+  j.Key("tf");
+  WriteStats(j, a.tf);
+  if (azimuth) {
+    j.Key("azi");
+    WriteStats(j, a.azi);
+  }
+  j.EndObject();
+}
+
+void WriteQc(JsonWriter& j, const FieldQc& q, bool magnetic) {
+  j.BeginObject();
+  j.Key("gravity_total");
+  WriteStats(j, q.gravity_total);
+  if (magnetic) {
+    j.Key("field_total");
+    WriteStats(j, q.field_total);
+    j.Key("dip");
+    WriteStats(j, q.dip);
+  }
+  j.EndObject();
+}
+
+void WriteStaticDetection(JsonWriter& j, const StaticDetection& d) {
+  j.Key("static").BeginObject();
+  j.Key("source").Value(d.source).Key("triad").Value(d.triad).Key("rows").Value(d.rows);
+  j.Key("sample_s").Value(d.sample_s).Key("window_samples").Value(d.window);
+  j.Key("noise_floor").Value(d.noise_floor).Key("threshold").Value(d.threshold);
+  j.Key("automatic").Value(d.automatic).Key("seconds").Value(d.seconds);
+  j.Key("candidates").BeginArray();
+  for (const auto& c : d.candidates) {
+    j.BeginObject().Key("multiplier").Value(c.multiplier).Key("threshold").Value(c.threshold);
+    j.Key("intervals").Value(c.intervals).Key("cost_per_residual");
+    if (c.cost_per_residual >= 0) j.Value(c.cost_per_residual);
+    else j.Null();
+    if (!c.note.empty()) j.Key("note").Value(c.note);
+    j.EndObject();
+  }
+  j.EndArray();
+  j.Key("intervals").BeginArray();
+  for (size_t k = 0; k < d.intervals.size(); ++k) {
+    const StaticInterval& iv = d.intervals[k];
+    j.BeginObject().Key("interval").Value("I" + std::to_string(k + 1)).Key("start_s").Value(iv.t_start);
+    j.Key("end_s").Value(iv.t_end).Key("samples").Value(iv.samples()).Key("first_line").Value(iv.first_line);
+    j.Key("last_line").Value(iv.last_line).EndObject();
+  }
+  j.EndArray();
+  j.EndObject();
+}
+
+}  // namespace
+
+namespace {
+
+// The rows [first, last) of stations.csv, appended to *out.
+void StationRows(const Dataset& d, const StationResults& r, const FitResult* fit, size_t first, size_t last,
+                 std::string* text) {
+  std::string& out = *text;
+  const bool ref = d.has_angles;
+  const bool grav = r.gravity;
+  const bool mag = d.has_magnetic;
+  // A row's numbers go into a buffer appended once: an append per number
+  // cost more than the number. At most 24 numbers of 25 characters each.
+  char row[1024];
+  char* c = row;
+  auto put = [&c](const char* text, size_t n) {
+    std::memcpy(c, text, n);
+    c += n;
+  };
+  // Each number as printf's %.9g (%.10g for vectors and totals, %.4g for
+  // normalised residuals) would write it; empty when undefined.
+  auto num = [&c](double v, int precision = 9) {
+    *c++ = ',';
+    c = FormatGeneral(c, v, precision);
+  };
+  auto opt = [&c, &num](const std::optional<double>& v) {
+    if (v) num(*v);
+    else *c++ = ',';
+  };
+  auto commas = [&c](int n) {
+    for (int i = 0; i < n; ++i) *c++ = ',';
+  };
+  for (size_t s = first; s < last; ++s) {
+    out += CsvText(d.station[s]);
+    c = row;
+    if (fit) fit->is_holdout[s] ? put(",holdout", 8) : put(",fit", 4);
+    if (ref) num(d.angles[s].inc_deg), num(d.angles[s].tf_deg), num(d.angles[s].azi_deg);
+    for (int i = 0; i < 3; ++i) grav ? num(r.g[s][i], 10) : commas(1);
+    for (int i = 0; i < 3; ++i) mag ? num(r.b[s][i], 10) : commas(1);
+    if (!grav) {  // a magnetometer alone: its total only
+      commas(3);
+      if (ref) commas(3);
+      commas(1);
+      num(r.b[s].norm(), 10);
+      commas(1);
+      if (ref) commas(1);
+      if (fit && ref) {
+        commas(4);
+        fit->normalised_b.empty() ? commas(1) : num(fit->normalised_b[s], 4);
+      }
+      *c++ = '\n';
+      out.append(row, static_cast<size_t>(c - row));
+      continue;
+    }
+    const ComputedAngles a = r.Angles(s);
+    num(a.inc_deg), opt(a.tf_deg), opt(a.azi_deg);
+    if (ref) num(r.errors[s].d_inc), opt(r.errors[s].d_tf), opt(r.errors[s].d_azi);
+    num(a.g_total, 10);
+    mag ? num(a.b_total, 10) : commas(1);
+    opt(a.dip_deg);
+    if (ref) r.errors[s].excluded ? put(",1", 2) : put(",0", 2);
+    if (fit && ref) {
+      const StationErrors& e = fit->before_errors[s];
+      num(e.d_inc), opt(e.d_tf), opt(e.d_azi);
+      for (const std::vector<float>* v : {&fit->normalised_g, &fit->normalised_b})
+        v->empty() ? commas(1) : num((*v)[s], 4);
+    }
+    *c++ = '\n';
+    out.append(row, static_cast<size_t>(c - row));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> StationsCsvColumns(const Dataset& d, bool fit) {
+  const bool ref = d.has_angles;
+  std::vector<std::string> c = {"station"};
+  auto add = [&c](std::initializer_list<const char*> names) { c.insert(c.end(), names.begin(), names.end()); };
+  if (fit) add({"split"});
+  if (ref) add({"inc_ref", "tf_ref", "azi_ref"});
+  add({"Gx", "Gy", "Gz", "Bx", "By", "Bz", "inc", "tf", "azi"});
+  if (ref) add({"d_inc", "d_tf", "d_azi"});
+  add({"g_total", "b_total", "dip"});
+  if (ref) add({"tf_azi_excluded"});
+  if (fit && ref) add({"d_inc_before", "d_tf_before", "d_azi_before", "res_g", "res_b"});
+  return c;
+}
+
+void WriteStationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit,
+                      const std::function<void(const std::string&)>& sink, size_t block_rows, int threads) {
+  std::string header;
+  for (const std::string& name : StationsCsvColumns(d, fit != nullptr)) header += (header.empty() ? "" : ",") + name;
+  header += "\n";
+  const size_t n = d.size();
+  const size_t row_bytes = fit ? 300 : 230;
+  block_rows = std::max<size_t>(block_rows, 1);
+  const size_t blocks = n == 0 ? 0 : (n - 1) / block_rows + 1;
+  // Formatted on `threads` threads (or this one) while this one hands the
+  // blocks to the sink in order; the text is the same for any number.
+  sink(header);
+  OrderedBlocks(
+      threads, blocks, 2,
+      [&](size_t i, std::string* text) {
+        const size_t first = i * block_rows, rows = std::min(block_rows, n - first);
+        text->reserve(rows * row_bytes);
+        StationRows(d, r, fit, first, first + rows, text);
+      },
+      sink);
+}
+
+std::string StationsCsv(const Dataset& d, const StationResults& r, const FitResult* fit) {
+  std::string all;
+  WriteStationsCsv(d, r, fit, [&all](const std::string& piece) { all += piece; }, static_cast<size_t>(-1));
+  return all;
+}
+
+CoefficientsFile ToCoefficientsFile(const FitResult& r) {
+  CoefficientsFile c;
+  c.model_plugin = r.model->name();
+  c.model_options = r.model->options();
+  c.temperature = r.config.temperature;
+  for (size_t i = 0; i < r.constant_names.size(); ++i) c.constants.emplace_back(r.constant_names[i], r.constants[i]);
+  c.reference = r.reference;  // with objective.estimate's fitted values
+  c.axes = r.config.dataset.axes;
+  c.columns = r.config.dataset.columns;
+  c.min_inclination_deg = r.config.min_inclination_deg;
+  c.status = ToString(r.status);
+  c.incal_version = INCAL_VERSION;
+  c.tool = r.config.tool;
+  for (const auto& k : r.coefficients)
+    if (!k.unused && k.group != "reference") c.parameters.push_back({k.name, k.value, k.sigma, k.kind, k.unit});
+  if (!r.unused.empty())
+    for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
+      if (r.triads & INCAL_TRIAD_BIT(t)) c.triads.push_back(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
+  return c;
+}
+
+namespace {
+void WriteReportJson(JsonWriter& j, const FitResult& r) {
+  const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
+  j.BeginObject();
+  j.Key("status").Value(ToString(r.status)).Key("message").Value(r.status_message);
+  j.Key("incal_version").Value(INCAL_VERSION);
+  const ToolMetadata& tool = r.config.tool;
+  j.Key("tool").BeginObject().Key("serial").Value(tool.serial).Key("type").Value(tool.type);
+  j.Key("operator").Value(tool.operator_name).Key("stand").Value(tool.stand).Key("date").Value(tool.date).EndObject();
+  j.Key("units").BeginObject();
+  if (r.config.reference.has_gravity) j.Key("gravity").Value(GravityUnit(r.config.reference));
+  if (mag) j.Key("magnetic").Value(kMagneticUnit);
+  j.Key("angles").Value("deg").Key("time").Value("ms").EndObject();
+  j.Key("model").Value(r.model->name()).Key("solver").Value(r.solver);
+  j.Key("temperature_order").Value(r.config.temperature.order);
+  j.Key("strategy").Value(ToString(r.config.strategy)).Key("objective").Value(ToString(r.config.objective.kind));
+  j.Key("dataset").Value(r.data->path);
+  // The reference the results are judged against: as configured, or as
+  // estimated (objective.estimate; the estimates are also coefficients).
+  j.Key("reference").BeginObject().Key("gravity").Value(r.reference.gravity).Key("field_nT").Value(r.reference.field_nT);
+  j.Key("dip_deg").Value(r.reference.dip_deg).Key("declination_deg").Value(r.reference.declination_deg);
+  j.Key("estimated").BeginArray();
+  const ReferenceEstimate& e = r.config.objective.estimate;
+  if (e.gravity) j.Value("gravity");
+  if (e.field) j.Value("field");
+  if (e.dip) j.Value("dip");
+  j.EndArray().EndObject();
+  j.Key("stations").BeginObject().Key("fit").Value(r.fit_stations).Key("holdout").Value(r.holdout_stations).EndObject();
+  j.Key("parameters").Value(r.coefficients.size());
+  j.Key("free_parameters").Value(r.free_names.size());
+  j.Key("start").Value(r.start);
+  j.Key("iterations").Value(r.iterations);
+  j.Key("cost").BeginObject().Key("initial").Value(r.cost_initial).Key("final").Value(r.cost_final).EndObject();
+  j.Key("cost_history").BeginArray();
+  for (const auto& h : r.cost_history) j.BeginArray().Value(h.iteration).Value(h.cost).EndArray();
+  j.EndArray();
+  j.Key("residual_rms").BeginObject();  // invariant objective: of the magnitudes
+  if (r.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY)) j.Key("gravity").Value(r.residual_rms_gravity);
+  if (mag) j.Key("magnetic").Value(r.residual_rms_magnetic);
+  j.EndObject();
+  j.Key("noise_estimate").BeginObject();
+  for (size_t k = 0; k < r.uncertainty.group_sigma.size(); ++k)
+    j.Key(r.residual_groups[k].name).Value(r.uncertainty.group_sigma[k] * r.residual_groups[k].sigma);
+  j.EndObject();
+  j.Key("loss").BeginObject().Key("kind").Value(ToString(r.config.objective.loss.kind));
+  if (r.config.objective.loss.kind != LossKind::kNone) {
+    j.Key("scale").Value(r.config.objective.loss.scale);
+    j.Key("noise_mad").BeginObject();
+    for (size_t k = 0; k < r.robust_noise.size(); ++k) j.Key(r.residual_groups[k].name).Value(r.robust_noise[k]);
+    j.EndObject();
+    j.Key("plain_fit").BeginObject().Key("iterations").Value(r.plain_iterations).Key("cost").Value(r.plain_cost).EndObject();
+  }
+  j.EndObject();
+  for (const auto* list : {&r.largest_residuals, &r.down_weighted}) {
+    j.Key(list == &r.down_weighted ? "down_weighted" : "largest_residuals").BeginArray();
+    for (const auto& f : *list)
+      j.BeginObject().Key("station").Value(f.station).Key("group").Value(f.group).Key("normalised").Value(f.normalised)
+          .Key("split").Value(f.holdout ? "holdout" : "fit").EndObject();
+    j.EndArray();
+  }
+  j.Key("max_normalised_residual").Value(r.config.max_normalised_residual);
+  j.Key("angles").BeginObject();
+  j.Key("before").BeginObject().Key("fit");
+  WriteAngleStats(j, r.before_fit, mag);
+  j.Key("holdout");
+  WriteAngleStats(j, r.before_holdout, mag);
+  j.EndObject();
+  j.Key("after").BeginObject().Key("fit");
+  WriteAngleStats(j, r.after_fit, mag);
+  j.Key("holdout");
+  WriteAngleStats(j, r.after_holdout, mag);
+  j.EndObject();
+  j.EndObject();
+  j.Key("min_inclination_deg").Value(r.config.min_inclination_deg);
+  j.Key("qc");
+  WriteQc(j, r.qc_after, mag);
+  j.Key("qc_before");
+  WriteQc(j, r.qc_before, mag);
+  j.Key("fixed_weak").BeginArray();
+  for (const auto& n : r.fixed_weak) j.Value(n);
+  j.EndArray();
+  j.Key("weak_limits").BeginObject().Key("scale").Value(r.config.weak_limits.scale);
+  j.Key("bias").Value(r.config.weak_limits.bias).Key("nonlinear").Value(r.config.weak_limits.nonlinear);
+  j.Key("angle_deg").Value(r.config.weak_limits.angle_deg).EndObject();
+  j.Key("identifiability").BeginObject();
+  j.Key("rank").Value(r.identifiability.rank).Key("condition").Value(r.identifiability.condition);
+  j.Key("weak").BeginArray();  // by rank, then by physical sigma
+  for (const auto& c : r.coefficients)
+    if (c.weak) j.Value(c.name);
+  j.EndArray();
+  j.Key("weak_by_sigma").BeginArray();
+  for (const auto& w : r.weak_by_sigma) j.Value(r.coefficients[w.index].name + ": " + w.reason);
+  j.EndArray();
+  j.Key("directions").BeginArray();
+  for (const auto& d : r.identifiability.directions) j.Value(d);
+  j.EndArray();
+  j.Key("gauge").BeginArray();  // invariant objective: what no invariant sees, and the coefficient held
+  for (const auto& g : r.gauge) j.Value(g);
+  j.EndArray();
+  j.EndObject();
+  j.Key("triads").BeginArray();
+  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
+    if (r.triads & INCAL_TRIAD_BIT(t)) j.Value(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
+  j.EndArray();
+  j.Key("unused").BeginArray();  // coefficients of a triad the data lack
+  for (const auto& n : r.unused) j.Value(n);
+  j.EndArray();
+  if (r.static_detection) WriteStaticDetection(j, *r.static_detection);
+  j.Key("coefficients").BeginArray();
+  for (const auto& c : r.coefficients) {
+    if (c.unused) continue;
+    j.BeginObject().Key("name").Value(c.name).Key("group").Value(c.group).Key("kind").Value(c.kind);
+    j.Key("unit").Value(c.unit).Key("value").Value(c.value).Key("sigma").Value(c.sigma);
+    j.Key("value_over_sigma").Value(c.ValueOverSigma()).Key("fixed").Value(c.fixed).Key("weak").Value(c.weak);
+    if (c.weak) j.Key("weak_reason").Value(c.weak_reason);
+    if (c.gauge) j.Key("gauge").Value(true);
+    j.EndObject();
+  }
+  j.EndArray();
+  j.Key("correlations").BeginArray();
+  for (const auto& c : r.uncertainty.strongest)
+    j.BeginObject().Key("a").Value(r.free_names[c.a]).Key("b").Value(r.free_names[c.b]).Key("value").Value(c.value).EndObject();
+  j.EndArray();
+  j.Key("time_ms").BeginObject().Key("fit").Value(r.time_fit_ms).Key("total").Value(r.time_total_ms).EndObject();
+  j.EndObject();
+}
+}  // namespace
+
+std::string ReportJson(const FitResult& r) {
+  JsonWriter j;
+  WriteReportJson(j, r);
+  return j.str();
+}
+
+void ReportJson(const FitResult& r, JsonSink* sink) {
+  JsonWriter j(sink);
+  WriteReportJson(j, r);
+}
+
+std::string SummaryText(const FitResult& r) {
+  const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
+  std::string s;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "incal %s fit: model %s, solver %s, %zu fit + %zu held-out stations\n",
+                INCAL_VERSION, r.model->name().c_str(), r.solver.c_str(), r.fit_stations, r.holdout_stations);
+  s += buf;
+  std::snprintf(buf, sizeof buf, "status: %s (%s)\niterations %d, cost %.6g -> %.6g\n", ToString(r.status),
+                r.status_message.c_str(), r.iterations, r.cost_initial, r.cost_final);
+  s += buf;
+  auto line = [&](const char* set, const char* angle, const SummaryStats& b, const SummaryStats& a) {
+    if (b.n == 0 && a.n == 0) return;
+    std::snprintf(buf, sizeof buf, "  %-8s %-10s (n=%4zu)  %10.4f  %10.4f      %10.4f  %10.4f\n", set, angle, a.n,
+                  b.rms, b.max_abs, a.rms, a.max_abs);
+    s += buf;
+  };
+  const std::string gu = GravityUnit(r.config.reference);
+  const bool grav = (r.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY)) != 0;
+  // Angles need the stand's angles and an accelerometer; without either,
+  // the field errors are what the fit can be judged by.
+  const bool angles = r.after_fit.inc.n + r.after_holdout.inc.n + r.before_fit.inc.n + r.before_holdout.inc.n > 0;
+  if (angles) {
+    s += "\nangle errors (deg)             before: rms   max |err|     after: rms   max |err|\n";
+    for (int h = 0; h < 2; ++h) {
+      const AngleErrorStats& b = h ? r.before_holdout : r.before_fit;
+      const AngleErrorStats& a = h ? r.after_holdout : r.after_fit;
+      const char* set = h ? "holdout" : "fit";
+      line(set, "DEV  (inc)", b.inc, a.inc);
+      line(set, "RB   (tf)", b.tf, a.tf);
+      if (mag) line(set, "AZIM (azi)", b.azi, a.azi);
+    }
+    std::snprintf(buf, sizeof buf, "  (RB and AZIM exclude %zu fit stations within %.1f deg of vertical)\n",
+                  r.after_fit.tf.excluded, r.config.min_inclination_deg);
+    s += buf;
+  } else {
+    s += "\nfield errors, all stations     before: rms   max |err|     after: rms   max |err|\n";
+    if (grav) line("|G| - G", ("(" + gu + ")").c_str(), r.qc_before.gravity_total, r.qc_after.gravity_total);
+    if (mag) line("|B| - B", "(nT)", r.qc_before.field_total, r.qc_after.field_total);
+    if (mag && grav) line("dip", "(deg)", r.qc_before.dip, r.qc_after.dip);
+  }
+  const bool invariant = r.config.objective.kind == ObjectiveKind::kInvariant;
+  s += invariant ? "\nresidual rms of the magnitudes:" : "\nresidual rms per component:";
+  if (grav) {
+    std::snprintf(buf, sizeof buf, " gravity %.4g %s", r.residual_rms_gravity, gu.c_str());
+    s += buf;
+  }
+  if (mag) {
+    std::snprintf(buf, sizeof buf, "%s magnetic %.4g nT", grav ? "," : "", r.residual_rms_magnetic);
+    s += buf;
+  }
+  s += "\nfield QC after:";
+  if (grav) {
+    std::snprintf(buf, sizeof buf, " |G|-G max %.3g %s", r.qc_after.gravity_total.max_abs, gu.c_str());
+    s += buf;
+  }
+  if (mag) {
+    std::snprintf(buf, sizeof buf, "%s |B|-B max %.3g nT", grav ? "," : "", r.qc_after.field_total.max_abs);
+    s += buf;
+  }
+  if (mag && grav) {
+    std::snprintf(buf, sizeof buf, ", dip max %.3g deg", r.qc_after.dip.max_abs);
+    s += buf;
+  }
+  s += "\n";
+  for (const auto& g : r.gauge) s += "gauge (not seen by the invariants): " + g + "\n";
+  if (!r.unused.empty())
+    s += std::string("fitted: the ") + (grav ? "gravity" : "magnetic") + " triad only (" +
+         std::to_string(r.unused.size()) + " coefficients of the other triad and of the alignment not fitted)\n";
+  if (r.static_detection) {
+    const StaticDetection& d = *r.static_detection;
+    std::snprintf(buf, sizeof buf, "static intervals: %zu of a %zu-row series (window %zu samples, threshold %.4g%s)\n",
+                  d.intervals.size(), d.rows, d.window, d.threshold, d.automatic ? ", automatic" : "");
+    s += buf;
+  }
+  if (!r.largest_residuals.empty()) {
+    s += "largest normalised residuals (noise sigmas; the top one is ~4 on clean data, mis-set stations stand far above):";
+    for (size_t i = 0; i < r.largest_residuals.size() && i < 3; ++i) {
+      std::snprintf(buf, sizeof buf, " %s %s %.1f", r.largest_residuals[i].station.c_str(),
+                    r.largest_residuals[i].group.c_str(), r.largest_residuals[i].normalised);
+      s += buf;
+    }
+    s += "\n";
+  }
+  if (!r.down_weighted.empty()) {
+    std::snprintf(buf, sizeof buf, "down-weighted by the robust loss, beyond %g noise sigmas (%zu):",
+                  r.config.max_normalised_residual, r.down_weighted.size());
+    s += buf;
+    for (size_t i = 0; i < r.down_weighted.size() && i < 5; ++i) {
+      std::snprintf(buf, sizeof buf, " %s %s %.0f", r.down_weighted[i].station.c_str(),
+                    r.down_weighted[i].group.c_str(), r.down_weighted[i].normalised);
+      s += buf;
+    }
+    s += r.down_weighted.size() > 5 ? " ...\n" : "\n";
+  }
+  std::snprintf(buf, sizeof buf, "identifiability: rank %zu of %zu, condition %.3g\n", r.identifiability.rank,
+                r.free_names.size(), r.identifiability.condition);
+  s += buf;
+  for (const auto& d : r.identifiability.directions) s += "  weak direction: " + d + "\n";
+  for (const auto& w : r.weak_by_sigma) s += "  weak coefficient: " + r.coefficients[w.index].name + ": " + w.reason + "\n";
+  if (!r.fixed_weak.empty()) {
+    s += "fixed at nominal (allow_weak), not determined by the data:";
+    for (const auto& n : r.fixed_weak) s += " " + n;
+    s += "\n";
+  }
+  return s;
+}
+
+std::vector<std::string> FitOutputNames() {
+  return {"coefficients.yaml", "report.json", "stations.csv", "report.html", "intervals.csv"};
+}
+
+std::string WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability, int threads) {
+  namespace fs = std::filesystem;
+  // With threads to spare report.html is made while stations.csv is
+  // written (the future's destructor waits for it on any way out).
+  std::future<std::string> html =
+      std::async(threads > 1 ? std::launch::async : std::launch::deferred, [&r] { return FitReportHtml(r); });
+  std::vector<OutputFile> files = {
+      {"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
+      {"report.json", ReportJson(r)},
+      {"stations.csv", OutputFile::Producer([&r, threads](const std::function<void(const std::string&)>& write) {
+         WriteStationsCsv(*r.data, r.after, &r, write, threads > 1 ? 1024 : 4096, threads);
+       })},
+      {"report.html",
+       OutputFile::Producer([&html](const std::function<void(const std::string&)>& write) { write(html.get()); })}};
+  if (r.static_detection) files.push_back({"intervals.csv", IntervalsCsv(*r.static_detection)});
+  return WriteOutputSet(dir, std::move(files), FitOutputNames(), durability);
+}
+
+}  // namespace incal

@@ -1,0 +1,33 @@
+#include "plugin_host/plugin_options.h"
+
+#include <algorithm>
+
+#include "base/errors.h"
+#include "base/text_match.h"
+
+namespace incal {
+
+void CheckPluginOptionKeys(const incal_plugin& plugin, const OptionList& options, const std::string& path) {
+  std::vector<std::string> allowed;
+  for (const char* const* k = plugin.option_names; k && *k; ++k) allowed.emplace_back(*k);
+  for (const auto& o : options) {
+    if (std::find(allowed.begin(), allowed.end(), o.first) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    // The usual cause: the plugin was swapped (--set model.plugin=...) and
+    // the config still carries the previous plugin's options.
+    const std::string section = path.substr(path.rfind(' ') == std::string::npos ? 0 : path.rfind(' ') + 1);
+    throw ConfigError(path + "." + o.first + ": unknown option of plugin '" + plugin.name + "'" +
+                      DidYouMean(o.first, allowed) + " (valid: " + (list.empty() ? "none" : list) +
+                      "); if it belongs to another plugin, remove it or clear the options with --set " + section +
+                      "={}");
+  }
+}
+
+std::vector<incal_option> ToCOptions(const OptionList& options) {
+  std::vector<incal_option> out;
+  for (const auto& o : options) out.push_back({o.first.c_str(), o.second.c_str()});
+  return out;
+}
+
+}  // namespace incal
