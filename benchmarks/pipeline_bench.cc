@@ -23,7 +23,7 @@
 #include "fit/fit.h"
 #include "fit/fit_stages.h"
 #include "outputs/fit_outputs.h"
-#include "outputs/html_report.h"
+#include "outputs/fit_report_html.h"
 #include "io/output_set.h"
 #include "jobs/simulate.h"
 

@@ -8,6 +8,7 @@
 #include "args.h"
 #include "commands.h"
 #include "jobs/bench.h"
+#include "jobs/bench_outputs.h"
 #include "base/errors.h"
 #include "io/output_set.h"
 

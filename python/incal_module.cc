@@ -17,6 +17,7 @@
 
 #include "jobs/apply.h"
 #include "jobs/bench.h"
+#include "jobs/bench_outputs.h"
 #include "jobs/compare.h"
 #include "jobs/compare_outputs.h"
 #include "base/errors.h"

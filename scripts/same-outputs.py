@@ -76,6 +76,7 @@ def masked_tables(text):
 
 def masked_text(text):
     text = SCRATCH.sub("SCRATCH", DATE.sub("DATE", text))
+    text = re.sub(r"([Cc]ommit:? )[0-9a-f]{7,40}", r"\1COMMIT", text)
     text = "\n".join(l for l in text.splitlines() if not re.match(r"^\[\d+/\d+", l))  # progress, in any order
     text = re.sub(r"\d+(\.\d+)?(e[-+]?\d+)? ?(ms|µs|s)\b", "T", masked_tables(text))
     return re.sub(r"\d+(\.\d+)?/s\b", "R/s", text)

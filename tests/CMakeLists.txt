@@ -109,3 +109,11 @@ add_test(NAME LibraryExampleFitsTheExample
   COMMAND $<TARGET_FILE:incal_library_example> "${PROJECT_SOURCE_DIR}/configs/fit.yaml"
           "${CMAKE_CURRENT_BINARY_DIR}/library-example-out")
 set_tests_properties(LibraryExampleFitsTheExample PROPERTIES PASS_REGULAR_EXPRESSION "^converged: .*, 21 coefficients")
+
+# core's layers include only downwards, plugins see the SDK alone, and each
+# source sits beside its header (docs/architecture.md).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME ArchitectureLayers COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py"
+                                           "${PROJECT_SOURCE_DIR}")
+endif()

@@ -15,7 +15,8 @@
 
 #include "plugin_host/coefficient_units.h"
 #include "base/errors.h"
-#include "fit/invariant_fit.h"
+#include "fit/invariant_gauge.h"
+#include "fit/invariant_start.h"
 #include "base/parallel_for.h"
 #include "data/plausibility.h"
 #include "problem/robust_covariance.h"

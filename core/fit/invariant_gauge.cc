@@ -1,8 +1,8 @@
+#include "fit/invariant_gauge.h"
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <cmath>
 
-#include "fit/invariant_fit.h"
 #include "base/number_text.h"
 
 namespace incal {

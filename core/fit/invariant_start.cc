@@ -1,9 +1,9 @@
+#include "fit/invariant_start.h"
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
 
-#include "fit/invariant_fit.h"
 #include "problem/reference_objective.h"
 
 namespace incal {

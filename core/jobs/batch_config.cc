@@ -1,5 +1,7 @@
 // Reading a batch config and its dataset list: a glob, a list, or a manifest
 // CSV whose columns override config keys per dataset (docs/batch.md).
+#include "jobs/batch_config.h"
+
 #include <glob.h>
 
 #include <algorithm>

@@ -1,5 +1,7 @@
 // Batch rows: their record files, the summaries, fleet outliers and merging
 // the rows of shards (docs/batch.md, "Outputs").
+#include "jobs/batch_summary.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,6 @@
 // Reading a benchmark suite (docs/bench.md).
+#include "jobs/bench_config.h"
+
 #include <algorithm>
 #include <set>
 

@@ -1,4 +1,6 @@
 // bench.json, bench.md and bench.html (docs/bench.md).
+#include "jobs/bench_outputs.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -6,7 +8,7 @@
 
 #include "jobs/bench.h"
 #include "base/number_text.h"
-#include "outputs/html_report.h"
+#include "outputs/html_page.h"
 #include "base/json_writer.h"
 #include "io/output_set.h"
 #include "outputs/svg_plot.h"

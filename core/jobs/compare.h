@@ -18,31 +18,9 @@
 #include "fit/fit.h"
 #include "fit/fit_config.h"
 #include "jobs/validation.h"
+#include "jobs/compare_config.h"
 
 namespace incal {
-
-struct CompareVariant {
-  std::string name;
-  std::string settings;  // what it sets, as text for the reports
-  std::optional<FitConfig> config;  // empty when its settings do not make a valid config...
-  std::string error;                // ...and then why
-};
-
-struct CompareConfig {
-  std::string path;
-  std::string base_path;
-  FitConfig base;
-  std::vector<std::string> datasets;  // resolved paths
-  std::vector<CompareVariant> variants;
-  ValidationSpec validation;
-  CoverageLimits coverage;
-  std::string rank_by = "val_rms_azi";  // a numeric column of comparison.csv; smaller is better
-  std::string output_dir;
-};
-
-CompareConfig LoadCompareConfig(const std::string& path, const std::vector<std::string>& overrides = {});
-// The numeric columns rank_by may name.
-const std::vector<std::string>& RankableColumns();
 
 // One row of comparison.csv: a fit of one fold, or a variant's summary over
 // its folds (fold "all").

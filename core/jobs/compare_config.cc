@@ -1,5 +1,7 @@
 // Reading a compare config: the base fit config, and each variant as the
 // base with its settings merged in (docs/compare.md, "Config").
+#include "jobs/compare_config.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <set>

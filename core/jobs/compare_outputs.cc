@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "base/csv_text.h"
-#include "outputs/html_report.h"
+#include "jobs/compare_report_html.h"
 #include "base/json_writer.h"
 #include "io/output_set.h"
 #include "incal/version.h"

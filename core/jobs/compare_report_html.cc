@@ -5,7 +5,8 @@
 #include <cmath>
 
 #include "jobs/compare.h"
-#include "outputs/html_report.h"
+#include "jobs/compare_report_html.h"
+#include "outputs/html_page.h"
 #include "outputs/svg_plot.h"
 
 namespace incal {

@@ -1,4 +1,6 @@
 // Reading the simulate config (configs/simulate.yaml documents every key).
+#include "jobs/simulate_config.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include "base/errors.h"

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <future>
 
-#include "outputs/html_report.h"
+#include "outputs/fit_report_html.h"
 #include "io/output_set.h"
 #include "plugin_host/coefficient_units.h"
 #include "base/csv_text.h"

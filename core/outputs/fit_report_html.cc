@@ -4,7 +4,8 @@
 #include <cmath>
 
 #include "plugin_host/coefficient_units.h"
-#include "outputs/html_report.h"
+#include "outputs/fit_report_html.h"
+#include "outputs/html_page.h"
 #include "base/number_text.h"
 #include "outputs/svg_plot.h"
 

@@ -1,6 +1,6 @@
 #include <cstdio>
 
-#include "outputs/html_report.h"
+#include "outputs/html_page.h"
 #include "base/number_text.h"
 #include "outputs/svg_plot.h"
 #include "incal/version.h"

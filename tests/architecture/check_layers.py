@@ -15,7 +15,8 @@ import re
 import sys
 
 LAYERS = ["base", "io", "geometry", "data", "plugin_host", "problem", "fit", "outputs", "jobs"]
-HEADER_ONLY = {"base/errors.h", "base/parallel_for.h", "plugin_host/temperature_terms.h", "io/writeback_starter.h"}
+HEADER_ONLY = {"base/errors.h", "base/enum_names.h", "base/parallel_for.h", "plugin_host/temperature_terms.h",
+               "io/writeback_starter.h"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
 
