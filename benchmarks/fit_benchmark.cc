@@ -15,29 +15,27 @@
 // during one solve (or fit) divided by the station count: memory beyond
 // the input data. The per-thread batch scratch (a few hundred kB, the same
 // for any station count) is already resident when this is measured.
-#include <benchmark/benchmark.h>
-
 #include <malloc.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
 
-#include <unistd.h>
+#include <benchmark/benchmark.h>
 
-#include <filesystem>
-
-#include "jobs/batch.h"
 #include "fit/fit.h"
+#include "jobs/batch.h"
+#include "jobs/simulate.h"
 #include "outputs/fit_outputs.h"
-#include "problem/least_squares_problem.h"
 #include "plugin_host/model.h"
 #include "plugin_host/solver.h"
-#include "problem/objective.h"
-#include "jobs/simulate.h"
 #include "plugin_host/temperature_terms.h"
+#include "problem/least_squares_problem.h"
+#include "problem/objective.h"
 #include "problem/reference_objective.h"
 
 namespace {

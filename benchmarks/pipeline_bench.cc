@@ -18,14 +18,14 @@
 #include <thread>
 #include <vector>
 
-#include "jobs/apply.h"
-#include "outputs/coefficients_file.h"
 #include "fit/fit.h"
 #include "fit/fit_stages.h"
+#include "io/output_set.h"
+#include "jobs/apply.h"
+#include "jobs/simulate.h"
+#include "outputs/coefficients_file.h"
 #include "outputs/fit_outputs.h"
 #include "outputs/fit_report_html.h"
-#include "io/output_set.h"
-#include "jobs/simulate.h"
 
 namespace {
 

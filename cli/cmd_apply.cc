@@ -3,8 +3,8 @@
 
 #include "args.h"
 #include "commands.h"
-#include "jobs/apply.h"
 #include "io/output_set.h"
+#include "jobs/apply.h"
 #include "outputs/fit_outputs.h"
 
 namespace incal {

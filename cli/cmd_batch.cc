@@ -1,5 +1,4 @@
 #include <malloc.h>
-
 #include <signal.h>
 #include <unistd.h>
 
@@ -10,8 +9,8 @@
 
 #include "args.h"
 #include "commands.h"
-#include "jobs/batch.h"
 #include "io/output_set.h"
+#include "jobs/batch.h"
 
 namespace incal {
 namespace cli {

@@ -6,11 +6,11 @@
 #include <regex>
 
 #include "args.h"
+#include "base/errors.h"
 #include "commands.h"
+#include "io/output_set.h"
 #include "jobs/bench.h"
 #include "jobs/bench_outputs.h"
-#include "base/errors.h"
-#include "io/output_set.h"
 
 namespace incal {
 namespace cli {

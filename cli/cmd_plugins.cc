@@ -2,9 +2,9 @@
 #include <memory>
 
 #include "args.h"
-#include "commands.h"
 #include "base/errors.h"
 #include "base/json_writer.h"
+#include "commands.h"
 #include "plugin_host/model.h"
 
 namespace incal {

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "args.h"
-#include "commands.h"
 #include "base/errors.h"
+#include "commands.h"
 #include "jobs/simulate.h"
 
 namespace incal {

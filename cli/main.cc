@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
 #include "base/errors.h"
+#include "commands.h"
 #include "incal/version.h"
 
 namespace incal {

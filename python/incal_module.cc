@@ -15,20 +15,20 @@
 #include <memory>
 #include <mutex>
 
+#include "base/errors.h"
+#include "base/number_text.h"
+#include "fit/fit.h"
+#include "fit/static_fit.h"
+#include "io/yaml_util.h"
 #include "jobs/apply.h"
 #include "jobs/bench.h"
 #include "jobs/bench_outputs.h"
 #include "jobs/compare.h"
 #include "jobs/compare_outputs.h"
-#include "base/errors.h"
-#include "fit/fit.h"
-#include "fit/static_fit.h"
-#include "outputs/fit_outputs.h"
-#include "plugin_host/model.h"
-#include "base/number_text.h"
 #include "jobs/simulate.h"
+#include "outputs/fit_outputs.h"
 #include "outputs/station_columns.h"
-#include "io/yaml_util.h"
+#include "plugin_host/model.h"
 
 namespace py = pybind11;
 

@@ -1,13 +1,13 @@
 // incal apply streams its data in blocks: the same rows as a fit's
 // stations.csv across block boundaries, constant memory, and a data error in
 // a late block leaves no output file behind.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 
+#include <gtest/gtest.h>
+
 #include "jobs/apply.h"
-#include "outputs/fit_outputs.h"
 #include "jobs/simulate.h"
+#include "outputs/fit_outputs.h"
 #include "test_support.h"
 
 namespace incal {

@@ -1,8 +1,7 @@
-#include "geometry/axes.h"
-
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
+#include "geometry/axes.h"
 
 namespace incal {
 namespace {

@@ -1,7 +1,6 @@
 // The bad-input catalogue: every bad input incal knows of, each with the
 // exit code it must give, the places its message must name, and no output
 // written. One table, so a new case is one row.
-#include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -9,6 +8,8 @@
 #include <functional>
 #include <regex>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "base/errors.h"
 #include "test_support.h"

@@ -1,6 +1,5 @@
 // incal batch: failures isolated, outputs equal plain fits, SIGINT and
 // resume, shards and merge, Slurm variables, fleet outliers, config errors.
-#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,9 +10,11 @@
 #include <sstream>
 #include <tuple>
 
-#include "jobs/batch.h"
+#include <gtest/gtest.h>
+
 #include "base/errors.h"
 #include "io/output_set.h"
+#include "jobs/batch.h"
 #include "jobs/simulate.h"
 #include "test_support.h"
 

@@ -1,12 +1,11 @@
 // The incal executable end to end. The reader error cases are in the
 // bad-input catalogue (bad_input_catalogue_test.cc).
-#include <gtest/gtest.h>
-
+#include <cmath>
 #include <filesystem>
 #include <regex>
 
+#include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
-#include <cmath>
 
 #include "base/errors.h"
 #include "test_support.h"

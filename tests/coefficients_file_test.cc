@@ -1,16 +1,14 @@
 // coefficients.yaml is written without yaml-cpp's emitter when every string
 // is plain: the text is the emitter's to the byte, for every section and
 // value kind, and whatever needs quoting still goes through the emitter.
-#include "outputs/coefficients_file.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "outputs/coefficients_file.h"
 #include "outputs/fit_outputs.h"
 #include "test_support.h"
 

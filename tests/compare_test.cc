@@ -1,17 +1,17 @@
 // incal compare: folds, the same numbers as plain fits, failed variants,
 // coverage warnings, --jobs, the founding paper's comparison, config errors.
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include <gtest/gtest.h>
+
+#include "base/errors.h"
 #include "jobs/compare.h"
 #include "jobs/compare_outputs.h"
-#include "base/errors.h"
-#include "outputs/fit_outputs.h"
 #include "jobs/simulate.h"
+#include "outputs/fit_outputs.h"
 #include "test_support.h"
 
 namespace incal {

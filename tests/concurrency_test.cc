@@ -2,7 +2,6 @@
 // each reading the dataset file, fitting and writing its outputs, give the
 // serial results exactly. (MUMPS inside Ipopt is not thread-safe: the ipopt
 // plugin declares itself serial and the host serialises its solves.)
-#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,13 +14,15 @@
 #include <utility>
 #include <vector>
 
-#include "data/dataset.h"
+#include <gtest/gtest.h>
+
 #include "base/errors.h"
-#include "outputs/fit_outputs.h"
-#include "io/input_file.h"
 #include "base/ordered_blocks.h"
 #include "base/parallel_for.h"
+#include "data/dataset.h"
+#include "io/input_file.h"
 #include "io/output_set.h"
+#include "outputs/fit_outputs.h"
 #include "test_support.h"
 
 namespace incal {
@@ -265,6 +266,13 @@ TEST(Concurrency, ParallelForRunsOnAsManyThreadsAsAsked) {
 // none of its helpers and runs on threads of its own. Not a Concurrency
 // test: ThreadSanitizer does not allow threads after a fork.
 TEST(WorkerPool, ParallelForWorksInAForkedChild) {
+#if defined(__SANITIZE_ADDRESS__)
+  // GCC 12's AddressSanitizer allocator does not take its locks around
+  // fork(): a child may inherit one held and hang in its first thread's
+  // start-up (seen 2 runs in 20), whatever this code does. glibc's malloc
+  // is fork-safe, so the plain build is the one that tests this.
+  GTEST_SKIP() << "the AddressSanitizer runtime's allocator is not fork-safe";
+#endif
   std::atomic<int> before{0};
   ParallelFor(2, 64, [&](size_t, int) { ++before; });
   ASSERT_EQ(before, 64);

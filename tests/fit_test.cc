@@ -1,19 +1,18 @@
 // Fits through the library API: solver behaviour (poor start, iteration
 // limit, rank deficiency), fixed coefficients, holdout, statistics.
-#include "fit/fit.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <thread>
 
+#include <gtest/gtest.h>
+
 #include "base/errors.h"
-#include "problem/least_squares_problem.h"
+#include "fit/fit.h"
 #include "plugin_host/model.h"
 #include "plugin_host/solver.h"
+#include "problem/least_squares_problem.h"
 #include "problem/objective.h"
-#include "test_support.h"
 #include "problem/reference_objective.h"
+#include "test_support.h"
 
 namespace incal {
 namespace {

@@ -1,12 +1,10 @@
 // Conventions (docs/conventions.md): test vectors, round trips, vertical.
-#include "geometry/geometry.h"
+#include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
-#include <random>
-
+#include "geometry/geometry.h"
 #include "geometry/statistics.h"
 
 namespace incal {

@@ -1,10 +1,10 @@
 // report.html of a fit and of a comparison: self-contained, one plot element
 // per plot, tables present, and (when Chromium is installed) rendered by a
 // real browser.
-#include <gtest/gtest.h>
-
 #include <cstdlib>
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "base/number_text.h"
 #include "outputs/svg_plot.h"

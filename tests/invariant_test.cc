@@ -2,16 +2,16 @@
 // the simulated truth for every built-in model modulo the documented gauge,
 // single-triad datasets through the CLI with apply, and what a single
 // azimuth plane leaves undetermined.
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include "base/errors.h"
 #include "fit/fit.h"
-#include "outputs/fit_outputs.h"
 #include "fit/fit_stages.h"
+#include "outputs/fit_outputs.h"
 #include "test_support.h"
 
 namespace incal {

@@ -1,13 +1,13 @@
 // JsonWriter's strings: printable ASCII is written as it is (the fast path
 // every key takes), anything else is escaped and made valid UTF-8 exactly as
 // Quote does.
-#include "base/json_writer.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include "base/json_writer.h"
 
 namespace incal {
 namespace {

@@ -1,19 +1,18 @@
 // The problem the solvers see: dense Jacobian against finite differences of
 // the residuals, normal equations against J^T J of the dense Jacobian, and
 // fixed coefficients leaving their columns out.
-#include "problem/least_squares_problem.h"
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
 
+#include <gtest/gtest.h>
+
+#include "problem/least_squares_problem.h"
 #include "problem/normal_equations_kernel.h"
 #include "problem/objective.h"
-#include "test_support.h"
 #include "problem/reference_objective.h"
+#include "test_support.h"
 
 namespace incal {
 namespace {

@@ -1,13 +1,13 @@
 // linear21 specifics: the analytic Jacobian against the Jet one, the
 // skew-symmetric misalignment, and the exact rotation's size at 1 degree.
-#include <gtest/gtest.h>
-
-#include <Eigen/LU>
 #include <cmath>
 
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+
 #include "base/errors.h"
-#include "plugin_host/model.h"
 #include "jobs/simulate.h"
+#include "plugin_host/model.h"
 #include "test_support.h"
 
 namespace incal {

@@ -3,15 +3,15 @@
 // recovery of simulated truth within 4 sigma, and sigmas consistent with the
 // simulated noise over many seeds. A new model plugin joins by being built;
 // option variants worth covering are listed in kVariants.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "fit/fit.h"
-#include "plugin_host/model.h"
 #include "jobs/simulate.h"
+#include "plugin_host/model.h"
 #include "test_support.h"
 
 namespace incal {

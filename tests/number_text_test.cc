@@ -1,16 +1,16 @@
 // FormatGeneral against the C library's printf("%.Pg"), the definition it
 // claims: random values over every magnitude, exact ties, the decades'
 // edges where rounding carries, and the values it hands to std::to_chars.
-#include "base/number_text.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
 #include <string>
+
+#include <gtest/gtest.h>
+
+#include "base/number_text.h"
 
 namespace incal {
 namespace {

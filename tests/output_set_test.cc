@@ -2,18 +2,19 @@
 // of writing, the output directory holds the previous complete set or the
 // new complete set, never a mix; a second writer is refused; nothing
 // follows a planted symlink; stale temporaries are cleaned.
-#include <gtest/gtest.h>
-#include <sys/file.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
 #include <map>
 
+#include <gtest/gtest.h>
+
 #include "base/errors.h"
-#include "io/output_set.h"
 #include "base/sha256.h"
+#include "io/output_set.h"
 #include "test_support.h"
 
 namespace incal {

@@ -2,10 +2,10 @@
 // clear messages (wrong ABI, no entry, NULL table entries, truncated file,
 // name unlike its file), survives one that crashes when opened, and
 // reports a plugin file found in two directories.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "base/errors.h"
 #include "plugin_host/plugin_registry.h"

@@ -1,11 +1,11 @@
 // polynomial: order 1 reproduces linear21 / full-matrix to rounding (with K
 // and M scaled by the normalisation c), names and counts as docs/models.md.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <regex>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "fit/fit.h"
 #include "plugin_host/model.h"

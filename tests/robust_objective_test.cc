@@ -1,17 +1,17 @@
 // The robust objective: 1/2 |r|^2 equals the robust cost 1/2 sum rho(|f|^2)
 // computed independently from the plain residuals, and its Jacobian matches
 // central differences.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 
+#include <gtest/gtest.h>
+
 #include "problem/least_squares_problem.h"
 #include "problem/objective.h"
-#include "problem/robust_covariance.h"
-#include "test_support.h"
 #include "problem/reference_objective.h"
+#include "problem/robust_covariance.h"
 #include "problem/robust_objective.h"
+#include "test_support.h"
 
 namespace incal {
 namespace {

@@ -1,13 +1,13 @@
 // A dataset holding only one triad (accelerometer columns only), fitted with
 // a single-triad model: reader, objective, statistics, outputs and apply
 // must all work without a magnetometer.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <sstream>
 
-#include "jobs/apply.h"
+#include <gtest/gtest.h>
+
 #include "fit/fit.h"
+#include "jobs/apply.h"
 #include "outputs/fit_outputs.h"
 #include "test_support.h"
 

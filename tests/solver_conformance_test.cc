@@ -5,12 +5,12 @@
 // max_iterations with not_converged, report failure on a rank-deficient
 // problem, and agree on the robust optimum. A solver that was not built
 // (its engine missing) is skipped with a message, never passed silently.
-#include <gtest/gtest.h>
-
-#include <Eigen/QR>
 #include <cmath>
 #include <functional>
 #include <set>
+
+#include <Eigen/QR>
+#include <gtest/gtest.h>
 
 #include "base/errors.h"
 #include "fit/fit.h"

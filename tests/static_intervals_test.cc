@@ -1,11 +1,11 @@
 // dataset.static: still intervals found in a time series, and the real-data
 // check against imu_tk on its own Xsens recording.
-#include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
-
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <random>
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "base/errors.h"
 #include "fit/fit.h"

@@ -3,12 +3,12 @@
 // value printed at the CSV's precision is the cell. For a fit of both
 // triads, apply's columns, a magnetometer alone and a fit without stand
 // angles.
-#include <gtest/gtest.h>
-
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "outputs/fit_outputs.h"
 #include "outputs/station_columns.h"
@@ -51,7 +51,9 @@ void ExpectColumnsAreTheCsv(const Dataset& d, const StationResults& r, const Fit
     const std::vector<std::string> cells = SplitCsvLine(line);
     ASSERT_EQ(cells.size(), header.size()) << line;
     EXPECT_EQ(cells[0], c.station[s]);
-    if (fit) EXPECT_EQ(cells[1], c.split[s]);
+    if (fit) {
+      EXPECT_EQ(cells[1], c.split[s]);
+    }
     for (size_t k = 0; k < c.names.size(); ++k) {
       const double v = c.values[k][s];
       const std::string& cell = cells[first + k];

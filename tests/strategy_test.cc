@@ -1,7 +1,7 @@
 // Stepwise (the traditional method) against joint (the founding method).
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "base/errors.h"
 #include "fit/fit.h"

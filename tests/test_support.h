@@ -3,6 +3,8 @@
 #ifndef INCAL_TESTS_TEST_SUPPORT_H_
 #define INCAL_TESTS_TEST_SUPPORT_H_
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,14 +14,11 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
-
 #include "fit/fit.h"
-#include "problem/least_squares_problem.h"
+#include "jobs/simulate.h"
 #include "plugin_host/model.h"
 #include "plugin_host/plugin_registry.h"
-#include "jobs/simulate.h"
+#include "problem/least_squares_problem.h"
 
 namespace incal {
 namespace test {

@@ -7,14 +7,14 @@
 #include <exception>
 #include <iterator>
 #include <new>
-#include <stdexcept>
 #include <set>
+#include <stdexcept>
 
 #include "base/csv_text.h"
 #include "base/errors.h"
-#include "io/input_file.h"
 #include "base/ordered_blocks.h"
 #include "base/utf8.h"
+#include "io/input_file.h"
 
 namespace incal {
 namespace {

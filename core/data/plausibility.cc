@@ -1,5 +1,4 @@
 #include "data/plausibility.h"
-#include "base/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +7,7 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "base/number_text.h"
 #include "base/parallel_for.h"
 #include "geometry/statistics.h"
 

@@ -1,7 +1,7 @@
 #include "data/stand_directions.h"
 
-#include "geometry/geometry.h"
 #include "base/parallel_for.h"
+#include "geometry/geometry.h"
 
 namespace incal {
 

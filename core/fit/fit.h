@@ -16,18 +16,18 @@
 #include <string>
 #include <vector>
 
-#include "problem/covariance.h"
 #include "data/dataset.h"
+#include "data/static_intervals.h"
 #include "fit/fit_config.h"
 #include "fit/fit_types.h"
-#include "plugin_host/model.h"
-#include "problem/objective.h"
-#include "plugin_host/plugin_registry.h"
 #include "fit/station_results.h"
-#include "data/static_intervals.h"
-#include "geometry/statistics.h"
-#include "plugin_host/temperature_terms.h"
 #include "fit/weak_coefficients.h"
+#include "geometry/statistics.h"
+#include "plugin_host/model.h"
+#include "plugin_host/plugin_registry.h"
+#include "plugin_host/temperature_terms.h"
+#include "problem/covariance.h"
+#include "problem/objective.h"
 
 namespace incal {
 

@@ -10,10 +10,10 @@
 #include "data/dataset.h"
 #include "data/static_intervals.h"
 #include "fit/fit_types.h"
-#include "problem/objective_spec.h"
 #include "geometry/geometry.h"
 #include "plugin_host/plugin_options.h"
 #include "plugin_host/temperature_terms.h"
+#include "problem/objective_spec.h"
 
 namespace YAML {
 class Node;

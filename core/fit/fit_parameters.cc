@@ -5,8 +5,8 @@
 
 #include "base/errors.h"
 #include "base/text_match.h"
-#include "plugin_host/temperature_terms.h"
 #include "io/yaml_util.h"
+#include "plugin_host/temperature_terms.h"
 
 namespace incal {
 

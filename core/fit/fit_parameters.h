@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "problem/covariance.h"
 #include "fit/fit_config.h"
-#include "problem/least_squares_problem.h"
 #include "plugin_host/model.h"
 #include "plugin_host/solver.h"
+#include "problem/covariance.h"
+#include "problem/least_squares_problem.h"
 
 namespace incal {
 

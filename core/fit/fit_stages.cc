@@ -1,29 +1,29 @@
 #include "fit/fit_stages.h"
 
-
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
-#include <future>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <exception>
+#include <future>
 #include <numeric>
-#include <unordered_map>
 #include <random>
 #include <set>
+#include <unordered_map>
 
-#include "plugin_host/coefficient_units.h"
+#include <Eigen/Cholesky>
+
 #include "base/errors.h"
-#include "fit/invariant_gauge.h"
-#include "fit/invariant_start.h"
 #include "base/parallel_for.h"
 #include "data/plausibility.h"
-#include "problem/robust_covariance.h"
+#include "fit/invariant_gauge.h"
+#include "fit/invariant_start.h"
 #include "fit/stepwise.h"
 #include "fit/weak_coefficients.h"
+#include "plugin_host/coefficient_units.h"
 #include "problem/invariant_objective.h"
 #include "problem/reference_objective.h"
+#include "problem/robust_covariance.h"
 #include "problem/robust_objective.h"
 
 namespace incal {

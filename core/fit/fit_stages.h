@@ -21,9 +21,9 @@
 
 #include "fit/fit.h"
 #include "fit/fit_parameters.h"
+#include "plugin_host/solver.h"
 #include "problem/least_squares_problem.h"
 #include "problem/objective.h"
-#include "plugin_host/solver.h"
 
 namespace incal {
 

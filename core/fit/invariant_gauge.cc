@@ -1,7 +1,9 @@
 #include "fit/invariant_gauge.h"
+
+#include <cmath>
+
 #include <Eigen/Geometry>
 #include <Eigen/QR>
-#include <cmath>
 
 #include "base/number_text.h"
 

@@ -1,8 +1,10 @@
 #include "fit/invariant_start.h"
+
+#include <cmath>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
-#include <cmath>
 
 #include "problem/reference_objective.h"
 

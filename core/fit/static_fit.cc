@@ -2,11 +2,12 @@
 // before the fit. The automatic threshold tries each candidate and keeps the
 // one whose fit has the lowest cost per degree of freedom: a total cost
 // would favour the threshold that finds the fewest residuals.
+#include "fit/static_fit.h"
+
 #include <chrono>
 #include <limits>
 
 #include "base/errors.h"
-#include "fit/static_fit.h"
 #include "base/number_text.h"
 
 namespace incal {

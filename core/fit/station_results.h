@@ -3,14 +3,15 @@
 #ifndef INCAL_STATION_RESULTS_H_
 #define INCAL_STATION_RESULTS_H_
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "data/dataset.h"
 #include "geometry/geometry.h"
-#include "plugin_host/model.h"
 #include "geometry/statistics.h"
+#include "plugin_host/model.h"
 #include "plugin_host/temperature_terms.h"
 
 namespace incal {

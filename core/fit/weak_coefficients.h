@@ -6,9 +6,10 @@
 #ifndef INCAL_WEAK_COEFFICIENTS_H_
 #define INCAL_WEAK_COEFFICIENTS_H_
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "fit/fit_config.h"
 #include "fit/fit_parameters.h"

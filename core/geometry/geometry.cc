@@ -1,8 +1,8 @@
 #include "geometry/geometry.h"
 
-#include <Eigen/Geometry>
-
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 namespace incal {
 namespace {

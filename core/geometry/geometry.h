@@ -4,8 +4,9 @@
 #ifndef INCAL_GEOMETRY_H_
 #define INCAL_GEOMETRY_H_
 
-#include <Eigen/Core>
 #include <optional>
+
+#include <Eigen/Core>
 
 namespace incal {
 

@@ -7,8 +7,8 @@
 #include <chrono>
 #include <cstring>
 
-#include "io/fault_injection.h"
 #include "base/errors.h"
+#include "io/fault_injection.h"
 #include "io/signalled_worker.h"
 
 namespace incal {

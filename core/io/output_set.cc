@@ -12,20 +12,20 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
-#include <mutex>
 #include <memory>
+#include <mutex>
 #include <random>
 
 #include <yaml-cpp/yaml.h>
 
-#include "io/fault_injection.h"
 #include "base/errors.h"
-#include "io/input_file.h"
 #include "base/json_writer.h"
 #include "base/sha256.h"
-#include "io/yaml_util.h"
 #include "incal/version.h"
+#include "io/fault_injection.h"
+#include "io/input_file.h"
 #include "io/writeback_starter.h"
+#include "io/yaml_util.h"
 
 namespace incal {
 namespace fs = std::filesystem;

@@ -1,15 +1,15 @@
 #include "io/yaml_util.h"
 
-#include <yaml-cpp/eventhandler.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+
 #include "base/errors.h"
-#include "io/input_file.h"
 #include "base/text_match.h"
+#include "io/input_file.h"
 
 namespace incal {
 namespace {

@@ -5,11 +5,11 @@
 #ifndef INCAL_YAML_UTIL_H_
 #define INCAL_YAML_UTIL_H_
 
-#include <yaml-cpp/yaml.h>
-
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 namespace incal {
 

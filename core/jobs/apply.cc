@@ -4,11 +4,11 @@
 #include <filesystem>
 
 #include "base/errors.h"
-#include "outputs/fit_outputs.h"
-#include "io/input_file.h"
 #include "base/number_text.h"
 #include "base/ordered_blocks.h"
+#include "io/input_file.h"
 #include "io/output_set.h"
+#include "outputs/fit_outputs.h"
 
 namespace incal {
 

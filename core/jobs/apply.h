@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "outputs/coefficients_file.h"
 #include "fit/fit.h"
+#include "outputs/coefficients_file.h"
 
 namespace incal {
 

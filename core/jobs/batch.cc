@@ -13,19 +13,19 @@
 #include <optional>
 #include <sstream>
 
-#include "jobs/coverage.h"
-#include "io/deferred_sync.h"
 #include "base/errors.h"
+#include "base/parallel_for.h"
+#include "base/sha256.h"
 #include "fit/fit.h"
 #include "fit/fit_config.h"
-#include "outputs/fit_outputs.h"
+#include "incal/version.h"
+#include "io/deferred_sync.h"
 #include "io/input_file.h"
 #include "io/output_set.h"
-#include "base/parallel_for.h"
-#include "plugin_host/plugin_registry.h"
-#include "base/sha256.h"
-#include "incal/version.h"
 #include "io/yaml_util.h"
+#include "jobs/coverage.h"
+#include "outputs/fit_outputs.h"
+#include "plugin_host/plugin_registry.h"
 
 namespace incal {
 namespace fs = std::filesystem;

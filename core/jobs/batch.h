@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "fit/fit_config.h"
-#include "plugin_host/plugin_registry.h"
 #include "jobs/batch_config.h"
 #include "jobs/batch_summary.h"
+#include "plugin_host/plugin_registry.h"
 
 namespace incal {
 

@@ -10,11 +10,11 @@
 #include <map>
 #include <set>
 
-#include "jobs/batch.h"
 #include "base/csv_text.h"
 #include "base/errors.h"
 #include "io/input_file.h"
 #include "io/yaml_util.h"
+#include "jobs/batch.h"
 
 namespace incal {
 namespace fs = std::filesystem;

@@ -8,16 +8,16 @@
 #include <filesystem>
 #include <map>
 
-#include "jobs/batch.h"
 #include "base/csv_text.h"
 #include "base/errors.h"
-#include "io/input_file.h"
 #include "base/json_writer.h"
 #include "base/number_text.h"
-#include "io/output_set.h"
 #include "geometry/statistics.h"
 #include "incal/version.h"
+#include "io/input_file.h"
+#include "io/output_set.h"
 #include "io/yaml_util.h"
+#include "jobs/batch.h"
 
 namespace incal {
 namespace fs = std::filesystem;

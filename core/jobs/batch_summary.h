@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 #include <vector>
+
 #include "jobs/batch_config.h"
 
 namespace incal {

@@ -1,24 +1,25 @@
 // Running a benchmark suite: per scenario and tool, one simulated stand,
 // the truth model's own fit (the accuracy floor and the efficiency bound),
 // then every contestant's fit, all by the same Fit() as `incal fit`.
+#include "jobs/bench.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <fstream>
-#include <thread>
 #include <memory>
 #include <mutex>
+#include <thread>
 
-#include "jobs/bench.h"
 #include "base/errors.h"
+#include "base/parallel_for.h"
 #include "fit/fit.h"
 #include "fit/fit_config.h"
+#include "geometry/statistics.h"
 #include "plugin_host/model.h"
 #include "plugin_host/solver.h"
-#include "base/parallel_for.h"
-#include "geometry/statistics.h"
 
 namespace incal {
 namespace {

@@ -9,16 +9,16 @@
 #ifndef INCAL_BENCH_H_
 #define INCAL_BENCH_H_
 
-#include <yaml-cpp/yaml.h>
-
 #include <functional>
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "base/json_writer.h"
-#include "plugin_host/plugin_registry.h"
-#include "jobs/simulate.h"
 #include "jobs/bench_config.h"
+#include "jobs/simulate.h"
+#include "plugin_host/plugin_registry.h"
 
 namespace incal {
 

@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <set>
 
-#include "jobs/bench.h"
 #include "base/errors.h"
 #include "fit/fit_config.h"
 #include "io/yaml_util.h"
+#include "jobs/bench.h"
 
 namespace incal {
 namespace {

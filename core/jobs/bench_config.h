@@ -3,10 +3,11 @@
 #ifndef INCAL_JOBS_BENCH_CONFIG_H_
 #define INCAL_JOBS_BENCH_CONFIG_H_
 
-#include <yaml-cpp/yaml.h>
-
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
+
 #include "jobs/simulate.h"
 
 namespace incal {

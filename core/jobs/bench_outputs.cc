@@ -6,13 +6,13 @@
 #include <cstdio>
 #include <map>
 
-#include "jobs/bench.h"
-#include "base/number_text.h"
-#include "outputs/html_page.h"
 #include "base/json_writer.h"
-#include "io/output_set.h"
-#include "outputs/svg_plot.h"
+#include "base/number_text.h"
 #include "incal/version.h"
+#include "io/output_set.h"
+#include "jobs/bench.h"
+#include "outputs/html_page.h"
+#include "outputs/svg_plot.h"
 
 namespace incal {
 namespace {

@@ -4,6 +4,7 @@
 #define INCAL_JOBS_BENCH_OUTPUTS_H_
 
 #include <string>
+
 #include "base/json_writer.h"
 #include "jobs/bench.h"
 

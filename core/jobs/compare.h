@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "jobs/coverage.h"
 #include "fit/fit.h"
 #include "fit/fit_config.h"
-#include "jobs/validation.h"
 #include "jobs/compare_config.h"
+#include "jobs/coverage.h"
+#include "jobs/validation.h"
 
 namespace incal {
 

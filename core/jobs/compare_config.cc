@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <set>
 
-#include "jobs/compare.h"
-#include "data/dataset.h"
 #include "base/errors.h"
+#include "data/dataset.h"
 #include "io/yaml_util.h"
+#include "jobs/compare.h"
 
 namespace incal {
 namespace {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+
 #include "fit/fit_config.h"
 #include "jobs/coverage.h"
 #include "jobs/validation.h"

@@ -3,10 +3,10 @@
 #include <cstdio>
 
 #include "base/csv_text.h"
-#include "jobs/compare_report_html.h"
 #include "base/json_writer.h"
-#include "io/output_set.h"
 #include "incal/version.h"
+#include "io/output_set.h"
+#include "jobs/compare_report_html.h"
 
 namespace incal {
 namespace {

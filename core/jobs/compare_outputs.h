@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "jobs/compare.h"
 #include "base/json_writer.h"
+#include "jobs/compare.h"
 
 namespace incal {
 

@@ -1,11 +1,12 @@
 // report.html of a comparison: the ranked table, the variants' validation
 // error histograms overlaid, the spread over folds and the information
 // criteria, with each coverage warning beside its variant.
+#include "jobs/compare_report_html.h"
+
 #include <algorithm>
 #include <cmath>
 
 #include "jobs/compare.h"
-#include "jobs/compare_report_html.h"
 #include "outputs/html_page.h"
 #include "outputs/svg_plot.h"
 

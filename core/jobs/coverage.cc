@@ -1,9 +1,10 @@
 #include "jobs/coverage.h"
-#include "base/number_text.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include "base/number_text.h"
 
 namespace incal {
 namespace {

@@ -1,20 +1,20 @@
 #include "jobs/simulate.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <random>
 
-#include "io/output_set.h"
+#include <Eigen/Dense>
+#include <yaml-cpp/yaml.h>
+
 #include "base/errors.h"
 #include "base/text_match.h"
+#include "io/output_set.h"
+#include "io/yaml_util.h"
 #include "plugin_host/model.h"
 #include "plugin_host/temperature_terms.h"
-#include "io/yaml_util.h"
 
 namespace incal {
 namespace {

@@ -16,8 +16,8 @@
 
 #include "data/dataset.h"
 #include "fit/fit_config.h"
-#include "plugin_host/plugin_registry.h"
 #include "jobs/simulate_config.h"
+#include "plugin_host/plugin_registry.h"
 
 namespace YAML {
 class Node;

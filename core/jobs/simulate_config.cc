@@ -4,8 +4,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "base/errors.h"
-#include "jobs/simulate.h"
 #include "io/yaml_util.h"
+#include "jobs/simulate.h"
 
 namespace incal {
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 #include <vector>
+
 #include "fit/fit_config.h"
 #include "geometry/geometry.h"
 #include "plugin_host/plugin_options.h"

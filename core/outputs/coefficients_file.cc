@@ -1,10 +1,10 @@
 #include "outputs/coefficients_file.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cctype>
 #include <cmath>
 #include <optional>
+
+#include <yaml-cpp/yaml.h>
 
 #include "base/errors.h"
 #include "base/number_text.h"

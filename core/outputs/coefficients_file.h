@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "geometry/axes.h"
 #include "fit/fit_config.h"
+#include "geometry/axes.h"
 #include "geometry/geometry.h"
 #include "plugin_host/temperature_terms.h"
 

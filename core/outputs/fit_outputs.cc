@@ -6,15 +6,15 @@
 #include <filesystem>
 #include <future>
 
-#include "outputs/fit_report_html.h"
-#include "io/output_set.h"
-#include "plugin_host/coefficient_units.h"
 #include "base/csv_text.h"
 #include "base/json_writer.h"
 #include "base/number_text.h"
 #include "base/ordered_blocks.h"
 #include "base/utf8.h"
 #include "incal/version.h"
+#include "io/output_set.h"
+#include "outputs/fit_report_html.h"
+#include "plugin_host/coefficient_units.h"
 
 namespace incal {
 namespace {

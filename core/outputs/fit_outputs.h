@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "outputs/coefficients_file.h"
-#include "fit/fit.h"
 #include "base/json_writer.h"
+#include "fit/fit.h"
 #include "io/output_set.h"
+#include "outputs/coefficients_file.h"
 
 namespace incal {
 

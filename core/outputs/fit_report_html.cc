@@ -1,13 +1,14 @@
 // report.html of a fit: the numbers of report.json a person reads, and the
 // founding paper's before/after error histograms.
+#include "outputs/fit_report_html.h"
+
 #include <algorithm>
 #include <cmath>
 
-#include "plugin_host/coefficient_units.h"
-#include "outputs/fit_report_html.h"
-#include "outputs/html_page.h"
 #include "base/number_text.h"
+#include "outputs/html_page.h"
 #include "outputs/svg_plot.h"
+#include "plugin_host/coefficient_units.h"
 
 namespace incal {
 namespace {

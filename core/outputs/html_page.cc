@@ -1,9 +1,10 @@
+#include "outputs/html_page.h"
+
 #include <cstdio>
 
-#include "outputs/html_page.h"
 #include "base/number_text.h"
-#include "outputs/svg_plot.h"
 #include "incal/version.h"
+#include "outputs/svg_plot.h"
 
 namespace incal {
 namespace html {

@@ -1,10 +1,11 @@
 #include "problem/covariance.h"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 namespace incal {
 

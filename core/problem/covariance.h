@@ -14,9 +14,10 @@
 #ifndef INCAL_COVARIANCE_H_
 #define INCAL_COVARIANCE_H_
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "problem/least_squares_problem.h"
 

@@ -1,10 +1,11 @@
 // The reference-free objective (docs/models.md, "Objectives"): per station
 // the corrected magnitudes and the dip against the reference's, each with
 // the exact derivative chained to the model's Jacobian.
+#include "problem/invariant_objective.h"
+
 #include <cmath>
 
 #include "base/errors.h"
-#include "problem/invariant_objective.h"
 #include "incal/plugin_abi.h"
 
 namespace incal {

@@ -1,8 +1,9 @@
 #include "problem/least_squares_problem.h"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cstring>
+
+#include <Eigen/Core>
 
 #include "base/parallel_for.h"
 #include "problem/normal_equations_kernel.h"

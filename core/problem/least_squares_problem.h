@@ -9,17 +9,18 @@
 #ifndef INCAL_LEAST_SQUARES_PROBLEM_H_
 #define INCAL_LEAST_SQUARES_PROBLEM_H_
 
-#include <Eigen/Core>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "data/dataset.h"
-#include "plugin_host/model.h"
-#include "problem/objective.h"
 #include "incal/plugin_abi.h"
+#include "plugin_host/model.h"
 #include "plugin_host/temperature_terms.h"
+#include "problem/objective.h"
 
 namespace incal {
 

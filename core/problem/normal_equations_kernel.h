@@ -3,8 +3,9 @@
 #ifndef INCAL_CORE_SRC_NORMAL_EQUATIONS_KERNEL_H_
 #define INCAL_CORE_SRC_NORMAL_EQUATIONS_KERNEL_H_
 
-#include <Eigen/Core>
 #include <cstddef>
+
+#include <Eigen/Core>
 
 namespace incal {
 namespace internal {

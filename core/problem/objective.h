@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "data/dataset.h"
+#include "data/stand_directions.h"
 #include "geometry/geometry.h"
 #include "problem/objective_spec.h"
-#include "data/stand_directions.h"
 
 namespace incal {
 

@@ -2,14 +2,15 @@
 // vectors, g_ref = G u and b_ref = B (cos dip n + sin dip d) per station,
 // with G, B and the dip optionally estimated (`objective.estimate`). The
 // invariant fit's start uses the same residuals against given vectors.
+#include "problem/reference_objective.h"
+
 #include <algorithm>
 #include <cmath>
 
 #include "base/errors.h"
-#include "problem/reference_objective.h"
 #include "base/parallel_for.h"
-#include "incal/plugin_abi.h"
 #include "data/stand_directions.h"
+#include "incal/plugin_abi.h"
 
 namespace incal {
 

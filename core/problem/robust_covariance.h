@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "problem/covariance.h"
-#include "problem/objective_spec.h"
 #include "problem/least_squares_problem.h"
+#include "problem/objective_spec.h"
 
 namespace incal {
 

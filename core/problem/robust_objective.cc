@@ -1,6 +1,7 @@
+#include "problem/robust_objective.h"
+
 #include <cmath>
 
-#include "problem/robust_objective.h"
 #include "incal/plugin_abi.h"
 
 namespace incal {

@@ -3,9 +3,9 @@
 #include <cstdint>
 #include <string>
 
-#include "outputs/coefficients_file.h"
 #include "base/errors.h"
 #include "io/yaml_util.h"
+#include "outputs/coefficients_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

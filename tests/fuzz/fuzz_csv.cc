@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "data/dataset.h"
 #include "base/errors.h"
+#include "data/dataset.h"
 #include "io/input_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -27,12 +27,12 @@
 #ifndef INCAL_MODEL_SDK_H_
 #define INCAL_MODEL_SDK_H_
 
-#include <ceres/jet.h>
-
 #include <cstdint>
 #include <exception>
 #include <string>
 #include <vector>
+
+#include <ceres/jet.h>
 
 #include "incal/plugin_abi.h"
 #include "incal/sdk_options.h"

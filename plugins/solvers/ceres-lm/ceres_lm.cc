@@ -6,13 +6,13 @@
 // (no second differentiation path). Bounds become Ceres parameter bounds. The host's robust loss is
 // already folded into the residuals, so Ceres sees a plain least-squares
 // problem and reaches the same optimum as the other solvers.
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
+
+#include <ceres/ceres.h>
 
 #include "incal/plugin_abi.h"
 #include "incal/sdk_options.h"

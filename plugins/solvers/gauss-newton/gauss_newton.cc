@@ -11,13 +11,14 @@
 //              (the cosine between each column and the residual)
 //   step:      |dz| <= step_tolerance (|z| + step_tolerance), z = D^-1 x
 //   cost:      (cost_old - cost_new) <= function_tolerance * cost_old
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 
 #include "incal/plugin_abi.h"
 #include "incal/sdk_options.h"

@@ -4,15 +4,15 @@
 // equations are computed once per new x and cached. Variables are scaled by
 // the column norms of J at the start, so coefficients in counts-per-g and
 // radians converge alike.
-#include <IpIpoptApplication.hpp>
-#include <IpTNLP.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
 
 #include "incal/plugin_abi.h"
 #include "incal/sdk_options.h"
