@@ -13,6 +13,7 @@ add_library(incal_core STATIC
   base/sha256.cc
   base/text_match.cc
   base/utf8.cc
+  base/warnings.cc
   base/worker_pool.cc
   # io: input files, YAML, atomic output sets
   io/deferred_sync.cc

@@ -6,7 +6,8 @@ what differs from run to run (run times, dates, the run's own paths)?
 
 Compares every file byte for byte after masking: in JSON the keys of
 times (time_ms, seconds, median_ms, fits_per_s, date, machine, commit,
-command) and the manifests' hashes of files that hold times; in CSV the
+command), the manifests' hashes of files that hold times and the hash of
+the plugin binaries (it changes with any change to plugin code); in CSV the
 time_ms column; in text the scratch folder's path, dates, progress lines,
 the time columns of tables, numbers followed by "ms" or "/s", and bench.html's
 figures (they plot speed). Prints each difference; exit 1 when there is one."""
@@ -16,7 +17,8 @@ import re
 import sys
 
 TIMES = {"time_ms", "seconds", "median_ms", "fits_per_s", "date", "machine", "commit", "command", "speed",
-         "manifest_sha256"}  # (a set's manifest hashes files that hold times)
+         "manifest_sha256",  # (a set's manifest hashes files that hold times)
+         "plugins_sha256"}  # (a batch record's hash of the plugin binaries: any rebuild of them changes it)
 TIME_COLUMNS = {"ms", "median ms", "fits/s", "time_ms"}
 DATE = re.compile(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ")
 SCRATCH = re.compile(r"/tmp/tmp\.\w+")

@@ -60,6 +60,7 @@ add_executable(incal_tests
   number_text_test.cc
   output_set_test.cc
   plugin_loader_test.cc
+  plugin_sdk_test.cc
   polynomial_test.cc
   robust_objective_test.cc
   single_triad_test.cc
@@ -69,6 +70,8 @@ add_executable(incal_tests
   strategy_test.cc
   weak_coefficients_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
+# The SDK's model glue (plugin_sdk_test.cc) is header-only on ceres/jet.h.
+target_include_directories(incal_tests PRIVATE "${INCAL_CERES_INCLUDE_DIR}")
 target_compile_definitions(incal_tests PRIVATE
   INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
   INCAL_BAD_PLUGIN_DIR="${INCAL_BAD_PLUGIN_DIR}"

@@ -317,6 +317,10 @@ std::vector<Case> Catalogue() {
       {"bad holdout word", none, "FIT --set evaluation.holdout=nothing", kExitUsage, {"evaluation.holdout", "none"}},
       {"unknown model plugin", [](S*, S* c, const fs::path&) { Rewrite(c, "plugin: linear21", "plugin: linear22"); },
        "FIT", kExitUsage, {"model.plugin", "unknown model plugin 'linear22'", "did you mean 'linear21'"}},
+      {"a solver option under its old and its new name", [](S*, S* c, const fs::path&) {
+         Rewrite(c, "solver: \\{plugin: gauss-newton\\}",
+                 "solver: {plugin: ceres-lm, options: {parameter_tolerance: 1e-9, step_tolerance: 1e-9}}");
+       }, "FIT", kExitUsage, {"fit.yaml", "solver.options.parameter_tolerance and .step_tolerance", "keep step_tolerance"}},
       {"unknown solver plugin", none, "FIT --set solver.plugin=gauss-newtn", kExitUsage,
        {"unknown solver plugin 'gauss-newtn'"}},
       {"unknown plugin option", none, "FIT --set model.options.rotaton=exact", kExitUsage,

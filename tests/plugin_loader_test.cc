@@ -2,12 +2,14 @@
 // clear messages (wrong ABI, no entry, NULL table entries, truncated file,
 // name unlike its file), survives one that crashes when opened, and
 // reports a plugin file found in two directories.
+#include <cstddef>
 #include <filesystem>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
+#include "plugin_host/plugin_options.h"
 #include "plugin_host/plugin_registry.h"
 #include "test_support.h"
 
@@ -148,6 +150,34 @@ TEST(PluginLoader, BuildTreeIncalSearchesOnlyTheBuildTree) {
   const std::string paths = r.output.substr(at);
   EXPECT_NE(paths.find(fs::weakly_canonical(kBuildDir).string()), std::string::npos) << paths;
   EXPECT_EQ(paths.find(','), std::string::npos) << "more than one directory: " << paths;
+}
+
+// renamed_options came within ABI version 2: a description that ends
+// before it still loads (with no renames read), and renames must map an
+// undeclared key to a declared one.
+TEST(PluginLoader, DescriptionsFromBeforeRenamedOptionsLoadAndRenamesAreChecked) {
+  incal_plugin p = *test::BuildPlugins().Find(INCAL_PLUGIN_SOLVER, "gauss-newton").plugin;
+  ASSERT_EQ(ValidatePluginDescription(p), "");
+  const char* const renames[] = {"old_name", "max_iterations", nullptr};
+  p.renamed_options = renames;
+  EXPECT_EQ(ValidatePluginDescription(p), "");
+  EXPECT_EQ(RenamedOptions(p), renames);
+  p.struct_size = static_cast<uint32_t>(offsetof(incal_plugin, renamed_options));
+  EXPECT_EQ(ValidatePluginDescription(p), "");
+  EXPECT_EQ(RenamedOptions(p), nullptr);
+  p.struct_size = 12;
+  EXPECT_NE(ValidatePluginDescription(p).find("12 bytes"), std::string::npos);
+  p.struct_size = sizeof(incal_plugin);
+  const char* const to_nothing[] = {"old_name", nullptr};
+  const char* const still_declared[] = {"max_iterations", "verbose", nullptr};
+  const char* const to_undeclared[] = {"old_name", "new_name", nullptr};
+  for (const auto& [table, message] : std::vector<std::pair<const char* const*, std::string>>{
+           {to_nothing, "to nothing"},
+           {still_declared, "still declares"},
+           {to_undeclared, "'new_name', which is not in option_names"}}) {
+    p.renamed_options = table;
+    EXPECT_NE(ValidatePluginDescription(p).find(message), std::string::npos) << ValidatePluginDescription(p);
+  }
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// One conformance suite for every solver plugin (STYLE.md): on the same
+// One conformance suite for every solver plugin: on the same
 // simulated problems every solver reaches the optimum of an independent
 // reference (a dense Gauss-Newton written here: QR of the full Jacobian, no
 // plugin, no normal equations) within 1e-3 sigma, with the same covariance, honour bounds, stop on
@@ -7,14 +7,17 @@
 // (its engine missing) is skipped with a message, never passed silently.
 #include <cmath>
 #include <functional>
+#include <map>
 #include <set>
 
 #include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
+#include "base/warnings.h"
 #include "fit/fit.h"
 #include "fit/fit_stages.h"
+#include "plugin_host/plugin_options.h"
 #include "plugin_host/solver.h"
 #include "test_support.h"
 
@@ -163,6 +166,37 @@ TEST_P(SolverConformance, RobustLossRecoversTruthDespiteMisSetStations) {
       flagged.insert(r.largest_residuals[i].station);
     EXPECT_EQ(flagged, std::set<std::string>(sim.outlier_stations.begin(), sim.outlier_stations.end())) << kind;
   }
+}
+
+// One name per notion: the settings every solver has are spelt alike, and a
+// renamed option still works, the same to the bit, with a warning naming its
+// new name; giving both names is an error.
+TEST_P(SolverConformance, SharedSettingsHaveOneNameAndOldNamesStillWork) {
+  const LoadedPlugin& plugin = test::BuildPlugins().Find(INCAL_PLUGIN_SOLVER, GetParam());
+  std::set<std::string> declared;
+  for (const char* const* k = plugin.plugin->option_names; k && *k; ++k) declared.insert(*k);
+  for (const char* shared : {"max_iterations", "verbose"}) EXPECT_EQ(declared.count(shared), 1u) << shared;
+  for (const char* old : {"max_iter", "parameter_tolerance"}) EXPECT_EQ(declared.count(old), 0u) << old;
+
+  const std::map<std::string, std::string> value = {{"max_iterations", "50"}, {"step_tolerance", "1e-9"}};
+  const SimulationConfig sc = test::StandConfig("linear21", {}, 5);
+  const Simulation sim = Simulate(sc, test::BuildPlugins());
+  std::vector<std::string> warnings;
+  const WarningHandler previous = SetWarningHandler([&](const std::string& m) { warnings.push_back(m); });
+  for (const char* const* r = RenamedOptions(*plugin.plugin); r && r[0]; r += 2) {
+    const std::string old_key = r[0], new_key = r[1];
+    ASSERT_EQ(value.count(new_key), 1u) << "add a test value for " << new_key;
+    const std::string v = value.at(new_key);
+    const FitResult renamed = FitWith(sc, sim, GetParam(), [&](FitConfig* c) { c->solver.options = {{new_key, v}}; });
+    const FitResult old = FitWith(sc, sim, GetParam(), [&](FitConfig* c) { c->solver.options = {{old_key, v}}; });
+    EXPECT_EQ(old.final_params, renamed.final_params) << old_key;
+    ASSERT_FALSE(warnings.empty()) << old_key;
+    EXPECT_NE(warnings.back().find("solver.options." + old_key + " is deprecated"), std::string::npos) << warnings.back();
+    EXPECT_NE(warnings.back().find(new_key), std::string::npos) << warnings.back();
+    EXPECT_THROW(FitWith(sc, sim, GetParam(), [&](FitConfig* c) { c->solver.options = {{old_key, v}, {new_key, v}}; }),
+                 ConfigError);
+  }
+  SetWarningHandler(previous);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllSolvers, SolverConformance, testing::ValuesIn(kExpectedSolvers),

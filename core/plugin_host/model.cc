@@ -26,7 +26,7 @@ std::vector<bool> UsedCoefficients(const Model& model) {
 }
 
 Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::string& path)
-    : plugin_(plugin.plugin), api_(plugin.plugin->model), options_(options) {
+    : plugin_(plugin.plugin), api_(plugin.plugin->model), options_(RenameDeprecatedOptions(*plugin.plugin, options, path)) {
   CheckPluginOptionKeys(*plugin_, options_, path);
   std::vector<incal_option> c = ToCOptions(options_);
   char err[1024] = "";

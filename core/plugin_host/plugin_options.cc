@@ -4,6 +4,7 @@
 
 #include "base/errors.h"
 #include "base/text_match.h"
+#include "base/warnings.h"
 
 namespace incal {
 
@@ -22,6 +23,30 @@ void CheckPluginOptionKeys(const incal_plugin& plugin, const OptionList& options
                       "); if it belongs to another plugin, remove it or clear the options with --set " + section +
                       "={}");
   }
+}
+
+const char* const* RenamedOptions(const incal_plugin& plugin) {
+  return plugin.struct_size >= sizeof(incal_plugin) ? plugin.renamed_options : nullptr;
+}
+
+OptionList RenameDeprecatedOptions(const incal_plugin& plugin, const OptionList& options, const std::string& path) {
+  const char* const* renamed = RenamedOptions(plugin);
+  if (renamed == nullptr) return options;
+  OptionList out = options;
+  for (auto& o : out) {
+    for (const char* const* r = renamed; r[0] && r[1]; r += 2) {
+      if (o.first != r[0]) continue;
+      const std::string new_key = r[1];
+      for (const auto& other : options)
+        if (other.first == new_key)
+          throw ConfigError(path + "." + o.first + " and ." + new_key + " are one option of plugin '" + plugin.name +
+                            "' under its old and new name; keep " + new_key);
+      Warn(path + "." + o.first + " is deprecated: plugin '" + plugin.name + "' calls it " + new_key);
+      o.first = new_key;
+      break;
+    }
+  }
+  return out;
 }
 
 std::vector<incal_option> ToCOptions(const OptionList& options) {

@@ -24,6 +24,15 @@ struct PluginChoice {
 // another plugin, otherwise.
 void CheckPluginOptionKeys(const incal_plugin& plugin, const OptionList& options, const std::string& path);
 
+// The plugin's renamed options (pairs "old", "new", NULL-terminated), or
+// NULL: also for a description from before the field (struct_size).
+const char* const* RenamedOptions(const incal_plugin& plugin);
+
+// The options with each old key the plugin declares renamed given its new
+// name, and a deprecation warning (base/warnings.h) naming `path.old` and
+// the new key; ConfigError if both names are given.
+OptionList RenameDeprecatedOptions(const incal_plugin& plugin, const OptionList& options, const std::string& path);
+
 // C view of an option list (pointers into `options`, which must outlive it).
 std::vector<incal_option> ToCOptions(const OptionList& options);
 

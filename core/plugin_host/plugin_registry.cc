@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +16,7 @@
 
 #include "base/errors.h"
 #include "base/text_match.h"
+#include "plugin_host/plugin_options.h"
 
 namespace incal {
 namespace fs = std::filesystem;
@@ -105,15 +107,37 @@ std::string FileOf(incal_plugin_kind kind, const std::string& name) {
   return std::string("incal_") + PluginKindName(kind) + "_" + name + ".so";
 }
 
+bool DeclaresOption(const incal_plugin& p, const char* key) {
+  for (const char* const* k = p.option_names; k && *k; ++k)
+    if (std::strcmp(*k, key) == 0) return true;
+  return false;
+}
+
+// Each pair renames an undeclared key to a declared one.
+std::string CheckRenamedOptions(const incal_plugin& p) {
+  const char* const* r = RenamedOptions(p);
+  for (; r && r[0]; r += 2) {
+    if (r[1] == nullptr) return std::string("renames option '") + r[0] + "' to nothing (renamed_options holds pairs)";
+    if (DeclaresOption(p, r[0]))
+      return std::string("renames option '") + r[0] + "', which it still declares in option_names";
+    if (!DeclaresOption(p, r[1]))
+      return std::string("renames option '") + r[0] + "' to '" + r[1] + "', which is not in option_names";
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string ValidatePluginDescription(const incal_plugin& p) {
   if (p.abi_version != INCAL_PLUGIN_ABI_VERSION)
     return "was built for plugin interface version " + std::to_string(p.abi_version) +
            ", this incal supports version " + std::to_string(INCAL_PLUGIN_ABI_VERSION) + "; rebuild the plugin";
-  if (p.struct_size != sizeof(incal_plugin))
+  // Version 2 descriptions from before renamed_options end at concurrency.
+  constexpr size_t kWithoutRenames = offsetof(incal_plugin, renamed_options);
+  if (p.struct_size != sizeof(incal_plugin) && p.struct_size != kWithoutRenames)
     return "has a plugin description of " + std::to_string(p.struct_size) + " bytes; expected " +
-           std::to_string(sizeof(incal_plugin));
+           std::to_string(sizeof(incal_plugin)) + " (or " + std::to_string(kWithoutRenames) +
+           " from before renamed_options)";
   if (p.kind != INCAL_PLUGIN_MODEL && p.kind != INCAL_PLUGIN_SOLVER)
     return "declares an unknown plugin kind " + std::to_string(p.kind);
   if (p.name == nullptr || p.name[0] == '\0') return "has no name";
@@ -152,7 +176,7 @@ std::string ValidatePluginDescription(const incal_plugin& p) {
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
     return "has NULL in required function table entries (" + list + "; see plugin_abi.h)";
   }
-  return "";
+  return CheckRenamedOptions(p);
 }
 
 bool LoadPluginFile(const std::string& path, LoadedPlugin* out, std::string* reason) {

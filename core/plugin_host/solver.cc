@@ -6,7 +6,7 @@
 namespace incal {
 
 Solver::Solver(const LoadedPlugin& plugin, const OptionList& options, const std::string& path)
-    : plugin_(plugin.plugin), options_(options) {
+    : plugin_(plugin.plugin), options_(RenameDeprecatedOptions(*plugin.plugin, options, path)) {
   CheckPluginOptionKeys(*plugin_, options_, path);
   std::vector<incal_option> c = ToCOptions(options_);
   char err[1024] = "";

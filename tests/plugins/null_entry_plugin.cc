@@ -20,6 +20,6 @@ extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
   static const incal_model_api api = {Create, Destroy, Triads,  Zero, Name,    Int, Int,    Int,
                                       Columns, Zero,   Name,    Prepare, Get, Set, nullptr, nullptr, nullptr};
   static const incal_plugin plugin = {INCAL_PLUGIN_ABI_VERSION, sizeof(incal_plugin), INCAL_PLUGIN_MODEL,
-                                      "nullentry", "broken on purpose", nullptr, nullptr, &api, nullptr};
+                                      "nullentry", "broken on purpose", nullptr, nullptr, &api, nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr};
   return &plugin;
 }

@@ -24,6 +24,6 @@ extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
   static const incal_model_api api = {Create,  Destroy, Triads, One,     NullName, Int, Int, Int,  Columns,
                                       Zero,    NullName, Prepare, Get,   Set,      Nominal, Evaluate, nullptr};
   static const incal_plugin plugin = {INCAL_PLUGIN_ABI_VERSION, sizeof(incal_plugin), INCAL_PLUGIN_MODEL,
-                                      "nullname", "buggy on purpose", nullptr, nullptr, &api, nullptr};
+                                      "nullname", "buggy on purpose", nullptr, nullptr, &api, nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr};
   return &plugin;
 }

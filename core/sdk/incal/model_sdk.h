@@ -24,11 +24,19 @@
 //
 // Thread safety: Correct and EvaluateAnalytic must be const and keep no
 // mutable state, so that one instance may be evaluated from many threads.
+//
+// Exceptions: the constructor, Prepare, SetConstants, Correct and
+// EvaluateAnalytic may throw (anything: the glue catches every type and
+// returns the message to the host). Triads, Coefficients, Columns, Nominal
+// and Constants are reached through C entries with no error return and
+// must not throw (a throw there calls std::terminate).
 #ifndef INCAL_MODEL_SDK_H_
 #define INCAL_MODEL_SDK_H_
 
 #include <cstdint>
 #include <exception>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -157,56 +165,56 @@ struct ModelTable {
   using I = Instance<M>;
   static const M& Model(const void* p) { return static_cast<const I*>(p)->model; }
 
-  static void* Create(const incal_option* options, size_t n, char* err, size_t err_len) {
-    try {
-      auto* inst = new I(Options(options, n));
-      std::string problem = CheckTables(inst->model);
-      if (!problem.empty()) {
-        delete inst;
-        WriteError("model plugin is inconsistent: " + problem, err, err_len);
-        return nullptr;
-      }
-      return inst;
-    } catch (const std::exception& e) {
-      WriteError(e.what(), err, err_len);
-      return nullptr;
-    }
+  // Any exception, of any type, becomes nullptr and a message.
+  static void* Create(const incal_option* options, size_t n, char* err, size_t err_len) noexcept {
+    void* created = nullptr;
+    const int failed = Guard(
+        [&] {
+          std::unique_ptr<I> inst(new I(Options(options, n)));
+          const std::string problem = CheckTables(inst->model);
+          if (!problem.empty()) throw std::logic_error("model plugin is inconsistent: " + problem);
+          created = inst.release();
+        },
+        err, err_len);
+    return failed ? nullptr : created;
   }
-  static void Destroy(void* p) { delete static_cast<I*>(p); }
-  static uint32_t Triads(const void* p) { return Model(p).Triads(); }
-  static size_t NumParameters(const void* p) { return Model(p).Coefficients().size(); }
-  static const char* ParameterName(const void* p, size_t i) {
+  // The entries without an error return are noexcept: a model that throws
+  // from one of them ends the process here instead of unwinding through C.
+  static void Destroy(void* p) noexcept { delete static_cast<I*>(p); }
+  static uint32_t Triads(const void* p) noexcept { return Model(p).Triads(); }
+  static size_t NumParameters(const void* p) noexcept { return Model(p).Coefficients().size(); }
+  static const char* ParameterName(const void* p, size_t i) noexcept {
     return Model(p).Coefficients()[i].name.c_str();
   }
-  static int ParameterGroup(const void* p, size_t i) { return Model(p).Coefficients()[i].group; }
-  static int ParameterKind(const void* p, size_t i) { return Model(p).Coefficients()[i].kind; }
-  static int ParameterAxis(const void* p, size_t i) { return Model(p).Coefficients()[i].axis; }
-  static size_t TriadColumns(const void* p, int triad, const size_t** indices) {
+  static int ParameterGroup(const void* p, size_t i) noexcept { return Model(p).Coefficients()[i].group; }
+  static int ParameterKind(const void* p, size_t i) noexcept { return Model(p).Coefficients()[i].kind; }
+  static int ParameterAxis(const void* p, size_t i) noexcept { return Model(p).Coefficients()[i].axis; }
+  static size_t TriadColumns(const void* p, int triad, const size_t** indices) noexcept {
     const auto& cols = Model(p).Columns(triad);
     *indices = cols.data();
     return cols.size();
   }
-  static size_t NumConstants(const void* p) {
+  static size_t NumConstants(const void* p) noexcept {
     return static_cast<const I*>(p)->constant_names.size();
   }
-  static const char* ConstantName(const void* p, size_t i) {
+  static const char* ConstantName(const void* p, size_t i) noexcept {
     return static_cast<const I*>(p)->constant_names[i].c_str();
   }
   static int Prepare(void* p, const double* rg, const double* rb, size_t n, char* err,
-                     size_t err_len) {
+                     size_t err_len) noexcept {
     return Guard([&] { static_cast<I*>(p)->model.Prepare(rg, rb, n); }, err, err_len);
   }
-  static void GetConstants(const void* p, double* values) {
+  static void GetConstants(const void* p, double* values) noexcept {
     std::vector<double> c = Model(p).Constants();
     for (size_t i = 0; i < c.size(); ++i) values[i] = c[i];
   }
-  static int SetConstants(void* p, const double* values, char* err, size_t err_len) {
+  static int SetConstants(void* p, const double* values, char* err, size_t err_len) noexcept {
     return Guard([&] { static_cast<I*>(p)->model.SetConstants(values); }, err, err_len);
   }
-  static void Nominal(const void* p, double sg, double sb, double* params) {
+  static void Nominal(const void* p, double sg, double sb, double* params) noexcept {
     Model(p).Nominal(sg, sb, params);
   }
-  static int Evaluate(const void* p, const incal_model_eval* r, char* err, size_t err_len) {
+  static int Evaluate(const void* p, const incal_model_eval* r, char* err, size_t err_len) noexcept {
     return Guard(
         [&] {
           const M& m = Model(p);
@@ -218,7 +226,7 @@ struct ModelTable {
         err, err_len);
   }
 
-  static int LinearInParameters(const void*) { return M::kLinearInParameters ? 1 : 0; }
+  static int LinearInParameters(const void*) noexcept { return M::kLinearInParameters ? 1 : 0; }
 
   static const incal_model_api* Api() {
     static const incal_model_api api = {
@@ -239,7 +247,7 @@ struct ModelTable {
     static const incal_plugin plugin = {                                                   \
         INCAL_PLUGIN_ABI_VERSION, (uint32_t)sizeof(incal_plugin), INCAL_PLUGIN_MODEL, NAME, \
         DESCRIPTION,              OPTION_NAMES,                   OPTIONS_HELP,             \
-        incal::sdk::internal::ModelTable<M>::Api(), nullptr, INCAL_CONCURRENCY_REENTRANT};  \
+        incal::sdk::internal::ModelTable<M>::Api(), nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr}; \
     return &plugin;                                                                        \
   }
 

@@ -15,6 +15,7 @@
  * Required and optional entries. Every function pointer is required except:
  *   - incal_plugin.option_names: NULL means the plugin takes no options;
  *   - incal_plugin.options_help: NULL means no help text;
+ *   - incal_plugin.renamed_options: NULL means no option was renamed;
  *   - incal_model_api.linear_in_parameters: NULL means "not linear";
  *   - incal_solver_api.validate_options: NULL means every value of a declared
  *     key is accepted (the solver checks them itself in solve);
@@ -239,6 +240,13 @@ typedef struct {
   const incal_model_api* model;    /* set when kind == INCAL_PLUGIN_MODEL */
   const incal_solver_api* solver;  /* set when kind == INCAL_PLUGIN_SOLVER */
   uint32_t concurrency;            /* incal_plugin_concurrency */
+  /* Options under an earlier name: NULL-terminated pairs "old", "new" (may be
+   * NULL). The host accepts an old key with a deprecation warning naming the
+   * new one and passes it on under the new name, so the plugin reads only
+   * the new names. Added within version 2: the loader also accepts a
+   * description without it (struct_size up to concurrency) and then reads
+   * no renames. */
+  const char* const* renamed_options;
 } incal_plugin;
 
 typedef const incal_plugin* (*incal_plugin_entry_fn)(void);

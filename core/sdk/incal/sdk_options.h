@@ -16,6 +16,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "incal/plugin_abi.h"
@@ -32,10 +33,17 @@ class Options {
  public:
   Options() = default;
   Options(const incal_option* options, size_t n) {
-    for (size_t i = 0; i < n; ++i) values_[options[i].key] = options[i].value;
+    for (size_t i = 0; i < n; ++i) {
+      values_[options[i].key] = options[i].value;
+      in_order_.emplace_back(options[i].key, options[i].value);
+    }
   }
 
   bool Has(const std::string& key) const { return values_.count(key) != 0; }
+
+  // Every key and value as given, in the config's order (for a plugin that
+  // passes options through to a library, as ipopt does).
+  const std::vector<std::pair<std::string, std::string>>& InOrder() const { return in_order_; }
 
   std::string GetChoice(const std::string& key, const std::string& fallback,
                         const std::vector<std::string>& allowed) const {
@@ -94,26 +102,33 @@ class Options {
     return buf;
   }
   std::map<std::string, std::string> values_;
+  std::vector<std::pair<std::string, std::string>> in_order_;
 };
 
-// Copies a message into a C error buffer (always NUL-terminated).
-inline void WriteError(const std::string& message, char* err, size_t err_len) {
+// Copies a message into a C error buffer (always NUL-terminated). Does not
+// allocate, so it cannot throw inside a catch block.
+inline void WriteError(const char* message, char* err, size_t err_len) noexcept {
   if (err == nullptr || err_len == 0) return;
-  std::strncpy(err, message.c_str(), err_len - 1);
+  std::strncpy(err, message != nullptr ? message : "", err_len - 1);
   err[err_len - 1] = '\0';
 }
+inline void WriteError(const std::string& message, char* err, size_t err_len) noexcept {
+  WriteError(message.c_str(), err, err_len);
+}
 
-// Runs body; an exception becomes a nonzero return and a message in err,
-// so that nothing C++ crosses the plugin boundary.
+// Runs body; any exception, of any type, becomes a nonzero return and a
+// message in err, so that nothing C++ crosses the plugin boundary.
 template <class Body>
-int Guard(Body body, char* err, size_t err_len) {
+int Guard(Body body, char* err, size_t err_len) noexcept {
   try {
     body();
     return 0;
   } catch (const std::exception& e) {
     WriteError(e.what(), err, err_len);
-    return 1;
+  } catch (...) {
+    WriteError("an exception not derived from std::exception", err, err_len);
   }
+  return 1;
 }
 
 }  // namespace sdk

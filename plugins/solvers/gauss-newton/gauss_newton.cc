@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -43,8 +44,7 @@ struct Settings {
   bool verbose = false;
 };
 
-Settings ReadSettings(const incal_option* options, size_t n) {
-  incal::sdk::Options o(options, n);
+Settings ReadSettings(const incal::sdk::Options& o) {
   Settings s;
   s.max_iterations = o.GetInt("max_iterations", s.max_iterations, 0, 100000);
   s.gradient_tolerance = o.GetDouble("gradient_tolerance", s.gradient_tolerance, 0, 1);
@@ -56,9 +56,7 @@ Settings ReadSettings(const incal_option* options, size_t n) {
   return s;
 }
 
-int ValidateOptions(const incal_option* options, size_t n, char* err, size_t err_len) {
-  return incal::sdk::Guard([&] { ReadSettings(options, n); }, err, err_len);
-}
+void Validate(const incal::sdk::Options& options) { ReadSettings(options); }
 
 void Finish(incal_solve_summary* s, int status, const std::string& message) {
   s->status = status;
@@ -178,21 +176,11 @@ class GaussNewton {
   Eigen::VectorXd r_;
 };
 
-int Solve(const incal_problem* problem, const incal_option* options, size_t n, double* x,
-          incal_solve_summary* summary, char* err, size_t err_len) {
-  try {
-    const Settings s = ReadSettings(options, n);
-    if (problem->lower != nullptr || problem->upper != nullptr) {
-      incal::sdk::WriteError("gauss-newton does not support bounds; use ceres-lm or ipopt", err, err_len);
-      return 1;
-    }
-    GaussNewton gn(*problem, s);
-    gn.Run(x, summary);
-    return 0;
-  } catch (const std::exception& e) {
-    incal::sdk::WriteError(e.what(), err, err_len);
-    return 1;
-  }
+void Solve(const incal_problem& problem, const incal::sdk::Options& options, double* x, incal_solve_summary* summary) {
+  const Settings s = ReadSettings(options);
+  if (problem.lower != nullptr || problem.upper != nullptr)
+    throw std::invalid_argument("gauss-newton does not support bounds; use ceres-lm or ipopt");
+  GaussNewton(problem, s).Run(x, summary);
 }
 
 const char* const kOptionNames[] = {"max_iterations",    "gradient_tolerance", "step_tolerance",
@@ -211,4 +199,4 @@ INCAL_SOLVER_PLUGIN("gauss-newton",
       "max_step_halvings: whole number (default 30)\n"
       "singular_rcond: reciprocal condition of the scaled system treated as singular (default 1e-14)\n"
       "verbose: true | false (default false)",
-                    0, ValidateOptions, Solve)
+                    0, Validate, Solve)

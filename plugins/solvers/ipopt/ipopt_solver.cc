@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,7 @@ using Ipopt::Number;
 
 // Options passed through to Ipopt by type; Ipopt validates the values.
 const char* const kNumeric[] = {"tol", "acceptable_tol", "max_cpu_time", nullptr};
-const char* const kInteger[] = {"max_iter", "print_level", nullptr};
+const char* const kInteger[] = {"max_iter", "print_level", nullptr};  // Ipopt's names
 const char* const kString[] = {"mu_strategy", "linear_solver", "hessian_approximation", nullptr};
 
 bool In(const char* const* list, const std::string& key) {
@@ -133,9 +134,9 @@ class HostNlp : public Ipopt::TNLP {
   bool valid_ = false;
 };
 
-// Applies options to an Ipopt application; returns "" or the problem.
-std::string ApplyOptions(Ipopt::IpoptApplication& app, const incal_option* options, size_t n, bool* exact_hessian) {
-  incal::sdk::Options o(options, n);
+// Applies options to an Ipopt application; OptionError naming the key.
+// max_iterations is Ipopt's max_iter under the name every solver uses.
+void ApplyOptions(Ipopt::IpoptApplication& app, const incal::sdk::Options& o, bool* exact_hessian) {
   const bool verbose = o.GetBool("verbose", false);
   app.Options()->SetIntegerValue("print_level", verbose ? 5 : 0);
   app.Options()->SetStringValue("sb", "yes");  // no banner
@@ -143,28 +144,28 @@ std::string ApplyOptions(Ipopt::IpoptApplication& app, const incal_option* optio
   app.Options()->SetIntegerValue("max_iter", 100);
   app.Options()->SetStringValue("nlp_scaling_method", "user-scaling");
   *exact_hessian = true;
-  for (size_t i = 0; i < n; ++i) {
-    const std::string key = options[i].key, value = options[i].value;
+  for (const auto& [key, value] : o.InOrder()) {
     if (key == "verbose") continue;
     const std::string ipopt_key = key == "max_iterations" ? "max_iter" : key;
     bool ok = false;
     if (In(kNumeric, ipopt_key)) {
       char* end = nullptr;
       const double v = std::strtod(value.c_str(), &end);
-      if (end == value.c_str() || *end) return key + ": expected a number; got '" + value + "'";
+      if (end == value.c_str() || *end) throw incal::sdk::OptionError(key + ": expected a number; got '" + value + "'");
       ok = app.Options()->SetNumericValue(ipopt_key, v);
     } else if (In(kInteger, ipopt_key)) {
       char* end = nullptr;
       const long v = std::strtol(value.c_str(), &end, 10);
-      if (end == value.c_str() || *end) return key + ": expected a whole number; got '" + value + "'";
+      if (end == value.c_str() || *end)
+        throw incal::sdk::OptionError(key + ": expected a whole number; got '" + value + "'");
       ok = app.Options()->SetIntegerValue(ipopt_key, static_cast<Index>(v));
     } else {
       ok = app.Options()->SetStringValue(ipopt_key, value);
       if (ok && ipopt_key == "hessian_approximation") *exact_hessian = value == "exact";
     }
-    if (!ok) return key + ": Ipopt refused the value '" + value + "' (see Ipopt's options reference)";
+    if (!ok)
+      throw incal::sdk::OptionError(key + ": Ipopt refused the value '" + value + "' (see Ipopt's options reference)");
   }
-  return "";
 }
 
 const char* StatusName(Ipopt::ApplicationReturnStatus s) {
@@ -189,20 +190,10 @@ const char* StatusName(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
-int ValidateOptions(const incal_option* options, size_t n, char* err, size_t err_len) {
-  try {
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    bool exact = true;
-    const std::string problem = ApplyOptions(*app, options, n, &exact);
-    if (!problem.empty()) {
-      incal::sdk::WriteError(problem, err, err_len);
-      return 1;
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    incal::sdk::WriteError(e.what(), err, err_len);
-    return 1;
-  }
+void Validate(const incal::sdk::Options& options) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  bool exact = true;
+  ApplyOptions(*app, options, &exact);
 }
 
 // Creating and initialising an IpoptApplication registers hundreds of
@@ -236,61 +227,53 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> ApplicationFor(bool verbose) {
   return cached;
 }
 
-int Solve(const incal_problem* problem, const incal_option* options, size_t n, double* x,
-          incal_solve_summary* out, char* err, size_t err_len) {
-  try {
-    const bool verbose = incal::sdk::Options(options, n).GetBool("verbose", false);
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = ApplicationFor(verbose);
-    if (IsNull(app)) {
-      incal::sdk::WriteError("Ipopt failed to initialise", err, err_len);
-      return 1;
-    }
-    bool exact = true;
-    const std::string bad = ApplyOptions(*app, options, n, &exact);
-    if (!bad.empty()) {
-      incal::sdk::WriteError(bad, err, err_len);
-      return 1;
-    }
-    Ipopt::SmartPtr<HostNlp> nlp = new HostNlp(*problem, x, exact);
-    const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-    out->iterations = nlp->iterations_;
-    out->initial_cost = nlp->initial_cost_;
-    out->final_cost = nlp->final_cost_;
-    switch (status) {
-      case Ipopt::Solve_Succeeded:
-      case Ipopt::Solved_To_Acceptable_Level: out->status = INCAL_SOLVE_CONVERGED; break;
-      case Ipopt::Maximum_Iterations_Exceeded:
-      case Ipopt::Maximum_CpuTime_Exceeded:
-      case Ipopt::User_Requested_Stop: out->status = INCAL_SOLVE_NOT_CONVERGED; break;
-      default: out->status = INCAL_SOLVE_FAILED; break;
-    }
-    std::snprintf(out->message, sizeof out->message, "Ipopt: %s after %d iterations", StatusName(status),
-                  out->iterations);
-    return 0;
-  } catch (const std::exception& e) {
-    incal::sdk::WriteError(e.what(), err, err_len);
-    return 1;
+void Summarize(Ipopt::ApplicationReturnStatus status, const HostNlp& nlp, incal_solve_summary* out) {
+  out->iterations = nlp.iterations_;
+  out->initial_cost = nlp.initial_cost_;
+  out->final_cost = nlp.final_cost_;
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level: out->status = INCAL_SOLVE_CONVERGED; break;
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded:
+    case Ipopt::User_Requested_Stop: out->status = INCAL_SOLVE_NOT_CONVERGED; break;
+    default: out->status = INCAL_SOLVE_FAILED; break;
   }
+  std::snprintf(out->message, sizeof out->message, "Ipopt: %s after %d iterations", StatusName(status),
+                out->iterations);
 }
 
-const char* const kOptionNames[] = {"tol",         "acceptable_tol", "max_cpu_time", "max_iter", "max_iterations",
-                                    "print_level", "mu_strategy",    "linear_solver", "hessian_approximation",
+void Solve(const incal_problem& problem, const incal::sdk::Options& options, double* x, incal_solve_summary* out) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = ApplicationFor(options.GetBool("verbose", false));
+  if (IsNull(app)) throw std::runtime_error("Ipopt failed to initialise");
+  bool exact = true;
+  ApplyOptions(*app, options, &exact);
+  Ipopt::SmartPtr<HostNlp> nlp = new HostNlp(problem, x, exact);
+  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  Summarize(status, *nlp, out);
+}
+
+const char* const kOptionNames[] = {"tol",         "acceptable_tol", "max_cpu_time",          "max_iterations",
+                                    "print_level", "mu_strategy",    "linear_solver",         "hessian_approximation",
                                     "verbose",     nullptr};
+
+// Ipopt's own name, still accepted with a warning (one name per notion across solvers).
+const char* const kRenamedOptions[] = {"max_iter", "max_iterations", nullptr};
 
 }  // namespace
 
 // Serial: Ipopt's linear solver in Debian's build is MUMPS, whose
 // sequential version keeps global state (concurrent solves crash in
 // DMUMPS_LOAD_INIT). The host runs one ipopt solve at a time.
-INCAL_SOLVER_PLUGIN_WITH_CONCURRENCY("ipopt",
+INCAL_SOLVER_PLUGIN_WITH("ipopt",
                     "Ipopt interior point with the Gauss-Newton Hessian J^T J (or limited-memory), with bounds",
                     kOptionNames,
       "tol: Ipopt's convergence tolerance on the column-scaled problem (default 1e-8)\n"
-      "max_iter, max_iterations: whole number (default 100)\n"
+      "max_iterations: whole number, Ipopt's max_iter (default 100)\n"
       "hessian_approximation: exact | limited-memory (default exact = J^T J)\n"
       "mu_strategy: monotone | adaptive (Ipopt's default monotone)\n"
       "linear_solver: Ipopt's linear solver (Debian's build has mumps)\n"
       "acceptable_tol, max_cpu_time: numbers passed to Ipopt\n"
       "print_level: 0..12 (default 0)\n"
       "verbose: true | false (default false; Ipopt's iteration log at print_level 5)",
-                    1, ValidateOptions, Solve, INCAL_CONCURRENCY_SERIAL)
+                    1, Validate, Solve, INCAL_CONCURRENCY_SERIAL, kRenamedOptions)
