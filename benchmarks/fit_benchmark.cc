@@ -109,7 +109,7 @@ const Bench& Data(const ModelCase& m, long n, const std::string& solver = "gauss
   Bench b;
   b.sim_config.config_path = "(bench)";
   b.sim_config.model = m.model;
-  b.sim_config.schedule.kind = "random";
+  b.sim_config.schedule.kind = ScheduleKind::kRandom;
   b.sim_config.schedule.count = m.temperature_order ? (n + 2) / 3 : n;  // three temperatures
   if (m.temperature_order) {
     b.sim_config.temperature.values_c = {5, 45, 85};
@@ -284,7 +284,7 @@ void BatchThroughput(benchmark::State& state) {
       SimulationConfig sc;
       sc.config_path = "(bench)";
       sc.model.plugin = "linear21";
-      sc.schedule.kind = "random";
+      sc.schedule.kind = ScheduleKind::kRandom;
       sc.schedule.count = 200;
       sc.seed = 100 + k;
       std::ofstream(fleet + "/data/tool" + std::to_string(k) + ".csv") << SimulationCsv(Simulate(sc, Plugins()).data);

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   sim.config_path = "(bench)";
   sim.output_dir = dir.string();
   sim.model.plugin = "linear21";
-  sim.schedule.kind = "random";
+  sim.schedule.kind = incal::ScheduleKind::kRandom;
   sim.schedule.count = stations;
   sim.seed = 7;
   incal::WriteSimulation(sim, incal::Simulate(sim, plugins));

@@ -138,7 +138,7 @@ int RunBatch(const std::vector<std::string>& argv) {
       std::printf("  fitted again: %s: %s\n", r.name.c_str(), r.refit_reason.c_str());
   if (refitted > 20) std::printf("  ... and %zu more fitted again (summary.json says why)\n", refitted - 20);
   for (const auto& r : run.rows)
-    if (r.exit_code != 0 && listed++ < 20) std::printf("  failed: %s: %s: %s\n", r.name.c_str(), r.status.c_str(), r.reason.c_str());
+    if (r.exit_code != 0 && listed++ < 20) std::printf("  failed: %s: %s: %s\n", r.name.c_str(), ToString(r.status), r.reason.c_str());
   std::printf("wrote %s/%s.{csv,json}%s\n", config.output_dir.c_str(), stem.c_str(), shard.sharded() ? "" : " and outliers.csv");
   return run.ExitCode();
 }

@@ -31,7 +31,9 @@ add_library(incal_core STATIC
   data/plausibility.cc
   data/stand_directions.cc
   data/static_intervals.cc
+  data/triad.cc
   # plugin_host: loading plugins, the model and solver wrappers
+  plugin_host/coefficient_types.cc
   plugin_host/coefficient_units.cc
   plugin_host/model.cc
   plugin_host/plugin_options.cc
@@ -79,6 +81,7 @@ add_library(incal_core STATIC
   jobs/compare_outputs.cc
   jobs/compare_report_html.cc
   jobs/coverage.cc
+  jobs/run_status.cc
   jobs/simulate.cc
   jobs/simulate_config.cc
   jobs/validation.cc)

@@ -21,7 +21,7 @@ using test::WriteFile;
 // A fitted stand in dir (data/stand.csv, out/ from `incal fit`).
 void FitStand(const TempDir& dir, long stations) {
   SimulationConfig sim = test::StandConfig("linear21", {}, 31);
-  sim.schedule.kind = "random";
+  sim.schedule.kind = ScheduleKind::kRandom;
   sim.schedule.count = stations;
   sim.output_dir = dir / "data";
   WriteSimulation(sim, Simulate(sim, test::BuildPlugins()));

@@ -171,7 +171,7 @@ validation: {kind: kfold, k: 4, seed: 3}
       if (o.variant == 1) set.push_back("model.plugin=full-matrix");
       const FitResult plain = Fit(LoadFitConfig(dir / "fit.yaml", set), test::BuildPlugins());
       const ComparisonRow& row = o.folds[f];
-      EXPECT_EQ(row.status, ToString(plain.status));
+      EXPECT_EQ(row.status, StatusOf(plain.status));
       EXPECT_EQ(*row.cost, plain.cost_final);
       EXPECT_EQ(*row.iterations, plain.iterations);
       EXPECT_EQ(row.n_val, plain.holdout_stations);

@@ -181,7 +181,7 @@ TEST(Concurrency, DatasetParsedOnThreadsEqualsOneThread) {
 // stations.csv formatted on several threads is the text of one thread.
 TEST(Concurrency, StationsCsvIsTheSameOnAnyNumberOfThreads) {
   SimulationConfig sc = test::StandConfig("linear21", {}, 5);
-  sc.schedule.kind = "random";
+  sc.schedule.kind = ScheduleKind::kRandom;
   sc.schedule.count = 3000;
   test::TempDir dir("stations-threads");
   sc.output_dir = dir / "data";
@@ -293,7 +293,7 @@ TEST(WorkerPool, ParallelForWorksInAForkedChild) {
 // chunk holds is the same to the bit on any number of threads.
 TEST(Concurrency, FitIsTheSameOnAnyNumberOfThreads) {
   SimulationConfig sc = test::StandConfig("linear21", {}, 9);
-  sc.schedule.kind = "random";
+  sc.schedule.kind = ScheduleKind::kRandom;
   sc.schedule.count = 30000;  // several chunks of every stage
   test::TempDir dir("fit-threads");
   sc.output_dir = dir / "data";

@@ -105,7 +105,7 @@ TEST(Fit, FixedCoefficientsAndGroupsStayAtNominal) {
   ASSERT_EQ(r.status, FitStatus::kConverged);
   EXPECT_EQ(r.free_names.size(), 18u);
   for (const auto& c : r.coefficients)
-    if (c.group == "alignment") {
+    if (c.group == CoefficientGroup::kAlignment) {
       EXPECT_TRUE(c.fixed);
       EXPECT_EQ(c.value, 0.0);
       EXPECT_FALSE(c.sigma.has_value());
@@ -160,7 +160,7 @@ TEST(Fit, ConcurrentFitsOnSharedPluginsGiveIdenticalResults) {
 TEST(Fit, TooFewStationsIsADataError) {
   Stand s;
   s.sim_config = test::StandConfig("linear21", {}, 2);
-  s.sim_config.schedule.kind = "random";
+  s.sim_config.schedule.kind = ScheduleKind::kRandom;
   s.sim_config.schedule.count = 3;  // 18 residuals < 21 coefficients
   s.sim = Simulate(s.sim_config, test::BuildPlugins());
   EXPECT_THROW(Fit(test::FitConfigFor(s.sim_config), test::BuildPlugins(), std::make_shared<Dataset>(s.sim.data)),

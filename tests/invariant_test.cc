@@ -297,7 +297,7 @@ TEST(InvariantObjective, EverySolverTemperatureTermsFixedAndBounds) {
 // robust loss leaves them out of the fit, a plain fit is pulled by them.
 TEST(InvariantObjective, RobustLossHandlesDynamicAcceleration) {
   SimulationConfig sc = test::StandConfig("linear21", {}, 29);
-  sc.schedule.kind = "random";
+  sc.schedule.kind = ScheduleKind::kRandom;
   sc.schedule.count = 600;
   Simulation sim = Simulate(sc, Plugins());
   sim.data.has_angles = false;

@@ -27,7 +27,7 @@ struct ProblemSetup {
 ProblemSetup Make(size_t stations = 30) {
   ProblemSetup s;
   SimulationConfig sc = test::StandConfig("linear21", {}, 3);
-  sc.schedule.kind = "random";
+  sc.schedule.kind = ScheduleKind::kRandom;
   sc.schedule.count = stations;
   s.sim = Simulate(sc, test::BuildPlugins());
   s.model = std::make_unique<Model>(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "linear21"), OptionList{}, "t");
@@ -161,7 +161,7 @@ namespace {
 // differences, with stations at several temperatures.
 TEST(LeastSquaresProblem, TemperatureTermsJacobianMatchesFiniteDifferences) {
   SimulationConfig sc = test::StandConfig("linear21", {}, 21);
-  sc.schedule.kind = "random";
+  sc.schedule.kind = ScheduleKind::kRandom;
   sc.schedule.count = 20;
   sc.temperature.values_c = {-10, 30, 90};
   sc.temperature.order = 2;

@@ -105,7 +105,7 @@ TEST_P(ModelConformance, NominalIsUniformScale) {
 
 TEST_P(ModelConformance, JacobianMatchesCentralDifferences) {
   SimulationConfig sc = Stand(11);
-  sc.schedule.kind = "random";
+  sc.schedule.kind = ScheduleKind::kRandom;
   sc.schedule.count = 40;
   const Simulation sim = Simulate(sc, test::BuildPlugins());
   Model m = MakeModel();

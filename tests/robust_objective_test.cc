@@ -26,7 +26,7 @@ struct RobustSetup {
 RobustSetup Make(const std::string& kind, double a) {
   RobustSetup s;
   SimulationConfig sc = test::StandConfig("linear21", {}, 6);
-  sc.schedule.kind = "random";
+  sc.schedule.kind = ScheduleKind::kRandom;
   sc.schedule.count = 40;
   sc.outliers = 5;
   s.sim = Simulate(sc, test::BuildPlugins());

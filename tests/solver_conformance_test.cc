@@ -111,7 +111,7 @@ TEST_P(SolverConformance, HonoursBoundsOrRefusesThem) {
   EXPECT_LE(r.coefficients[18].value, qr4 - 20 * s);
   EXPECT_NEAR(r.coefficients[18].value, qr4 - 20 * s, 1e-3 * s);
   for (const auto& c : r.coefficients) {
-    if (c.group == "gravity") {
+    if (c.group == CoefficientGroup::kGravity) {
       EXPECT_TRUE(c.value >= -10 && c.value <= 10) << c.name;
     }
   }

@@ -31,7 +31,7 @@ struct Series {
 // per-sample noise of 2 counts.
 Series MakeSeries(size_t poses, unsigned seed) {
   SimulationConfig sc = test::StandConfig("linear21", {}, seed);
-  sc.schedule.kind = "random";
+  sc.schedule.kind = ScheduleKind::kRandom;
   sc.schedule.count = static_cast<long>(poses);
   const Simulation sim = Simulate(sc, Plugins());
   std::mt19937_64 rng(seed);

@@ -58,7 +58,7 @@ std::vector<StaticInterval> FindStaticIntervals(const std::vector<double>& time,
 void PrepareStaticDetection(const Dataset& d, const StaticSpec& spec, StaticDetection* out,
                             std::vector<double>* variance) {
   if (!d.has_time) throw DataError(d.path + ": dataset.static needs a time column 't' (seconds)");
-  const bool use_g = spec.triad.empty() ? d.has_gravity : spec.triad == "gravity";
+  const bool use_g = spec.triad ? *spec.triad == Triad::kGravity : d.has_gravity;
   if (use_g ? !d.has_gravity : !d.has_magnetic)
     throw DataError(d.path + ": dataset.static.triad: the data have no " + (use_g ? "gx, gy, gz" : "bx, by, bz") +
                     " columns");
@@ -73,7 +73,7 @@ void PrepareStaticDetection(const Dataset& d, const StaticSpec& spec, StaticDete
     steps.push_back(dt);
   }
   out->source = d.path;
-  out->triad = use_g ? "gravity" : "magnetic";
+  out->triad = use_g ? Triad::kGravity : Triad::kMagnetic;
   out->rows = d.size();
   out->sample_s = Median(steps);
   out->window = std::max<size_t>(3, static_cast<size_t>(std::llround(spec.window_s / out->sample_s)) | 1);

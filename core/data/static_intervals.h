@@ -5,10 +5,12 @@
 #ifndef INCAL_STATIC_INTERVALS_H_
 #define INCAL_STATIC_INTERVALS_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "data/dataset.h"
+#include "data/triad.h"
 
 namespace incal {
 
@@ -21,7 +23,7 @@ struct StaticSpec {
   double min_interval_s = 1.0;  // shorter still periods are not stations
   size_t min_intervals = 12;    // fewer is an error
   bool every_sample = false;    // samples: all (each sample a station) instead of means
-  std::string triad;            // which triad's variance: "gravity" (default when present) or "magnetic"
+  std::optional<Triad> triad;   // whose variance; empty: the accelerometer when present
 };
 
 struct StaticInterval {
@@ -41,7 +43,7 @@ struct StaticCandidate {
 
 struct StaticDetection {
   std::string source;   // the time series' path
-  std::string triad;    // gravity | magnetic
+  Triad triad = Triad::kGravity;
   size_t rows = 0;      // samples in the series
   size_t window = 0;    // samples per window (odd)
   double sample_s = 0;  // median sample interval

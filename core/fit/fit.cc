@@ -110,13 +110,13 @@ void ReportCoefficients(const FitSetup& setup, FitResult* r) {
     CoefficientReport c;
     c.name = setup.table.names[i];
     if (i < setup.table.model_size) {
-      c.group = GroupName(setup.table.groups[i]);
-      c.kind = KindName(setup.table.kinds[i]);
+      c.group = GroupOf(setup.table.groups[i]);
+      c.kind = KindOf(setup.table.kinds[i]);
       c.unit = CoefficientUnit(setup.table.kinds[i], setup.table.groups[i], static_cast<int>(i / P),
                                setup.config->reference);
     } else {  // objective.estimate
-      c.group = "reference";
-      c.kind = "reference";
+      c.group = CoefficientGroup::kReference;
+      c.kind = CoefficientKind::kReference;
       c.unit = c.name == "G_ref" ? GravityUnit(setup.config->reference) : c.name == "B_ref" ? "nT" : "deg";
     }
     c.value = r->final_params[i];

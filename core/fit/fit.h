@@ -33,8 +33,8 @@ namespace incal {
 
 struct CoefficientReport {
   std::string name;
-  std::string group;
-  std::string kind;  // scale | bias | angle | nonlinear | matrix | other
+  CoefficientGroup group = CoefficientGroup::kOther;
+  CoefficientKind kind = CoefficientKind::kOther;
   std::string unit;
   double value = 0;
   std::optional<double> sigma;  // empty when fixed or when the fit is rank-deficient

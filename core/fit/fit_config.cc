@@ -80,7 +80,11 @@ void ReadStaticSection(const YamlReader& r, const YAML::Node& n, StaticSpec* s) 
   if (n["min_intervals"])
     s->min_intervals = static_cast<size_t>(r.Int(n["min_intervals"], "dataset.static.min_intervals", 1, 1000000));
   if (n["samples"]) s->every_sample = r.Choice(n["samples"], "dataset.static.samples", {"means", "all"}) == "all";
-  if (n["triad"]) s->triad = r.Choice(n["triad"], "dataset.static.triad", {"gravity", "magnetic"});
+  if (n["triad"]) {
+    Triad t;
+    FromString(r.Choice(n["triad"], "dataset.static.triad", AllStrings<Triad>()), &t);
+    s->triad = t;
+  }
 }
 
 void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::string& config, FitConfig* c) {

@@ -425,7 +425,7 @@ void JudgeOutliers(const FitSetup& setup, FitResult* r) {
                 "%s: station %s (%s) is %.0f noise sigmas from its %s reference after the fit, where clean data "
                 "stay below about 5 (the limit is %g, evaluation.max_normalised_residual)",
                 setup.data->Where(worst.index).c_str(), worst.station.c_str(), worst.holdout ? "held out" : "fitted",
-                worst.normalised, worst.group.c_str(), limit);
+                worst.normalised, ToString(worst.triad), limit);
   std::string others;
   if (beyond.size() > 1) others = " (and " + std::to_string(beyond.size() - 1) + " more beyond the limit)";
   // A few stations far off are wrong data; many are a model that does not

@@ -251,7 +251,7 @@ std::vector<FlaggedResidual> LargestResiduals(const std::vector<float>& norm_g, 
   std::vector<FlaggedResidual> out;
   for (size_t i = 0; i < k; ++i) {
     const size_t s = all[i].station_triad / 2;
-    out.push_back({d.station[s], all[i].station_triad % 2 == 0 ? "gravity" : "magnetic", all[i].normalised, holdout[s], s});
+    out.push_back({d.station[s], all[i].station_triad % 2 == 0 ? Triad::kGravity : Triad::kMagnetic, all[i].normalised, holdout[s], s});
   }
   return out;
 }

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "data/dataset.h"
+#include "data/triad.h"
 #include "geometry/geometry.h"
 #include "geometry/statistics.h"
 #include "plugin_host/model.h"
@@ -41,7 +42,7 @@ struct StationResults {
 
 struct FlaggedResidual {
   std::string station;
-  std::string group;  // gravity | magnetic
+  Triad triad = Triad::kGravity;
   double normalised = 0;  // |corrected - reference| / per-component noise level
   bool holdout = false;
   size_t index = 0;  // in the dataset

@@ -35,7 +35,7 @@ std::optional<double> Rms(const SummaryStats& s) { return s.n ? std::optional<do
 
 BatchRow RowFromFit(const FitResult& r) {
   BatchRow row;
-  row.status = ToString(r.status);
+  row.status = StatusOf(r.status);
   row.reason = r.status_message;
   row.exit_code = r.ExitCode();
   row.fit_stations = r.fit_stations;
@@ -81,7 +81,7 @@ std::optional<BatchRow> Resumable(const std::string& out_dir, const std::string&
   try {
     std::string sha;
     BatchRow row = BatchRowFromYaml(ReadSmall(row_path), row_path, &sha);
-    if (row.status == "error") return std::nullopt;  // always fitted again
+    if (row.status == RunStatus::kError) return std::nullopt;  // always fitted again
     if (sha != Sha256Hex(ReadSmall(out_dir + "/incal-manifest.json")))
       *why = "its outputs are not the set its record vouches for";
     else if (row.config_sha256.empty())
@@ -233,15 +233,15 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
         manifest_sha256 = WriteFitOutputs(r, out_dir, durability);
         fresh = RowFromFit(r);
       } catch (const Error& e) {
-        fresh.status = "error";
+        fresh.status = RunStatus::kError;
         fresh.reason = e.what();
         fresh.exit_code = e.code();
       } catch (const std::bad_alloc&) {
-        fresh.status = "error";
+        fresh.status = RunStatus::kError;
         fresh.reason = ds.path + ": out of memory";
         fresh.exit_code = kExitInternal;
       } catch (const std::exception& e) {  // a bug; the other datasets go on
-        fresh.status = "error";
+        fresh.status = RunStatus::kError;
         fresh.reason = ds.path + ": internal error (please report it): " + e.what();
         fresh.exit_code = kExitInternal;
       }
@@ -256,9 +256,9 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
       fresh.plugins_sha256 = inputs.plugins_sha256;
       try {
         // Written after the outputs: a row file vouches for a complete set.
-        WriteFileAtomically(row_path, BatchRowYaml(fresh, fresh.status == "error" ? "" : manifest_sha256), durability);
+        WriteFileAtomically(row_path, BatchRowYaml(fresh, fresh.status == RunStatus::kError ? "" : manifest_sha256), durability);
       } catch (const Error& e) {
-        fresh.status = "error";
+        fresh.status = RunStatus::kError;
         fresh.reason = std::string("the outputs were written but not its batch record (it is fitted again on "
                                    "resume): ") + e.what();
         fresh.exit_code = kExitOutput;

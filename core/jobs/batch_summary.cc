@@ -59,7 +59,7 @@ std::string BatchRowYaml(const BatchRow& r, const std::string& manifest_sha) {
   // JSON, which yaml-cpp reads back.
   std::string s = "{\"index\": " + std::to_string(r.index) + ", \"total\": " + std::to_string(r.total) +
                   ", \"dataset\": " + JsonWriter::Quote(r.dataset) + ", \"name\": " + JsonWriter::Quote(r.name) +
-                  ", \"serial\": " + JsonWriter::Quote(r.serial) + ", \"status\": " + JsonWriter::Quote(r.status) +
+                  ", \"serial\": " + JsonWriter::Quote(r.serial) + ", \"status\": " + JsonWriter::Quote(ToString(r.status)) +
                   ", \"reason\": " + JsonWriter::Quote(r.reason) + ", \"exit_code\": " + std::to_string(r.exit_code) +
                   ", \"fit_stations\": " + std::to_string(r.fit_stations) +
                   ", \"holdout_stations\": " + std::to_string(r.holdout_stations) +
@@ -87,7 +87,8 @@ BatchRow BatchRowFromYaml(const std::string& text, const std::string& path, std:
     r.dataset = n["dataset"].as<std::string>();
     r.name = n["name"].as<std::string>();
     r.serial = n["serial"].as<std::string>();
-    r.status = n["status"].as<std::string>();
+    // A status this incal does not know vouches for nothing: fitted again.
+    if (!FromString(n["status"].as<std::string>(), &r.status)) r.status = RunStatus::kError;
     r.reason = n["reason"].as<std::string>();
     r.exit_code = n["exit_code"].as<int>();
     r.fit_stations = n["fit_stations"].as<size_t>();
@@ -115,7 +116,7 @@ std::vector<FleetOutlier> FleetOutliers(const std::vector<BatchRow>& rows, doubl
   for (const std::string& name : CoefficientColumns(rows)) {
     std::vector<std::pair<const BatchRow*, double>> values;
     for (const auto& r : rows) {
-      if (r.status != "converged") continue;
+      if (r.status != RunStatus::kConverged) continue;
       for (const auto& c : r.coefficients)
         if (c.first == name) values.emplace_back(&r, c.second);
     }
@@ -144,7 +145,7 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
   for (const auto& c : coefs) s += "," + CsvText(c);
   s += "\n";
   for (const auto& r : rows) {
-    s += CsvText(r.dataset) + "," + CsvText(r.name) + "," + CsvText(r.serial) + "," + r.status + "," +
+    s += CsvText(r.dataset) + "," + CsvText(r.name) + "," + CsvText(r.serial) + "," + ToString(r.status) + "," +
          std::to_string(r.exit_code) + "," + CsvText(r.reason) + "," + std::to_string(r.fit_stations) + "," +
          std::to_string(r.holdout_stations);
     for (const Field& f : kStatFields) s += "," + Print(r.*f.member);
@@ -168,7 +169,7 @@ std::string BatchSummaryJson(const std::vector<BatchRow>& rows, double threshold
   j.Key("failed").Value(failed).Key("rows").BeginArray();
   for (const auto& r : rows) {
     j.BeginObject().Key("dataset").Value(r.dataset).Key("name").Value(r.name).Key("serial").Value(r.serial);
-    j.Key("status").Value(r.status).Key("exit_code").Value(r.exit_code).Key("reason").Value(r.reason);
+    j.Key("status").Value(ToString(r.status)).Key("exit_code").Value(r.exit_code).Key("reason").Value(r.reason);
     j.Key("fit_stations").Value(r.fit_stations).Key("holdout_stations").Value(r.holdout_stations);
     for (const Field& f : kStatFields) j.Key(f.name).Value(r.*f.member);
     j.Key("qc_failed_stations").Value(r.qc_failed_stations).Key("time_ms").Value(r.time_ms);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "jobs/batch_config.h"
+#include "jobs/run_status.h"
 
 namespace incal {
 
@@ -17,7 +18,7 @@ namespace incal {
 struct BatchRow {
   size_t index = 0, total = 0;  // position in the whole (unsharded) dataset list
   std::string dataset, name, serial;
-  std::string status;  // converged | not_converged | failed | error
+  RunStatus status = RunStatus::kError;
   std::string reason;  // the status message or the error
   int exit_code = 0;   // what `incal fit` would have returned
   size_t fit_stations = 0, holdout_stations = 0;

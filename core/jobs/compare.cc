@@ -36,7 +36,7 @@ void InformationCriteria(const FitResult& r, ComparisonRow* row) {
 
 ComparisonRow RowFromFit(const FitResult& r, const CoverageLimits& limits) {
   ComparisonRow row;
-  row.status = ToString(r.status);
+  row.status = StatusOf(r.status);
   row.message = r.status_message;
   row.coefficients = static_cast<double>(r.free_names.size());
   row.iterations = r.iterations;
@@ -62,7 +62,7 @@ ComparisonRow RowFromFit(const FitResult& r, const CoverageLimits& limits) {
 
 ComparisonRow ErrorRow(const std::string& message) {
   ComparisonRow row;
-  row.status = "error";
+  row.status = RunStatus::kError;
   row.message = message;
   return row;
 }
@@ -208,9 +208,9 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
     }
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++progress.done;
-    const std::string status = results[i].fitted ? results[i].row.status : "error";
-    if (status != "converged") ++progress.failed;
-    progress.last = variant.name + " / " + c.datasets[o.dataset]->path + " / fold " + fold_name + ": " + status;
+    const RunStatus status = results[i].fitted ? results[i].row.status : RunStatus::kError;
+    if (status != RunStatus::kConverged) ++progress.failed;
+    progress.last = variant.name + " / " + c.datasets[o.dataset]->path + " / fold " + fold_name + ": " + ToString(status);
     if (options.progress) options.progress(progress);
   });
 
@@ -231,8 +231,8 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
       row.variant = variant;
       row.dataset = data.path;
       row.fold = folds[f].name;
-      if (row.status != "converged")
-        fold_problems += (fold_problems.empty() ? "" : "; ") + ("fold " + row.fold + ": " + row.status + " (" + row.message + ")");
+      if (row.status != RunStatus::kConverged)
+        fold_problems += (fold_problems.empty() ? "" : "; ") + ("fold " + row.fold + ": " + ToString(row.status) + " (" + row.message + ")");
       for (const auto& [s, e] : digest.validation) {
         pooled[s] = e;
         present[s] = true;
@@ -267,9 +267,9 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
       auto sched = ScheduleWarnings(*o.representative, config.coverage);
       o.summary.warnings.insert(o.summary.warnings.end(), sched.begin(), sched.end());
     }
-    o.ranked = o.summary.status == "converged" && fold_problems.empty();
-    if (o.summary.status != "converged")
-      o.not_ranked_reason = o.summary.status + ": " + o.summary.message;
+    o.ranked = o.summary.status == RunStatus::kConverged && fold_problems.empty();
+    if (o.summary.status != RunStatus::kConverged)
+      o.not_ranked_reason = ToString(o.summary.status) + (": " + o.summary.message);
     else if (!fold_problems.empty())
       o.not_ranked_reason = fold_problems;
   }

@@ -18,6 +18,7 @@
 #include "fit/fit_config.h"
 #include "jobs/compare_config.h"
 #include "jobs/coverage.h"
+#include "jobs/run_status.h"
 #include "jobs/validation.h"
 
 namespace incal {
@@ -26,7 +27,7 @@ namespace incal {
 // its folds (fold "all").
 struct ComparisonRow {
   std::string variant, dataset, fold;
-  std::string status;   // a FitStatus name, or "error" when there is no fit
+  RunStatus status = RunStatus::kError;
   std::string message;  // the fit's status message or the error
   std::optional<double> coefficients, iterations, time_ms, cost, aic, bic;
   size_t n_fit = 0, n_val = 0;

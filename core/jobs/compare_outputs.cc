@@ -38,7 +38,7 @@ std::string WarningText(const ComparisonRow& r) {
 std::vector<std::string> Cells(const ComparisonRow& r) {
   const AngleErrorStats& v = r.val;
   auto val = [&](std::optional<double> x) { return r.has_val ? Num(x) : std::string(); };
-  return {CsvText(r.variant), CsvText(r.dataset), CsvText(r.fold), r.status, Num(r.coefficients), Num(r.iterations),
+  return {CsvText(r.variant), CsvText(r.dataset), CsvText(r.fold), ToString(r.status), Num(r.coefficients), Num(r.iterations),
           Num(r.time_ms), Num(r.cost), Num(r.aic), Num(r.bic), Num(Rms(r.fit.inc)), Num(Rms(r.fit.tf)),
           Num(Rms(r.fit.azi)), val(Rms(v.inc)), val(Rms(v.tf)), val(Rms(v.azi)), val(Max(v.inc)), val(Max(v.tf)),
           val(Max(v.azi)), CsvText(Join(r.weak, ";")), CsvText(WarningText(r)), std::to_string(r.n_fit),
@@ -59,7 +59,7 @@ void WriteStatsJson(JsonWriter& j, const SummaryStats& s) {
 void WriteRowJson(JsonWriter& j, const ComparisonRow& r) {
   j.BeginObject();
   j.Key("variant").Value(r.variant).Key("dataset").Value(r.dataset).Key("fold").Value(r.fold);
-  j.Key("status").Value(r.status).Key("message").Value(r.message);
+  j.Key("status").Value(ToString(r.status)).Key("message").Value(r.message);
   j.Key("coefficients").Value(r.coefficients).Key("iterations").Value(r.iterations).Key("time_ms").Value(r.time_ms);
   j.Key("cost").Value(r.cost).Key("aic").Value(r.aic).Key("bic").Value(r.bic);
   j.Key("n_fit").Value(r.n_fit).Key("n_val").Value(r.n_val);

@@ -35,7 +35,7 @@ std::string RankedTable(const Comparison& c, size_t d) {
     }
     for (const auto& w : r.warnings) notes += "<div class=\"warn\">&#9888; " + Escape(w.text) + "</div>";
     rows.push_back({o.ranked ? std::to_string(rank + 1) : "&ndash;", Escape(cfg.variants[o.variant].name),
-                    Escape(r.status), Opt(r.coefficients, "%.0f"), Opt(r.Column("val_rms_inc")),
+                    Escape(ToString(r.status)), Opt(r.coefficients, "%.0f"), Opt(r.Column("val_rms_inc")),
                     Opt(r.Column("val_rms_tf")), Opt(r.Column("val_rms_azi")), Opt(r.Column("val_max_azi")),
                     Opt(r.Column("fit_rms_azi")), Opt(r.aic, "%.1f"), Opt(r.bic, "%.1f"),
                     Opt(r.qc_pass_rate ? std::optional<double>(100 * *r.qc_pass_rate) : std::nullopt, "%.0f%%"),

@@ -94,7 +94,7 @@ void CheckPositions(const FitResult& r, const CoverageLimits& limits, const Posi
 
 bool HasNonlinearTerms(const FitResult& r) {
   for (const auto& c : r.coefficients)
-    if (c.kind == "nonlinear" && !c.fixed) return true;
+    if (c.kind == CoefficientKind::kNonlinear && !c.fixed) return true;
   return false;
 }
 

@@ -23,7 +23,7 @@ constexpr double kStandardGravity = 9.80665;
 
 std::vector<StandAngles> MakeSchedule(const ScheduleSpec& s, std::mt19937_64& rng) {
   std::vector<StandAngles> out;
-  if (s.kind == "grid") {
+  if (s.kind == ScheduleKind::kGrid) {
     for (long k = 0; k < s.repeat; ++k)
       for (double inc : s.inc_deg)
         for (double azi : s.azi_deg)
@@ -184,7 +184,7 @@ void CheckSimulationSize(const SimulationConfig& c) {
   // The size is known before anything is allocated: refuse what cannot fit.
   const ScheduleSpec& sc = c.schedule;
   const double stations =
-      (sc.kind == "grid" ? double(sc.inc_deg.size()) * sc.tf_deg.size() * sc.azi_deg.size() * sc.repeat
+      (sc.kind == ScheduleKind::kGrid ? double(sc.inc_deg.size()) * sc.tf_deg.size() * sc.azi_deg.size() * sc.repeat
                          : double(sc.count)) *
       std::max<size_t>(1, c.temperature.values_c.size());
   if (stations > kMaxSimulatedStations)

@@ -11,6 +11,8 @@ namespace incal {
 
 namespace {
 
+constexpr EnumName<ScheduleKind> kScheduleKindNames[] = {{ScheduleKind::kGrid, "grid"}, {ScheduleKind::kRandom, "random"}};
+
 SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string& path,
                                       const std::vector<std::string>& overrides = {}) {
   YamlReader r(path, overrides);
@@ -62,7 +64,7 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
   }
   if (const YAML::Node s = root["schedule"]) {
     r.CheckKeys(s, "schedule", {"kind", "inclination_deg", "toolface_deg", "azimuth_deg", "count", "repeat"});
-    if (s["kind"]) c.schedule.kind = r.Choice(s["kind"], "schedule.kind", {"grid", "random"});
+    if (s["kind"]) FromString(r.Choice(s["kind"], "schedule.kind", AllStrings<ScheduleKind>()), &c.schedule.kind);
     auto angles = [&](const char* k, std::vector<double>* v, double lo, double hi) {
       if (!s[k]) return;
       *v = r.DoubleList(s[k], std::string("schedule.") + k);
@@ -112,6 +114,11 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
 }
 
 }  // namespace
+
+const char* ToString(ScheduleKind v) { return NameOf(kScheduleKindNames, v); }
+bool FromString(const std::string& s, ScheduleKind* v) { return ValueOf(kScheduleKindNames, s, v); }
+template <>
+std::vector<std::string> AllStrings<ScheduleKind>() { return NamesOf(kScheduleKindNames); }
 
 SimulationConfig SimulationConfigFromYaml(const YAML::Node& root, const std::string& path) {
   return YamlReader::Guarded(path, [&] { return ReadSimulationConfig(root, path); });

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "base/enum_names.h"
 #include "fit/fit_config.h"
 #include "geometry/geometry.h"
 #include "plugin_host/plugin_options.h"
@@ -18,8 +19,14 @@ class Node;
 
 namespace incal {
 
+enum class ScheduleKind { kGrid, kRandom };
+const char* ToString(ScheduleKind v);  // grid | random
+bool FromString(const std::string& s, ScheduleKind* v);
+template <>
+std::vector<std::string> AllStrings<ScheduleKind>();
+
 struct ScheduleSpec {
-  std::string kind = "grid";  // grid | random
+  ScheduleKind kind = ScheduleKind::kGrid;
   std::vector<double> inc_deg = {15, 45, 75, 90, 105, 135, 165};
   std::vector<double> tf_deg = {0, 45, 90, 135, 180, 225, 270, 315};
   std::vector<double> azi_deg = {0, 90, 180, 270};

@@ -58,7 +58,7 @@ void WriteQc(JsonWriter& j, const FieldQc& q, bool magnetic) {
 
 void WriteStaticDetection(JsonWriter& j, const StaticDetection& d) {
   j.Key("static").BeginObject();
-  j.Key("source").Value(d.source).Key("triad").Value(d.triad).Key("rows").Value(d.rows);
+  j.Key("source").Value(d.source).Key("triad").Value(ToString(d.triad)).Key("rows").Value(d.rows);
   j.Key("sample_s").Value(d.sample_s).Key("window_samples").Value(d.window);
   j.Key("noise_floor").Value(d.noise_floor).Key("threshold").Value(d.threshold);
   j.Key("automatic").Value(d.automatic).Key("seconds").Value(d.seconds);
@@ -213,7 +213,7 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
   c.incal_version = INCAL_VERSION;
   c.tool = r.config.tool;
   for (const auto& k : r.coefficients)
-    if (!k.unused && k.group != "reference") c.parameters.push_back({k.name, k.value, k.sigma, k.kind, k.unit});
+    if (!k.unused && k.group != CoefficientGroup::kReference) c.parameters.push_back({k.name, k.value, k.sigma, ToString(k.kind), k.unit});
   if (!r.unused.empty())
     for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
       if (r.triads & INCAL_TRIAD_BIT(t)) c.triads.push_back(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
@@ -276,7 +276,7 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   for (const auto* list : {&r.largest_residuals, &r.down_weighted}) {
     j.Key(list == &r.down_weighted ? "down_weighted" : "largest_residuals").BeginArray();
     for (const auto& f : *list)
-      j.BeginObject().Key("station").Value(f.station).Key("group").Value(f.group).Key("normalised").Value(f.normalised)
+      j.BeginObject().Key("station").Value(f.station).Key("group").Value(ToString(f.triad)).Key("normalised").Value(f.normalised)
           .Key("split").Value(f.holdout ? "holdout" : "fit").EndObject();
     j.EndArray();
   }
@@ -331,7 +331,7 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   j.Key("coefficients").BeginArray();
   for (const auto& c : r.coefficients) {
     if (c.unused) continue;
-    j.BeginObject().Key("name").Value(c.name).Key("group").Value(c.group).Key("kind").Value(c.kind);
+    j.BeginObject().Key("name").Value(c.name).Key("group").Value(ToString(c.group)).Key("kind").Value(ToString(c.kind));
     j.Key("unit").Value(c.unit).Key("value").Value(c.value).Key("sigma").Value(c.sigma);
     j.Key("value_over_sigma").Value(c.ValueOverSigma()).Key("fixed").Value(c.fixed).Key("weak").Value(c.weak);
     if (c.weak) j.Key("weak_reason").Value(c.weak_reason);
@@ -437,7 +437,7 @@ std::string SummaryText(const FitResult& r) {
     s += "largest normalised residuals (noise sigmas; the top one is ~4 on clean data, mis-set stations stand far above):";
     for (size_t i = 0; i < r.largest_residuals.size() && i < 3; ++i) {
       std::snprintf(buf, sizeof buf, " %s %s %.1f", r.largest_residuals[i].station.c_str(),
-                    r.largest_residuals[i].group.c_str(), r.largest_residuals[i].normalised);
+                    ToString(r.largest_residuals[i].triad), r.largest_residuals[i].normalised);
       s += buf;
     }
     s += "\n";
@@ -448,7 +448,7 @@ std::string SummaryText(const FitResult& r) {
     s += buf;
     for (size_t i = 0; i < r.down_weighted.size() && i < 5; ++i) {
       std::snprintf(buf, sizeof buf, " %s %s %.0f", r.down_weighted[i].station.c_str(),
-                    r.down_weighted[i].group.c_str(), r.down_weighted[i].normalised);
+                    ToString(r.down_weighted[i].triad), r.down_weighted[i].normalised);
       s += buf;
     }
     s += r.down_weighted.size() > 5 ? " ...\n" : "\n";

@@ -154,7 +154,7 @@ std::string CoefficientsSection(const FitResult& r) {
     const auto vs = c.ValueOverSigma();
     std::string note = c.fixed ? "fixed" : "";
     if (c.weak) note += (note.empty() ? "weak: " : "; weak: ") + Escape(c.weak_reason);
-    rows.push_back({Escape(c.name), Escape(c.group), Number(c.value, "%.6g"), c.sigma ? Number(*c.sigma, "%.3g") : "",
+    rows.push_back({Escape(c.name), Escape(ToString(c.group)), Number(c.value, "%.6g"), c.sigma ? Number(*c.sigma, "%.3g") : "",
                     Escape(c.unit), vs ? Number(*vs, "%.3g") : "", note});
   }
   return "<h2>Coefficients</h2>\n" +

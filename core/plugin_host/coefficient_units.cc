@@ -16,17 +16,6 @@ std::string GravityUnit(const ReferenceField& ref) {
   return buf;
 }
 
-const char* KindName(int kind) {
-  switch (kind) {
-    case INCAL_KIND_SCALE: return "scale";
-    case INCAL_KIND_BIAS: return "bias";
-    case INCAL_KIND_ANGLE: return "angle";
-    case INCAL_KIND_NONLINEAR: return "nonlinear";
-    case INCAL_KIND_MATRIX: return "matrix";
-    default: return "other";
-  }
-}
-
 std::string CoefficientUnit(int kind, int group, int temperature_power, const ReferenceField& ref) {
   const std::string corrected = group == INCAL_GROUP_MAGNETIC ? kMagneticUnit : GravityUnit(ref);
   std::string unit;

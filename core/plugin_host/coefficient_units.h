@@ -20,7 +20,6 @@ constexpr const char* kMagneticUnit = "nT";
 // matrix terms per raw unit, biases and higher-order terms in the corrected
 // unit, angles in rad.
 std::string CoefficientUnit(int kind, int group, int temperature_power, const ReferenceField& ref);
-const char* KindName(int kind);  // scale | bias | angle | nonlinear | matrix | other
 
 }  // namespace incal
 

@@ -8,15 +8,6 @@
 
 namespace incal {
 
-const char* GroupName(int group) {
-  switch (group) {
-    case INCAL_GROUP_GRAVITY: return "gravity";
-    case INCAL_GROUP_MAGNETIC: return "magnetic";
-    case INCAL_GROUP_ALIGNMENT: return "alignment";
-    default: return "other";
-  }
-}
-
 std::vector<bool> UsedCoefficients(const Model& model) {
   std::vector<bool> used(model.num_parameters(), false);
   const bool both = model.UsesTriad(INCAL_TRIAD_GRAVITY) && model.UsesTriad(INCAL_TRIAD_MAGNETIC);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "incal/plugin_abi.h"
+#include "plugin_host/coefficient_types.h"
 #include "plugin_host/plugin_options.h"
 #include "plugin_host/plugin_registry.h"
 #include "plugin_host/temperature_terms.h"
@@ -61,8 +62,6 @@ class Model {
   std::vector<size_t> columns_[2];
   std::vector<std::string> constant_names_;
 };
-
-const char* GroupName(int group);
 
 // Per model coefficient: whether the triads the model evaluates use it (a
 // coefficient of an absent triad, or the alignment between the triads when
