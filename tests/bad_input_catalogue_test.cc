@@ -242,6 +242,16 @@ std::vector<Case> Catalogue() {
        {"fit.yaml:7", "cycle"}},
       {"YAML alias bomb", [](S*, S* c, const fs::path&) { *c += AliasBomb(); }, "FIT", kExitUsage,
        {"fit.yaml:", "alias bomb"}},
+      // A lone ',' hung every reader (found by fuzzing in CI): yaml-cpp returns an empty document
+      // for it forever. A second document was silently dropped.
+      {"a YAML file that is a lone ','", [](S*, S* c, const fs::path&) { *c = ","; }, "FIT", kExitUsage,
+       {"fit.yaml:1", "a second YAML document"}},
+      {"a second YAML document in a config", [](S*, S* c, const fs::path&) { *c += "---\nsolver: {plugin: ipopt}\n"; },
+       "FIT", kExitUsage, {"fit.yaml:7", "a second YAML document", "one document"}},
+      {"a coefficients file that is a lone ','",
+       [](S*, S*, const fs::path& d) { test::WriteFile((d / "comma.yaml").string(), ","); },
+       "apply --coefficients comma.yaml --data data/stand.csv --out simout.csv", kExitUsage,
+       {"comma.yaml:1", "a second YAML document"}},
       {"YAML alias cycle in a --set value", none, "FIT --set 'tool.serial=&a [*a]'", kExitUsage, {"--set", "cycle"}},
       {"YAML alias cycle in a simulate config", WriteCycle("cycle.yaml"), "simulate cycle.yaml --out simout",
        kExitUsage, {"cycle.yaml:1", "cycle"}},

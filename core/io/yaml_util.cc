@@ -64,7 +64,11 @@ class AliasLimits : public YAML::EventHandler {
 
   explicit AliasLimits(std::string path) : path_(std::move(path)) {}
 
-  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1)
+      Fail(mark, "a second YAML document starts here; an incal file is one document (a stray '---' or ',' ends the "
+                 "first)");
+  }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { Leaf(mark, anchor); }
   void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
@@ -129,14 +133,18 @@ class AliasLimits : public YAML::EventHandler {
   std::vector<Container> open_;
   std::map<YAML::anchor_t, Size> closed_;  // an anchor's node once complete
   uint64_t aliased_ = 0;                   // nodes the aliases added
+  int documents_ = 0;
 };
 
 void CheckAliases(const std::string& text, const std::string& path) {
   std::istringstream in(text);
   YAML::Parser parser(in);
   AliasLimits limits(path);
-  while (parser.HandleNextDocument(limits)) {
-  }
+  // Two calls, not a loop to the end: yaml-cpp 0.7 never consumes a flow
+  // entry ',' outside a flow collection, and returns an empty document for
+  // it forever. YAML::Load builds the first document only, so a second one
+  // is refused rather than silently dropped.
+  if (parser.HandleNextDocument(limits)) parser.HandleNextDocument(limits);
 }
 
 }  // namespace
