@@ -81,6 +81,7 @@ add_library(incal_core STATIC
   jobs/compare_outputs.cc
   jobs/compare_report_html.cc
   jobs/coverage.cc
+  jobs/rank_column.cc
   jobs/run_status.cc
   jobs/simulate.cc
   jobs/simulate_config.cc

@@ -381,6 +381,9 @@ std::vector<Case> Catalogue() {
        {"--seed", "out of range"}},
       {"simulation too large", none, "simulate sim.yaml --out simout --set schedule.repeat=1000000", kExitUsage,
        {"schedule", "would make", "limit"}},
+      // A true scale of 0 cannot be inverted: the simulator wrote readings of inf and nan, exit 0.
+      {"a simulated truth the model cannot invert", none, "simulate sim.yaml --out simout --set 'truth.values={K_Gx: 0}'",
+       kExitUsage, {"sim.yaml", "truth", "cannot invert", "gravity"}},
   };
 }
 

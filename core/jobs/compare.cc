@@ -124,31 +124,34 @@ FitDigest Digest(std::shared_ptr<FitResult> r, bool representative, const Covera
 
 }  // namespace
 
-std::optional<double> ComparisonRow::Column(const std::string& c) const {
+std::optional<double> ComparisonRow::Column(RankColumn c) const {
   auto stat = [](const SummaryStats& s, bool max) -> std::optional<double> {
     if (!s.n) return std::nullopt;
     return max ? s.max_abs : s.rms;
   };
-  if (c == "val_rms_inc") return has_val ? stat(val.inc, false) : std::nullopt;
-  if (c == "val_rms_tf") return has_val ? stat(val.tf, false) : std::nullopt;
-  if (c == "val_rms_azi") return has_val ? stat(val.azi, false) : std::nullopt;
-  if (c == "val_max_inc") return has_val ? stat(val.inc, true) : std::nullopt;
-  if (c == "val_max_tf") return has_val ? stat(val.tf, true) : std::nullopt;
-  if (c == "val_max_azi") return has_val ? stat(val.azi, true) : std::nullopt;
-  if (c == "fit_rms_inc") return stat(fit.inc, false);
-  if (c == "fit_rms_tf") return stat(fit.tf, false);
-  if (c == "fit_rms_azi") return stat(fit.azi, false);
-  if (c == "aic") return aic;
-  if (c == "bic") return bic;
-  if (c == "cost") return cost;
-  if (c == "time_ms") return time_ms;
+  if (IsValidationColumn(c) && !has_val) return std::nullopt;
+  switch (c) {
+    case RankColumn::kValRmsInc: return stat(val.inc, false);
+    case RankColumn::kValRmsTf: return stat(val.tf, false);
+    case RankColumn::kValRmsAzi: return stat(val.azi, false);
+    case RankColumn::kValMaxInc: return stat(val.inc, true);
+    case RankColumn::kValMaxTf: return stat(val.tf, true);
+    case RankColumn::kValMaxAzi: return stat(val.azi, true);
+    case RankColumn::kFitRmsInc: return stat(fit.inc, false);
+    case RankColumn::kFitRmsTf: return stat(fit.tf, false);
+    case RankColumn::kFitRmsAzi: return stat(fit.azi, false);
+    case RankColumn::kAic: return aic;
+    case RankColumn::kBic: return bic;
+    case RankColumn::kCost: return cost;
+    case RankColumn::kTimeMs: return time_ms;
+  }
   return std::nullopt;
 }
 
-int Comparison::ExitCode() const {
+ExitCode Comparison::ExitCode() const {
   for (const auto& o : outcomes)
-    if (!o.ranked) return 1;
-  return 0;
+    if (!o.ranked) return kExitNotConverged;
+  return kExitSuccess;
 }
 
 Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plugins, const CompareOptions& options) {

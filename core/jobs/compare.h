@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "base/errors.h"
 #include "fit/fit.h"
 #include "fit/fit_config.h"
 #include "jobs/compare_config.h"
@@ -38,8 +39,8 @@ struct ComparisonRow {
   std::vector<std::string> weak;
   std::vector<CoverageWarning> warnings;
   bool summary = false;
-  // A numeric column by its comparison.csv name (RankableColumns()).
-  std::optional<double> Column(const std::string& name) const;
+  // A numeric column of comparison.csv; empty where the row has none.
+  std::optional<double> Column(RankColumn column) const;
 };
 
 // Everything about one variant on one dataset.
@@ -65,7 +66,8 @@ struct Comparison {
   // unranked ones.
   std::vector<std::vector<size_t>> ranking;
   double time_ms = 0;
-  int ExitCode() const;  // 0 when every variant was ranked, else 1
+  // kExitSuccess when every variant was ranked, else kExitNotConverged.
+  incal::ExitCode ExitCode() const;
 };
 
 struct CompareProgress {

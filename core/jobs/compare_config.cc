@@ -274,8 +274,8 @@ CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
     r.Fail("validation", "kind holdout (the default) uses the base config's evaluation.holdout, which is none; "
                          "choose another kind, e.g. {kind: kfold, k: 5}");
   c.coverage = ReadCoverage(r, root["coverage"], path);
-  c.rank_by = c.validation.kind == ValidationKind::kNone ? "bic" : "val_rms_azi";
-  if (root["rank_by"]) c.rank_by = r.Choice(root["rank_by"], "rank_by", RankableColumns());
+  c.rank_by = c.validation.kind == ValidationKind::kNone ? RankColumn::kBic : RankColumn::kValRmsAzi;
+  if (root["rank_by"]) FromString(r.Choice(root["rank_by"], "rank_by", AllStrings<RankColumn>()), &c.rank_by);
   c.output_dir = ResolveRelativeTo(path, "out/compare");
   if (root["output"]) {
     r.CheckKeys(root["output"], "output", {"dir"});
@@ -285,13 +285,6 @@ CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
 }
 
 }  // namespace
-
-const std::vector<std::string>& RankableColumns() {
-  static const std::vector<std::string> k = {
-      "val_rms_inc", "val_rms_tf", "val_rms_azi", "val_max_inc", "val_max_tf", "val_max_azi", "fit_rms_inc",
-      "fit_rms_tf",  "fit_rms_azi", "aic",       "bic",         "cost",        "time_ms"};
-  return k;
-}
 
 CompareConfig LoadCompareConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);

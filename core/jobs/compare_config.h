@@ -10,6 +10,7 @@
 
 #include "fit/fit_config.h"
 #include "jobs/coverage.h"
+#include "jobs/rank_column.h"
 #include "jobs/validation.h"
 
 namespace incal {
@@ -29,13 +30,11 @@ struct CompareConfig {
   std::vector<CompareVariant> variants;
   ValidationSpec validation;
   CoverageLimits coverage;
-  std::string rank_by = "val_rms_azi";  // a numeric column of comparison.csv; smaller is better
+  RankColumn rank_by = RankColumn::kValRmsAzi;
   std::string output_dir;
 };
 
 CompareConfig LoadCompareConfig(const std::string& path, const std::vector<std::string>& overrides = {});
-// The numeric columns rank_by may name.
-const std::vector<std::string>& RankableColumns();
 
 }  // namespace incal
 

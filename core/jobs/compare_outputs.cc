@@ -136,7 +136,7 @@ void WriteComparisonJson(JsonWriter& j, const Comparison& c) {
   if (cfg.validation.kind == ValidationKind::kLeaveOneInclinationOut) j.Key("tolerance_deg").Value(cfg.validation.tolerance_deg);
   if (cfg.validation.kind == ValidationKind::kLeaveGroupOut) j.Key("column").Value(cfg.validation.column);
   j.EndObject();
-  j.Key("rank_by").Value(cfg.rank_by).Key("time_ms").Value(c.time_ms);
+  j.Key("rank_by").Value(ToString(cfg.rank_by)).Key("time_ms").Value(c.time_ms);
   j.Key("datasets").BeginArray();
   for (size_t d = 0; d < c.datasets.size(); ++d) {
     j.BeginObject().Key("path").Value(c.datasets[d]->path).Key("stations").Value(c.datasets[d]->size());
@@ -191,7 +191,7 @@ void ComparisonJson(const Comparison& c, JsonSink* sink) {
 std::string ComparisonMarkdown(const Comparison& c) {
   const CompareConfig& cfg = *c.config;
   std::string s = "# incal comparison\n\nConfig `" + cfg.path + "`, base `" + cfg.base_path + "`; validation: " +
-                  ToString(cfg.validation.kind) + ". Ranked by `" + cfg.rank_by +
+                  ToString(cfg.validation.kind) + ". Ranked by `" + ToString(cfg.rank_by) +
                   "` of the summary row (smaller is better); only variants whose every fit converged are ranked. "
                   "Angles in degrees.\n";
   for (size_t d = 0; d < c.ranking.size(); ++d) {
@@ -223,7 +223,7 @@ std::string ComparisonSummaryText(const Comparison& c) {
   std::string s;
   char buf[512];
   for (size_t d = 0; d < c.ranking.size(); ++d) {
-    s += c.datasets[d]->path + " (validation " + ToString(cfg.validation.kind) + ", ranked by " + cfg.rank_by + ")\n";
+    s += c.datasets[d]->path + " (validation " + ToString(cfg.validation.kind) + ", ranked by " + ToString(cfg.rank_by) + ")\n";
     std::snprintf(buf, sizeof buf, "  %4s  %-34s %5s %10s %10s %10s %10s  %s\n", "rank", "variant", "coefs", "val DEV",
                   "val RB", "val AZIM", "BIC", "notes");
     s += buf;

@@ -35,9 +35,9 @@ std::string RankedTable(const Comparison& c, size_t d) {
     }
     for (const auto& w : r.warnings) notes += "<div class=\"warn\">&#9888; " + Escape(w.text) + "</div>";
     rows.push_back({o.ranked ? std::to_string(rank + 1) : "&ndash;", Escape(cfg.variants[o.variant].name),
-                    Escape(ToString(r.status)), Opt(r.coefficients, "%.0f"), Opt(r.Column("val_rms_inc")),
-                    Opt(r.Column("val_rms_tf")), Opt(r.Column("val_rms_azi")), Opt(r.Column("val_max_azi")),
-                    Opt(r.Column("fit_rms_azi")), Opt(r.aic, "%.1f"), Opt(r.bic, "%.1f"),
+                    Escape(ToString(r.status)), Opt(r.coefficients, "%.0f"), Opt(r.Column(RankColumn::kValRmsInc)),
+                    Opt(r.Column(RankColumn::kValRmsTf)), Opt(r.Column(RankColumn::kValRmsAzi)), Opt(r.Column(RankColumn::kValMaxAzi)),
+                    Opt(r.Column(RankColumn::kFitRmsAzi)), Opt(r.aic, "%.1f"), Opt(r.bic, "%.1f"),
                     Opt(r.qc_pass_rate ? std::optional<double>(100 * *r.qc_pass_rate) : std::nullopt, "%.0f%%"),
                     Opt(r.time_ms, "%.1f"), notes});
   }
@@ -72,7 +72,8 @@ std::string Histograms(const Comparison& c, size_t d) {
 }
 
 std::string FoldSpread(const Comparison& c, size_t d) {
-  const std::string col = c.config->rank_by.rfind("val_", 0) == 0 ? c.config->rank_by : "val_rms_azi";
+  const RankColumn col = IsValidationColumn(c.config->rank_by) ? c.config->rank_by : RankColumn::kValRmsAzi;
+  const std::string col_name = ToString(col);
   std::vector<svg::Bar> bars;
   for (size_t idx : c.ranking[d]) {
     const VariantOutcome& o = c.outcomes[idx];
@@ -81,7 +82,7 @@ std::string FoldSpread(const Comparison& c, size_t d) {
     const auto v = o.summary.Column(col);
     b.value = v ? *v : NAN;
     b.low = b.high = b.value;
-    std::string tip = b.label + ": " + col + " " + (v ? Number(*v) : "n/a");
+    std::string tip = b.label + ": " + col_name + " " + (v ? Number(*v) : "n/a");
     bool first = true;
     for (const auto& f : o.folds) {
       const auto fv = f.Column(col);
@@ -104,7 +105,7 @@ std::string FoldSpread(const Comparison& c, size_t d) {
     bic.push_back(b);
   }
   return "<div class=\"plots\">\n" +
-         svg::Bars("folds-" + std::to_string(d), col + " (summary; whisker: spread over folds)", col + " (deg)", bars) +
+         svg::Bars("folds-" + std::to_string(d), col_name + " (summary; whisker: spread over folds)", col_name + " (deg)", bars) +
          svg::Bars("bic-" + std::to_string(d), "BIC of the fit of all stations (smaller is better)", "BIC", bic) +
          "</div>\n";
 }
@@ -118,7 +119,7 @@ std::string ComparisonReportHtml(const Comparison& c) {
                      (cfg.validation.LeavesPositionsOut()
                           ? " (whole stand positions are held out, so these numbers show how each model extrapolates)"
                           : " (validation stations share the fit's stand positions: extrapolation is not tested)") +
-                     ". Ranked by <code>" + Escape(cfg.rank_by) +
+                     ". Ranked by <code>" + Escape(ToString(cfg.rank_by)) +
                      "</code>, smaller is better; only variants whose every fit converged are ranked. Angles in "
                      "degrees. AIC and BIC: Gaussian likelihood with one noise variance per triad estimated from the "
                      "fit stations' residuals.</p>\n";

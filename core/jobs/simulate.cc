@@ -131,8 +131,11 @@ std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt
 // Raw readings r with model(r) = target, per station, batched Newton with a
 // finite-difference 3x3 Jacobian in r.
 // params: one coefficient vector per station (stride = the model's count).
+// Truth the model cannot be inverted at (a scale of 0, say) is the config's
+// doing: a config error naming it (and `where`, its path), never readings of
+// inf or nan written as data.
 void InvertTriad(const Model& m, const std::vector<double>& p, int triad, const std::vector<double>& target,
-                 double raw_per_unit, std::vector<double>* raw) {
+                 double raw_per_unit, const std::string& where, std::vector<double>* raw) {
   const size_t stride = m.num_parameters();
   const size_t n = target.size() / 3;
   raw->resize(3 * n);
@@ -153,7 +156,11 @@ void InvertTriad(const Model& m, const std::vector<double>& p, int triad, const 
     worst = 0;
     for (size_t s = 0; s < n; ++s) {
       const double scale = Eigen::Map<const Eigen::Vector3d>(&target[3 * s]).norm() + 1e-300;
-      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(out[3 * s + k] - target[3 * s + k]) / scale);
+      for (int k = 0; k < 3; ++k) {
+        const double misfit = std::fabs(out[3 * s + k] - target[3 * s + k]) / scale;
+        // std::max drops a nan: a reading that is not finite is the worst misfit there is.
+        worst = std::isfinite(misfit) && std::isfinite((*raw)[3 * s + k]) ? std::max(worst, misfit) : HUGE_VAL;
+      }
     }
     if (worst < 1e-14) return;
     std::vector<Eigen::Matrix3d> J(n);
@@ -174,10 +181,11 @@ void InvertTriad(const Model& m, const std::vector<double>& p, int triad, const 
       for (int k = 0; k < 3; ++k) (*raw)[3 * s + k] -= step[k];
     }
   }
-  if (worst > 1e-10)
-    throw Error(kExitNotConverged, "simulate: cannot invert model '" + m.name() +
-                                       "' to raw readings (relative residual " + std::to_string(worst) +
-                                       "); are the true coefficients far from nominal?");
+  if (!(worst <= 1e-10))
+    throw ConfigError(where + ": truth: cannot invert model '" + m.name() + "' to raw " +
+                      (triad == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic") + " readings (relative residual " +
+                      (std::isfinite(worst) ? std::to_string(worst) : std::string("not finite")) +
+                      "); is a true coefficient (truth.values, truth.draw) zero or far from nominal?");
 }
 
 void CheckSimulationSize(const SimulationConfig& c) {
@@ -289,8 +297,8 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
     sim.truth = DrawTruth(model, c, draw_rng, ideal_g, ideal_b, n);
     std::vector<double> per_station(n * model.num_parameters());
     StationCoefficients(temperature.get(), sim.truth.data(), model.num_parameters(), nullptr, 0, n, per_station.data());
-    if (d.has_gravity) InvertTriad(model, per_station, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, &d.raw_g);
-    if (d.has_magnetic) InvertTriad(model, per_station, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, &d.raw_b);
+    if (d.has_gravity) InvertTriad(model, per_station, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, c.config_path, &d.raw_g);
+    if (d.has_magnetic) InvertTriad(model, per_station, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, c.config_path, &d.raw_b);
     if (model.constant_names().empty()) break;
     const std::vector<double> used = model.constants();
     model.Prepare(d.has_gravity ? d.raw_g.data() : nullptr, d.has_magnetic ? d.raw_b.data() : nullptr, n);
@@ -299,8 +307,9 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
     for (size_t i = 0; i < used.size(); ++i) change = std::max(change, std::fabs(derived[i] / used[i] - 1.0));
     if (change < 1e-14) break;
     if (pass == 20)
-      throw Error(kExitNotConverged, "simulate: the data-derived constants of model '" + model.name() +
-                                         "' do not settle (relative change " + std::to_string(change) + ")");
+      throw ConfigError(c.config_path + ": model: the data-derived constants of model '" + model.name() +
+                        "' do not settle over the simulated data (relative change " + std::to_string(change) +
+                        "); the truth or the schedule makes them depend on themselves");
   }
   sim.constant_names = model.constant_names();
   sim.constants = model.constants();
