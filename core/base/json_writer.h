@@ -57,7 +57,7 @@ class JsonWriter {
  private:
   void Separate();
   void Indent();
-  JsonSink* sink_ = nullptr;
+  JsonSink* sink_ = nullptr;  // the caller's, outliving the writer; null: the text stays in out_
   static void AppendQuoted(std::string* out, std::string_view text);
   std::string out_;
   std::vector<bool> first_;  // per open container: nothing written yet

@@ -83,6 +83,7 @@ class DatasetReader {
   // Appends data row `text` (file line line_no, row_no-th row) to *d.
   void ParseRow(std::string_view text, size_t line_no, size_t row_no, Dataset* d, RowScratch* scratch) const;
   double Number(const RowScratch& row, long col, size_t line_no) const;
+  // The caller's; they outlive the reader, which lives for one read.
   LineSource& in_;
   const DatasetSpec& spec_;
   std::vector<std::string> header_;

@@ -105,8 +105,9 @@ struct FitResult {
   FieldQc qc_before, qc_after;
   double time_fit_ms = 0, time_total_ms = 0;
 
-  // Exit code for this result (docs/formats.md): 0, or 1 when not
-  // converged, failed, rank-deficient or with weak coefficients.
+  // Exit code for this result (docs/formats.md): kExitSuccess, or
+  // kExitNotConverged when not converged, failed, rank-deficient or with
+  // weak coefficients.
   int ExitCode() const;
 };
 
@@ -116,8 +117,24 @@ struct FitResult {
 // PluginError) naming the key.
 void CheckFitConfig(const FitConfig& config, const PluginRegistry& plugins);
 // Reads the dataset the config names and fits it.
+//
+// What throws and what comes back as a status:
+// - throws ConfigError (exit 2) for a config that is not valid or does not
+//   suit the data (a missing reference, a hold-out station not in it);
+//   PluginError (exit 4) for a plugin that cannot be found, loaded or set
+//   up; DataError (exit 3) for data that cannot be read or fitted (a bad
+//   CSV, implausible stand angles, fewer stations than free coefficients,
+//   a model that cannot be prepared on them); Interrupted when
+//   config.stop_requested() says so;
+// - returns status kNotConverged when the solver stopped at its limits, and
+//   kFailed when it failed, the solution is rank-deficient, a coefficient is
+//   weak (model.weak_limits) or a station is an outlier; status_message
+//   says which. The result's angles and outputs are then still filled in
+//   as far as they go, for the report.
+// Thread-safe: fits may run at once on one registry (docs/reliability.md).
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins);
-// Fits an already-loaded dataset (for compare, batch and tests).
+// Fits an already-loaded dataset (for compare, batch and tests); throws
+// and returns as the one above, but for reading the data.
 FitResult Fit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data);
 
 // Which stations are held out (docs/formats.md, evaluation.holdout).

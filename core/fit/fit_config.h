@@ -101,8 +101,8 @@ struct FitConfig {
   // message about a key they set names them (Where).
   std::vector<std::string> overrides;
 
-  // What the YAML reader refuses, for configs built in code too: "" when
-  // valid, otherwise a message naming the key. Fit() calls it.
+  // What the YAML reader refuses, for configs built in code too: true when
+  // valid, else false with *error a message naming the key. Fit() calls it.
   bool IsValid(std::string* error) const;
   // Where `key` (a dotted path) came from, for messages: "--set K=V: key"
   // when an override set it or a map above it, else "config_path: key".

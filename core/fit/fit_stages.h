@@ -34,7 +34,7 @@ std::unique_ptr<Solver> MakeSolver(const FitConfig& config, const PluginRegistry
 
 // What the stages share, built by PrepareFit.
 struct FitSetup {
-  const FitConfig* config = nullptr;
+  const FitConfig* config = nullptr;  // the caller's, alive for the whole fit
   std::shared_ptr<Dataset> data;
   std::shared_ptr<Model> model;
   std::unique_ptr<Solver> solver;

@@ -37,7 +37,7 @@ class TextLines : public LineSource {
   bool Next(std::string* line) override;
 
  private:
-  const std::string& text_;
+  const std::string& text_;  // the caller's; it outlives the source
   size_t pos_ = 0;
 };
 

@@ -58,7 +58,7 @@ struct VariantOutcome {
 };
 
 struct Comparison {
-  const CompareConfig* config = nullptr;
+  const CompareConfig* config = nullptr;  // RunComparison's; the caller keeps it alive while it reads this
   std::vector<std::shared_ptr<const Dataset>> datasets;
   std::vector<std::vector<Fold>> folds;  // per dataset
   std::vector<VariantOutcome> outcomes;  // dataset-major, in variant order

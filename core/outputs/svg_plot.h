@@ -36,7 +36,7 @@ struct Point {
   // thousands of points, whose texts would each be a string): *where
   // (shared by the points of one station), what, the value to `digits`
   // significant digits, unit.
-  const std::string* where = nullptr;
+  const std::string* where = nullptr;  // not owned: alive until the plot is written
   const char* what = "";
   double value = 0;
   int digits = 4;

@@ -52,6 +52,8 @@ class Model {
   void Evaluate(const incal_model_eval& request) const;
 
  private:
+  // plugin_ and api_ live in the library, which the registry keeps open:
+  // the registry outlives every Model made from it. instance_ is owned.
   const incal_plugin* plugin_;
   const incal_model_api* api_;
   void* instance_ = nullptr;

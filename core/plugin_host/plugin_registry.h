@@ -35,7 +35,7 @@ namespace incal {
 
 struct LoadedPlugin {
   std::string path;
-  const incal_plugin* plugin = nullptr;
+  const incal_plugin* plugin = nullptr;  // in the library, which the registry keeps open until it is destroyed
 };
 
 struct BrokenPlugin {

@@ -20,7 +20,7 @@ class Solver {
   incal_solve_summary Solve(const incal_problem& problem, double* x) const;
 
  private:
-  const incal_plugin* plugin_;
+  const incal_plugin* plugin_;  // in the library, which the registry keeps open: it outlives the Solver
   OptionList options_;
 };
 

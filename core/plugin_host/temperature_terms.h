@@ -50,7 +50,7 @@ class TemperatureTerms {
  private:
   int order_;
   double t0_;
-  const std::vector<double>* temps_;
+  const std::vector<double>* temps_;  // the dataset's column; the dataset outlives these terms
   size_t P_;
 };
 

@@ -4,8 +4,16 @@
 // stations so the plugin boundary is crossed rarely, and the normal
 // equations are accumulated batch by batch without ever storing J.
 //
-// All evaluation methods are const and allocate their own scratch space, so
-// one problem may be evaluated from several threads.
+// Lifetimes: the dataset, model, objective and temperature terms given to
+// the constructor are referenced, not copied; they must outlive the
+// problem (and any incal_problem made from it).
+// Errors: evaluation throws what the model's Evaluate throws (an Error with
+// kExitNotConverged when the plugin reports a failure); the C callbacks
+// of CProblem() catch it and hand it to the solver as an error return,
+// with its text in the SolveContext.
+// Threads: all evaluation methods are const and allocate their own scratch
+// space, so one problem may be evaluated from several threads at once.
+// set_threads() is not thread-safe: call it before the solve starts.
 #ifndef INCAL_LEAST_SQUARES_PROBLEM_H_
 #define INCAL_LEAST_SQUARES_PROBLEM_H_
 
@@ -51,7 +59,7 @@ class LeastSquaresProblem;
 // may evaluate from several threads at once (plugin_abi.h), so the error is
 // written under a lock.
 struct SolveContext {
-  const LeastSquaresProblem* problem = nullptr;
+  const LeastSquaresProblem* problem = nullptr;  // not owned; outlives the solve
   std::function<int(int, double)> on_iteration;
   void SetLastError(const std::string& e) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -106,10 +114,11 @@ class LeastSquaresProblem {
   template <class Body>
   void ForEachBatch(const double* x, bool with_jacobian, Body body, size_t begin = 0, size_t end = 0) const;
 
+  // Referenced, not owned: they outlive the problem (see the top).
   const Dataset& data_;
   const Model& model_;
   const Objective& objective_;
-  const TemperatureTerms* temperature_;
+  const TemperatureTerms* temperature_;  // null without temperature terms
   std::vector<size_t> stations_;
   ParameterMap map_;
   size_t num_residuals_ = 0;

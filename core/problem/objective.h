@@ -38,7 +38,8 @@ struct ReferenceParameter {
 
 
 // Model outputs for a batch of n stations: corrected vectors (n x 3) and
-// compact Jacobians (3n x columns of that triad, row-major; may be null).
+// compact Jacobians (3n x columns of that triad, row-major; may be null),
+// pointing into the problem's scratch space for the one evaluation.
 struct ModelBatch {
   size_t n = 0;
   const double* out_g = nullptr;
