@@ -10,6 +10,7 @@
 #include "args.h"
 #include "commands.h"
 #include "io/output_set.h"
+#include "io/paths.h"
 #include "jobs/batch.h"
 
 namespace incal {
@@ -49,7 +50,7 @@ int RunMerge(const Args& args) {
   if (dirs.empty()) throw UsageError("incal batch --merge DIR... [--out DIR]: give the shards' output folders");
   const double threshold = OutlierThreshold(args, 3.5);
   const std::vector<BatchRow> rows = MergeBatchRows(dirs);
-  const std::string out = args.Has("--out") ? args.Value("--out") : dirs.front();
+  const std::string out = args.Has("--out") ? AbsoluteNormalPath(args.Value("--out")) : dirs.front();
   WriteBatchSummary(rows, out, Shard{}, threshold);
   size_t failed = 0;
   for (const auto& r : rows) failed += r.exit_code != 0;
@@ -68,7 +69,7 @@ int RunBatch(const std::vector<std::string>& argv) {
                                    args.Has("--shard-count") ? args.Value("--shard-count") : "");
   BatchConfig config = LoadBatchConfig(args.positionals()[0], args.Values("--set"));
   config.outlier_threshold = OutlierThreshold(args, config.outlier_threshold);
-  if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  if (args.Has("--out")) config.output_dir = AbsoluteNormalPath(args.Value("--out"));
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   OpenPluginsOf(LoadFitConfig(config.base_path), plugins);  // a manifest's other plugins open unprobed
 #ifdef __GLIBC__

@@ -9,6 +9,7 @@
 #include "base/errors.h"
 #include "commands.h"
 #include "io/output_set.h"
+#include "io/paths.h"
 #include "jobs/bench.h"
 #include "jobs/bench_outputs.h"
 
@@ -49,7 +50,7 @@ int RunSpeed(const Args& args) {
   }
   if (args.Has("--out")) {
     // Its folder is made as for every --out; one that cannot be is exit 6 before anything runs.
-    const std::filesystem::path out = std::filesystem::absolute(args.Value("--out"));
+    const std::filesystem::path out = AbsoluteNormalPath(args.Value("--out"));
     EnsureWritableFolder(out.parent_path().string());
     if (std::filesystem::is_directory(out))
       throw OutputError(out.string() + ": is a folder; --out names the JSON file to write");
@@ -78,7 +79,7 @@ int RunBenchCommand(const std::vector<std::string>& argv) {
   args.ExpectPositionals(1, "incal bench SUITE [--out DIR] [--jobs N] [--quick] [--plugin-path DIR]");
   const int jobs = args.Jobs();
   BenchSuite suite = LoadBenchSuite(args.positionals()[0], args.Values("--set"));
-  if (args.Has("--out")) suite.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  if (args.Has("--out")) suite.output_dir = AbsoluteNormalPath(args.Value("--out"));
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   BenchOptions options;
   options.jobs = jobs;

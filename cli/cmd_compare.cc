@@ -6,6 +6,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "io/paths.h"
 #include "jobs/compare.h"
 #include "jobs/compare_outputs.h"
 
@@ -18,7 +19,7 @@ int RunCompare(const std::vector<std::string>& argv) {
   args.ExpectPositionals(1, "incal compare CONFIG [--out DIR] [--jobs N] [--set KEY=VALUE ...]");
   const int jobs = args.Jobs();
   CompareConfig config = LoadCompareConfig(args.positionals()[0], args.Values("--set"));
-  if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  if (args.Has("--out")) config.output_dir = AbsoluteNormalPath(args.Value("--out"));
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   for (const CompareVariant& v : config.variants)
     if (v.config) OpenPluginsOf(*v.config, plugins);

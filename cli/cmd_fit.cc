@@ -4,6 +4,7 @@
 #include "args.h"
 #include "commands.h"
 #include "fit/fit.h"
+#include "io/paths.h"
 #include "outputs/fit_outputs.h"
 
 namespace incal {
@@ -18,7 +19,7 @@ int RunFit(const std::vector<std::string>& argv) {
   FitConfig config = LoadFitConfig(args.positionals()[0], overrides);
   if (args.Flag("--allow-weak")) config.allow_weak = true;
   config.threads = args.Jobs();
-  if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  if (args.Has("--out")) config.output_dir = AbsoluteNormalPath(args.Value("--out"));
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   FitResult result = Fit(config, plugins);
   WriteFitOutputs(result, config.output_dir, Durability::kSyncEach, config.threads);

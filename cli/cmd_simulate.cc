@@ -6,6 +6,7 @@
 #include "args.h"
 #include "base/errors.h"
 #include "commands.h"
+#include "io/paths.h"
 #include "jobs/simulate.h"
 
 namespace incal {
@@ -16,7 +17,7 @@ int RunSimulate(const std::vector<std::string>& argv) {
   Args args("simulate", argv, {"--out", "--seed", "--set", "--plugin-path"}, {});
   args.ExpectPositionals(1, "incal simulate CONFIG [--out DIR] [--seed N] [--set KEY=VALUE ...]");
   SimulationConfig config = LoadSimulationConfig(args.positionals()[0], args.Values("--set"));
-  if (args.Has("--out")) config.output_dir = std::filesystem::absolute(args.Value("--out")).lexically_normal().string();
+  if (args.Has("--out")) config.output_dir = AbsoluteNormalPath(args.Value("--out"));
   if (args.Has("--seed")) {
     const std::string s = args.Value("--seed");
     char* end = nullptr;

@@ -20,6 +20,7 @@ add_library(incal_core STATIC
   io/fault_injection.cc
   io/input_file.cc
   io/output_set.cc
+  io/paths.cc
   io/signalled_worker.cc
   io/yaml_util.cc
   # geometry: frames, angles, statistics

@@ -51,6 +51,8 @@ add_executable(incal_tests
   html_report_test.cc
   concurrency_test.cc
   fit_test.cc
+  gauss_newton_test.cc
+  imu_tk_xsens_test.cc
   invariant_test.cc
   json_writer_test.cc
   geometry_test.cc
@@ -63,12 +65,15 @@ add_executable(incal_tests
   plugin_sdk_test.cc
   polynomial_test.cc
   robust_objective_test.cc
+  sha256_test.cc
   single_triad_test.cc
   station_columns_test.cc
+  validation_test.cc
   solver_conformance_test.cc
   static_intervals_test.cc
   strategy_test.cc
-  weak_coefficients_test.cc)
+  weak_coefficients_test.cc
+  worker_pool_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)
 # The SDK's model glue (plugin_sdk_test.cc) is header-only on ceres/jet.h.
 target_include_directories(incal_tests PRIVATE "${INCAL_CERES_INCLUDE_DIR}")
@@ -83,7 +88,7 @@ target_compile_definitions(incal_tests PRIVATE
 add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_nullname incal_test_crash incal_test_gravity_only incal_test_biased_linear21)
 gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
-# core/ must not link Ceres or Ipopt (STYLE.md): checked on the built library
+# core/ must not link Ceres or Ipopt: checked on the built library
 # and executable.
 add_test(NAME CoreLinksNeitherCeresNorIpopt
   COMMAND ${CMAKE_COMMAND} -DCORE_LIB=$<TARGET_FILE:incal_core> -DCLI=$<TARGET_FILE:incal>

@@ -1,5 +1,5 @@
-// Fits through the library API: solver behaviour (poor start, iteration
-// limit, rank deficiency), fixed coefficients, holdout, statistics.
+// Fits through the library API: rank deficiency, fixed coefficients,
+// holdout, statistics, concurrent fits, too few stations.
 #include <cmath>
 #include <thread>
 
@@ -17,72 +17,11 @@
 namespace incal {
 namespace {
 
-struct Stand {
-  SimulationConfig sim_config;
-  Simulation sim;
-  std::shared_ptr<Dataset> data;
-  FitConfig fit;
-};
-
-Stand MakeStand(unsigned long seed = 1) {
-  Stand s;
-  s.sim_config = test::StandConfig("linear21", {}, seed);
-  s.sim = Simulate(s.sim_config, test::BuildPlugins());
-  s.data = std::make_shared<Dataset>(s.sim.data);
-  s.fit = test::FitConfigFor(s.sim_config);
-  return s;
-}
-
-TEST(GaussNewton, ConvergesFromPoorStartToTheSameOptimum) {
-  Stand s = MakeStand();
-  const FitResult ref = Fit(s.fit, test::BuildPlugins(), s.data);
-  ASSERT_EQ(ref.status, FitStatus::kConverged);
-  // Same problem through the solver interface, from a start far off: scales
-  // 30% off, biases of 5% of the field, angles of 3 degrees.
-  Model model(test::BuildPlugins().Find(INCAL_PLUGIN_MODEL, "linear21"), {}, "t");
-  auto objective = MakeReferenceObjective(*s.data, s.fit.reference, {}, true, true);
-  std::vector<size_t> all(s.data->size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
-  std::vector<double> start = ref.initial;
-  for (int i = 0; i < 3; ++i) start[i] *= 1.3, start[6 + i] *= 0.7, start[3 + i] = 0.05, start[9 + i] = 2500;
-  for (int i = 12; i < 21; ++i) start[i] = 0.05 * ((i % 2) ? 1 : -1);
-  LeastSquaresProblem problem(*s.data, model, *objective, all, ParameterMap::AllFree(start));
-  SolveContext ctx;
-  const incal_problem cp = problem.CProblem(&ctx);
-  Solver gn(test::BuildPlugins().Find(INCAL_PLUGIN_SOLVER, "gauss-newton"), {}, "t");
-  std::vector<double> x = start;
-  const incal_solve_summary sum = gn.Solve(cp, x.data());
-  ASSERT_EQ(sum.status, INCAL_SOLVE_CONVERGED) << sum.message;
-  EXPECT_LT(sum.final_cost, sum.initial_cost);
-  for (size_t i = 0; i < x.size(); ++i)
-    EXPECT_NEAR(x[i], ref.final_params[i], 1e-6 * *ref.coefficients[i].sigma) << ref.coefficients[i].name;
-}
-
-TEST(GaussNewton, StopsAtMaxIterationsAsNotConverged) {
-  Stand s = MakeStand();
-  s.fit.solver.options = {{"max_iterations", "1"}};
-  const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
-  EXPECT_EQ(r.status, FitStatus::kNotConverged) << r.status_message;
-  EXPECT_EQ(r.iterations, 1);
-  EXPECT_EQ(r.ExitCode(), kExitNotConverged);
-}
-
-TEST(GaussNewton, RejectsUnknownAndBadOptions) {
-  Stand s = MakeStand();
-  s.fit.solver.options = {{"max_iteratons", "5"}};
-  try {
-    Fit(s.fit, test::BuildPlugins(), s.data);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("did you mean 'max_iterations'"), std::string::npos) << e.what();
-  }
-  s.fit.solver.options = {{"max_iterations", "many"}};
-  EXPECT_THROW(Fit(s.fit, test::BuildPlugins(), s.data), ConfigError);
-}
+using test::MakeStand;
 
 TEST(Fit, RankDeficientStandIsReportedWithTheCoefficientsNamed) {
   // Every station at one stand position: most coefficients are not determined.
-  Stand s;
+  test::SimulatedStand s;
   s.sim_config = test::StandConfig("linear21", {}, 2);
   s.sim_config.schedule.inc_deg = {60};
   s.sim_config.schedule.tf_deg = {30};
@@ -99,7 +38,7 @@ TEST(Fit, RankDeficientStandIsReportedWithTheCoefficientsNamed) {
 }
 
 TEST(Fit, FixedCoefficientsAndGroupsStayAtNominal) {
-  Stand s = MakeStand();
+  test::SimulatedStand s = MakeStand();
   s.fit.fixed = {"Qr6", "alignment"};
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
   ASSERT_EQ(r.status, FitStatus::kConverged);
@@ -121,7 +60,7 @@ TEST(Fit, FixedCoefficientsAndGroupsStayAtNominal) {
 }
 
 TEST(Fit, HoldoutStationsAreNotFitted) {
-  Stand s = MakeStand();
+  test::SimulatedStand s = MakeStand();
   s.fit.holdout.kind = HoldoutSpec::kEvery;
   s.fit.holdout.every = 4;
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
@@ -137,7 +76,7 @@ TEST(Fit, HoldoutStationsAreNotFitted) {
 
 TEST(Fit, CalibratedAnglesMatchNoiseLevel) {
   // With noise sigma_g per axis, inclination error ~ sigma_g / G rad.
-  Stand s = MakeStand(4);
+  test::SimulatedStand s = MakeStand(4);
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
   ASSERT_EQ(r.status, FitStatus::kConverged);
   const double inc_expected = s.sim_config.noise_g / s.sim_config.reference.gravity * 180.0 / M_PI;
@@ -147,7 +86,7 @@ TEST(Fit, CalibratedAnglesMatchNoiseLevel) {
 }
 
 TEST(Fit, ConcurrentFitsOnSharedPluginsGiveIdenticalResults) {
-  Stand s = MakeStand(9);
+  test::SimulatedStand s = MakeStand(9);
   const FitResult serial = Fit(s.fit, test::BuildPlugins(), s.data);
   std::vector<FitResult> results(4);
   std::vector<std::thread> threads;
@@ -158,7 +97,7 @@ TEST(Fit, ConcurrentFitsOnSharedPluginsGiveIdenticalResults) {
 }
 
 TEST(Fit, TooFewStationsIsADataError) {
-  Stand s;
+  test::SimulatedStand s;
   s.sim_config = test::StandConfig("linear21", {}, 2);
   s.sim_config.schedule.kind = ScheduleKind::kRandom;
   s.sim_config.schedule.count = 3;  // 18 residuals < 21 coefficients

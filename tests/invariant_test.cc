@@ -18,7 +18,7 @@ namespace incal {
 namespace {
 
 const PluginRegistry& Plugins() {
-  static const PluginRegistry r(std::vector<std::string>{INCAL_TEST_PLUGIN_DIR, INCAL_BUILD_PLUGIN_DIR});
+  static const PluginRegistry r(test::PluginDirs({INCAL_TEST_PLUGIN_DIR}));
   return r;
 }
 

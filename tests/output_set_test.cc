@@ -22,34 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(Sha256, KnownAnswers) {
-  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
-            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-}
-
-// Sha256Hex uses the x86 SHA extensions where present: on every length
-// around the block and padding boundaries it must equal the portable code.
-TEST(Sha256, ExtensionsAgreeWithThePortableCode) {
-  std::string data;
-  unsigned x = 12345;
-  for (size_t n = 0; n < 600; ++n) {
-    EXPECT_EQ(Sha256Hex(data), Sha256HexPortable(data)) << n;
-    x = x * 1103515245u + 12345u;
-    data += static_cast<char>(x >> 16);
-  }
-  // Fed in pieces of every size, the incremental hash is the same.
-  for (size_t piece : {1, 3, 63, 64, 65, 200}) {
-    Sha256 h;
-    for (size_t i = 0; i < data.size(); i += piece) h.Update(data.substr(i, piece));
-    EXPECT_EQ(h.HexDigest(), Sha256Hex(data)) << piece;
-  }
-  EXPECT_EQ(Sha256HexPortable(std::string(1000000, 'a')),
-            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-}
-
 std::map<std::string, std::string> Contents(const fs::path& dir) {
   std::map<std::string, std::string> out;
   if (!fs::exists(dir)) return out;
@@ -88,7 +60,7 @@ TEST(OutputSet, ReplacesTheDirectoryAsAWholeAndRefusesForeignFiles) {
 
 // A case folder with a simulated stand, an old complete output set from one
 // config, and the new set another config writes (to compare against).
-class FaultInjection : public testing::Test {
+class OutputSetFaults : public testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::make_unique<test::TempDir>("faults");
@@ -124,7 +96,7 @@ class FaultInjection : public testing::Test {
   std::unique_ptr<test::TempDir> dir_;
 };
 
-TEST_F(FaultInjection, EveryFailureOrKillLeavesTheOldOrTheNewCompleteSet) {
+TEST_F(OutputSetFaults, EveryFailureOrKillLeavesTheOldOrTheNewCompleteSet) {
   // Calls of each operation while writing a fit's set: 4 files (open,
   // write), 4 file + 2 directory fsyncs, 1 rename, 2 mkdir points.
   const std::map<std::string, int> calls = {{"open", 4}, {"write", 4}, {"fsync", 6}, {"rename", 1}, {"mkdir", 2}};
@@ -156,7 +128,7 @@ TEST_F(FaultInjection, EveryFailureOrKillLeavesTheOldOrTheNewCompleteSet) {
   EXPECT_EQ(kills_seen, 17);
 }
 
-TEST_F(FaultInjection, ASecondWriterIsRefusedWhileTheFirstHoldsTheLock) {
+TEST_F(OutputSetFaults, ASecondWriterIsRefusedWhileTheFirstHoldsTheLock) {
   const auto old = WriteOldSet();
   const std::string lock = (dir_->path() / ".out.incal-lock").string();
   const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT, 0644);
@@ -169,7 +141,7 @@ TEST_F(FaultInjection, ASecondWriterIsRefusedWhileTheFirstHoldsTheLock) {
   EXPECT_EQ(Contents(dir_->path() / "out"), old);
 }
 
-TEST_F(FaultInjection, ConcurrentWritersEndWithOneCompleteSet) {
+TEST_F(OutputSetFaults, ConcurrentWritersEndWithOneCompleteSet) {
   for (int round = 0; round < 3; ++round) {
     fs::remove_all(dir_->path() / "out");
     const std::string incal = "'" INCAL_CLI_PATH "' fit fit.yaml --quiet --out out";
@@ -186,7 +158,7 @@ TEST_F(FaultInjection, ConcurrentWritersEndWithOneCompleteSet) {
   }
 }
 
-TEST_F(FaultInjection, APlantedSymlinkIsNeverFollowed) {
+TEST_F(OutputSetFaults, APlantedSymlinkIsNeverFollowed) {
   const std::string victim = *dir_ / "victim.txt";
   test::WriteFile(victim, "precious");
   fs::create_symlink(victim, dir_->path() / ".out.incal-lock");

@@ -44,9 +44,9 @@ double Rho(const std::string& kind, double s, double a) {
   return a * a * std::log(1 + s / (a * a));
 }
 
-class RobustObjectiveTest : public testing::TestWithParam<std::string> {};
+class RobustObjective : public testing::TestWithParam<std::string> {};
 
-TEST_P(RobustObjectiveTest, CostIsTheRobustCostOfThePlainResiduals) {
+TEST_P(RobustObjective, CostIsTheRobustCostOfThePlainResiduals) {
   const double a = 3e-4;  // in relative residual units: ~3 noise sigmas of the gravity triad
   RobustSetup s = Make(GetParam(), a);
   ParameterMap map = ParameterMap::AllFree(s.sim.truth);
@@ -67,7 +67,7 @@ TEST_P(RobustObjectiveTest, CostIsTheRobustCostOfThePlainResiduals) {
   EXPECT_LT(got, 0.5 * plain_cost);  // the outliers are down-weighted
 }
 
-TEST_P(RobustObjectiveTest, JacobianMatchesCentralDifferences) {
+TEST_P(RobustObjective, JacobianMatchesCentralDifferences) {
   RobustSetup s = Make(GetParam(), 3e-4);
   ParameterMap map = ParameterMap::AllFree(s.sim.truth);
   LeastSquaresProblem p(s.sim.data, *s.model, *s.robust, s.stations, map);
@@ -78,7 +78,7 @@ TEST_P(RobustObjectiveTest, JacobianMatchesCentralDifferences) {
 
 // The loss's derivatives, which the robust covariance uses, against central
 // differences of rho itself, below and above the scale.
-TEST_P(RobustObjectiveTest, LossDerivativesMatchCentralDifferences) {
+TEST_P(RobustObjective, LossDerivativesMatchCentralDifferences) {
   LossKind kind;
   ASSERT_TRUE(FromString(GetParam(), &kind));
   const double a = 3e-4, a2 = a * a;
@@ -91,7 +91,7 @@ TEST_P(RobustObjectiveTest, LossDerivativesMatchCentralDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Losses, RobustObjectiveTest, testing::Values("huber", "cauchy"));
+INSTANTIATE_TEST_SUITE_P(Losses, RobustObjective, testing::Values("huber", "cauchy"));
 
 // Without a loss, Huber's M-estimator covariance is the plain formula
 // exactly for one residual group (a = 1, b = RSS / (n - h)).

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -23,22 +24,26 @@
 namespace incal {
 namespace test {
 
-// The plugins built in this tree, plus the folders in INCAL_TEST_PLUGIN_PATH
-// (colon-separated), so plugin authors can run the conformance suites on
-// their own plugins; INCAL_PLUGIN_PATH is deliberately not used.
-inline const PluginRegistry& BuildPlugins() {
-  static const PluginRegistry registry([] {
-    std::vector<std::string> dirs{INCAL_BUILD_PLUGIN_DIR};
-    if (const char* extra = std::getenv("INCAL_TEST_PLUGIN_PATH")) {
-      std::string s = extra;
-      for (size_t start = 0, colon; start <= s.size(); start = colon + 1) {
-        colon = s.find(':', start);
-        if (colon == std::string::npos) colon = s.size();
-        if (colon > start) dirs.push_back(s.substr(start, colon - start));
-      }
+// `first`, then the plugins built in this tree, then the folders in
+// INCAL_TEST_PLUGIN_PATH (colon-separated), so plugin authors can run the
+// suites on their own plugins; INCAL_PLUGIN_PATH is deliberately not used.
+// Every registry a test builds searches these.
+inline std::vector<std::string> PluginDirs(std::vector<std::string> first = {}) {
+  std::vector<std::string> dirs = std::move(first);
+  dirs.push_back(INCAL_BUILD_PLUGIN_DIR);
+  if (const char* extra = std::getenv("INCAL_TEST_PLUGIN_PATH")) {
+    const std::string s = extra;
+    for (size_t start = 0, colon; start <= s.size(); start = colon + 1) {
+      colon = s.find(':', start);
+      if (colon == std::string::npos) colon = s.size();
+      if (colon > start) dirs.push_back(s.substr(start, colon - start));
     }
-    return dirs;
-  }());
+  }
+  return dirs;
+}
+
+inline const PluginRegistry& BuildPlugins() {
+  static const PluginRegistry registry(PluginDirs());
   return registry;
 }
 
@@ -154,6 +159,42 @@ inline FitConfig FitConfigFor(const SimulationConfig& sim, const std::string& so
   c.model = sim.model;
   c.solver.plugin = solver;
   return c;
+}
+
+// A simulated linear21 stand (StandConfig's, seed `seed`), its dataset and
+// the fit config that matches it.
+struct SimulatedStand {
+  SimulationConfig sim_config;
+  Simulation sim;
+  std::shared_ptr<Dataset> data;
+  FitConfig fit;
+};
+
+inline SimulatedStand MakeStand(unsigned long seed = 1) {
+  SimulatedStand s;
+  s.sim_config = StandConfig("linear21", {}, seed);
+  s.sim = Simulate(s.sim_config, BuildPlugins());
+  s.data = std::make_shared<Dataset>(s.sim.data);
+  s.fit = FitConfigFor(s.sim_config);
+  return s;
+}
+
+// A simulated linear21 stand written to dir/data/stand.csv, with dir/fit.yaml beside it.
+inline void WriteStand(const TempDir& dir,
+                       const std::vector<double>& toolfaces = {0, 45, 90, 135, 180, 225, 270, 315},
+                       unsigned long seed = 7) {
+  SimulationConfig sim = StandConfig("linear21", {}, seed);
+  sim.schedule.tf_deg = toolfaces;
+  sim.output_dir = dir / "data";
+  WriteSimulation(sim, Simulate(sim, BuildPlugins()));
+  WriteFile(dir / "fit.yaml", kStandFitConfig);
+}
+
+inline Dataset StandDataset(const TempDir& dir) {
+  WriteStand(dir);
+  DatasetSpec spec;
+  spec.path = dir / "data/stand.csv";
+  return ReadDataset(spec, {});
 }
 
 // Checks a problem's dense Jacobian at x against central differences of its

@@ -5,16 +5,11 @@
 
 #include "base/errors.h"
 #include "base/text_match.h"
+#include "io/paths.h"
 #include "io/yaml_util.h"
 
 namespace incal {
 namespace fs = std::filesystem;
-
-std::string ResolveRelativeTo(const std::string& config_path, const std::string& path) {
-  fs::path p(path);
-  if (p.is_absolute()) return p.lexically_normal().string();
-  return (fs::path(config_path).parent_path() / p).lexically_normal().string();
-}
 
 ReferenceField ReadReference(const YamlReader& r, const YAML::Node& node, const std::string& path,
                              bool require_all) {
@@ -290,8 +285,6 @@ FitConfig LoadFitConfig(const std::string& path, const std::vector<std::string>&
   YamlReader::ApplyOverrides(root, AbsoluteOverridePaths(overrides));
   return FitConfigFromYaml(root, path, overrides);
 }
-
-std::string AbsoluteNormalPath(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
 
 FitConfig FitConfigForDataset(const YAML::Node& parsed, const std::string& path,
                               const std::vector<std::string>& overrides, const std::string& dataset) {

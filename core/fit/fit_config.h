@@ -125,13 +125,6 @@ FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path,
 // A file name is not YAML: "tool #3.csv" or "a: b.csv" must stay names.
 FitConfig FitConfigForDataset(const YAML::Node& root, const std::string& path,
                               const std::vector<std::string>& overrides, const std::string& dataset);
-// A path given on the command line or by a batch (relative to the current
-// directory) as a config holds it: absolute and normalised (--set
-// dataset.path and output.dir, and the dataset.path FitConfigForDataset sets).
-std::string AbsoluteNormalPath(const std::string& path);
-
-// Resolves a path from a config against the config file's folder.
-std::string ResolveRelativeTo(const std::string& config_path, const std::string& path);
 
 // Reads `reference:` (shared with the simulate config and coefficients.yaml).
 // require_all: gravity, field_nT and dip_deg must all be given (a

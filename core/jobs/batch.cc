@@ -22,6 +22,7 @@
 #include "io/deferred_sync.h"
 #include "io/input_file.h"
 #include "io/output_set.h"
+#include "io/paths.h"
 #include "io/yaml_util.h"
 #include "jobs/coverage.h"
 #include "outputs/fit_outputs.h"

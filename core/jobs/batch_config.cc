@@ -13,6 +13,7 @@
 #include "base/csv_text.h"
 #include "base/errors.h"
 #include "io/input_file.h"
+#include "io/paths.h"
 #include "io/yaml_util.h"
 #include "jobs/batch.h"
 

@@ -6,6 +6,7 @@
 
 #include "base/errors.h"
 #include "fit/fit_config.h"
+#include "io/paths.h"
 #include "io/yaml_util.h"
 #include "jobs/bench.h"
 

@@ -8,6 +8,7 @@
 
 #include "base/errors.h"
 #include "data/dataset.h"
+#include "io/paths.h"
 #include "io/yaml_util.h"
 #include "jobs/compare.h"
 

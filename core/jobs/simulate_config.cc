@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "base/errors.h"
+#include "io/paths.h"
 #include "io/yaml_util.h"
 #include "jobs/simulate.h"
 
