@@ -46,14 +46,9 @@ void FixInvariantGauge(FitSetup* setup, FitResult* r) {
       if (model.UsesTriad(INCAL_TRIAD_GRAVITY)) gathered_g[3 * i + k] = d.raw_g[3 * stations[i] + k];
       if (model.UsesTriad(INCAL_TRIAD_MAGNETIC)) gathered_b[3 * i + k] = d.raw_b[3 * stations[i] + k];
     }
-  incal_model_eval req{};
-  req.n = n;
-  req.raw_g = model.UsesTriad(INCAL_TRIAD_GRAVITY) ? gathered_g.data() : nullptr;
-  req.raw_b = model.UsesTriad(INCAL_TRIAD_MAGNETIC) ? gathered_b.data() : nullptr;
-  req.out_g = req.raw_g ? out_g.data() : nullptr;
-  req.out_b = req.raw_b ? out_b.data() : nullptr;
-  req.jac_g = req.raw_g ? jac_g.data() : nullptr;
-  req.jac_b = req.raw_b ? jac_b.data() : nullptr;
+  const incal_model_eval req = EvalRequest(n, model.UsesTriad(INCAL_TRIAD_GRAVITY) ? gathered_g.data() : nullptr,
+                                           model.UsesTriad(INCAL_TRIAD_MAGNETIC) ? gathered_b.data() : nullptr,
+                                           out_g.data(), out_b.data(), jac_g.data(), jac_b.data());
   EvaluateBatch(model, p.data(), temperature, stations.data(), 0, req, &scratch);
   // Rows relative to each triad's total, so that a rotation's components
   // on the two triads' coefficients weigh alike.

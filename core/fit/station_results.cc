@@ -26,12 +26,8 @@ void ForEachCorrected(const Model& model, const std::vector<double>& params, con
   const size_t n = std::min(end, data.size());
   std::vector<double> og(3 * kBatch), ob(3 * kBatch), scratch;
   for (size_t first = begin; first < n; first += kBatch) {
-    incal_model_eval req{};
-    req.n = std::min(kBatch, n - first);
-    req.raw_g = ug ? data.raw_g.data() + 3 * first : nullptr;
-    req.raw_b = ub ? data.raw_b.data() + 3 * first : nullptr;
-    req.out_g = ug ? og.data() : nullptr;
-    req.out_b = ub ? ob.data() : nullptr;
+    const incal_model_eval req = EvalRequest(std::min(kBatch, n - first), ug ? data.raw_g.data() + 3 * first : nullptr,
+                                             ub ? data.raw_b.data() + 3 * first : nullptr, og.data(), ob.data());
     EvaluateBatch(model, params.data(), temperature, nullptr, first, req, &scratch);
     for (size_t i = 0; i < req.n; ++i) {
       const Eigen::Vector3d g = ug ? Eigen::Vector3d(og[3 * i], og[3 * i + 1], og[3 * i + 2]) : Eigen::Vector3d::Zero();

@@ -45,12 +45,9 @@ std::vector<double> CoefficientEffect(const Model& m, const std::vector<double>&
     if (!m.UsesTriad(t) || n == 0) continue;
     const std::vector<size_t>& cols = m.columns(t);
     std::vector<double> out(3 * n), jac(3 * n * cols.size());
-    incal_model_eval q{};
-    q.n = n;
+    incal_model_eval q =
+        TriadEvalRequest(t, n, (t == INCAL_TRIAD_GRAVITY ? raw_g : raw_b).data(), out.data(), jac.data());
     q.params = p.data();
-    (t == INCAL_TRIAD_GRAVITY ? q.raw_g : q.raw_b) = (t == INCAL_TRIAD_GRAVITY ? raw_g : raw_b).data();
-    (t == INCAL_TRIAD_GRAVITY ? q.out_g : q.out_b) = out.data();
-    (t == INCAL_TRIAD_GRAVITY ? q.jac_g : q.jac_b) = jac.data();
     m.Evaluate(q);
     for (size_t k = 0; k < cols.size(); ++k) {
       double ss = 0;
@@ -142,12 +139,9 @@ void InvertTriad(const Model& m, const std::vector<double>& p, int triad, const 
   for (size_t i = 0; i < 3 * n; ++i) (*raw)[i] = target[i] * raw_per_unit;
   std::vector<double> out(3 * n), outd(3 * n), rd(3 * n);
   auto eval = [&](const std::vector<double>& r, std::vector<double>* o) {
-    incal_model_eval q{};
-    q.n = n;
+    incal_model_eval q = TriadEvalRequest(triad, n, r.data(), o->data());
     q.params = p.data();
     q.params_stride = stride;
-    (triad == INCAL_TRIAD_GRAVITY ? q.raw_g : q.raw_b) = r.data();
-    (triad == INCAL_TRIAD_GRAVITY ? q.out_g : q.out_b) = o->data();
     m.Evaluate(q);
   };
   double worst = 0;

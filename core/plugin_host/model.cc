@@ -81,6 +81,24 @@ void Model::Evaluate(const incal_model_eval& request) const {
     throw Error(kExitNotConverged, "model '" + name() + "' failed to evaluate: " + err);
 }
 
+incal_model_eval EvalRequest(size_t n, const double* raw_g, const double* raw_b, double* out_g, double* out_b,
+                             double* jac_g, double* jac_b) {
+  incal_model_eval req{};
+  req.n = n;
+  req.raw_g = raw_g;
+  req.raw_b = raw_b;
+  req.out_g = raw_g ? out_g : nullptr;
+  req.out_b = raw_b ? out_b : nullptr;
+  req.jac_g = raw_g ? jac_g : nullptr;
+  req.jac_b = raw_b ? jac_b : nullptr;
+  return req;
+}
+
+incal_model_eval TriadEvalRequest(int triad, size_t n, const double* raw, double* out, double* jac) {
+  return triad == INCAL_TRIAD_GRAVITY ? EvalRequest(n, raw, nullptr, out, nullptr, jac, nullptr)
+                                      : EvalRequest(n, nullptr, raw, nullptr, out, nullptr, jac);
+}
+
 void EvaluateBatch(const Model& model, const double* p, const TemperatureTerms* temperature, const size_t* idx,
                    size_t first, incal_model_eval req, std::vector<double>* scratch) {
   req.params = p;

@@ -70,6 +70,14 @@ class Model {
 // only one is present, is not).
 std::vector<bool> UsedCoefficients(const Model& model);
 
+// A request for n stations: a triad's out and jac pointers are set only
+// where its raw readings are given (a null raw: that triad is not
+// evaluated). Coefficients are EvaluateBatch's, or set by the caller.
+incal_model_eval EvalRequest(size_t n, const double* raw_g, const double* raw_b, double* out_g, double* out_b,
+                             double* jac_g = nullptr, double* jac_b = nullptr);
+// The same for one triad (INCAL_TRIAD_GRAVITY or INCAL_TRIAD_MAGNETIC).
+incal_model_eval TriadEvalRequest(int triad, size_t n, const double* raw, double* out, double* jac = nullptr);
+
 // One batched evaluation of n = req.n stations (idx[i], or first + i when
 // idx is null) with coefficients p: the one vector for all stations, or,
 // with temperature terms, each station's coefficients at its temperature

@@ -132,14 +132,9 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
         if (use_g) std::copy_n(&data_.raw_g[3 * idx[i]], 3, raw_g + 3 * i);
         if (use_b) std::copy_n(&data_.raw_b[3 * idx[i]], 3, raw_b + 3 * i);
       }
-    incal_model_eval req{};
-    req.n = n;
-    req.raw_g = !use_g ? nullptr : contiguous ? &data_.raw_g[3 * idx[0]] : raw_g;
-    req.raw_b = !use_b ? nullptr : contiguous ? &data_.raw_b[3 * idx[0]] : raw_b;
-    req.out_g = use_g ? out_g : nullptr;
-    req.out_b = use_b ? out_b : nullptr;
-    req.jac_g = with_jacobian && use_g ? jac_g : nullptr;
-    req.jac_b = with_jacobian && use_b ? jac_b : nullptr;
+    const incal_model_eval req = EvalRequest(n, !use_g ? nullptr : contiguous ? &data_.raw_g[3 * idx[0]] : raw_g,
+                                             !use_b ? nullptr : contiguous ? &data_.raw_b[3 * idx[0]] : raw_b, out_g,
+                                             out_b, with_jacobian ? jac_g : nullptr, with_jacobian ? jac_b : nullptr);
     EvaluateBatch(model_, p.data(), temperature_, idx, 0, req, &sc.params);
     ModelBatch mb{n, req.out_g, req.out_b, req.jac_g, req.jac_b, cg, cb, p.data() + model_size_};
     for (size_t k = 0; k < group_columns_.size(); ++k) {
