@@ -154,30 +154,156 @@ ExitCode Comparison::ExitCode() const {
   return kExitSuccess;
 }
 
-Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plugins, const CompareOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Comparison c;
-  c.config = &config;
-  const bool all_fit = config.validation.kind != ValidationKind::kHoldout && config.validation.kind != ValidationKind::kNone;
+namespace {
+
+bool FitsAllStations(const CompareConfig& config) {
+  return config.validation.kind != ValidationKind::kHoldout && config.validation.kind != ValidationKind::kNone;
+}
+
+// Every dataset read and dealt into folds.
+void LoadAndFold(const CompareConfig& config, Comparison* c) {
   for (const auto& path : config.datasets) {
     DatasetSpec spec = config.base.dataset;
     spec.path = path;
     if (config.validation.kind == ValidationKind::kLeaveGroupOut) spec.text_columns.push_back(config.validation.column);
     auto data = std::make_shared<Dataset>(ReadDataset(spec, DatasetRequirements{}));
     if (!data->has_angles) throw DataError(path + ": compare needs the stand angles (inc, tf, azi) to judge the variants");
-    c.folds.push_back(MakeFolds(config.validation, *data, config.base.holdout, config.path));
-    c.datasets.push_back(data);
+    c->folds.push_back(MakeFolds(config.validation, *data, config.base.holdout, config.path));
+    c->datasets.push_back(data);
   }
+}
+
+// An outcome per dataset x variant, and a task per fit of each: its folds,
+// then (with folds) the fit of all stations.
+std::vector<Task> PlanFits(const CompareConfig& config, Comparison* c) {
   std::vector<Task> tasks;
   for (size_t d = 0; d < config.datasets.size(); ++d)
     for (size_t v = 0; v < config.variants.size(); ++v) {
       VariantOutcome o;
       o.variant = v;
       o.dataset = d;
-      c.outcomes.push_back(std::move(o));
-      const size_t fits = c.folds[d].size() + (all_fit ? 1 : 0);
-      for (size_t f = 0; f < fits; ++f) tasks.push_back({c.outcomes.size() - 1, f});
+      c->outcomes.push_back(std::move(o));
+      const size_t fits = c->folds[d].size() + (FitsAllStations(config) ? 1 : 0);
+      for (size_t f = 0; f < fits; ++f) tasks.push_back({c->outcomes.size() - 1, f});
     }
+  return tasks;
+}
+
+// One task's fit, digested; a variant without a config, or a fit that
+// throws, is its error text.
+FitDigest FitTask(const CompareConfig& config, const Comparison& c, const PluginRegistry& plugins, const Task& t,
+                  std::string* error) {
+  const VariantOutcome& o = c.outcomes[t.outcome];
+  const CompareVariant& variant = config.variants[o.variant];
+  const std::vector<Fold>& folds = c.folds[o.dataset];
+  if (!variant.config) {
+    *error = variant.error;
+    return FitDigest();
+  }
+  try {
+    FitConfig fc = *variant.config;
+    fc.dataset.path = config.datasets[o.dataset];
+    fc.holdout = HoldoutSpec();
+    if (t.fit < folds.size() && config.validation.kind != ValidationKind::kNone) {
+      fc.holdout.kind = HoldoutSpec::kMask;
+      fc.holdout.mask = folds[t.fit].validation;
+    }
+    auto r = std::make_shared<FitResult>(Fit(fc, plugins, std::const_pointer_cast<Dataset>(c.datasets[o.dataset])));
+    const bool representative = FitsAllStations(config) ? t.fit == folds.size() : true;
+    return Digest(std::move(r), representative, config.coverage);
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return FitDigest();
+  }
+}
+
+// Outcome o's rows from its digests (results and errors from *next on, in
+// task order), its summary pooled over the folds, and whether it is ranked.
+void PoolOutcome(const CompareConfig& config, const Comparison& c, std::vector<FitDigest>* results,
+                 const std::vector<std::string>& errors, size_t* next, VariantOutcome* o) {
+  const bool all_fit = FitsAllStations(config);
+  const std::vector<Fold>& folds = c.folds[o->dataset];
+  const Dataset& data = *c.datasets[o->dataset];
+  const std::string variant = config.variants[o->variant].name;
+  size_t& i = *next;
+  o->validation_errors.assign(data.size(), std::nullopt);
+  std::vector<StationErrors> pooled(data.size());
+  std::vector<bool> present(data.size(), false);
+  size_t qc_pass = 0, qc_n = 0;
+  std::string fold_problems;
+  for (size_t f = 0; f < folds.size(); ++f, ++i) {
+    FitDigest& digest = (*results)[i];
+    ComparisonRow row = digest.fitted ? std::move(digest.row) : ErrorRow(errors[i]);
+    row.variant = variant;
+    row.dataset = data.path;
+    row.fold = folds[f].name;
+    if (row.status != RunStatus::kConverged)
+      fold_problems += (fold_problems.empty() ? "" : "; ") + ("fold " + row.fold + ": " + ToString(row.status) + " (" + row.message + ")");
+    for (const auto& [s, e] : digest.validation) {
+      pooled[s] = e;
+      present[s] = true;
+      o->validation_errors[s] = e;
+      ++qc_n;
+    }
+    qc_pass += digest.qc_pass;
+    if (!all_fit && digest.kept) o->representative = digest.kept;
+    o->folds.push_back(std::move(row));
+  }
+  if (all_fit) {
+    FitDigest& digest = (*results)[i];
+    ComparisonRow s = digest.fitted ? std::move(digest.row) : ErrorRow(errors[i]);
+    if (digest.kept) o->representative = digest.kept;
+    ++i;
+    s.warnings = Aggregate(o->folds);
+    const bool magnetic = !data.raw_b.empty();
+    s.val = SummariseErrors(pooled, magnetic, present, true);
+    s.has_val = qc_n > 0;
+    s.n_val = qc_n;
+    s.qc_pass_rate = qc_n ? std::optional<double>(static_cast<double>(qc_pass) / qc_n) : std::nullopt;
+    o->summary = std::move(s);
+  } else {
+    o->summary = o->folds.front();
+    if (config.validation.kind == ValidationKind::kNone) o->validation_errors.assign(data.size(), std::nullopt);
+  }
+  o->summary.variant = variant;
+  o->summary.dataset = data.path;
+  o->summary.fold = "all";
+  o->summary.summary = true;
+  if (o->representative) {
+    auto sched = ScheduleWarnings(*o->representative, config.coverage);
+    o->summary.warnings.insert(o->summary.warnings.end(), sched.begin(), sched.end());
+  }
+  o->ranked = o->summary.status == RunStatus::kConverged && fold_problems.empty();
+  if (o->summary.status != RunStatus::kConverged)
+    o->not_ranked_reason = ToString(o->summary.status) + (": " + o->summary.message);
+  else if (!fold_problems.empty())
+    o->not_ranked_reason = fold_problems;
+}
+
+// Per dataset, ranked outcomes first, by config.rank_by (smaller first),
+// those without the column last; ties keep the variants' order.
+void Rank(const CompareConfig& config, Comparison* c) {
+  c->ranking.resize(config.datasets.size());
+  for (size_t k = 0; k < c->outcomes.size(); ++k) c->ranking[c->outcomes[k].dataset].push_back(k);
+  for (auto& order : c->ranking)
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      const VariantOutcome& x = c->outcomes[a];
+      const VariantOutcome& y = c->outcomes[b];
+      if (x.ranked != y.ranked) return x.ranked;
+      const auto vx = x.summary.Column(config.rank_by), vy = y.summary.Column(config.rank_by);
+      if (vx.has_value() != vy.has_value()) return vx.has_value();
+      return vx && *vx < *vy;
+    });
+}
+
+}  // namespace
+
+Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plugins, const CompareOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Comparison c;
+  c.config = &config;
+  LoadAndFold(config, &c);
+  const std::vector<Task> tasks = PlanFits(config, &c);
 
   // Each fit's digest into its own slot, so the order of completion does not matter.
   std::vector<FitDigest> results(tasks.size());
@@ -186,108 +312,22 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
   CompareProgress progress;
   progress.total = tasks.size();
   ParallelFor(options.jobs, tasks.size(), [&](size_t i, int) {
-    const Task& t = tasks[i];
-    const VariantOutcome& o = c.outcomes[t.outcome];
-    const CompareVariant& variant = config.variants[o.variant];
+    results[i] = FitTask(config, c, plugins, tasks[i], &errors[i]);
+    const VariantOutcome& o = c.outcomes[tasks[i].outcome];
     const std::vector<Fold>& folds = c.folds[o.dataset];
-    std::string fold_name = t.fit < folds.size() ? folds[t.fit].name : "all";
-    if (!variant.config) {
-      errors[i] = variant.error;
-    } else {
-      try {
-        FitConfig fc = *variant.config;
-        fc.dataset.path = config.datasets[o.dataset];
-        fc.holdout = HoldoutSpec();
-        if (t.fit < folds.size() && config.validation.kind != ValidationKind::kNone) {
-          fc.holdout.kind = HoldoutSpec::kMask;
-          fc.holdout.mask = folds[t.fit].validation;
-        }
-        auto r = std::make_shared<FitResult>(Fit(fc, plugins, std::const_pointer_cast<Dataset>(c.datasets[o.dataset])));
-        const bool representative = all_fit ? t.fit == folds.size() : true;
-        results[i] = Digest(std::move(r), representative, config.coverage);
-      } catch (const std::exception& e) {
-        errors[i] = e.what();
-      }
-    }
+    const std::string fold_name = tasks[i].fit < folds.size() ? folds[tasks[i].fit].name : "all";
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++progress.done;
     const RunStatus status = results[i].fitted ? results[i].row.status : RunStatus::kError;
     if (status != RunStatus::kConverged) ++progress.failed;
-    progress.last = variant.name + " / " + c.datasets[o.dataset]->path + " / fold " + fold_name + ": " + ToString(status);
+    progress.last = config.variants[o.variant].name + " / " + c.datasets[o.dataset]->path + " / fold " + fold_name +
+                    ": " + ToString(status);
     if (options.progress) options.progress(progress);
   });
 
-  // Rows and summaries, in task order.
-  size_t i = 0;
-  for (auto& o : c.outcomes) {
-    const std::vector<Fold>& folds = c.folds[o.dataset];
-    const Dataset& data = *c.datasets[o.dataset];
-    const std::string variant = config.variants[o.variant].name;
-    o.validation_errors.assign(data.size(), std::nullopt);
-    std::vector<StationErrors> pooled(data.size());
-    std::vector<bool> present(data.size(), false);
-    size_t qc_pass = 0, qc_n = 0;
-    std::string fold_problems;
-    for (size_t f = 0; f < folds.size(); ++f, ++i) {
-      FitDigest& digest = results[i];
-      ComparisonRow row = digest.fitted ? std::move(digest.row) : ErrorRow(errors[i]);
-      row.variant = variant;
-      row.dataset = data.path;
-      row.fold = folds[f].name;
-      if (row.status != RunStatus::kConverged)
-        fold_problems += (fold_problems.empty() ? "" : "; ") + ("fold " + row.fold + ": " + ToString(row.status) + " (" + row.message + ")");
-      for (const auto& [s, e] : digest.validation) {
-        pooled[s] = e;
-        present[s] = true;
-        o.validation_errors[s] = e;
-        ++qc_n;
-      }
-      qc_pass += digest.qc_pass;
-      if (!all_fit && digest.kept) o.representative = digest.kept;
-      o.folds.push_back(std::move(row));
-    }
-    if (all_fit) {
-      FitDigest& digest = results[i];
-      ComparisonRow s = digest.fitted ? std::move(digest.row) : ErrorRow(errors[i]);
-      if (digest.kept) o.representative = digest.kept;
-      ++i;
-      s.warnings = Aggregate(o.folds);
-      const bool magnetic = !c.datasets[o.dataset]->raw_b.empty();
-      s.val = SummariseErrors(pooled, magnetic, present, true);
-      s.has_val = qc_n > 0;
-      s.n_val = qc_n;
-      s.qc_pass_rate = qc_n ? std::optional<double>(static_cast<double>(qc_pass) / qc_n) : std::nullopt;
-      o.summary = std::move(s);
-    } else {
-      o.summary = o.folds.front();
-      if (config.validation.kind == ValidationKind::kNone) o.validation_errors.assign(data.size(), std::nullopt);
-    }
-    o.summary.variant = variant;
-    o.summary.dataset = data.path;
-    o.summary.fold = "all";
-    o.summary.summary = true;
-    if (o.representative) {
-      auto sched = ScheduleWarnings(*o.representative, config.coverage);
-      o.summary.warnings.insert(o.summary.warnings.end(), sched.begin(), sched.end());
-    }
-    o.ranked = o.summary.status == RunStatus::kConverged && fold_problems.empty();
-    if (o.summary.status != RunStatus::kConverged)
-      o.not_ranked_reason = ToString(o.summary.status) + (": " + o.summary.message);
-    else if (!fold_problems.empty())
-      o.not_ranked_reason = fold_problems;
-  }
-
-  c.ranking.resize(config.datasets.size());
-  for (size_t k = 0; k < c.outcomes.size(); ++k) c.ranking[c.outcomes[k].dataset].push_back(k);
-  for (auto& order : c.ranking)
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      const VariantOutcome& x = c.outcomes[a];
-      const VariantOutcome& y = c.outcomes[b];
-      if (x.ranked != y.ranked) return x.ranked;
-      const auto vx = x.summary.Column(config.rank_by), vy = y.summary.Column(config.rank_by);
-      if (vx.has_value() != vy.has_value()) return vx.has_value();
-      return vx && *vx < *vy;
-    });
+  size_t next = 0;  // rows and summaries, in task order
+  for (auto& o : c.outcomes) PoolOutcome(config, c, &results, errors, &next, &o);
+  Rank(config, &c);
   c.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return c;
 }
