@@ -204,13 +204,11 @@ void CheckSimulationConfig(const SimulationConfig& c, const PluginRegistry& plug
   CheckSimulationSize(c);
 }
 
-Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
-  Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model.plugin, c.config_path + ": model.plugin"), c.model.options,
-              c.config_path + ": model.options");
-  std::mt19937_64 rng(c.seed);
-  std::normal_distribution<double> n01(0.0, 1.0);
-  Simulation sim;
-  CheckSimulationSize(c);
+namespace {
+
+// The recorded stand positions (the schedule, repeated per temperature) and
+// the dataset's stations, named S0001...
+void ScheduleStations(const SimulationConfig& c, const Model& model, std::mt19937_64& rng, Dataset* d) {
   std::vector<StandAngles> recorded = MakeSchedule(c.schedule, rng);
   std::vector<double> temps;
   if (!c.temperature.values_c.empty()) {
@@ -226,24 +224,28 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
   if (static_cast<size_t>(c.outliers) > n)
     throw ConfigError(c.config_path + ": outliers.count: " + std::to_string(c.outliers) + " exceeds the " +
                       std::to_string(n) + " stations of the schedule");
-
-  Dataset& d = sim.data;
-  d.path = (std::filesystem::path(c.output_dir) / c.output_file).string();
-  d.has_angles = true;
-  d.has_gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
-  d.has_magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
-  d.angles = recorded;
-  d.has_temp = !temps.empty();
-  d.temp = temps;
+  d->path = (std::filesystem::path(c.output_dir) / c.output_file).string();
+  d->has_angles = true;
+  d->has_gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
+  d->has_magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  d->angles = recorded;
+  d->has_temp = !temps.empty();
+  d->temp = temps;
   char id[32];
   for (size_t s = 0; s < n; ++s) {
     std::snprintf(id, sizeof id, "S%04zu", s + 1);
-    d.station.push_back(id);
-    d.line.push_back(static_cast<uint32_t>(s + 2));
+    d->station.push_back(id);
+    d->line.push_back(static_cast<uint32_t>(s + 2));
   }
+}
 
-  // Actual positions: stand-setting noise, then gross offsets for outliers.
-  std::vector<StandAngles> actual = recorded;
+// Actual positions: stand-setting noise, then gross offsets for outliers
+// (whose stations go to *outlier_stations).
+std::vector<StandAngles> ActualPositions(const SimulationConfig& c, const Dataset& d, std::mt19937_64& rng,
+                                         std::normal_distribution<double>& n01,
+                                         std::vector<std::string>* outlier_stations) {
+  const size_t n = d.size();
+  std::vector<StandAngles> actual = d.angles;
   for (auto& a : actual) {
     a.inc_deg += c.noise_stand_deg * n01(rng);
     a.tf_deg += c.noise_stand_deg * n01(rng);
@@ -255,42 +257,43 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
   for (long k = 0; k < c.outliers; ++k) {
     actual[order[k]].tf_deg += c.outlier_tf_deg;
     actual[order[k]].inc_deg += c.outlier_inc_deg;
-    sim.outlier_stations.push_back(d.station[order[k]]);
+    outlier_stations->push_back(d.station[order[k]]);
   }
+  return actual;
+}
 
-  std::vector<double> tg(3 * n), tb(3 * n);
+// The true corrected vectors at the actual positions, with sensor noise.
+void TrueVectors(const SimulationConfig& c, const std::vector<StandAngles>& actual, std::mt19937_64& rng,
+                 std::normal_distribution<double>& n01, std::vector<double>* tg, std::vector<double>* tb) {
+  const size_t n = actual.size();
+  tg->resize(3 * n);
+  tb->resize(3 * n);
   for (size_t s = 0; s < n; ++s) {
     const Eigen::Vector3d g = ForwardGravity(actual[s], c.reference);
     const Eigen::Vector3d b = ForwardMagnetic(actual[s], c.reference);
     for (int k = 0; k < 3; ++k) {
-      tg[3 * s + k] = g[k] + c.noise_g * n01(rng);
-      tb[3 * s + k] = b[k] + c.noise_b * n01(rng);
+      (*tg)[3 * s + k] = g[k] + c.noise_g * n01(rng);
+      (*tb)[3 * s + k] = b[k] + c.noise_b * n01(rng);
     }
   }
-  // Data-derived constants (normalisations) must be those a fit will derive
-  // from the generated data. They are first taken from ideal readings, then
-  // the truth is drawn (always from the same random state, so only the
-  // constants it scales with change), the data generated and the constants
-  // derived again, until they no longer change.
-  std::vector<double> ideal_g(3 * n), ideal_b(3 * n);
-  for (size_t i = 0; i < 3 * n; ++i) {
-    ideal_g[i] = tg[i] * c.raw_per_unit_g;
-    ideal_b[i] = tb[i] * c.raw_per_unit_b;
-  }
-  model.Prepare(d.has_gravity ? ideal_g.data() : nullptr, d.has_magnetic ? ideal_b.data() : nullptr, n);
-  if (c.temperature.order > 0 && temps.empty())
-    throw ConfigError(c.config_path + ": temperature.order: needs temperature.values_c");
-  std::unique_ptr<TemperatureTerms> temperature;
-  if (c.temperature.order > 0)
-    temperature = std::make_unique<TemperatureTerms>(TemperatureSpec{c.temperature.order, c.temperature.reference_c},
-                                                     d.temp, model.num_parameters());
-  sim.names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
-  const std::mt19937_64 draw_state = rng;
+}
+
+// Data-derived constants (normalisations) must be those a fit will derive
+// from the generated data. They are first taken from ideal readings, then
+// the truth is drawn (always from the same random state, so only the
+// constants it scales with change), the data generated and the constants
+// derived again, until they no longer change.
+// ideal_g, ideal_b: the readings of a perfect tool (tg and tb in raw units).
+void SettleTruth(const SimulationConfig& c, Model& model, const TemperatureTerms* temperature,
+                 const std::mt19937_64& draw_state, const std::vector<double>& tg, const std::vector<double>& tb,
+                 const std::vector<double>& ideal_g, const std::vector<double>& ideal_b, Simulation* sim) {
+  Dataset& d = sim->data;
+  const size_t n = d.size();
   for (int pass = 0;; ++pass) {
     std::mt19937_64 draw_rng = draw_state;
-    sim.truth = DrawTruth(model, c, draw_rng, ideal_g, ideal_b, n);
+    sim->truth = DrawTruth(model, c, draw_rng, ideal_g, ideal_b, n);
     std::vector<double> per_station(n * model.num_parameters());
-    StationCoefficients(temperature.get(), sim.truth.data(), model.num_parameters(), nullptr, 0, n, per_station.data());
+    StationCoefficients(temperature, sim->truth.data(), model.num_parameters(), nullptr, 0, n, per_station.data());
     if (d.has_gravity) InvertTriad(model, per_station, INCAL_TRIAD_GRAVITY, tg, c.raw_per_unit_g, c.config_path, &d.raw_g);
     if (d.has_magnetic) InvertTriad(model, per_station, INCAL_TRIAD_MAGNETIC, tb, c.raw_per_unit_b, c.config_path, &d.raw_b);
     if (model.constant_names().empty()) break;
@@ -305,6 +308,39 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
                         "' do not settle over the simulated data (relative change " + std::to_string(change) +
                         "); the truth or the schedule makes them depend on themselves");
   }
+}
+
+}  // namespace
+
+// The random draws come in one order, whatever changes around them: the
+// schedule, the stand noise, the outliers, the sensor noise, then the
+// truth (from a copy of the state after them).
+Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
+  Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model.plugin, c.config_path + ": model.plugin"), c.model.options,
+              c.config_path + ": model.options");
+  std::mt19937_64 rng(c.seed);
+  std::normal_distribution<double> n01(0.0, 1.0);  // one object: it keeps the second value of each pair it draws
+  Simulation sim;
+  CheckSimulationSize(c);
+  Dataset& d = sim.data;
+  ScheduleStations(c, model, rng, &d);
+  const std::vector<StandAngles> actual = ActualPositions(c, d, rng, n01, &sim.outlier_stations);
+  std::vector<double> tg, tb;
+  TrueVectors(c, actual, rng, n01, &tg, &tb);
+  std::vector<double> ideal_g(3 * d.size()), ideal_b(3 * d.size());
+  for (size_t i = 0; i < 3 * d.size(); ++i) {
+    ideal_g[i] = tg[i] * c.raw_per_unit_g;
+    ideal_b[i] = tb[i] * c.raw_per_unit_b;
+  }
+  model.Prepare(d.has_gravity ? ideal_g.data() : nullptr, d.has_magnetic ? ideal_b.data() : nullptr, d.size());
+  if (c.temperature.order > 0 && d.temp.empty())
+    throw ConfigError(c.config_path + ": temperature.order: needs temperature.values_c");
+  std::unique_ptr<TemperatureTerms> temperature;
+  if (c.temperature.order > 0)
+    temperature = std::make_unique<TemperatureTerms>(TemperatureSpec{c.temperature.order, c.temperature.reference_c},
+                                                     d.temp, model.num_parameters());
+  sim.names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
+  SettleTruth(c, model, temperature.get(), rng, tg, tb, ideal_g, ideal_b, &sim);
   sim.constant_names = model.constant_names();
   sim.constants = model.constants();
   return sim;
