@@ -66,6 +66,7 @@ add_library(incal_core STATIC
   outputs/coefficients_file.cc
   outputs/fit_outputs.cc
   outputs/fit_report_html.cc
+  outputs/fit_summary_text.cc
   outputs/html_page.cc
   outputs/station_columns.cc
   outputs/svg_plot.cc

@@ -66,6 +66,35 @@ class Cli : public testing::Test {
 test::TempDir* Cli::dir_ = nullptr;
 std::string Cli::stand_;
 
+// A status message longer than a line (an outlier's, with its remedy) is
+// printed whole, and the lines after it too: a 256-byte buffer cut both.
+TEST_F(Cli, TheSummaryPrintsALongStatusMessageWholeAndTheLinesAfterIt) {
+  std::stringstream in(stand_);
+  std::string line;
+  for (int i = 0; i < 10; ++i) std::getline(in, line);  // the header, then S0001...S0009
+  std::vector<std::string> f;
+  for (size_t a = 0, c;; a = c + 1) {
+    c = line.find(',', a);
+    f.push_back(line.substr(a, c == std::string::npos ? std::string::npos : c - a));
+    if (c == std::string::npos) break;
+  }
+  f[6] = std::to_string(0.5 * std::stod(f[6]));  // gz halved: S0009 far off its gravity reference
+  std::string edited;
+  for (size_t i = 0; i < f.size(); ++i) edited += (i ? "," : "") + f[i];
+  WriteStand(ReplaceLine(stand_, 10, edited));
+  const test::CommandResult r = FitCase();
+  EXPECT_EQ(r.exit_code, kExitNotConverged) << r.output;
+  const size_t status = r.output.find("status: failed (");
+  ASSERT_NE(status, std::string::npos) << r.output;
+  const std::string status_line = r.output.substr(status, r.output.find('\n', status) - status);
+  EXPECT_GT(status_line.size(), 255u);
+  // The message ends with what the solver said, after the remedy.
+  EXPECT_NE(status_line.find("robust loss"), std::string::npos) << status_line;
+  EXPECT_NE(status_line.find(". Fit: converged"), std::string::npos) << status_line;
+  EXPECT_EQ(status_line.back(), ')') << status_line;
+  EXPECT_NE(r.output.find("\niterations "), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, FitWritesOutputsAndApplyReproducesThem) {
   const test::CommandResult r = FitCase();
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -12,6 +12,7 @@
 #include "fit/fit.h"
 #include "io/output_set.h"
 #include "outputs/coefficients_file.h"
+#include "outputs/fit_summary_text.h"
 
 namespace incal {
 
@@ -31,8 +32,6 @@ CoefficientsFile ToCoefficientsFile(const FitResult& result);
 std::string ReportJson(const FitResult& result);
 // The same document handed to a sink, numbers as the doubles themselves.
 void ReportJson(const FitResult& result, JsonSink* sink);
-// Before/after table of angle statistics and the fit's status.
-std::string SummaryText(const FitResult& result);
 
 // The names a fit's output directory may hold (it is replaced as a whole).
 std::vector<std::string> FitOutputNames();
