@@ -86,9 +86,11 @@ TEST(Batch, FailedDatasetsAreRowsAndGoodOnesEqualPlainFits) {
                                    "S1,45,0,0,0,14142,14142,0,20000,30000\nS2,45,0,0,0,14142,14142,0,20000,30000\n"
                                    "S3,45,0,0,0,14142,14142,0,20000,30000\nS4,45,0,0,0,14142,14142,0,20000,30000\n");
   WriteFleet(dir, 1, 2, 6);  // T06: fitted with one iteration allowed (manifest), so not converged
+  WriteFleet(dir, 1, 2, 7);  // T07: a manifest value that is not YAML, a config error of its row alone
   WriteFile(dir / "manifest.csv", "path,serial,solver.options.max_iterations\n"
                                   "fleet/T01.csv,SN-1,\nfleet/T02.csv,SN-2,\nfleet/T03.csv,SN-3,\n"
-                                  "fleet/T04.csv,SN-4,\nfleet/T05.csv,SN-5,\nfleet/T06.csv,SN-6,1\n");
+                                  "fleet/T04.csv,SN-4,\nfleet/T05.csv,SN-5,\nfleet/T06.csv,SN-6,1\n"
+                                  "fleet/T07.csv,SN-7,[\n");
   WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {manifest: manifest.csv}\noutput: {dir: out}\n");
   const auto r = RunIncal("batch batch.yaml --jobs 2 --quiet", dir.path().string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -102,6 +104,8 @@ TEST(Batch, FailedDatasetsAreRowsAndGoodOnesEqualPlainFits) {
   EXPECT_NE(row("T05").find(",SN-5,"), std::string::npos);
   EXPECT_EQ(row("T05").find(",converged,"), std::string::npos) << row("T05");
   EXPECT_NE(row("T06").find(",not_converged,1,"), std::string::npos) << row("T06");
+  EXPECT_NE(row("T07").find(",error,2,"), std::string::npos) << row("T07");
+  EXPECT_NE(row("T07").find("max_iterations"), std::string::npos) << row("T07");
   for (const char* good : {"T01", "T02", "T03"}) {
     EXPECT_NE(row(good).find(",converged,0,"), std::string::npos) << row(good);
     // The same fit as `incal fit` of that dataset with the manifest's settings.

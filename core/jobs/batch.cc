@@ -176,6 +176,100 @@ class DatasetConfigs {
   std::vector<std::string> last_overrides_;
 };
 
+// What every dataset's work shares.
+struct BatchContext {
+  const BatchConfig& config;
+  const PluginRegistry& plugins;
+  const BatchOptions& options;
+  const std::string& base_text;
+  std::string rows_dir;
+  Durability durability;
+  PluginHashes* plugin_hashes;
+};
+
+std::vector<size_t> DatasetsOfShard(const BatchConfig& config, const Shard& shard) {
+  std::vector<size_t> mine;
+  for (size_t i = 0; i < config.datasets.size(); ++i)
+    if (static_cast<long>(i % shard.count) == shard.index) mine.push_back(i);
+  return mine;
+}
+
+// A dataset fitted and its outputs written, as a row; a failure is the
+// row's status, reason and exit code (*manifest_sha256 stays empty).
+// Without a config (its reading failed), it is read again inside the
+// guard, so that its error becomes the row's.
+BatchRow FitDataset(const BatchContext& ctx, const BatchDataset& ds, const std::optional<FitConfig>& fit_config,
+                    DatasetConfigs* configs, const std::string& out_dir, std::string* manifest_sha256) {
+  BatchRow row;
+  try {
+    const FitResult r = Fit(fit_config ? *fit_config : configs->For(ds), ctx.plugins);
+    *manifest_sha256 = WriteFitOutputs(r, out_dir, ctx.durability);
+    row = RowFromFit(r);
+  } catch (const Error& e) {
+    row.status = RunStatus::kError;
+    row.reason = e.what();
+    row.exit_code = e.code();
+  } catch (const std::bad_alloc&) {
+    row.status = RunStatus::kError;
+    row.reason = ds.path + ": out of memory";
+    row.exit_code = kExitInternal;
+  } catch (const std::exception& e) {  // a bug; the other datasets go on
+    row.status = RunStatus::kError;
+    row.reason = ds.path + ": internal error (please report it): " + e.what();
+    row.exit_code = kExitInternal;
+  }
+  return row;
+}
+
+// The row's record, written after the outputs: a record vouches for a
+// complete set. One that cannot be written makes the row an output error.
+void RecordRow(const BatchContext& ctx, const std::string& row_path, const std::string& manifest_sha256,
+               BatchRow* row) {
+  try {
+    WriteFileAtomically(row_path, BatchRowYaml(*row, row->status == RunStatus::kError ? "" : manifest_sha256),
+                        ctx.durability);
+  } catch (const Error& e) {
+    row->status = RunStatus::kError;
+    row->reason = std::string("the outputs were written but not its batch record (it is fitted again on "
+                              "resume): ") + e.what();
+    row->exit_code = kExitOutput;
+  }
+}
+
+// Dataset i: resumed from its record when that still vouches for its
+// outputs, else fitted, written and recorded.
+BatchRow ProcessDataset(const BatchContext& ctx, size_t i, DatasetConfigs* configs) {
+  const BatchDataset& ds = ctx.config.datasets[i];
+  const std::string out_dir = ctx.config.output_dir + "/" + ds.name;
+  const std::string row_path = ctx.rows_dir + "/" + ds.name + ".json";
+  BatchRow inputs;
+  std::optional<FitConfig> fit_config;
+  try {
+    fit_config = configs->For(ds);
+    inputs = InputsOf(ds, *fit_config, ctx.base_text, ctx.plugin_hashes);
+  } catch (const Error&) {
+    // a config error of this dataset (a manifest value): the fit below reports it
+  }
+  std::string refit_reason;
+  std::optional<BatchRow> resumed =
+      ctx.options.force || !fit_config ? std::nullopt : Resumable(out_dir, row_path, inputs, &refit_reason);
+  if (resumed) return std::move(*resumed);
+  std::string manifest_sha256;  // of the set written, which the row vouches for
+  BatchRow fresh = FitDataset(ctx, ds, fit_config, configs, out_dir, &manifest_sha256);
+  fresh.index = i;
+  fresh.total = ctx.config.datasets.size();
+  fresh.dataset = ds.path;
+  fresh.name = ds.name;
+  fresh.serial = ds.serial;
+  fresh.base_sha256 = inputs.base_sha256;
+  fresh.config_sha256 = inputs.config_sha256;
+  fresh.data_sha256 = inputs.data_sha256;
+  fresh.plugins_sha256 = inputs.plugins_sha256;
+  RecordRow(ctx, row_path, manifest_sha256, &fresh);
+  fresh.refit_reason = std::move(refit_reason);
+  return fresh;
+}
+
 }  // namespace
 
 int BatchRun::ExitCode() const {
@@ -184,9 +278,7 @@ int BatchRun::ExitCode() const {
 }
 
 BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, const BatchOptions& options) {
-  std::vector<size_t> mine;
-  for (size_t i = 0; i < config.datasets.size(); ++i)
-    if (static_cast<long>(i % options.shard.count) == options.shard.index) mine.push_back(i);
+  const std::vector<size_t> mine = DatasetsOfShard(config, options.shard);
   const std::string rows_dir = config.output_dir + "/.incal-batch/rows";
   EnsureWritableFolder(config.output_dir);  // before any fit: a folder incal cannot write is exit 6 at once
   EnsureWritableFolder(rows_dir);
@@ -200,6 +292,7 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   const Durability durability = options.durable ? Durability::kSyncEach : Durability::kDeferred;
   std::unique_ptr<DeferredSync> sync;
   if (!options.durable) sync = std::make_unique<DeferredSync>(config.output_dir);
+  const BatchContext ctx{config, plugins, options, base_text, rows_dir, durability, &plugin_hashes};
   std::vector<std::optional<BatchRow>> rows(mine.size());
   // Each thread reads its own copy of the base: yaml-cpp nodes are not safe to share.
   std::vector<DatasetConfigs> configs;
@@ -211,67 +304,12 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   const auto t0 = std::chrono::steady_clock::now();
   ParallelFor(options.jobs, mine.size(), [&](size_t k, int worker) {
     if (options.stop && options.stop->load()) return;  // this dataset stays undone
-    const size_t i = mine[k];
-    const BatchDataset& ds = config.datasets[i];
-    const std::string out_dir = config.output_dir + "/" + ds.name;
-    const std::string row_path = rows_dir + "/" + ds.name + ".json";
-    BatchRow inputs;
-    std::optional<FitConfig> fit_config;
-    try {
-      fit_config = configs[worker].For(ds);
-      inputs = InputsOf(ds, *fit_config, base_text, &plugin_hashes);
-    } catch (const Error&) {
-      // a config error of this dataset (a manifest value): the fit below reports it
-    }
-    std::string refit_reason;
-    std::optional<BatchRow> row =
-        options.force || !fit_config ? std::nullopt : Resumable(out_dir, row_path, inputs, &refit_reason);
-    if (!row) {
-      BatchRow fresh;
-      std::string manifest_sha256;  // of the set written, which the row vouches for
-      try {
-        const FitResult r = Fit(fit_config ? *fit_config : configs[worker].For(ds), plugins);
-        manifest_sha256 = WriteFitOutputs(r, out_dir, durability);
-        fresh = RowFromFit(r);
-      } catch (const Error& e) {
-        fresh.status = RunStatus::kError;
-        fresh.reason = e.what();
-        fresh.exit_code = e.code();
-      } catch (const std::bad_alloc&) {
-        fresh.status = RunStatus::kError;
-        fresh.reason = ds.path + ": out of memory";
-        fresh.exit_code = kExitInternal;
-      } catch (const std::exception& e) {  // a bug; the other datasets go on
-        fresh.status = RunStatus::kError;
-        fresh.reason = ds.path + ": internal error (please report it): " + e.what();
-        fresh.exit_code = kExitInternal;
-      }
-      fresh.index = i;
-      fresh.total = config.datasets.size();
-      fresh.dataset = ds.path;
-      fresh.name = ds.name;
-      fresh.serial = ds.serial;
-      fresh.base_sha256 = inputs.base_sha256;
-      fresh.config_sha256 = inputs.config_sha256;
-      fresh.data_sha256 = inputs.data_sha256;
-      fresh.plugins_sha256 = inputs.plugins_sha256;
-      try {
-        // Written after the outputs: a row file vouches for a complete set.
-        WriteFileAtomically(row_path, BatchRowYaml(fresh, fresh.status == RunStatus::kError ? "" : manifest_sha256), durability);
-      } catch (const Error& e) {
-        fresh.status = RunStatus::kError;
-        fresh.reason = std::string("the outputs were written but not its batch record (it is fitted again on "
-                                   "resume): ") + e.what();
-        fresh.exit_code = kExitOutput;
-      }
-      fresh.refit_reason = std::move(refit_reason);
-      row = std::move(fresh);
-    }
-    if (sync && !row->resumed) sync->Written();
+    BatchRow row = ProcessDataset(ctx, mine[k], &configs[worker]);
+    if (sync && !row.resumed) sync->Written();
     std::lock_guard<std::mutex> lock(mutex);
     ++progress.done;
-    if (row->resumed) ++progress.skipped;
-    if (row->exit_code != 0) ++progress.failed;
+    if (row.resumed) ++progress.skipped;
+    if (row.exit_code != 0) ++progress.failed;
     rows[k] = std::move(row);
     progress.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (options.progress) options.progress(progress);
