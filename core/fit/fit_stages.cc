@@ -171,54 +171,36 @@ std::unique_ptr<LeastSquaresProblem> FitSetup::Problem(const Objective& o, const
   return problem;
 }
 
-FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
-                    FitResult* r, std::shared_ptr<Model> model_in) {
-  std::string error;
-  if (!config.IsValid(&error)) throw ConfigError(error);
-  FitSetup setup;
-  setup.config = &config;
-  setup.data = data;
-  r->config = config;
-  r->data = data;
-  const std::string& cfg = config.config_path;
-  setup.model = model_in ? model_in : MakeModel(config, plugins);
-  setup.solver = MakeSolver(config, plugins);
-  r->model = setup.model;
-  r->solver = setup.solver->name();
-  Model& model = *setup.model;
-  const Dataset& d = *data;
-  const bool invariant = config.objective.kind == ObjectiveKind::kInvariant;
-  // A dataset may hold one of the model's triads: only that one is fitted.
+namespace {
+
+// A dataset may hold one of the model's triads: only that one is fitted.
+void RestrictToPresentTriads(const Dataset& d, Model* model) {
   const uint32_t present = (d.has_gravity ? INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY) : 0u) |
                            (d.has_magnetic ? INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC) : 0u);
-  if ((model.triads() & present) == 0)
-    throw DataError(d.path + ": model '" + model.name() + "' corrects " +
-                    (model.UsesTriad(INCAL_TRIAD_GRAVITY) && model.UsesTriad(INCAL_TRIAD_MAGNETIC)
+  if ((model->triads() & present) == 0)
+    throw DataError(d.path + ": model '" + model->name() + "' corrects " +
+                    (model->UsesTriad(INCAL_TRIAD_GRAVITY) && model->UsesTriad(INCAL_TRIAD_MAGNETIC)
                          ? "an accelerometer (gx, gy, gz) or a magnetometer (bx, by, bz); the data have neither"
-                     : model.UsesTriad(INCAL_TRIAD_GRAVITY) ? "an accelerometer; the data have no gx, gy, gz columns"
-                                                            : "a magnetometer; the data have no bx, by, bz columns"));
-  model.RestrictTriads(present);
-  r->triads = model.triads();
-  const bool ug = setup.uses_gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
-  const bool ub = setup.uses_magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
-  CheckReferenceField(config.reference, ug, ub, invariant, cfg);
-  if (!invariant && !d.has_angles)
-    throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi); without them use "
-                    "objective.kind: invariant");
-  // The stand's directions once, for the checks and the reference objective.
-  StandDirectionArrays directions;
-  if (d.has_angles) {
-    directions = AllStandDirections(d, config.reference.declination_deg, true, true, config.threads);
-    CheckStandData(d, config.reference, ug, ub, {}, config.threads, &directions);
-  }
+                     : model->UsesTriad(INCAL_TRIAD_GRAVITY) ? "an accelerometer; the data have no gx, gy, gz columns"
+                                                             : "a magnetometer; the data have no bx, by, bz columns"));
+  model->RestrictTriads(present);
+}
 
+void SelectFitStations(const FitConfig& config, const Dataset& d, FitSetup* setup, FitResult* r) {
   r->is_holdout = SelectHoldout(config.holdout, d);
-  setup.fit_stations.reserve(d.size() - static_cast<size_t>(std::count(r->is_holdout.begin(), r->is_holdout.end(), true)));
+  setup->fit_stations.reserve(d.size() -
+                              static_cast<size_t>(std::count(r->is_holdout.begin(), r->is_holdout.end(), true)));
   for (size_t s = 0; s < d.size(); ++s)
-    if (!r->is_holdout[s]) setup.fit_stations.push_back(s);
-  r->fit_stations = setup.fit_stations.size();
-  r->holdout_stations = d.size() - setup.fit_stations.size();
+    if (!r->is_holdout[s]) setup->fit_stations.push_back(s);
+  r->fit_stations = setup->fit_stations.size();
+  r->holdout_stations = d.size() - setup->fit_stations.size();
+}
 
+// The model's data-derived constants, each triad's uniform scale, and the
+// nominal start (with temperature terms at zero).
+void PrepareScales(const FitConfig& config, const Dataset& d, FitSetup* setup, FitResult* r) {
+  Model& model = *setup->model;
+  const bool ug = setup->uses_gravity, ub = setup->uses_magnetic;
   model.Prepare(ug ? d.raw_g.data() : nullptr, ub ? d.raw_b.data() : nullptr, d.size());
   r->constant_names = model.constant_names();
   r->constants = model.constants();
@@ -228,8 +210,8 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
     ParallelFor(ug && ub ? config.threads : 1, 2, [&](size_t k, int) {
       try {
         const ReferenceField& f = config.reference;
-        if (k == 0 && ug) scale[0] = UniformScale(d.raw_g, setup.fit_stations, f.gravity, "accelerometer", d.path);
-        if (k == 1 && ub) scale[1] = UniformScale(d.raw_b, setup.fit_stations, f.field_nT, "magnetometer", d.path);
+        if (k == 0 && ug) scale[0] = UniformScale(d.raw_g, setup->fit_stations, f.gravity, "accelerometer", d.path);
+        if (k == 1 && ub) scale[1] = UniformScale(d.raw_b, setup->fit_stations, f.field_nT, "magnetometer", d.path);
       } catch (...) {
         failed[k] = std::current_exception();
       }
@@ -243,30 +225,76 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
     if (!d.has_temp)
       throw DataError(d.path + ": model.temperature needs a 'temp' column (degrees C)" +
                       std::string(config.dataset.columns.count("temp") ? "; check dataset.columns.temp" : ""));
-    setup.temperature = std::make_unique<TemperatureTerms>(config.temperature, d.temp, model.num_parameters());
-    r->initial.resize(setup.temperature->expanded_parameters(), 0.0);  // no temperature dependence to start with
-    for (size_t s : setup.fit_stations)
-      setup.temperature_span = std::max(setup.temperature_span, std::fabs(setup.temperature->dT(s)));
+    setup->temperature = std::make_unique<TemperatureTerms>(config.temperature, d.temp, model.num_parameters());
+    r->initial.resize(setup->temperature->expanded_parameters(), 0.0);  // no temperature dependence to start with
+    for (size_t s : setup->fit_stations)
+      setup->temperature_span = std::max(setup->temperature_span, std::fabs(setup->temperature->dT(s)));
   }
-  setup.table = MakeTable(model, config.temperature.order);
-  setup.table.model_size = setup.table.names.size();
+}
+
+// The coefficient table (the model's, then the objective's reference
+// parameters), the objective, and which coefficients are free.
+void BuildProblemTable(const FitConfig& config, const Dataset& d, StandDirectionArrays* directions, FitSetup* setup,
+                       FitResult* r) {
+  const Model& model = *setup->model;
+  const bool invariant = config.objective.kind == ObjectiveKind::kInvariant;
+  const bool ug = setup->uses_gravity, ub = setup->uses_magnetic;
+  const std::string& cfg = config.config_path;
+  setup->table = MakeTable(model, config.temperature.order);
+  setup->table.model_size = setup->table.names.size();
   const ReferenceEstimate& estimate = config.objective.estimate;
   CheckEstimate(estimate, invariant, ug, ub, cfg);
-  setup.objective = invariant ? MakeInvariantObjective(config.reference, config.objective, ug, ub, estimate)
-                              : MakeReferenceObjective(d, config.reference, config.objective, ug, ub, estimate,
-                                                       config.threads, &directions);
-  for (const ReferenceParameter& p : setup.objective->reference_parameters()) {
-    setup.table.names.push_back(p.name);
-    setup.table.groups.push_back(kReferenceGroup);
-    setup.table.kinds.push_back(INCAL_KIND_OTHER);
-    setup.table.axes.push_back(-1);
+  setup->objective = invariant ? MakeInvariantObjective(config.reference, config.objective, ug, ub, estimate)
+                               : MakeReferenceObjective(d, config.reference, config.objective, ug, ub, estimate,
+                                                        config.threads, directions);
+  for (const ReferenceParameter& p : setup->objective->reference_parameters()) {
+    setup->table.names.push_back(p.name);
+    setup->table.groups.push_back(kReferenceGroup);
+    setup->table.kinds.push_back(INCAL_KIND_OTHER);
+    setup->table.axes.push_back(-1);
     r->initial.push_back(p.value);
   }
   r->reference = config.reference;
-  setup.map = BuildParameterMap(model, setup.table, r->initial, config);
-  FixUnusedCoefficients(model, setup.table, &setup.map, r);
-  CheckEstimateSeparable(model, setup.table, setup.map, estimate, cfg);
-  r->residual_groups = setup.objective->groups();
+  setup->map = BuildParameterMap(model, setup->table, r->initial, config);
+  FixUnusedCoefficients(model, setup->table, &setup->map, r);
+  CheckEstimateSeparable(model, setup->table, setup->map, estimate, cfg);
+  r->residual_groups = setup->objective->groups();
+}
+
+}  // namespace
+
+FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std::shared_ptr<Dataset> data,
+                    FitResult* r, std::shared_ptr<Model> model_in) {
+  std::string error;
+  if (!config.IsValid(&error)) throw ConfigError(error);
+  FitSetup setup;
+  setup.config = &config;
+  setup.data = data;
+  r->config = config;
+  r->data = data;
+  setup.model = model_in ? model_in : MakeModel(config, plugins);
+  setup.solver = MakeSolver(config, plugins);
+  r->model = setup.model;
+  r->solver = setup.solver->name();
+  const Dataset& d = *data;
+  const bool invariant = config.objective.kind == ObjectiveKind::kInvariant;
+  RestrictToPresentTriads(d, setup.model.get());
+  r->triads = setup.model->triads();
+  const bool ug = setup.uses_gravity = setup.model->UsesTriad(INCAL_TRIAD_GRAVITY);
+  const bool ub = setup.uses_magnetic = setup.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
+  CheckReferenceField(config.reference, ug, ub, invariant, config.config_path);
+  if (!invariant && !d.has_angles)
+    throw DataError(d.path + ": the reference objective needs stand angles (inc, tf, azi); without them use "
+                    "objective.kind: invariant");
+  // The stand's directions once, for the checks and the reference objective.
+  StandDirectionArrays directions;
+  if (d.has_angles) {
+    directions = AllStandDirections(d, config.reference.declination_deg, true, true, config.threads);
+    CheckStandData(d, config.reference, ug, ub, {}, config.threads, &directions);
+  }
+  SelectFitStations(config, d, &setup, r);
+  PrepareScales(config, d, &setup, r);
+  BuildProblemTable(config, d, &directions, &setup, r);
   if (invariant) {
     setup.start = InvariantStart(setup, *r, &r->start);
     FixInvariantGauge(&setup, r);
