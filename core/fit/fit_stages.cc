@@ -506,10 +506,13 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
                                        [r, ub] { return ComputeQc(r->after, r->reference, ub); });
   // The invariant objective judges each station by its magnitudes alone
   // (the stand angles, where present, only evaluate the result).
-  const bool by_vector = config.objective.kind == ObjectiveKind::kReference;
+  ResidualOptions options;
   const bool ug = setup.uses_gravity;
-  ReferenceResiduals res =
-      ResidualsAgainstReference(r->after, d, r->reference, r->is_holdout, ug, ub, by_vector, config.threads);
+  options.gravity = ug;
+  options.magnetic = ub;
+  options.by_vector = config.objective.kind == ObjectiveKind::kReference;
+  options.threads = config.threads;
+  ReferenceResiduals res = ResidualsAgainstReference(r->after, d, r->reference, r->is_holdout, options);
   r->qc_after = qc.get();
   r->normalised_g = std::move(res.normalised_g);
   r->normalised_b = std::move(res.normalised_b);

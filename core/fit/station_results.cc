@@ -119,88 +119,105 @@ FieldQc ComputeQc(const StationResults& r, const ReferenceField& ref, bool magne
   return qc.Result();
 }
 
+namespace {
+
+// Per chunk of stations: |residual components| of the fit stations, for
+// the MAD (single precision is ample for a noise scale, and halves what a
+// large fit holds), sums of squares and the first station half a field away.
+struct ResidualPart {
+  std::vector<float> comps_g, comps_b;
+  double ss_g = 0, ss_b = 0;
+  size_t fitted = 0;
+  bool has_far = false;
+  size_t far_station = 0;
+  double far_fraction = 0;
+  bool far_gravity = true;
+};
+
+// Station s's residual: its size into out's normalised_g/_b (scaled later),
+// its components into the part when it is a fit station; returns
+// |residual| / total for the far check.
+double AddMagnitudeResidual(const Eigen::Vector3d& v, double total, bool fit, float* norm, std::vector<float>* comps,
+                            double* ss) {
+  const double e = std::fabs(v.norm() - total);
+  *norm = static_cast<float>(e);
+  if (fit) comps->push_back(static_cast<float>(e)), *ss += e * e;
+  return e / total;
+}
+
+double AddVectorResidual(const Eigen::Vector3d& e, double total, bool fit, float* norm, std::vector<float>* comps,
+                         double* ss) {
+  *norm = static_cast<float>(e.norm());
+  if (fit) {
+    for (int k = 0; k < 3; ++k) comps->push_back(static_cast<float>(std::fabs(e[k])));
+    *ss += e.squaredNorm();
+  }
+  return e.norm() / total;
+}
+
+void ChunkResiduals(const StationResults& r, const Dataset& d, const ReferenceField& ref,
+                    const std::vector<bool>& holdout, const ResidualOptions& o, const DipTrig& dip, size_t first,
+                    size_t last, ResidualPart* p, ReferenceResiduals* out) {
+  const size_t per = o.by_vector ? 3 : 1;
+  p->comps_g.reserve(o.gravity ? per * (last - first) : 0);
+  p->comps_b.reserve(o.magnetic ? per * (last - first) : 0);
+  for (size_t s = first; s < last; ++s) {
+    const bool fit = !holdout[s];
+    p->fitted += fit;
+    double eg = 0, eb = 0;  // |residual| / total, for the far check
+    if (!o.by_vector) {
+      if (o.gravity) eg = AddMagnitudeResidual(r.g[s], ref.gravity, fit, &out->normalised_g[s], &p->comps_g, &p->ss_g);
+      if (o.magnetic)
+        eb = AddMagnitudeResidual(r.b[s], ref.field_nT, fit, &out->normalised_b[s], &p->comps_b, &p->ss_b);
+    } else {
+      const StandDirections t = Directions(d.angles[s], ref.declination_deg);
+      if (o.gravity)
+        eg = AddVectorResidual(r.g[s] - ref.gravity * t.down, ref.gravity, fit, &out->normalised_g[s], &p->comps_g,
+                               &p->ss_g);
+      if (o.magnetic)
+        eb = AddVectorResidual(r.b[s] - ForwardField(t, dip, ref.field_nT), ref.field_nT, fit, &out->normalised_b[s],
+                               &p->comps_b, &p->ss_b);
+    }
+    if (fit && !p->has_far && std::max(eg, eb) > 0.5) {
+      p->has_far = true;
+      p->far_station = s;
+      p->far_fraction = std::max(eg, eb);
+      p->far_gravity = eg >= eb;
+    }
+  }
+}
+
+// Sizes in noise sigmas: divided by 1.4826 MAD of the fit stations'
+// components; none without noise.
+void NormaliseByMad(std::vector<float>* norms, std::vector<float> comps) {
+  const double sigma = 1.4826 * Median(std::move(comps));
+  if (!(sigma > 0)) return norms->clear();
+  for (float& v : *norms) v = static_cast<float>(v / sigma);
+}
+
+}  // namespace
+
 ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Dataset& d, const ReferenceField& ref,
-                                             const std::vector<bool>& holdout, bool gravity, bool magnetic,
-                                             bool by_vector, int threads) {
+                                             const std::vector<bool>& holdout, ResidualOptions o) {
   ReferenceResiduals out;
   const size_t n = d.size();
-  gravity = gravity && d.has_gravity && r.gravity;
-  magnetic = magnetic && r.magnetic;
-  if (by_vector && !d.has_angles) gravity = magnetic = false;
-  if (gravity) out.normalised_g.resize(n);
-  if (magnetic) out.normalised_b.resize(n);
-  // Per chunk: |residual components| of the fit stations, for the MAD
-  // (single precision is ample for a noise scale, and halves what a large
-  // fit holds), sums of squares and the first station half a field away.
-  struct Part {
-    std::vector<float> comps_g, comps_b;
-    double ss_g = 0, ss_b = 0;
-    size_t fitted = 0;
-    bool has_far = false;
-    size_t far_station = 0;
-    double far_fraction = 0;
-    bool far_gravity = true;
-  };
-  std::vector<Part> parts(ChunkCount(n, kChunk));
+  o.gravity = o.gravity && d.has_gravity && r.gravity;
+  o.magnetic = o.magnetic && r.magnetic;
+  if (o.by_vector && !d.has_angles) o.gravity = o.magnetic = false;
+  if (o.gravity) out.normalised_g.resize(n);
+  if (o.magnetic) out.normalised_b.resize(n);
+  std::vector<ResidualPart> parts(ChunkCount(n, kChunk));
   const DipTrig dip(ref.dip_deg);
-  ParallelForChunks(threads, n, kChunk, [&](size_t c, size_t first, size_t last) {
-    Part& p = parts[c];
-    const size_t per = by_vector ? 3 : 1;
-    p.comps_g.reserve(gravity ? per * (last - first) : 0);
-    p.comps_b.reserve(magnetic ? per * (last - first) : 0);
-    for (size_t s = first; s < last; ++s) {
-      const bool fit = !holdout[s];
-      p.fitted += fit;
-      double eg = 0, eb = 0;  // |residual| / total, for the far check
-      if (!by_vector) {
-        if (gravity) {
-          const double e = std::fabs(r.g[s].norm() - ref.gravity);
-          out.normalised_g[s] = static_cast<float>(e);
-          if (fit) p.comps_g.push_back(static_cast<float>(e)), p.ss_g += e * e;
-          eg = e / ref.gravity;
-        }
-        if (magnetic) {
-          const double e = std::fabs(r.b[s].norm() - ref.field_nT);
-          out.normalised_b[s] = static_cast<float>(e);
-          if (fit) p.comps_b.push_back(static_cast<float>(e)), p.ss_b += e * e;
-          eb = e / ref.field_nT;
-        }
-      } else {
-        const StandDirections t = Directions(d.angles[s], ref.declination_deg);
-        if (gravity) {
-          const Eigen::Vector3d e = r.g[s] - ref.gravity * t.down;
-          out.normalised_g[s] = static_cast<float>(e.norm());
-          if (fit) {
-            for (int k = 0; k < 3; ++k) p.comps_g.push_back(static_cast<float>(std::fabs(e[k])));
-            p.ss_g += e.squaredNorm();
-          }
-          eg = e.norm() / ref.gravity;
-        }
-        if (magnetic) {
-          const Eigen::Vector3d e = r.b[s] - ForwardField(t, dip, ref.field_nT);
-          out.normalised_b[s] = static_cast<float>(e.norm());
-          if (fit) {
-            for (int k = 0; k < 3; ++k) p.comps_b.push_back(static_cast<float>(std::fabs(e[k])));
-            p.ss_b += e.squaredNorm();
-          }
-          eb = e.norm() / ref.field_nT;
-        }
-      }
-      if (fit && !p.has_far && std::max(eg, eb) > 0.5) {
-        p.has_far = true;
-        p.far_station = s;
-        p.far_fraction = std::max(eg, eb);
-        p.far_gravity = eg >= eb;
-      }
-    }
+  ParallelForChunks(o.threads, n, kChunk, [&](size_t c, size_t first, size_t last) {
+    ChunkResiduals(r, d, ref, holdout, o, dip, first, last, &parts[c], &out);
   });
   std::vector<float> comps_g, comps_b;
   double ss_g = 0, ss_b = 0;
   size_t fitted = 0, count_g = 0, count_b = 0;
-  for (const Part& p : parts) count_g += p.comps_g.size(), count_b += p.comps_b.size();
+  for (const ResidualPart& p : parts) count_g += p.comps_g.size(), count_b += p.comps_b.size();
   comps_g.reserve(count_g);
   comps_b.reserve(count_b);
-  for (Part& p : parts) {
+  for (ResidualPart& p : parts) {
     comps_g.insert(comps_g.end(), p.comps_g.begin(), p.comps_g.end());
     comps_b.insert(comps_b.end(), p.comps_b.begin(), p.comps_b.end());
     std::vector<float>().swap(p.comps_g);
@@ -213,16 +230,11 @@ ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Data
       out.far_gravity = p.far_gravity;
     }
   }
-  const double per = by_vector ? 3.0 : 1.0;
+  const double per = o.by_vector ? 3.0 : 1.0;
   if (fitted) out.rms_g = std::sqrt(ss_g / (per * fitted)), out.rms_b = std::sqrt(ss_b / (per * fitted));
-  auto normalise = [](std::vector<float>* norms, std::vector<float> comps) {
-    const double sigma = 1.4826 * Median(std::move(comps));
-    if (!(sigma > 0)) return norms->clear();
-    for (float& v : *norms) v = static_cast<float>(v / sigma);
-  };
-  ParallelFor(threads, 2, [&](size_t k, int) {  // the two medians at once
-    if (k == 0 && gravity) normalise(&out.normalised_g, std::move(comps_g));
-    if (k == 1 && magnetic) normalise(&out.normalised_b, std::move(comps_b));
+  ParallelFor(o.threads, 2, [&](size_t k, int) {  // the two medians at once
+    if (k == 0 && o.gravity) NormaliseByMad(&out.normalised_g, std::move(comps_g));
+    if (k == 1 && o.magnetic) NormaliseByMad(&out.normalised_b, std::move(comps_b));
   });
   return out;
 }

@@ -108,9 +108,13 @@ struct ReferenceResiduals {
   double far_fraction = 0;  // |residual| / total
   bool far_gravity = true;
 };
+struct ResidualOptions {
+  bool gravity = true, magnetic = true;  // the triads to judge (each where the data and results have it)
+  bool by_vector = true;                 // against the stand's vectors, else by magnitude alone
+  int threads = 1;
+};
 ReferenceResiduals ResidualsAgainstReference(const StationResults& r, const Dataset& d, const ReferenceField& ref,
-                                             const std::vector<bool>& holdout, bool gravity, bool magnetic,
-                                             bool by_vector, int threads = 1);
+                                             const std::vector<bool>& holdout, ResidualOptions options);
 
 // The stations of largest normalised residual (either triad), largest first,
 // at most `count`, of those above `above`.
