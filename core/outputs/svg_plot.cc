@@ -242,21 +242,99 @@ std::string Histogram(const std::string& id, const std::string& title, const std
   return s;
 }
 
+namespace {
+
+// Every stride-th point of each series, and every labelled one.
+std::vector<PointSeries> ThinSeries(const std::vector<PointSeries>& all, size_t stride) {
+  std::vector<PointSeries> thinned;
+  for (const auto& se : all) {
+    PointSeries t{se.label, {}};
+    for (size_t i = 0; i < se.points.size(); ++i)
+      if (i % stride == 0 || !se.points[i].label.empty()) t.points.push_back(se.points[i]);
+    thinned.push_back(std::move(t));
+  }
+  return thinned;
+}
+
+// A shared text part's length and whether it is plain, found once per
+// part: the points of a station (and of a series) share them.
+struct TextPart {
+  const void* part = nullptr;
+  std::string_view text;
+  bool plain = false;
+  const TextPart& Of(const void* part_in, std::string_view text_in) {
+    if (part_in != part) part = part_in, text = text_in, plain = !NeedsEscape(text_in);
+    return *this;
+  }
+  const TextPart& Of(const char* c) { return c == part ? *this : Of(c, c); }
+};
+struct PointTextParts {
+  TextPart where, what, unit;
+};
+
+// The common point (a shared hover text that needs no escaping, no label)
+// in one piece: a report has thousands, and a dozen appends each cost more
+// than its numbers. False when the point is not one.
+bool AppendPlainPoint(const Point& p, double px, double py, PointTextParts* parts, std::string* s) {
+  if (!p.where) return false;
+  const TextPart& where = parts->where.Of(p.where, *p.where);
+  const TextPart& what = parts->what.Of(p.what);
+  const TextPart& unit = parts->unit.Of(p.unit);
+  if (!(p.label.empty() && where.text.size() <= 160 && what.text.size() <= 40 && unit.text.size() <= 40 &&
+        std::fabs(px) < 1e6 && std::fabs(py) < 1e6 && where.plain && what.plain && unit.plain))
+    return false;
+  char buf[400];  // 63 of markup, two coordinates and a value (< 70), 240 of text
+  char* c = buf;
+  auto put = [&c](const char* text, size_t n) {
+    std::memcpy(c, text, n);
+    c += n;
+  };
+  put("<circle cx=\"", 12);
+  c = FormatFixed(c, px, 2);
+  put("\" cy=\"", 6);
+  c = FormatFixed(c, py, 2);
+  put("\" r=\"2.6\"><title>", 17);
+  put(where.text.data(), where.text.size());
+  put(what.text.data(), what.text.size());
+  c = FormatGeneral(c, p.value, p.digits);
+  put(unit.text.data(), unit.text.size());
+  put("</title></circle>\n", 18);
+  s->append(buf, static_cast<size_t>(c - buf));
+  return true;
+}
+
+void AppendPoint(const Point& p, const Axis& x, const Axis& y, PointTextParts* parts, std::string* s) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
+  if (AppendPlainPoint(p, x.Map(p.x), y.Map(p.y), parts, s)) return;
+  *s += "<circle cx=\"";
+  AddN(s, x.Map(p.x));
+  *s += "\" cy=\"";
+  AddN(s, y.Map(p.y));
+  *s += "\" r=\"2.6\"><title>";
+  if (p.where) {
+    AddEscaped(s, *p.where);
+    AddEscaped(s, p.what);
+    AppendG(s, p.value, p.digits);
+    AddEscaped(s, p.unit);
+  } else {
+    AddEscaped(s, p.tip);
+  }
+  *s += "</title></circle>";
+  if (!p.label.empty())
+    *s += "<text class=\"flag\" x=\"" + N(x.Map(p.x) + 4) + "\" y=\"" + N(y.Map(p.y) - 4) + "\">" + Escape(p.label) +
+          "</text>";
+  *s += '\n';
+}
+
+}  // namespace
+
 void AppendScatter(std::string* out, const std::string& id, const std::string& title_in, const std::string& x_label,
                    const std::string& y_label, const std::vector<PointSeries>& all, double threshold) {
   size_t largest = 0;
   for (const auto& se : all) largest = std::max(largest, se.points.size());
   const size_t stride = ScatterStride(largest);
   const std::string title = ThinnedTitle(title_in, stride);
-  std::vector<PointSeries> thinned;
-  if (stride > 1) {
-    for (const auto& se : all) {
-      PointSeries t{se.label, {}};
-      for (size_t i = 0; i < se.points.size(); ++i)
-        if (i % stride == 0 || !se.points[i].label.empty()) t.points.push_back(se.points[i]);
-      thinned.push_back(std::move(t));
-    }
-  }
+  const std::vector<PointSeries> thinned = stride > 1 ? ThinSeries(all, stride) : std::vector<PointSeries>();
   const std::vector<PointSeries>& series = stride > 1 ? thinned : all;
   double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
   for (const auto& se : series)
@@ -281,68 +359,10 @@ void AppendScatter(std::string* out, const std::string& id, const std::string& t
   if (threshold > 0)
     s += "<line class=\"limit\" x1=\"" + N(kLeft) + "\" y1=\"" + N(y.Map(threshold)) + "\" x2=\"" + N(kW - kRight) +
          "\" y2=\"" + N(y.Map(threshold)) + "\"/>\n";
-  // A shared text part's length and whether it is plain, found once per
-  // part: the points of a station (and of a series) share them.
-  struct Part {
-    const void* part = nullptr;
-    std::string_view text;
-    bool plain = false;
-    const Part& Of(const void* part_in, std::string_view text_in) {
-      if (part_in != part) part = part_in, text = text_in, plain = !NeedsEscape(text_in);
-      return *this;
-    }
-    const Part& Of(const char* c) { return c == part ? *this : Of(c, c); }
-  } where_part, what_part, unit_part;
+  PointTextParts parts;
   for (size_t k = 0; k < series.size(); ++k) {
     s += "<g class=\"series\" data-series=\"" + Escape(series[k].label) + "\" fill=\"" + Colour(k) + "\">\n";
-    for (const auto& p : series[k].points) {
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-      // The common point (a shared hover text that needs no escaping, no
-      // label) in one piece: a report has thousands, and a dozen appends
-      // each cost more than its numbers.
-      const double px = x.Map(p.x), py = y.Map(p.y);
-      const Part* where = p.where ? &where_part.Of(p.where, *p.where) : nullptr;
-      const Part* what = p.where ? &what_part.Of(p.what) : nullptr;
-      const Part* unit = p.where ? &unit_part.Of(p.unit) : nullptr;
-      if (where && p.label.empty() && where->text.size() <= 160 && what->text.size() <= 40 && unit->text.size() <= 40 &&
-          std::fabs(px) < 1e6 && std::fabs(py) < 1e6 && where->plain && what->plain && unit->plain) {
-        char buf[400];  // 63 of markup, two coordinates and a value (< 70), 240 of text
-        char* c = buf;
-        auto put = [&c](const char* text, size_t n) {
-          std::memcpy(c, text, n);
-          c += n;
-        };
-        put("<circle cx=\"", 12);
-        c = FormatFixed(c, px, 2);
-        put("\" cy=\"", 6);
-        c = FormatFixed(c, py, 2);
-        put("\" r=\"2.6\"><title>", 17);
-        put(where->text.data(), where->text.size());
-        put(what->text.data(), what->text.size());
-        c = FormatGeneral(c, p.value, p.digits);
-        put(unit->text.data(), unit->text.size());
-        put("</title></circle>\n", 18);
-        s.append(buf, static_cast<size_t>(c - buf));
-        continue;
-      }
-      s += "<circle cx=\"";
-      AddN(&s, x.Map(p.x));
-      s += "\" cy=\"";
-      AddN(&s, y.Map(p.y));
-      s += "\" r=\"2.6\"><title>";
-      if (p.where) {
-        AddEscaped(&s, *p.where);
-        AddEscaped(&s, p.what);
-        AppendG(&s, p.value, p.digits);
-        AddEscaped(&s, p.unit);
-      } else {
-        AddEscaped(&s, p.tip);
-      }
-      s += "</title></circle>";
-      if (!p.label.empty())
-        s += "<text class=\"flag\" x=\"" + N(x.Map(p.x) + 4) + "\" y=\"" + N(y.Map(p.y) - 4) + "\">" + Escape(p.label) + "</text>";
-      s += '\n';
-    }
+    for (const auto& p : series[k].points) AppendPoint(p, x, y, &parts, &s);
     s += "</g>\n";
   }
   std::vector<std::string> labels;
