@@ -186,103 +186,107 @@ size_t DatasetReader::ReadRows(Dataset* d, size_t max_rows) {
   return rows;
 }
 
+// Blocks of lines read in order (cheap: find the line ends, copy), parsed
+// on the workers (the costly part), appended in order. An error, from
+// reading or parsing, travels with its block and is thrown when the block
+// is reached, so the first error in the file is the one reported.
+struct DatasetReader::RowBlock {
+  std::string text;                 // the block's data lines, back to back
+  std::vector<size_t> ends, lines;  // end offset in text and file line of each
+  size_t first_row = 0;
+  Dataset rows;
+  RowScratch scratch;
+  std::exception_ptr error;
+};
+
+bool DatasetReader::ReadBlock(RowBlock* b, uint64_t file_bytes, bool* done, size_t* expected_rows) {
+  constexpr size_t kLines = 4096;
+  if (*done) return false;
+  b->text.clear(), b->ends.clear(), b->lines.clear(), b->error = nullptr;
+  b->first_row = rows_read_;
+  std::string line;
+  try {
+    while (b->ends.size() < kLines && in_.Next(&line)) {
+      ++line_no_;
+      if (IsSkippedCsvLine(line)) continue;
+      ++rows_read_;
+      b->text += line;
+      b->ends.push_back(b->text.size());
+      b->lines.push_back(line_no_);
+    }
+  } catch (...) {
+    b->error = std::current_exception();
+    *done = true;
+    return true;
+  }
+  if (b->ends.empty()) *done = true;
+  // The rows the file will give, from the first block's bytes per row: the
+  // dataset is sized once instead of growing (and being copied) by doubling.
+  if (b->first_row == 0 && !b->ends.empty() && file_bytes > 0)
+    *expected_rows = static_cast<size_t>(std::min<uint64_t>(
+        file_bytes / std::max<size_t>(1, (b->text.size() + b->ends.size()) / b->ends.size()) * 21 / 20,
+        uint64_t(1) << 32));
+  return !b->ends.empty();
+}
+
+void DatasetReader::ParseBlock(RowBlock* b) const {
+  b->rows = header_data_;
+  Dataset& r = b->rows;
+  const size_t n = b->ends.size();
+  r.line.reserve(n), r.station.reserve(n), r.angles.reserve(r.has_angles ? n : 0);
+  r.raw_g.reserve(r.has_gravity ? 3 * n : 0), r.raw_b.reserve(r.has_magnetic ? 3 * n : 0);
+  try {
+    for (size_t i = 0, start = 0; i < n; start = b->ends[i++]) {
+      if (b->error) break;
+      ParseRow(std::string_view(b->text).substr(start, b->ends[i] - start), b->lines[i], b->first_row + i + 1, &r,
+               &b->scratch);
+    }
+  } catch (...) {
+    if (!b->error) b->error = std::current_exception();
+  }
+}
+
+void DatasetReader::AppendBlock(RowBlock* b, size_t expected_rows, Dataset* d) {
+  if (b->error) std::rethrow_exception(b->error);
+  const Dataset& r = b->rows;
+  if (b->first_row == 0 && expected_rows > r.line.size()) {
+    // Only a hint: capacity never touched is never resident, and a file
+    // whose first rows are far shorter than the rest (an estimate too large
+    // to reserve) just grows as before.
+    const size_t n = expected_rows;
+    try {
+      d->line.reserve(n), d->station.reserve(n), d->angles.reserve(r.angles.empty() ? 0 : n);
+      d->raw_g.reserve(r.raw_g.empty() ? 0 : 3 * n), d->raw_b.reserve(r.raw_b.empty() ? 0 : 3 * n);
+      d->temp.reserve(r.temp.empty() ? 0 : n), d->time.reserve(r.time.empty() ? 0 : n);
+    } catch (const std::bad_alloc&) {
+    } catch (const std::length_error&) {
+    }
+  }
+  d->line.insert(d->line.end(), r.line.begin(), r.line.end());
+  d->station.insert(d->station.end(), std::make_move_iterator(b->rows.station.begin()),
+                    std::make_move_iterator(b->rows.station.end()));
+  d->raw_g.insert(d->raw_g.end(), r.raw_g.begin(), r.raw_g.end());
+  d->raw_b.insert(d->raw_b.end(), r.raw_b.begin(), r.raw_b.end());
+  d->angles.insert(d->angles.end(), r.angles.begin(), r.angles.end());
+  d->temp.insert(d->temp.end(), r.temp.begin(), r.temp.end());
+  d->time.insert(d->time.end(), r.time.begin(), r.time.end());
+  for (auto& tc : b->rows.text) {
+    auto& to = d->text[tc.first];
+    to.insert(to.end(), std::make_move_iterator(tc.second.begin()), std::make_move_iterator(tc.second.end()));
+  }
+}
+
 void DatasetReader::ReadAllRows(Dataset* d, int threads) {
   if (threads <= 1) {
     ReadRows(d, static_cast<size_t>(-1));
     return;
   }
-  // Blocks of lines read in order (cheap: find the line ends, copy), parsed
-  // on the workers (the costly part), appended in order. An error, from
-  // reading or parsing, travels with its block and is thrown when the block
-  // is reached, so the first error in the file is the one reported.
-  struct Block {
-    std::string text;  // the block's data lines, back to back
-    std::vector<size_t> ends, lines;  // end offset in text and file line of each
-    size_t first_row = 0;
-    Dataset rows;
-    RowScratch scratch;
-    std::exception_ptr error;
-  };
-  constexpr size_t kLines = 4096;
   bool done = false;
-  std::string line;
-  // The rows the file will give, from the first block's bytes per row: the
-  // dataset is sized once instead of growing (and being copied) by doubling.
   size_t expected_rows = 0;
   const uint64_t file_bytes = in_.SizeHint();
-  OrderedPipeline<Block>(
-      threads, 2,
-      [&](Block* b) {
-        if (done) return false;
-        b->text.clear(), b->ends.clear(), b->lines.clear(), b->error = nullptr;
-        b->first_row = rows_read_;
-        try {
-          while (b->ends.size() < kLines && in_.Next(&line)) {
-            ++line_no_;
-            if (IsSkippedCsvLine(line)) continue;
-            ++rows_read_;
-            b->text += line;
-            b->ends.push_back(b->text.size());
-            b->lines.push_back(line_no_);
-          }
-        } catch (...) {
-          b->error = std::current_exception();
-          done = true;
-          return true;
-        }
-        if (b->ends.empty()) done = true;
-        if (b->first_row == 0 && !b->ends.empty() && file_bytes > 0)
-          expected_rows = static_cast<size_t>(
-              std::min<uint64_t>(file_bytes / std::max<size_t>(1, (b->text.size() + b->ends.size()) / b->ends.size()) *
-                                     21 / 20,
-                                 uint64_t(1) << 32));
-        return !b->ends.empty();
-      },
-      [&](Block* b) {
-        b->rows = header_data_;
-        Dataset& r = b->rows;
-        const size_t n = b->ends.size();
-        r.line.reserve(n), r.station.reserve(n), r.angles.reserve(r.has_angles ? n : 0);
-        r.raw_g.reserve(r.has_gravity ? 3 * n : 0), r.raw_b.reserve(r.has_magnetic ? 3 * n : 0);
-        try {
-          for (size_t i = 0, start = 0; i < n; start = b->ends[i++]) {
-            if (b->error) break;
-            ParseRow(std::string_view(b->text).substr(start, b->ends[i] - start), b->lines[i], b->first_row + i + 1,
-                     &r, &b->scratch);
-          }
-        } catch (...) {
-          if (!b->error) b->error = std::current_exception();
-        }
-      },
-      [&](Block* b) {
-        if (b->error) std::rethrow_exception(b->error);
-        const Dataset& r = b->rows;
-        if (b->first_row == 0 && expected_rows > r.line.size()) {
-          // Only a hint: capacity never touched is never resident, and a
-          // file whose first rows are far shorter than the rest (an estimate
-          // too large to reserve) just grows as before.
-          const size_t n = expected_rows;
-          try {
-            d->line.reserve(n), d->station.reserve(n), d->angles.reserve(r.angles.empty() ? 0 : n);
-            d->raw_g.reserve(r.raw_g.empty() ? 0 : 3 * n), d->raw_b.reserve(r.raw_b.empty() ? 0 : 3 * n);
-            d->temp.reserve(r.temp.empty() ? 0 : n), d->time.reserve(r.time.empty() ? 0 : n);
-          } catch (const std::bad_alloc&) {
-          } catch (const std::length_error&) {
-          }
-        }
-        d->line.insert(d->line.end(), r.line.begin(), r.line.end());
-        d->station.insert(d->station.end(), std::make_move_iterator(b->rows.station.begin()),
-                          std::make_move_iterator(b->rows.station.end()));
-        d->raw_g.insert(d->raw_g.end(), r.raw_g.begin(), r.raw_g.end());
-        d->raw_b.insert(d->raw_b.end(), r.raw_b.begin(), r.raw_b.end());
-        d->angles.insert(d->angles.end(), r.angles.begin(), r.angles.end());
-        d->temp.insert(d->temp.end(), r.temp.begin(), r.temp.end());
-        d->time.insert(d->time.end(), r.time.begin(), r.time.end());
-        for (auto& tc : b->rows.text) {
-          auto& to = d->text[tc.first];
-          to.insert(to.end(), std::make_move_iterator(tc.second.begin()), std::make_move_iterator(tc.second.end()));
-        }
-      });
+  OrderedPipeline<RowBlock>(
+      threads, 2, [&](RowBlock* b) { return ReadBlock(b, file_bytes, &done, &expected_rows); },
+      [&](RowBlock* b) { ParseBlock(b); }, [&](RowBlock* b) { AppendBlock(b, expected_rows, d); });
 }
 
 Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need, int threads) {

@@ -83,6 +83,13 @@ class DatasetReader {
   // Appends data row `text` (file line line_no, row_no-th row) to *d.
   void ParseRow(std::string_view text, size_t line_no, size_t row_no, Dataset* d, RowScratch* scratch) const;
   double Number(const RowScratch& row, long col, size_t line_no) const;
+  // ReadAllRows' three stages: a block of lines read (false at the end),
+  // parsed, appended to *d in order; *expected_rows estimated from the
+  // first block and the file's size before reading (file_bytes, 0: unknown).
+  struct RowBlock;
+  bool ReadBlock(RowBlock* b, uint64_t file_bytes, bool* done, size_t* expected_rows);
+  void ParseBlock(RowBlock* b) const;
+  static void AppendBlock(RowBlock* b, size_t expected_rows, Dataset* d);
   // The caller's; they outlive the reader, which lives for one read.
   LineSource& in_;
   const DatasetSpec& spec_;

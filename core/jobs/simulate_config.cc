@@ -14,6 +14,98 @@ namespace {
 
 constexpr EnumName<ScheduleKind> kScheduleKindNames[] = {{ScheduleKind::kGrid, "grid"}, {ScheduleKind::kRandom, "random"}};
 
+void ReadModelSection(const YamlReader& r, const YAML::Node& root, SimulationConfig* c) {
+  if (!root["model"]) r.Fail("model", "missing; expected model.plugin");
+  r.CheckKeys(root["model"], "model", {"plugin", "options"});
+  if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");
+  c->model.plugin = r.String(root["model"]["plugin"], "model.plugin");
+  c->model.options = r.OptionMap(root["model"]["options"], "model.options");
+  if (root["raw_per_unit"]) {
+    r.CheckKeys(root["raw_per_unit"], "raw_per_unit", {"gravity", "magnetic"});
+    if (root["raw_per_unit"]["gravity"])
+      c->raw_per_unit_g = r.Double(root["raw_per_unit"]["gravity"], "raw_per_unit.gravity", 1e-12, 1e15);
+    if (root["raw_per_unit"]["magnetic"])
+      c->raw_per_unit_b = r.Double(root["raw_per_unit"]["magnetic"], "raw_per_unit.magnetic", 1e-12, 1e15);
+  }
+}
+
+void ReadTruth(const YamlReader& r, const YAML::Node& t, SimulationConfig* c) {
+  r.CheckKeys(t, "truth", {"draw", "values"});
+  if (const YAML::Node d = t["draw"]) {
+    r.CheckKeys(d, "truth.draw",
+                {"accel_bias_ms2", "accel_scale_ppm", "mag_bias_nT", "mag_scale_ppm", "angle_deg", "nonlinear_ppm"});
+    auto get = [&](const char* k, double* v) {
+      if (d[k]) *v = r.Double(d[k], std::string("truth.draw.") + k, 0, 1e9);
+    };
+    get("accel_bias_ms2", &c->draw.accel_bias_ms2);
+    get("accel_scale_ppm", &c->draw.accel_scale_ppm);
+    get("mag_bias_nT", &c->draw.mag_bias_nT);
+    get("mag_scale_ppm", &c->draw.mag_scale_ppm);
+    get("angle_deg", &c->draw.angle_deg);
+    get("nonlinear_ppm", &c->draw.nonlinear_ppm);
+  }
+  if (const YAML::Node v = t["values"]) {
+    r.RequireMap(v, "truth.values");
+    for (const auto& kv : v) {
+      const std::string k = r.Key(kv.first, "truth.values");
+      c->values[k] = r.Double(kv.second, "truth.values." + k, -1e300, 1e300);
+    }
+  }
+}
+
+void ReadSchedule(const YamlReader& r, const YAML::Node& s, ScheduleSpec* schedule) {
+  r.CheckKeys(s, "schedule", {"kind", "inclination_deg", "toolface_deg", "azimuth_deg", "count", "repeat"});
+  if (s["kind"]) FromString(r.Choice(s["kind"], "schedule.kind", AllStrings<ScheduleKind>()), &schedule->kind);
+  auto angles = [&](const char* k, std::vector<double>* v, double lo, double hi) {
+    if (!s[k]) return;
+    *v = r.DoubleList(s[k], std::string("schedule.") + k);
+    if (v->empty()) r.Fail(std::string("schedule.") + k, "expected at least one angle");
+    for (size_t i = 0; i < v->size(); ++i)
+      if ((*v)[i] < lo || (*v)[i] > hi)
+        r.Fail(std::string("schedule.") + k + "[" + std::to_string(i) + "]",
+               "expected degrees in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  };
+  angles("inclination_deg", &schedule->inc_deg, 0, 180);
+  angles("toolface_deg", &schedule->tf_deg, -360, 360);
+  angles("azimuth_deg", &schedule->azi_deg, -360, 360);
+  if (s["count"]) schedule->count = r.Int(s["count"], "schedule.count", 1, 100000000);
+  if (s["repeat"]) schedule->repeat = r.Int(s["repeat"], "schedule.repeat", 1, 1000000);
+}
+
+void ReadNoiseAndOutliers(const YamlReader& r, const YAML::Node& root, SimulationConfig* c) {
+  if (const YAML::Node n = root["noise"]) {
+    r.CheckKeys(n, "noise", {"gravity", "magnetic", "stand_deg"});
+    if (n["gravity"]) c->noise_g = r.Double(n["gravity"], "noise.gravity", 0, 1e9);
+    if (n["magnetic"]) c->noise_b = r.Double(n["magnetic"], "noise.magnetic", 0, 1e9);
+    if (n["stand_deg"]) c->noise_stand_deg = r.Double(n["stand_deg"], "noise.stand_deg", 0, 90);
+  }
+  if (const YAML::Node o = root["outliers"]) {
+    r.CheckKeys(o, "outliers", {"count", "toolface_deg", "inclination_deg"});
+    if (o["count"]) c->outliers = r.Int(o["count"], "outliers.count", 0, 100000000);
+    if (o["toolface_deg"]) c->outlier_tf_deg = r.Double(o["toolface_deg"], "outliers.toolface_deg", -180, 180);
+    if (o["inclination_deg"]) c->outlier_inc_deg = r.Double(o["inclination_deg"], "outliers.inclination_deg", -90, 90);
+  }
+}
+
+void ReadTemperature(const YamlReader& r, const YAML::Node& t, TemperatureProfile* temperature) {
+  r.CheckKeys(t, "temperature", {"values_c", "order", "reference_c", "drift"});
+  if (!t["values_c"]) r.Fail("temperature.values_c", "missing; expected the stand temperatures in degrees C");
+  temperature->values_c = r.DoubleList(t["values_c"], "temperature.values_c");
+  if (temperature->values_c.empty()) r.Fail("temperature.values_c", "expected at least one temperature");
+  if (t["order"]) temperature->order = static_cast<int>(r.Int(t["order"], "temperature.order", 0, 2));
+  if (t["reference_c"]) temperature->reference_c = r.Double(t["reference_c"], "temperature.reference_c", -273.15, 1000);
+  if (const YAML::Node d = t["drift"]) {
+    r.CheckKeys(d, "temperature.drift", {"scale_ppm_per_c", "accel_bias_ms2_per_c", "mag_bias_nT_per_c", "angle_deg_per_c"});
+    auto get = [&](const char* k, double* v) {
+      if (d[k]) *v = r.Double(d[k], std::string("temperature.drift.") + k, 0, 1e9);
+    };
+    get("scale_ppm_per_c", &temperature->scale_ppm_per_c);
+    get("accel_bias_ms2_per_c", &temperature->accel_bias_ms2_per_c);
+    get("mag_bias_nT_per_c", &temperature->mag_bias_nT_per_c);
+    get("angle_deg_per_c", &temperature->angle_deg_per_c);
+  }
+}
+
 SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string& path,
                                       const std::vector<std::string>& overrides = {}) {
   YamlReader r(path, overrides);
@@ -28,89 +120,11 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
   }
   if (root["seed"]) c.seed = static_cast<unsigned long>(r.Int(root["seed"], "seed", 0, 4294967295L));
   c.reference = ReadReference(r, root["reference"], "reference", true);
-  if (!root["model"]) r.Fail("model", "missing; expected model.plugin");
-  r.CheckKeys(root["model"], "model", {"plugin", "options"});
-  if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");
-  c.model.plugin = r.String(root["model"]["plugin"], "model.plugin");
-  c.model.options = r.OptionMap(root["model"]["options"], "model.options");
-  if (root["raw_per_unit"]) {
-    r.CheckKeys(root["raw_per_unit"], "raw_per_unit", {"gravity", "magnetic"});
-    if (root["raw_per_unit"]["gravity"])
-      c.raw_per_unit_g = r.Double(root["raw_per_unit"]["gravity"], "raw_per_unit.gravity", 1e-12, 1e15);
-    if (root["raw_per_unit"]["magnetic"])
-      c.raw_per_unit_b = r.Double(root["raw_per_unit"]["magnetic"], "raw_per_unit.magnetic", 1e-12, 1e15);
-  }
-  if (const YAML::Node t = root["truth"]) {
-    r.CheckKeys(t, "truth", {"draw", "values"});
-    if (const YAML::Node d = t["draw"]) {
-      r.CheckKeys(d, "truth.draw",
-                  {"accel_bias_ms2", "accel_scale_ppm", "mag_bias_nT", "mag_scale_ppm", "angle_deg", "nonlinear_ppm"});
-      auto get = [&](const char* k, double* v) {
-        if (d[k]) *v = r.Double(d[k], std::string("truth.draw.") + k, 0, 1e9);
-      };
-      get("accel_bias_ms2", &c.draw.accel_bias_ms2);
-      get("accel_scale_ppm", &c.draw.accel_scale_ppm);
-      get("mag_bias_nT", &c.draw.mag_bias_nT);
-      get("mag_scale_ppm", &c.draw.mag_scale_ppm);
-      get("angle_deg", &c.draw.angle_deg);
-      get("nonlinear_ppm", &c.draw.nonlinear_ppm);
-    }
-    if (const YAML::Node v = t["values"]) {
-      r.RequireMap(v, "truth.values");
-      for (const auto& kv : v) {
-        const std::string k = r.Key(kv.first, "truth.values");
-        c.values[k] = r.Double(kv.second, "truth.values." + k, -1e300, 1e300);
-      }
-    }
-  }
-  if (const YAML::Node s = root["schedule"]) {
-    r.CheckKeys(s, "schedule", {"kind", "inclination_deg", "toolface_deg", "azimuth_deg", "count", "repeat"});
-    if (s["kind"]) FromString(r.Choice(s["kind"], "schedule.kind", AllStrings<ScheduleKind>()), &c.schedule.kind);
-    auto angles = [&](const char* k, std::vector<double>* v, double lo, double hi) {
-      if (!s[k]) return;
-      *v = r.DoubleList(s[k], std::string("schedule.") + k);
-      if (v->empty()) r.Fail(std::string("schedule.") + k, "expected at least one angle");
-      for (size_t i = 0; i < v->size(); ++i)
-        if ((*v)[i] < lo || (*v)[i] > hi)
-          r.Fail(std::string("schedule.") + k + "[" + std::to_string(i) + "]",
-                 "expected degrees in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    };
-    angles("inclination_deg", &c.schedule.inc_deg, 0, 180);
-    angles("toolface_deg", &c.schedule.tf_deg, -360, 360);
-    angles("azimuth_deg", &c.schedule.azi_deg, -360, 360);
-    if (s["count"]) c.schedule.count = r.Int(s["count"], "schedule.count", 1, 100000000);
-    if (s["repeat"]) c.schedule.repeat = r.Int(s["repeat"], "schedule.repeat", 1, 1000000);
-  }
-  if (const YAML::Node n = root["noise"]) {
-    r.CheckKeys(n, "noise", {"gravity", "magnetic", "stand_deg"});
-    if (n["gravity"]) c.noise_g = r.Double(n["gravity"], "noise.gravity", 0, 1e9);
-    if (n["magnetic"]) c.noise_b = r.Double(n["magnetic"], "noise.magnetic", 0, 1e9);
-    if (n["stand_deg"]) c.noise_stand_deg = r.Double(n["stand_deg"], "noise.stand_deg", 0, 90);
-  }
-  if (const YAML::Node o = root["outliers"]) {
-    r.CheckKeys(o, "outliers", {"count", "toolface_deg", "inclination_deg"});
-    if (o["count"]) c.outliers = r.Int(o["count"], "outliers.count", 0, 100000000);
-    if (o["toolface_deg"]) c.outlier_tf_deg = r.Double(o["toolface_deg"], "outliers.toolface_deg", -180, 180);
-    if (o["inclination_deg"]) c.outlier_inc_deg = r.Double(o["inclination_deg"], "outliers.inclination_deg", -90, 90);
-  }
-  if (const YAML::Node t = root["temperature"]) {
-    r.CheckKeys(t, "temperature", {"values_c", "order", "reference_c", "drift"});
-    if (!t["values_c"]) r.Fail("temperature.values_c", "missing; expected the stand temperatures in degrees C");
-    c.temperature.values_c = r.DoubleList(t["values_c"], "temperature.values_c");
-    if (c.temperature.values_c.empty()) r.Fail("temperature.values_c", "expected at least one temperature");
-    if (t["order"]) c.temperature.order = static_cast<int>(r.Int(t["order"], "temperature.order", 0, 2));
-    if (t["reference_c"]) c.temperature.reference_c = r.Double(t["reference_c"], "temperature.reference_c", -273.15, 1000);
-    if (const YAML::Node d = t["drift"]) {
-      r.CheckKeys(d, "temperature.drift", {"scale_ppm_per_c", "accel_bias_ms2_per_c", "mag_bias_nT_per_c", "angle_deg_per_c"});
-      auto get = [&](const char* k, double* v) {
-        if (d[k]) *v = r.Double(d[k], std::string("temperature.drift.") + k, 0, 1e9);
-      };
-      get("scale_ppm_per_c", &c.temperature.scale_ppm_per_c);
-      get("accel_bias_ms2_per_c", &c.temperature.accel_bias_ms2_per_c);
-      get("mag_bias_nT_per_c", &c.temperature.mag_bias_nT_per_c);
-      get("angle_deg_per_c", &c.temperature.angle_deg_per_c);
-    }
-  }
+  ReadModelSection(r, root, &c);
+  if (const YAML::Node t = root["truth"]) ReadTruth(r, t, &c);
+  if (const YAML::Node s = root["schedule"]) ReadSchedule(r, s, &c.schedule);
+  ReadNoiseAndOutliers(r, root, &c);
+  if (const YAML::Node t = root["temperature"]) ReadTemperature(r, t, &c.temperature);
   return c;
 }
 
