@@ -83,14 +83,9 @@ class GaussNewton {
     out->initial_cost = out->final_cost = cost;
     for (int it = 0;; ++it) {
       if (cost == 0.0) return Finish(out, INCAL_SOLVE_CONVERGED, "converged: zero residual");
-      // Column scaling; a column of zeros is a coefficient nothing depends on.
-      Eigen::VectorXd d(P_);
-      for (size_t i = 0; i < P_; ++i) {
-        if (!(A_(i, i) > 0))
-          return Finish(out, INCAL_SOLVE_FAILED,
-                        "singular: coefficient " + std::to_string(i) + " has no effect on the residuals");
-        d[i] = 1.0 / std::sqrt(A_(i, i));
-      }
+      Eigen::VectorXd d, dz;
+      std::string failure;
+      if (!ColumnScale(&d, &failure)) return Finish(out, INCAL_SOLVE_FAILED, failure);
       const double grad_cos = (d.cwiseProduct(b_)).cwiseAbs().maxCoeff() / std::sqrt(2.0 * cost);
       if (grad_cos <= s_.gradient_tolerance)
         return Finish(out, INCAL_SOLVE_CONVERGED,
@@ -98,47 +93,16 @@ class GaussNewton {
       if (it >= s_.max_iterations)
         return Finish(out, INCAL_SOLVE_NOT_CONVERGED,
                       "not converged: reached max_iterations = " + std::to_string(s_.max_iterations));
-
-      const Eigen::MatrixXd As = d.asDiagonal() * Eigen::MatrixXd(A_) * d.asDiagonal();
-      Eigen::LDLT<Eigen::MatrixXd> ldlt(As);
-      if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > s_.singular_rcond))
-        return Finish(out, INCAL_SOLVE_FAILED,
-                      Format("singular normal equations (reciprocal condition %.3g of the scaled system): "
-                             "the problem is rank-deficient",
-                             ldlt.rcond()));
-      const Eigen::VectorXd dz = -ldlt.solve(d.cwiseProduct(b_));
+      if (!ScaledStep(d, &dz, &failure)) return Finish(out, INCAL_SOLVE_FAILED, failure);
       const Eigen::VectorXd dx = d.cwiseProduct(dz);
       const double z_norm = x.cwiseQuotient(d).norm();
-
-      // Backtracking: full step first, halve until the cost does not rise
-      // beyond rounding noise (near the optimum the cost is flat to ~1e-15
-      // relative, and rejecting such steps costs a wasted evaluation).
-      const double acceptable = cost * (1.0 + kRoundingSlack);
       double t = 1.0, new_cost = 0;
       Eigen::VectorXd x_new(P_);
-      bool accepted = false;
-      for (long h = 0; h <= s_.max_step_halvings; ++h, t *= 0.5) {
-        x_new = x + t * dx;
-        if (h == 0) {
-          // Most steps are accepted: evaluate the next normal equations now.
-          if (p_.normal_equations(p_.context, x_new.data(), &new_cost, A_.data(), b_.data()) == 0 &&
-              std::isfinite(new_cost) && new_cost <= acceptable) {
-            accepted = true;
-            break;
-          }
-          continue;
-        }
-        if (p_.residuals(p_.context, x_new.data(), r_.data()) != 0) continue;
-        new_cost = 0.5 * r_.squaredNorm();
-        if (std::isfinite(new_cost) && new_cost <= acceptable) {
-          if (p_.normal_equations(p_.context, x_new.data(), &new_cost, A_.data(), b_.data()) != 0)
-            return Finish(out, INCAL_SOLVE_FAILED, "the Jacobian cannot be evaluated at an accepted step");
-          accepted = true;
-          break;
-        }
-      }
+      const StepOutcome step = Backtrack(x, dx, cost, &t, &new_cost, &x_new);
+      if (step == StepOutcome::kJacobianFailed)
+        return Finish(out, INCAL_SOLVE_FAILED, "the Jacobian cannot be evaluated at an accepted step");
       const double rel_step = t * dz.norm() / (z_norm + s_.step_tolerance);
-      if (!accepted) {
+      if (step == StepOutcome::kRejected) {
         // Restore the normal equations at x for the caller's consistency.
         p_.normal_equations(p_.context, x.data(), &cost, A_.data(), b_.data());
         if (dz.norm() <= 1e-8 * (z_norm + 1e-8))
@@ -168,6 +132,62 @@ class GaussNewton {
   }
 
  private:
+  enum class StepOutcome { kAccepted, kRejected, kJacobianFailed };
+
+  // d = diag(J^T J)^-1/2; a column of zeros is a coefficient nothing depends on.
+  bool ColumnScale(Eigen::VectorXd* d, std::string* failure) const {
+    d->resize(P_);
+    for (size_t i = 0; i < P_; ++i) {
+      if (!(A_(i, i) > 0)) {
+        *failure = "singular: coefficient " + std::to_string(i) + " has no effect on the residuals";
+        return false;
+      }
+      (*d)[i] = 1.0 / std::sqrt(A_(i, i));
+    }
+    return true;
+  }
+
+  // The Gauss-Newton step in scaled coefficients, dz = -(D A D)^-1 D b.
+  bool ScaledStep(const Eigen::VectorXd& d, Eigen::VectorXd* dz, std::string* failure) const {
+    const Eigen::MatrixXd As = d.asDiagonal() * Eigen::MatrixXd(A_) * d.asDiagonal();
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(As);
+    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > s_.singular_rcond)) {
+      *failure = Format("singular normal equations (reciprocal condition %.3g of the scaled system): "
+                        "the problem is rank-deficient",
+                        ldlt.rcond());
+      return false;
+    }
+    *dz = -ldlt.solve(d.cwiseProduct(b_));
+    return true;
+  }
+
+  // Full step first, halved until the cost does not rise beyond rounding
+  // noise (near the optimum the cost is flat to ~1e-15 relative, and
+  // rejecting such steps costs a wasted evaluation). On acceptance A_ and b_
+  // hold the normal equations at *x_new.
+  StepOutcome Backtrack(const Eigen::Map<Eigen::VectorXd>& x, const Eigen::VectorXd& dx, double cost, double* t,
+                        double* new_cost, Eigen::VectorXd* x_new) {
+    const double acceptable = cost * (1.0 + kRoundingSlack);
+    for (long h = 0; h <= s_.max_step_halvings; ++h, *t *= 0.5) {
+      *x_new = x + *t * dx;
+      if (h == 0) {
+        // Most steps are accepted: evaluate the next normal equations now.
+        if (p_.normal_equations(p_.context, x_new->data(), new_cost, A_.data(), b_.data()) == 0 &&
+            std::isfinite(*new_cost) && *new_cost <= acceptable)
+          return StepOutcome::kAccepted;
+        continue;
+      }
+      if (p_.residuals(p_.context, x_new->data(), r_.data()) != 0) continue;
+      *new_cost = 0.5 * r_.squaredNorm();
+      if (std::isfinite(*new_cost) && *new_cost <= acceptable) {
+        if (p_.normal_equations(p_.context, x_new->data(), new_cost, A_.data(), b_.data()) != 0)
+          return StepOutcome::kJacobianFailed;
+        return StepOutcome::kAccepted;
+      }
+    }
+    return StepOutcome::kRejected;
+  }
+
   const incal_problem& p_;
   Settings s_;
   size_t P_;
