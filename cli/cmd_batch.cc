@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 
 #include "args.h"
 #include "commands.h"
@@ -59,56 +61,37 @@ int RunMerge(const Args& args) {
   return failed ? 1 : 0;
 }
 
-int RunBatch(const std::vector<std::string>& argv) {
-  Args args("batch", argv, {"--out", "--jobs", "--shard", "--shard-count", "--set", "--plugin-path", "--outlier-threshold"},
-            {"--force", "--quiet", "--merge", "--durable"});
-  if (args.Flag("--merge")) return RunMerge(args);
-  args.ExpectPositionals(1, "incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--force]");
-  const int jobs = args.Jobs();
-  const Shard shard = ResolveShard(args.Has("--shard") ? args.Value("--shard") : "",
-                                   args.Has("--shard-count") ? args.Value("--shard-count") : "");
-  BatchConfig config = LoadBatchConfig(args.positionals()[0], args.Values("--set"));
-  config.outlier_threshold = OutlierThreshold(args, config.outlier_threshold);
-  if (args.Has("--out")) config.output_dir = AbsoluteNormalPath(args.Value("--out"));
-  PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
-  OpenPluginsOf(LoadFitConfig(config.base_path), plugins);  // a manifest's other plugins open unprobed
 #ifdef __GLIBC__
-  // Many small fits on several threads: memory they free is kept for the
-  // next dataset instead of going back to the system (main.cc's threshold
-  // suits one large fit), since unmapping it interrupts the other cores to
-  // flush their TLBs. Measured: a third of the batch's system time.
+// Many small fits on several threads: memory they free is kept for the
+// next dataset instead of going back to the system (main.cc's threshold
+// suits one large fit), since unmapping it interrupts the other cores to
+// flush their TLBs. Measured: a third of the batch's system time.
+void KeepFreedMemoryForTheNextFit() {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+}
+#else
+void KeepFreedMemoryForTheNextFit() {}
 #endif
 
-  // A summary from an earlier run must not stand beside outputs this run changes.
-  const std::string stem = shard.sharded() ? "summary.shard-" + std::to_string(shard.index) + "-of-" +
-                                                 std::to_string(shard.count)
-                                           : "summary";
-  EnsureWritableFolder(config.output_dir);
-  for (const std::string& f : {stem + ".csv", stem + ".json", std::string(shard.sharded() ? "" : "outliers.csv")})
-    if (!f.empty()) RemoveFileIfPresent(config.output_dir + "/" + f);
-
+void StopOnSignals() {
   struct sigaction sa {};
   sa.sa_handler = OnStopSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+}
 
-  const bool quiet = args.Flag("--quiet"), terminal = isatty(fileno(stderr));
-  auto last = std::chrono::steady_clock::now();
-  BatchOptions options;
-  options.jobs = jobs;
-  options.shard = shard;
-  options.force = args.Flag("--force");
-  options.durable = args.Flag("--durable");
-  options.stop = &g_stop;
-  options.progress = [&](const BatchProgress& p) {
+// A progress bar on a terminal (at most every 0.1 s), else a line every 5 s.
+std::function<void(const BatchProgress&)> ProgressPrinter(bool quiet) {
+  const bool terminal = isatty(fileno(stderr));
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [quiet, terminal, last](const BatchProgress& p) {
     if (quiet) return;
     const auto now = std::chrono::steady_clock::now();
     const bool end = p.done == p.total;
-    if (!end && now - last < std::chrono::milliseconds(terminal ? 100 : 5000)) return;
-    last = now;
+    if (!end && now - *last < std::chrono::milliseconds(terminal ? 100 : 5000)) return;
+    *last = now;
     const double rate = p.elapsed_s > 0 ? p.done / p.elapsed_s : 0;
     const double eta = rate > 0 ? (p.total - p.done) / rate : NAN;
     if (terminal) {
@@ -122,13 +105,9 @@ int RunBatch(const std::vector<std::string>& argv) {
                    p.failed, p.skipped, rate, Clock(eta).c_str());
     }
   };
-  const BatchRun run = incal::RunBatch(config, plugins, options);
-  if (run.interrupted) {
-    std::fprintf(stderr, "\nincal batch: interrupted after %zu of the shard's datasets; their outputs are complete. "
-                 "Run the same command again to resume.\n", run.rows.size());
-    return run.ExitCode();
-  }
-  WriteBatchSummary(run.rows, config.output_dir, shard, config.outlier_threshold);
+}
+
+void PrintOutcome(const BatchRun& run) {
   size_t resumed = 0;
   for (const auto& r : run.rows) resumed += r.resumed;
   std::printf("%zu datasets: %zu fitted, %zu resumed from complete outputs, %zu failed\n", run.rows.size(),
@@ -140,6 +119,46 @@ int RunBatch(const std::vector<std::string>& argv) {
   if (refitted > 20) std::printf("  ... and %zu more fitted again (summary.json says why)\n", refitted - 20);
   for (const auto& r : run.rows)
     if (r.exit_code != 0 && listed++ < 20) std::printf("  failed: %s: %s: %s\n", r.name.c_str(), ToString(r.status), r.reason.c_str());
+}
+
+int RunBatch(const std::vector<std::string>& argv) {
+  Args args("batch", argv, {"--out", "--jobs", "--shard", "--shard-count", "--set", "--plugin-path", "--outlier-threshold"},
+            {"--force", "--quiet", "--merge", "--durable"});
+  if (args.Flag("--merge")) return RunMerge(args);
+  args.ExpectPositionals(1, "incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--force]");
+  BatchOptions options;
+  options.jobs = args.Jobs();
+  options.shard = ResolveShard(args.Has("--shard") ? args.Value("--shard") : "",
+                               args.Has("--shard-count") ? args.Value("--shard-count") : "");
+  const Shard& shard = options.shard;
+  BatchConfig config = LoadBatchConfig(args.positionals()[0], args.Values("--set"));
+  config.outlier_threshold = OutlierThreshold(args, config.outlier_threshold);
+  if (args.Has("--out")) config.output_dir = AbsoluteNormalPath(args.Value("--out"));
+  PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+  OpenPluginsOf(LoadFitConfig(config.base_path), plugins);  // a manifest's other plugins open unprobed
+  KeepFreedMemoryForTheNextFit();
+
+  // A summary from an earlier run must not stand beside outputs this run changes.
+  const std::string stem = shard.sharded() ? "summary.shard-" + std::to_string(shard.index) + "-of-" +
+                                                 std::to_string(shard.count)
+                                           : "summary";
+  EnsureWritableFolder(config.output_dir);
+  for (const std::string& f : {stem + ".csv", stem + ".json", std::string(shard.sharded() ? "" : "outliers.csv")})
+    if (!f.empty()) RemoveFileIfPresent(config.output_dir + "/" + f);
+
+  StopOnSignals();
+  options.force = args.Flag("--force");
+  options.durable = args.Flag("--durable");
+  options.stop = &g_stop;
+  options.progress = ProgressPrinter(args.Flag("--quiet"));
+  const BatchRun run = incal::RunBatch(config, plugins, options);
+  if (run.interrupted) {
+    std::fprintf(stderr, "\nincal batch: interrupted after %zu of the shard's datasets; their outputs are complete. "
+                 "Run the same command again to resume.\n", run.rows.size());
+    return run.ExitCode();
+  }
+  WriteBatchSummary(run.rows, config.output_dir, shard, config.outlier_threshold);
+  PrintOutcome(run);
   std::printf("wrote %s/%s.{csv,json}%s\n", config.output_dir.c_str(), stem.c_str(), shard.sharded() ? "" : " and outliers.csv");
   return run.ExitCode();
 }
