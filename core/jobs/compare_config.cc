@@ -202,6 +202,72 @@ CoverageLimits ReadCoverage(const YamlReader& r, const YAML::Node& n, const std:
   return c;
 }
 
+// Variants must have names of their own.
+class VariantList {
+ public:
+  VariantList(const YamlReader& r, std::vector<CompareVariant>* variants) : r_(r), variants_(variants) {}
+  void Add(CompareVariant v, const std::string& where) {
+    if (!names_.insert(v.name).second) r_.Fail(where, "a second variant named '" + v.name + "'; names must differ");
+    variants_->push_back(std::move(v));
+  }
+
+ private:
+  const YamlReader& r_;  // the caller's, alive while variants are added
+  std::vector<CompareVariant>* variants_;
+  std::set<std::string> names_;
+};
+
+void ReadVariants(const YamlReader& r, const YAML::Node& vs, const YAML::Node& base_root, const std::string& base_path,
+                  VariantList* list) {
+  if (!vs.IsSequence()) r.Fail("variants", "expected a list of {name: ..., set: {...}}");
+  for (size_t i = 0; i < vs.size(); ++i) {
+    const std::string where = "variants[" + std::to_string(i) + "]";
+    r.CheckKeys(vs[i], where, {"name", "set"});
+    if (!vs[i]["name"]) r.Fail(where + ".name", "missing");
+    const std::string name = r.String(vs[i]["name"], where + ".name");
+    if (name.empty()) r.Fail(where + ".name", "empty");
+    std::vector<std::pair<std::string, YAML::Node>> set;
+    if (const YAML::Node s = vs[i]["set"]; s && !s.IsNull()) {
+      r.RequireMap(s, where + ".set");
+      for (const auto& kv : s) {
+        const std::string key = r.Key(kv.first, where + ".set");
+        CheckSettable(r, key, kv.second, where + ".set");
+        set.emplace_back(key, kv.second);
+      }
+    }
+    list->Add(MakeVariant(base_root, base_path, name, set), where + ".name");
+  }
+}
+
+// Every combination of the grid's values, the last key varying fastest.
+void ReadGrid(const YamlReader& r, const YAML::Node& g, const YAML::Node& base_root, const std::string& base_path,
+              VariantList* list) {
+  r.RequireMap(g, "grid");
+  std::vector<std::pair<std::string, std::vector<YAML::Node>>> axes;
+  size_t total = 1;
+  for (const auto& kv : g) {
+    const std::string key = r.Key(kv.first, "grid");
+    if (!kv.second.IsSequence() || kv.second.size() == 0) r.Fail("grid." + key, "expected a non-empty list of values");
+    for (const auto& value : kv.second) CheckSettable(r, key, value, "grid");
+    std::vector<YAML::Node> values(kv.second.begin(), kv.second.end());
+    total *= values.size();
+    if (total > 10000) r.Fail("grid", "more than 10000 combinations");
+    axes.emplace_back(key, values);
+  }
+  for (size_t i = 0; i < total; ++i) {
+    std::vector<std::pair<std::string, YAML::Node>> set;
+    std::string name;
+    size_t rest = i;
+    for (auto a = axes.rbegin(); a != axes.rend(); ++a) {
+      const YAML::Node& v = a->second[rest % a->second.size()];
+      rest /= a->second.size();
+      set.emplace(set.begin(), a->first, v);
+    }
+    for (const auto& kv : set) name += (name.empty() ? "" : "/") + Label(kv.second);
+    list->Add(MakeVariant(base_root, base_path, name, set), "grid");
+  }
+}
+
 CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
                                 const std::vector<std::string>& overrides) {
   YamlReader r(path, overrides);
@@ -218,57 +284,9 @@ CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
   } else {
     c.datasets.push_back(c.base.dataset.path);
   }
-  std::set<std::string> names;
-  auto add = [&](CompareVariant v, const std::string& where) {
-    if (!names.insert(v.name).second) r.Fail(where, "a second variant named '" + v.name + "'; names must differ");
-    c.variants.push_back(std::move(v));
-  };
-  if (const YAML::Node vs = root["variants"]) {
-    if (!vs.IsSequence()) r.Fail("variants", "expected a list of {name: ..., set: {...}}");
-    for (size_t i = 0; i < vs.size(); ++i) {
-      const std::string where = "variants[" + std::to_string(i) + "]";
-      r.CheckKeys(vs[i], where, {"name", "set"});
-      if (!vs[i]["name"]) r.Fail(where + ".name", "missing");
-      const std::string name = r.String(vs[i]["name"], where + ".name");
-      if (name.empty()) r.Fail(where + ".name", "empty");
-      std::vector<std::pair<std::string, YAML::Node>> set;
-      if (const YAML::Node s = vs[i]["set"]; s && !s.IsNull()) {
-        r.RequireMap(s, where + ".set");
-        for (const auto& kv : s) {
-          const std::string key = r.Key(kv.first, where + ".set");
-          CheckSettable(r, key, kv.second, where + ".set");
-          set.emplace_back(key, kv.second);
-        }
-      }
-      add(MakeVariant(base_root, c.base_path, name, set), where + ".name");
-    }
-  }
-  if (const YAML::Node g = root["grid"]) {
-    r.RequireMap(g, "grid");
-    std::vector<std::pair<std::string, std::vector<YAML::Node>>> axes;
-    size_t total = 1;
-    for (const auto& kv : g) {
-      const std::string key = r.Key(kv.first, "grid");
-      if (!kv.second.IsSequence() || kv.second.size() == 0) r.Fail("grid." + key, "expected a non-empty list of values");
-      for (const auto& value : kv.second) CheckSettable(r, key, value, "grid");
-      std::vector<YAML::Node> values(kv.second.begin(), kv.second.end());
-      total *= values.size();
-      if (total > 10000) r.Fail("grid", "more than 10000 combinations");
-      axes.emplace_back(key, values);
-    }
-    for (size_t i = 0; i < total; ++i) {
-      std::vector<std::pair<std::string, YAML::Node>> set;
-      std::string name;
-      size_t rest = i;
-      for (auto a = axes.rbegin(); a != axes.rend(); ++a) {  // last axis varies fastest
-        const YAML::Node& v = a->second[rest % a->second.size()];
-        rest /= a->second.size();
-        set.emplace(set.begin(), a->first, v);
-      }
-      for (const auto& kv : set) name += (name.empty() ? "" : "/") + Label(kv.second);
-      add(MakeVariant(base_root, c.base_path, name, set), "grid");
-    }
-  }
+  VariantList variants(r, &c.variants);
+  if (const YAML::Node vs = root["variants"]) ReadVariants(r, vs, base_root, c.base_path, &variants);
+  if (const YAML::Node g = root["grid"]) ReadGrid(r, g, base_root, c.base_path, &variants);
   if (c.variants.empty()) r.Fail("variants", "missing; expected variants, a grid, or both");
   c.validation = ReadValidation(r, root["validation"]);
   if (c.validation.kind == ValidationKind::kHoldout && c.base.holdout.kind == HoldoutSpec::kNone)
