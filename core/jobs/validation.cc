@@ -55,80 +55,86 @@ void RequireAngles(const Dataset& d, const std::string& where, const char* kind)
     throw DataError(d.path + ": validation kind " + kind + " needs the stand angles (inc, tf, azi) (" + where + ")");
 }
 
+std::vector<Fold> KFolds(const ValidationSpec& spec, const Dataset& d, const std::string& where) {
+  const size_t n = d.size();
+  if (spec.k < 2 || static_cast<size_t>(spec.k) > n)
+    throw ConfigError(where + ": validation.k: " + std::to_string(spec.k) + " folds for " + std::to_string(n) +
+                      " stations in " + d.path + "; expected 2 to the station count");
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(spec.seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<Fold> folds;
+  for (long f = 0; f < spec.k; ++f) folds.push_back({std::to_string(f + 1), std::vector<bool>(n, false)});
+  for (size_t i = 0; i < n; ++i) folds[i % spec.k].validation[order[i]] = true;
+  return folds;
+}
+
+// Clusters of stand inclinations no more than tolerance_deg apart.
+std::vector<Fold> InclinationFolds(const ValidationSpec& spec, const Dataset& d, const std::string& where) {
+  RequireAngles(d, where, "leave-one-inclination-out");
+  const size_t n = d.size();
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return d.angles[a].inc_deg < d.angles[b].inc_deg; });
+  std::vector<long> cluster(n);
+  std::vector<std::string> names(n);
+  long c = -1;
+  double last = -1e300, first = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double inc = d.angles[order[i]].inc_deg;
+    if (inc - last > spec.tolerance_deg) ++c, first = inc;
+    last = inc;
+    cluster[order[i]] = c;
+    names[order[i]] = "inc " + Degrees(first);
+  }
+  return FoldsByKey(cluster, names);
+}
+
+std::vector<Fold> ToolfaceSectorFolds(const ValidationSpec& spec, const Dataset& d, const std::string& where) {
+  RequireAngles(d, where, "leave-toolface-sector-out");
+  const size_t n = d.size();
+  std::vector<long> sector(n);
+  std::vector<std::string> names(n);
+  for (size_t s = 0; s < n; ++s) {
+    const double tf = WrapDegrees360(d.angles[s].tf_deg);
+    sector[s] = static_cast<long>(std::floor(tf / spec.sector_deg));
+    const double lo = sector[s] * spec.sector_deg;
+    names[s] = "tf " + Degrees(lo) + "-" + Degrees(std::min(360.0, lo + spec.sector_deg));
+  }
+  std::vector<Fold> folds = FoldsByKey(sector, names);
+  std::sort(folds.begin(), folds.end(),
+            [](const Fold& a, const Fold& b) { return std::stod(a.name.substr(3)) < std::stod(b.name.substr(3)); });
+  return folds;
+}
+
+std::vector<Fold> GroupFolds(const ValidationSpec& spec, const Dataset& d, const std::string& where) {
+  auto it = d.text.find(spec.column);
+  if (it == d.text.end())
+    throw DataError(d.path + ": validation kind leave-group-out needs the column '" + spec.column + "' (" + where +
+                    ")");
+  std::vector<std::string> names = it->second;
+  for (auto& s : names) s = spec.column + " " + s;
+  return FoldsByKey(it->second, names);
+}
+
 }  // namespace
 
 std::vector<Fold> MakeFolds(const ValidationSpec& spec, const Dataset& d, const HoldoutSpec& base_holdout,
                             const std::string& where) {
-  const size_t n = d.size();
   std::vector<Fold> folds;
   switch (spec.kind) {
-    case ValidationKind::kNone:
-      return {{"all", std::vector<bool>(n, false)}};
-    case ValidationKind::kHoldout: {
+    case ValidationKind::kNone: return {{"all", std::vector<bool>(d.size(), false)}};
+    case ValidationKind::kHoldout:
       if (base_holdout.kind == HoldoutSpec::kNone)
         throw ConfigError(where + ": validation kind holdout uses the base config's evaluation.holdout, which is none");
       folds.push_back({"holdout", SelectHoldout(base_holdout, d)});
       break;
-    }
-    case ValidationKind::kKFold: {
-      if (spec.k < 2 || static_cast<size_t>(spec.k) > n)
-        throw ConfigError(where + ": validation.k: " + std::to_string(spec.k) + " folds for " + std::to_string(n) +
-                          " stations in " + d.path + "; expected 2 to the station count");
-      std::vector<size_t> order(n);
-      std::iota(order.begin(), order.end(), 0);
-      std::mt19937_64 rng(spec.seed);
-      std::shuffle(order.begin(), order.end(), rng);
-      for (long f = 0; f < spec.k; ++f) folds.push_back({std::to_string(f + 1), std::vector<bool>(n, false)});
-      for (size_t i = 0; i < n; ++i) folds[i % spec.k].validation[order[i]] = true;
-      break;
-    }
-    case ValidationKind::kLeaveOneInclinationOut: {
-      RequireAngles(d, where, "leave-one-inclination-out");
-      // Clusters of stand inclinations no more than tolerance_deg apart.
-      std::vector<size_t> order(n);
-      std::iota(order.begin(), order.end(), 0);
-      std::stable_sort(order.begin(), order.end(),
-                       [&](size_t a, size_t b) { return d.angles[a].inc_deg < d.angles[b].inc_deg; });
-      std::vector<long> cluster(n);
-      std::vector<std::string> names(n);
-      long c = -1;
-      double last = -1e300, first = 0;
-      for (size_t i = 0; i < n; ++i) {
-        const double inc = d.angles[order[i]].inc_deg;
-        if (inc - last > spec.tolerance_deg) ++c, first = inc;
-        last = inc;
-        cluster[order[i]] = c;
-        names[order[i]] = "inc " + Degrees(first);
-      }
-      folds = FoldsByKey(cluster, names);
-      break;
-    }
-    case ValidationKind::kLeaveToolfaceSectorOut: {
-      RequireAngles(d, where, "leave-toolface-sector-out");
-      std::vector<long> sector(n);
-      std::vector<std::string> names(n);
-      for (size_t s = 0; s < n; ++s) {
-        const double tf = WrapDegrees360(d.angles[s].tf_deg);
-        sector[s] = static_cast<long>(std::floor(tf / spec.sector_deg));
-        const double lo = sector[s] * spec.sector_deg;
-        names[s] = "tf " + Degrees(lo) + "-" + Degrees(std::min(360.0, lo + spec.sector_deg));
-      }
-      folds = FoldsByKey(sector, names);
-      std::sort(folds.begin(), folds.end(), [](const Fold& a, const Fold& b) {
-        return std::stod(a.name.substr(3)) < std::stod(b.name.substr(3));
-      });
-      break;
-    }
-    case ValidationKind::kLeaveGroupOut: {
-      auto it = d.text.find(spec.column);
-      if (it == d.text.end())
-        throw DataError(d.path + ": validation kind leave-group-out needs the column '" + spec.column + "' (" +
-                        where + ")");
-      std::vector<std::string> names = it->second;
-      for (auto& s : names) s = spec.column + " " + s;
-      folds = FoldsByKey(it->second, names);
-      break;
-    }
+    case ValidationKind::kKFold: folds = KFolds(spec, d, where); break;
+    case ValidationKind::kLeaveOneInclinationOut: folds = InclinationFolds(spec, d, where); break;
+    case ValidationKind::kLeaveToolfaceSectorOut: folds = ToolfaceSectorFolds(spec, d, where); break;
+    case ValidationKind::kLeaveGroupOut: folds = GroupFolds(spec, d, where); break;
   }
   if (folds.size() < 2 && spec.kind != ValidationKind::kHoldout)
     throw DataError(d.path + ": validation kind " + ToString(spec.kind) + " finds " + std::to_string(folds.size()) +
