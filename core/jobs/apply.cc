@@ -26,9 +26,10 @@ struct Prepared {
   std::vector<std::string> warnings;
 };
 
-Prepared Prepare(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
-                 bool force) {
-  Prepared out;
+// The file as incal wrote it, from a converged fit (or --force, with a
+// warning for each).
+CoefficientsFile ReadTrustedCoefficients(const std::string& coefficients_path, bool force,
+                                         std::vector<std::string>* warnings) {
   // Beside an output set's manifest the file must be the one the fit wrote.
   const std::filesystem::path file(coefficients_path);
   const std::string dir = file.has_parent_path() ? file.parent_path().string() : ".";
@@ -36,8 +37,7 @@ Prepared Prepare(const std::string& coefficients_path, const std::string& data_p
   if (std::filesystem::exists(std::filesystem::path(dir) / kManifestName) &&
       !VerifyOutputSet(dir, &why, file.filename().string()))
     throw ConfigError(coefficients_path + ": not part of a complete output set: " + why);
-  out.coefficients = CoefficientsFile::Read(coefficients_path);
-  const CoefficientsFile& c = out.coefficients;
+  CoefficientsFile c = CoefficientsFile::Read(coefficients_path);
   // Without the manifest (a file copied out of its set), the file's own
   // checksum still shows an edit.
   if (c.EditedAfterWriting()) {
@@ -45,7 +45,7 @@ Prepared Prepare(const std::string& coefficients_path, const std::string& data_p
                              (c.values_sha256.empty() ? std::string("missing") : "does not match the values") +
                              ": the file was changed after incal wrote it";
     if (!force) throw ConfigError(what + "; pass --force to apply it anyway");
-    out.warnings.push_back(what + "; applying it anyway (--force)");
+    warnings->push_back(what + "; applying it anyway (--force)");
   }
   if (c.status != ToString(FitStatus::kConverged)) {
     const std::string what = coefficients_path + ": status: the fit that wrote these coefficients is '" +
@@ -53,22 +53,16 @@ Prepared Prepare(const std::string& coefficients_path, const std::string& data_p
     if (!force)
       throw ConfigError(what + "; its coefficients may be wrong (see its report.json). Pass --force to apply "
                                "them anyway");
-    out.warnings.push_back(what + "; applying them anyway (--force)");
+    warnings->push_back(what + "; applying them anyway (--force)");
   }
-  out.model = std::make_unique<Model>(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"),
-                                      c.model_options, coefficients_path + ": model.options");
-  Model& model = *out.model;
+  return c;
+}
 
-  if (!c.triads.empty()) {
-    uint32_t present = 0;
-    for (const auto& t : c.triads)
-      present |= INCAL_TRIAD_BIT(t == "gravity" ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
-    if ((model.triads() & present) != present)
-      throw DataError(coefficients_path + ": model.triads: model '" + model.name() + "' does not correct every triad listed");
-    model.RestrictTriads(present);
-  }
-  // Every coefficient the fitted triads use, in the model's order.
-  const std::vector<std::string> names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
+// Every coefficient the fitted triads use, in the model's order, from the
+// file's parameters (which must be exactly those).
+std::vector<double> ParametersInModelOrder(const CoefficientsFile& c, const Model& model,
+                                           const std::vector<std::string>& names,
+                                           const std::string& coefficients_path) {
   const std::vector<bool> used = UsedCoefficients(model);
   std::vector<double> p(names.size(), 0.0);
   size_t k = 0;
@@ -85,7 +79,11 @@ Prepared Prepare(const std::string& coefficients_path, const std::string& data_p
   if (k != c.parameters.size())
     throw DataError(coefficients_path + ": parameters: " + std::to_string(c.parameters.size()) + " entries; model '" +
                     model.name() + "' has " + std::to_string(k));
-  const auto& cnames = model.constant_names();
+  return p;
+}
+
+void SetModelConstants(const CoefficientsFile& c, const std::string& coefficients_path, Model* model) {
+  const auto& cnames = model->constant_names();
   std::vector<double> constants(cnames.size());
   for (size_t i = 0; i < cnames.size(); ++i) {
     bool found = false;
@@ -93,9 +91,28 @@ Prepared Prepare(const std::string& coefficients_path, const std::string& data_p
       if (kv.first == cnames[i]) constants[i] = kv.second, found = true;
     if (!found) throw DataError(coefficients_path + ": constants." + cnames[i] + ": missing; the model needs it");
   }
-  model.SetConstants(constants);
-  out.params = std::move(p);
-  out.names = names;
+  model->SetConstants(constants);
+}
+
+Prepared Prepare(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
+                 bool force) {
+  Prepared out;
+  out.coefficients = ReadTrustedCoefficients(coefficients_path, force, &out.warnings);
+  const CoefficientsFile& c = out.coefficients;
+  out.model = std::make_unique<Model>(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"),
+                                      c.model_options, coefficients_path + ": model.options");
+  Model& model = *out.model;
+  if (!c.triads.empty()) {
+    uint32_t present = 0;
+    for (const auto& t : c.triads)
+      present |= INCAL_TRIAD_BIT(t == "gravity" ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
+    if ((model.triads() & present) != present)
+      throw DataError(coefficients_path + ": model.triads: model '" + model.name() + "' does not correct every triad listed");
+    model.RestrictTriads(present);
+  }
+  out.names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
+  out.params = ParametersInModelOrder(c, model, out.names, coefficients_path);
+  SetModelConstants(c, coefficients_path, &model);
   out.spec.path = data_path;
   out.spec.columns = c.columns;
   out.spec.axes = c.axes;

@@ -61,24 +61,22 @@ std::vector<double> Values(const std::vector<StationErrors>& e, int angle) {
   return v;
 }
 
-// Appended to *out (reserved for the plots' points: the report is mostly
-// these, and a string grown by doubling is copied many times over).
-void Plots(const FitResult& r, bool mag, std::string* out) {
-  const Dataset& d = *r.data;
-  std::string& s = *out;
-  s.reserve(s.size() + 64 * 1024 + std::min<size_t>(d.size(), 2 * svg::kMaxScatterPoints) * 1400);
-  s += "<h2>Angle errors before and after</h2>\n<div class=\"plots\">\n";
+void AngleHistograms(const FitResult& r, bool mag, std::string* s) {
+  *s += "<h2>Angle errors before and after</h2>\n<div class=\"plots\">\n";
   const char* names[] = {"DEV (inclination) error, deg", "RB (toolface) error, deg", "AZIM (azimuth) error, deg"};
   const char* ids[] = {"hist-inc", "hist-tf", "hist-azi"};
   for (int a = 0; a < (mag ? 3 : 2); ++a) {
     std::vector<svg::Series> series(2);  // moved in: an initializer list would copy the values
     series[0] = {"before", Values(r.before_errors, a)};
     series[1] = {"after", Values(r.after.errors, a)};
-    svg::AppendHistogram(&s, ids[a], names[a], "error (deg)", series);
+    svg::AppendHistogram(s, ids[a], names[a], "error (deg)", series);
   }
-  s += "</div>\n<h2>Errors after calibration against stand position</h2>\n<div class=\"plots\">\n";
-  const size_t stride = svg::ScatterStride(d.size());
-  // Each plotted station's hover text, once for its six points.
+  *s += "</div>\n";
+}
+
+// Each plotted station's hover text, once for its six points.
+std::vector<std::string> StationHoverTexts(const FitResult& r, size_t stride) {
+  const Dataset& d = *r.data;
   std::vector<std::string> where;
   where.reserve(d.size() / stride + 1);
   for (size_t st = 0; st < d.size(); st += stride) {
@@ -92,6 +90,14 @@ void Plots(const FitResult& r, bool mag, std::string* out) {
     AppendG(&w, d.angles[st].azi_deg, 6);
     where.push_back(std::move(w));
   }
+  return where;
+}
+
+void ErrorsAgainstStandPosition(const FitResult& r, bool mag, std::string* s) {
+  const Dataset& d = *r.data;
+  *s += "<h2>Errors after calibration against stand position</h2>\n<div class=\"plots\">\n";
+  const size_t stride = svg::ScatterStride(d.size());
+  const std::vector<std::string> where = StationHoverTexts(r, stride);
   for (int x_axis = 0; x_axis < 2; ++x_axis) {
     std::vector<svg::PointSeries> series = {{"DEV", {}}, {"RB", {}}};
     if (mag) series.push_back({"AZIM", {}});
@@ -109,43 +115,55 @@ void Plots(const FitResult& r, bool mag, std::string* out) {
       if (!e.excluded && e.d_tf) series[1].points.push_back(point(*e.d_tf, ": RB error "));
       if (mag && !e.excluded && e.d_azi) series[2].points.push_back(point(*e.d_azi, ": AZIM error "));
     }
-    svg::AppendScatter(&s, x_axis == 0 ? "err-vs-inc" : "err-vs-tf",
+    svg::AppendScatter(s, x_axis == 0 ? "err-vs-inc" : "err-vs-tf",
                        svg::ThinnedTitle(x_axis == 0 ? "Error against inclination" : "Error against toolface", stride),
                        x_axis == 0 ? "stand inclination (deg)" : "stand toolface (deg)", "error (deg)", series);
   }
-  s += "</div>\n";
-  if (!r.normalised_g.empty() || !r.normalised_b.empty()) {
-    std::vector<std::string> named;  // the plotted stations' ids
-    named.reserve(d.size() / stride + 1);
-    for (size_t st = 0; st < d.size(); st += stride)
-      named.push_back(d.station[st] + (r.is_holdout[st] ? " (holdout)" : ""));
-    std::vector<svg::PointSeries> series;
-    for (int t = 0; t < 2; ++t) {
-      const std::vector<float>& v = t == 0 ? r.normalised_g : r.normalised_b;
-      if (v.empty()) continue;
-      svg::PointSeries ps{t == 0 ? "accelerometer" : "magnetometer", {}};
-      for (size_t st = 0; st < v.size(); ++st) {
-        const bool flagged = v[st] > kFlagLevel;
-        if (st % stride != 0 && !flagged) continue;
-        svg::Point p;
-        p.x = static_cast<double>(st + 1), p.y = v[st];
-        if (st % stride == 0) {
-          p.where = &named[st / stride], p.what = ": ", p.value = v[st], p.digits = 3, p.unit = " sigma";
-        } else {
-          p.tip = d.station[st] + (r.is_holdout[st] ? " (holdout)" : "") + ": " + Number(v[st], "%.3g") + " sigma";
-        }
-        if (flagged) p.label = d.station[st];
-        ps.points.push_back(std::move(p));
+  *s += "</div>\n";
+}
+
+void NormalisedResiduals(const FitResult& r, std::string* s) {
+  if (r.normalised_g.empty() && r.normalised_b.empty()) return;
+  const Dataset& d = *r.data;
+  const size_t stride = svg::ScatterStride(d.size());
+  std::vector<std::string> named;  // the plotted stations' ids
+  named.reserve(d.size() / stride + 1);
+  for (size_t st = 0; st < d.size(); st += stride) named.push_back(d.station[st] + (r.is_holdout[st] ? " (holdout)" : ""));
+  std::vector<svg::PointSeries> series;
+  for (int t = 0; t < 2; ++t) {
+    const std::vector<float>& v = t == 0 ? r.normalised_g : r.normalised_b;
+    if (v.empty()) continue;
+    svg::PointSeries ps{t == 0 ? "accelerometer" : "magnetometer", {}};
+    for (size_t st = 0; st < v.size(); ++st) {
+      const bool flagged = v[st] > kFlagLevel;
+      if (st % stride != 0 && !flagged) continue;
+      svg::Point p;
+      p.x = static_cast<double>(st + 1), p.y = v[st];
+      if (st % stride == 0) {
+        p.where = &named[st / stride], p.what = ": ", p.value = v[st], p.digits = 3, p.unit = " sigma";
+      } else {
+        p.tip = d.station[st] + (r.is_holdout[st] ? " (holdout)" : "") + ": " + Number(v[st], "%.3g") + " sigma";
       }
-      series.push_back(std::move(ps));
+      if (flagged) p.label = d.station[st];
+      ps.points.push_back(std::move(p));
     }
-    s += "<h2>Normalised residual per station</h2>\n<p class=\"note\">|corrected &minus; reference| per triad in noise "
-         "sigmas; clean data follow a chi distribution with 3 degrees of freedom (99.9% below 4, the dashed line). "
-         "Stations above it are labelled.</p>\n<div class=\"plots\">\n";
-    svg::AppendScatter(&s, "normalised-residuals", svg::ThinnedTitle("Normalised residual per station", stride),
-                       "station (row order)", "residual (noise sigmas)", series, kFlagLevel);
-    s += "</div>\n";
+    series.push_back(std::move(ps));
   }
+  *s += "<h2>Normalised residual per station</h2>\n<p class=\"note\">|corrected &minus; reference| per triad in noise "
+        "sigmas; clean data follow a chi distribution with 3 degrees of freedom (99.9% below 4, the dashed line). "
+        "Stations above it are labelled.</p>\n<div class=\"plots\">\n";
+  svg::AppendScatter(s, "normalised-residuals", svg::ThinnedTitle("Normalised residual per station", stride),
+                     "station (row order)", "residual (noise sigmas)", series, kFlagLevel);
+  *s += "</div>\n";
+}
+
+// Appended to *out (reserved for the plots' points: the report is mostly
+// these, and a string grown by doubling is copied many times over).
+void Plots(const FitResult& r, bool mag, std::string* out) {
+  out->reserve(out->size() + 64 * 1024 + std::min<size_t>(r.data->size(), 2 * svg::kMaxScatterPoints) * 1400);
+  AngleHistograms(r, mag, out);
+  ErrorsAgainstStandPosition(r, mag, out);
+  NormalisedResiduals(r, out);
 }
 
 std::string CoefficientsSection(const FitResult& r) {
