@@ -20,6 +20,84 @@ std::string TooFew(const StaticDetection& det, const StaticSpec& spec, size_t fo
          " are needed (dataset.static.min_intervals)";
 }
 
+// The intervals at a threshold, and a fit of the stations they make.
+class IntervalFits {
+ public:
+  IntervalFits(const FitConfig& config, const PluginRegistry& plugins, const Dataset& series,
+               const std::vector<double>& variance)
+      : config_(config), plugins_(plugins), series_(series), variance_(variance) {}
+  std::vector<StaticInterval> At(double threshold) const {
+    const StaticSpec& spec = config_.static_intervals;
+    std::vector<StaticInterval> iv = FindStaticIntervals(series_.time, variance_, threshold, spec.min_interval_s);
+    for (auto& i : iv) i.first_line = series_.line[i.first], i.last_line = series_.line[i.last];
+    return iv;
+  }
+  FitResult Fit(const std::vector<StaticInterval>& iv) const {
+    return incal::Fit(config_, plugins_,
+                      std::make_shared<Dataset>(StationsFromIntervals(series_, iv, config_.static_intervals.every_sample)));
+  }
+
+ private:
+  // The caller's, alive for the whole time-series fit.
+  const FitConfig& config_;
+  const PluginRegistry& plugins_;
+  const Dataset& series_;
+  const std::vector<double>& variance_;
+};
+
+// Automatic threshold: the candidate multiplier whose fit has the lowest
+// cost per degree of freedom; each candidate is recorded in *det.
+FitResult FitBestThreshold(const IntervalFits& fits, const StaticSpec& spec, StaticDetection* det) {
+  FitResult best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  size_t most = 0;
+  for (double m : spec.multipliers) {
+    StaticCandidate c;
+    c.multiplier = m;
+    c.threshold = m * det->noise_floor;
+    c.cost_per_residual = -1;
+    std::vector<StaticInterval> iv = fits.At(c.threshold);
+    c.intervals = iv.size();
+    most = std::max(most, iv.size());
+    if (iv.size() < spec.min_intervals) {
+      c.note = "fewer than min_intervals";
+      det->candidates.push_back(c);
+      continue;
+    }
+    try {
+      FitResult r = fits.Fit(iv);
+      size_t rows = 0;
+      for (const auto& g : r.residual_groups) rows += g.rows_per_station;
+      const double dof = static_cast<double>(rows * r.fit_stations) - static_cast<double>(r.free_names.size());
+      if (r.status != FitStatus::kConverged || !(dof > 0)) {
+        c.note = std::string("fit ") + ToString(r.status) + ": " + r.status_message;
+      } else {
+        c.cost_per_residual = 2 * r.cost_final / dof;
+        if (c.cost_per_residual < best_cost) {
+          best_cost = c.cost_per_residual;
+          det->threshold = c.threshold;
+          det->intervals = iv;
+          best = std::move(r);
+        }
+      }
+    } catch (const Error& e) {
+      c.note = e.what();
+    }
+    det->candidates.push_back(c);
+  }
+  if (!(best_cost < std::numeric_limits<double>::infinity())) {
+    std::string why;
+    for (const auto& c : det->candidates)
+      why += "\n  x" + FormatG(c.multiplier, 4) + ": " + std::to_string(c.intervals) + " intervals" +
+             (c.note.empty() ? "" : ", " + c.note);
+    if (most < spec.min_intervals)
+      throw DataError(TooFew(*det, spec, most, det->noise_floor * spec.multipliers.back()) +
+                      "; no candidate threshold found enough:" + why);
+    throw DataError(det->source + ": dataset.static: no candidate threshold gave a converged fit:" + why);
+  }
+  return best;
+}
+
 }  // namespace
 
 FitResult FitTimeSeries(const FitConfig& config, const PluginRegistry& plugins, const Dataset& series) {
@@ -28,67 +106,15 @@ FitResult FitTimeSeries(const FitConfig& config, const PluginRegistry& plugins, 
   auto det = std::make_shared<StaticDetection>();
   std::vector<double> variance;
   PrepareStaticDetection(series, spec, det.get(), &variance);
-  auto intervals_at = [&](double threshold) {
-    std::vector<StaticInterval> iv = FindStaticIntervals(series.time, variance, threshold, spec.min_interval_s);
-    for (auto& i : iv) i.first_line = series.line[i.first], i.last_line = series.line[i.last];
-    return iv;
-  };
-  auto fit = [&](const std::vector<StaticInterval>& iv) {
-    return Fit(config, plugins, std::make_shared<Dataset>(StationsFromIntervals(series, iv, spec.every_sample)));
-  };
+  const IntervalFits fits(config, plugins, series, variance);
   FitResult best;
   if (!det->automatic) {
-    det->intervals = intervals_at(spec.threshold);
+    det->intervals = fits.At(spec.threshold);
     if (det->intervals.size() < spec.min_intervals)
       throw DataError(TooFew(*det, spec, det->intervals.size(), spec.threshold));
-    best = fit(det->intervals);
+    best = fits.Fit(det->intervals);
   } else {
-    double best_cost = std::numeric_limits<double>::infinity();
-    size_t most = 0;
-    for (double m : spec.multipliers) {
-      StaticCandidate c;
-      c.multiplier = m;
-      c.threshold = m * det->noise_floor;
-      c.cost_per_residual = -1;
-      std::vector<StaticInterval> iv = intervals_at(c.threshold);
-      c.intervals = iv.size();
-      most = std::max(most, iv.size());
-      if (iv.size() < spec.min_intervals) {
-        c.note = "fewer than min_intervals";
-        det->candidates.push_back(c);
-        continue;
-      }
-      try {
-        FitResult r = fit(iv);
-        size_t rows = 0;
-        for (const auto& g : r.residual_groups) rows += g.rows_per_station;
-        const double dof = static_cast<double>(rows * r.fit_stations) - static_cast<double>(r.free_names.size());
-        if (r.status != FitStatus::kConverged || !(dof > 0)) {
-          c.note = std::string("fit ") + ToString(r.status) + ": " + r.status_message;
-        } else {
-          c.cost_per_residual = 2 * r.cost_final / dof;
-          if (c.cost_per_residual < best_cost) {
-            best_cost = c.cost_per_residual;
-            det->threshold = c.threshold;
-            det->intervals = iv;
-            best = std::move(r);
-          }
-        }
-      } catch (const Error& e) {
-        c.note = e.what();
-      }
-      det->candidates.push_back(c);
-    }
-    if (!(best_cost < std::numeric_limits<double>::infinity())) {
-      std::string why;
-      for (const auto& c : det->candidates)
-        why += "\n  x" + FormatG(c.multiplier, 4) + ": " + std::to_string(c.intervals) + " intervals" +
-               (c.note.empty() ? "" : ", " + c.note);
-      if (most < spec.min_intervals)
-        throw DataError(TooFew(*det, spec, most, det->noise_floor * spec.multipliers.back()) +
-                        "; no candidate threshold found enough:" + why);
-      throw DataError(det->source + ": dataset.static: no candidate threshold gave a converged fit:" + why);
-    }
+    best = FitBestThreshold(fits, spec, det.get());
   }
   det->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   best.static_detection = det;
