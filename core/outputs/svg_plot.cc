@@ -159,6 +159,64 @@ std::string Escape(const std::string& raw) {
   return out;
 }
 
+namespace {
+
+// The bin edges (in pixels and as labels) and the bars' width, formatted
+// once for every series.
+struct HistogramBins {
+  double lo, hi, width;
+  std::vector<std::string> edge_px, edge_label;
+  std::string bar_width;
+};
+
+// One series: its outline, then a hover target per non-empty bin.
+void AppendHistogramSeries(const std::string& label_in, size_t k, size_t series_count,
+                           const std::vector<size_t>& counts, const HistogramBins& bins, const Axis& x, const Axis& y,
+                           std::string* out) {
+  std::string& s = *out;
+  const int n = static_cast<int>(counts.size());
+  std::string path = "M" + bins.edge_px[0] + "," + N(y.Map(0));
+  for (int b = 0; b < n; ++b) {
+    const std::string y_px = N(y.Map(static_cast<double>(counts[b])));
+    path += " L";
+    path += bins.edge_px[b];
+    path += ',';
+    path += y_px;
+    path += " L";
+    path += bins.edge_px[b + 1];
+    path += ',';
+    path += y_px;
+  }
+  path += " L" + N(x.Map(bins.hi)) + "," + N(y.Map(0)) + " Z";
+  s += "<path class=\"series\" data-series=\"" + Escape(label_in) + "\" d=\"" + path + "\" fill=\"" + Colour(k) +
+       "\" fill-opacity=\"" + (series_count <= 2 ? "0.18" : "0") + "\" stroke=\"" + Colour(k) +
+       "\" stroke-width=\"1.5\"/>\n";
+  const std::string label = Escape(label_in);
+  for (int b = 0; b < n; ++b) {  // hover targets
+    if (!counts[b]) continue;
+    const double top_px = y.Map(static_cast<double>(counts[b]));
+    s += "<rect class=\"hit\" x=\"";
+    s += bins.edge_px[b];
+    s += "\" y=\"";
+    AddN(&s, top_px);
+    s += "\" width=\"";
+    s += bins.bar_width;
+    s += "\" height=\"";
+    AddN(&s, y.Map(0) - top_px);
+    s += "\"><title>";
+    s += label;
+    s += ": ";
+    s += std::to_string(counts[b]);
+    s += " in [";
+    s += bins.edge_label[b];
+    s += ", ";
+    s += bins.edge_label[b + 1];
+    s += ")</title></rect>\n";
+  }
+}
+
+}  // namespace
+
 void AppendHistogram(std::string* out, const std::string& id, const std::string& title, const std::string& x_label,
                      const std::vector<Series>& series, int bins, const std::string& y_label) {
   double lo = 1e300, hi = -1e300;
@@ -180,59 +238,19 @@ void AppendHistogram(std::string* out, const std::string& id, const std::string&
       top = std::max(top, ++counts[k][b]);
     }
   Axis x{lo, hi, kLeft, kW - kRight}, y{0, top * 1.15, kH - kBottom, kTop};
-  std::string& s = *out;
-  s += Open(id, title, "histogram");
-  s += Frame(x, y, x_label, y_label);
-  // The bin edges, their labels and the bars' width: formatted once for
-  // every series.
-  std::vector<std::string> edge_px(bins + 1), edge_label(bins + 1);
+  *out += Open(id, title, "histogram");
+  *out += Frame(x, y, x_label, y_label);
+  HistogramBins edges{lo, hi, width, std::vector<std::string>(bins + 1), std::vector<std::string>(bins + 1), ""};
   for (int b = 0; b <= bins; ++b) {
-    edge_px[b] = N(x.Map(lo + b * width));
-    edge_label[b] = G(lo + b * width);
+    edges.edge_px[b] = N(x.Map(lo + b * width));
+    edges.edge_label[b] = G(lo + b * width);
   }
-  const std::string bar_width = N(x.Map(lo + width) - x.Map(lo));
-  for (size_t k = 0; k < series.size(); ++k) {
-    std::string path = "M" + edge_px[0] + "," + N(y.Map(0));
-    for (int b = 0; b < bins; ++b) {
-      const std::string y_px = N(y.Map(static_cast<double>(counts[k][b])));
-      path += " L";
-      path += edge_px[b];
-      path += ',';
-      path += y_px;
-      path += " L";
-      path += edge_px[b + 1];
-      path += ',';
-      path += y_px;
-    }
-    path += " L" + N(x.Map(hi)) + "," + N(y.Map(0)) + " Z";
-    s += "<path class=\"series\" data-series=\"" + Escape(series[k].label) + "\" d=\"" + path + "\" fill=\"" + Colour(k) +
-         "\" fill-opacity=\"" + (series.size() <= 2 ? "0.18" : "0") + "\" stroke=\"" + Colour(k) + "\" stroke-width=\"1.5\"/>\n";
-    const std::string label = Escape(series[k].label);
-    for (int b = 0; b < bins; ++b) {  // hover targets
-      if (!counts[k][b]) continue;
-      const double top_px = y.Map(static_cast<double>(counts[k][b]));
-      s += "<rect class=\"hit\" x=\"";
-      s += edge_px[b];
-      s += "\" y=\"";
-      AddN(&s, top_px);
-      s += "\" width=\"";
-      s += bar_width;
-      s += "\" height=\"";
-      AddN(&s, y.Map(0) - top_px);
-      s += "\"><title>";
-      s += label;
-      s += ": ";
-      s += std::to_string(counts[k][b]);
-      s += " in [";
-      s += edge_label[b];
-      s += ", ";
-      s += edge_label[b + 1];
-      s += ")</title></rect>\n";
-    }
-  }
+  edges.bar_width = N(x.Map(lo + width) - x.Map(lo));
+  for (size_t k = 0; k < series.size(); ++k)
+    AppendHistogramSeries(series[k].label, k, series.size(), counts[k], edges, x, y, out);
   std::vector<std::string> labels;
   for (const auto& se : series) labels.push_back(se.label + " (n=" + std::to_string(se.values.size()) + ")");
-  s += Close(Legend(labels));
+  *out += Close(Legend(labels));
 }
 
 std::string Histogram(const std::string& id, const std::string& title, const std::string& x_label,
