@@ -120,58 +120,44 @@ char* WriteDigits(char* p, uint64_t n, int count) {
   return p + count;
 }
 
-}  // namespace
-
-char* FormatGeneral(char* out, double v, int precision) {
-  if (precision <= 0) precision = 1;
-  if (precision > 17 || !std::isfinite(v)) return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;
-  uint64_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  char* p = out;
-  if (bits >> 63) *p++ = '-';
-  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
-  if (biased == 0) {
-    if ((bits << 1) == 0) {  // +-0
-      *p++ = '0';
-      return p;
-    }
-    return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;  // subnormal
-  }
-  const uint64_t m = (bits & ((uint64_t(1) << 52) - 1)) | (uint64_t(1) << 52);
-  const int q = biased - 1075;  // |v| = m * 2^q
+// The `precision` significant digits of |v| = m * 2^q rounded, as an
+// integer n in [10^(P-1), 10^P), and v's decimal exponent e; false when
+// the exact paths leave their range (the caller falls back to to_chars).
+bool SignificantDigits(double magnitude, uint64_t m, int q, int precision, uint64_t* n, int* e_out) {
   // floor(log10 |v|), possibly one too low; corrected below.
   // (78913 / 2^18 = log10 2 to 6e-8; exact floor for |q| < 2700.)
   int e = ((q + 52) * 78913) >> 18;
-  const double magnitude = std::fabs(v);
   // One too low about a third of the time: settled by one comparison here
   // instead of a second rounding below.
   if (e >= -21 && e <= 21 && magnitude >= kPowers10[e + 21]) ++e;  // 10^(e+1)
-  uint64_t n = 0;
   for (int attempt = 0;; ++attempt) {
-    if (attempt == 3 || !(RoundScaledDouble(magnitude, precision - 1 - e, &n) ||
-                          RoundScaled(m, q, precision - 1 - e, &n)))
-      return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;
-    if (n > kPow10[precision]) {
+    if (attempt == 3 || !(RoundScaledDouble(magnitude, precision - 1 - e, n) ||
+                          RoundScaled(m, q, precision - 1 - e, n)))
+      return false;
+    if (*n > kPow10[precision]) {
       ++e;
       continue;
     }
-    if (n < kPow10[precision - 1]) {
+    if (*n < kPow10[precision - 1]) {
       --e;
       continue;
     }
     break;
   }
   // Rounded up to 10^P (or e was one low): the same digits one decade up.
-  if (n == kPow10[precision]) n = kPow10[precision - 1], ++e;
-  // Significant digits without printf's trailing zeros (no '#' flag).
-  int digits = precision;
-  while (digits > 1 && n % 10 == 0) n /= 10, --digits;
-  // The digits once (divisions by constants), then cut where the point goes:
-  // a division by a variable power of ten costs more than all the rest.
-  // Digits are moved 20 bytes at a time, whatever their count: a copy of
-  // known size is a few instructions, one of variable size a call. The
-  // bytes beyond a number's end land inside out[0..64) and are not part of
-  // it (at most 39 are written: sign, 17 digits, point, 20).
+  if (*n == kPow10[precision]) *n = kPow10[precision - 1], ++e;
+  *e_out = e;
+  return true;
+}
+
+// n's `digits` digits with the point placed for exponent e, as %g places
+// them. The digits once (divisions by constants), then cut where the point
+// goes: a division by a variable power of ten costs more than all the
+// rest. Digits are moved 20 bytes at a time, whatever their count: a copy
+// of known size is a few instructions, one of variable size a call. The
+// bytes beyond a number's end land inside out[0..64) and are not part of
+// it (at most 39 are written: sign, 17 digits, point, 20).
+char* PlaceDigits(char* p, uint64_t n, int digits, int e, int precision) {
   char d[40] = {};
   WriteDigits(d, n, digits);
   auto put20 = [](char* to, const char* from) { std::memcpy(to, from, 20); };
@@ -208,6 +194,35 @@ char* FormatGeneral(char* out, double v, int precision) {
   *p++ = '.';
   put20(p, d + e + 1);
   return p + digits - e - 1;
+}
+
+}  // namespace
+
+char* FormatGeneral(char* out, double v, int precision) {
+  if (precision <= 0) precision = 1;
+  if (precision > 17 || !std::isfinite(v)) return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  char* p = out;
+  if (bits >> 63) *p++ = '-';
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  if (biased == 0) {
+    if ((bits << 1) == 0) {  // +-0
+      *p++ = '0';
+      return p;
+    }
+    return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;  // subnormal
+  }
+  const uint64_t m = (bits & ((uint64_t(1) << 52) - 1)) | (uint64_t(1) << 52);
+  const int q = biased - 1075;  // |v| = m * 2^q
+  uint64_t n = 0;
+  int e = 0;
+  if (!SignificantDigits(std::fabs(v), m, q, precision, &n, &e))
+    return std::to_chars(out, out + 64, v, std::chars_format::general, precision).ptr;
+  // Significant digits without printf's trailing zeros (no '#' flag).
+  int digits = precision;
+  while (digits > 1 && n % 10 == 0) n /= 10, --digits;
+  return PlaceDigits(p, n, digits, e, precision);
 }
 
 namespace {
