@@ -52,12 +52,66 @@ Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need, in
   return ParseDataset(in, spec, need, threads);
 }
 
-DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need)
-    : in_(in), spec_(spec) {
-  const std::string& file = spec.path;
+namespace {
+
+// The header's columns by name, with dataset.columns' renames.
+class ColumnIndex {
+ public:
+  ColumnIndex(const std::vector<std::string>& header, const DatasetSpec& spec, size_t header_line)
+      : spec_(spec), where_(spec.path + ":" + std::to_string(header_line)) {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i].empty())
+        throw DataError(where_ + ": column " + std::to_string(i + 1) + " has an empty name");
+      if (!index_.emplace(header[i], i).second)
+        throw DataError(where_ + ": duplicated column name '" + header[i] + "'");
+    }
+  }
+  std::string FileName(const std::string& name) const {
+    auto it = spec_.columns.find(name);
+    return it == spec_.columns.end() ? name : it->second;
+  }
+  long Find(const std::string& name) const {
+    auto it = index_.find(FileName(name));
+    return it == index_.end() ? -1 : static_cast<long>(it->second);
+  }
+  // The group's columns into *cols; false when the group is absent and not
+  // required, an error naming the missing ones when it is partial or required.
+  bool FindGroup(const std::vector<std::string>& names, bool required, const std::string& what,
+                 std::vector<long>* cols) const {
+    std::vector<std::string> missing;
+    for (const auto& n : names) {
+      cols->push_back(Find(n));
+      if (cols->back() < 0) missing.push_back(FileName(n));
+    }
+    if (missing.size() == names.size() && !required) return false;
+    if (!missing.empty()) {
+      std::string list;
+      for (const auto& m : missing) list += (list.empty() ? "'" : ", '") + m + "'";
+      throw DataError(where_ + ": missing column " + list + " (" + what + ")" +
+                      (spec_.columns.empty() ? "" : "; check dataset.columns"));
+    }
+    return true;
+  }
+  // A text column, by its own name (dataset.columns does not rename these).
+  long FindText(const std::string& name) const {
+    auto it = index_.find(name);
+    if (it == index_.end()) throw DataError(where_ + ": missing column '" + name + "'");
+    return static_cast<long>(it->second);
+  }
+
+ private:
+  const DatasetSpec& spec_;  // the reader's, which outlives the index
+  std::string where_;        // file:line of the header
+  std::map<std::string, size_t> index_;
+};
+
+}  // namespace
+
+std::map<std::string, std::string> DatasetReader::ReadHeader() {
+  const std::string& file = spec_.path;
   std::string text;
   std::map<std::string, std::string> metadata;
-  while (in.Next(&text)) {
+  while (in_.Next(&text)) {
     ++line_no_;
     if (line_no_ == 1 && text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text = text.substr(3);
     const std::string t = Trim(text);
@@ -72,56 +126,26 @@ DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const Data
     break;
   }
   if (header_.empty()) throw DataError(file + ": the file is empty; expected a header row and data rows");
-  const size_t header_line = line_no_;
+  return metadata;
+}
 
-  std::map<std::string, size_t> index;
-  for (size_t i = 0; i < header_.size(); ++i) {
-    if (header_[i].empty())
-      throw DataError(file + ":" + std::to_string(header_line) + ": column " + std::to_string(i + 1) +
-                      " has an empty name");
-    if (!index.emplace(header_[i], i).second)
-      throw DataError(file + ":" + std::to_string(header_line) + ": duplicated column name '" + header_[i] + "'");
-  }
-  auto file_name = [&](const std::string& name) {
-    auto it = spec.columns.find(name);
-    return it == spec.columns.end() ? name : it->second;
-  };
-  auto find = [&](const std::string& name) -> long {
-    auto it = index.find(file_name(name));
-    return it == index.end() ? -1 : static_cast<long>(it->second);
-  };
-  auto find_group = [&](const std::vector<std::string>& names, bool required, const std::string& what,
-                        std::vector<long>* cols) {
-    std::vector<std::string> missing;
-    for (const auto& n : names) {
-      cols->push_back(find(n));
-      if (cols->back() < 0) missing.push_back(file_name(n));
-    }
-    if (missing.size() == names.size() && !required) return false;
-    if (!missing.empty()) {
-      std::string list;
-      for (const auto& m : missing) list += (list.empty() ? "'" : ", '") + m + "'";
-      throw DataError(file + ":" + std::to_string(header_line) + ": missing column " + list + " (" + what +
-                      ")" + (spec.columns.empty() ? "" : "; check dataset.columns"));
-    }
-    return true;
-  };
-
+DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const DatasetRequirements& need)
+    : in_(in), spec_(spec) {
+  std::map<std::string, std::string> metadata = ReadHeader();
+  const ColumnIndex columns(header_, spec, line_no_);
   Dataset& d = header_data_;
-  d.path = file;
+  d.path = spec.path;
   d.metadata = std::move(metadata);
-  d.has_gravity = find_group({"gx", "gy", "gz"}, need.gravity, "raw accelerometer readings", &cg_);
-  d.has_magnetic = find_group({"bx", "by", "bz"}, need.magnetic, "raw magnetometer readings", &cb_);
-  d.has_angles = find_group({"inc", "tf", "azi"}, need.angles, "stand angles in degrees", &ca_);
-  d.has_temp = find_group({"temp"}, need.temp, "temperature in degrees C", &ct_);
-  d.has_time = find_group({"t"}, false, "time in seconds", &ctime_);
-  station_col_ = find("station");
+  d.has_gravity = columns.FindGroup({"gx", "gy", "gz"}, need.gravity, "raw accelerometer readings", &cg_);
+  d.has_magnetic = columns.FindGroup({"bx", "by", "bz"}, need.magnetic, "raw magnetometer readings", &cb_);
+  d.has_angles = columns.FindGroup({"inc", "tf", "azi"}, need.angles, "stand angles in degrees", &ca_);
+  d.has_temp = columns.FindGroup({"temp"}, need.temp, "temperature in degrees C", &ct_);
+  d.has_time = columns.FindGroup({"t"}, false, "time in seconds", &ctime_);
+  station_col_ = columns.Find("station");
   for (const auto& name : spec.text_columns) {
-    auto it = index.find(name);
-    if (it == index.end())
-      throw DataError(file + ":" + std::to_string(header_line) + ": missing column '" + name + "'");
+    const long col = columns.FindText(name);
     d.text[name];
-    text_cols_.emplace_back(name, static_cast<long>(it->second));
+    text_cols_.emplace_back(name, col);
   }
 }
 

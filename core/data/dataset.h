@@ -83,6 +83,9 @@ class DatasetReader {
   // Appends data row `text` (file line line_no, row_no-th row) to *d.
   void ParseRow(std::string_view text, size_t line_no, size_t row_no, Dataset* d, RowScratch* scratch) const;
   double Number(const RowScratch& row, long col, size_t line_no) const;
+  // Reads to the header row (into header_), returning the "# key: value"
+  // metadata lines above it.
+  std::map<std::string, std::string> ReadHeader();
   // ReadAllRows' three stages: a block of lines read (false at the end),
   // parsed, appended to *d in order; *expected_rows estimated from the
   // first block and the file's size before reading (file_bytes, 0: unknown).

@@ -153,61 +153,73 @@ class Polynomial : public incal::sdk::ModelBase {
           }
           u[i] = v;
         }
-        double M[3][3], o[3];
-        if (full_) {
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) M[i][j] = c[3 * i + j];
-          for (int i = 0; i < 3; ++i) o[i] = M[i][0] * u[0] + M[i][1] * u[1] + M[i][2] * u[2] + c[9 + i];
-        } else {
-          const double L[3][3] = {{1, 0, 0}, {c[8], 1, 0}, {c[7], c[6], 1}};
-          double R[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-          if (t == 1) {
-            const double q4 = c[9], q5 = c[10], q6 = c[11];
-            const double Rm[3][3] = {{1, q4, -q5}, {-q4, 1, q6}, {q5, -q6, 1}};
-            for (int i = 0; i < 3; ++i)
-              for (int j = 0; j < 3; ++j) R[i][j] = Rm[i][j];
-          }
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) M[i][j] = R[i][0] * L[0][j] + R[i][1] * L[1][j] + R[i][2] * L[2][j];
-          for (int i = 0; i < 3; ++i) o[i] = M[i][0] * u[0] + M[i][1] * u[1] + M[i][2] * u[2];
-        }
+        double M[3][3];
+        MatrixAfterU(t, c, M);
         if (out)
-          for (int i = 0; i < 3; ++i) out[3 * st + i] = o[i];
+          for (int i = 0; i < 3; ++i) {
+            const double mu = M[i][0] * u[0] + M[i][1] * u[1] + M[i][2] * u[2];
+            out[3 * st + i] = full_ ? mu + c[9 + i] : mu;
+          }
         if (!jac) continue;
         double* J = jac + 3 * nc * st;
         for (size_t k = 0; k < 3 * nc; ++k) J[k] = 0.0;
-        for (int row = 0; row < 3; ++row) {
-          double* jr = J + row * nc;
-          if (full_) {
-            for (int j = 0; j < 3; ++j) jr[3 * row + j] = u[j];  // M_row,j
-            jr[9 + row] = 1.0;                                    // b_row
-          } else {
-            for (int i = 0; i < 3; ++i) {
-              jr[i] = M[row][i] * s[i];  // K_i
-              jr[3 + i] = M[row][i];     // B_i
-            }
-            // L terms: dv/dq1 = (0,0,u1), dq2 = (0,0,u0), dq3 = (0,u0,0); then through R.
-            const double R2 = t == 1 ? (row == 0 ? -c[10] : row == 1 ? c[11] : 1.0) : (row == 2 ? 1.0 : 0.0);
-            const double R1 = t == 1 ? (row == 0 ? c[9] : row == 1 ? 1.0 : -c[11]) : (row == 1 ? 1.0 : 0.0);
-            jr[6] = u[1] * R2;
-            jr[7] = u[0] * R2;
-            jr[8] = u[0] * R1;
-            if (t == 1) {
-              const double v[3] = {u[0], c[8] * u[0] + u[1], c[7] * u[0] + c[6] * u[1] + u[2]};
-              jr[9] = row == 0 ? v[1] : row == 1 ? -v[0] : 0.0;   // Qr4
-              jr[10] = row == 0 ? -v[2] : row == 2 ? v[0] : 0.0;  // Qr5
-              jr[11] = row == 1 ? v[2] : row == 2 ? -v[1] : 0.0;  // Qr6
-            }
-          }
-          for (int k = 2; k <= order_; ++k)
-            for (int i = 0; i < 3; ++i) jr[base + 3 * (k - 2) + i] = M[row][i] * dsk[i][k - 2];
-        }
+        for (int row = 0; row < 3; ++row) JacobianRow(t, row, c, s, u, M, dsk, base, J + row * nc);
       }
     }
     return true;
   }
 
  private:
+  // Both helpers run per station inside EvaluateAnalytic's loop: inlined,
+  // the split costs nothing (NormalEquations/polynomial benchmarks).
+  // The matrix applied to u: the full matrix M, or R L (R = I for gravity,
+  // the small-angle rotation for the magnetometer).
+  __attribute__((always_inline)) void MatrixAfterU(int t, const double* c, double M[3][3]) const {
+    if (full_) {
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) M[i][j] = c[3 * i + j];
+      return;
+    }
+    const double L[3][3] = {{1, 0, 0}, {c[8], 1, 0}, {c[7], c[6], 1}};
+    double R[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    if (t == 1) {
+      const double q4 = c[9], q5 = c[10], q6 = c[11];
+      const double Rm[3][3] = {{1, q4, -q5}, {-q4, 1, q6}, {q5, -q6, 1}};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) R[i][j] = Rm[i][j];
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) M[i][j] = R[i][0] * L[0][j] + R[i][1] * L[1][j] + R[i][2] * L[2][j];
+  }
+
+  // Row `row` of one station's compact Jacobian (zeroed by the caller).
+  __attribute__((always_inline)) void JacobianRow(int t, int row, const double* c, const double s[3], const double u[3], const double M[3][3],
+                   const double dsk[3][6], size_t base, double* jr) const {
+    if (full_) {
+      for (int j = 0; j < 3; ++j) jr[3 * row + j] = u[j];  // M_row,j
+      jr[9 + row] = 1.0;                                    // b_row
+    } else {
+      for (int i = 0; i < 3; ++i) {
+        jr[i] = M[row][i] * s[i];  // K_i
+        jr[3 + i] = M[row][i];     // B_i
+      }
+      // L terms: dv/dq1 = (0,0,u1), dq2 = (0,0,u0), dq3 = (0,u0,0); then through R.
+      const double R2 = t == 1 ? (row == 0 ? -c[10] : row == 1 ? c[11] : 1.0) : (row == 2 ? 1.0 : 0.0);
+      const double R1 = t == 1 ? (row == 0 ? c[9] : row == 1 ? 1.0 : -c[11]) : (row == 1 ? 1.0 : 0.0);
+      jr[6] = u[1] * R2;
+      jr[7] = u[0] * R2;
+      jr[8] = u[0] * R1;
+      if (t == 1) {
+        const double v[3] = {u[0], c[8] * u[0] + u[1], c[7] * u[0] + c[6] * u[1] + u[2]};
+        jr[9] = row == 0 ? v[1] : row == 1 ? -v[0] : 0.0;   // Qr4
+        jr[10] = row == 0 ? -v[2] : row == 2 ? v[0] : 0.0;  // Qr5
+        jr[11] = row == 1 ? v[2] : row == 2 ? -v[1] : 0.0;  // Qr6
+      }
+    }
+    for (int k = 2; k <= order_; ++k)
+      for (int i = 0; i < 3; ++i) jr[base + 3 * (k - 2) + i] = M[row][i] * dsk[i][k - 2];
+  }
+
 
   int order_ = 3;
   bool full_ = false, exact_rotation_ = false, jet_jacobian_ = false;
