@@ -182,7 +182,7 @@ void WholeFit(benchmark::State& state, const ModelCase& m, const std::string& so
     FitResult r = Fit(b.fit, Plugins(), b.data);
     if (r.status != FitStatus::kConverged) state.SkipWithError(r.status_message.c_str());
     P = r.coefficients.size();
-    benchmark::DoNotOptimize(r.final_params.data());
+    benchmark::DoNotOptimize(r.assessment.final_params.data());
   }
   const long peak = PeakBytesDuring([&] { FitResult r = Fit(b.fit, Plugins(), b.data); });
   state.counters["coefficients"] = static_cast<double>(P);
@@ -266,7 +266,7 @@ void WriteStationsCsvRate(benchmark::State& state) {
   int64_t bytes = 0;
   for (auto _ : state) {
     bytes = 0;
-    WriteStationsCsv(*r.data, r.after, &r, [&](const std::string& piece) { bytes += piece.size(); });
+    WriteStationsCsv(*r.data, r.evaluation.after, &r, [&](const std::string& piece) { bytes += piece.size(); });
   }
   state.SetBytesProcessed(state.iterations() * bytes);
 }

@@ -80,15 +80,15 @@ int main(int argc, char** argv) {
   incal::FitResult prepared;
   const incal::FitSetup setup = incal::PrepareFit(config, plugins, data, &prepared, nullptr);
   const auto problem = setup.Problem(*setup.objective, setup.map);
-  std::vector<double> x[2] = {setup.map.ToFree(prepared.initial), setup.map.ToFree(prepared.initial)};
+  std::vector<double> x[2] = {setup.map.ToFree(prepared.prepared.initial), setup.map.ToFree(prepared.prepared.initial)};
   x[1][0] *= 1.0 + 1e-9;  // alternately: the problem keeps the last x's result
   int which = 0;
   const double t_ne = MedianMs(4 * repeats, [&] { problem->NormalEquationsByGroup(x[which ^= 1].data()); });
   std::string stations_csv, report_json, coefficients, html;
   const double t_csv = MedianMs(repeats, [&] {
     stations_csv.clear();
-    incal::WriteStationsCsv(*r.data, r.after, &r, [&](const std::string& piece) { stations_csv += piece; }, 2048,
-                            threads);
+    incal::WriteStationsCsv(
+        *r.data, r.evaluation.after, &r, [&](const std::string& piece) { stations_csv += piece; }, 2048, threads);
   });
   const double t_json = MedianMs(repeats, [&] { report_json = incal::ReportJson(r); });
   const double t_yaml = MedianMs(repeats, [&] { coefficients = incal::ToCoefficientsFile(r).ToYaml(); });
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   std::printf("  %-44s %9.1f\n", "Fit on the loaded data (all stages)", fit);
   std::printf("  %-44s %9.1f\n", "  of which the solver stages", r.time_fit_ms);
   std::printf("  %-44s %9.1f\n", "  of which prepare, assess, evaluate", fit - r.time_fit_ms);
-  std::printf("  %-44s %9.1f  (%d iterations)\n", "  normal equations, one evaluation", t_ne, r.iterations);
+  std::printf("  %-44s %9.1f  (%d iterations)\n", "  normal equations, one evaluation", t_ne, r.solve.iterations);
   std::printf("  %-44s %9.1f  (%.1f MB)\n", "stations.csv text", t_csv, stations_csv.size() / 1e6);
   std::printf("  %-44s %9.1f\n", "report.json text", t_json);
   std::printf("  %-44s %9.1f\n", "coefficients.yaml text", t_yaml);

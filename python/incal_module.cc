@@ -319,23 +319,26 @@ PYBIND11_MODULE(_incal, m) {
       .def_property_readonly("exit_code", [](const PyFit& f) { return f.result->ExitCode(); })
       .def("report_json", [](const PyFit& f) { return ReportJson(*f.result); })
       .def("report", [](const PyFit& f) { return DocumentOf([&](JsonSink* j) { ReportJson(*f.result, j); }); })
-      .def("stations_csv", [](const PyFit& f) { return StationsCsv(*f.result->data, f.result->after, f.result.get()); })
-      .def("stations", [](const PyFit& f) {
-        return ColumnsToPython(StationsAsColumns(*f.result->data, f.result->after, f.result.get()));
-      })
+      .def("stations_csv",
+           [](const PyFit& f) { return StationsCsv(*f.result->data, f.result->evaluation.after, f.result.get()); })
+      .def("stations",
+           [](const PyFit& f) {
+             return ColumnsToPython(StationsAsColumns(*f.result->data, f.result->evaluation.after, f.result.get()));
+           })
       .def("coefficients_yaml", [](const PyFit& f) { return ToCoefficientsFile(*f.result).ToYaml(); })
       .def("summary", [](const PyFit& f) { return SummaryText(*f.result); })
       .def("write", [](const PyFit& f, const std::string& dir) { WriteFitOutputs(*f.result, dir); })
-      .def("covariance", [](const PyFit& f) {
-        // Over the free coefficients, in free_names order (empty when rank-deficient).
-        const Eigen::MatrixXd& c = f.result->uncertainty.covariance;
-        py::array_t<double> a({c.rows(), c.cols()});
-        auto v = a.mutable_unchecked<2>();
-        for (Eigen::Index i = 0; i < c.rows(); ++i)
-          for (Eigen::Index j = 0; j < c.cols(); ++j) v(i, j) = c(i, j);
-        return a;
-      })
-      .def_property_readonly("free_names", [](const PyFit& f) { return f.result->free_names; });
+      .def("covariance",
+           [](const PyFit& f) {
+             // Over the free coefficients, in free_names order (empty when rank-deficient).
+             const Eigen::MatrixXd& c = f.result->assessment.uncertainty.covariance;
+             py::array_t<double> a({c.rows(), c.cols()});
+             auto v = a.mutable_unchecked<2>();
+             for (Eigen::Index i = 0; i < c.rows(); ++i)
+               for (Eigen::Index j = 0; j < c.cols(); ++j) v(i, j) = c(i, j);
+             return a;
+           })
+      .def_property_readonly("free_names", [](const PyFit& f) { return f.result->assessment.free_names; });
 
   g_main_thread = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
   m.def("_stop_hook_calls", [] { return py::make_tuple(g_hook_calls.load(), g_hook_calls_with_gil.load()); },

@@ -76,16 +76,16 @@ validation: {kind: kfold, k: 4, seed: 3}
       const FitResult plain = Fit(LoadFitConfig(dir / "fit.yaml", set), test::BuildPlugins());
       const ComparisonRow& row = o.folds[f];
       EXPECT_EQ(row.status, StatusOf(plain.status));
-      EXPECT_EQ(*row.cost, plain.cost_final);
-      EXPECT_EQ(*row.iterations, plain.iterations);
-      EXPECT_EQ(row.n_val, plain.holdout_stations);
-      EXPECT_EQ(row.val.inc.rms, plain.after_holdout.inc.rms);
-      EXPECT_EQ(row.val.tf.rms, plain.after_holdout.tf.rms);
-      EXPECT_EQ(row.val.azi.rms, plain.after_holdout.azi.rms);
-      EXPECT_EQ(row.val.azi.max_abs, plain.after_holdout.azi.max_abs);
-      EXPECT_EQ(row.fit.azi.rms, plain.after_fit.azi.rms);
+      EXPECT_EQ(*row.cost, plain.solve.cost_final);
+      EXPECT_EQ(*row.iterations, plain.solve.iterations);
+      EXPECT_EQ(row.n_val, plain.prepared.holdout_stations);
+      EXPECT_EQ(row.val.inc.rms, plain.evaluation.after_holdout.inc.rms);
+      EXPECT_EQ(row.val.tf.rms, plain.evaluation.after_holdout.tf.rms);
+      EXPECT_EQ(row.val.azi.rms, plain.evaluation.after_holdout.azi.rms);
+      EXPECT_EQ(row.val.azi.max_abs, plain.evaluation.after_holdout.azi.max_abs);
+      EXPECT_EQ(row.fit.azi.rms, plain.evaluation.after_fit.azi.rms);
       for (size_t s = 0; s < d.size(); ++s)
-        if (plain.is_holdout[s]) pooled[s] = plain.after.errors[s];
+        if (plain.prepared.is_holdout[s]) pooled[s] = plain.evaluation.after.errors[s];
     }
     // The summary pools each station's error from the fold that held it out.
     const AngleErrorStats all = SummariseErrors(pooled, true);

@@ -60,7 +60,8 @@ TEST(Concurrency, EverySolverAndModelFitsFromEightThreadsAsSerially) {
       for (auto& t : threads) t.join();
       for (size_t t = 0; t < results.size(); ++t) {
         ASSERT_EQ(errors[t], "") << model_name << " " << solver->plugin->name;
-        EXPECT_EQ(results[t].final_params, serial.final_params) << model_name << " " << solver->plugin->name;
+        EXPECT_EQ(results[t].assessment.final_params, serial.assessment.final_params)
+            << model_name << " " << solver->plugin->name;
         std::string why;
         EXPECT_TRUE(VerifyOutputSet(dir / (model_name + "-" + solver->plugin->name + "-" + std::to_string(t)), &why))
             << why;
@@ -188,12 +189,13 @@ TEST(Concurrency, StationsCsvIsTheSameOnAnyNumberOfThreads) {
   const FitResult one = Fit(fc, test::BuildPlugins());
   fc.threads = 3;
   const FitResult three = Fit(fc, test::BuildPlugins());
-  EXPECT_EQ(one.final_params, three.final_params);
-  const std::string expected = StationsCsv(*one.data, one.after, &one);
+  EXPECT_EQ(one.assessment.final_params, three.assessment.final_params);
+  const std::string expected = StationsCsv(*one.data, one.evaluation.after, &one);
   for (int threads : {1, 2, 3, 8})
     for (size_t block : {1, 100, 2999, 3000, 5000}) {
       std::string text;
-      WriteStationsCsv(*three.data, three.after, &three, [&](const std::string& t) { text += t; }, block, threads);
+      WriteStationsCsv(
+          *three.data, three.evaluation.after, &three, [&](const std::string& t) { text += t; }, block, threads);
       EXPECT_EQ(text, expected) << threads << " threads, blocks of " << block;
     }
 }
@@ -275,7 +277,7 @@ TEST(Concurrency, FitIsTheSameOnAnyNumberOfThreads) {
   fc.holdout.every = 4;
   const FitResult one = Fit(fc, test::BuildPlugins());
   ASSERT_EQ(one.status, FitStatus::kConverged) << one.status_message;
-  const std::string csv = StationsCsv(*one.data, one.after, &one);
+  const std::string csv = StationsCsv(*one.data, one.evaluation.after, &one);
   auto same_stats = [](const SummaryStats& a, const SummaryStats& b) {
     return a.n == b.n && a.excluded == b.excluded && a.mean == b.mean && a.std == b.std && a.rms == b.rms &&
            a.max_abs == b.max_abs;
@@ -283,24 +285,24 @@ TEST(Concurrency, FitIsTheSameOnAnyNumberOfThreads) {
   for (int threads : {2, 3, 8}) {
     fc.threads = threads;
     const FitResult r = Fit(fc, test::BuildPlugins());
-    EXPECT_EQ(r.final_params, one.final_params) << threads;
-    EXPECT_EQ(r.iterations, one.iterations) << threads;
-    EXPECT_EQ(r.cost_final, one.cost_final) << threads;
-    ASSERT_TRUE(r.uncertainty.valid);
-    EXPECT_TRUE(r.uncertainty.sigma == one.uncertainty.sigma) << threads;
-    EXPECT_EQ(r.residual_rms_gravity, one.residual_rms_gravity) << threads;
-    EXPECT_EQ(r.residual_rms_magnetic, one.residual_rms_magnetic) << threads;
-    EXPECT_EQ(r.normalised_g, one.normalised_g) << threads;
-    EXPECT_EQ(r.normalised_b, one.normalised_b) << threads;
-    for (auto pick : {&FitResult::before_fit, &FitResult::before_holdout, &FitResult::after_fit,
-                      &FitResult::after_holdout}) {
-      EXPECT_TRUE(same_stats((r.*pick).inc, (one.*pick).inc)) << threads;
-      EXPECT_TRUE(same_stats((r.*pick).tf, (one.*pick).tf)) << threads;
-      EXPECT_TRUE(same_stats((r.*pick).azi, (one.*pick).azi)) << threads;
+    EXPECT_EQ(r.assessment.final_params, one.assessment.final_params) << threads;
+    EXPECT_EQ(r.solve.iterations, one.solve.iterations) << threads;
+    EXPECT_EQ(r.solve.cost_final, one.solve.cost_final) << threads;
+    ASSERT_TRUE(r.assessment.uncertainty.valid);
+    EXPECT_TRUE(r.assessment.uncertainty.sigma == one.assessment.uncertainty.sigma) << threads;
+    EXPECT_EQ(r.evaluation.residual_rms_gravity, one.evaluation.residual_rms_gravity) << threads;
+    EXPECT_EQ(r.evaluation.residual_rms_magnetic, one.evaluation.residual_rms_magnetic) << threads;
+    EXPECT_EQ(r.evaluation.normalised_g, one.evaluation.normalised_g) << threads;
+    EXPECT_EQ(r.evaluation.normalised_b, one.evaluation.normalised_b) << threads;
+    for (auto pick : {&FitEvaluation::before_fit, &FitEvaluation::before_holdout, &FitEvaluation::after_fit,
+                      &FitEvaluation::after_holdout}) {
+      EXPECT_TRUE(same_stats((r.evaluation.*pick).inc, (one.evaluation.*pick).inc)) << threads;
+      EXPECT_TRUE(same_stats((r.evaluation.*pick).tf, (one.evaluation.*pick).tf)) << threads;
+      EXPECT_TRUE(same_stats((r.evaluation.*pick).azi, (one.evaluation.*pick).azi)) << threads;
     }
-    EXPECT_TRUE(same_stats(r.qc_after.field_total, one.qc_after.field_total)) << threads;
-    EXPECT_TRUE(same_stats(r.qc_before.dip, one.qc_before.dip)) << threads;
-    EXPECT_EQ(StationsCsv(*r.data, r.after, &r), csv) << threads;
+    EXPECT_TRUE(same_stats(r.evaluation.qc_after.field_total, one.evaluation.qc_after.field_total)) << threads;
+    EXPECT_TRUE(same_stats(r.evaluation.qc_before.dip, one.evaluation.qc_before.dip)) << threads;
+    EXPECT_EQ(StationsCsv(*r.data, r.evaluation.after, &r), csv) << threads;
   }
 }
 

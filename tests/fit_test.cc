@@ -31,8 +31,8 @@ TEST(Fit, RankDeficientStandIsReportedWithTheCoefficientsNamed) {
   const FitResult r = Fit(test::FitConfigFor(s.sim_config), test::BuildPlugins(), std::make_shared<Dataset>(s.sim.data));
   EXPECT_EQ(r.status, FitStatus::kFailed);
   EXPECT_EQ(r.ExitCode(), kExitNotConverged);
-  EXPECT_LT(r.identifiability.rank, 21u);
-  EXPECT_FALSE(r.identifiability.weak.empty());
+  EXPECT_LT(r.assessment.identifiability.rank, 21u);
+  EXPECT_FALSE(r.assessment.identifiability.weak.empty());
   EXPECT_NE(r.status_message.find("rank-deficient"), std::string::npos) << r.status_message;
   for (const auto& c : r.coefficients) EXPECT_FALSE(c.sigma.has_value()) << c.name;
 }
@@ -42,7 +42,7 @@ TEST(Fit, FixedCoefficientsAndGroupsStayAtNominal) {
   s.fit.fixed = {"Qr6", "alignment"};
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
   ASSERT_EQ(r.status, FitStatus::kConverged);
-  EXPECT_EQ(r.free_names.size(), 18u);
+  EXPECT_EQ(r.assessment.free_names.size(), 18u);
   for (const auto& c : r.coefficients)
     if (c.group == CoefficientGroup::kAlignment) {
       EXPECT_TRUE(c.fixed);
@@ -65,13 +65,13 @@ TEST(Fit, HoldoutStationsAreNotFitted) {
   s.fit.holdout.every = 4;
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
   ASSERT_EQ(r.status, FitStatus::kConverged);
-  EXPECT_EQ(r.holdout_stations, s.data->size() / 4);
-  EXPECT_EQ(r.fit_stations + r.holdout_stations, s.data->size());
-  EXPECT_EQ(r.after_holdout.inc.n, r.holdout_stations);
+  EXPECT_EQ(r.prepared.holdout_stations, s.data->size() / 4);
+  EXPECT_EQ(r.prepared.fit_stations + r.prepared.holdout_stations, s.data->size());
+  EXPECT_EQ(r.evaluation.after_holdout.inc.n, r.prepared.holdout_stations);
   // Held-out errors after calibration are of the same order as fitted ones
   // and far below the uncalibrated ones.
-  EXPECT_LT(r.after_holdout.azi.rms, 0.5 * r.before_holdout.azi.rms);
-  EXPECT_LT(r.after_holdout.inc.rms, 3.0 * r.after_fit.inc.rms);
+  EXPECT_LT(r.evaluation.after_holdout.azi.rms, 0.5 * r.evaluation.before_holdout.azi.rms);
+  EXPECT_LT(r.evaluation.after_holdout.inc.rms, 3.0 * r.evaluation.after_fit.inc.rms);
 }
 
 TEST(Fit, CalibratedAnglesMatchNoiseLevel) {
@@ -80,9 +80,9 @@ TEST(Fit, CalibratedAnglesMatchNoiseLevel) {
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
   ASSERT_EQ(r.status, FitStatus::kConverged);
   const double inc_expected = s.sim_config.noise_g / s.sim_config.reference.gravity * 180.0 / M_PI;
-  EXPECT_NEAR(r.after_fit.inc.rms / inc_expected, 1.0, 0.25);
-  EXPECT_NEAR(r.residual_rms_gravity / s.sim_config.noise_g, 1.0, 0.15);
-  EXPECT_NEAR(r.residual_rms_magnetic / s.sim_config.noise_b, 1.0, 0.15);
+  EXPECT_NEAR(r.evaluation.after_fit.inc.rms / inc_expected, 1.0, 0.25);
+  EXPECT_NEAR(r.evaluation.residual_rms_gravity / s.sim_config.noise_g, 1.0, 0.15);
+  EXPECT_NEAR(r.evaluation.residual_rms_magnetic / s.sim_config.noise_b, 1.0, 0.15);
 }
 
 TEST(Fit, ConcurrentFitsOnSharedPluginsGiveIdenticalResults) {
@@ -93,7 +93,7 @@ TEST(Fit, ConcurrentFitsOnSharedPluginsGiveIdenticalResults) {
   for (size_t t = 0; t < results.size(); ++t)
     threads.emplace_back([&, t] { results[t] = Fit(s.fit, test::BuildPlugins(), s.data); });
   for (auto& t : threads) t.join();
-  for (const auto& r : results) EXPECT_EQ(r.final_params, serial.final_params);
+  for (const auto& r : results) EXPECT_EQ(r.assessment.final_params, serial.assessment.final_params);
 }
 
 TEST(Fit, TooFewStationsIsADataError) {

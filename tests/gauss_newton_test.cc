@@ -27,7 +27,7 @@ TEST(GaussNewton, ConvergesFromPoorStartToTheSameOptimum) {
   auto objective = MakeReferenceObjective(*s.data, s.fit.reference, {}, true, true);
   std::vector<size_t> all(s.data->size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
-  std::vector<double> start = ref.initial;
+  std::vector<double> start = ref.prepared.initial;
   for (int i = 0; i < 3; ++i) start[i] *= 1.3, start[6 + i] *= 0.7, start[3 + i] = 0.05, start[9 + i] = 2500;
   for (int i = 12; i < 21; ++i) start[i] = 0.05 * ((i % 2) ? 1 : -1);
   LeastSquaresProblem problem(*s.data, model, *objective, all, ParameterMap::AllFree(start));
@@ -39,7 +39,7 @@ TEST(GaussNewton, ConvergesFromPoorStartToTheSameOptimum) {
   ASSERT_EQ(sum.status, INCAL_SOLVE_CONVERGED) << sum.message;
   EXPECT_LT(sum.final_cost, sum.initial_cost);
   for (size_t i = 0; i < x.size(); ++i)
-    EXPECT_NEAR(x[i], ref.final_params[i], 1e-6 * *ref.coefficients[i].sigma) << ref.coefficients[i].name;
+    EXPECT_NEAR(x[i], ref.assessment.final_params[i], 1e-6 * *ref.coefficients[i].sigma) << ref.coefficients[i].name;
 }
 
 TEST(GaussNewton, StopsAtMaxIterationsAsNotConverged) {
@@ -47,7 +47,7 @@ TEST(GaussNewton, StopsAtMaxIterationsAsNotConverged) {
   s.fit.solver.options = {{"max_iterations", "1"}};
   const FitResult r = Fit(s.fit, test::BuildPlugins(), s.data);
   EXPECT_EQ(r.status, FitStatus::kNotConverged) << r.status_message;
-  EXPECT_EQ(r.iterations, 1);
+  EXPECT_EQ(r.solve.iterations, 1);
   EXPECT_EQ(r.ExitCode(), kExitNotConverged);
 }
 

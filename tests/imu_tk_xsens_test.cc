@@ -74,14 +74,14 @@ TEST(ImuTkXsens, SideBySideWithImuTkOnItsOwnRecording) {
   EXPECT_GE(d.intervals.size(), 38u);
   EXPECT_LE(d.intervals.size(), 42u);
   // |G| - g over the interval means: no worse than imu_tk's.
-  EXPECT_LE(r.residual_rms_gravity, imu.interval_rms);
+  EXPECT_LE(r.evaluation.residual_rms_gravity, imu.interval_rms);
   double scale[3], bias[3];
   ToImuTkConvention(r, scale, bias);
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(scale[k] / imu.scale[k], 1.0, 1e-3) << "axis " << k;
     EXPECT_NEAR(bias[k], imu.bias[k], 1.0) << "axis " << k;  // counts; the range is 26922-40115
   }
-  EXPECT_EQ(r.unused.size(), 12u);  // the magnetometer and the alignment are not fitted
+  EXPECT_EQ(r.prepared.unused.size(), 12u);  // the magnetometer and the alignment are not fitted
 }
 
 }  // namespace

@@ -103,15 +103,15 @@ TEST(InvariantObjective, RecoversTheTruthOfEveryBuiltInModelModuloTheGauge) {
     const Simulation sim = Simulate(sc, Plugins());
     const FitResult r = Fit(InvariantConfig(sc), Plugins(), std::make_shared<Dataset>(sim.data));
     ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
-    EXPECT_EQ(r.start, "gravity ellipsoid, magnetic ellipsoid");
+    EXPECT_EQ(r.solve.start, "gravity ellipsoid, magnetic ellipsoid");
     const std::vector<double> truth = c.full ? InLowerTriangularGauge(sim.truth) : sim.truth;
     if (c.full) {
       // The accelerometer's matrix is held lower-triangular, one element per rotation axis.
-      EXPECT_EQ(r.gauge_fixed, (std::vector<std::string>{"M_G23", "M_G13", "M_G12"}));
-      ASSERT_EQ(r.gauge.size(), 3u);
-      EXPECT_NE(r.gauge[0].find("rotation about x of both triads"), std::string::npos) << r.gauge[0];
+      EXPECT_EQ(r.prepared.gauge_fixed, (std::vector<std::string>{"M_G23", "M_G13", "M_G12"}));
+      ASSERT_EQ(r.prepared.gauge.size(), 3u);
+      EXPECT_NE(r.prepared.gauge[0].find("rotation about x of both triads"), std::string::npos) << r.prepared.gauge[0];
     } else {
-      EXPECT_TRUE(r.gauge.empty()) << r.gauge[0];
+      EXPECT_TRUE(r.prepared.gauge.empty()) << r.prepared.gauge[0];
     }
     for (size_t i = 0; i < r.coefficients.size(); ++i) {
       const CoefficientReport& k = r.coefficients[i];
@@ -134,8 +134,8 @@ TEST(InvariantObjective, MagnitudeResidualsMatchTheSimulatedNoise) {
   ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   // The magnitude of a vector with isotropic noise sigma per component has
   // noise sigma along it; 896 stations give the RMS to about 2.4%.
-  EXPECT_NEAR(r.residual_rms_gravity / sc.noise_g, 1.0, 0.1);
-  EXPECT_NEAR(r.residual_rms_magnetic / sc.noise_b, 1.0, 0.1);
+  EXPECT_NEAR(r.evaluation.residual_rms_gravity / sc.noise_g, 1.0, 0.1);
+  EXPECT_NEAR(r.evaluation.residual_rms_magnetic / sc.noise_b, 1.0, 0.1);
 }
 
 // An azimuth-0 stand keeps gravity, the field and the tool axis in one
@@ -172,7 +172,7 @@ TEST(InvariantObjective, ReferenceObjectiveWithoutStandAnglesSaysWhy) {
   // Without angles every row is a station, and the invariant fit needs none.
   const FitResult r = Fit(InvariantConfig(sc), Plugins(), std::make_shared<Dataset>(sim.data));
   EXPECT_EQ(r.status, FitStatus::kConverged) << r.status_message;
-  EXPECT_EQ(r.after_fit.inc.n, 0u);
+  EXPECT_EQ(r.evaluation.after_fit.inc.n, 0u);
 }
 
 // Only the triad in the file is fitted, reported and applied.
@@ -259,7 +259,7 @@ TEST(InvariantObjective, EverySolverTemperatureTermsFixedAndBounds) {
   for (size_t f = 1; f < fits.size(); ++f)
     for (size_t i = 0; i < fits[0].coefficients.size(); ++i)
       EXPECT_NEAR(fits[f].coefficients[i].value, fits[0].coefficients[i].value, 1e-3 * *fits[0].coefficients[i].sigma)
-          << fits[f].solver << " " << fits[0].coefficients[i].name;
+          << fits[f].prepared.solver << " " << fits[0].coefficients[i].name;
 
   // fixed and bounds: Qr6 held at nominal, Qr4 bounded tighter than its truth.
   FitConfig fb = InvariantConfig(sc);
@@ -350,7 +350,7 @@ TEST(ReferenceEstimate, JacobianMatchesCentralDifferencesForBothObjectives) {
     ASSERT_EQ(setup.objective->reference_parameters().size(), 3u);
     EXPECT_EQ(setup.table.names.back(), "dip_ref");
     auto problem = setup.Problem(*setup.objective, setup.map);
-    std::vector<double> p = setup.start.empty() ? r.initial : setup.start;
+    std::vector<double> p = setup.start.empty() ? r.prepared.initial : setup.start;
     p[p.size() - 3] *= 1.01, p[p.size() - 2] *= 0.99, p[p.size() - 1] += 0.7;  // away from the configured values
     SCOPED_TRACE(ToString(kind));
     test::ExpectJacobianMatchesCentralDifferences(*problem, setup.map.ToFree(p), 1e-6);
@@ -375,7 +375,7 @@ TEST(ReferenceEstimate, DipIsRecoveredWithItsSigmaByBothObjectives) {
     ASSERT_TRUE(dip.sigma.has_value());
     EXPECT_LT(std::fabs(dip.value - sc.reference.dip_deg), 4 * *dip.sigma) << dip.value << " +- " << *dip.sigma;
     EXPECT_LT(*dip.sigma, 0.05);
-    EXPECT_DOUBLE_EQ(r.reference.dip_deg, dip.value);  // the results are judged against the estimate
+    EXPECT_DOUBLE_EQ(r.evaluation.reference.dip_deg, dip.value);  // the results are judged against the estimate
     for (size_t i = 0; i + 1 < r.coefficients.size(); ++i)
       EXPECT_LT(std::fabs(r.coefficients[i].value - sim.truth[i]), 4 * *r.coefficients[i].sigma) << r.coefficients[i].name;
     // coefficients.yaml carries the estimated reference, not as a model parameter.

@@ -180,7 +180,7 @@ TEST_P(ModelConformance, RecoversSimulatedTruthWithinFourSigma) {
     Simulation sim;
     const FitResult r = FitSimulated(Stand(seed), &sim);
     ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
-    ASSERT_TRUE(r.uncertainty.valid);
+    ASSERT_TRUE(r.assessment.uncertainty.valid);
     for (size_t i = 0; i < r.coefficients.size(); ++i) {
       const auto& c = r.coefficients[i];
       ASSERT_TRUE(c.sigma.has_value());
@@ -210,11 +210,11 @@ TEST_P(ModelConformance, SigmasConsistentWithSimulatedNoise) {
     }
     // Noise estimate per group: relative sd of a sigma estimated from m
     // residuals is 1/sqrt(2m); allow 4 of them.
-    for (size_t k = 0; k < r.residual_groups.size(); ++k) {
-      const double est = r.uncertainty.group_sigma[k] * r.residual_groups[k].sigma;
-      const double truth = r.residual_groups[k].name == "gravity" ? sc.noise_g : sc.noise_b;
-      const double rel = 4.0 / std::sqrt(2.0 * r.uncertainty.group_dof[k]);
-      EXPECT_NEAR(est / truth, 1.0, rel) << r.residual_groups[k].name << " seed " << seed;
+    for (size_t k = 0; k < r.prepared.residual_groups.size(); ++k) {
+      const double est = r.assessment.uncertainty.group_sigma[k] * r.prepared.residual_groups[k].sigma;
+      const double truth = r.prepared.residual_groups[k].name == "gravity" ? sc.noise_g : sc.noise_b;
+      const double rel = 4.0 / std::sqrt(2.0 * r.assessment.uncertainty.group_dof[k]);
+      EXPECT_NEAR(est / truth, 1.0, rel) << r.prepared.residual_groups[k].name << " seed " << seed;
     }
   }
   // The sample sd of kSeeds standard normals has relative sd 1/sqrt(2(kSeeds-1)); 4 of them.

@@ -25,7 +25,7 @@ void ExpectSameFit(const FitResult& base, const FitResult& poly, const std::vect
   ASSERT_EQ(base.status, FitStatus::kConverged);
   ASSERT_EQ(poly.status, FitStatus::kConverged);
   ASSERT_EQ(poly.coefficients.size(), base.coefficients.size());
-  const double cg = poly.constants[0], cb = poly.constants[1];
+  const double cg = poly.prepared.constants[0], cb = poly.prepared.constants[1];
   for (size_t i = 0; i < base.coefficients.size(); ++i) {
     EXPECT_EQ(poly.coefficients[i].name, base.coefficients[i].name);
     double expected = base.coefficients[i].value, sigma = *base.coefficients[i].sigma;
@@ -34,9 +34,9 @@ void ExpectSameFit(const FitResult& base, const FitResult& poly, const std::vect
     EXPECT_NEAR(poly.coefficients[i].value, expected, 1e-6 * sigma) << base.coefficients[i].name;
     EXPECT_NEAR(*poly.coefficients[i].sigma / sigma, 1.0, 1e-6) << base.coefficients[i].name;
   }
-  for (size_t s = 0; s < base.after.g.size(); ++s) {
-    ASSERT_LT((poly.after.g[s] - base.after.g[s]).norm(), 1e-12);
-    ASSERT_LT((poly.after.b[s] - base.after.b[s]).norm(), 1e-7);
+  for (size_t s = 0; s < base.evaluation.after.g.size(); ++s) {
+    ASSERT_LT((poly.evaluation.after.g[s] - base.evaluation.after.g[s]).norm(), 1e-12);
+    ASSERT_LT((poly.evaluation.after.b[s] - base.evaluation.after.b[s]).norm(), 1e-7);
   }
 }
 

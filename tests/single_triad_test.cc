@@ -34,15 +34,15 @@ TEST(SingleTriad, SimulateFitAndApplyWithAnAccelerometerOnly) {
   fc.holdout.fraction = 0.2;
   const FitResult r = Fit(fc, Plugins());
   ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
-  ASSERT_EQ(r.residual_groups.size(), 1u);
-  EXPECT_EQ(r.residual_groups[0].name, "gravity");
+  ASSERT_EQ(r.prepared.residual_groups.size(), 1u);
+  EXPECT_EQ(r.prepared.residual_groups[0].name, "gravity");
   for (size_t i = 0; i < r.coefficients.size(); ++i)
     EXPECT_LT(std::fabs(r.coefficients[i].value - sim.truth[i]), 4 * *r.coefficients[i].sigma) << r.coefficients[i].name;
   // Inclination and toolface only; no azimuth or magnetic QC without a magnetometer.
-  EXPECT_GT(r.after_fit.inc.n, 0u);
-  EXPECT_GT(r.after_fit.tf.n, 0u);
-  EXPECT_EQ(r.after_fit.azi.n, 0u);
-  EXPECT_NEAR(r.residual_rms_gravity / sc.noise_g, 1.0, 0.15);
+  EXPECT_GT(r.evaluation.after_fit.inc.n, 0u);
+  EXPECT_GT(r.evaluation.after_fit.tf.n, 0u);
+  EXPECT_EQ(r.evaluation.after_fit.azi.n, 0u);
+  EXPECT_NEAR(r.evaluation.residual_rms_gravity / sc.noise_g, 1.0, 0.15);
 
   WriteFitOutputs(r, dir / "out");
   const std::string report = test::ReadFile(dir / "out/report.json");
@@ -58,8 +58,8 @@ TEST(SingleTriad, SimulateFitAndApplyWithAnAccelerometerOnly) {
 
   // apply reproduces the fit's corrected vectors from coefficients.yaml.
   const ApplyResult a = Apply(dir / "out/coefficients.yaml", dir / "stand.csv", Plugins());
-  ASSERT_EQ(a.stations.g.size(), r.after.g.size());
-  for (size_t i = 0; i < a.stations.g.size(); ++i) ASSERT_EQ(a.stations.g[i], r.after.g[i]);
+  ASSERT_EQ(a.stations.g.size(), r.evaluation.after.g.size());
+  for (size_t i = 0; i < a.stations.g.size(); ++i) ASSERT_EQ(a.stations.g[i], r.evaluation.after.g[i]);
 }
 
 // The example stand split into an accelerometer file and a magnetometer

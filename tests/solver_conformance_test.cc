@@ -48,7 +48,7 @@ std::vector<double> ReferenceOptimum(const FitConfig& fc, const Simulation& sim)
   FitResult scratch;
   const FitSetup setup = PrepareFit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data), &scratch);
   const auto problem = setup.Problem(*setup.objective, setup.map);
-  std::vector<double> x = setup.map.ToFree(scratch.initial);
+  std::vector<double> x = setup.map.ToFree(scratch.prepared.initial);
   const size_t m = problem->num_residuals(), P = problem->num_parameters();
   std::vector<double> r(m), jac(m * P);
   for (int it = 0; it < 50; ++it) {
@@ -135,7 +135,7 @@ TEST_P(SolverConformance, ReportsFailureOnARankDeficientProblem) {
   const FitResult r = FitWith(sc, sim, GetParam());
   EXPECT_EQ(r.status, FitStatus::kFailed) << r.status_message;
   EXPECT_EQ(r.ExitCode(), kExitNotConverged);
-  EXPECT_FALSE(r.identifiability.weak.empty());
+  EXPECT_FALSE(r.assessment.identifiability.weak.empty());
   for (const auto& c : r.coefficients) EXPECT_FALSE(c.sigma.has_value());
 }
 
@@ -162,8 +162,8 @@ TEST_P(SolverConformance, RobustLossRecoversTruthDespiteMisSetStations) {
     EXPECT_GT(plain_worst, 8.0) << kind;
     // The mis-set stations are the ones flagged.
     std::set<std::string> flagged;
-    for (size_t i = 0; i < r.largest_residuals.size() && flagged.size() < sim.outlier_stations.size(); ++i)
-      flagged.insert(r.largest_residuals[i].station);
+    for (size_t i = 0; i < r.evaluation.largest_residuals.size() && flagged.size() < sim.outlier_stations.size(); ++i)
+      flagged.insert(r.evaluation.largest_residuals[i].station);
     EXPECT_EQ(flagged, std::set<std::string>(sim.outlier_stations.begin(), sim.outlier_stations.end())) << kind;
   }
 }
@@ -189,7 +189,7 @@ TEST_P(SolverConformance, SharedSettingsHaveOneNameAndOldNamesStillWork) {
     const std::string v = value.at(new_key);
     const FitResult renamed = FitWith(sc, sim, GetParam(), [&](FitConfig* c) { c->solver.options = {{new_key, v}}; });
     const FitResult old = FitWith(sc, sim, GetParam(), [&](FitConfig* c) { c->solver.options = {{old_key, v}}; });
-    EXPECT_EQ(old.final_params, renamed.final_params) << old_key;
+    EXPECT_EQ(old.assessment.final_params, renamed.assessment.final_params) << old_key;
     ASSERT_FALSE(warnings.empty()) << old_key;
     EXPECT_NE(warnings.back().find("solver.options." + old_key + " is deprecated"), std::string::npos) << warnings.back();
     EXPECT_NE(warnings.back().find(new_key), std::string::npos) << warnings.back();

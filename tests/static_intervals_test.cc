@@ -96,7 +96,7 @@ TEST(StaticIntervals, FindsEveryStillPeriodAndNoneSpansAMotion) {
   // Every candidate threshold is reported with its normalised cost.
   EXPECT_EQ(d.candidates.size(), 9u);
   // Interval means: 2 counts per sample over >= 200 samples per mean.
-  EXPECT_EQ(r.fit_stations, 30u);
+  EXPECT_EQ(r.prepared.fit_stations, 30u);
   // The stations of the written outputs are the intervals, listed in intervals.csv.
   WriteFitOutputs(r, dir / "out");
   const std::string csv = test::ReadFile(dir / "out/intervals.csv");

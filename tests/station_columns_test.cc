@@ -79,20 +79,20 @@ FitResult FitStand(const Dataset& data, ObjectiveKind objective = ObjectiveKind:
 TEST(StationColumns, AreStationsCsvCellForCell) {
   const Simulation sim = Simulate(test::StandConfig("linear21", {}, 31), test::BuildPlugins());
   const FitResult fit = FitStand(sim.data);
-  ExpectColumnsAreTheCsv(*fit.data, fit.after, &fit);
-  ExpectColumnsAreTheCsv(*fit.data, fit.after, nullptr);  // apply's columns
+  ExpectColumnsAreTheCsv(*fit.data, fit.evaluation.after, &fit);
+  ExpectColumnsAreTheCsv(*fit.data, fit.evaluation.after, nullptr);  // apply's columns
 
   Dataset magnetometer = sim.data;  // a magnetometer alone
   magnetometer.has_gravity = false;
   magnetometer.raw_g.clear();
   const FitResult m = FitStand(magnetometer);
-  ExpectColumnsAreTheCsv(*m.data, m.after, &m);
+  ExpectColumnsAreTheCsv(*m.data, m.evaluation.after, &m);
 
   Dataset no_angles = sim.data;  // reference-free
   no_angles.has_angles = false;
   no_angles.angles.clear();
   const FitResult i = FitStand(no_angles, ObjectiveKind::kInvariant);
-  ExpectColumnsAreTheCsv(*i.data, i.after, &i);
+  ExpectColumnsAreTheCsv(*i.data, i.evaluation.after, &i);
 }
 
 }  // namespace

@@ -55,10 +55,11 @@ TEST(Strategy, JointAtLeastAsGoodOnHeldOutAnglesOnAnUnbalancedSchedule) {
     const FitResult stepwise = FitStrategy(sc, sim, "stepwise", holdout);
     ASSERT_EQ(joint.status, FitStatus::kConverged);
     ASSERT_EQ(stepwise.status, FitStatus::kConverged);
-    EXPECT_LE(joint.after_holdout.inc.rms, stepwise.after_holdout.inc.rms) << seed;
-    EXPECT_LE(joint.after_holdout.tf.rms, stepwise.after_holdout.tf.rms) << seed;
-    EXPECT_LE(joint.after_holdout.azi.rms, stepwise.after_holdout.azi.rms) << seed;
-    EXPECT_LE(joint.cost_final, stepwise.cost_final);  // joint minimises the same cost over all coefficients
+    EXPECT_LE(joint.evaluation.after_holdout.inc.rms, stepwise.evaluation.after_holdout.inc.rms) << seed;
+    EXPECT_LE(joint.evaluation.after_holdout.tf.rms, stepwise.evaluation.after_holdout.tf.rms) << seed;
+    EXPECT_LE(joint.evaluation.after_holdout.azi.rms, stepwise.evaluation.after_holdout.azi.rms) << seed;
+    EXPECT_LE(joint.solve.cost_final,
+              stepwise.solve.cost_final);  // joint minimises the same cost over all coefficients
   }
 }
 
@@ -100,8 +101,8 @@ TEST(AllowWeak, FixesTheTemperatureTermsASingleTemperatureCannotDetermine) {
   const FitResult r = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
   EXPECT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   EXPECT_EQ(r.ExitCode(), 0);
-  ASSERT_EQ(r.fixed_weak.size(), 21u);
-  for (const auto& name : r.fixed_weak) EXPECT_NE(name.find("@T1"), std::string::npos) << name;
+  ASSERT_EQ(r.assessment.fixed_weak.size(), 21u);
+  for (const auto& name : r.assessment.fixed_weak) EXPECT_NE(name.find("@T1"), std::string::npos) << name;
   EXPECT_NE(r.status_message.find("allow_weak"), std::string::npos);
 }
 
@@ -117,18 +118,19 @@ TEST(AllowWeak, CubicTermsOfAnAxisThatNeverLeavesFullScale) {
   const FitResult plain = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
   EXPECT_EQ(plain.ExitCode(), kExitNotConverged);
   bool names_gz = false;
-  for (size_t i : plain.identifiability.weak) names_gz |= plain.free_names[i] == "C2_Gz" || plain.free_names[i] == "C3_Gz";
+  for (size_t i : plain.assessment.identifiability.weak)
+    names_gz |= plain.assessment.free_names[i] == "C2_Gz" || plain.assessment.free_names[i] == "C3_Gz";
   EXPECT_TRUE(names_gz) << plain.status_message;
   fc.allow_weak = true;
   const FitResult r = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
   EXPECT_EQ(r.ExitCode(), 0) << r.status_message;
-  ASSERT_FALSE(r.fixed_weak.empty());
+  ASSERT_FALSE(r.assessment.fixed_weak.empty());
   // The rank's null direction (the z accelerometer's cubic response) goes
   // first; then terms whose sigma is physically too large (model.weak_limits):
   // higher-order terms of axes that barely move, never the x and y
   // accelerometer scales, which this stand does determine.
-  EXPECT_NE(r.fixed_weak.front().find("_Gz"), std::string::npos) << r.fixed_weak.front();
-  for (const auto& n : r.fixed_weak) {
+  EXPECT_NE(r.assessment.fixed_weak.front().find("_Gz"), std::string::npos) << r.assessment.fixed_weak.front();
+  for (const auto& n : r.assessment.fixed_weak) {
     EXPECT_NE(n, "K_Gx");
     EXPECT_NE(n, "K_Gy");
   }

@@ -28,7 +28,7 @@ TEST(WeakCoefficients, FourStationsAtOneInclinationNameTheScaleTheyCannotSee) {
   sc.schedule.tf_deg = {0, 90, 180, 270};
   sc.schedule.azi_deg = {30};
   const FitResult r = FitSimulated(sc, Simulate(sc, test::BuildPlugins()));
-  ASSERT_EQ(r.identifiability.rank, r.free_names.size()) << "the rank check alone would pass";
+  ASSERT_EQ(r.assessment.identifiability.rank, r.assessment.free_names.size()) << "the rank check alone would pass";
   EXPECT_EQ(r.status, FitStatus::kFailed) << r.status_message;
   EXPECT_EQ(r.ExitCode(), kExitNotConverged);
   EXPECT_TRUE(Named(r, "K_Gz")) << r.status_message;
@@ -47,7 +47,7 @@ TEST(WeakCoefficients, HighOrderPolynomialOnAHalfToolfaceStandIsWeak) {
   const FitResult r = FitSimulated(sc, sim);
   ASSERT_EQ(r.coefficients.size(), 45u);
   EXPECT_EQ(r.ExitCode(), kExitNotConverged) << r.status_message;
-  EXPECT_FALSE(r.weak_by_sigma.empty()) << r.status_message;
+  EXPECT_FALSE(r.assessment.weak_by_sigma.empty()) << r.status_message;
   // The same model on the full stand is well determined: the check is not
   // simply against the coefficient count.
   SimulationConfig full = sc;
@@ -71,8 +71,8 @@ TEST(WeakCoefficients, LimitsAreConfigurableAndAllowWeakFixesThem) {
   fc.allow_weak = true;
   const FitResult fixed = Fit(fc, test::BuildPlugins(), std::make_shared<Dataset>(sim.data));
   EXPECT_EQ(fixed.ExitCode(), 0) << fixed.status_message;
-  EXPECT_FALSE(fixed.fixed_weak.empty());
-  for (const auto& n : fixed.fixed_weak) EXPECT_EQ(n.rfind("B_", 0), 0u) << n;
+  EXPECT_FALSE(fixed.assessment.fixed_weak.empty());
+  for (const auto& n : fixed.assessment.fixed_weak) EXPECT_EQ(n.rfind("B_", 0), 0u) << n;
 }
 
 TEST(WeakCoefficients, TemperatureTermsAreJudgedOverTheTemperatureSpan) {

@@ -20,7 +20,7 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
 
 int FitResult::ExitCode() const {
   if (status != FitStatus::kConverged) return kExitNotConverged;
-  if (identifiability.rank < free_names.size()) return kExitNotConverged;
+  if (assessment.identifiability.rank < assessment.free_names.size()) return kExitNotConverged;
   return kExitSuccess;
 }
 
@@ -105,8 +105,8 @@ namespace {
 void ReportCoefficients(const FitSetup& setup, FitResult* r) {
   const size_t P = setup.model->num_parameters();
   std::vector<std::string> weak_names;
-  for (size_t i : r->identifiability.weak) weak_names.push_back(r->free_names[i]);
-  for (size_t i = 0; i < r->final_params.size(); ++i) {
+  for (size_t i : r->assessment.identifiability.weak) weak_names.push_back(r->assessment.free_names[i]);
+  for (size_t i = 0; i < r->assessment.final_params.size(); ++i) {
     CoefficientReport c;
     c.name = setup.table.names[i];
     if (i < setup.table.model_size) {
@@ -119,14 +119,15 @@ void ReportCoefficients(const FitSetup& setup, FitResult* r) {
       c.kind = CoefficientKind::kReference;
       c.unit = c.name == "G_ref" ? GravityUnit(setup.config->reference) : c.name == "B_ref" ? "nT" : "deg";
     }
-    c.value = r->final_params[i];
+    c.value = r->assessment.final_params[i];
     c.fixed = setup.map.free_index[i] < 0;
-    c.unused = std::find(r->unused.begin(), r->unused.end(), c.name) != r->unused.end();
-    c.gauge = std::find(r->gauge_fixed.begin(), r->gauge_fixed.end(), c.name) != r->gauge_fixed.end();
-    if (!c.fixed && r->uncertainty.valid) c.sigma = r->uncertainty.sigma[setup.map.free_index[i]];
+    c.unused = std::find(r->prepared.unused.begin(), r->prepared.unused.end(), c.name) != r->prepared.unused.end();
+    c.gauge = std::find(r->prepared.gauge_fixed.begin(), r->prepared.gauge_fixed.end(), c.name) !=
+              r->prepared.gauge_fixed.end();
+    if (!c.fixed && r->assessment.uncertainty.valid) c.sigma = r->assessment.uncertainty.sigma[setup.map.free_index[i]];
     c.weak = std::find(weak_names.begin(), weak_names.end(), c.name) != weak_names.end();
     if (c.weak) c.weak_reason = "in a direction the data do not determine (rank)";
-    for (const auto& w : r->weak_by_sigma)
+    for (const auto& w : r->assessment.weak_by_sigma)
       if (w.index == i) c.weak = true, c.weak_reason = w.reason;
     r->coefficients.push_back(c);
   }
@@ -143,9 +144,9 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
   // reference totals are estimated): on a second thread meanwhile.
   std::future<BeforeState> before;
   if (config.threads > 1 && !config.objective.estimate.any()) {
-    const std::vector<bool> holdout = r.is_holdout;
+    const std::vector<bool> holdout = r.prepared.is_holdout;
     before = std::async(std::launch::async, [&setup, &r, holdout] {
-      return EvaluateBefore(setup, r.initial, holdout, setup.config->reference);
+      return EvaluateBefore(setup, r.prepared.initial, holdout, setup.config->reference);
     });
   }
   auto check_stop = [&config] {
@@ -153,8 +154,8 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
   };
   for (;;) {
     check_stop();
-    r.cost_history.clear();
-    r.robust_noise.clear();
+    r.solve.cost_history.clear();
+    r.robust.noise.clear();
     auto problem = setup.Problem(*setup.objective, setup.map);
     if (problem->num_residuals() < problem->num_parameters())
       throw DataError(data->path + ": " + std::to_string(setup.fit_stations.size()) + " fit stations give " +
@@ -170,10 +171,11 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
     // allow_weak: hold one more coefficient at nominal and fit again, the
     // rank's weak directions first (from the highest-order end), then the
     // coefficient whose sigma most exceeds its limit.
-    const bool rank_deficient = r.identifiability.rank < x.size();
-    if (!config.allow_weak || (!rank_deficient && r.weak_by_sigma.empty())) break;
-    const size_t fix = rank_deficient ? CoefficientToFix(r.identifiability, setup.map) : r.weak_by_sigma.front().index;
-    r.fixed_weak.push_back(setup.table.names[fix]);
+    const bool rank_deficient = r.assessment.identifiability.rank < x.size();
+    if (!config.allow_weak || (!rank_deficient && r.assessment.weak_by_sigma.empty())) break;
+    const size_t fix = rank_deficient ? CoefficientToFix(r.assessment.identifiability, setup.map)
+                                      : r.assessment.weak_by_sigma.front().index;
+    r.assessment.fixed_weak.push_back(setup.table.names[fix]);
     setup.map.Fix(fix);
     if (setup.map.num_free == 0)
       throw DataError(data->path + ": allow_weak fixed every coefficient of model '" + setup.model->name() +
@@ -181,9 +183,9 @@ FitResult RunFit(const FitConfig& config, const PluginRegistry& plugins, std::sh
   }
   setup.objective.reset();  // its reference vectors are not needed for the per-station results
   std::vector<size_t>().swap(setup.fit_stations);  // nor the fit stations' indices (r.is_holdout says)
-  if (!r.fixed_weak.empty() && r.status != FitStatus::kFailed) {
+  if (!r.assessment.fixed_weak.empty() && r.status != FitStatus::kFailed) {
     std::string list;
-    for (const auto& n : r.fixed_weak) list += (list.empty() ? "" : ", ") + n;
+    for (const auto& n : r.assessment.fixed_weak) list += (list.empty() ? "" : ", ") + n;
     r.status_message += "; fixed at nominal because the data do not determine them (allow_weak): " + list;
   }
   ReportCoefficients(setup, &r);

@@ -56,54 +56,87 @@ struct CostHistoryEntry {
   double cost = 0;
 };
 
-struct FitResult {
-  FitStatus status = FitStatus::kFailed;
-  std::string status_message;
-  FitConfig config;
-  std::shared_ptr<Dataset> data;
-  std::shared_ptr<Model> model;
-  std::string solver;
+// A fit's results, grouped by the stage that fills them (fit_stages.h
+// runs the stages in this order).
+
+// PrepareFit: what is fitted, over which stations, from which "before".
+struct FitPreparation {
+  std::string solver;            // the solver plugin's name
+  uint32_t triads = 0;           // INCAL_TRIAD_BIT set fitted (model's and the data's)
   std::vector<bool> is_holdout;  // per station
   size_t fit_stations = 0, holdout_stations = 0;
   std::vector<std::string> constant_names;
   std::vector<double> constants;
   double scale_g = 0, scale_b = 0;  // uniform "before" scales per triad
-  std::vector<double> initial, final_params;  // full coefficient vectors ("before" and fitted)
-  std::string start;  // where the solver started: "uniform scale", "linear least squares", "ellipsoid", ...
-  std::vector<CoefficientReport> coefficients;
-  int iterations = 0;  // all solver stages together
-  double cost_initial = 0, cost_final = 0;
-  // With a robust loss: the first (plain) stage, and the per-group noise
-  // levels (physical units, MAD) the loss scales were set from.
-  int plain_iterations = 0;
-  double plain_cost = 0;
-  std::vector<double> robust_noise;
-  std::vector<FlaggedResidual> largest_residuals;  // largest first
-  // Stations beyond evaluation.max_normalised_residual that a robust loss
-  // down-weighted (without a loss they fail the fit), largest first.
-  std::vector<FlaggedResidual> down_weighted;
-  std::vector<CostHistoryEntry> cost_history;      // after each accepted step
-  std::vector<std::string> fixed_weak;             // held at nominal by allow_weak
-  uint32_t triads = 0;                             // INCAL_TRIAD_BIT set fitted (model's and the data's)
-  std::vector<std::string> unused;                 // coefficients of a triad the data lack
+  std::vector<double> initial;      // full coefficient vector, "before"
+  std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
+  std::vector<std::string> unused;             // coefficients of a triad the data lack
   // invariant objective: the directions no invariant sees, and the
   // coefficient held for each (docs/models.md, "Gauge").
   std::vector<std::string> gauge;
-  std::vector<std::string> gauge_fixed;  // the coefficients held for them
-  std::shared_ptr<const StaticDetection> static_detection;  // dataset.static
-  ReferenceField reference;  // as configured, with objective.estimate's fitted values
-  std::vector<WeakCoefficient> weak_by_sigma;      // largest excess first (weak_coefficients.h)
-  double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
-  std::vector<ResidualGroup> residual_groups;  // the objective's, with their sigmas
-  Uncertainty uncertainty;
+  std::vector<std::string> gauge_fixed;
+};
+
+// SolveFit: every solver stage together (the robust one included).
+struct FitSolve {
+  // Where the solver started: "uniform scale", "linear least squares",
+  // "ellipsoid" (the invariant objective's start, found in PrepareFit), ...
+  std::string start;
+  int iterations = 0;
+  double cost_initial = 0, cost_final = 0;
+  std::vector<CostHistoryEntry> cost_history;  // after each accepted step
+};
+
+// RobustStage, with a robust loss: the first (plain) stage, and the
+// per-group noise levels (physical units, MAD) the loss scales were set from.
+struct FitRobustStage {
+  int plain_iterations = 0;
+  double plain_cost = 0;
+  std::vector<double> noise;
+};
+
+// AssessFit: the solution, its covariance, and what the data do not determine.
+struct FitAssessment {
+  std::vector<double> final_params;  // full coefficient vector, fitted
   std::vector<std::string> free_names;
   Identifiability identifiability;
-  StationResults after;  // per station, calibrated
+  Uncertainty uncertainty;
+  std::vector<WeakCoefficient> weak_by_sigma;  // largest excess first (weak_coefficients.h)
+  std::vector<std::string> fixed_weak;         // held at nominal by allow_weak (Fit()'s repeats)
+};
+
+// EvaluateFit: per-station results before and after, their statistics, QC.
+struct FitEvaluation {
+  ReferenceField reference;                  // as configured, with objective.estimate's fitted values
+  StationResults after;                      // per station, calibrated
   std::vector<StationErrors> before_errors;  // per station, uncalibrated ("before")
-  std::vector<float> normalised_g, normalised_b;  // per station (ResidualsAgainstReference); empty without the triad
   AngleErrorStats before_fit, before_holdout, after_fit, after_holdout;
   FieldQc qc_before, qc_after;
-  double time_fit_ms = 0, time_total_ms = 0;
+  std::vector<float> normalised_g, normalised_b;  // per station (ResidualsAgainstReference); empty without the triad
+  double residual_rms_gravity = 0, residual_rms_magnetic = 0;  // per component, physical units
+  std::vector<FlaggedResidual> largest_residuals;              // largest first
+  // Stations beyond evaluation.max_normalised_residual that a robust loss
+  // down-weighted (without a loss they fail the fit), largest first.
+  std::vector<FlaggedResidual> down_weighted;
+};
+
+struct FitResult {
+  // The verdict: AssessFit's, or EvaluateFit's for a station far off.
+  FitStatus status = FitStatus::kFailed;
+  std::string status_message;
+  // What was fitted.
+  FitConfig config;
+  std::shared_ptr<Dataset> data;
+  std::shared_ptr<Model> model;
+  std::shared_ptr<const StaticDetection> static_detection;  // dataset.static
+
+  FitPreparation prepared;
+  FitSolve solve;
+  FitRobustStage robust;
+  FitAssessment assessment;
+  std::vector<CoefficientReport> coefficients;  // Fit(), from the stages above
+  FitEvaluation evaluation;
+  double time_fit_ms = 0, time_total_ms = 0;  // Fit(): the solve, and everything
 
   // Exit code for this result (docs/formats.md): kExitSuccess, or
   // kExitNotConverged when not converged, failed, rank-deficient or with

@@ -147,7 +147,7 @@ void FixUnusedCoefficients(const Model& model, const CoefficientTable& table, Pa
   for (size_t i = 0; i < table.model_size; ++i) {
     if (used[i % P]) continue;
     map->Fix(i);
-    r->unused.push_back(table.names[i]);
+    r->prepared.unused.push_back(table.names[i]);
   }
   if (map->num_free == 0)
     throw ConfigError("model '" + model.name() + "': every coefficient of the triad in the data is fixed");
@@ -187,13 +187,13 @@ void RestrictToPresentTriads(const Dataset& d, Model* model) {
 }
 
 void SelectFitStations(const FitConfig& config, const Dataset& d, FitSetup* setup, FitResult* r) {
-  r->is_holdout = SelectHoldout(config.holdout, d);
-  setup->fit_stations.reserve(d.size() -
-                              static_cast<size_t>(std::count(r->is_holdout.begin(), r->is_holdout.end(), true)));
+  r->prepared.is_holdout = SelectHoldout(config.holdout, d);
+  setup->fit_stations.reserve(
+      d.size() - static_cast<size_t>(std::count(r->prepared.is_holdout.begin(), r->prepared.is_holdout.end(), true)));
   for (size_t s = 0; s < d.size(); ++s)
-    if (!r->is_holdout[s]) setup->fit_stations.push_back(s);
-  r->fit_stations = setup->fit_stations.size();
-  r->holdout_stations = d.size() - setup->fit_stations.size();
+    if (!r->prepared.is_holdout[s]) setup->fit_stations.push_back(s);
+  r->prepared.fit_stations = setup->fit_stations.size();
+  r->prepared.holdout_stations = d.size() - setup->fit_stations.size();
 }
 
 // The model's data-derived constants, each triad's uniform scale, and the
@@ -202,8 +202,8 @@ void PrepareScales(const FitConfig& config, const Dataset& d, FitSetup* setup, F
   Model& model = *setup->model;
   const bool ug = setup->uses_gravity, ub = setup->uses_magnetic;
   model.Prepare(ug ? d.raw_g.data() : nullptr, ub ? d.raw_b.data() : nullptr, d.size());
-  r->constant_names = model.constant_names();
-  r->constants = model.constants();
+  r->prepared.constant_names = model.constant_names();
+  r->prepared.constants = model.constants();
   {  // the two triads' scales side by side; an error is the accelerometer's first, as in sequence
     double scale[2] = {1.0, 1.0};
     std::exception_ptr failed[2];
@@ -218,15 +218,16 @@ void PrepareScales(const FitConfig& config, const Dataset& d, FitSetup* setup, F
     });
     for (const std::exception_ptr& e : failed)
       if (e) std::rethrow_exception(e);
-    r->scale_g = scale[0], r->scale_b = scale[1];
+    r->prepared.scale_g = scale[0], r->prepared.scale_b = scale[1];
   }
-  r->initial = model.Nominal(r->scale_g, r->scale_b);
+  r->prepared.initial = model.Nominal(r->prepared.scale_g, r->prepared.scale_b);
   if (config.temperature.order > 0) {
     if (!d.has_temp)
       throw DataError(d.path + ": model.temperature needs a 'temp' column (degrees C)" +
                       std::string(config.dataset.columns.count("temp") ? "; check dataset.columns.temp" : ""));
     setup->temperature = std::make_unique<TemperatureTerms>(config.temperature, d.temp, model.num_parameters());
-    r->initial.resize(setup->temperature->expanded_parameters(), 0.0);  // no temperature dependence to start with
+    r->prepared.initial.resize(setup->temperature->expanded_parameters(),
+                               0.0);  // no temperature dependence to start with
     for (size_t s : setup->fit_stations)
       setup->temperature_span = std::max(setup->temperature_span, std::fabs(setup->temperature->dT(s)));
   }
@@ -252,13 +253,12 @@ void BuildProblemTable(const FitConfig& config, const Dataset& d, StandDirection
     setup->table.groups.push_back(kReferenceGroup);
     setup->table.kinds.push_back(INCAL_KIND_OTHER);
     setup->table.axes.push_back(-1);
-    r->initial.push_back(p.value);
+    r->prepared.initial.push_back(p.value);
   }
-  r->reference = config.reference;
-  setup->map = BuildParameterMap(model, setup->table, r->initial, config);
+  setup->map = BuildParameterMap(model, setup->table, r->prepared.initial, config);
   FixUnusedCoefficients(model, setup->table, &setup->map, r);
   CheckEstimateSeparable(model, setup->table, setup->map, estimate, cfg);
-  r->residual_groups = setup->objective->groups();
+  r->prepared.residual_groups = setup->objective->groups();
 }
 
 }  // namespace
@@ -275,11 +275,11 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   setup.model = model_in ? model_in : MakeModel(config, plugins);
   setup.solver = MakeSolver(config, plugins);
   r->model = setup.model;
-  r->solver = setup.solver->name();
+  r->prepared.solver = setup.solver->name();
   const Dataset& d = *data;
   const bool invariant = config.objective.kind == ObjectiveKind::kInvariant;
   RestrictToPresentTriads(d, setup.model.get());
-  r->triads = setup.model->triads();
+  r->prepared.triads = setup.model->triads();
   const bool ug = setup.uses_gravity = setup.model->UsesTriad(INCAL_TRIAD_GRAVITY);
   const bool ub = setup.uses_magnetic = setup.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
   CheckReferenceField(config.reference, ug, ub, invariant, config.config_path);
@@ -296,7 +296,7 @@ FitSetup PrepareFit(const FitConfig& config, const PluginRegistry& plugins, std:
   PrepareScales(config, d, &setup, r);
   BuildProblemTable(config, d, &directions, &setup, r);
   if (invariant) {
-    setup.start = InvariantStart(setup, *r, &r->start);
+    setup.start = InvariantStart(setup, *r, &r->solve.start);
     FixInvariantGauge(&setup, r);
   }
   return setup;
@@ -310,7 +310,7 @@ SolveFunction MakeSolveFunction(const FitSetup& setup, FitResult* r) {
     bool stopped = false;
     const std::function<bool()>& stop = setup.config->stop_requested;
     ctx.on_iteration = [r, &stop, &stopped](int iteration, double cost) {
-      r->cost_history.push_back({static_cast<int>(r->cost_history.size()) + 1, iteration, cost});
+      r->solve.cost_history.push_back({static_cast<int>(r->solve.cost_history.size()) + 1, iteration, cost});
       stopped = stop && stop();
       return stopped ? 1 : 0;
     };
@@ -337,16 +337,18 @@ incal_solve_summary SolveFit(const FitSetup& setup, const LeastSquaresProblem& p
   if (!setup.start.empty()) {
     *x = setup.map.ToFree(setup.start);  // r->start says from where
   } else {
-    *x = setup.map.ToFree(r->initial);
-    r->start = "uniform scale";
-    if (setup.model->linear_in_parameters() && LinearLeastSquaresStart(problem, x)) r->start = "linear least squares";
+    *x = setup.map.ToFree(r->prepared.initial);
+    r->solve.start = "uniform scale";
+    if (setup.model->linear_in_parameters() && LinearLeastSquaresStart(problem, x))
+      r->solve.start = "linear least squares";
   }
   if (setup.config->start_perturbation > 0) PerturbStart(setup, x);
   for (size_t i = 0; i < x->size(); ++i) (*x)[i] = std::min(std::max((*x)[i], lower[i]), upper[i]);
   if (setup.config->strategy == Strategy::kStepwise) return SolveStepwise(setup, problem, solve, r, x);
   const incal_solve_summary summary = solve(problem, x);
-  r->iterations = summary.iterations;
-  r->cost_initial = summary.initial_cost;
+  r->solve.iterations = summary.iterations;
+  r->solve.cost_initial = summary.initial_cost;
+  r->solve.cost_final = summary.final_cost;
   return summary;
 }
 
@@ -358,62 +360,63 @@ RobustFit RobustStage(const FitSetup& setup, const LeastSquaresProblem& plain, c
   // Scales from the plain fit's residuals (MAD per group).
   std::vector<double> res(plain.num_residuals());
   plain.Residuals(x->data(), res.data());
-  for (size_t k = 0; k < r->residual_groups.size(); ++k) {
+  for (size_t k = 0; k < r->prepared.residual_groups.size(); ++k) {
     std::vector<double> a;
     for (size_t i = plain.GroupOffset(k); i < plain.GroupOffset(k + 1); ++i) a.push_back(std::fabs(res[i]));
     const double mad = 1.4826 * Median(a);
-    r->robust_noise.push_back(mad * r->residual_groups[k].sigma);
+    r->robust.noise.push_back(mad * r->prepared.residual_groups[k].sigma);
     robust.scales.push_back(loss.scale * (mad > 0 ? mad : 1e-300));
   }
   robust.objective = MakeRobustObjective(*setup.objective, loss, robust.scales);
   robust.problem = setup.Problem(*robust.objective, plain.map());
-  r->plain_iterations = summary->iterations;
-  r->plain_cost = summary->final_cost;
+  r->robust.plain_iterations = summary->iterations;
+  r->robust.plain_cost = summary->final_cost;
   *summary = solve(*robust.problem, x);
-  r->iterations += summary->iterations;
+  r->solve.iterations += summary->iterations;
+  r->solve.cost_final = summary->final_cost;
   return robust;
 }
 
 void AssessFit(const FitSetup& setup, const LeastSquaresProblem& plain, const RobustFit& robust,
                const incal_solve_summary& summary, const std::vector<double>& x, FitResult* r) {
+  FitAssessment& a = r->assessment;
   const LeastSquaresProblem& final_problem = robust.problem ? *robust.problem : plain;
-  r->cost_final = summary.final_cost;
   r->status = summary.status == INCAL_SOLVE_CONVERGED       ? FitStatus::kConverged
               : summary.status == INCAL_SOLVE_NOT_CONVERGED ? FitStatus::kNotConverged
                                                             : FitStatus::kFailed;
   r->status_message = summary.message;
-  r->final_params = setup.map.ToFull(x.data());
-  r->free_names.clear();
+  a.final_params = setup.map.ToFull(x.data());
+  a.free_names.clear();
   for (size_t i = 0; i < setup.map.free_index.size(); ++i)
-    if (setup.map.free_index[i] >= 0) r->free_names.push_back(setup.table.names[i]);
+    if (setup.map.free_index[i] >= 0) a.free_names.push_back(setup.table.names[i]);
 
   const std::vector<GroupNormalEquations> ne = final_problem.NormalEquationsByGroup(x.data());
   Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(x.size(), x.size());
   for (const auto& g : ne) jtj += g.jtj;
-  r->identifiability = AnalyseIdentifiability(jtj, r->free_names);
-  r->uncertainty = Uncertainty();
-  r->weak_by_sigma.clear();
-  if (r->identifiability.rank < x.size()) {
+  a.identifiability = AnalyseIdentifiability(jtj, a.free_names);
+  a.uncertainty = Uncertainty();
+  a.weak_by_sigma.clear();
+  if (a.identifiability.rank < x.size()) {
     std::string weak;
-    for (size_t i : r->identifiability.weak) weak += (weak.empty() ? "" : ", ") + r->free_names[i];
+    for (size_t i : a.identifiability.weak) weak += (weak.empty() ? "" : ", ") + a.free_names[i];
     r->status = FitStatus::kFailed;
-    r->status_message = "rank-deficient: " + std::to_string(x.size() - r->identifiability.rank) +
-                        " direction(s) not determined by the data, involving " + weak + "; solver said: " +
-                        r->status_message;
+    r->status_message = "rank-deficient: " + std::to_string(x.size() - a.identifiability.rank) +
+                        " direction(s) not determined by the data, involving " + weak +
+                        "; solver said: " + r->status_message;
     return;
   }
-  r->uncertainty = robust.problem ? EstimateRobustUncertainty(plain, x.data(), setup.config->objective.loss.kind,
-                                                               robust.scales)
-                                  : EstimateUncertainty(ne);
-  if (!r->uncertainty.valid) return;
-  r->weak_by_sigma =
-      FindWeakCoefficients(setup.table, setup.map, r->uncertainty.sigma, r->initial, setup.model->num_parameters(),
-                           setup.config->reference, setup.config->weak_limits, setup.temperature_span);
-  if (r->weak_by_sigma.empty()) return;
+  a.uncertainty =
+      robust.problem ? EstimateRobustUncertainty(plain, x.data(), setup.config->objective.loss.kind, robust.scales)
+                     : EstimateUncertainty(ne);
+  if (!a.uncertainty.valid) return;
+  a.weak_by_sigma = FindWeakCoefficients(setup.table, setup.map, a.uncertainty.sigma, r->prepared.initial,
+                                         setup.model->num_parameters(), setup.config->reference,
+                                         setup.config->weak_limits, setup.temperature_span);
+  if (a.weak_by_sigma.empty()) return;
   std::string list;
-  for (const auto& w : r->weak_by_sigma) list += (list.empty() ? "" : "; ") + setup.table.names[w.index] + ": " + w.reason;
+  for (const auto& w : a.weak_by_sigma) list += (list.empty() ? "" : "; ") + setup.table.names[w.index] + ": " + w.reason;
   r->status = FitStatus::kFailed;
-  r->status_message = "weak: " + std::to_string(r->weak_by_sigma.size()) +
+  r->status_message = "weak: " + std::to_string(a.weak_by_sigma.size()) +
                       " coefficient(s) not determined usefully by the data (model.weak_limits): " + list +
                       "; solver said: " + r->status_message;
 }
@@ -441,10 +444,11 @@ void JudgeOutliers(const FitSetup& setup, FitResult* r) {
   const double limit = config.max_normalised_residual;
   if (!(limit > 0)) return;
   std::vector<FlaggedResidual> beyond =
-      LargestResiduals(r->normalised_g, r->normalised_b, *setup.data, r->is_holdout, static_cast<size_t>(-1), limit);
+      LargestResiduals(r->evaluation.normalised_g, r->evaluation.normalised_b, *setup.data, r->prepared.is_holdout,
+                       static_cast<size_t>(-1), limit);
   if (beyond.empty()) return;
   if (config.objective.loss.kind != LossKind::kNone) {
-    r->down_weighted = std::move(beyond);
+    r->evaluation.down_weighted = std::move(beyond);
     return;
   }
   const FlaggedResidual& worst = beyond.front();
@@ -458,7 +462,7 @@ void JudgeOutliers(const FitSetup& setup, FitResult* r) {
   if (beyond.size() > 1) others = " (and " + std::to_string(beyond.size() - 1) + " more beyond the limit)";
   // A few stations far off are wrong data; many are a model that does not
   // describe the sensors (or a noise far from the normal).
-  const size_t blocks = r->normalised_g.size() + r->normalised_b.size();
+  const size_t blocks = r->evaluation.normalised_g.size() + r->evaluation.normalised_b.size();
   const bool many = beyond.size() > std::max<size_t>(3, blocks / 20);
   const std::string why =
       many ? "; so many stations this far off suggest a model that does not describe these sensors (see incal "
@@ -473,8 +477,9 @@ void JudgeOutliers(const FitSetup& setup, FitResult* r) {
 }  // namespace
 
 void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* early) {
+  FitEvaluation& e = r->evaluation;
   const FitConfig& config = *setup.config;
-  r->reference = EstimatedReference(setup.table, r->final_params, config.reference);
+  e.reference = EstimatedReference(setup.table, r->assessment.final_params, config.reference);
   const Dataset& d = *setup.data;
   const Model& model = *setup.model;
   const bool ub = setup.uses_magnetic;
@@ -483,27 +488,29 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
   std::future<BeforeState> here;
   std::future<BeforeState>* before = early && early->valid() ? early : &here;
   if (!before->valid()) {
-    const ReferenceField reference = r->reference;
-    auto stage = [&setup, r, reference] { return EvaluateBefore(setup, r->initial, r->is_holdout, reference); };
+    const ReferenceField reference = e.reference;
+    auto stage = [&setup, r, reference] {
+      return EvaluateBefore(setup, r->prepared.initial, r->prepared.is_holdout, reference);
+    };
     here = std::async(config.threads > 1 ? std::launch::async : std::launch::deferred, stage);
   }
   try {
-    r->after = EvaluateStations(model, r->final_params, d, r->reference, config.min_inclination_deg,
-                                setup.temperature.get(), config.threads);
+    e.after = EvaluateStations(model, r->assessment.final_params, d, e.reference, config.min_inclination_deg,
+                               setup.temperature.get(), config.threads);
   } catch (...) {
     if (before->valid()) before->wait();
     throw;
   }
   BeforeState b = before->get();
-  r->before_fit = b.fit;
-  r->before_holdout = b.holdout;
-  r->qc_before = b.qc;
-  r->before_errors = std::move(b.errors);
-  r->after_fit = SummariseErrors(r->after.errors, ub, r->is_holdout, false);
-  r->after_holdout = SummariseErrors(r->after.errors, ub, r->is_holdout, true);
+  e.before_fit = b.fit;
+  e.before_holdout = b.holdout;
+  e.qc_before = b.qc;
+  e.before_errors = std::move(b.errors);
+  e.after_fit = SummariseErrors(e.after.errors, ub, r->prepared.is_holdout, false);
+  e.after_holdout = SummariseErrors(e.after.errors, ub, r->prepared.is_holdout, true);
   // The field QC meanwhile on its own thread (both only read the results).
   std::future<FieldQc> qc = std::async(config.threads > 1 ? std::launch::async : std::launch::deferred,
-                                       [r, ub] { return ComputeQc(r->after, r->reference, ub); });
+                                       [&e, ub] { return ComputeQc(e.after, e.reference, ub); });
   // The invariant objective judges each station by its magnitudes alone
   // (the stand angles, where present, only evaluate the result).
   ResidualOptions options;
@@ -512,11 +519,11 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
   options.magnetic = ub;
   options.by_vector = config.objective.kind == ObjectiveKind::kReference;
   options.threads = config.threads;
-  ReferenceResiduals res = ResidualsAgainstReference(r->after, d, r->reference, r->is_holdout, options);
-  r->qc_after = qc.get();
-  r->normalised_g = std::move(res.normalised_g);
-  r->normalised_b = std::move(res.normalised_b);
-  r->largest_residuals = LargestResiduals(r->normalised_g, r->normalised_b, d, r->is_holdout, 10);
+  ReferenceResiduals res = ResidualsAgainstReference(e.after, d, e.reference, r->prepared.is_holdout, options);
+  e.qc_after = qc.get();
+  e.normalised_g = std::move(res.normalised_g);
+  e.normalised_b = std::move(res.normalised_b);
+  e.largest_residuals = LargestResiduals(e.normalised_g, e.normalised_b, d, r->prepared.is_holdout, 10);
   // A fitted station still half a field away from its reference cannot be a
   // calibration error: a wrong reading or stand position that the fit bent
   // itself around. Its result is not usable.
@@ -531,8 +538,8 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
   } else {
     JudgeOutliers(setup, r);
   }
-  if (ug) r->residual_rms_gravity = res.rms_g;
-  if (ub) r->residual_rms_magnetic = res.rms_b;
+  if (ug) e.residual_rms_gravity = res.rms_g;
+  if (ub) e.residual_rms_magnetic = res.rms_b;
 }
 
 }  // namespace incal

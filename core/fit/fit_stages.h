@@ -12,24 +12,10 @@
 // With allow_weak, Fit() repeats SolveFit..AssessFit with one more weak
 // coefficient fixed each time.
 //
-// The FitResult fields each stage fills (FitResult is one flat struct;
-// this is its map by stage):
-//   PrepareFit   config, data, model, solver, triads, is_holdout,
-//                fit_stations, holdout_stations, constant_names, constants,
-//                scale_g, scale_b, initial, reference, residual_groups,
-//                unused, and for the invariant objective start, gauge and
-//                gauge_fixed
-//   SolveFit     cost_initial, iterations, start; cost_history (through
-//                MakeSolveFunction)
-//   RobustStage  plain_cost, plain_iterations, robust_noise
-//   AssessFit    cost_final, final_params, free_names, identifiability,
-//                uncertainty, weak_by_sigma, status, status_message
-//   Fit()        fixed_weak, coefficients (ReportCoefficients), the times
-//   EvaluateFit  before_errors, before_fit, before_holdout, after,
-//                after_fit, after_holdout, qc_before, qc_after,
-//                normalised_g, normalised_b, residual_rms_gravity,
-//                residual_rms_magnetic, largest_residuals, down_weighted;
-//                status and status_message for an outlier
+// Each stage writes its own group of FitResult (fit.h): PrepareFit
+// `prepared`, SolveFit `solve`, RobustStage `robust`, AssessFit `assessment`
+// (and status), EvaluateFit `evaluation` (and status for a station far off);
+// Fit() itself the coefficient table, `assessment.fixed_weak` and the times.
 #ifndef INCAL_FIT_STAGES_H_
 #define INCAL_FIT_STAGES_H_
 

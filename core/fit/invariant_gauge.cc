@@ -117,7 +117,7 @@ std::vector<GaugeDirection> GaugeDirections(const FitSetup& setup, const GaugeLi
 
 void FixInvariantGauge(FitSetup* setup, FitResult* r) {
   const ParameterMap& map = setup->map;
-  const std::vector<double>& p = setup->start.empty() ? r->initial : setup->start;
+  const std::vector<double>& p = setup->start.empty() ? r->prepared.initial : setup->start;
   const GaugeLinearisation L = Linearise(*setup, p);
   const size_t F = map.num_free;
   if (L.stations.empty() || F == 0) return;
@@ -144,13 +144,13 @@ void FixInvariantGauge(FitSetup* setup, FitResult* r) {
       }
     for (size_t h = g + 1; h < gauge.size(); ++h) gauge[h].scaled -= gauge[h].scaled[pick] / v[pick] * v;
     held.push_back(free_to_full[pick]);
-    r->gauge.push_back(gauge[g].what + ": " + setup->table.names[free_to_full[pick]] + " held at " +
-                       FormatG(p[free_to_full[pick]], 6));
+    r->prepared.gauge.push_back(gauge[g].what + ": " + setup->table.names[free_to_full[pick]] + " held at " +
+                                FormatG(p[free_to_full[pick]], 6));
   }
   for (size_t i : held) {
     setup->map.base[i] = p[i];
     setup->map.Fix(i);
-    r->gauge_fixed.push_back(setup->table.names[i]);
+    r->prepared.gauge_fixed.push_back(setup->table.names[i]);
   }
 }
 

@@ -141,7 +141,7 @@ std::vector<double> InvariantStart(const FitSetup& setup, const FitResult& r, st
       kind = "sphere";
       if (!FitSphere(x, total, &start)) {
         *how = "uniform scale";
-        return r.initial;
+        return r.prepared.initial;
       }
     }
     kinds += (kinds.empty() ? "" : ", ") + std::string(t == INCAL_TRIAD_GRAVITY ? "gravity " : "magnetic ") + kind;
@@ -156,7 +156,7 @@ std::vector<double> InvariantStart(const FitSetup& setup, const FitResult& r, st
   ParameterMap map = setup.map;
   for (size_t i = setup.table.model_size; i < map.base.size(); ++i) map.Fix(i);
   auto problem = setup.Problem(*objective, map);
-  std::vector<double> x = map.ToFree(r.initial);
+  std::vector<double> x = map.ToFree(r.prepared.initial);
   SolveTargets(*problem, &x);
   *how = kinds;
   return map.ToFull(x.data());

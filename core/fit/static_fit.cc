@@ -67,12 +67,13 @@ FitResult FitBestThreshold(const IntervalFits& fits, const StaticSpec& spec, Sta
     try {
       FitResult r = fits.Fit(iv);
       size_t rows = 0;
-      for (const auto& g : r.residual_groups) rows += g.rows_per_station;
-      const double dof = static_cast<double>(rows * r.fit_stations) - static_cast<double>(r.free_names.size());
+      for (const auto& g : r.prepared.residual_groups) rows += g.rows_per_station;
+      const double dof =
+          static_cast<double>(rows * r.prepared.fit_stations) - static_cast<double>(r.assessment.free_names.size());
       if (r.status != FitStatus::kConverged || !(dof > 0)) {
         c.note = std::string("fit ") + ToString(r.status) + ": " + r.status_message;
       } else {
-        c.cost_per_residual = 2 * r.cost_final / dof;
+        c.cost_per_residual = 2 * r.solve.cost_final / dof;
         if (c.cost_per_residual < best_cost) {
           best_cost = c.cost_per_residual;
           det->threshold = c.threshold;

@@ -54,7 +54,7 @@ incal_solve_summary SolveStepwise(const FitSetup& setup, const LeastSquaresProbl
   const std::vector<std::vector<size_t>> steps = StepwiseSteps(*setup.model, setup.table, setup.config->config_path);
   std::vector<double> full = map.ToFull(x->data());
   incal_solve_summary summary{};
-  r->iterations = 0;
+  r->solve.iterations = 0;
   for (size_t st = 0; st < steps.size(); ++st) {
     ParameterMap sub = ParameterMap::AllFree(full);
     for (size_t i = 0; i < full.size(); ++i)
@@ -63,8 +63,8 @@ incal_solve_summary SolveStepwise(const FitSetup& setup, const LeastSquaresProbl
     auto step_problem = setup.Problem(*setup.objective, sub);
     std::vector<double> xs = sub.ToFree(full);
     const incal_solve_summary ss = solve(*step_problem, &xs);
-    if (st == 0) r->cost_initial = ss.initial_cost;
-    r->iterations += ss.iterations;
+    if (st == 0) r->solve.cost_initial = ss.initial_cost;
+    r->solve.iterations += ss.iterations;
     full = sub.ToFull(xs.data());
     summary = ss;
     if (ss.status != INCAL_SOLVE_CONVERGED) break;
@@ -72,6 +72,7 @@ incal_solve_summary SolveStepwise(const FitSetup& setup, const LeastSquaresProbl
   *x = map.ToFree(full);
   summary.final_cost = 0;
   for (const auto& g : problem.NormalEquationsByGroup(x->data())) summary.final_cost += 0.5 * g.rss;
+  r->solve.cost_final = summary.final_cost;
   std::snprintf(summary.message, sizeof summary.message, "stepwise, %zu steps; last step: %.400s", steps.size(),
                 std::string(summary.message).c_str());
   return summary;

@@ -39,19 +39,20 @@ BatchRow RowFromFit(const FitResult& r) {
   row.status = StatusOf(r.status);
   row.reason = r.status_message;
   row.exit_code = r.ExitCode();
-  row.fit_stations = r.fit_stations;
-  row.holdout_stations = r.holdout_stations;
-  if (r.holdout_stations) {
-    row.val_rms_inc = Rms(r.after_holdout.inc);
-    row.val_rms_tf = Rms(r.after_holdout.tf);
-    row.val_rms_azi = Rms(r.after_holdout.azi);
+  row.fit_stations = r.prepared.fit_stations;
+  row.holdout_stations = r.prepared.holdout_stations;
+  if (r.prepared.holdout_stations) {
+    row.val_rms_inc = Rms(r.evaluation.after_holdout.inc);
+    row.val_rms_tf = Rms(r.evaluation.after_holdout.tf);
+    row.val_rms_azi = Rms(r.evaluation.after_holdout.azi);
   }
-  row.fit_rms_inc = Rms(r.after_fit.inc);
-  row.fit_rms_tf = Rms(r.after_fit.tf);
-  row.fit_rms_azi = Rms(r.after_fit.azi);
-  if (r.qc_after.gravity_total.n) row.qc_gravity_max = r.qc_after.gravity_total.max_abs;
-  if (r.after.magnetic && r.qc_after.field_total.n) row.qc_field_max = r.qc_after.field_total.max_abs;
-  if (r.after.magnetic && r.qc_after.dip.n) row.qc_dip_max = r.qc_after.dip.max_abs;
+  row.fit_rms_inc = Rms(r.evaluation.after_fit.inc);
+  row.fit_rms_tf = Rms(r.evaluation.after_fit.tf);
+  row.fit_rms_azi = Rms(r.evaluation.after_fit.azi);
+  if (r.evaluation.qc_after.gravity_total.n) row.qc_gravity_max = r.evaluation.qc_after.gravity_total.max_abs;
+  if (r.evaluation.after.magnetic && r.evaluation.qc_after.field_total.n)
+    row.qc_field_max = r.evaluation.qc_after.field_total.max_abs;
+  if (r.evaluation.after.magnetic && r.evaluation.qc_after.dip.n) row.qc_dip_max = r.evaluation.qc_after.dip.max_abs;
   const CoverageLimits qc;
   for (size_t s = 0; s < r.data->size(); ++s) row.qc_failed_stations += !PassesFieldQc(r, s, qc);
   row.time_ms = r.time_total_ms;

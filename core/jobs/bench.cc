@@ -139,7 +139,7 @@ ContestantOnTool FitContestant(FitConfig fc, const PluginRegistry& plugins, cons
     o.ms = r.time_total_ms;
     o.converged = r.ExitCode() == kExitSuccess;
     if (!o.converged) o.reason = std::string(ToString(r.status)) + ": " + r.status_message;
-    o.held.Add(r.after_holdout);
+    o.held.Add(r.evaluation.after_holdout);
     o.comparable = Comparable(fc, r, data);
     if (o.converged && o.comparable)
       for (size_t i = 0; i < r.coefficients.size() && i < data.truth.size(); ++i) {
@@ -164,7 +164,7 @@ ToolRun RunTool(const BenchSuite& suite, const BenchPlan& plan, const PluginRegi
     const Simulation data = Simulate(sim, plugins);
     auto dataset = std::make_shared<Dataset>(data.data);
     const FitResult base = Fit(plan.baselines[s], plugins, dataset);
-    run.baseline.Add(base.after_holdout);
+    run.baseline.Add(base.evaluation.after_holdout);
     for (const auto& c : base.coefficients) run.baseline_variance.push_back(c.sigma ? *c.sigma * *c.sigma : 0.0);
     for (size_t e = 0; e < plan.entries[s].size(); ++e)
       run.contestants[e] = FitContestant(plan.entries[s][e].config, plugins, dataset, data, sim.seed);

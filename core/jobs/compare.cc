@@ -20,16 +20,17 @@ void InformationCriteria(const FitResult& r, ComparisonRow* row) {
   double m2logl = 0, n_total = 0;
   int groups = 0;
   for (int t = 0; t < 2; ++t) {
-    const double rms = t == 0 ? r.residual_rms_gravity : r.residual_rms_magnetic;
-    const bool present = t == 0 ? !r.data->raw_g.empty() && r.residual_rms_gravity > 0 : r.after.magnetic;
+    const double rms = t == 0 ? r.evaluation.residual_rms_gravity : r.evaluation.residual_rms_magnetic;
+    const bool present =
+        t == 0 ? !r.data->raw_g.empty() && r.evaluation.residual_rms_gravity > 0 : r.evaluation.after.magnetic;
     if (!present || !(rms > 0)) continue;
-    const double n = 3.0 * static_cast<double>(r.fit_stations);
+    const double n = 3.0 * static_cast<double>(r.prepared.fit_stations);
     m2logl += n * (std::log(2 * M_PI * rms * rms) + 1);
     n_total += n;
     ++groups;
   }
   if (!groups) return;
-  const double k = static_cast<double>(r.free_names.size()) + groups;
+  const double k = static_cast<double>(r.assessment.free_names.size()) + groups;
   row->aic = m2logl + 2 * k;
   row->bic = m2logl + k * std::log(n_total);
 }
@@ -38,21 +39,21 @@ ComparisonRow RowFromFit(const FitResult& r, const CoverageLimits& limits) {
   ComparisonRow row;
   row.status = StatusOf(r.status);
   row.message = r.status_message;
-  row.coefficients = static_cast<double>(r.free_names.size());
-  row.iterations = r.iterations;
+  row.coefficients = static_cast<double>(r.assessment.free_names.size());
+  row.iterations = r.solve.iterations;
   row.time_ms = r.time_total_ms;
-  row.cost = r.cost_final;
+  row.cost = r.solve.cost_final;
   InformationCriteria(r, &row);
-  row.n_fit = r.fit_stations;
-  row.n_val = r.holdout_stations;
-  if (!r.data->raw_g.empty()) row.res_rms_g = r.residual_rms_gravity;
-  if (r.after.magnetic) row.res_rms_b = r.residual_rms_magnetic;
-  row.fit = r.after_fit;
-  row.val = r.after_holdout;
-  row.has_val = r.holdout_stations > 0;
+  row.n_fit = r.prepared.fit_stations;
+  row.n_val = r.prepared.holdout_stations;
+  if (!r.data->raw_g.empty()) row.res_rms_g = r.evaluation.residual_rms_gravity;
+  if (r.evaluation.after.magnetic) row.res_rms_b = r.evaluation.residual_rms_magnetic;
+  row.fit = r.evaluation.after_fit;
+  row.val = r.evaluation.after_holdout;
+  row.has_val = r.prepared.holdout_stations > 0;
   size_t pass = 0, n = 0;
   for (size_t s = 0; s < r.data->size(); ++s)
-    if (r.is_holdout[s] == row.has_val) ++n, pass += PassesFieldQc(r, s, limits);
+    if (r.prepared.is_holdout[s] == row.has_val) ++n, pass += PassesFieldQc(r, s, limits);
   if (n) row.qc_pass_rate = static_cast<double>(pass) / static_cast<double>(n);
   for (const auto& c : r.coefficients)
     if (c.weak) row.weak.push_back(c.name);
@@ -105,18 +106,18 @@ FitDigest Digest(std::shared_ptr<FitResult> r, bool representative, const Covera
   FitDigest d;
   d.fitted = true;
   d.row = RowFromFit(*r, limits);
-  if (!r->after.errors.empty())
+  if (!r->evaluation.after.errors.empty())
     for (size_t s = 0; s < r->data->size(); ++s)
-      if (r->is_holdout[s]) {
-        d.validation.emplace_back(s, r->after.errors[s]);
+      if (r->prepared.is_holdout[s]) {
+        d.validation.emplace_back(s, r->evaluation.after.errors[s]);
         d.qc_pass += PassesFieldQc(*r, s, limits);
       }
   if (representative) {
     // The reports take its coefficients and schedule only.
-    r->after = StationResults();
-    std::vector<StationErrors>().swap(r->before_errors);
-    std::vector<float>().swap(r->normalised_g);
-    std::vector<float>().swap(r->normalised_b);
+    r->evaluation.after = StationResults();
+    std::vector<StationErrors>().swap(r->evaluation.before_errors);
+    std::vector<float>().swap(r->evaluation.normalised_g);
+    std::vector<float>().swap(r->evaluation.normalised_b);
     d.kept = std::move(r);
   }
   return d;

@@ -48,7 +48,7 @@ std::vector<double> FittedValues(const FitResult& r, const AngleAxis& axis) {
   std::vector<double> v;
   const Dataset& d = *r.data;
   for (size_t s = 0; s < d.size(); ++s) {
-    if (r.is_holdout[s]) continue;
+    if (r.prepared.is_holdout[s]) continue;
     if (axis.horizontal_only && NearVertical(d.angles[s].inc_deg, r.config.min_inclination_deg)) continue;
     v.push_back(axis.get(d.angles[s]));
   }
@@ -107,18 +107,19 @@ void CheckInputRange(const FitResult& r, const CoverageLimits& limits, std::vect
     if (raw.empty()) continue;
     std::vector<double> norms;
     for (size_t s = 0; s < d.size(); ++s)
-      if (!r.is_holdout[s]) norms.push_back(std::sqrt(raw[3 * s] * raw[3 * s] + raw[3 * s + 1] * raw[3 * s + 1] +
-                                                      raw[3 * s + 2] * raw[3 * s + 2]));
+      if (!r.prepared.is_holdout[s])
+        norms.push_back(
+            std::sqrt(raw[3 * s] * raw[3 * s] + raw[3 * s + 1] * raw[3 * s + 1] + raw[3 * s + 2] * raw[3 * s + 2]));
     const double m = Median(norms);
     if (!(m > 0)) continue;
     for (int a = 0; a < 3; ++a) {
       double lo = 1e300, hi = -1e300;
       for (size_t s = 0; s < d.size(); ++s)
-        if (!r.is_holdout[s]) lo = std::min(lo, raw[3 * s + a] / m), hi = std::max(hi, raw[3 * s + a] / m);
+        if (!r.prepared.is_holdout[s]) lo = std::min(lo, raw[3 * s + a] / m), hi = std::max(hi, raw[3 * s + a] / m);
       double worst = 0, at = 0;
       std::string station;
       for (size_t s = 0; s < d.size(); ++s) {
-        if (!r.is_holdout[s]) continue;
+        if (!r.prepared.is_holdout[s]) continue;
         const double u = raw[3 * s + a] / m;
         const double e = std::max(u - hi, lo - u);
         if (e > worst) worst = e, at = u, station = d.station[s];
@@ -141,10 +142,10 @@ void CheckInputRange(const FitResult& r, const CoverageLimits& limits, std::vect
 bool PassesFieldQc(const FitResult& r, size_t s, const CoverageLimits& l) {
   // The totals and dip that the station's angles carry, without the angles
   // (a batch asks this of every station of every dataset).
-  const FieldValues a = FieldOf(r.after.g[s], r.after.b[s]);
+  const FieldValues a = FieldOf(r.evaluation.after.g[s], r.evaluation.after.b[s]);
   const ReferenceField& ref = r.config.reference;
   if (!r.data->raw_g.empty() && !(std::fabs(a.g_total - ref.gravity) <= l.qc_gravity * ref.gravity)) return false;
-  if (r.after.magnetic) {
+  if (r.evaluation.after.magnetic) {
     if (!(std::fabs(a.b_total - ref.field_nT) <= l.qc_field * ref.field_nT)) return false;
     if (a.dip_deg && !(std::fabs(*a.dip_deg - ref.dip_deg) <= l.qc_dip_deg)) return false;
   }
@@ -153,27 +154,27 @@ bool PassesFieldQc(const FitResult& r, size_t s, const CoverageLimits& l) {
 
 std::vector<CoverageWarning> CoverageWarnings(const FitResult& r, const CoverageLimits& limits) {
   std::vector<CoverageWarning> out;
-  if (!r.data || r.holdout_stations == 0 || r.after.g.empty()) return out;
+  if (!r.data || r.prepared.holdout_stations == 0 || r.evaluation.after.g.empty()) return out;
   const Dataset& d = *r.data;
   if (d.has_angles) {
     std::vector<std::pair<std::string, StandAngles>> held;
     for (size_t s = 0; s < d.size(); ++s)
-      if (r.is_holdout[s]) held.emplace_back(d.station[s], d.angles[s]);
+      if (r.prepared.is_holdout[s]) held.emplace_back(d.station[s], d.angles[s]);
     CheckPositions(r, limits, held, "", "validation stations", &out);
   }
   if (HasNonlinearTerms(r)) CheckInputRange(r, limits, &out);
   size_t failed = 0;
   std::string first;
   for (size_t s = 0; s < d.size(); ++s)
-    if (r.is_holdout[s] && !PassesFieldQc(r, s, limits)) {
+    if (r.prepared.is_holdout[s] && !PassesFieldQc(r, s, limits)) {
       if (!failed) first = d.station[s];
       ++failed;
     }
   if (failed) {
     CoverageWarning w;
     w.kind = "field-qc";
-    w.excess = static_cast<double>(failed) / static_cast<double>(r.holdout_stations);
-    w.text = "field QC: " + std::to_string(failed) + " of " + std::to_string(r.holdout_stations) +
+    w.excess = static_cast<double>(failed) / static_cast<double>(r.prepared.holdout_stations);
+    w.text = "field QC: " + std::to_string(failed) + " of " + std::to_string(r.prepared.holdout_stations) +
              " validation stations have a corrected field outside the QC limits (first: " + first + ")";
     out.push_back(w);
   }

@@ -118,7 +118,7 @@ void StationRows(const Dataset& d, const StationResults& r, const FitResult* fit
   for (size_t s = first; s < last; ++s) {
     out += CsvText(d.station[s]);
     c = row;
-    if (fit) fit->is_holdout[s] ? put(",holdout", 8) : put(",fit", 4);
+    if (fit) fit->prepared.is_holdout[s] ? put(",holdout", 8) : put(",fit", 4);
     if (ref) num(d.angles[s].inc_deg), num(d.angles[s].tf_deg), num(d.angles[s].azi_deg);
     for (int i = 0; i < 3; ++i) grav ? num(r.g[s][i], 10) : commas(1);
     for (int i = 0; i < 3; ++i) mag ? num(r.b[s][i], 10) : commas(1);
@@ -131,7 +131,7 @@ void StationRows(const Dataset& d, const StationResults& r, const FitResult* fit
       if (ref) commas(1);
       if (fit && ref) {
         commas(4);
-        fit->normalised_b.empty() ? commas(1) : num(fit->normalised_b[s], 4);
+        fit->evaluation.normalised_b.empty() ? commas(1) : num(fit->evaluation.normalised_b[s], 4);
       }
       *c++ = '\n';
       out.append(row, static_cast<size_t>(c - row));
@@ -145,9 +145,9 @@ void StationRows(const Dataset& d, const StationResults& r, const FitResult* fit
     opt(a.dip_deg);
     if (ref) r.errors[s].excluded ? put(",1", 2) : put(",0", 2);
     if (fit && ref) {
-      const StationErrors& e = fit->before_errors[s];
+      const StationErrors& e = fit->evaluation.before_errors[s];
       num(e.d_inc), opt(e.d_tf), opt(e.d_azi);
-      for (const std::vector<float>* v : {&fit->normalised_g, &fit->normalised_b})
+      for (const std::vector<float>* v : {&fit->evaluation.normalised_g, &fit->evaluation.normalised_b})
         v->empty() ? commas(1) : num((*v)[s], 4);
     }
     *c++ = '\n';
@@ -204,8 +204,9 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
   c.model_plugin = r.model->name();
   c.model_options = r.model->options();
   c.temperature = r.config.temperature;
-  for (size_t i = 0; i < r.constant_names.size(); ++i) c.constants.emplace_back(r.constant_names[i], r.constants[i]);
-  c.reference = r.reference;  // with objective.estimate's fitted values
+  for (size_t i = 0; i < r.prepared.constant_names.size(); ++i)
+    c.constants.emplace_back(r.prepared.constant_names[i], r.prepared.constants[i]);
+  c.reference = r.evaluation.reference;  // with objective.estimate's fitted values
   c.axes = r.config.dataset.axes;
   c.columns = r.config.dataset.columns;
   c.min_inclination_deg = r.config.min_inclination_deg;
@@ -214,9 +215,9 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
   c.tool = r.config.tool;
   for (const auto& k : r.coefficients)
     if (!k.unused && k.group != CoefficientGroup::kReference) c.parameters.push_back({k.name, k.value, k.sigma, ToString(k.kind), k.unit});
-  if (!r.unused.empty())
+  if (!r.prepared.unused.empty())
     for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
-      if (r.triads & INCAL_TRIAD_BIT(t)) c.triads.push_back(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
+      if (r.prepared.triads & INCAL_TRIAD_BIT(t)) c.triads.push_back(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
   return c;
 }
 
@@ -233,48 +234,55 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   if (r.config.reference.has_gravity) j.Key("gravity").Value(GravityUnit(r.config.reference));
   if (mag) j.Key("magnetic").Value(kMagneticUnit);
   j.Key("angles").Value("deg").Key("time").Value("ms").EndObject();
-  j.Key("model").Value(r.model->name()).Key("solver").Value(r.solver);
+  j.Key("model").Value(r.model->name()).Key("solver").Value(r.prepared.solver);
   j.Key("temperature_order").Value(r.config.temperature.order);
   j.Key("strategy").Value(ToString(r.config.strategy)).Key("objective").Value(ToString(r.config.objective.kind));
   j.Key("dataset").Value(r.data->path);
   // The reference the results are judged against: as configured, or as
   // estimated (objective.estimate; the estimates are also coefficients).
-  j.Key("reference").BeginObject().Key("gravity").Value(r.reference.gravity).Key("field_nT").Value(r.reference.field_nT);
-  j.Key("dip_deg").Value(r.reference.dip_deg).Key("declination_deg").Value(r.reference.declination_deg);
+  const ReferenceField& ref = r.evaluation.reference;
+  j.Key("reference").BeginObject().Key("gravity").Value(ref.gravity).Key("field_nT").Value(ref.field_nT);
+  j.Key("dip_deg").Value(ref.dip_deg).Key("declination_deg").Value(ref.declination_deg);
   j.Key("estimated").BeginArray();
   const ReferenceEstimate& e = r.config.objective.estimate;
   if (e.gravity) j.Value("gravity");
   if (e.field) j.Value("field");
   if (e.dip) j.Value("dip");
   j.EndArray().EndObject();
-  j.Key("stations").BeginObject().Key("fit").Value(r.fit_stations).Key("holdout").Value(r.holdout_stations).EndObject();
+  const FitPreparation& p = r.prepared;
+  j.Key("stations").BeginObject().Key("fit").Value(p.fit_stations).Key("holdout").Value(p.holdout_stations).EndObject();
   j.Key("parameters").Value(r.coefficients.size());
-  j.Key("free_parameters").Value(r.free_names.size());
-  j.Key("start").Value(r.start);
-  j.Key("iterations").Value(r.iterations);
-  j.Key("cost").BeginObject().Key("initial").Value(r.cost_initial).Key("final").Value(r.cost_final).EndObject();
+  j.Key("free_parameters").Value(r.assessment.free_names.size());
+  j.Key("start").Value(r.solve.start);
+  j.Key("iterations").Value(r.solve.iterations);
+  j.Key("cost").BeginObject().Key("initial").Value(r.solve.cost_initial).Key("final").Value(r.solve.cost_final);
+  j.EndObject();
   j.Key("cost_history").BeginArray();
-  for (const auto& h : r.cost_history) j.BeginArray().Value(h.iteration).Value(h.cost).EndArray();
+  for (const auto& h : r.solve.cost_history) j.BeginArray().Value(h.iteration).Value(h.cost).EndArray();
   j.EndArray();
   j.Key("residual_rms").BeginObject();  // invariant objective: of the magnitudes
-  if (r.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY)) j.Key("gravity").Value(r.residual_rms_gravity);
-  if (mag) j.Key("magnetic").Value(r.residual_rms_magnetic);
+  if (r.prepared.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY))
+    j.Key("gravity").Value(r.evaluation.residual_rms_gravity);
+  if (mag) j.Key("magnetic").Value(r.evaluation.residual_rms_magnetic);
   j.EndObject();
   j.Key("noise_estimate").BeginObject();
-  for (size_t k = 0; k < r.uncertainty.group_sigma.size(); ++k)
-    j.Key(r.residual_groups[k].name).Value(r.uncertainty.group_sigma[k] * r.residual_groups[k].sigma);
+  for (size_t k = 0; k < r.assessment.uncertainty.group_sigma.size(); ++k)
+    j.Key(r.prepared.residual_groups[k].name)
+        .Value(r.assessment.uncertainty.group_sigma[k] * r.prepared.residual_groups[k].sigma);
   j.EndObject();
   j.Key("loss").BeginObject().Key("kind").Value(ToString(r.config.objective.loss.kind));
   if (r.config.objective.loss.kind != LossKind::kNone) {
     j.Key("scale").Value(r.config.objective.loss.scale);
     j.Key("noise_mad").BeginObject();
-    for (size_t k = 0; k < r.robust_noise.size(); ++k) j.Key(r.residual_groups[k].name).Value(r.robust_noise[k]);
+    for (size_t k = 0; k < r.robust.noise.size(); ++k)
+      j.Key(r.prepared.residual_groups[k].name).Value(r.robust.noise[k]);
     j.EndObject();
-    j.Key("plain_fit").BeginObject().Key("iterations").Value(r.plain_iterations).Key("cost").Value(r.plain_cost).EndObject();
+    j.Key("plain_fit").BeginObject().Key("iterations").Value(r.robust.plain_iterations);
+    j.Key("cost").Value(r.robust.plain_cost).EndObject();
   }
   j.EndObject();
-  for (const auto* list : {&r.largest_residuals, &r.down_weighted}) {
-    j.Key(list == &r.down_weighted ? "down_weighted" : "largest_residuals").BeginArray();
+  for (const auto* list : {&r.evaluation.largest_residuals, &r.evaluation.down_weighted}) {
+    j.Key(list == &r.evaluation.down_weighted ? "down_weighted" : "largest_residuals").BeginArray();
     for (const auto& f : *list)
       j.BeginObject().Key("station").Value(f.station).Key("group").Value(ToString(f.triad)).Key("normalised").Value(f.normalised)
           .Key("split").Value(f.holdout ? "holdout" : "fit").EndObject();
@@ -283,49 +291,49 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   j.Key("max_normalised_residual").Value(r.config.max_normalised_residual);
   j.Key("angles").BeginObject();
   j.Key("before").BeginObject().Key("fit");
-  WriteAngleStats(j, r.before_fit, mag);
+  WriteAngleStats(j, r.evaluation.before_fit, mag);
   j.Key("holdout");
-  WriteAngleStats(j, r.before_holdout, mag);
+  WriteAngleStats(j, r.evaluation.before_holdout, mag);
   j.EndObject();
   j.Key("after").BeginObject().Key("fit");
-  WriteAngleStats(j, r.after_fit, mag);
+  WriteAngleStats(j, r.evaluation.after_fit, mag);
   j.Key("holdout");
-  WriteAngleStats(j, r.after_holdout, mag);
+  WriteAngleStats(j, r.evaluation.after_holdout, mag);
   j.EndObject();
   j.EndObject();
   j.Key("min_inclination_deg").Value(r.config.min_inclination_deg);
   j.Key("qc");
-  WriteQc(j, r.qc_after, mag);
+  WriteQc(j, r.evaluation.qc_after, mag);
   j.Key("qc_before");
-  WriteQc(j, r.qc_before, mag);
+  WriteQc(j, r.evaluation.qc_before, mag);
   j.Key("fixed_weak").BeginArray();
-  for (const auto& n : r.fixed_weak) j.Value(n);
+  for (const auto& n : r.assessment.fixed_weak) j.Value(n);
   j.EndArray();
   j.Key("weak_limits").BeginObject().Key("scale").Value(r.config.weak_limits.scale);
   j.Key("bias").Value(r.config.weak_limits.bias).Key("nonlinear").Value(r.config.weak_limits.nonlinear);
   j.Key("angle_deg").Value(r.config.weak_limits.angle_deg).EndObject();
   j.Key("identifiability").BeginObject();
-  j.Key("rank").Value(r.identifiability.rank).Key("condition").Value(r.identifiability.condition);
+  j.Key("rank").Value(r.assessment.identifiability.rank).Key("condition").Value(r.assessment.identifiability.condition);
   j.Key("weak").BeginArray();  // by rank, then by physical sigma
   for (const auto& c : r.coefficients)
     if (c.weak) j.Value(c.name);
   j.EndArray();
   j.Key("weak_by_sigma").BeginArray();
-  for (const auto& w : r.weak_by_sigma) j.Value(r.coefficients[w.index].name + ": " + w.reason);
+  for (const auto& w : r.assessment.weak_by_sigma) j.Value(r.coefficients[w.index].name + ": " + w.reason);
   j.EndArray();
   j.Key("directions").BeginArray();
-  for (const auto& d : r.identifiability.directions) j.Value(d);
+  for (const auto& d : r.assessment.identifiability.directions) j.Value(d);
   j.EndArray();
   j.Key("gauge").BeginArray();  // invariant objective: what no invariant sees, and the coefficient held
-  for (const auto& g : r.gauge) j.Value(g);
+  for (const auto& g : r.prepared.gauge) j.Value(g);
   j.EndArray();
   j.EndObject();
   j.Key("triads").BeginArray();
   for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
-    if (r.triads & INCAL_TRIAD_BIT(t)) j.Value(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
+    if (r.prepared.triads & INCAL_TRIAD_BIT(t)) j.Value(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
   j.EndArray();
   j.Key("unused").BeginArray();  // coefficients of a triad the data lack
-  for (const auto& n : r.unused) j.Value(n);
+  for (const auto& n : r.prepared.unused) j.Value(n);
   j.EndArray();
   if (r.static_detection) WriteStaticDetection(j, *r.static_detection);
   j.Key("coefficients").BeginArray();
@@ -340,8 +348,9 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   }
   j.EndArray();
   j.Key("correlations").BeginArray();
-  for (const auto& c : r.uncertainty.strongest)
-    j.BeginObject().Key("a").Value(r.free_names[c.a]).Key("b").Value(r.free_names[c.b]).Key("value").Value(c.value).EndObject();
+  const std::vector<std::string>& names = r.assessment.free_names;
+  for (const auto& c : r.assessment.uncertainty.strongest)
+    j.BeginObject().Key("a").Value(names[c.a]).Key("b").Value(names[c.b]).Key("value").Value(c.value).EndObject();
   j.EndArray();
   j.Key("time_ms").BeginObject().Key("fit").Value(r.time_fit_ms).Key("total").Value(r.time_total_ms).EndObject();
   j.EndObject();
@@ -373,7 +382,7 @@ std::string WriteFitOutputs(const FitResult& r, const std::string& dir, Durabili
       {"coefficients.yaml", ToCoefficientsFile(r).ToYaml()},
       {"report.json", ReportJson(r)},
       {"stations.csv", OutputFile::Producer([&r, threads](const std::function<void(const std::string&)>& write) {
-         WriteStationsCsv(*r.data, r.after, &r, write, threads > 1 ? 1024 : 4096, threads);
+         WriteStationsCsv(*r.data, r.evaluation.after, &r, write, threads > 1 ? 1024 : 4096, threads);
        })},
       {"report.html",
        OutputFile::Producer([&html](const std::function<void(const std::string&)>& write) { write(html.get()); })}};

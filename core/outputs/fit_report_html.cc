@@ -31,8 +31,8 @@ std::string AngleTable(const FitResult& r, bool mag) {
       "<th>before max |err|</th><th>excl.</th><th>after mean</th><th>after rms</th><th>after max |err|</th><th>excl.</th>"
       "</tr></thead>\n<tbody>\n";
   for (int h = 0; h < 2; ++h) {
-    const AngleErrorStats& b = h ? r.before_holdout : r.before_fit;
-    const AngleErrorStats& a = h ? r.after_holdout : r.after_fit;
+    const AngleErrorStats& b = h ? r.evaluation.before_holdout : r.evaluation.before_fit;
+    const AngleErrorStats& a = h ? r.evaluation.after_holdout : r.evaluation.after_fit;
     const struct {
       const char* name;
       const SummaryStats &before, &after;
@@ -67,8 +67,8 @@ void AngleHistograms(const FitResult& r, bool mag, std::string* s) {
   const char* ids[] = {"hist-inc", "hist-tf", "hist-azi"};
   for (int a = 0; a < (mag ? 3 : 2); ++a) {
     std::vector<svg::Series> series(2);  // moved in: an initializer list would copy the values
-    series[0] = {"before", Values(r.before_errors, a)};
-    series[1] = {"after", Values(r.after.errors, a)};
+    series[0] = {"before", Values(r.evaluation.before_errors, a)};
+    series[1] = {"after", Values(r.evaluation.after.errors, a)};
     svg::AppendHistogram(s, ids[a], names[a], "error (deg)", series);
   }
   *s += "</div>\n";
@@ -81,7 +81,7 @@ std::vector<std::string> StationHoverTexts(const FitResult& r, size_t stride) {
   where.reserve(d.size() / stride + 1);
   for (size_t st = 0; st < d.size(); st += stride) {
     std::string w = d.station[st];
-    if (r.is_holdout[st]) w += " (holdout)";
+    if (r.prepared.is_holdout[st]) w += " (holdout)";
     w += " inc ";
     AppendG(&w, d.angles[st].inc_deg, 6);
     w += " tf ";
@@ -103,7 +103,7 @@ void ErrorsAgainstStandPosition(const FitResult& r, bool mag, std::string* s) {
     if (mag) series.push_back({"AZIM", {}});
     for (auto& se : series) se.points.reserve(where.size());
     for (size_t st = 0; st < d.size(); st += stride) {
-      const StationErrors& e = r.after.errors[st];
+      const StationErrors& e = r.evaluation.after.errors[st];
       const double x = x_axis == 0 ? d.angles[st].inc_deg : WrapDegrees360(d.angles[st].tf_deg);
       auto point = [&](double y, const char* what) {
         svg::Point p;
@@ -123,15 +123,16 @@ void ErrorsAgainstStandPosition(const FitResult& r, bool mag, std::string* s) {
 }
 
 void NormalisedResiduals(const FitResult& r, std::string* s) {
-  if (r.normalised_g.empty() && r.normalised_b.empty()) return;
+  if (r.evaluation.normalised_g.empty() && r.evaluation.normalised_b.empty()) return;
   const Dataset& d = *r.data;
   const size_t stride = svg::ScatterStride(d.size());
   std::vector<std::string> named;  // the plotted stations' ids
   named.reserve(d.size() / stride + 1);
-  for (size_t st = 0; st < d.size(); st += stride) named.push_back(d.station[st] + (r.is_holdout[st] ? " (holdout)" : ""));
+  for (size_t st = 0; st < d.size(); st += stride)
+    named.push_back(d.station[st] + (r.prepared.is_holdout[st] ? " (holdout)" : ""));
   std::vector<svg::PointSeries> series;
   for (int t = 0; t < 2; ++t) {
-    const std::vector<float>& v = t == 0 ? r.normalised_g : r.normalised_b;
+    const std::vector<float>& v = t == 0 ? r.evaluation.normalised_g : r.evaluation.normalised_b;
     if (v.empty()) continue;
     svg::PointSeries ps{t == 0 ? "accelerometer" : "magnetometer", {}};
     for (size_t st = 0; st < v.size(); ++st) {
@@ -142,7 +143,8 @@ void NormalisedResiduals(const FitResult& r, std::string* s) {
       if (st % stride == 0) {
         p.where = &named[st / stride], p.what = ": ", p.value = v[st], p.digits = 3, p.unit = " sigma";
       } else {
-        p.tip = d.station[st] + (r.is_holdout[st] ? " (holdout)" : "") + ": " + Number(v[st], "%.3g") + " sigma";
+        p.tip =
+            d.station[st] + (r.prepared.is_holdout[st] ? " (holdout)" : "") + ": " + Number(v[st], "%.3g") + " sigma";
       }
       if (flagged) p.label = d.station[st];
       ps.points.push_back(std::move(p));
@@ -180,9 +182,9 @@ std::string CoefficientsSection(const FitResult& r) {
 }
 
 void CorrelationMap(const FitResult& r, std::string* out) {
-  const Eigen::MatrixXd& c = r.uncertainty.covariance;
-  const size_t n = r.free_names.size();
-  if (!r.uncertainty.valid || static_cast<size_t>(c.rows()) != n || n == 0) {
+  const Eigen::MatrixXd& c = r.assessment.uncertainty.covariance;
+  const size_t n = r.assessment.free_names.size();
+  if (!r.assessment.uncertainty.valid || static_cast<size_t>(c.rows()) != n || n == 0) {
     *out += "<h2>Correlations</h2>\n<p>No covariance: the fit is rank-deficient or has no free coefficients.</p>\n";
     return;
   }
@@ -193,41 +195,45 @@ void CorrelationMap(const FitResult& r, std::string* out) {
       m[i][j] = den > 0 ? c(i, j) / den : 0;
     }
   *out += "<h2>Correlations</h2>\n<div class=\"plots\">\n";
-  svg::AppendHeatMap(out, "correlation", "Correlation of the free coefficients (blue -1, red +1)", r.free_names, m);
+  svg::AppendHeatMap(out, "correlation", "Correlation of the free coefficients (blue -1, red +1)",
+                     r.assessment.free_names, m);
   *out += "</div>\n";
 }
 
 }  // namespace
 
 std::string FitReportHtml(const FitResult& r) {
-  const bool mag = r.after.magnetic;
+  const bool mag = r.evaluation.after.magnetic;
   const std::string status_class = r.status == FitStatus::kConverged ? "good" : "bad";
   // Built in place: the head first, then each part appended (a report of
   // many stations is not copied again into a page around it).
   std::string body = html::PageHead("incal fit: " + r.model->name());
-  body += "<h1>incal fit: " + Escape(r.model->name()) + " with " + Escape(r.solver) + "</h1>\n";
+  body += "<h1>incal fit: " + Escape(r.model->name()) + " with " + Escape(r.prepared.solver) + "</h1>\n";
   std::vector<std::vector<std::string>> rows = {
       {"status", "<span class=\"" + status_class + "\">" + Escape(ToString(r.status)) + "</span>" +
                      Escape(r.status_message.rfind(ToString(r.status), 0) == 0
                                 ? r.status_message.substr(std::string(ToString(r.status)).size())
                                 : ": " + r.status_message)},
       {"dataset", Escape(r.data->path)},
-      {"stations", std::to_string(r.fit_stations) + " fit, " + std::to_string(r.holdout_stations) + " held out"},
+      {"stations",
+       std::to_string(r.prepared.fit_stations) + " fit, " + std::to_string(r.prepared.holdout_stations) + " held out"},
       {"strategy", Escape(ToString(r.config.strategy))},
-      {"coefficients", std::to_string(r.free_names.size()) + " free of " + std::to_string(r.coefficients.size())},
-      {"iterations", std::to_string(r.iterations)},
-      {"cost", Number(r.cost_initial, "%.6g") + " &rarr; " + Number(r.cost_final, "%.6g")},
+      {"coefficients",
+       std::to_string(r.assessment.free_names.size()) + " free of " + std::to_string(r.coefficients.size())},
+      {"iterations", std::to_string(r.solve.iterations)},
+      {"cost", Number(r.solve.cost_initial, "%.6g") + " &rarr; " + Number(r.solve.cost_final, "%.6g")},
       {"residual rms per component",
-       "gravity " + Number(r.residual_rms_gravity) + " " + Escape(GravityUnit(r.config.reference)) +
-           (mag ? ", magnetic " + Number(r.residual_rms_magnetic) + " nT" : "")},
-      {"identifiability", "rank " + std::to_string(r.identifiability.rank) + " of " + std::to_string(r.free_names.size()) +
-                              ", condition " + Number(r.identifiability.condition, "%.3g")},
+       "gravity " + Number(r.evaluation.residual_rms_gravity) + " " + Escape(GravityUnit(r.config.reference)) +
+           (mag ? ", magnetic " + Number(r.evaluation.residual_rms_magnetic) + " nT" : "")},
+      {"identifiability", "rank " + std::to_string(r.assessment.identifiability.rank) + " of " +
+                              std::to_string(r.assessment.free_names.size()) + ", condition " +
+                              Number(r.assessment.identifiability.condition, "%.3g")},
   };
   if (!r.config.tool.serial.empty()) rows.insert(rows.begin() + 1, {"tool serial", Escape(r.config.tool.serial)});
   body += "<h2>Summary</h2>\n" + html::Table("summary", {"item", "value"}, rows);
   body += "<h2>Angle errors (deg)</h2>\n<p class=\"note\">RB and AZIM leave out stations within " +
           Number(r.config.min_inclination_deg, "%g") + " deg of vertical (the excl. columns).</p>\n" + AngleTable(r, mag);
-  if (r.data->has_angles && !r.after.errors.empty()) Plots(r, mag, &body);
+  if (r.data->has_angles && !r.evaluation.after.errors.empty()) Plots(r, mag, &body);
   body += CoefficientsSection(r);
   CorrelationMap(r, &body);
   html::EndPage(&body);

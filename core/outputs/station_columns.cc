@@ -19,7 +19,7 @@ StationColumns StationsAsColumns(const Dataset& d, const StationResults& r, cons
   c.station = d.station;
   if (fit) {
     c.split.reserve(n);
-    for (size_t s = 0; s < n; ++s) c.split.push_back(fit->is_holdout[s] ? "holdout" : "fit");
+    for (size_t s = 0; s < n; ++s) c.split.push_back(fit->prepared.is_holdout[s] ? "holdout" : "fit");
   }
   for (size_t s = 0; s < n; ++s) {
     size_t k = 0;
@@ -34,7 +34,7 @@ StationColumns StationsAsColumns(const Dataset& d, const StationResults& r, cons
       skip(ref ? 7 : 4);
       put(r.b[s].norm());
       skip(ref ? 2 : 1);
-      if (before) skip(4), normalised(fit->normalised_b);
+      if (before) skip(4), normalised(fit->evaluation.normalised_b);
       continue;
     }
     const ComputedAngles a = r.Angles(s);
@@ -45,10 +45,10 @@ StationColumns StationsAsColumns(const Dataset& d, const StationResults& r, cons
     opt(a.dip_deg);
     if (ref) put(r.errors[s].excluded ? 1 : 0);
     if (before) {
-      const StationErrors& e = fit->before_errors[s];
+      const StationErrors& e = fit->evaluation.before_errors[s];
       put(e.d_inc), opt(e.d_tf), opt(e.d_azi);
-      normalised(fit->normalised_g);
-      normalised(fit->normalised_b);
+      normalised(fit->evaluation.normalised_g);
+      normalised(fit->evaluation.normalised_b);
     }
   }
   return c;
