@@ -43,6 +43,37 @@ PluginInfo Describe(const LoadedPlugin& p, incal_plugin_kind kind) {
   return info;
 }
 
+// One plugin's entry, in the JSON and in the text.
+void WritePluginEntry(const LoadedPlugin& lp, incal_plugin_kind kind, const PluginInfo& info, JsonWriter& j,
+                      std::string* text) {
+  const incal_plugin& p = *lp.plugin;
+  const char* concurrency = p.concurrency == INCAL_CONCURRENCY_SERIAL ? "serial" : "reentrant";
+  j.BeginObject().Key("name").Value(p.name).Key("description").Value(p.description).Key("file").Value(lp.path);
+  j.Key("concurrency").Value(concurrency);
+  *text += "  " + std::string(p.name) + ": " + p.description + "\n    file: " + lp.path + "\n    concurrency: " +
+           concurrency + (p.concurrency == INCAL_CONCURRENCY_SERIAL ? " (one call at a time, serialised by incal)" : "") +
+           "\n";
+  j.Key("options").BeginArray();
+  for (const auto& l : info.options) {
+    j.Value(l);
+    *text += "    option " + l + "\n";
+  }
+  j.EndArray();
+  if (kind == INCAL_PLUGIN_MODEL) {
+    j.Key("coefficients").BeginArray();
+    std::string names;
+    for (const auto& c : info.coefficients) {
+      j.BeginObject().Key("name").Value(c.first).Key("group").Value(c.second).EndObject();
+      names += (names.empty() ? "" : " ") + c.first;
+    }
+    j.EndArray();
+    *text += "    coefficients (" + std::to_string(info.coefficients.size()) + ", default options): " + names + "\n";
+  } else {
+    j.Key("supports_bounds").Value(p.solver->supports_bounds != 0);
+  }
+  j.EndObject();
+}
+
 int RunPlugins(const std::vector<std::string>& argv) {
   Args args("plugins", argv, {"--plugin-path"}, {"--json"});
   args.ExpectPositionals(0, "incal plugins [--json]");
@@ -63,32 +94,7 @@ int RunPlugins(const std::vector<std::string>& argv) {
         broken.push_back({lp->path, std::string("could not be described: ") + e.what()});
         continue;
       }
-      const incal_plugin& p = *lp->plugin;
-      const char* concurrency = p.concurrency == INCAL_CONCURRENCY_SERIAL ? "serial" : "reentrant";
-      j.BeginObject().Key("name").Value(p.name).Key("description").Value(p.description).Key("file").Value(lp->path);
-      j.Key("concurrency").Value(concurrency);
-      text += "  " + std::string(p.name) + ": " + p.description + "\n    file: " + lp->path + "\n    concurrency: " +
-              concurrency + (p.concurrency == INCAL_CONCURRENCY_SERIAL ? " (one call at a time, serialised by incal)" : "") +
-              "\n";
-      j.Key("options").BeginArray();
-      for (const auto& l : info.options) {
-        j.Value(l);
-        text += "    option " + l + "\n";
-      }
-      j.EndArray();
-      if (kind == INCAL_PLUGIN_MODEL) {
-        j.Key("coefficients").BeginArray();
-        std::string names;
-        for (const auto& c : info.coefficients) {
-          j.BeginObject().Key("name").Value(c.first).Key("group").Value(c.second).EndObject();
-          names += (names.empty() ? "" : " ") + c.first;
-        }
-        j.EndArray();
-        text += "    coefficients (" + std::to_string(info.coefficients.size()) + ", default options): " + names + "\n";
-      } else {
-        j.Key("supports_bounds").Value(p.solver->supports_bounds != 0);
-      }
-      j.EndObject();
+      WritePluginEntry(*lp, kind, info, j, &text);
     }
     j.EndArray();
   }

@@ -51,6 +51,55 @@ void PrintHelp() {
       "help", "this text; `incal <command> --help` for one command");
 }
 
+// One command, every failure an exit code (docs/cli.md) with its message.
+int RunCommand(const Command& c, const std::vector<std::string>& args) {
+  try {
+    const int code = c.run(args);
+    // What was printed must have reached its destination (a full disk or
+    // a closed pipe is an I/O error too).
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::fprintf(stderr, "incal %s: error: standard output: cannot write: %s\n", c.name, std::strerror(errno));
+      return kExitOutput;
+    }
+    return code;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "incal %s: error: %s\n", c.name, e.what());
+    return e.code();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "incal %s: out of memory: the input or the requested size is too large for this machine's memory "
+                 "(see docs/formats.md, \"Input limits\"). Nothing was written.\n",
+                 c.name);
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr,
+                 "incal %s: internal error: %s\nThis is a bug in incal (or a plugin); please report it with the "
+                 "command line and its input files. Nothing was written.\n",
+                 c.name, e.what());
+    return kExitInternal;
+  } catch (...) {
+    std::fprintf(stderr, "incal %s: internal error: an unknown exception\nThis is a bug; please report it.\n", c.name);
+    return kExitInternal;
+  }
+}
+
+// `incal`, `incal help [command]`, `--help`, `-h`: the help asked for, or
+// -1 when argv asks for something else.
+int HelpAsked(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "help") != 0 && std::strcmp(argv[1], "--help") != 0 &&
+      std::strcmp(argv[1], "-h") != 0)
+    return -1;
+  if (argc >= 3 && std::strcmp(argv[1], "help") == 0) {
+    for (const Command* c : kCommands)
+      if (std::strcmp(c->name, argv[2]) == 0) {
+        std::printf("%s", c->help);
+        return 0;
+      }
+  }
+  PrintHelp();
+  return argc < 2 ? kExitUsage : 0;
+}
+
 }  // namespace
 }  // namespace cli
 }  // namespace incal
@@ -65,18 +114,8 @@ int main(int argc, char** argv) {
   // resident memory (docs/decisions.md).
   mallopt(M_MMAP_THRESHOLD, 256 * 1024);
 #endif
-  if (argc < 2 || std::strcmp(argv[1], "help") == 0 || std::strcmp(argv[1], "--help") == 0 ||
-      std::strcmp(argv[1], "-h") == 0) {
-    if (argc >= 3 && std::strcmp(argv[1], "help") == 0) {
-      for (const Command* c : kCommands)
-        if (std::strcmp(c->name, argv[2]) == 0) {
-          std::printf("%s", c->help);
-          return 0;
-        }
-    }
-    PrintHelp();
-    return argc < 2 ? incal::kExitUsage : 0;
-  }
+  const int help = HelpAsked(argc, argv);
+  if (help >= 0) return help;
   if (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "version") == 0) {
     std::printf("incal %s (plugin interface %u)\n", INCAL_VERSION, INCAL_PLUGIN_ABI_VERSION);
     return 0;
@@ -90,35 +129,7 @@ int main(int argc, char** argv) {
         std::printf("%s", c->help);
         return 0;
       }
-    try {
-      const int code = c->run(args);
-      // What was printed must have reached its destination (a full disk or
-      // a closed pipe is an I/O error too).
-      if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-        std::fprintf(stderr, "incal %s: error: standard output: cannot write: %s\n", c->name, std::strerror(errno));
-        return incal::kExitOutput;
-      }
-      return code;
-    } catch (const incal::Error& e) {
-      std::fprintf(stderr, "incal %s: error: %s\n", c->name, e.what());
-      return e.code();
-    } catch (const std::bad_alloc&) {
-      std::fprintf(stderr,
-                   "incal %s: out of memory: the input or the requested size is too large for this machine's memory "
-                   "(see docs/formats.md, \"Input limits\"). Nothing was written.\n",
-                   c->name);
-      return incal::kExitInternal;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr,
-                   "incal %s: internal error: %s\nThis is a bug in incal (or a plugin); please report it with the "
-                   "command line and its input files. Nothing was written.\n",
-                   c->name, e.what());
-      return incal::kExitInternal;
-    } catch (...) {
-      std::fprintf(stderr, "incal %s: internal error: an unknown exception\nThis is a bug; please report it.\n",
-                   c->name);
-      return incal::kExitInternal;
-    }
+    return RunCommand(*c, args);
   }
   std::fprintf(stderr, "incal: unknown command '%s'; run `incal help`\n", name.c_str());
   return incal::kExitUsage;

@@ -474,6 +474,32 @@ void JudgeOutliers(const FitSetup& setup, FitResult* r) {
   r->status_message = std::string(buf) + others + why + ". Fit: " + r->status_message;
 }
 
+// A fitted station still half a field away from its reference cannot be a
+// calibration error: a wrong reading or stand position that the fit bent
+// itself around. Its result is not usable.
+void FailFarStation(const Dataset& d, const ReferenceResiduals& res, FitResult* r) {
+  const size_t s = res.far_station;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s: station %s is %.2f of the %s field away from its reference after the fit",
+                d.Where(s).c_str(), d.station[s].c_str(), res.far_fraction, res.far_gravity ? "gravity" : "magnetic");
+  r->status = FitStatus::kFailed;
+  r->status_message = std::string(buf) + "; its reading or stand angles are wrong (a calibration moves the field "
+                      "by a few percent at most); remove or correct it. Fit: " + r->status_message;
+}
+
+// The "before" state: Fit()'s early start when it made one, else here (on a
+// second thread when there is one).
+std::future<BeforeState>* StartBefore(const FitSetup& setup, const FitResult* r, std::future<BeforeState>* early,
+                                      std::future<BeforeState>* here) {
+  if (early && early->valid()) return early;
+  const ReferenceField reference = r->evaluation.reference;
+  auto stage = [&setup, r, reference] {
+    return EvaluateBefore(setup, r->prepared.initial, r->prepared.is_holdout, reference);
+  };
+  *here = std::async(setup.config->threads > 1 ? std::launch::async : std::launch::deferred, stage);
+  return here;
+}
+
 }  // namespace
 
 void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* early) {
@@ -486,14 +512,7 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
   // Before and after are independent (and a model's evaluate is reentrant):
   // on two threads when there are two.
   std::future<BeforeState> here;
-  std::future<BeforeState>* before = early && early->valid() ? early : &here;
-  if (!before->valid()) {
-    const ReferenceField reference = e.reference;
-    auto stage = [&setup, r, reference] {
-      return EvaluateBefore(setup, r->prepared.initial, r->prepared.is_holdout, reference);
-    };
-    here = std::async(config.threads > 1 ? std::launch::async : std::launch::deferred, stage);
-  }
+  std::future<BeforeState>* before = StartBefore(setup, r, early, &here);
   try {
     e.after = EvaluateStations(model, r->assessment.final_params, d, e.reference, config.min_inclination_deg,
                                setup.temperature.get(), config.threads);
@@ -524,17 +543,8 @@ void EvaluateFit(const FitSetup& setup, FitResult* r, std::future<BeforeState>* 
   e.normalised_g = std::move(res.normalised_g);
   e.normalised_b = std::move(res.normalised_b);
   e.largest_residuals = LargestResiduals(e.normalised_g, e.normalised_b, d, r->prepared.is_holdout, 10);
-  // A fitted station still half a field away from its reference cannot be a
-  // calibration error: a wrong reading or stand position that the fit bent
-  // itself around. Its result is not usable.
   if (res.has_far) {
-    const size_t s = res.far_station;
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "%s: station %s is %.2f of the %s field away from its reference after the fit",
-                  d.Where(s).c_str(), d.station[s].c_str(), res.far_fraction, res.far_gravity ? "gravity" : "magnetic");
-    r->status = FitStatus::kFailed;
-    r->status_message = std::string(buf) + "; its reading or stand angles are wrong (a calibration moves the field "
-                        "by a few percent at most); remove or correct it. Fit: " + r->status_message;
+    FailFarStation(d, res, r);
   } else {
     JudgeOutliers(setup, r);
   }

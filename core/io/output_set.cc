@@ -269,55 +269,70 @@ std::unique_ptr<Lock> PrepareTarget(const std::string& path, std::string* parent
 
 }  // namespace
 
+namespace {
+
+// The target is replaced as a whole: it must be incal's. True when it exists.
+bool CheckReplaceable(const std::string& target, const std::vector<std::string>& owned_names) {
+  struct stat st {};
+  if (::lstat(target.c_str(), &st) != 0) return false;
+  if (S_ISLNK(st.st_mode)) throw OutputError(target + ": is a symbolic link; give the real output directory");
+  if (!S_ISDIR(st.st_mode)) throw OutputError(target + ": exists and is not a directory");
+  std::error_code ec;
+  std::vector<std::string> foreign;
+  for (const auto& e : fs::directory_iterator(target, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f != kManifestName && std::find(owned_names.begin(), owned_names.end(), f) == owned_names.end())
+      foreign.push_back(f);
+  }
+  if (ec) throw OutputError(target + ": cannot list the output directory: " + ec.message());
+  if (!foreign.empty()) {
+    std::string list;
+    for (size_t i = 0; i < foreign.size() && i < 5; ++i) list += (i ? ", " : "") + foreign[i];
+    throw OutputError(target + ": holds files incal did not write (" + list + (foreign.size() > 5 ? ", ..." : "") +
+                      "); incal replaces its output directory as a whole, so give an empty or incal-only one");
+  }
+  return true;
+}
+
+// The files and then the manifest into the new directory `temp` (named
+// for `target` in messages); the manifest's SHA-256.
+std::string WriteFilesInto(const std::string& temp, const std::string& target, const std::vector<OutputFile>& files,
+                           Durability durability) {
+  const int dfd = ::open(temp.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) Fail(temp + ": cannot open");
+  std::vector<Written> written;
+  std::string manifest_sha256;
+  try {
+    for (const auto& f : files) written.push_back(CreateFile(dfd, f, target + "/" + f.name, durability));
+    written.push_back(CreateFile(dfd, OutputFile(kManifestName, ManifestJson(files, written)),
+                                 target + "/" + kManifestName, durability));  // last
+    manifest_sha256 = written.back().sha256;
+    SyncAndClose(&written);
+    if (durability == Durability::kSyncEach && (InjectFault("fsync") || ::fsync(dfd) != 0))
+      Fail(temp + ": cannot sync the new directory");
+  } catch (...) {
+    CloseAll(&written);
+    ::close(dfd);
+    throw;
+  }
+  ::close(dfd);
+  return manifest_sha256;
+}
+
+}  // namespace
+
 std::string WriteOutputSet(const std::string& dir, const std::vector<OutputFile>& files,
                            const std::vector<std::string>& owned_names, Durability durability) {
-  const bool sync = durability == Durability::kSyncEach;
   std::string parent, name;
   const auto lock = PrepareTarget(dir, &parent, &name);
   const std::string target = parent + "/" + name;
+  const bool exists = CheckReplaceable(target, owned_names);
   std::error_code ec;
-
-  // The target is replaced as a whole: it must be incal's.
-  struct stat st {};
-  const bool exists = ::lstat(target.c_str(), &st) == 0;
-  if (exists) {
-    if (S_ISLNK(st.st_mode)) throw OutputError(target + ": is a symbolic link; give the real output directory");
-    if (!S_ISDIR(st.st_mode)) throw OutputError(target + ": exists and is not a directory");
-    std::vector<std::string> foreign;
-    for (const auto& e : fs::directory_iterator(target, ec)) {
-      const std::string f = e.path().filename().string();
-      if (f != kManifestName && std::find(owned_names.begin(), owned_names.end(), f) == owned_names.end())
-        foreign.push_back(f);
-    }
-    if (ec) throw OutputError(target + ": cannot list the output directory: " + ec.message());
-    if (!foreign.empty()) {
-      std::string list;
-      for (size_t i = 0; i < foreign.size() && i < 5; ++i) list += (i ? ", " : "") + foreign[i];
-      throw OutputError(target + ": holds files incal did not write (" + list + (foreign.size() > 5 ? ", ..." : "") +
-                        "); incal replaces its output directory as a whole, so give an empty or incal-only one");
-    }
-  }
-
   std::string temp = parent + "/." + name + ".incal-new-XXXXXX";
   if (InjectFault("mkdir") || ::mkdtemp(&temp[0]) == nullptr) Fail(parent + ": cannot create a temporary directory");
   std::string manifest_sha256;
   try {
-    const int dfd = ::open(temp.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dfd < 0) Fail(temp + ": cannot open");
-    std::vector<Written> written;
-    try {
-      for (const auto& f : files) written.push_back(CreateFile(dfd, f, target + "/" + f.name, durability));
-      written.push_back(CreateFile(dfd, OutputFile(kManifestName, ManifestJson(files, written)),
-                                   target + "/" + kManifestName, durability));  // last
-      manifest_sha256 = written.back().sha256;
-      SyncAndClose(&written);
-      if (sync && (InjectFault("fsync") || ::fsync(dfd) != 0)) Fail(temp + ": cannot sync the new directory");
-    } catch (...) {
-      CloseAll(&written);
-      ::close(dfd);
-      throw;
-    }
-    ::close(dfd);
+    manifest_sha256 = WriteFilesInto(temp, target, files, durability);
     if (::chmod(temp.c_str(), 0755) != 0) Fail(temp + ": cannot set permissions");
     if (exists) {
       if (ExchangePaths(temp, target) != 0) Fail(target + ": cannot put the new outputs in place");
@@ -332,7 +347,7 @@ std::string WriteOutputSet(const std::string& dir, const std::vector<OutputFile>
   // `temp` now holds the previous set, or nothing.
   const std::string old = parent + "/." + name + ".incal-old-" + RandomSuffix();
   if (exists && ::rename(temp.c_str(), old.c_str()) == 0) fs::remove_all(old, ec);
-  if (sync) SyncDirectory(parent);
+  if (durability == Durability::kSyncEach) SyncDirectory(parent);
   return manifest_sha256;
 }
 

@@ -58,21 +58,26 @@ std::vector<double> CoefficientEffect(const Model& m, const std::vector<double>&
   return effect;
 }
 
-// ideal_g / ideal_b: raw readings of a perfect tool, to size the
-// nonlinear terms (their effect is nonlinear_ppm of the triad's total).
-std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt19937_64& rng,
-                              const std::vector<double>& ideal_g, const std::vector<double>& ideal_b, size_t n) {
-  std::normal_distribution<double> n01(0.0, 1.0);
+// One standard normal distribution for all of the truth: it keeps a second
+// value between draws, so the draws depend on it being the same one.
+struct NormalDraw {
+  std::mt19937_64& rng;
+  std::normal_distribution<double> n01{0.0, 1.0};
+  double operator()() { return n01(rng); }
+};
+
+// One draw per base coefficient, by kind, around the nominal (in order, so
+// the truth of one does not shift another's draw). effect: CoefficientEffect.
+std::vector<double> DrawBase(const Model& m, const SimulationConfig& c, const std::vector<double>& nominal,
+                             const std::vector<double>& effect, NormalDraw& normal) {
   const double sg = 1.0 / c.raw_per_unit_g, sb = 1.0 / c.raw_per_unit_b;
-  const std::vector<double> nominal = m.Nominal(sg, sb);
-  const std::vector<double> effect = CoefficientEffect(m, nominal, ideal_g, ideal_b, n);
   const double accel_bias = c.draw.accel_bias_ms2 * c.reference.gravity / kStandardGravity;
   const double angle = Deg2Rad(c.draw.angle_deg);
   std::vector<double> p(nominal.size());
   for (size_t i = 0; i < p.size(); ++i) {
     const bool grav = m.group(i) == INCAL_GROUP_GRAVITY;
     const double ppm = (grav ? c.draw.accel_scale_ppm : c.draw.mag_scale_ppm) * 1e-6;
-    const double z = n01(rng);  // drawn for every coefficient, so truth of one does not shift another's draw
+    const double z = normal();  // drawn for every coefficient
     switch (m.kind(i)) {
       case INCAL_KIND_SCALE: p[i] = nominal[i] * (1.0 + ppm * z); break;
       case INCAL_KIND_BIAS: p[i] = (grav ? accel_bias : c.draw.mag_bias_nT) * z; break;
@@ -88,14 +93,20 @@ std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt
       default: p[i] = nominal[i]; break;
     }
   }
-  // Temperature terms, drawn per kind like the base coefficients.
+  return p;
+}
+
+// The temperature terms, drawn per kind like the base coefficients and
+// appended to *p: order 1, then each higher order at a fiftieth.
+void DrawTemperatureTerms(const Model& m, const SimulationConfig& c, const std::vector<double>& nominal,
+                          NormalDraw& normal, std::vector<double>* p) {
+  const double sg = 1.0 / c.raw_per_unit_g, sb = 1.0 / c.raw_per_unit_b;
   const TemperatureProfile& tp = c.temperature;
-  const size_t P = nominal.size();
   for (int k = 1; k <= tp.order; ++k) {
     const double per = k == 1 ? 1.0 : 1.0 / 50.0;
-    for (size_t i = 0; i < P; ++i) {
+    for (size_t i = 0; i < nominal.size(); ++i) {
       const bool grav = m.group(i) == INCAL_GROUP_GRAVITY;
-      const double z = n01(rng);
+      const double z = normal();
       double v = 0;
       switch (m.kind(i)) {
         case INCAL_KIND_SCALE: v = nominal[i] * tp.scale_ppm_per_c * 1e-6 * z; break;
@@ -109,10 +120,21 @@ std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt
           break;
         default: break;
       }
-      p.push_back(per * v);
+      p->push_back(per * v);
     }
   }
-  const std::vector<std::string> names = TemperatureTerms::Names(m.parameter_names(), tp.order);
+}
+
+// ideal_g / ideal_b: raw readings of a perfect tool, to size the
+// nonlinear terms (their effect is nonlinear_ppm of the triad's total).
+// truth.values then replace drawn values by name.
+std::vector<double> DrawTruth(const Model& m, const SimulationConfig& c, std::mt19937_64& rng,
+                              const std::vector<double>& ideal_g, const std::vector<double>& ideal_b, size_t n) {
+  const std::vector<double> nominal = m.Nominal(1.0 / c.raw_per_unit_g, 1.0 / c.raw_per_unit_b);
+  NormalDraw draw{rng};
+  std::vector<double> p = DrawBase(m, c, nominal, CoefficientEffect(m, nominal, ideal_g, ideal_b, n), draw);
+  DrawTemperatureTerms(m, c, nominal, draw, &p);
+  const std::vector<std::string> names = TemperatureTerms::Names(m.parameter_names(), c.temperature.order);
   for (const auto& kv : c.values) {
     auto it = std::find(names.begin(), names.end(), kv.first);
     if (it == names.end()) {

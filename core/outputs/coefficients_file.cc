@@ -188,6 +188,58 @@ CoefficientsFile CoefficientsFile::FromYaml(const YAML::Node& root, const std::s
   return YamlReader::Guarded(path, [&] { return ReadChecked(root, path); });
 }
 
+namespace {
+
+void ReadModelSection(YamlReader& r, const YAML::Node& model, CoefficientsFile* c) {
+  if (!model) r.Fail("model", "missing");
+  r.CheckKeys(model, "model", {"plugin", "options", "temperature", "triads"});
+  if (model["triads"]) {
+    for (const auto& t : r.StringList(model["triads"], "model.triads"))
+      c->triads.push_back(r.Choice(YAML::Node(t), "model.triads", {"gravity", "magnetic"}));
+    if (c->triads.empty()) r.Fail("model.triads", "expected gravity, magnetic or both");
+  }
+  if (const YAML::Node t = model["temperature"]) {
+    r.CheckKeys(t, "model.temperature", {"order", "reference_c"});
+    c->temperature.order = static_cast<int>(r.Int(t["order"], "model.temperature.order", 1, 2));
+    c->temperature.reference_c = r.Double(t["reference_c"], "model.temperature.reference_c", -273.15, 1000);
+  }
+  if (!model["plugin"]) r.Fail("model.plugin", "missing");
+  c->model_plugin = r.String(model["plugin"], "model.plugin");
+  c->model_options = r.OptionMap(model["options"], "model.options");
+}
+
+void ReadInputSection(YamlReader& r, const YAML::Node& in, CoefficientsFile* c) {
+  r.CheckKeys(in, "input", {"axes", "columns", "min_inclination_deg"});
+  c->axes = ReadAxes(r, in["axes"], "input.axes");
+  if (in["columns"] && !in["columns"].IsNull()) {
+    r.RequireMap(in["columns"], "input.columns");
+    for (const auto& kv : in["columns"]) {
+      const std::string k = r.Key(kv.first, "input.columns");
+      c->columns[k] = r.String(kv.second, "input.columns." + k);
+    }
+  }
+  if (in["min_inclination_deg"])
+    c->min_inclination_deg = r.Double(in["min_inclination_deg"], "input.min_inclination_deg", 0, 89);
+}
+
+void ReadParameters(YamlReader& r, const YAML::Node& ps, CoefficientsFile* c) {
+  if (!ps || !ps.IsSequence()) r.Fail("parameters", "missing; expected a list of {name, value, sigma}");
+  for (size_t i = 0; i < ps.size(); ++i) {
+    const std::string at = "parameters[" + std::to_string(i) + "]";
+    r.CheckKeys(ps[i], at, {"name", "value", "sigma", "kind", "unit"});
+    if (!ps[i]["name"] || !ps[i]["value"]) r.Fail(at, "expected name and value");
+    CoefficientsFile::Parameter p;
+    p.name = r.String(ps[i]["name"], at + ".name");
+    p.value = r.Double(ps[i]["value"], at + ".value", -1e300, 1e300);
+    if (ps[i]["sigma"] && !ps[i]["sigma"].IsNull()) p.sigma = r.Double(ps[i]["sigma"], at + ".sigma", 0, 1e300);
+    if (ps[i]["kind"]) p.kind = r.String(ps[i]["kind"], at + ".kind");
+    if (ps[i]["unit"]) p.unit = r.String(ps[i]["unit"], at + ".unit");
+    c->parameters.push_back(p);
+  }
+}
+
+}  // namespace
+
 CoefficientsFile CoefficientsFile::ReadChecked(const YAML::Node& root, const std::string& path) {
   YamlReader r(path);
   r.CheckKeys(root, "", {"format_version", "incal_version", "status", "tool", "model", "constants", "reference", "input",
@@ -203,21 +255,7 @@ CoefficientsFile CoefficientsFile::ReadChecked(const YAML::Node& root, const std
   if (root["incal_version"]) c.incal_version = r.String(root["incal_version"], "incal_version");
   if (root["status"]) c.status = r.String(root["status"], "status");
   c.tool = ReadTool(r, root["tool"], "tool");
-  if (!root["model"]) r.Fail("model", "missing");
-  r.CheckKeys(root["model"], "model", {"plugin", "options", "temperature", "triads"});
-  if (root["model"]["triads"]) {
-    for (const auto& t : r.StringList(root["model"]["triads"], "model.triads"))
-      c.triads.push_back(r.Choice(YAML::Node(t), "model.triads", {"gravity", "magnetic"}));
-    if (c.triads.empty()) r.Fail("model.triads", "expected gravity, magnetic or both");
-  }
-  if (const YAML::Node t = root["model"]["temperature"]) {
-    r.CheckKeys(t, "model.temperature", {"order", "reference_c"});
-    c.temperature.order = static_cast<int>(r.Int(t["order"], "model.temperature.order", 1, 2));
-    c.temperature.reference_c = r.Double(t["reference_c"], "model.temperature.reference_c", -273.15, 1000);
-  }
-  if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");
-  c.model_plugin = r.String(root["model"]["plugin"], "model.plugin");
-  c.model_options = r.OptionMap(root["model"]["options"], "model.options");
+  ReadModelSection(r, root["model"], &c);
   if (root["constants"] && !root["constants"].IsNull()) {
     r.RequireMap(root["constants"], "constants");
     for (const auto& kv : root["constants"]) {
@@ -226,34 +264,8 @@ CoefficientsFile CoefficientsFile::ReadChecked(const YAML::Node& root, const std
     }
   }
   c.reference = ReadReference(r, root["reference"], "reference", false);
-  if (root["input"]) {
-    const YAML::Node in = root["input"];
-    r.CheckKeys(in, "input", {"axes", "columns", "min_inclination_deg"});
-    c.axes = ReadAxes(r, in["axes"], "input.axes");
-    if (in["columns"] && !in["columns"].IsNull()) {
-      r.RequireMap(in["columns"], "input.columns");
-      for (const auto& kv : in["columns"]) {
-        const std::string k = r.Key(kv.first, "input.columns");
-        c.columns[k] = r.String(kv.second, "input.columns." + k);
-      }
-    }
-    if (in["min_inclination_deg"])
-      c.min_inclination_deg = r.Double(in["min_inclination_deg"], "input.min_inclination_deg", 0, 89);
-  }
-  const YAML::Node ps = root["parameters"];
-  if (!ps || !ps.IsSequence()) r.Fail("parameters", "missing; expected a list of {name, value, sigma}");
-  for (size_t i = 0; i < ps.size(); ++i) {
-    const std::string at = "parameters[" + std::to_string(i) + "]";
-    r.CheckKeys(ps[i], at, {"name", "value", "sigma", "kind", "unit"});
-    if (!ps[i]["name"] || !ps[i]["value"]) r.Fail(at, "expected name and value");
-    Parameter p;
-    p.name = r.String(ps[i]["name"], at + ".name");
-    p.value = r.Double(ps[i]["value"], at + ".value", -1e300, 1e300);
-    if (ps[i]["sigma"] && !ps[i]["sigma"].IsNull()) p.sigma = r.Double(ps[i]["sigma"], at + ".sigma", 0, 1e300);
-    if (ps[i]["kind"]) p.kind = r.String(ps[i]["kind"], at + ".kind");
-    if (ps[i]["unit"]) p.unit = r.String(ps[i]["unit"], at + ".unit");
-    c.parameters.push_back(p);
-  }
+  if (root["input"]) ReadInputSection(r, root["input"], &c);
+  ReadParameters(r, root["parameters"], &c);
   return c;
 }
 

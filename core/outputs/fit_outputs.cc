@@ -87,71 +87,80 @@ void WriteStaticDetection(JsonWriter& j, const StaticDetection& d) {
 
 namespace {
 
+// A row of stations.csv goes into a buffer appended once: an append per
+// number cost more than the number. At most 24 numbers of 25 characters
+// each. Each writer puts its field at c and returns the end (a plain
+// pointer, which the compiler keeps in a register).
+constexpr size_t kRowBuffer = 1024;
+
+inline char* Put(char* c, const char* text, size_t n) {
+  std::memcpy(c, text, n);
+  return c + n;
+}
+// Each number as printf's %.9g (%.10g for vectors and totals, %.4g for
+// normalised residuals) would write it; empty when undefined.
+inline char* Num(char* c, double v, int precision = 9) {
+  *c++ = ',';
+  return FormatGeneral(c, v, precision);
+}
+inline char* Opt(char* c, const std::optional<double>& v) {
+  if (v) return Num(c, *v);
+  *c = ',';
+  return c + 1;
+}
+inline char* Commas(char* c, int n) {
+  for (int i = 0; i < n; ++i) *c++ = ',';
+  return c;
+}
+
+// A magnetometer alone: its total, and the empty columns of the angles.
+inline char* MagnetometerOnlyFields(char* c, const StationResults& r, const FitResult* fit, bool ref, size_t s) {
+  c = Commas(c, ref ? 7 : 4);
+  c = Num(c, r.b[s].norm(), 10);
+  c = Commas(c, ref ? 2 : 1);
+  if (fit && ref) {
+    c = Commas(c, 4);
+    const std::vector<float>& nb = fit->evaluation.normalised_b;
+    c = nb.empty() ? Commas(c, 1) : Num(c, nb[s], 4);
+  }
+  return c;
+}
+
+// The computed angles, their errors, totals, and the "before" and residuals.
+inline char* AngleFields(char* c, const StationResults& r, const FitResult* fit, bool ref, bool mag, size_t s) {
+  const ComputedAngles a = r.Angles(s);
+  c = Opt(Opt(Num(c, a.inc_deg), a.tf_deg), a.azi_deg);
+  if (ref) c = Opt(Opt(Num(c, r.errors[s].d_inc), r.errors[s].d_tf), r.errors[s].d_azi);
+  c = Num(c, a.g_total, 10);
+  c = mag ? Num(c, a.b_total, 10) : Commas(c, 1);
+  c = Opt(c, a.dip_deg);
+  if (ref) c = Put(c, r.errors[s].excluded ? ",1" : ",0", 2);
+  if (fit && ref) {
+    const StationErrors& e = fit->evaluation.before_errors[s];
+    c = Opt(Opt(Num(c, e.d_inc), e.d_tf), e.d_azi);
+    for (const std::vector<float>* v : {&fit->evaluation.normalised_g, &fit->evaluation.normalised_b})
+      c = v->empty() ? Commas(c, 1) : Num(c, (*v)[s], 4);
+  }
+  return c;
+}
+
 // The rows [first, last) of stations.csv, appended to *out.
 void StationRows(const Dataset& d, const StationResults& r, const FitResult* fit, size_t first, size_t last,
-                 std::string* text) {
-  std::string& out = *text;
+                 std::string* out) {
   const bool ref = d.has_angles;
   const bool grav = r.gravity;
   const bool mag = d.has_magnetic;
-  // A row's numbers go into a buffer appended once: an append per number
-  // cost more than the number. At most 24 numbers of 25 characters each.
-  char row[1024];
-  char* c = row;
-  auto put = [&c](const char* text, size_t n) {
-    std::memcpy(c, text, n);
-    c += n;
-  };
-  // Each number as printf's %.9g (%.10g for vectors and totals, %.4g for
-  // normalised residuals) would write it; empty when undefined.
-  auto num = [&c](double v, int precision = 9) {
-    *c++ = ',';
-    c = FormatGeneral(c, v, precision);
-  };
-  auto opt = [&c, &num](const std::optional<double>& v) {
-    if (v) num(*v);
-    else *c++ = ',';
-  };
-  auto commas = [&c](int n) {
-    for (int i = 0; i < n; ++i) *c++ = ',';
-  };
+  char row[kRowBuffer];
   for (size_t s = first; s < last; ++s) {
-    out += CsvText(d.station[s]);
-    c = row;
-    if (fit) fit->prepared.is_holdout[s] ? put(",holdout", 8) : put(",fit", 4);
-    if (ref) num(d.angles[s].inc_deg), num(d.angles[s].tf_deg), num(d.angles[s].azi_deg);
-    for (int i = 0; i < 3; ++i) grav ? num(r.g[s][i], 10) : commas(1);
-    for (int i = 0; i < 3; ++i) mag ? num(r.b[s][i], 10) : commas(1);
-    if (!grav) {  // a magnetometer alone: its total only
-      commas(3);
-      if (ref) commas(3);
-      commas(1);
-      num(r.b[s].norm(), 10);
-      commas(1);
-      if (ref) commas(1);
-      if (fit && ref) {
-        commas(4);
-        fit->evaluation.normalised_b.empty() ? commas(1) : num(fit->evaluation.normalised_b[s], 4);
-      }
-      *c++ = '\n';
-      out.append(row, static_cast<size_t>(c - row));
-      continue;
-    }
-    const ComputedAngles a = r.Angles(s);
-    num(a.inc_deg), opt(a.tf_deg), opt(a.azi_deg);
-    if (ref) num(r.errors[s].d_inc), opt(r.errors[s].d_tf), opt(r.errors[s].d_azi);
-    num(a.g_total, 10);
-    mag ? num(a.b_total, 10) : commas(1);
-    opt(a.dip_deg);
-    if (ref) r.errors[s].excluded ? put(",1", 2) : put(",0", 2);
-    if (fit && ref) {
-      const StationErrors& e = fit->evaluation.before_errors[s];
-      num(e.d_inc), opt(e.d_tf), opt(e.d_azi);
-      for (const std::vector<float>* v : {&fit->evaluation.normalised_g, &fit->evaluation.normalised_b})
-        v->empty() ? commas(1) : num((*v)[s], 4);
-    }
+    *out += CsvText(d.station[s]);
+    char* c = row;
+    if (fit) c = fit->prepared.is_holdout[s] ? Put(c, ",holdout", 8) : Put(c, ",fit", 4);
+    if (ref) c = Num(Num(Num(c, d.angles[s].inc_deg), d.angles[s].tf_deg), d.angles[s].azi_deg);
+    for (int i = 0; i < 3; ++i) c = grav ? Num(c, r.g[s][i], 10) : Commas(c, 1);
+    for (int i = 0; i < 3; ++i) c = mag ? Num(c, r.b[s][i], 10) : Commas(c, 1);
+    c = grav ? AngleFields(c, r, fit, ref, mag, s) : MagnetometerOnlyFields(c, r, fit, ref, s);
     *c++ = '\n';
-    out.append(row, static_cast<size_t>(c - row));
+    out->append(row, static_cast<size_t>(c - row));
   }
 }
 
@@ -222,9 +231,11 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
 }
 
 namespace {
-void WriteReportJson(JsonWriter& j, const FitResult& r) {
-  const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
-  j.BeginObject();
+
+// report.json's sections, in the document's order.
+
+// What was fitted: the tool, the units, the model and solver, the reference.
+void WriteReportHeader(JsonWriter& j, const FitResult& r, bool mag) {
   j.Key("status").Value(ToString(r.status)).Key("message").Value(r.status_message);
   j.Key("incal_version").Value(INCAL_VERSION);
   const ToolMetadata& tool = r.config.tool;
@@ -249,6 +260,10 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   if (e.field) j.Value("field");
   if (e.dip) j.Value("dip");
   j.EndArray().EndObject();
+}
+
+// The solve: stations and parameters, start, costs, residuals, noise, loss.
+void WriteReportSolve(JsonWriter& j, const FitResult& r, bool mag) {
   const FitPreparation& p = r.prepared;
   j.Key("stations").BeginObject().Key("fit").Value(p.fit_stations).Key("holdout").Value(p.holdout_stations).EndObject();
   j.Key("parameters").Value(r.coefficients.size());
@@ -261,68 +276,80 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   for (const auto& h : r.solve.cost_history) j.BeginArray().Value(h.iteration).Value(h.cost).EndArray();
   j.EndArray();
   j.Key("residual_rms").BeginObject();  // invariant objective: of the magnitudes
-  if (r.prepared.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY))
-    j.Key("gravity").Value(r.evaluation.residual_rms_gravity);
+  if (p.triads & INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY)) j.Key("gravity").Value(r.evaluation.residual_rms_gravity);
   if (mag) j.Key("magnetic").Value(r.evaluation.residual_rms_magnetic);
   j.EndObject();
+  const Uncertainty& u = r.assessment.uncertainty;
   j.Key("noise_estimate").BeginObject();
-  for (size_t k = 0; k < r.assessment.uncertainty.group_sigma.size(); ++k)
-    j.Key(r.prepared.residual_groups[k].name)
-        .Value(r.assessment.uncertainty.group_sigma[k] * r.prepared.residual_groups[k].sigma);
+  for (size_t k = 0; k < u.group_sigma.size(); ++k)
+    j.Key(p.residual_groups[k].name).Value(u.group_sigma[k] * p.residual_groups[k].sigma);
   j.EndObject();
-  j.Key("loss").BeginObject().Key("kind").Value(ToString(r.config.objective.loss.kind));
-  if (r.config.objective.loss.kind != LossKind::kNone) {
-    j.Key("scale").Value(r.config.objective.loss.scale);
+  const LossSpec& loss = r.config.objective.loss;
+  j.Key("loss").BeginObject().Key("kind").Value(ToString(loss.kind));
+  if (loss.kind != LossKind::kNone) {
+    j.Key("scale").Value(loss.scale);
     j.Key("noise_mad").BeginObject();
-    for (size_t k = 0; k < r.robust.noise.size(); ++k)
-      j.Key(r.prepared.residual_groups[k].name).Value(r.robust.noise[k]);
+    for (size_t k = 0; k < r.robust.noise.size(); ++k) j.Key(p.residual_groups[k].name).Value(r.robust.noise[k]);
     j.EndObject();
     j.Key("plain_fit").BeginObject().Key("iterations").Value(r.robust.plain_iterations);
     j.Key("cost").Value(r.robust.plain_cost).EndObject();
   }
   j.EndObject();
-  for (const auto* list : {&r.evaluation.largest_residuals, &r.evaluation.down_weighted}) {
-    j.Key(list == &r.evaluation.down_weighted ? "down_weighted" : "largest_residuals").BeginArray();
-    for (const auto& f : *list)
-      j.BeginObject().Key("station").Value(f.station).Key("group").Value(ToString(f.triad)).Key("normalised").Value(f.normalised)
-          .Key("split").Value(f.holdout ? "holdout" : "fit").EndObject();
+}
+
+// The evaluation: the stations farthest off, angles before and after, QC.
+void WriteReportEvaluation(JsonWriter& j, const FitResult& r, bool mag) {
+  const FitEvaluation& e = r.evaluation;
+  for (const auto* list : {&e.largest_residuals, &e.down_weighted}) {
+    j.Key(list == &e.down_weighted ? "down_weighted" : "largest_residuals").BeginArray();
+    for (const auto& f : *list) {
+      j.BeginObject().Key("station").Value(f.station).Key("group").Value(ToString(f.triad));
+      j.Key("normalised").Value(f.normalised).Key("split").Value(f.holdout ? "holdout" : "fit").EndObject();
+    }
     j.EndArray();
   }
   j.Key("max_normalised_residual").Value(r.config.max_normalised_residual);
   j.Key("angles").BeginObject();
   j.Key("before").BeginObject().Key("fit");
-  WriteAngleStats(j, r.evaluation.before_fit, mag);
+  WriteAngleStats(j, e.before_fit, mag);
   j.Key("holdout");
-  WriteAngleStats(j, r.evaluation.before_holdout, mag);
+  WriteAngleStats(j, e.before_holdout, mag);
   j.EndObject();
   j.Key("after").BeginObject().Key("fit");
-  WriteAngleStats(j, r.evaluation.after_fit, mag);
+  WriteAngleStats(j, e.after_fit, mag);
   j.Key("holdout");
-  WriteAngleStats(j, r.evaluation.after_holdout, mag);
+  WriteAngleStats(j, e.after_holdout, mag);
   j.EndObject();
   j.EndObject();
   j.Key("min_inclination_deg").Value(r.config.min_inclination_deg);
   j.Key("qc");
-  WriteQc(j, r.evaluation.qc_after, mag);
+  WriteQc(j, e.qc_after, mag);
   j.Key("qc_before");
-  WriteQc(j, r.evaluation.qc_before, mag);
+  WriteQc(j, e.qc_before, mag);
+}
+
+// The assessment: what was held, the limits, rank and weak coefficients,
+// the triads fitted.
+void WriteReportAssessment(JsonWriter& j, const FitResult& r) {
+  const FitAssessment& a = r.assessment;
   j.Key("fixed_weak").BeginArray();
-  for (const auto& n : r.assessment.fixed_weak) j.Value(n);
+  for (const auto& n : a.fixed_weak) j.Value(n);
   j.EndArray();
-  j.Key("weak_limits").BeginObject().Key("scale").Value(r.config.weak_limits.scale);
-  j.Key("bias").Value(r.config.weak_limits.bias).Key("nonlinear").Value(r.config.weak_limits.nonlinear);
-  j.Key("angle_deg").Value(r.config.weak_limits.angle_deg).EndObject();
+  const WeakLimits& limits = r.config.weak_limits;
+  j.Key("weak_limits").BeginObject().Key("scale").Value(limits.scale);
+  j.Key("bias").Value(limits.bias).Key("nonlinear").Value(limits.nonlinear);
+  j.Key("angle_deg").Value(limits.angle_deg).EndObject();
   j.Key("identifiability").BeginObject();
-  j.Key("rank").Value(r.assessment.identifiability.rank).Key("condition").Value(r.assessment.identifiability.condition);
+  j.Key("rank").Value(a.identifiability.rank).Key("condition").Value(a.identifiability.condition);
   j.Key("weak").BeginArray();  // by rank, then by physical sigma
   for (const auto& c : r.coefficients)
     if (c.weak) j.Value(c.name);
   j.EndArray();
   j.Key("weak_by_sigma").BeginArray();
-  for (const auto& w : r.assessment.weak_by_sigma) j.Value(r.coefficients[w.index].name + ": " + w.reason);
+  for (const auto& w : a.weak_by_sigma) j.Value(r.coefficients[w.index].name + ": " + w.reason);
   j.EndArray();
   j.Key("directions").BeginArray();
-  for (const auto& d : r.assessment.identifiability.directions) j.Value(d);
+  for (const auto& d : a.identifiability.directions) j.Value(d);
   j.EndArray();
   j.Key("gauge").BeginArray();  // invariant objective: what no invariant sees, and the coefficient held
   for (const auto& g : r.prepared.gauge) j.Value(g);
@@ -335,7 +362,10 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   j.Key("unused").BeginArray();  // coefficients of a triad the data lack
   for (const auto& n : r.prepared.unused) j.Value(n);
   j.EndArray();
-  if (r.static_detection) WriteStaticDetection(j, *r.static_detection);
+}
+
+// The coefficients with their sigmas, the strongest correlations.
+void WriteReportCoefficients(JsonWriter& j, const FitResult& r) {
   j.Key("coefficients").BeginArray();
   for (const auto& c : r.coefficients) {
     if (c.unused) continue;
@@ -352,6 +382,17 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   for (const auto& c : r.assessment.uncertainty.strongest)
     j.BeginObject().Key("a").Value(names[c.a]).Key("b").Value(names[c.b]).Key("value").Value(c.value).EndObject();
   j.EndArray();
+}
+
+void WriteReportJson(JsonWriter& j, const FitResult& r) {
+  const bool mag = r.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
+  j.BeginObject();
+  WriteReportHeader(j, r, mag);
+  WriteReportSolve(j, r, mag);
+  WriteReportEvaluation(j, r, mag);
+  WriteReportAssessment(j, r);
+  if (r.static_detection) WriteStaticDetection(j, *r.static_detection);
+  WriteReportCoefficients(j, r);
   j.Key("time_ms").BeginObject().Key("fit").Value(r.time_fit_ms).Key("total").Value(r.time_total_ms).EndObject();
   j.EndObject();
 }

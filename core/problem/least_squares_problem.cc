@@ -88,8 +88,35 @@ struct Scratch {
   static void Grow(std::vector<double>& v, size_t n) {
     if (v.size() < n) v.resize(n);
   }
+  // Room for batches of nb stations: cg, cb model columns per triad, at
+  // most max_rows residuals and max_cols columns per station and group.
+  void Reserve(size_t nb, size_t cg, size_t cb, size_t max_rows, size_t max_cols, bool jacobian, bool temperature) {
+    for (auto* v : {&raw_g, &raw_b, &out_g, &out_b}) Grow(*v, 3 * nb);
+    Grow(r, max_rows * nb);
+    if (!jacobian) return;
+    Grow(jac_g, 3 * nb * cg);
+    Grow(jac_b, 3 * nb * cb);
+    Grow(jac, max_rows * nb * max_cols);
+    if (temperature) Grow(jac_t, max_rows * nb * max_cols);
+  }
 };
 thread_local Scratch t_scratch;
+
+// A group's Jacobian rows [J, J dT, J dT^2, ..., reference columns] from the
+// objective's [J, reference columns], for n stations of `rows` rows each.
+inline void ExpandTemperatureColumns(const TemperatureTerms& t, const size_t* idx, size_t n, size_t rows,
+                                     size_t base, size_t extra, const double* jac, double* out) {
+  for (size_t i = 0; i < n; ++i) {
+    const double d = t.dT(idx[i]);
+    for (size_t row = 0; row < rows; ++row) {
+      const double* in = jac + (i * rows + row) * (base + extra);
+      double power = 1.0;
+      for (int k = 0; k <= t.order(); ++k, power *= d)
+        for (size_t c = 0; c < base; ++c) *out++ = in[c] * power;
+      for (size_t c = 0; c < extra; ++c) *out++ = in[base + c];
+    }
+  }
+}
 
 }  // namespace
 
@@ -108,17 +135,7 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
     max_cols = std::max(max_cols, group_columns_[k].size());
   }
   Scratch& sc = t_scratch;
-  Scratch::Grow(sc.raw_g, 3 * nb);
-  Scratch::Grow(sc.raw_b, 3 * nb);
-  Scratch::Grow(sc.out_g, 3 * nb);
-  Scratch::Grow(sc.out_b, 3 * nb);
-  Scratch::Grow(sc.r, max_rows * nb);
-  if (with_jacobian) {
-    Scratch::Grow(sc.jac_g, 3 * nb * cg);
-    Scratch::Grow(sc.jac_b, 3 * nb * cb);
-    Scratch::Grow(sc.jac, max_rows * nb * max_cols);
-    if (temperature_) Scratch::Grow(sc.jac_t, max_rows * nb * max_cols);
-  }
+  sc.Reserve(nb, cg, cb, max_rows, max_cols, with_jacobian, temperature_ != nullptr);
   double *raw_g = sc.raw_g.data(), *raw_b = sc.raw_b.data(), *out_g = sc.out_g.data(), *out_b = sc.out_b.data();
   double *jac_g = sc.jac_g.data(), *jac_b = sc.jac_b.data(), *r = sc.r.data(), *jac = sc.jac.data();
 
@@ -140,21 +157,11 @@ void LeastSquaresProblem::ForEachBatch(const double* x, bool with_jacobian, Body
     for (size_t k = 0; k < group_columns_.size(); ++k) {
       objective_.Evaluate(k, idx, mb, r, with_jacobian ? jac : nullptr);
       const double* jk = with_jacobian ? jac : nullptr;
-      if (with_jacobian && temperature_) {  // [J, J dT, J dT^2, reference columns] row by row
-        const size_t rows = objective_.groups()[k].rows_per_station;
+      if (with_jacobian && temperature_) {
         const size_t extra = objective_.groups()[k].reference_columns.size();
         const size_t base = (group_columns_[k].size() - extra) / (temperature_->order() + 1);
-        double* out = sc.jac_t.data();
-        for (size_t i = 0; i < n; ++i) {
-          const double d = temperature_->dT(idx[i]);
-          for (size_t row = 0; row < rows; ++row) {
-            const double* in = jac + (i * rows + row) * (base + extra);
-            double power = 1.0;
-            for (int t = 0; t <= temperature_->order(); ++t, power *= d)
-              for (size_t c = 0; c < base; ++c) *out++ = in[c] * power;
-            for (size_t c = 0; c < extra; ++c) *out++ = in[base + c];
-          }
-        }
+        ExpandTemperatureColumns(*temperature_, idx, n, objective_.groups()[k].rows_per_station, base, extra, jac,
+                                 sc.jac_t.data());
         jk = sc.jac_t.data();
       }
       body(k, first, n, r, jk);
@@ -200,33 +207,74 @@ void LeastSquaresProblem::StationBlock(const double* x, size_t first, size_t cou
       first, first + count);
 }
 
+namespace {
+
+// Per-group sums of J^T J, J^T r, r^T r and rows, over each group's own
+// columns (compact: a group touches only some coefficients).
+struct GroupSums {
+  std::vector<Eigen::MatrixXd> A;
+  std::vector<Eigen::VectorXd> b;
+  std::vector<double> rss;
+  std::vector<size_t> rows;
+
+  static GroupSums Zero(const std::vector<std::vector<size_t>>& group_columns) {
+    const size_t K = group_columns.size();
+    GroupSums z{std::vector<Eigen::MatrixXd>(K), std::vector<Eigen::VectorXd>(K), std::vector<double>(K, 0.0),
+                std::vector<size_t>(K, 0)};
+    for (size_t k = 0; k < K; ++k) {
+      z.A[k] = Eigen::MatrixXd::Zero(group_columns[k].size(), group_columns[k].size());
+      z.b[k] = Eigen::VectorXd::Zero(group_columns[k].size());
+    }
+    return z;
+  }
+  void Add(const GroupSums& o) {
+    for (size_t k = 0; k < A.size(); ++k) {
+      A[k] += o.A[k];
+      b[k] += o.b[k];
+      rss[k] += o.rss[k];
+      rows[k] += o.rows[k];
+    }
+  }
+};
+
+// The compact sums scattered to the free coefficients' rows and columns.
+std::vector<GroupNormalEquations> ScatterToFree(const GroupSums& total,
+                                                const std::vector<std::vector<size_t>>& group_columns,
+                                                const ParameterMap& map) {
+  const size_t P = map.num_free;
+  std::vector<GroupNormalEquations> out(group_columns.size());
+  for (size_t k = 0; k < out.size(); ++k) out[k].rss = total.rss[k], out[k].rows = total.rows[k];
+  for (size_t k = 0; k < out.size(); ++k) {
+    const std::vector<size_t>& cols = group_columns[k];
+    const Eigen::MatrixXd& full = total.A[k];
+    out[k].jtj = Eigen::MatrixXd::Zero(P, P);
+    out[k].jtr = Eigen::VectorXd::Zero(P);
+    for (size_t i = 0; i < cols.size(); ++i) {
+      const int fi = map.free_index[cols[i]];
+      if (fi < 0) continue;
+      out[k].jtr[fi] = total.b[k][i];
+      for (size_t j = 0; j < cols.size(); ++j) {
+        const int fj = map.free_index[cols[j]];
+        if (fj >= 0) out[k].jtj(fi, fj) = full(i, j);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(const double* x) const {
   const size_t P = map_.num_free;
   {
     std::lock_guard<std::mutex> lock(last_mutex_);
     if (last_x_.size() == P && std::memcmp(last_x_.data(), x, P * sizeof(double)) == 0) return last_normal_equations_;
   }
-  const size_t K = group_columns_.size();
-  // Accumulate in each group's compact columns, scatter to free x once.
-  struct Sums {
-    std::vector<Eigen::MatrixXd> A;
-    std::vector<Eigen::VectorXd> b;
-    std::vector<double> rss;
-    std::vector<size_t> rows;
-  };
-  auto zero = [&] {
-    Sums z{std::vector<Eigen::MatrixXd>(K), std::vector<Eigen::VectorXd>(K), std::vector<double>(K, 0.0),
-           std::vector<size_t>(K, 0)};
-    for (size_t k = 0; k < K; ++k) {
-      z.A[k] = Eigen::MatrixXd::Zero(group_columns_[k].size(), group_columns_[k].size());
-      z.b[k] = Eigen::VectorXd::Zero(group_columns_[k].size());
-    }
-    return z;
-  };
+  // Accumulate in each group's compact columns per chunk, in chunk order.
   const size_t chunks = ChunkCount(stations_.size(), kChunk);
-  std::vector<Sums> part(chunks);
+  std::vector<GroupSums> part(chunks);
   ParallelForChunks(threads_, stations_.size(), kChunk, [&](size_t c, size_t first, size_t last) {
-    Sums s = zero();
+    GroupSums s = GroupSums::Zero(group_columns_);
     ForEachBatch(
         x, true,
         [&](size_t k, size_t, size_t m, const double* rb, const double* jb) {
@@ -238,33 +286,9 @@ std::vector<GroupNormalEquations> LeastSquaresProblem::NormalEquationsByGroup(co
         first, last);
     part[c] = std::move(s);
   });
-  Sums total = chunks ? std::move(part[0]) : zero();
-  for (size_t c = 1; c < chunks; ++c)
-    for (size_t k = 0; k < K; ++k) {
-      total.A[k] += part[c].A[k];
-      total.b[k] += part[c].b[k];
-      total.rss[k] += part[c].rss[k];
-      total.rows[k] += part[c].rows[k];
-    }
-  std::vector<Eigen::MatrixXd>& A = total.A;
-  std::vector<Eigen::VectorXd>& b = total.b;
-  std::vector<GroupNormalEquations> out(K);
-  for (size_t k = 0; k < K; ++k) out[k].rss = total.rss[k], out[k].rows = total.rows[k];
-  for (size_t k = 0; k < K; ++k) {
-    const std::vector<size_t>& cols = group_columns_[k];
-    const Eigen::MatrixXd& full = A[k];
-    out[k].jtj = Eigen::MatrixXd::Zero(P, P);
-    out[k].jtr = Eigen::VectorXd::Zero(P);
-    for (size_t i = 0; i < cols.size(); ++i) {
-      const int fi = map_.free_index[cols[i]];
-      if (fi < 0) continue;
-      out[k].jtr[fi] = b[k][i];
-      for (size_t j = 0; j < cols.size(); ++j) {
-        const int fj = map_.free_index[cols[j]];
-        if (fj >= 0) out[k].jtj(fi, fj) = full(i, j);
-      }
-    }
-  }
+  GroupSums total = chunks ? std::move(part[0]) : GroupSums::Zero(group_columns_);
+  for (size_t c = 1; c < chunks; ++c) total.Add(part[c]);
+  std::vector<GroupNormalEquations> out = ScatterToFree(total, group_columns_, map_);
   std::lock_guard<std::mutex> lock(last_mutex_);
   last_x_.assign(x, x + P);
   last_normal_equations_ = out;
