@@ -45,6 +45,7 @@ add_executable(incal_tests
   bad_input_catalogue_test.cc
   batch_test.cc
   bench_test.cc
+  bundled_example_test.cc
   cli_test.cc
   coefficients_file_test.cc
   compare_test.cc
@@ -64,6 +65,7 @@ add_executable(incal_tests
   plugin_loader_test.cc
   plugin_sdk_test.cc
   polynomial_test.cc
+  reference_estimate_test.cc
   robust_objective_test.cc
   sha256_test.cc
   single_triad_test.cc
@@ -72,6 +74,7 @@ add_executable(incal_tests
   solver_conformance_test.cc
   static_intervals_test.cc
   strategy_test.cc
+  temperature_cli_test.cc
   weak_coefficients_test.cc
   worker_pool_test.cc)
 target_link_libraries(incal_tests PRIVATE incal_core GTest::gtest_main)

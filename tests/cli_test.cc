@@ -2,7 +2,6 @@
 // bad-input catalogue (bad_input_catalogue_test.cc).
 #include <cmath>
 #include <filesystem>
-#include <regex>
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -137,69 +136,6 @@ TEST_F(Cli, HelpAndUnknownCommand) {
   const test::CommandResult r = test::RunIncal("fits");
   EXPECT_EQ(r.exit_code, kExitUsage);
   EXPECT_NE(r.output.find("unknown command"), std::string::npos);
-}
-
-}  // namespace
-}  // namespace incal
-
-namespace incal {
-namespace {
-
-// Temperature terms end to end: simulate hot/cold tumbles, fit with
-// temperature terms, and apply reproduces the fit's corrected vectors.
-TEST(TemperatureCli, SimulateFitApply) {
-  test::TempDir dir("temperature");
-  test::WriteFile(dir / "sim.yaml",
-                  "output: {dir: data}\nseed: 9\nreference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
-                  "model: {plugin: linear21}\ntemperature: {values_c: [0, 40, 80], order: 1, reference_c: 25}\n");
-  test::WriteFile(dir / "fit.yaml",
-                  "dataset: {path: data/stand.csv}\nreference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
-                  "model: {plugin: linear21, temperature: {order: 1, reference_c: 25}}\noutput: {dir: out}\n");
-  ASSERT_EQ(test::RunIncal("simulate sim.yaml", dir.path().string()).exit_code, 0);
-  const test::CommandResult f = test::RunIncal("fit fit.yaml --quiet", dir.path().string());
-  ASSERT_EQ(f.exit_code, 0) << f.output;
-  const std::string coeffs = test::ReadFile(dir / "out/coefficients.yaml");
-  EXPECT_NE(coeffs.find("K_Gx@T1"), std::string::npos);
-  EXPECT_NE(coeffs.find("temperature: {order: 1, reference_c: 25}"), std::string::npos) << coeffs;
-  const test::CommandResult a = test::RunIncal(
-      "apply --coefficients out/coefficients.yaml --data data/stand.csv --out applied.csv", dir.path().string());
-  ASSERT_EQ(a.exit_code, 0) << a.output;
-  EXPECT_EQ(test::FitCsvAsApplyCsv(test::ReadFile(dir / "out/stations.csv")), test::ReadFile(dir / "applied.csv"));
-  // A dataset without the temp column cannot be applied to.
-  std::string no_temp = test::ReadFile(dir / "data/stand.csv");
-  no_temp = std::regex_replace(no_temp, std::regex(",temp,"), ",tmp,");
-  test::WriteFile(dir / "no-temp.csv", no_temp);
-  const test::CommandResult bad = test::RunIncal(
-      "apply --coefficients out/coefficients.yaml --data no-temp.csv --out x.csv", dir.path().string());
-  EXPECT_EQ(bad.exit_code, kExitData) << bad.output;
-  EXPECT_NE(bad.output.find("missing column 'temp'"), std::string::npos) << bad.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
-}
-
-// The bundled example is what `incal simulate configs/simulate.yaml` makes.
-TEST(BundledExample, IsReproducedByTheCommittedSimulateConfig) {
-  test::TempDir dir("example");
-  const test::CommandResult r =
-      test::RunIncal("simulate '" INCAL_SOURCE_DIR "/configs/simulate.yaml' --out '" + dir.path().string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(test::ReadFile(dir / "stand.csv"), test::ReadFile(INCAL_SOURCE_DIR "/data/example/stand.csv"));
-  EXPECT_EQ(test::ReadFile(dir / "truth.yaml"), test::ReadFile(INCAL_SOURCE_DIR "/data/example/truth.yaml"));
-}
-
-// The example config fits the bundled example, and the fitted coefficients
-// agree with its truth within 4 sigma.
-TEST(BundledExample, FitRecoversTruth) {
-  test::TempDir dir("example-fit");
-  const test::CommandResult r =
-      test::RunIncal("fit '" INCAL_SOURCE_DIR "/configs/fit.yaml' --quiet --out '" + dir.path().string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const YAML::Node truth = YAML::LoadFile(INCAL_SOURCE_DIR "/data/example/truth.yaml")["parameters"];
-  const YAML::Node fitted = YAML::LoadFile(dir / "coefficients.yaml")["parameters"];
-  ASSERT_EQ(fitted.size(), 21u);
-  for (const auto& p : fitted) {
-    const std::string name = p["name"].as<std::string>();
-    EXPECT_LT(std::fabs(p["value"].as<double>() - truth[name].as<double>()), 4 * p["sigma"].as<double>()) << name;
-  }
 }
 
 }  // namespace
