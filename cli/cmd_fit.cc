@@ -1,8 +1,11 @@
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "args.h"
 #include "commands.h"
+#include "certificate/certificate.h"
+#include "certificate/certificate_json.h"
 #include "fit/fit.h"
 #include "io/paths.h"
 #include "outputs/fit_outputs.h"
@@ -21,16 +24,28 @@ int RunFit(const std::vector<std::string>& argv) {
   config.threads = args.Jobs();
   if (args.Has("--out")) config.output_dir = AbsoluteNormalPath(args.Value("--out"));
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
+  if (config.certificate.enabled) ReadToolCode(config.certificate.toolcode);  // its errors before the fit
   FitResult result = Fit(config, plugins);
-  WriteFitOutputs(result, config.output_dir, Durability::kSyncEach, config.threads);
+  std::optional<Certificate> certificate;
+  std::vector<OutputFile> extra;
+  if (config.certificate.enabled) {
+    certificate = Certify(result, ToCoefficientsFile(result).ToYaml());
+    extra = CertificateFiles(*certificate, result);
+  }
+  WriteFitOutputs(result, config.output_dir, Durability::kSyncEach, config.threads, std::move(extra));
   if (!args.Flag("--quiet")) {  // --quiet: nothing on stdout; errors still on stderr
     std::printf("%s", SummaryText(result).c_str());
-    std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html%s}\n", config.output_dir.c_str(),
-                result.static_detection ? ",intervals.csv" : "");
+    if (certificate) std::printf("%s", CertificateSummary(*certificate).c_str());
+    std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html%s%s}\n", config.output_dir.c_str(),
+                result.static_detection ? ",intervals.csv" : "", certificate ? ",certificate.json" : "");
   }
   if (result.ExitCode() != 0)
     std::fprintf(stderr, "incal fit: the fit is not usable as it stands: %s\n", result.status_message.c_str());
-  return result.ExitCode();
+  if (!certificate) return result.ExitCode();
+  if (result.ExitCode() == 0 && !certificate->pass)
+    std::fprintf(stderr, "incal fit: the tool fails its certificate (%s): %s\n", certificate->tool_code.path.c_str(),
+                 certificate->failed.front().c_str());
+  return CertificateExitCode(result, *certificate);
 }
 
 }  // namespace
@@ -50,9 +65,10 @@ const Command kFitCommand = {
     "nominal, one at a time from the highest-order end, and says so in the report.\n"
     "--jobs N: threads for reading, checking, solving, evaluating the stations and writing the\n"
     "outputs (default: the hardware threads); the numbers and files do not depend on N.\n"
+    "With a certificate section, also writes certificate.json: the tool judged against its tool code.\n"
     "Exit codes: 0 converged; 1 not converged, failed, rank-deficient or weak coefficients (outputs\n"
     "say so); 2 usage or config error; 3 data error; 4 plugin load error; 5 internal error;\n"
-    "6 outputs could not be written. On exit codes 2-5 nothing is written; the output directory\n"
+    "6 outputs could not be written; 7 the fit is usable but the tool fails its certificate. On exit codes 2-5 nothing is written; the output directory\n"
     "always holds the previous complete set of outputs or the new one, never a mix.\n",
     RunFit};
 

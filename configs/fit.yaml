@@ -56,5 +56,10 @@ evaluation:
   min_inclination_deg: 5.0    # toolface/azimuth statistics leave out stations nearer vertical
   # max_normalised_residual: 25   # a station this many noise sigmas off fails a fit without a
   #                           # robust loss (none: no limit)
+# certificate:                # judge the calibrated tool against a tool code (docs/certificate.md)
+#   toolcode: toolcodes/iscwsa-mwd-rev5.yaml   # relative to this file
+#   bound: 0.95               # one-sided level of each term's upper bound
+#   fraction: 1.0             # of the tool code's 1 sigma the bound may reach
+#   location: Aberdeen, bay 2 # the stand's, for the record
 output:
   dir: ../out/linear21        # or --out DIR

@@ -3,7 +3,7 @@
 # below it (tests/architecture_check.py checks every include). Links Eigen,
 # yaml-cpp and the dynamic loader only: never Ceres or Ipopt (the test
 # CoreLinksNeitherCeresNorIpopt checks this).
-set(INCAL_CORE_LAYERS base io geometry data plugin_host problem fit outputs jobs PARENT_SCOPE)
+set(INCAL_CORE_LAYERS base io geometry data plugin_host problem fit outputs certificate jobs PARENT_SCOPE)
 add_library(incal_core STATIC
   # base: text, numbers, JSON, hashing, threads
   base/csv_text.cc
@@ -70,6 +70,13 @@ add_library(incal_core STATIC
   outputs/html_page.cc
   outputs/station_columns.cc
   outputs/svg_plot.cc
+  # certificate: residual sensor errors against a tool code, survey uncertainty
+  certificate/certificate.cc
+  certificate/certificate_json.cc
+  certificate/propagation.cc
+  certificate/residual_terms.cc
+  certificate/sensor_terms.cc
+  certificate/tool_code.cc
   # jobs: apply, simulate, compare, batch, bench
   jobs/apply.cc
   jobs/batch.cc

@@ -46,6 +46,7 @@ add_executable(incal_tests
   batch_test.cc
   bench_test.cc
   bundled_example_test.cc
+  certificate_test.cc
   cli_test.cc
   coefficients_file_test.cc
   compare_test.cc

@@ -136,6 +136,13 @@ std::function<void(std::string*, std::string*, const fs::path&)> WriteCycle(cons
 std::vector<Case> Catalogue() {
   using S = std::string;
   auto none = [](S*, S*, const fs::path&) {};
+  // A certificate section judging the fit against tc.yaml with these terms.
+  auto certify = [](const std::string& terms) {
+    return [terms](S*, S* c, const fs::path& d) {
+      test::WriteFile((d / "tc.yaml").string(), "name: test\nterms:\n  " + terms + "\n");
+      *c += "certificate: {toolcode: tc.yaml}\n";
+    };
+  };
   return {
       // Dataset CSV
       {"missing column", [](S* s, S*, const fs::path&) { s->replace(s->find(",bz"), 3, ",bq"); }, "FIT", kExitData,
@@ -384,6 +391,29 @@ std::vector<Case> Catalogue() {
       // A true scale of 0 cannot be inverted: the simulator wrote readings of inf and nan, exit 0.
       {"a simulated truth the model cannot invert", none, "simulate sim.yaml --out simout --set 'truth.values={K_Gx: 0}'",
        kExitUsage, {"sim.yaml", "truth", "cannot invert", "gravity"}},
+      // Certificate: the tool code (tc.yaml beside the config) and what it is judged on.
+      {"a tool code with an unknown term", certify("ABX: {sigma: 0.004}\n  XBZ: {sigma: 1}"), "FIT", kExitUsage,
+       {"tc.yaml", "terms.XBZ", "not a sensor term"}},
+      {"a tool code with a negative magnitude", certify("ABX: {sigma: -0.004}"), "FIT", kExitUsage,
+       {"tc.yaml", "terms.ABX.sigma", "must be > 0"}},
+      {"a tool code term without its magnitude", certify("ABX: {unit: m/s2}"), "FIT", kExitUsage,
+       {"tc.yaml", "terms.ABX.sigma", "missing"}},
+      {"a tool code term in another unit", certify("MBX: {sigma: 0.07, unit: uT}"), "FIT", kExitUsage,
+       {"tc.yaml", "terms.MBX.unit", "nT"}},
+      {"a tool code for a triad the dataset lacks",
+       [certify](S* st, S* c, const fs::path& d) {
+         certify("ABX: {sigma: 0.004}\n  MBX: {sigma: 70}")(st, c, d);
+         *st = Replace(*st, ",[^,\n]*,[^,\n]*,[^,\n]*\n", "\n");  // bx, by, bz dropped
+       },
+       "FIT", kExitUsage, {"certificate.toolcode", "tc.yaml", "magnetometer terms", "no magnetometer"}},
+      {"a certificate without validation stations",
+       [certify](S* st, S* c, const fs::path& d) {
+         certify("ABX: {sigma: 0.004}")(st, c, d);
+         Rewrite(c, "holdout: \\{every: 5\\}", "holdout: none");
+       },
+       "FIT", kExitUsage, {"fit.yaml", "evaluation.holdout", "validation"}},
+      {"a certificate section without its tool code", [](S*, S* c, const fs::path&) { *c += "certificate: {bound: 0.9}\n"; },
+       "FIT", kExitUsage, {"fit.yaml", "certificate.toolcode", "missing"}},
   };
 }
 

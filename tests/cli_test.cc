@@ -333,3 +333,33 @@ TEST_F(Cli, VersionUnitsAndToolMetadataReachTheOutputs) {
 
 }  // namespace
 }  // namespace incal
+
+namespace incal {
+namespace {
+
+// A certificate is part of the fit's output set; a tool that fails it exits
+// 7 naming the term, a tool that passes exits 0.
+TEST_F(Cli, ACertificateIsInTheOutputSetAndAFailedOneExitsSeven) {
+  WriteConfig(std::string(kFitConfig) + "certificate: {toolcode: '" INCAL_SOURCE_DIR
+                                        "/configs/toolcodes/iscwsa-mwd-rev5.yaml', location: bay 2}\n");
+  const test::CommandResult pass = FitCase();
+  ASSERT_EQ(pass.exit_code, 0) << pass.output;
+  EXPECT_NE(pass.output.find("certificate (ISCWSA MWD rev 5, 44 validation stations): PASS"), std::string::npos)
+      << pass.output;
+  const std::string json = test::ReadFile(*case_ / "out/certificate.json");
+  EXPECT_NE(json.find("\"verdict\": \"pass\""), std::string::npos);
+  EXPECT_NE(json.find("\"location\": \"bay 2\""), std::string::npos);
+  EXPECT_NE(test::ReadFile(*case_ / "out/incal-manifest.json").find("certificate.json"), std::string::npos);
+
+  // MBX held to a tolerance no tool meets.
+  test::WriteFile(*case_ / "tc.yaml", "name: strict\nterms:\n  MBX: {sigma: 70, tolerance: 0.01}\n");
+  WriteConfig(std::string(kFitConfig) + "certificate: {toolcode: tc.yaml}\n");
+  const test::CommandResult fail = FitCase();
+  EXPECT_EQ(fail.exit_code, kExitCertificateFailed) << fail.output;
+  EXPECT_NE(fail.output.find("fails its certificate"), std::string::npos) << fail.output;
+  EXPECT_NE(fail.output.find("MBX: bound"), std::string::npos) << fail.output;
+  EXPECT_NE(test::ReadFile(*case_ / "out/certificate.json").find("\"verdict\": \"fail\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace incal

@@ -15,6 +15,7 @@ enum ExitCode {
   kExitPlugin = 4,        // plugin load error
   kExitInternal = 5,      // an unexpected exception: a bug in incal or a plugin, to be reported
   kExitOutput = 6,        // outputs could not be written (I/O error, lock held, foreign files)
+  kExitCertificateFailed = 7,  // the fit is usable but the tool fails its certificate (a term or the field QC)
 };
 
 // Base of every error incal reports to a user; the message names the place

@@ -222,7 +222,7 @@ std::vector<std::string> AbsoluteOverridePaths(const std::vector<std::string>& o
   for (const auto& o : overrides) {
     const size_t eq = o.find('=');
     const std::string key = eq == std::string::npos ? o : o.substr(0, eq);
-    if ((key == "dataset.path" || key == "output.dir") && eq + 1 < o.size())
+    if ((key == "dataset.path" || key == "output.dir" || key == "certificate.toolcode") && eq + 1 < o.size())
       out.push_back(key + "=" + AbsoluteNormalPath(o.substr(eq + 1)));
     else
       out.push_back(o);
@@ -307,9 +307,24 @@ FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path, con
 
 namespace {
 
+void ReadCertificateSection(const YamlReader& r, const YAML::Node& n, const std::string& path, FitConfig* c) {
+  r.CheckKeys(n, "certificate", {"toolcode", "bound", "fraction", "location"});
+  CertificateSpec& s = c->certificate;
+  s.enabled = true;
+  if (!n["toolcode"]) r.Fail("certificate.toolcode", "missing; expected a tool code file such as toolcodes/iscwsa-mwd-rev5.yaml");
+  s.toolcode = ResolveRelativeTo(path, r.String(n["toolcode"], "certificate.toolcode"));
+  if (n["bound"]) s.bound = r.Double(n["bound"], "certificate.bound", 0.5, 0.999999);
+  if (n["fraction"]) {
+    s.fraction = r.Double(n["fraction"], "certificate.fraction", 0, 100);
+    if (!(s.fraction > 0)) r.FailAt(n["fraction"], "certificate.fraction", "must be > 0");
+  }
+  if (n["location"]) s.location = r.String(n["location"], "certificate.location");
+}
+
 FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path, const std::vector<std::string>& overrides) {
   YamlReader r(path, overrides);
-  r.CheckKeys(root, "", {"dataset", "reference", "model", "solver", "strategy", "objective", "evaluation", "output", "tool"});
+  r.CheckKeys(root, "", {"dataset", "reference", "model", "solver", "strategy", "objective", "evaluation", "output", "tool",
+                         "certificate"});
   FitConfig c;
   c.config_path = path;
   c.overrides = overrides;
@@ -321,6 +336,7 @@ FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path, const s
   ReadObjectiveSection(r, root["objective"], &c);
   ReadEvaluationSection(r, root["evaluation"], &c);
   c.tool = ReadTool(r, root["tool"], "tool");
+  if (root["certificate"] && !root["certificate"].IsNull()) ReadCertificateSection(r, root["certificate"], path, &c);
   c.output_dir = ResolveRelativeTo(path, "out/" + c.model.plugin);
   if (root["output"]) {
     r.CheckKeys(root["output"], "output", {"dir"});

@@ -58,6 +58,16 @@ struct ToolMetadata {
   }
 };
 
+// certificate: judge the calibrated tool against a tool code
+// (docs/certificate.md).
+struct CertificateSpec {
+  bool enabled = false;
+  std::string toolcode;   // the tool code file (in a config file, relative to it)
+  double bound = 0.95;    // one-sided confidence level of each term's upper bound
+  double fraction = 1.0;  // of the tool code's 1 sigma that the bound may reach
+  std::string location;   // the stand's, for the record
+};
+
 struct FitConfig {
   std::string config_path;  // the file it came from, for messages
   DatasetSpec dataset;
@@ -83,6 +93,7 @@ struct FitConfig {
   double max_normalised_residual = 25.0;
   std::string output_dir;  // resolved against the config's folder
   ToolMetadata tool;
+  CertificateSpec certificate;
   // Library only (incal bench's poor-start scenario): each free coefficient's
   // start moved by this fraction of its size (scales relative, biases of the
   // reference total, angles in radians), with N(0, 1) draws from start_seed.

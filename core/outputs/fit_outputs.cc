@@ -410,10 +410,12 @@ void ReportJson(const FitResult& r, JsonSink* sink) {
 }
 
 std::vector<std::string> FitOutputNames() {
-  return {"coefficients.yaml", "report.json", "stations.csv", "report.html", "intervals.csv"};
+  return {"coefficients.yaml", "report.json",      "stations.csv",     "report.html",
+          "intervals.csv",     "certificate.json", "certificate.html", "certificate.pdf"};
 }
 
-std::string WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability, int threads) {
+std::string WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability, int threads,
+                            std::vector<OutputFile> extra) {
   namespace fs = std::filesystem;
   // With threads to spare report.html is made while stations.csv is
   // written (the future's destructor waits for it on any way out).
@@ -428,6 +430,7 @@ std::string WriteFitOutputs(const FitResult& r, const std::string& dir, Durabili
       {"report.html",
        OutputFile::Producer([&html](const std::function<void(const std::string&)>& write) { write(html.get()); })}};
   if (r.static_detection) files.push_back({"intervals.csv", IntervalsCsv(*r.static_detection)});
+  for (OutputFile& f : extra) files.push_back(std::move(f));
   return WriteOutputSet(dir, std::move(files), FitOutputNames(), durability);
 }
 

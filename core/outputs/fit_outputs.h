@@ -37,10 +37,12 @@ void ReportJson(const FitResult& result, JsonSink* sink);
 std::vector<std::string> FitOutputNames();
 // Writes the four outputs as one set (output_set.h): `dir` then holds the
 // previous complete set or this one, never a mix. OutputError on failure.
-// `threads`: for formatting stations.csv. Returns the SHA-256 (hex) of the
-// set's manifest.
+// `threads`: for formatting stations.csv; `extra`: more files of the same
+// set (the certificate's), named in FitOutputNames. Returns the SHA-256
+// (hex) of the set's manifest.
 std::string WriteFitOutputs(const FitResult& result, const std::string& dir,
-                            Durability durability = Durability::kSyncEach, int threads = 1);
+                            Durability durability = Durability::kSyncEach, int threads = 1,
+                            std::vector<OutputFile> extra = {});
 
 }  // namespace incal
 

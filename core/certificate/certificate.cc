@@ -1,0 +1,204 @@
+#include "certificate/certificate.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+#include "base/errors.h"
+#include "base/sha256.h"
+
+namespace incal {
+namespace {
+
+constexpr double kStandardGravity = 9.80665;
+
+// z with P(Z < z) = level for a standard normal Z (bisection on erfc).
+double NormalQuantile(double level) {
+  double lo = -10, hi = 10;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < level ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::string FileSha256(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (path.empty() || !in) return "";
+  Sha256 h;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) h.Update(buf, static_cast<size_t>(in.gcount()));
+  return h.HexDigest();
+}
+
+std::string Figure(double v, const char* unit) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g %s", v, unit);
+  return buf;
+}
+
+void CheckToolCodeSuitsFit(const ToolCode& code, const FitResult& r, bool ug, bool ub) {
+  const std::string at = r.config.config_path + ": certificate.toolcode: " + code.path + ": ";
+  if (code.has_magnetic && !ub)
+    throw ConfigError(at + "has magnetometer terms, and the dataset has no magnetometer; use a tool code with the "
+                           "accelerometer terms (AB*, AS*) only");
+  if (code.has_gravity && !ug)
+    throw ConfigError(at + "has accelerometer terms, and the dataset has no accelerometer; use a tool code with the "
+                           "magnetometer terms (MB*, MS*, MM*) only");
+}
+
+ValidationVectors ValidationOf(const FitResult& r, size_t* count) {
+  const Dataset& d = *r.data;
+  if (!d.has_angles)
+    throw ConfigError(r.config.config_path + ": certificate: the dataset has no stand angles (inc, tf, azi); the "
+                      "certificate judges corrected vectors against the stand's");
+  ValidationVectors v;
+  const ReferenceField& ref = r.evaluation.reference;
+  for (size_t s = 0; s < d.size(); ++s) {
+    if (!r.prepared.is_holdout[s]) continue;
+    v.g.push_back(r.evaluation.after.g[s]);
+    v.b.push_back(r.evaluation.after.b[s]);
+    v.g_ref.push_back(ForwardGravity(d.angles[s], ref));
+    v.b_ref.push_back(ForwardMagnetic(d.angles[s], ref));
+  }
+  *count = v.g.size();
+  if (v.g.empty())
+    throw ConfigError(r.config.Where("evaluation.holdout") +
+                      ": the certificate is computed on the validation (held-out) stations, and there are none; "
+                      "hold some out, e.g. evaluation.holdout: {every: 5}");
+  return v;
+}
+
+// Each term against its tolerance.
+void JudgeTerms(const ResidualTerms& res, Certificate* c) {
+  for (const TermEstimate& e : res.terms) {
+    CertificateTerm t;
+    t.term = e.term;
+    t.estimate = e.estimate, t.sigma = e.sigma;
+    if (const ToolCodeTerm* code = c->tool_code.Find(e.term->name)) {
+      t.tool_code_sigma = code->sigma;
+      t.tolerance = code->tolerance ? *code->tolerance : c->fraction * code->sigma;
+      t.tolerance_from_tool_code = code->tolerance.has_value();
+    }
+    if (e.estimate) t.bound = std::fabs(*e.estimate) + c->z * *e.sigma;
+    if (!t.tolerance) {
+      t.verdict = TermVerdict::kNotInToolCode;
+    } else if (!t.bound) {
+      t.verdict = TermVerdict::kNotSeparable;
+    } else if (*t.bound <= *t.tolerance) {
+      t.verdict = TermVerdict::kPass;
+    } else {
+      t.verdict = TermVerdict::kFail;
+      c->failed.push_back(std::string(e.term->name) + ": bound " + Figure(*t.bound, e.term->unit) + " > tolerance " +
+                          Figure(*t.tolerance, e.term->unit) + " (estimate " + Figure(*e.estimate, e.term->unit) +
+                          ", sigma " + Figure(*e.sigma, e.term->unit) + ")");
+    }
+    c->terms.push_back(t);
+  }
+}
+
+// The validation stations' |G|, |B| and dip against 3 sigma of the tool
+// code at each station's attitude.
+CertificateQc JudgeFieldQc(const FitResult& r, const TermMagnitudes& code, double conv) {
+  CertificateQc qc;
+  const Dataset& d = *r.data;
+  const ReferenceField& ref = r.evaluation.reference;
+  const bool ug = r.evaluation.after.gravity, ub = r.evaluation.after.magnetic;
+  double worst = 1;
+  for (size_t s = 0; s < d.size(); ++s) {
+    if (!r.prepared.is_holdout[s]) continue;
+    ++qc.stations;
+    const FieldSigmas band = FieldQcSigmas(code, d.angles[s], ref, conv);
+    const FieldValues f = FieldOf(r.evaluation.after.g[s], r.evaluation.after.b[s]);
+    double ratio = 0;
+    if (ug) ratio = std::max(ratio, std::fabs(f.g_total - ref.gravity) / conv / (3 * band.g_total));
+    if (ub) ratio = std::max(ratio, std::fabs(f.b_total - ref.field_nT) / (3 * band.b_total));
+    if (ug && ub && f.dip_deg) ratio = std::max(ratio, std::fabs(*f.dip_deg - ref.dip_deg) / (3 * band.dip_deg));
+    if (!(ratio <= 1)) {
+      ++qc.outside;
+      if (!(ratio <= worst)) {
+        worst = ratio;
+        qc.worst = d.station[s] + " (" + d.Where(s) + ") at " + Figure(ratio, "x") + " its 3-sigma band";
+      }
+    }
+  }
+  return qc;
+}
+
+TermMagnitudes CodeMagnitudes(const ToolCode& code, bool ug, bool ub) {
+  TermMagnitudes m;
+  for (const ToolCodeTerm& t : code.terms)
+    if (t.term->triad == Triad::kGravity ? ug : ub) m.emplace_back(t.term, t.sigma);
+  return m;
+}
+
+// The tool's terms at their bounds; a term the stations cannot separate at
+// the tool code's magnitude (nothing better is known of it).
+TermMagnitudes ToolMagnitudes(const Certificate& c) {
+  TermMagnitudes m;
+  for (const CertificateTerm& t : c.terms) {
+    if (t.bound) m.emplace_back(t.term, *t.bound);
+    else if (t.tool_code_sigma) m.emplace_back(t.term, *t.tool_code_sigma);
+  }
+  return m;
+}
+
+}  // namespace
+
+const char* ToString(TermVerdict v) {
+  switch (v) {
+    case TermVerdict::kPass: return "pass";
+    case TermVerdict::kFail: return "fail";
+    case TermVerdict::kNotSeparable: return "not separable";
+    case TermVerdict::kNotInToolCode: return "not in tool code";
+  }
+  return "?";
+}
+
+Certificate Certify(const FitResult& r, const std::string& coefficients_yaml) {
+  const CertificateSpec& spec = r.config.certificate;
+  Certificate c;
+  c.tool_code = ReadToolCode(spec.toolcode);
+  c.bound_level = spec.bound, c.fraction = spec.fraction, c.z = NormalQuantile(spec.bound);
+  const bool ug = r.evaluation.after.gravity && r.data->has_gravity, ub = r.evaluation.after.magnetic;
+  CheckToolCodeSuitsFit(c.tool_code, r, ug, ub);
+  const ValidationVectors v = ValidationOf(r, &c.validation_stations);
+  const double conv = r.evaluation.reference.gravity / kStandardGravity;
+  const TermMagnitudes code = CodeMagnitudes(c.tool_code, ug, ub);
+  c.config_sha256 = FileSha256(r.config.config_path);
+  c.data_sha256 = FileSha256(r.data->path);
+  c.coefficients_sha256 = Sha256Hex(coefficients_yaml);
+  c.budget_uncertainty = SurveyUncertainty(code, r.evaluation.reference, conv);
+  c.qc_bands = FieldQcBands(code, r.evaluation.reference, conv);
+  if (r.status != FitStatus::kConverged) {
+    c.failed.push_back("the fit is not usable (" + std::string(ToString(r.status)) + "): " + r.status_message);
+    return c;
+  }
+  const ResidualTerms res = EstimateResidualTerms(v, ug, ub, conv);
+  c.triads = res.triads;
+  JudgeTerms(res, &c);
+  c.qc = JudgeFieldQc(r, code, conv);
+  if (!c.qc.pass())
+    c.failed.push_back("field QC: " + std::to_string(c.qc.outside) + " of " + std::to_string(c.qc.stations) +
+                       " validation stations outside the tool code's 3-sigma bands; worst " + c.qc.worst);
+  c.tool_uncertainty = SurveyUncertainty(ToolMagnitudes(c), r.evaluation.reference, conv);
+  c.pass = c.failed.empty();
+  return c;
+}
+
+std::string CertificateSummary(const Certificate& c) {
+  std::string out = "certificate (" + (c.tool_code.name.empty() ? c.tool_code.path : c.tool_code.name) + ", " +
+                    std::to_string(c.validation_stations) + " validation stations): " + (c.pass ? "PASS" : "FAIL") +
+                    "\n";
+  for (const std::string& f : c.failed) out += "  failed: " + f + "\n";
+  return out;
+}
+
+int CertificateExitCode(const FitResult& r, const Certificate& c) {
+  const int fit = r.ExitCode();
+  if (fit != kExitSuccess) return fit;
+  return c.pass ? kExitSuccess : kExitCertificateFailed;
+}
+
+}  // namespace incal
