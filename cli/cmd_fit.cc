@@ -32,12 +32,14 @@ int RunFit(const std::vector<std::string>& argv) {
     certificate = Certify(result, ToCoefficientsFile(result).ToYaml());
     extra = CertificateFiles(*certificate, result);
   }
+  std::string written;  // the certificate's files, for the last line
+  for (const OutputFile& f : extra) written += "," + f.name;
   WriteFitOutputs(result, config.output_dir, Durability::kSyncEach, config.threads, std::move(extra));
   if (!args.Flag("--quiet")) {  // --quiet: nothing on stdout; errors still on stderr
     std::printf("%s", SummaryText(result).c_str());
     if (certificate) std::printf("%s", CertificateSummary(*certificate).c_str());
     std::printf("wrote %s/{coefficients.yaml,report.json,stations.csv,report.html%s%s}\n", config.output_dir.c_str(),
-                result.static_detection ? ",intervals.csv" : "", certificate ? ",certificate.json" : "");
+                result.static_detection ? ",intervals.csv" : "", written.c_str());
   }
   if (result.ExitCode() != 0)
     std::fprintf(stderr, "incal fit: the fit is not usable as it stands: %s\n", result.status_message.c_str());
@@ -65,7 +67,8 @@ const Command kFitCommand = {
     "nominal, one at a time from the highest-order end, and says so in the report.\n"
     "--jobs N: threads for reading, checking, solving, evaluating the stations and writing the\n"
     "outputs (default: the hardware threads); the numbers and files do not depend on N.\n"
-    "With a certificate section, also writes certificate.json: the tool judged against its tool code.\n"
+    "With a certificate section, also writes certificate.json, .html and .pdf (with Chromium): the\n"
+    "tool judged against its tool code (docs/certificate.md).\n"
     "Exit codes: 0 converged; 1 not converged, failed, rank-deficient or weak coefficients (outputs\n"
     "say so); 2 usage or config error; 3 data error; 4 plugin load error; 5 internal error;\n"
     "6 outputs could not be written; 7 the fit is usable but the tool fails its certificate. On exit codes 2-5 nothing is written; the output directory\n"

@@ -72,6 +72,8 @@ add_library(incal_core STATIC
   outputs/svg_plot.cc
   # certificate: residual sensor errors against a tool code, survey uncertainty
   certificate/certificate.cc
+  certificate/certificate_html.cc
+  certificate/certificate_pdf.cc
   certificate/certificate_json.cc
   certificate/propagation.cc
   certificate/residual_terms.cc

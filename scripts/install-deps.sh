@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(cmake g++ ninja-build ccache pkg-config libeigen3-dev libyaml-cpp-dev libceres-dev
           coinor-libipopt-dev libgtest-dev libbenchmark-dev clang-14 libfuzzer-14-dev
-          chromium  # chromium: renders report.html in a test (headless screenshot)
+          chromium poppler-utils  # report.html rendered in a test; certificate.pdf printed, its text checked
           pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib  # the Python API
           python3-yaml)  # scripts/check_docs.py
 missing=()

@@ -412,3 +412,46 @@ TEST(Batch, AManifestWithAByteOrderMarkIsRead) {
 
 }  // namespace
 }  // namespace incal
+
+namespace incal {
+namespace {
+
+// With a certificate in the base config every tool gets its own, and the
+// summary says which tools pass and what failed: the fleet pass table.
+TEST(Batch, EveryToolGetsItsCertificateAndTheSummaryItsVerdict) {
+  TempDir dir("batch-certificate");
+  WriteFleet(dir, 2);
+  ::setenv("INCAL_CHROMIUM", "", 1);  // no PDFs: their Chromium runs are not what this tests
+  // ISCWSA MWD with MBX held to a tolerance no tool meets.
+  std::string strict = ReadFile(INCAL_SOURCE_DIR "/configs/toolcodes/iscwsa-mwd-rev5.yaml");
+  strict.replace(strict.find("MBX: {sigma: 70, unit: nT}"), 26, "MBX: {sigma: 70, tolerance: 0.01}");
+  WriteFile(dir / "strict.yaml", strict);
+  WriteFile(dir / "fit.yaml", ReadFile(dir / "fit.yaml") + "certificate: {toolcode: strict.yaml}\n");
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/T*.csv}\noutput: {dir: out}\n");
+  const auto failed = RunIncal("batch batch.yaml --jobs 2 --quiet", dir.path().string());
+  EXPECT_EQ(failed.exit_code, 1) << failed.output;
+  const std::string summary = ReadFile(dir / "out/summary.csv");
+  EXPECT_NE(summary.find(",certificate,certificate_failed,"), std::string::npos) << summary;
+  for (const char* tool : {"T01", "T02"}) {
+    EXPECT_NE(ReadFile(dir / ("out/" + std::string(tool) + "/certificate.json")).find("\"verdict\": \"fail\""),
+              std::string::npos);
+    EXPECT_TRUE(fs::exists(dir / ("out/" + std::string(tool) + "/certificate.html")));
+    EXPECT_FALSE(fs::exists(dir / ("out/" + std::string(tool) + "/certificate.pdf")));
+  }
+  EXPECT_NE(summary.find(",7,"), std::string::npos) << "a tool failing its certificate exits 7, as incal fit would";
+  EXPECT_NE(summary.find(",fail,MBX,"), std::string::npos) << summary;
+  EXPECT_NE(ReadFile(dir / "out/summary.json").find("\"certificate_failed\": \"MBX\""), std::string::npos)
+      << ReadFile(dir / "out/summary.json");
+
+  WriteFile(dir / "fit.yaml", test::ReadFile(dir / "fit.yaml").substr(0, ReadFile(dir / "fit.yaml").find("certificate:")) +
+                                  "certificate: {toolcode: '" INCAL_SOURCE_DIR "/configs/toolcodes/iscwsa-mwd-rev5.yaml'}\n");
+  const auto passed = RunIncal("batch batch.yaml --jobs 2 --quiet --force", dir.path().string());
+  EXPECT_EQ(passed.exit_code, 0) << passed.output;
+  const std::string again = ReadFile(dir / "out/summary.csv");
+  EXPECT_EQ(again.find(",fail,"), std::string::npos) << again;
+  EXPECT_NE(again.find(",pass,"), std::string::npos) << again;
+  ::unsetenv("INCAL_CHROMIUM");
+}
+
+}  // namespace
+}  // namespace incal

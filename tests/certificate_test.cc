@@ -3,13 +3,16 @@
 // published range, honest sigmas of the residual term estimates, and
 // simulated tools that pass or fail the right term.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
 #include "certificate/certificate.h"
+#include "certificate/certificate_html.h"
 #include "certificate/certificate_json.h"
+#include "certificate/certificate_pdf.h"
 #include "certificate/propagation.h"
 #include "certificate/residual_terms.h"
 #include "fit/fit.h"
@@ -212,6 +215,55 @@ TEST(Certificate, AnErrorTheModelCannotRemoveFailsItsTerm) {
   EXPECT_EQ(c.failed.front().rfind("MBX: bound", 0), 0u) << c.failed.front();
   const std::string json = CertificateJson(c, r);
   EXPECT_NE(json.find("\"verdict\": \"fail\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace incal
+
+namespace incal {
+namespace {
+
+std::string Shell(const std::string& command) {
+  std::string out;
+  if (FILE* p = ::popen(command.c_str(), "r")) {
+    char buf[4096];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    ::pclose(p);
+  }
+  return out;
+}
+
+// certificate.html prints on one page of A4 and of Letter, for the founding
+// model and for a polynomial one with more coefficients, and the PDF's text
+// holds the verdict, the record and the terms.
+TEST(CertificatePdf, TheCertificateIsOnePageOnA4AndLetter) {
+  if (FindChromium().empty() || Shell("command -v pdfinfo pdftotext").empty())
+    GTEST_SKIP() << "Chromium or poppler-utils is not installed (scripts/install-deps.sh installs them)";
+  for (const std::string model : {"linear21", "polynomial"}) {
+    const SimulationConfig sc = test::StandConfig(model, {}, 23);
+    const Simulation sim = Simulate(sc, Plugins());
+    FitConfig fc = CertifiedFit(sc);
+    fc.tool.serial = "MWD-0412";
+    const FitResult r = Fit(fc, Plugins(), std::make_shared<Dataset>(sim.data));
+    ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
+    const std::string html = CertificateHtml(Certify(r, ToCoefficientsFile(r).ToYaml()), r);
+    for (const std::string size : {"A4", "letter"}) {
+      SCOPED_TRACE(model + " on " + size);
+      std::string sized = html;
+      const size_t at = sized.find("@page{");
+      ASSERT_NE(at, std::string::npos);
+      sized.insert(at + 6, "size:" + size + ";");
+      const std::optional<std::string> pdf = PrintToPdf(sized);
+      ASSERT_TRUE(pdf.has_value());
+      test::TempDir dir("certificate-pdf");
+      test::WriteFile(dir / "c.pdf", *pdf);
+      const std::string info = Shell("pdfinfo '" + (dir / "c.pdf") + "'");
+      EXPECT_NE(info.find("Pages:           1\n"), std::string::npos) << info;
+      const std::string text = Shell("pdftotext '" + (dir / "c.pdf") + "' -");
+      for (const char* f : {"Calibration certificate", "PASS", "MWD-0412", "MBX", "ASZ", "Field-QC bands"})
+        EXPECT_NE(text.find(f), std::string::npos) << f << " in:\n" << text;
+    }
+  }
 }
 
 }  // namespace

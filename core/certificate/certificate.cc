@@ -187,6 +187,12 @@ Certificate Certify(const FitResult& r, const std::string& coefficients_yaml) {
   return c;
 }
 
+std::string FailedNames(const Certificate& c) {
+  std::string out;
+  for (const std::string& f : c.failed) out += (out.empty() ? "" : " ") + f.substr(0, f.find(':'));
+  return out;
+}
+
 std::string CertificateSummary(const Certificate& c) {
   std::string out = "certificate (" + (c.tool_code.name.empty() ? c.tool_code.path : c.tool_code.name) + ", " +
                     std::to_string(c.validation_stations) + " validation stations): " + (c.pass ? "PASS" : "FAIL") +

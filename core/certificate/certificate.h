@@ -62,6 +62,8 @@ struct Certificate {
 // converged) gets a failed certificate saying so, without estimates.
 Certificate Certify(const FitResult& result, const std::string& coefficients_yaml);
 
+// What failed, by name: "MBX ASZ field QC" (a fleet's summary column).
+std::string FailedNames(const Certificate& certificate);
 // The verdict and the failed terms, for the fit's summary on stdout.
 std::string CertificateSummary(const Certificate& certificate);
 

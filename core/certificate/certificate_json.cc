@@ -1,6 +1,8 @@
 #include "certificate/certificate_json.h"
 
 #include "base/json_writer.h"
+#include "certificate/certificate_html.h"
+#include "certificate/certificate_pdf.h"
 #include "incal/version.h"
 
 namespace incal {
@@ -92,6 +94,9 @@ std::string CertificateJson(const Certificate& c, const FitResult& r) {
 std::vector<OutputFile> CertificateFiles(const Certificate& c, const FitResult& r) {
   std::vector<OutputFile> files;
   files.emplace_back("certificate.json", CertificateJson(c, r));
+  std::string html = CertificateHtml(c, r);
+  if (std::optional<std::string> pdf = PrintToPdf(html)) files.emplace_back("certificate.pdf", std::move(*pdf));
+  files.emplace_back("certificate.html", std::move(html));
   return files;
 }
 

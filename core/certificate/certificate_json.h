@@ -13,7 +13,8 @@ namespace incal {
 
 std::string CertificateJson(const Certificate& certificate, const FitResult& result);
 // The certificate's files for the fit's output set (outputs/fit_outputs.h
-// owns their names).
+// owns their names): certificate.json, certificate.html, and
+// certificate.pdf when Chromium is installed (certificate_pdf.h).
 std::vector<OutputFile> CertificateFiles(const Certificate& certificate, const FitResult& result);
 
 }  // namespace incal

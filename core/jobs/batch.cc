@@ -25,6 +25,8 @@
 #include "io/paths.h"
 #include "io/yaml_util.h"
 #include "jobs/coverage.h"
+#include "certificate/certificate.h"
+#include "certificate/certificate_json.h"
 #include "outputs/fit_outputs.h"
 #include "plugin_host/plugin_registry.h"
 
@@ -204,8 +206,19 @@ BatchRow FitDataset(const BatchContext& ctx, const BatchDataset& ds, const std::
   BatchRow row;
   try {
     const FitResult r = Fit(fit_config ? *fit_config : configs->For(ds), ctx.plugins);
-    *manifest_sha256 = WriteFitOutputs(r, out_dir, ctx.durability);
+    std::optional<Certificate> certificate;
+    std::vector<OutputFile> extra;
+    if (r.config.certificate.enabled) {
+      certificate = Certify(r, ToCoefficientsFile(r).ToYaml());
+      extra = CertificateFiles(*certificate, r);
+    }
+    *manifest_sha256 = WriteFitOutputs(r, out_dir, ctx.durability, 1, std::move(extra));
     row = RowFromFit(r);
+    if (certificate) {
+      row.certificate = certificate->pass ? "pass" : "fail";
+      row.certificate_failed = FailedNames(*certificate);
+      row.exit_code = CertificateExitCode(r, *certificate);
+    }
   } catch (const Error& e) {
     row.status = RunStatus::kError;
     row.reason = e.what();

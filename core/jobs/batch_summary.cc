@@ -69,6 +69,9 @@ std::string BatchRowYaml(const BatchRow& r, const std::string& manifest_sha) {
                   ", \"config_sha256\": " + JsonWriter::Quote(r.config_sha256) +
                   ", \"data_sha256\": " + JsonWriter::Quote(r.data_sha256) +
                   ", \"plugins_sha256\": " + JsonWriter::Quote(r.plugins_sha256);
+  if (!r.certificate.empty())
+    s += ", \"certificate\": " + JsonWriter::Quote(r.certificate) +
+         ", \"certificate_failed\": " + JsonWriter::Quote(r.certificate_failed);
   for (const Field& f : kStatFields)
     if (r.*f.member) s += ", \"" + std::string(f.name) + "\": " + Exact(*(r.*f.member));
   s += ", \"coefficients\": [";
@@ -102,6 +105,8 @@ BatchRow BatchRowFromYaml(const std::string& text, const std::string& path, std:
       if (n[key]) r.*member = n[key].as<std::string>();
     for (const Field& f : kStatFields)
       if (n[f.name]) r.*f.member = n[f.name].as<double>();
+    if (n["certificate"]) r.certificate = n["certificate"].as<std::string>();
+    if (n["certificate_failed"]) r.certificate_failed = n["certificate_failed"].as<std::string>();
     for (const auto& c : n["coefficients"]) {
       r.coefficients.emplace_back(c[0].as<std::string>(), c[1].as<double>());
       r.sigmas.emplace_back(c[0].as<std::string>(),
@@ -137,11 +142,20 @@ std::vector<FleetOutlier> FleetOutliers(const std::vector<BatchRow>& rows, doubl
   return out;
 }
 
+// The certificate's columns only in batches with certificates.
+bool AnyCertificate(const std::vector<BatchRow>& rows) {
+  for (const auto& r : rows)
+    if (!r.certificate.empty()) return true;
+  return false;
+}
+
 std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
   const std::vector<std::string> coefs = CoefficientColumns(rows);
+  const bool certificates = AnyCertificate(rows);
   std::string s = "dataset,name,serial,status,exit_code,reason,fit_stations,holdout_stations";
   for (const Field& f : kStatFields) s += std::string(",") + f.name;
   s += ",qc_failed_stations,time_ms";
+  if (certificates) s += ",certificate,certificate_failed";
   for (const auto& c : coefs) s += "," + CsvText(c);
   s += "\n";
   for (const auto& r : rows) {
@@ -150,6 +164,7 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
          std::to_string(r.holdout_stations);
     for (const Field& f : kStatFields) s += "," + Print(r.*f.member);
     s += "," + std::to_string(r.qc_failed_stations) + "," + Print(r.time_ms);
+    if (certificates) s += "," + r.certificate + "," + CsvText(r.certificate_failed);
     for (const auto& name : coefs) {
       std::optional<double> v;
       for (const auto& c : r.coefficients)
@@ -174,6 +189,8 @@ std::string BatchSummaryJson(const std::vector<BatchRow>& rows, double threshold
     for (const Field& f : kStatFields) j.Key(f.name).Value(r.*f.member);
     j.Key("qc_failed_stations").Value(r.qc_failed_stations).Key("time_ms").Value(r.time_ms);
     j.Key("resumed").Value(r.resumed).Key("refit_reason").Value(r.refit_reason);
+    if (!r.certificate.empty())
+      j.Key("certificate").Value(r.certificate).Key("certificate_failed").Value(r.certificate_failed);
     j.Key("coefficients").BeginObject();
     for (size_t i = 0; i < r.coefficients.size(); ++i)
       j.Key(r.coefficients[i].first).BeginObject().Key("value").Value(r.coefficients[i].second)

@@ -26,6 +26,8 @@ struct BatchRow {
   std::optional<double> qc_gravity_max, qc_field_max, qc_dip_max;  // max |corrected - reference| after
   size_t qc_failed_stations = 0;  // stations outside the field-QC limits (docs/compare.md)
   double time_ms = 0;
+  // With a certificate: pass or fail, and what failed ("MBX ASZ", "field QC").
+  std::string certificate, certificate_failed;
   std::vector<std::pair<std::string, double>> coefficients;  // name, value
   std::vector<std::pair<std::string, std::optional<double>>> sigmas;
   // What the set was made from (SHA-256, hex), recorded so that a resumed
