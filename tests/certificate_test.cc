@@ -217,6 +217,35 @@ TEST(Certificate, AnErrorTheModelCannotRemoveFailsItsTerm) {
   EXPECT_NE(json.find("\"verdict\": \"fail\""), std::string::npos);
 }
 
+// A cubic response the founding model cannot describe: its scatter stays in
+// what no term explains, far above the noise, so no term can be shown
+// within its tolerance and the certificate fails; the same tool fitted with
+// the model it was made with passes.
+TEST(Certificate, AResponseTheModelCannotDescribeFailsAndItsOwnModelPasses) {
+  SimulationConfig sc = test::StandConfig("polynomial", {{"order", "3"}}, 5);
+  sc.draw.nonlinear_ppm = 3000;
+  const Simulation sim = Simulate(sc, Plugins());
+  const auto data = std::make_shared<Dataset>(sim.data);
+  FitConfig linear = CertifiedFit(sc);
+  linear.model.plugin = "linear21";
+  linear.model.options = {};
+  const FitResult lr = Fit(linear, Plugins(), data);
+  ASSERT_EQ(lr.status, FitStatus::kConverged) << lr.status_message;
+  const Certificate lc = Certify(lr, ToCoefficientsFile(lr).ToYaml());
+  EXPECT_FALSE(lc.pass);
+  ASSERT_EQ(lc.triads.size(), 2u);
+  EXPECT_GT(lc.triads[0].rms_unexplained, 5 * sc.noise_g);
+  EXPECT_GT(lc.triads[1].rms_unexplained, 3 * sc.noise_b);
+  ASSERT_FALSE(lc.notes.empty());
+  EXPECT_NE(lc.notes.front().find("does not describe these sensors"), std::string::npos) << lc.notes.front();
+  const FitResult pr = Fit(CertifiedFit(sc), Plugins(), data);
+  ASSERT_EQ(pr.status, FitStatus::kConverged) << pr.status_message;
+  const Certificate pc = Certify(pr, ToCoefficientsFile(pr).ToYaml());
+  EXPECT_TRUE(pc.pass) << (pc.failed.empty() ? "" : pc.failed.front());
+  EXPECT_NEAR(pc.triads[0].rms_unexplained / sc.noise_g, 1.0, 0.25);
+  EXPECT_TRUE(pc.notes.empty());
+}
+
 }  // namespace
 }  // namespace incal
 

@@ -1,5 +1,6 @@
 #include "certificate/certificate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -144,6 +145,27 @@ TermMagnitudes ToolMagnitudes(const Certificate& c) {
   return m;
 }
 
+// Scatter no term explains, larger than the tool code's own 1-sigma bias of
+// the triad: no sensor term of the code describes it (a response the model
+// misses, or stand positions off), and every bound is wide for it.
+void NoteUnexplained(double conv, Certificate* c) {
+  for (const TriadResidual& t : c->triads) {
+    const bool g = t.triad == Triad::kGravity;
+    double bias = 0;
+    for (const ToolCodeTerm& k : c->tool_code.terms)
+      if (k.term->triad == t.triad && k.term->kind == TermKind::kBias) bias = std::max(bias, k.sigma);
+    const double rms = g ? t.rms_unexplained / conv : t.rms_unexplained;  // m/s2 or nT
+    if (!(bias > 0) || !(rms > bias)) continue;
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "%s: the terms leave %.3g %s RMS per component unexplained, more than the tool code's 1-sigma "
+                  "bias (%.3g %s): the model does not describe these sensors (see incal compare) or stand "
+                  "positions are off, and every bound is wide for it",
+                  ToString(t.triad), rms, g ? "m/s2" : "nT", bias, g ? "m/s2" : "nT");
+    c->notes.push_back(buf);
+  }
+}
+
 }  // namespace
 
 const char* ToString(TermVerdict v) {
@@ -177,6 +199,7 @@ Certificate Certify(const FitResult& r, const std::string& coefficients_yaml) {
   }
   const ResidualTerms res = EstimateResidualTerms(v, ug, ub, conv);
   c.triads = res.triads;
+  NoteUnexplained(conv, &c);
   JudgeTerms(res, &c);
   c.qc = JudgeFieldQc(r, code, conv);
   if (!c.qc.pass())
@@ -198,6 +221,7 @@ std::string CertificateSummary(const Certificate& c) {
                     std::to_string(c.validation_stations) + " validation stations): " + (c.pass ? "PASS" : "FAIL") +
                     "\n";
   for (const std::string& f : c.failed) out += "  failed: " + f + "\n";
+  for (const std::string& n : c.notes) out += "  note: " + n + "\n";
   return out;
 }
 

@@ -40,6 +40,9 @@ struct CertificateQc {
 struct Certificate {
   bool pass = false;
   std::vector<std::string> failed;  // "MBX: bound 212 nT > tolerance 70 nT", the QC, or why nothing was judged
+  // A triad whose scatter no term explains exceeds the tool code's 1-sigma
+  // bias: the model does not describe the sensors, the bounds are wide for it.
+  std::vector<std::string> notes;
   ToolCode tool_code;
   double bound_level = 0.95, fraction = 1.0, z = 1.645;
   size_t validation_stations = 0;

@@ -181,6 +181,7 @@ std::string CertificateHtml(const Certificate& c, const FitResult& r) {
   s += "<h1>Calibration certificate</h1>\n<div class=\"verdict " + std::string(c.pass ? "pass" : "fail") + "\">" +
        (c.pass ? "PASS" : "FAIL") + ": " + Escape(c.tool_code.name) + "</div>\n";
   for (const std::string& f : c.failed) s += "<div>failed: " + Escape(f) + "</div>\n";
+  for (const std::string& n : c.notes) s += "<div>note: " + Escape(n) + "</div>\n";
   s += Record(c, r) + "<h2>Residual sensor errors on the validation stations</h2>\n" + Terms(c);
   s += UncertaintySection(c) + "<div class=\"row\"><div>" + QcBands(c) + "</div><div>" + Validation(c, r) +
        "</div></div>\n" + Coefficients(r);

@@ -82,6 +82,8 @@ std::string CertificateJson(const Certificate& c, const FitResult& r) {
   j.BeginObject().Key("verdict").Value(c.pass ? "pass" : "fail");
   j.Key("failed").BeginArray();
   for (const std::string& f : c.failed) j.Value(f);
+  j.EndArray().Key("notes").BeginArray();
+  for (const std::string& n : c.notes) j.Value(n);
   j.EndArray();
   WriteRecord(j, c, r);
   WriteValidation(j, c, r);
