@@ -17,6 +17,8 @@
 
 #include "base/errors.h"
 #include "base/number_text.h"
+#include "certificate/certificate.h"
+#include "certificate/certificate_json.h"
 #include "fit/fit.h"
 #include "fit/static_fit.h"
 #include "io/yaml_util.h"
@@ -230,6 +232,14 @@ auto WithoutGil(F f) -> decltype(f()) {
 
 struct PyFit {
   std::shared_ptr<FitResult> result;
+  // With a certificate section: judged once, when first asked for.
+  mutable std::shared_ptr<const Certificate> certificate;
+  const Certificate* Certified() const {
+    if (!result->config.certificate.enabled) return nullptr;
+    if (!certificate)
+      certificate = std::make_shared<const Certificate>(Certify(*result, ToCoefficientsFile(*result).ToYaml()));
+    return certificate.get();
+  }
 };
 
 // What the stop hook saw, for the tests: how often it ran and how often the
@@ -316,7 +326,17 @@ PYBIND11_MODULE(_incal, m) {
   py::class_<PyFit>(m, "Fit")
       .def_property_readonly("status", [](const PyFit& f) { return std::string(ToString(f.result->status)); })
       .def_property_readonly("message", [](const PyFit& f) { return f.result->status_message; })
-      .def_property_readonly("exit_code", [](const PyFit& f) { return f.result->ExitCode(); })
+      .def_property_readonly("exit_code",
+                             [](const PyFit& f) {
+                               const Certificate* c = f.Certified();
+                               return c ? CertificateExitCode(*f.result, *c) : f.result->ExitCode();
+                             })
+      .def("certificate",
+           [](const PyFit& f) -> py::object {
+             const Certificate* c = f.Certified();
+             if (!c) return py::none();
+             return py::module_::import("json").attr("loads")(CertificateJson(*c, *f.result));
+           })
       .def("report_json", [](const PyFit& f) { return ReportJson(*f.result); })
       .def("report", [](const PyFit& f) { return DocumentOf([&](JsonSink* j) { ReportJson(*f.result, j); }); })
       .def("stations_csv",
@@ -327,7 +347,12 @@ PYBIND11_MODULE(_incal, m) {
            })
       .def("coefficients_yaml", [](const PyFit& f) { return ToCoefficientsFile(*f.result).ToYaml(); })
       .def("summary", [](const PyFit& f) { return SummaryText(*f.result); })
-      .def("write", [](const PyFit& f, const std::string& dir) { WriteFitOutputs(*f.result, dir); })
+      .def("write",
+           [](const PyFit& f, const std::string& dir) {
+             const Certificate* c = f.Certified();
+             WriteFitOutputs(*f.result, dir, Durability::kSyncEach, 1,
+                             c ? CertificateFiles(*c, *f.result) : std::vector<OutputFile>{});
+           })
       .def("covariance",
            [](const PyFit& f) {
              // Over the free coefficients, in free_names order (empty when rank-deficient).

@@ -1,5 +1,7 @@
 #include "fit/fit_config.h"
 
+#include "base/json_writer.h"
+
 #include <cmath>
 #include <filesystem>
 
@@ -215,6 +217,21 @@ void ReadEvaluationSection(const YamlReader& r, const YAML::Node& n, FitConfig* 
 
 namespace {
 
+// A --set path as text, quoted or not (Python passes every value quoted
+// as JSON): "..." with \" and \\ escapes, or '...' with ''. Not parsed as
+// YAML here, where aliases would go unchecked.
+std::string OverridePath(const std::string& value) {
+  const char q = value.size() >= 2 ? value.front() : 0;
+  if ((q != '"' && q != '\'') || value.back() != q) return value;
+  std::string out;
+  for (size_t i = 1; i + 1 < value.size(); ++i) {
+    if (q == '"' && value[i] == '\\' && i + 2 < value.size()) ++i;
+    else if (q == '\'' && value[i] == '\'' && i + 2 < value.size() && value[i + 1] == '\'') ++i;
+    out += value[i];
+  }
+  return out;
+}
+
 // --set values of path keys are relative to the current directory: made
 // absolute here, before the config's own folder could be applied to them.
 std::vector<std::string> AbsoluteOverridePaths(const std::vector<std::string>& overrides) {
@@ -223,7 +240,7 @@ std::vector<std::string> AbsoluteOverridePaths(const std::vector<std::string>& o
     const size_t eq = o.find('=');
     const std::string key = eq == std::string::npos ? o : o.substr(0, eq);
     if ((key == "dataset.path" || key == "output.dir" || key == "certificate.toolcode") && eq + 1 < o.size())
-      out.push_back(key + "=" + AbsoluteNormalPath(o.substr(eq + 1)));
+      out.push_back(key + "=" + JsonWriter::Quote(AbsoluteNormalPath(OverridePath(o.substr(eq + 1)))));
     else
       out.push_back(o);
   }

@@ -118,8 +118,13 @@ class FitResult:
 
     @property
     def exit_code(self):
-        """What `incal fit` would exit with: 0, or 1 when not usable."""
+        """What `incal fit` would exit with: 0, 1 when not usable, 7 when the tool fails its certificate."""
         return self._native.exit_code
+
+    @property
+    def certificate(self):
+        """certificate.json as a dict when the config has a certificate section (docs/certificate.md), else None."""
+        return self._native.certificate()
 
     def to_dict(self):
         """report.json, as a dict (the same document `incal fit` writes; its numbers are the doubles
@@ -181,7 +186,8 @@ class FitResult:
         return self._native.summary()
 
     def write(self, directory):
-        """Writes coefficients.yaml, report.json, stations.csv and report.html (one atomic set), as `incal fit`."""
+        """Writes coefficients.yaml, report.json, stations.csv and report.html, and the certificate's files with a
+        certificate section (one atomic set), as `incal fit`."""
         self._native.write(os.fspath(directory))
 
     def __repr__(self):

@@ -282,3 +282,25 @@ def test_the_example_script_runs_and_writes_its_figure(tmp_path):
     assert run.returncode == 0, run.stderr
     assert "linear21" in run.stdout and "polynomial" in run.stdout
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_certificate_is_the_one_incal_fit_writes(tmp_path, monkeypatch):
+    monkeypatch.setenv("INCAL_CHROMIUM", "")  # no PDF: not what this tests
+    toolcode = os.path.join(SOURCE, "configs", "toolcodes", "iscwsa-mwd-rev5.yaml")
+    out = tmp_path / "cli"
+    subprocess.run([CLI, "fit", CONFIG, "--out", str(out), "--quiet", "--set", "certificate.toolcode=" + toolcode],
+                   check=True, capture_output=True)
+    r = incal.fit(EXAMPLE, CONFIG, **{"certificate.toolcode": toolcode})
+    c = r.certificate
+    assert c["verdict"] == "pass" and r.exit_code == 0
+    with open(out / "certificate.json") as f:
+        written = json.load(f)
+    assert as_printed(without_times(c)) == without_times(written)
+    r.write(tmp_path / "py")
+    assert (tmp_path / "py" / "certificate.html").exists()
+    assert incal.fit(EXAMPLE, CONFIG).certificate is None
+    strict = tmp_path / "strict.yaml"
+    strict.write_text("name: strict\nterms:\n  MBX: {sigma: 70, tolerance: 0.01}\n")
+    failed = incal.fit(EXAMPLE, CONFIG, **{"certificate.toolcode": str(strict)})
+    assert failed.exit_code == 7 and failed.certificate["verdict"] == "fail"
+    assert failed.certificate["failed"][0].startswith("MBX: bound")
