@@ -29,7 +29,7 @@ int RunFit(const std::vector<std::string>& argv) {
   std::optional<Certificate> certificate;
   std::vector<OutputFile> extra;
   if (config.certificate.enabled) {
-    certificate = Certify(result, ToCoefficientsFile(result).ToYaml());
+    certificate = Certify(result, ToCoefficientsFile(result).ToYaml(), plugins);
     extra = CertificateFiles(*certificate, result);
   }
   std::string written;  // the certificate's files, for the last line

@@ -61,5 +61,6 @@ evaluation:
 #   bound: 0.95               # one-sided level of each term's upper bound
 #   fraction: 1.0             # of the tool code's 1 sigma the bound may reach
 #   location: Aberdeen, bay 2 # the stand's, for the record
+#   validation: holdout       # or a kind with folds, e.g. {kind: kfold, k: 5}: each fold fitted without its stations
 output:
   dir: ../out/linear21        # or --out DIR

@@ -61,6 +61,7 @@ add_library(incal_core STATIC
   fit/static_fit.cc
   fit/station_results.cc
   fit/stepwise.cc
+  fit/validation.cc
   fit/weak_coefficients.cc
   # outputs: coefficients.yaml, report.json, stations.csv, report.html
   outputs/coefficients_file.cc
@@ -96,7 +97,7 @@ add_library(incal_core STATIC
   jobs/run_status.cc
   jobs/simulate.cc
   jobs/simulate_config.cc
-  jobs/validation.cc)
+)
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/incal/version.h" @ONLY)
 # Includes name a layer's folder ("fit/fit.h"); the SDK keeps its install path ("incal/plugin_abi.h").
 target_include_directories(incal_core PUBLIC

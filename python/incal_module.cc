@@ -232,12 +232,13 @@ auto WithoutGil(F f) -> decltype(f()) {
 
 struct PyFit {
   std::shared_ptr<FitResult> result;
+  const PluginRegistry* plugins = nullptr;  // Registry()'s, alive for the process
   // With a certificate section: judged once, when first asked for.
   mutable std::shared_ptr<const Certificate> certificate;
   const Certificate* Certified() const {
     if (!result->config.certificate.enabled) return nullptr;
     if (!certificate)
-      certificate = std::make_shared<const Certificate>(Certify(*result, ToCoefficientsFile(*result).ToYaml()));
+      certificate = std::make_shared<const Certificate>(Certify(*result, ToCoefficientsFile(*result).ToYaml(), *plugins));
     return certificate.get();
   }
 };
@@ -291,7 +292,7 @@ PyFit RunFit(const std::string& config_text, const std::string& config_path, con
     throw py::error_already_set();
   }
   result->config.stop_requested = nullptr;  // holds a Python object; the result does not need it
-  return {result};
+  return {result, &plugins};
 }
 
 }  // namespace

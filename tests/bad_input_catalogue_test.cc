@@ -412,6 +412,12 @@ std::vector<Case> Catalogue() {
          Rewrite(c, "holdout: \\{every: 5\\}", "holdout: none");
        },
        "FIT", kExitUsage, {"fit.yaml", "evaluation.holdout", "validation"}},
+      {"a certificate judged on no stations (validation kind none)",
+       [](S*, S* c, const fs::path& d) {
+         test::WriteFile((d / "tc.yaml").string(), "name: t\nterms:\n  ABX: {sigma: 0.004}\n");
+         *c += "certificate: {toolcode: tc.yaml, validation: none}\n";
+       },
+       "FIT", kExitUsage, {"fit.yaml", "certificate.validation", "no station"}},
       {"a certificate section without its tool code", [](S*, S* c, const fs::path&) { *c += "certificate: {bound: 0.9}\n"; },
        "FIT", kExitUsage, {"fit.yaml", "certificate.toolcode", "missing"}},
   };

@@ -180,7 +180,7 @@ TEST(Certificate, AToolFittedWithItsOwnModelPasses) {
   const Simulation sim = Simulate(sc, Plugins());
   const FitResult r = Fit(CertifiedFit(sc), Plugins(), std::make_shared<Dataset>(sim.data));
   ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
-  const Certificate c = Certify(r, ToCoefficientsFile(r).ToYaml());
+  const Certificate c = Certify(r, ToCoefficientsFile(r).ToYaml(), Plugins());
   EXPECT_TRUE(c.pass) << (c.failed.empty() ? "" : c.failed.front());
   EXPECT_EQ(c.terms.size(), 15u);
   EXPECT_EQ(CertificateExitCode(r, c), kExitSuccess);
@@ -199,7 +199,7 @@ TEST(Certificate, AnErrorTheModelCannotRemoveFailsItsTerm) {
   fc.fixed = {"B_Bx"};
   const FitResult r = Fit(fc, Plugins(), std::make_shared<Dataset>(sim.data));
   ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
-  const Certificate c = Certify(r, ToCoefficientsFile(r).ToYaml());
+  const Certificate c = Certify(r, ToCoefficientsFile(r).ToYaml(), Plugins());
   EXPECT_FALSE(c.pass);
   EXPECT_EQ(CertificateExitCode(r, c), kExitCertificateFailed);
   for (const CertificateTerm& t : c.terms) {
@@ -217,6 +217,33 @@ TEST(Certificate, AnErrorTheModelCannotRemoveFailsItsTerm) {
   EXPECT_NE(json.find("\"verdict\": \"fail\""), std::string::npos);
 }
 
+// certificate.validation: kfold judges the tool on every station, each one
+// from the fit of the fold that left it out: the fit itself holds none out.
+TEST(Certificate, PooledOutOfFoldStationsJudgeEveryStation) {
+  SimulationConfig sc = test::StandConfig("linear21", {}, 24);
+  sc.values["B_Bx"] = 300.0;
+  const Simulation sim = Simulate(sc, Plugins());
+  const auto data = std::make_shared<Dataset>(sim.data);
+  FitConfig fc = CertifiedFit(sc);
+  fc.holdout = HoldoutSpec();  // every station fitted
+  fc.certificate.validation.kind = ValidationKind::kKFold;
+  fc.certificate.validation.k = 4;
+  const FitResult r = Fit(fc, Plugins(), data);
+  ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
+  const Certificate c = Certify(r, ToCoefficientsFile(r).ToYaml(), Plugins());
+  EXPECT_TRUE(c.pass) << (c.failed.empty() ? "" : c.failed.front());
+  EXPECT_EQ(c.validation_stations, data->size());
+  EXPECT_EQ(c.validation, "kfold, 4 folds");
+  fc.fixed = {"B_Bx"};  // the same tool, its X bias left in: every fold's fit misses it
+  const FitResult held = Fit(fc, Plugins(), data);
+  const Certificate f = Certify(held, ToCoefficientsFile(held).ToYaml(), Plugins());
+  EXPECT_FALSE(f.pass);
+  for (const CertificateTerm& t : f.terms)
+    if (std::string(t.term->name) == "MBX") EXPECT_NEAR(*t.estimate, -300.0, 4 * *t.sigma);
+  ASSERT_FALSE(f.failed.empty());
+  EXPECT_EQ(f.failed.front().rfind("MBX: bound", 0), 0u) << f.failed.front();
+}
+
 // A cubic response the founding model cannot describe: its scatter stays in
 // what no term explains, far above the noise, so no term can be shown
 // within its tolerance and the certificate fails; the same tool fitted with
@@ -231,7 +258,7 @@ TEST(Certificate, AResponseTheModelCannotDescribeFailsAndItsOwnModelPasses) {
   linear.model.options = {};
   const FitResult lr = Fit(linear, Plugins(), data);
   ASSERT_EQ(lr.status, FitStatus::kConverged) << lr.status_message;
-  const Certificate lc = Certify(lr, ToCoefficientsFile(lr).ToYaml());
+  const Certificate lc = Certify(lr, ToCoefficientsFile(lr).ToYaml(), Plugins());
   EXPECT_FALSE(lc.pass);
   ASSERT_EQ(lc.triads.size(), 2u);
   EXPECT_GT(lc.triads[0].rms_unexplained, 5 * sc.noise_g);
@@ -240,7 +267,7 @@ TEST(Certificate, AResponseTheModelCannotDescribeFailsAndItsOwnModelPasses) {
   EXPECT_NE(lc.notes.front().find("does not describe these sensors"), std::string::npos) << lc.notes.front();
   const FitResult pr = Fit(CertifiedFit(sc), Plugins(), data);
   ASSERT_EQ(pr.status, FitStatus::kConverged) << pr.status_message;
-  const Certificate pc = Certify(pr, ToCoefficientsFile(pr).ToYaml());
+  const Certificate pc = Certify(pr, ToCoefficientsFile(pr).ToYaml(), Plugins());
   EXPECT_TRUE(pc.pass) << (pc.failed.empty() ? "" : pc.failed.front());
   EXPECT_NEAR(pc.triads[0].rms_unexplained / sc.noise_g, 1.0, 0.25);
   EXPECT_TRUE(pc.notes.empty());
@@ -275,7 +302,7 @@ TEST(CertificatePdf, TheCertificateIsOnePageOnA4AndLetter) {
     fc.tool.serial = "MWD-0412";
     const FitResult r = Fit(fc, Plugins(), std::make_shared<Dataset>(sim.data));
     ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
-    const std::string html = CertificateHtml(Certify(r, ToCoefficientsFile(r).ToYaml()), r);
+    const std::string html = CertificateHtml(Certify(r, ToCoefficientsFile(r).ToYaml(), Plugins()), r);
     for (const std::string size : {"A4", "letter"}) {
       SCOPED_TRACE(model + " on " + size);
       std::string sized = html;

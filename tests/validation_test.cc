@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
-#include "jobs/validation.h"
+#include "fit/validation.h"
 #include "test_support.h"
 
 namespace incal {

@@ -8,6 +8,7 @@
 
 #include "base/errors.h"
 #include "base/sha256.h"
+#include "fit/validation.h"
 
 namespace incal {
 namespace {
@@ -49,25 +50,48 @@ void CheckToolCodeSuitsFit(const ToolCode& code, const FitResult& r, bool ug, bo
                            "magnetometer terms (MB*, MS*, MM*) only");
 }
 
-ValidationVectors ValidationOf(const FitResult& r, size_t* count) {
-  const Dataset& d = *r.data;
-  if (!d.has_angles)
+void CheckHasAngles(const FitResult& r) {
+  if (!r.data->has_angles)
     throw ConfigError(r.config.config_path + ": certificate: the dataset has no stand angles (inc, tf, azi); the "
                       "certificate judges corrected vectors against the stand's");
-  ValidationVectors v;
+}
+
+// The held-out stations of r, appended to *v.
+void AddHeldOut(const FitResult& r, ValidationVectors* v) {
+  const Dataset& d = *r.data;
   const ReferenceField& ref = r.evaluation.reference;
   for (size_t s = 0; s < d.size(); ++s) {
     if (!r.prepared.is_holdout[s]) continue;
-    v.g.push_back(r.evaluation.after.g[s]);
-    v.b.push_back(r.evaluation.after.b[s]);
-    v.g_ref.push_back(ForwardGravity(d.angles[s], ref));
-    v.b_ref.push_back(ForwardMagnetic(d.angles[s], ref));
+    v->g.push_back(r.evaluation.after.g[s]);
+    v->b.push_back(r.evaluation.after.b[s]);
+    v->g_ref.push_back(ForwardGravity(d.angles[s], ref));
+    v->b_ref.push_back(ForwardMagnetic(d.angles[s], ref));
+    v->at.push_back(d.angles[s]);
+    v->where.push_back(d.station[s] + " (" + d.Where(s) + ")");
   }
-  *count = v.g.size();
-  if (v.g.empty())
-    throw ConfigError(r.config.Where("evaluation.holdout") +
-                      ": the certificate is computed on the validation (held-out) stations, and there are none; "
-                      "hold some out, e.g. evaluation.holdout: {every: 5}");
+}
+
+// certificate.validation with folds: each fold fitted without its stations,
+// the folds' stations pooled. A fold that is not usable is a line of *failed.
+ValidationVectors OutOfFold(const FitResult& full, const PluginRegistry& plugins, std::string* what,
+                            std::vector<std::string>* failed) {
+  const ValidationSpec& spec = full.config.certificate.validation;
+  const std::vector<Fold> folds =
+      MakeFolds(spec, *full.data, full.config.holdout, full.config.config_path + ": certificate.validation");
+  ValidationVectors v;
+  for (const Fold& f : folds) {
+    FitConfig fc = full.config;
+    fc.certificate = CertificateSpec();
+    fc.holdout = HoldoutSpec();
+    fc.holdout.kind = HoldoutSpec::kMask;
+    fc.holdout.mask = f.validation;
+    const FitResult r = Fit(fc, plugins, full.data);
+    if (r.ExitCode() != kExitSuccess)
+      failed->push_back("fold " + f.name + ": its fit is not usable (" + ToString(r.status) + "): " + r.status_message);
+    else
+      AddHeldOut(r, &v);
+  }
+  *what = std::string(ToString(spec.kind)) + ", " + std::to_string(folds.size()) + " folds";
   return v;
 }
 
@@ -101,17 +125,14 @@ void JudgeTerms(const ResidualTerms& res, Certificate* c) {
 
 // The validation stations' |G|, |B| and dip against 3 sigma of the tool
 // code at each station's attitude.
-CertificateQc JudgeFieldQc(const FitResult& r, const TermMagnitudes& code, double conv) {
+CertificateQc JudgeFieldQc(const ValidationVectors& v, const ReferenceField& ref, const TermMagnitudes& code,
+                           double conv, bool ug, bool ub) {
   CertificateQc qc;
-  const Dataset& d = *r.data;
-  const ReferenceField& ref = r.evaluation.reference;
-  const bool ug = r.evaluation.after.gravity, ub = r.evaluation.after.magnetic;
   double worst = 1;
-  for (size_t s = 0; s < d.size(); ++s) {
-    if (!r.prepared.is_holdout[s]) continue;
+  for (size_t s = 0; s < v.g.size(); ++s) {
     ++qc.stations;
-    const FieldSigmas band = FieldQcSigmas(code, d.angles[s], ref, conv);
-    const FieldValues f = FieldOf(r.evaluation.after.g[s], r.evaluation.after.b[s]);
+    const FieldSigmas band = FieldQcSigmas(code, v.at[s], ref, conv);
+    const FieldValues f = FieldOf(v.g[s], v.b[s]);
     double ratio = 0;
     if (ug) ratio = std::max(ratio, std::fabs(f.g_total - ref.gravity) / conv / (3 * band.g_total));
     if (ub) ratio = std::max(ratio, std::fabs(f.b_total - ref.field_nT) / (3 * band.b_total));
@@ -120,7 +141,7 @@ CertificateQc JudgeFieldQc(const FitResult& r, const TermMagnitudes& code, doubl
       ++qc.outside;
       if (!(ratio <= worst)) {
         worst = ratio;
-        qc.worst = d.station[s] + " (" + d.Where(s) + ") at " + Figure(ratio, "x") + " its 3-sigma band";
+        qc.worst = v.where[s] + " at " + Figure(ratio, "x") + " its 3-sigma band";
       }
     }
   }
@@ -178,34 +199,48 @@ const char* ToString(TermVerdict v) {
   return "?";
 }
 
-Certificate Certify(const FitResult& r, const std::string& coefficients_yaml) {
+Certificate Certify(const FitResult& r, const std::string& coefficients_yaml, const PluginRegistry& plugins) {
   const CertificateSpec& spec = r.config.certificate;
   Certificate c;
   c.tool_code = ReadToolCode(spec.toolcode);
   c.bound_level = spec.bound, c.fraction = spec.fraction, c.z = NormalQuantile(spec.bound);
   const bool ug = r.evaluation.after.gravity && r.data->has_gravity, ub = r.evaluation.after.magnetic;
   CheckToolCodeSuitsFit(c.tool_code, r, ug, ub);
-  const ValidationVectors v = ValidationOf(r, &c.validation_stations);
-  const double conv = r.evaluation.reference.gravity / kStandardGravity;
+  CheckHasAngles(r);
+  const ReferenceField& ref = r.evaluation.reference;
+  const double conv = ref.gravity / kStandardGravity;
   const TermMagnitudes code = CodeMagnitudes(c.tool_code, ug, ub);
   c.config_sha256 = FileSha256(r.config.config_path);
   c.data_sha256 = FileSha256(r.data->path);
   c.coefficients_sha256 = Sha256Hex(coefficients_yaml);
-  c.budget_uncertainty = SurveyUncertainty(code, r.evaluation.reference, conv);
-  c.qc_bands = FieldQcBands(code, r.evaluation.reference, conv);
+  c.budget_uncertainty = SurveyUncertainty(code, ref, conv);
+  c.qc_bands = FieldQcBands(code, ref, conv);
   if (r.status != FitStatus::kConverged) {
     c.failed.push_back("the fit is not usable (" + std::string(ToString(r.status)) + "): " + r.status_message);
     return c;
   }
+  ValidationVectors v;
+  c.validation = "holdout";
+  if (spec.validation.kind == ValidationKind::kHoldout) {
+    AddHeldOut(r, &v);
+  } else {
+    v = OutOfFold(r, plugins, &c.validation, &c.failed);
+    if (!c.failed.empty()) return c;
+  }
+  c.validation_stations = v.g.size();
+  if (v.g.empty())
+    throw ConfigError(r.config.Where("evaluation.holdout") +
+                      ": the certificate is computed on the validation (held-out) stations, and there are none; "
+                      "hold some out, e.g. evaluation.holdout: {every: 5}, or set certificate.validation: kfold");
   const ResidualTerms res = EstimateResidualTerms(v, ug, ub, conv);
   c.triads = res.triads;
   NoteUnexplained(conv, &c);
   JudgeTerms(res, &c);
-  c.qc = JudgeFieldQc(r, code, conv);
+  c.qc = JudgeFieldQc(v, ref, code, conv, ug, ub);
   if (!c.qc.pass())
     c.failed.push_back("field QC: " + std::to_string(c.qc.outside) + " of " + std::to_string(c.qc.stations) +
                        " validation stations outside the tool code's 3-sigma bands; worst " + c.qc.worst);
-  c.tool_uncertainty = SurveyUncertainty(ToolMagnitudes(c), r.evaluation.reference, conv);
+  c.tool_uncertainty = SurveyUncertainty(ToolMagnitudes(c), ref, conv);
   c.pass = c.failed.empty();
   return c;
 }

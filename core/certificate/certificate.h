@@ -46,6 +46,7 @@ struct Certificate {
   ToolCode tool_code;
   double bound_level = 0.95, fraction = 1.0, z = 1.645;
   size_t validation_stations = 0;
+  std::string validation;  // "holdout", or the kind and its folds: "kfold, 5 folds"
   std::vector<CertificateTerm> terms;
   std::vector<TriadResidual> triads;
   CertificateQc qc;
@@ -63,7 +64,11 @@ struct Certificate {
 // triad the dataset lacks) or a fit without validation stations; the tool
 // code's own errors name its file. A fit that is not usable (status not
 // converged) gets a failed certificate saying so, without estimates.
-Certificate Certify(const FitResult& result, const std::string& coefficients_yaml);
+// With certificate.validation of a kind with folds, each fold is fitted
+// without its stations by `plugins` (the fit's config otherwise), and the
+// folds' stations are pooled; a fold whose fit is not usable fails the
+// certificate, saying which.
+Certificate Certify(const FitResult& result, const std::string& coefficients_yaml, const PluginRegistry& plugins);
 
 // What failed, by name: "MBX ASZ field QC" (a fleet's summary column).
 std::string FailedNames(const Certificate& certificate);

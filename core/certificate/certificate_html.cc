@@ -44,7 +44,8 @@ std::string Record(const Certificate& c, const FitResult& r) {
       row("criterion", "a term passes when |estimate| + " + Number(c.z, "%.3f") + " σ (" +
                            Number(100 * c.bound_level, "%.4g") + "% bound) is within " +
                            Number(c.fraction, "%.3g") + " × its 1σ, or its own tolerance"),
-      row("model", Escape(r.model->name()) + ", " + std::to_string(c.validation_stations) + " validation stations"),
+      row("model", Escape(r.model->name()) + ", " + std::to_string(c.validation_stations) + " validation stations (" +
+                       Escape(c.validation) + ")"),
       row("SHA-256", "<span class=\"mono\">config " + c.config_sha256 + "<br>data " + c.data_sha256 +
                          "<br>coefficients " + c.coefficients_sha256 + "</span>")};
   return html::Table("record", {"record", "incal " INCAL_VERSION}, rows);

@@ -66,7 +66,7 @@ void WriteUncertainty(JsonWriter& j, const Certificate& c) {
 }
 
 void WriteValidation(JsonWriter& j, const Certificate& c, const FitResult& r) {
-  j.Key("validation").BeginObject().Key("stations").Value(c.validation_stations);
+  j.Key("validation").BeginObject().Key("kind").Value(c.validation).Key("stations").Value(c.validation_stations);
   const AngleErrorStats& a = r.evaluation.after_holdout;
   for (const auto& [name, s] : {std::pair<const char*, const SummaryStats*>{"inc", &a.inc}, {"tf", &a.tf}, {"azi", &a.azi}})
     j.Key(name).BeginObject().Key("n").Value(s->n).Key("rms").Value(s->rms).Key("max_abs").Value(s->max_abs).EndObject();

@@ -6,18 +6,23 @@
 #define INCAL_CERTIFICATE_RESIDUAL_TERMS_H_
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "certificate/sensor_terms.h"
+#include "geometry/geometry.h"
 
 namespace incal {
 
 // Corrected and reference vectors of the stations judged (a triad's are
-// ignored when it is not fitted).
+// ignored when it is not fitted), with each station's stand attitude and
+// where it comes from (for the field QC; may be left empty otherwise).
 struct ValidationVectors {
   std::vector<Eigen::Vector3d> g, b, g_ref, b_ref;
+  std::vector<StandAngles> at;
+  std::vector<std::string> where;
 };
 
 struct TermEstimate {

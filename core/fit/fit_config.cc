@@ -1,6 +1,7 @@
 #include "fit/fit_config.h"
 
 #include "base/json_writer.h"
+#include "fit/validation.h"
 
 #include <cmath>
 #include <filesystem>
@@ -325,7 +326,7 @@ FitConfig FitConfigFromYaml(const YAML::Node& root, const std::string& path, con
 namespace {
 
 void ReadCertificateSection(const YamlReader& r, const YAML::Node& n, const std::string& path, FitConfig* c) {
-  r.CheckKeys(n, "certificate", {"toolcode", "bound", "fraction", "location"});
+  r.CheckKeys(n, "certificate", {"toolcode", "bound", "fraction", "location", "validation"});
   CertificateSpec& s = c->certificate;
   s.enabled = true;
   if (!n["toolcode"]) r.Fail("certificate.toolcode", "missing; expected a tool code file such as toolcodes/iscwsa-mwd-rev5.yaml");
@@ -336,6 +337,10 @@ void ReadCertificateSection(const YamlReader& r, const YAML::Node& n, const std:
     if (!(s.fraction > 0)) r.FailAt(n["fraction"], "certificate.fraction", "must be > 0");
   }
   if (n["location"]) s.location = r.String(n["location"], "certificate.location");
+  s.validation = ReadValidationSpec(r, n["validation"], "certificate.validation");
+  if (s.validation.kind == ValidationKind::kNone)
+    r.Fail("certificate.validation", "kind none leaves no station to judge the tool on; use holdout (the fit's "
+                                     "evaluation.holdout) or a kind with folds, such as kfold");
 }
 
 FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path, const std::vector<std::string>& overrides) {

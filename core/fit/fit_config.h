@@ -37,6 +37,30 @@ struct HoldoutSpec {
   std::vector<bool> mask;             // per station, true = held out
 };
 
+enum class ValidationKind {
+  kHoldout,                 // the base config's evaluation.holdout: one fold
+  kKFold,                   // stations shuffled with `seed`, dealt into k folds
+  kLeaveOneInclinationOut,  // one fold per stand inclination (within tolerance_deg)
+  kLeaveToolfaceSectorOut,  // one fold per toolface sector of sector_deg
+  kLeaveGroupOut,           // one fold per value of a text column (e.g. run)
+  kNone,                    // one fit of every station, nothing held out
+};
+
+struct ValidationSpec {
+  ValidationKind kind = ValidationKind::kHoldout;
+  long k = 5;
+  unsigned long seed = 1;
+  double sector_deg = 90;
+  double tolerance_deg = 0.5;
+  std::string column;  // leave-group-out
+  // Whether the validation leaves whole stand positions out: the kinds that
+  // reveal extrapolation.
+  bool LeavesPositionsOut() const {
+    return kind == ValidationKind::kLeaveOneInclinationOut || kind == ValidationKind::kLeaveToolfaceSectorOut ||
+           kind == ValidationKind::kLeaveGroupOut;
+  }
+};
+
 // `model.weak_limits`: a coefficient whose sigma exceeds its limit is named
 // as weak (the data do not determine it usefully), like a rank deficiency.
 // Temperature terms are judged by their effect over the data's temperature
@@ -66,6 +90,9 @@ struct CertificateSpec {
   double bound = 0.95;    // one-sided confidence level of each term's upper bound
   double fraction = 1.0;  // of the tool code's 1 sigma that the bound may reach
   std::string location;   // the stand's, for the record
+  // Which stations judge the tool: the fit's held-out ones (kind holdout),
+  // or every fold's, each fitted without them, pooled.
+  ValidationSpec validation;
 };
 
 struct FitConfig {

@@ -209,7 +209,7 @@ BatchRow FitDataset(const BatchContext& ctx, const BatchDataset& ds, const std::
     std::optional<Certificate> certificate;
     std::vector<OutputFile> extra;
     if (r.config.certificate.enabled) {
-      certificate = Certify(r, ToCoefficientsFile(r).ToYaml());
+      certificate = Certify(r, ToCoefficientsFile(r).ToYaml(), ctx.plugins);
       extra = CertificateFiles(*certificate, r);
     }
     *manifest_sha256 = WriteFitOutputs(r, out_dir, ctx.durability, 1, std::move(extra));

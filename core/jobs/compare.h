@@ -20,7 +20,7 @@
 #include "jobs/compare_config.h"
 #include "jobs/coverage.h"
 #include "jobs/run_status.h"
-#include "jobs/validation.h"
+#include "fit/validation.h"
 
 namespace incal {
 

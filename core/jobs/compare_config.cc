@@ -134,49 +134,6 @@ CompareVariant MakeVariant(const YAML::Node& base_root, const std::string& base_
   return v;
 }
 
-ValidationSpec ReadValidation(const YamlReader& r, YAML::Node n) {
-  ValidationSpec v;
-  if (!n.IsDefined() || n.IsNull()) return v;
-  const std::vector<std::string> kinds = {"holdout", "kfold", "leave-one-inclination-out",
-                                          "leave-toolface-sector-out", "leave-group-out", "none"};
-  if (n.IsScalar()) {
-    YAML::Node m(YAML::NodeType::Map);
-    m["kind"] = n.Scalar();
-    n.reset(m);
-  }
-  // `{leave-group-out: {column: run}}` is the same as `{kind: leave-group-out, column: run}`.
-  if (n.IsMap() && n.size() == 1 && !n["kind"]) {
-    const std::string k = r.Key(n.begin()->first, "validation");
-    if (std::find(kinds.begin(), kinds.end(), k) != kinds.end()) {
-      YAML::Node m = n.begin()->second.IsMap() ? YAML::Clone(n.begin()->second) : YAML::Node(YAML::NodeType::Map);
-      m["kind"] = k;
-      n.reset(m);
-    }
-  }
-  r.CheckKeys(n, "validation", {"kind", "k", "seed", "sector_deg", "tolerance_deg", "column"});
-  if (!n["kind"]) r.Fail("validation.kind", "missing; expected one of holdout, kfold, leave-one-inclination-out, "
-                                            "leave-toolface-sector-out, leave-group-out, none");
-  const std::string kind = r.Choice(n["kind"], "validation.kind", kinds);
-  v.kind = static_cast<ValidationKind>(std::find(kinds.begin(), kinds.end(), kind) - kinds.begin());
-  auto only = [&](const char* key, ValidationKind k) {
-    if (n[key] && v.kind != k) r.Fail(std::string("validation.") + key, std::string("only meaningful with kind ") + ToString(k));
-  };
-  only("k", ValidationKind::kKFold);
-  only("sector_deg", ValidationKind::kLeaveToolfaceSectorOut);
-  only("tolerance_deg", ValidationKind::kLeaveOneInclinationOut);
-  only("column", ValidationKind::kLeaveGroupOut);
-  if (n["seed"] && v.kind != ValidationKind::kKFold) r.Fail("validation.seed", "only meaningful with kind kfold");
-  if (n["k"]) v.k = r.Int(n["k"], "validation.k", 2, 1000);
-  if (n["seed"]) v.seed = static_cast<unsigned long>(r.Int(n["seed"], "validation.seed", 0, 4294967295L));
-  if (n["sector_deg"]) v.sector_deg = r.Double(n["sector_deg"], "validation.sector_deg", 1, 180);
-  if (n["tolerance_deg"]) v.tolerance_deg = r.Double(n["tolerance_deg"], "validation.tolerance_deg", 0, 90);
-  if (v.kind == ValidationKind::kLeaveGroupOut) {
-    if (!n["column"]) r.Fail("validation.column", "missing; expected the column naming each station's group, e.g. run");
-    v.column = r.String(n["column"], "validation.column");
-  }
-  return v;
-}
-
 CoverageLimits ReadCoverage(const YamlReader& r, const YAML::Node& n, const std::string& path) {
   CoverageLimits c;
   if (!n.IsDefined() || n.IsNull()) return c;
@@ -288,7 +245,7 @@ CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
   if (const YAML::Node vs = root["variants"]) ReadVariants(r, vs, base_root, c.base_path, &variants);
   if (const YAML::Node g = root["grid"]) ReadGrid(r, g, base_root, c.base_path, &variants);
   if (c.variants.empty()) r.Fail("variants", "missing; expected variants, a grid, or both");
-  c.validation = ReadValidation(r, root["validation"]);
+  c.validation = ReadValidationSpec(r, root["validation"], "validation");
   if (c.validation.kind == ValidationKind::kHoldout && c.base.holdout.kind == HoldoutSpec::kNone)
     r.Fail("validation", "kind holdout (the default) uses the base config's evaluation.holdout, which is none; "
                          "choose another kind, e.g. {kind: kfold, k: 5}");

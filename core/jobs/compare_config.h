@@ -11,7 +11,7 @@
 #include "fit/fit_config.h"
 #include "jobs/coverage.h"
 #include "jobs/rank_column.h"
-#include "jobs/validation.h"
+#include "fit/validation.h"
 
 namespace incal {
 

@@ -1,4 +1,4 @@
-#include "jobs/validation.h"
+#include "fit/validation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -143,6 +143,49 @@ std::vector<Fold> MakeFolds(const ValidationSpec& spec, const Dataset& d, const 
     throw ConfigError(where + ": validation kind " + ToString(spec.kind) + " makes " + std::to_string(folds.size()) +
                       " folds of " + d.path + " (at most 1000); use kfold, or a larger tolerance or sector");
   return folds;
+}
+
+ValidationSpec ReadValidationSpec(const YamlReader& r, YAML::Node n, const std::string& key) {
+  ValidationSpec v;
+  if (!n.IsDefined() || n.IsNull()) return v;
+  const std::vector<std::string> kinds = {"holdout", "kfold", "leave-one-inclination-out",
+                                          "leave-toolface-sector-out", "leave-group-out", "none"};
+  if (n.IsScalar()) {
+    YAML::Node m(YAML::NodeType::Map);
+    m["kind"] = n.Scalar();
+    n.reset(m);
+  }
+  // `{leave-group-out: {column: run}}` is the same as `{kind: leave-group-out, column: run}`.
+  if (n.IsMap() && n.size() == 1 && !n["kind"]) {
+    const std::string k = r.Key(n.begin()->first, key);
+    if (std::find(kinds.begin(), kinds.end(), k) != kinds.end()) {
+      YAML::Node m = n.begin()->second.IsMap() ? YAML::Clone(n.begin()->second) : YAML::Node(YAML::NodeType::Map);
+      m["kind"] = k;
+      n.reset(m);
+    }
+  }
+  r.CheckKeys(n, key, {"kind", "k", "seed", "sector_deg", "tolerance_deg", "column"});
+  if (!n["kind"]) r.Fail(key + ".kind", "missing; expected one of holdout, kfold, leave-one-inclination-out, "
+                                            "leave-toolface-sector-out, leave-group-out, none");
+  const std::string kind = r.Choice(n["kind"], key + ".kind", kinds);
+  v.kind = static_cast<ValidationKind>(std::find(kinds.begin(), kinds.end(), kind) - kinds.begin());
+  auto only = [&](const char* name, ValidationKind k) {
+    if (n[name] && v.kind != k) r.Fail(key + "." + name, std::string("only meaningful with kind ") + ToString(k));
+  };
+  only("k", ValidationKind::kKFold);
+  only("sector_deg", ValidationKind::kLeaveToolfaceSectorOut);
+  only("tolerance_deg", ValidationKind::kLeaveOneInclinationOut);
+  only("column", ValidationKind::kLeaveGroupOut);
+  if (n["seed"] && v.kind != ValidationKind::kKFold) r.Fail(key + ".seed", "only meaningful with kind kfold");
+  if (n["k"]) v.k = r.Int(n["k"], key + ".k", 2, 1000);
+  if (n["seed"]) v.seed = static_cast<unsigned long>(r.Int(n["seed"], key + ".seed", 0, 4294967295L));
+  if (n["sector_deg"]) v.sector_deg = r.Double(n["sector_deg"], key + ".sector_deg", 1, 180);
+  if (n["tolerance_deg"]) v.tolerance_deg = r.Double(n["tolerance_deg"], key + ".tolerance_deg", 0, 90);
+  if (v.kind == ValidationKind::kLeaveGroupOut) {
+    if (!n["column"]) r.Fail(key + ".column", "missing; expected the column naming each station's group, e.g. run");
+    v.column = r.String(n["column"], key + ".column");
+  }
+  return v;
 }
 
 }  // namespace incal
