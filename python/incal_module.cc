@@ -292,7 +292,10 @@ PyFit RunFit(const std::string& config_text, const std::string& config_path, con
     throw py::error_already_set();
   }
   result->config.stop_requested = nullptr;  // holds a Python object; the result does not need it
-  return {result, &plugins};
+  PyFit fit;
+  fit.result = result;
+  fit.plugins = &plugins;
+  return fit;
 }
 
 }  // namespace

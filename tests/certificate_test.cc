@@ -162,7 +162,9 @@ TEST(Certificate, TermsTheStationsCannotSeparateAreReportedSo) {
   const ResidualTerms r = EstimateResidualTerms(v, true, false, 1.0 / 9.80665);
   for (const TermEstimate& e : r.terms) {
     const std::string n = e.term->name;
-    if (n == "ABZ" || n == "ASZ" || n == "ASX" || n == "ASY") EXPECT_FALSE(e.estimate.has_value()) << n;
+    if (n == "ABZ" || n == "ASZ" || n == "ASX" || n == "ASY") {
+      EXPECT_FALSE(e.estimate.has_value()) << n;
+    }
   }
 }
 
@@ -239,7 +241,9 @@ TEST(Certificate, PooledOutOfFoldStationsJudgeEveryStation) {
   const Certificate f = Certify(held, ToCoefficientsFile(held).ToYaml(), Plugins());
   EXPECT_FALSE(f.pass);
   for (const CertificateTerm& t : f.terms)
-    if (std::string(t.term->name) == "MBX") EXPECT_NEAR(*t.estimate, -300.0, 4 * *t.sigma);
+    if (std::string(t.term->name) == "MBX") {
+      EXPECT_NEAR(*t.estimate, -300.0, 4 * *t.sigma);
+    }
   ASSERT_FALSE(f.failed.empty());
   EXPECT_EQ(f.failed.front().rfind("MBX: bound", 0), 0u) << f.failed.front();
 }
