@@ -293,22 +293,37 @@ std::string Shell(const std::string& command) {
   return out;
 }
 
-// certificate.html prints on one page of A4 and of Letter, for the founding
-// model and for a polynomial one with more coefficients, and the PDF's text
-// holds the verdict, the record and the terms.
+// certificate.html prints on one page of A4 and of Letter: for the founding
+// model, for a polynomial one of 48 coefficients, and for a tool that fails
+// most terms (a cubic response fitted with linear21, with its notes); the
+// PDF's text holds the verdict, the record and the terms.
 TEST(CertificatePdf, TheCertificateIsOnePageOnA4AndLetter) {
   if (FindChromium().empty() || Shell("command -v pdfinfo pdftotext").empty())
     GTEST_SKIP() << "Chromium or poppler-utils is not installed (scripts/install-deps.sh installs them)";
-  for (const std::string model : {"linear21", "polynomial"}) {
-    const SimulationConfig sc = test::StandConfig(model, {}, 23);
+  struct Case {
+    std::string name, truth;
+    OptionList truth_options;
+    std::string fitted;
+    OptionList fitted_options;
+    const char* verdict;
+  };
+  const Case cases[] = {{"linear21", "linear21", {}, "linear21", {}, "PASS"},
+                        {"48 coefficients", "linear21", {}, "polynomial", {{"order", "5"}, {"matrix", "full"}}, "PASS"},
+                        {"failing", "polynomial", {{"order", "3"}}, "linear21", {}, "FAIL"}};
+  for (const Case& k : cases) {
+    SimulationConfig sc = test::StandConfig(k.truth, k.truth_options, 23);
+    if (k.verdict == std::string("FAIL")) sc.draw.nonlinear_ppm = 3000;
     const Simulation sim = Simulate(sc, Plugins());
     FitConfig fc = CertifiedFit(sc);
+    fc.model.plugin = k.fitted;
+    fc.model.options = k.fitted_options;
+    fc.allow_weak = true;
     fc.tool.serial = "MWD-0412";
     const FitResult r = Fit(fc, Plugins(), std::make_shared<Dataset>(sim.data));
-    ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
+    ASSERT_EQ(r.status, FitStatus::kConverged) << k.name << ": " << r.status_message;
     const std::string html = CertificateHtml(Certify(r, ToCoefficientsFile(r).ToYaml(), Plugins()), r);
     for (const std::string size : {"A4", "letter"}) {
-      SCOPED_TRACE(model + " on " + size);
+      SCOPED_TRACE(k.name + " on " + size);
       std::string sized = html;
       const size_t at = sized.find("@page{");
       ASSERT_NE(at, std::string::npos);
@@ -320,7 +335,7 @@ TEST(CertificatePdf, TheCertificateIsOnePageOnA4AndLetter) {
       const std::string info = Shell("pdfinfo '" + (dir / "c.pdf") + "'");
       EXPECT_NE(info.find("Pages:           1\n"), std::string::npos) << info;
       const std::string text = Shell("pdftotext '" + (dir / "c.pdf") + "' -");
-      for (const char* f : {"Calibration certificate", "PASS", "MWD-0412", "MBX", "ASZ", "Field-QC bands"})
+      for (const char* f : {"Calibration certificate", k.verdict, "MWD-0412", "MBX", "ASZ", "Field-QC bands"})
         EXPECT_NE(text.find(f), std::string::npos) << f << " in:\n" << text;
     }
   }

@@ -14,18 +14,18 @@ namespace {
 using html::Number;
 using svg::Escape;
 
-// Sized for the smaller of A4 and Letter less the margins: 186 x 253 mm.
+// Sized for the smaller of A4 and Letter less the margins: 190 x 259 mm.
 constexpr const char* kStyle =
-    "@page{margin:12mm}\n"
-    "body{font-family:sans-serif;font-size:7.8pt;color:#111;margin:0 auto;max-width:186mm}\n"
-    "h1{font-size:14pt;margin:0 0 2mm}h2{font-size:9pt;margin:2.5mm 0 1mm;border-bottom:1px solid #999}\n"
-    ".verdict{font-size:13pt;font-weight:bold;padding:2mm 3mm;margin:1mm 0}\n"
+    "@page{margin:10mm}\n"
+    "body{font-family:sans-serif;font-size:7.5pt;color:#111;margin:0 auto;max-width:190mm}\n"
+    "h1{font-size:13pt;margin:0 0 1.5mm}h2{font-size:8.5pt;margin:2mm 0 0.8mm;border-bottom:1px solid #999}\n"
+    ".verdict{font-size:12pt;font-weight:bold;padding:1.5mm 3mm;margin:1mm 0}\n"
     ".pass{background:#e3f4e1;border:1px solid #3a7d32}.fail{background:#fde0dc;border:1px solid #b00}\n"
     "table{border-collapse:collapse;width:100%}th,td{border:1px solid #bbb;padding:0.15mm 1.2mm;text-align:right}\n"
     "th{background:#eee}td:first-child,th:first-child{text-align:left}\n"
     "table.record td{text-align:left}table.record td:first-child{width:28mm;color:#444}\n"
     ".mono{font-family:monospace;font-size:6.5pt}.row{display:flex;gap:4mm}.row>div{flex:1}\n"
-    ".coefficients{columns:3;column-gap:4mm;font-size:7pt}.coefficients div{break-inside:avoid}\n"
+    ".coefficients{columns:4;column-gap:3mm;font-size:6.3pt}.coefficients div{break-inside:avoid}\n"
     ".note{color:#444;font-size:7pt}svg text{font-family:sans-serif;font-size:9px}\n";
 
 std::string Figure(const std::optional<double>& v, const char* fmt = "%.3g") { return v ? Number(*v, fmt) : ""; }
@@ -93,7 +93,7 @@ std::string Chart(const Curve& k) {
   const double w = 330, h = 150, l = 36, b = 20;
   auto x = [&](double inc) { return l + (w - l - 8) * inc / 90; };
   auto y = [&](double s) { return h - b - (h - b - 6) * s / top; };
-  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 330 150\" width=\"78mm\" role=\"img\">\n";
+  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 330 150\" width=\"70mm\" role=\"img\">\n";
   s += "<rect x=\"" + Number(l) + "\" y=\"6\" width=\"" + Number(w - l - 8) + "\" height=\"" + Number(h - b - 6) +
        "\" fill=\"none\" stroke=\"#888\"/>\n";
   for (double inc : {0.0, 30.0, 60.0, 90.0})
@@ -164,14 +164,41 @@ std::string Validation(const Certificate& c, const FitResult& r) {
          " stations outside their bands" + (c.qc.worst.empty() ? "" : "; worst " + Escape(c.qc.worst)) + "</p>\n";
 }
 
+// At most kPageCoefficients, so that the page stays one page; the rest are
+// in coefficients.yaml beside it.
+constexpr size_t kPageCoefficients = 64;
+
 std::string Coefficients(const FitResult& r) {
   std::string s = "<h2>Coefficients (value ± σ)</h2>\n<div class=\"coefficients\">\n";
+  size_t shown = 0, all = 0;
   for (const CoefficientReport& k : r.coefficients) {
     if (k.unused) continue;
+    if (++all > kPageCoefficients) continue;
+    ++shown;
     s += "<div>" + Escape(k.name) + " " + Number(k.value, "%.7g") +
          (k.sigma ? " ± " + Number(*k.sigma, "%.2g") : k.fixed ? " (fixed)" : "") + " " + Escape(k.unit) + "</div>\n";
   }
-  return s + "</div>\n";
+  s += "</div>\n";
+  if (shown < all)
+    s += "<p class=\"note\">" + std::to_string(shown) + " of " + std::to_string(all) +
+         " coefficients shown; all of them, with their sigmas, are in coefficients.yaml.</p>\n";
+  return s;
+}
+
+// What failed: the terms by name (their figures are in the table), the
+// field QC and anything else in full, then the notes, small.
+std::string Failures(const Certificate& c) {
+  std::string terms, rest;
+  for (const std::string& f : c.failed) {
+    const std::string name = f.substr(0, f.find(':'));
+    if (FindSensorTerm(name)) terms += (terms.empty() ? "" : ", ") + name;
+    else rest += "<div>failed: " + Escape(f) + "</div>\n";
+  }
+  std::string s;
+  if (!terms.empty()) s += "<div>failed: " + terms + " (bound beyond tolerance: see the table)</div>\n";
+  s += rest;
+  for (const std::string& n : c.notes) s += "<div class=\"note\">note: " + Escape(n) + "</div>\n";
+  return s;
 }
 
 }  // namespace
@@ -181,8 +208,7 @@ std::string CertificateHtml(const Certificate& c, const FitResult& r) {
                   Escape(r.config.tool.serial) + "</title>\n<style>\n" + kStyle + "</style>\n</head>\n<body>\n";
   s += "<h1>Calibration certificate</h1>\n<div class=\"verdict " + std::string(c.pass ? "pass" : "fail") + "\">" +
        (c.pass ? "PASS" : "FAIL") + ": " + Escape(c.tool_code.name) + "</div>\n";
-  for (const std::string& f : c.failed) s += "<div>failed: " + Escape(f) + "</div>\n";
-  for (const std::string& n : c.notes) s += "<div>note: " + Escape(n) + "</div>\n";
+  s += Failures(c);
   s += Record(c, r) + "<h2>Residual sensor errors on the validation stations</h2>\n" + Terms(c);
   s += UncertaintySection(c) + "<div class=\"row\"><div>" + QcBands(c) + "</div><div>" + Validation(c, r) +
        "</div></div>\n" + Coefficients(r);
