@@ -44,7 +44,7 @@ int RunFit(const std::vector<std::string>& argv) {
   if (result.ExitCode() != 0)
     std::fprintf(stderr, "incal fit: the fit is not usable as it stands: %s\n", result.status_message.c_str());
   if (!certificate) return result.ExitCode();
-  if (result.ExitCode() == 0 && !certificate->pass)
+  if (result.ExitCode() == 0 && !certificate->pass())
     std::fprintf(stderr, "incal fit: the tool fails its certificate (%s): %s\n", certificate->tool_code.path.c_str(),
                  certificate->failed.front().c_str());
   return CertificateExitCode(result, *certificate);

@@ -183,7 +183,7 @@ TEST(Certificate, AToolFittedWithItsOwnModelPasses) {
   const FitResult r = Fit(CertifiedFit(sc), Plugins(), std::make_shared<Dataset>(sim.data));
   ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   const Certificate c = Certify(r, ToCoefficientsFile(r).ToYaml(), Plugins());
-  EXPECT_TRUE(c.pass) << (c.failed.empty() ? "" : c.failed.front());
+  EXPECT_TRUE(c.pass()) << (c.failed.empty() ? "" : c.failed.front());
   EXPECT_EQ(c.terms.size(), 15u);
   EXPECT_EQ(CertificateExitCode(r, c), kExitSuccess);
   ASSERT_FALSE(c.tool_uncertainty.empty());
@@ -202,7 +202,7 @@ TEST(Certificate, AnErrorTheModelCannotRemoveFailsItsTerm) {
   const FitResult r = Fit(fc, Plugins(), std::make_shared<Dataset>(sim.data));
   ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   const Certificate c = Certify(r, ToCoefficientsFile(r).ToYaml(), Plugins());
-  EXPECT_FALSE(c.pass);
+  EXPECT_FALSE(c.pass());
   EXPECT_EQ(CertificateExitCode(r, c), kExitCertificateFailed);
   for (const CertificateTerm& t : c.terms) {
     if (std::string(t.term->name) == "MBX") {
@@ -233,13 +233,13 @@ TEST(Certificate, PooledOutOfFoldStationsJudgeEveryStation) {
   const FitResult r = Fit(fc, Plugins(), data);
   ASSERT_EQ(r.status, FitStatus::kConverged) << r.status_message;
   const Certificate c = Certify(r, ToCoefficientsFile(r).ToYaml(), Plugins());
-  EXPECT_TRUE(c.pass) << (c.failed.empty() ? "" : c.failed.front());
+  EXPECT_TRUE(c.pass()) << (c.failed.empty() ? "" : c.failed.front());
   EXPECT_EQ(c.validation_stations, data->size());
   EXPECT_EQ(c.validation, "kfold, 4 folds");
   fc.fixed = {"B_Bx"};  // the same tool, its X bias left in: every fold's fit misses it
   const FitResult held = Fit(fc, Plugins(), data);
   const Certificate f = Certify(held, ToCoefficientsFile(held).ToYaml(), Plugins());
-  EXPECT_FALSE(f.pass);
+  EXPECT_FALSE(f.pass());
   for (const CertificateTerm& t : f.terms)
     if (std::string(t.term->name) == "MBX") {
       EXPECT_NEAR(*t.estimate, -300.0, 4 * *t.sigma);
@@ -263,7 +263,7 @@ TEST(Certificate, AResponseTheModelCannotDescribeFailsAndItsOwnModelPasses) {
   const FitResult lr = Fit(linear, Plugins(), data);
   ASSERT_EQ(lr.status, FitStatus::kConverged) << lr.status_message;
   const Certificate lc = Certify(lr, ToCoefficientsFile(lr).ToYaml(), Plugins());
-  EXPECT_FALSE(lc.pass);
+  EXPECT_FALSE(lc.pass());
   ASSERT_EQ(lc.triads.size(), 2u);
   EXPECT_GT(lc.triads[0].rms_unexplained, 5 * sc.noise_g);
   EXPECT_GT(lc.triads[1].rms_unexplained, 3 * sc.noise_b);
@@ -272,7 +272,7 @@ TEST(Certificate, AResponseTheModelCannotDescribeFailsAndItsOwnModelPasses) {
   const FitResult pr = Fit(CertifiedFit(sc), Plugins(), data);
   ASSERT_EQ(pr.status, FitStatus::kConverged) << pr.status_message;
   const Certificate pc = Certify(pr, ToCoefficientsFile(pr).ToYaml(), Plugins());
-  EXPECT_TRUE(pc.pass) << (pc.failed.empty() ? "" : pc.failed.front());
+  EXPECT_TRUE(pc.pass()) << (pc.failed.empty() ? "" : pc.failed.front());
   EXPECT_NEAR(pc.triads[0].rms_unexplained / sc.noise_g, 1.0, 0.25);
   EXPECT_TRUE(pc.notes.empty());
 }

@@ -241,7 +241,6 @@ Certificate Certify(const FitResult& r, const std::string& coefficients_yaml, co
     c.failed.push_back("field QC: " + std::to_string(c.qc.outside) + " of " + std::to_string(c.qc.stations) +
                        " validation stations outside the tool code's 3-sigma bands; worst " + c.qc.worst);
   c.tool_uncertainty = SurveyUncertainty(ToolMagnitudes(c), ref, conv);
-  c.pass = c.failed.empty();
   return c;
 }
 
@@ -253,7 +252,7 @@ std::string FailedNames(const Certificate& c) {
 
 std::string CertificateSummary(const Certificate& c) {
   std::string out = "certificate (" + (c.tool_code.name.empty() ? c.tool_code.path : c.tool_code.name) + ", " +
-                    std::to_string(c.validation_stations) + " validation stations): " + (c.pass ? "PASS" : "FAIL") +
+                    std::to_string(c.validation_stations) + " validation stations): " + (c.pass() ? "PASS" : "FAIL") +
                     "\n";
   for (const std::string& f : c.failed) out += "  failed: " + f + "\n";
   for (const std::string& n : c.notes) out += "  note: " + n + "\n";
@@ -263,7 +262,7 @@ std::string CertificateSummary(const Certificate& c) {
 int CertificateExitCode(const FitResult& r, const Certificate& c) {
   const int fit = r.ExitCode();
   if (fit != kExitSuccess) return fit;
-  return c.pass ? kExitSuccess : kExitCertificateFailed;
+  return c.pass() ? kExitSuccess : kExitCertificateFailed;
 }
 
 }  // namespace incal

@@ -38,8 +38,8 @@ struct CertificateQc {
 };
 
 struct Certificate {
-  bool pass = false;
   std::vector<std::string> failed;  // "MBX: bound 212 nT > tolerance 70 nT", the QC, or why nothing was judged
+  bool pass() const { return failed.empty(); }
   // A triad whose scatter no term explains exceeds the tool code's 1-sigma
   // bias: the model does not describe the sensors, the bounds are wide for it.
   std::vector<std::string> notes;

@@ -206,8 +206,8 @@ std::string Failures(const Certificate& c) {
 std::string CertificateHtml(const Certificate& c, const FitResult& r) {
   std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Calibration certificate " +
                   Escape(r.config.tool.serial) + "</title>\n<style>\n" + kStyle + "</style>\n</head>\n<body>\n";
-  s += "<h1>Calibration certificate</h1>\n<div class=\"verdict " + std::string(c.pass ? "pass" : "fail") + "\">" +
-       (c.pass ? "PASS" : "FAIL") + ": " + Escape(c.tool_code.name) + "</div>\n";
+  s += "<h1>Calibration certificate</h1>\n<div class=\"verdict " + std::string(c.pass() ? "pass" : "fail") + "\">" +
+       (c.pass() ? "PASS" : "FAIL") + ": " + Escape(c.tool_code.name) + "</div>\n";
   s += Failures(c);
   s += Record(c, r) + "<h2>Residual sensor errors on the validation stations</h2>\n" + Terms(c);
   s += UncertaintySection(c) + "<div class=\"row\"><div>" + QcBands(c) + "</div><div>" + Validation(c, r) +

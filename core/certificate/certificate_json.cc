@@ -79,7 +79,7 @@ void WriteValidation(JsonWriter& j, const Certificate& c, const FitResult& r) {
 
 std::string CertificateJson(const Certificate& c, const FitResult& r) {
   JsonWriter j;
-  j.BeginObject().Key("verdict").Value(c.pass ? "pass" : "fail");
+  j.BeginObject().Key("verdict").Value(c.pass() ? "pass" : "fail");
   j.Key("failed").BeginArray();
   for (const std::string& f : c.failed) j.Value(f);
   j.EndArray().Key("notes").BeginArray();

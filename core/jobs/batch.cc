@@ -215,7 +215,7 @@ BatchRow FitDataset(const BatchContext& ctx, const BatchDataset& ds, const std::
     *manifest_sha256 = WriteFitOutputs(r, out_dir, ctx.durability, 1, std::move(extra));
     row = RowFromFit(r);
     if (certificate) {
-      row.certificate = certificate->pass ? "pass" : "fail";
+      row.certificate = certificate->pass() ? "pass" : "fail";
       row.certificate_failed = FailedNames(*certificate);
       row.exit_code = CertificateExitCode(r, *certificate);
     }
