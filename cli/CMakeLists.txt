@@ -2,6 +2,7 @@ add_executable(incal
   main.cc
   args.cc
   cmd_apply.cc
+  cmd_export.cc
   cmd_batch.cc
   cmd_bench.cc
   cmd_compare.cc

@@ -3,7 +3,7 @@
 # below it (tests/architecture_check.py checks every include). Links Eigen,
 # yaml-cpp and the dynamic loader only: never Ceres or Ipopt (the test
 # CoreLinksNeitherCeresNorIpopt checks this).
-set(INCAL_CORE_LAYERS base io geometry data plugin_host problem fit outputs certificate jobs PARENT_SCOPE)
+set(INCAL_CORE_LAYERS base io geometry data plugin_host problem fit outputs certificate jobs export PARENT_SCOPE)
 add_library(incal_core STATIC
   # base: text, numbers, JSON, hashing, threads
   base/csv_text.cc
@@ -37,6 +37,7 @@ add_library(incal_core STATIC
   plugin_host/coefficient_types.cc
   plugin_host/coefficient_units.cc
   plugin_host/model.cc
+  plugin_host/normal_form.cc
   plugin_host/plugin_options.cc
   plugin_host/plugin_registry.cc
   plugin_host/solver.cc
@@ -97,6 +98,13 @@ add_library(incal_core STATIC
   jobs/run_status.cc
   jobs/simulate.cc
   jobs/simulate_config.cc
+  # export: the calibration in other programs' forms (C, json, imu_tk, ArduPilot, csv)
+  export/affine_form.cc
+  export/c_export.cc
+  export/data_exports.cc
+  export/export.cc
+  export/export_source.cc
+  export/peer_exports.cc
 )
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/incal/version.h" @ONLY)
 # Includes name a layer's folder ("fit/fit.h"); the SDK keeps its install path ("incal/plugin_abi.h").

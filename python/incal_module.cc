@@ -22,6 +22,7 @@
 #include "fit/fit.h"
 #include "fit/static_fit.h"
 #include "io/yaml_util.h"
+#include "export/export.h"
 #include "jobs/apply.h"
 #include "jobs/bench.h"
 #include "jobs/bench_outputs.h"
@@ -381,6 +382,20 @@ PYBIND11_MODULE(_incal, m) {
                      const std::vector<std::string>& plugin_path) {
     const ApplyResult r = WithoutGil([&] { return Apply(coefficients, data, Registry(plugin_path), force); });
     return py::make_tuple(ColumnsToPython(StationsAsColumns(*r.data, r.stations, nullptr)), r.warnings);
+  });
+
+  // (files {name: text}, notes, warnings): c gives three files, the others one.
+  m.def("_export", [](const std::string& coefficients, const std::string& format, const std::string& data,
+                      bool single, bool approximate, bool force, const std::vector<std::string>& plugin_path) {
+    ExportOptions o;
+    o.data_path = data;
+    o.single_precision = single;
+    o.approximate = approximate;
+    o.force = force;
+    const ExportResult r = WithoutGil([&] { return Export(coefficients, format, o, Registry(plugin_path)); });
+    py::dict files;
+    for (const auto& f : r.files) files[py::str(f.name)] = f.content;
+    return py::make_tuple(files, r.notes, r.warnings);
   });
 
   m.def("_simulate", [](const std::string& text, const std::string& path, const std::vector<std::string>& overrides,

@@ -38,6 +38,11 @@ set_target_properties(incal_test_biased_linear21 PROPERTIES PREFIX "" OUTPUT_NAM
                       LIBRARY_OUTPUT_DIRECTORY "${INCAL_TEST_PLUGIN_DIR}" CXX_VISIBILITY_PRESET hidden)
 target_include_directories(incal_test_biased_linear21 PRIVATE "${INCAL_SDK_INCLUDE_DIR}" "${INCAL_CERES_INCLUDE_DIR}")
 target_link_libraries(incal_test_biased_linear21 PRIVATE Eigen3::Eigen)
+add_library(incal_test_abi_2_0 MODULE plugins/abi_2_0_plugin.cc)
+set_target_properties(incal_test_abi_2_0 PROPERTIES PREFIX "" OUTPUT_NAME "incal_model_test-abi-2-0"
+                      LIBRARY_OUTPUT_DIRECTORY "${INCAL_TEST_PLUGIN_DIR}" CXX_VISIBILITY_PRESET hidden)
+target_include_directories(incal_test_abi_2_0 PRIVATE "${INCAL_SDK_INCLUDE_DIR}" "${INCAL_CERES_INCLUDE_DIR}")
+target_link_libraries(incal_test_abi_2_0 PRIVATE Eigen3::Eigen)
 
 add_executable(incal_tests
   axes_test.cc
@@ -50,6 +55,7 @@ add_executable(incal_tests
   cli_test.cc
   coefficients_file_test.cc
   compare_test.cc
+  export_test.cc
   html_report_test.cc
   concurrency_test.cc
   fit_test.cc
@@ -61,6 +67,7 @@ add_executable(incal_tests
   least_squares_problem_test.cc
   linear21_test.cc
   model_conformance_test.cc
+  normal_form_test.cc
   number_text_test.cc
   output_set_test.cc
   plugin_loader_test.cc
@@ -89,7 +96,7 @@ target_compile_definitions(incal_tests PRIVATE
   INCAL_CLI_PATH="$<TARGET_FILE:incal>"
   INCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INCAL_VERSION_FOR_TESTS="${PROJECT_VERSION}")
-add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_nullname incal_test_crash incal_test_gravity_only incal_test_biased_linear21)
+add_dependencies(incal_tests incal incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton incal_test_badabi incal_test_noentry incal_test_nullentry incal_test_nullname incal_test_crash incal_test_gravity_only incal_test_biased_linear21 incal_test_abi_2_0)
 gtest_discover_tests(incal_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # core/ must not link Ceres or Ipopt: checked on the built library

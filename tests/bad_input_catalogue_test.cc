@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
+#include "outputs/coefficients_file.h"
 #include "test_support.h"
 
 namespace incal {
@@ -114,6 +115,20 @@ void EditedCoefficients(const std::string& stand, const std::string& config, con
   c.replace(at, c.find(',', at) - at, value);
   test::WriteFile((d / "cal/coefficients.yaml").string(), c);
   fs::remove(d / "cal/incal-manifest.json");
+}
+
+// A fit of the case's stand into d/cal, then its coefficients changed by
+// `edit` and written as incal writes them (checksum valid) to d/edited.yaml.
+std::function<void(std::string*, std::string*, const fs::path&)> Refitted(
+    const std::function<void(CoefficientsFile*)>& edit) {
+  return [edit](std::string* stand, std::string* config, const fs::path& d) {
+    test::WriteFile((d / "data/stand.csv").string(), *stand);
+    test::WriteFile((d / "fit.yaml").string(), *config);
+    ASSERT_EQ(test::RunIncal("fit fit.yaml --out cal --quiet", d.string()).exit_code, 0);
+    CoefficientsFile c = CoefficientsFile::Read((d / "cal/coefficients.yaml").string());
+    edit(&c);
+    test::WriteFile((d / "edited.yaml").string(), c.ToYaml());
+  };
 }
 
 // Nine levels of aliases, each ten of the one before: 10^9 nodes in 330 bytes.
@@ -309,6 +324,32 @@ std::vector<Case> Catalogue() {
       {"YAML alias bomb in a coefficients file",
        [](S*, S*, const fs::path& d) { test::WriteFile((d / "bomb.yaml").string(), AliasBomb()); },
        "apply --coefficients bomb.yaml --data data/stand.csv --out simout.csv", kExitUsage, {"bomb.yaml:", "alias bomb"}},
+      // export (docs/export.md)
+      {"export: an unknown format", Refitted([](CoefficientsFile*) {}), "export edited.yaml --format jsn", kExitUsage,
+       {"--format: unknown export format 'jsn'", "did you mean 'json'"}},
+      {"export: coefficients of a fit that did not converge",
+       Refitted([](CoefficientsFile* c) { c->status = "not_converged"; }), "export edited.yaml --format json",
+       kExitUsage, {"edited.yaml: status", "'not_converged'", "--force"}},
+      {"export: coefficients from another incal version",
+       Refitted([](CoefficientsFile* c) { c->incal_version = "0.1.0"; }), "export edited.yaml --format json",
+       kExitUsage, {"edited.yaml: incal_version: written by incal 0.1.0", "--force"}},
+      {"export: a model plugin that is not installed",
+       Refitted([](CoefficientsFile* c) { c->model_plugin = "cubic-spline"; }), "export edited.yaml --format csv",
+       kExitUsage, {"edited.yaml: model.plugin", "cubic-spline"}},
+      {"export: a model without the normal form (a plugin built for interface 2.0)",
+       Refitted([](CoefficientsFile* c) {
+         c->model_plugin = "test-abi-2-0";
+         c->triads = {"gravity"};
+         c->parameters.resize(6);
+       }),
+       "export edited.yaml --format json --plugin-path '" INCAL_TEST_PLUGIN_DIR "'", kExitUsage,
+       {"model 'test-abi-2-0' cannot state its correction in the normal form", "cannot be exported"}},
+      {"export: a model ArduPilot's form cannot express", Refitted([](CoefficientsFile*) {}),
+       "export edited.yaml --format ardupilot", kExitUsage,
+       {"not expressible in ArduPilot's form", "not symmetric", "--approximate"}},
+      {"export: the fit's stations missing", Refitted([](CoefficientsFile*) {}),
+       "export edited.yaml --format c --data gone.csv --out c", kExitUsage,
+       {"gone.csv: the fit's stations (--data) are not there"}},
       {"dataset.static without a time column", none, "FIT --set dataset.static=true", kExitData,
        {"stand.csv", "dataset.static needs a time column 't'"}},
       {"dataset.static: unknown samples", none, "FIT --set dataset.static.samples=some", kExitUsage,

@@ -91,6 +91,12 @@ JsonWriter& JsonWriter::Value(double v) {
   AppendG(&out_, v, 12);  // as %.12g
   return *this;
 }
+JsonWriter& JsonWriter::ExactValue(double v) {
+  if (sink_ || !std::isfinite(v)) return Value(v);
+  Separate();
+  AppendG(&out_, v, 17);  // reads back as the same double
+  return *this;
+}
 JsonWriter& JsonWriter::Value(std::optional<double> v) { return v ? Value(*v) : Null(); }
 JsonWriter& JsonWriter::Value(long v) {
   if (sink_) {

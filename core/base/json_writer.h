@@ -43,6 +43,9 @@ class JsonWriter {
   JsonWriter& Key(std::string_view k);
   JsonWriter& Value(double v);
   JsonWriter& Value(std::optional<double> v);
+  // With 17 significant digits (Value writes 12): the very double, for data
+  // another program computes with (incal export's normal form).
+  JsonWriter& ExactValue(double v);
   JsonWriter& Value(long v);
   JsonWriter& Value(size_t v) { return Value(static_cast<long>(v)); }
   JsonWriter& Value(int v) { return Value(static_cast<long>(v)); }

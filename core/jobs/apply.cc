@@ -96,28 +96,19 @@ void SetModelConstants(const CoefficientsFile& c, const std::string& coefficient
 
 Prepared Prepare(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
                  bool force) {
+  AppliedModel m = LoadAppliedModel(coefficients_path, plugins, force);
   Prepared out;
-  out.coefficients = ReadTrustedCoefficients(coefficients_path, force, &out.warnings);
+  out.coefficients = std::move(m.coefficients);
+  out.model = std::move(m.model);
+  out.params = std::move(m.params);
+  out.names = std::move(m.names);
+  out.warnings = std::move(m.warnings);
   const CoefficientsFile& c = out.coefficients;
-  out.model = std::make_unique<Model>(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"),
-                                      c.model_options, coefficients_path + ": model.options");
-  Model& model = *out.model;
-  if (!c.triads.empty()) {
-    uint32_t present = 0;
-    for (const auto& t : c.triads)
-      present |= INCAL_TRIAD_BIT(t == "gravity" ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
-    if ((model.triads() & present) != present)
-      throw DataError(coefficients_path + ": model.triads: model '" + model.name() + "' does not correct every triad listed");
-    model.RestrictTriads(present);
-  }
-  out.names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
-  out.params = ParametersInModelOrder(c, model, out.names, coefficients_path);
-  SetModelConstants(c, coefficients_path, &model);
   out.spec.path = data_path;
   out.spec.columns = c.columns;
   out.spec.axes = c.axes;
-  out.need.gravity = model.UsesTriad(INCAL_TRIAD_GRAVITY);
-  out.need.magnetic = model.UsesTriad(INCAL_TRIAD_MAGNETIC);
+  out.need.gravity = out.model->UsesTriad(INCAL_TRIAD_GRAVITY);
+  out.need.magnetic = out.model->UsesTriad(INCAL_TRIAD_MAGNETIC);
   out.need.temp = c.temperature.order > 0;
   return out;
 }
@@ -189,6 +180,27 @@ StationResults Evaluate(const Prepared& p, const Dataset& data, const std::strin
 }
 
 }  // namespace
+
+AppliedModel LoadAppliedModel(const std::string& coefficients_path, const PluginRegistry& plugins, bool force) {
+  AppliedModel out;
+  out.coefficients = ReadTrustedCoefficients(coefficients_path, force, &out.warnings);
+  const CoefficientsFile& c = out.coefficients;
+  out.model = std::make_unique<Model>(plugins.Find(INCAL_PLUGIN_MODEL, c.model_plugin, coefficients_path + ": model.plugin"),
+                                      c.model_options, coefficients_path + ": model.options");
+  Model& model = *out.model;
+  if (!c.triads.empty()) {
+    uint32_t present = 0;
+    for (const auto& t : c.triads)
+      present |= INCAL_TRIAD_BIT(t == "gravity" ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
+    if ((model.triads() & present) != present)
+      throw DataError(coefficients_path + ": model.triads: model '" + model.name() + "' does not correct every triad listed");
+    model.RestrictTriads(present);
+  }
+  out.names = TemperatureTerms::Names(model.parameter_names(), c.temperature.order);
+  out.params = ParametersInModelOrder(c, model, out.names, coefficients_path);
+  SetModelConstants(c, coefficients_path, &model);
+  return out;
+}
 
 ApplyResult Apply(const std::string& coefficients_path, const std::string& data_path, const PluginRegistry& plugins,
                   bool force) {

@@ -18,6 +18,19 @@ struct ApplyResult {
   std::vector<std::string> warnings;  // for stderr: forced use of a failed fit, serial mismatch
 };
 
+// A coefficients.yaml checked as Apply checks it (a complete output set, not
+// edited, from a converged fit, unless `force`, which warns), its model
+// plugin loaded with its options, triads and constants, and its
+// coefficients in the model's order (with temperature blocks: `names`).
+struct AppliedModel {
+  CoefficientsFile coefficients;
+  std::unique_ptr<Model> model;
+  std::vector<double> params;
+  std::vector<std::string> names;
+  std::vector<std::string> warnings;
+};
+AppliedModel LoadAppliedModel(const std::string& coefficients_path, const PluginRegistry& plugins, bool force);
+
 // Reads a coefficients.yaml and a dataset (in the layout the fit used) and
 // computes corrected vectors and angles per row, with angle errors where the
 // data has stand angles. Coefficients from a fit whose status is not

@@ -81,6 +81,22 @@ void Model::Evaluate(const incal_model_eval& request) const {
     throw Error(kExitNotConverged, "model '" + name() + "' failed to evaluate: " + err);
 }
 
+bool Model::has_normal_form() const { return PluginAbiMinor(*plugin_) >= 1 && api_->normal_form != nullptr; }
+
+incal_normal_form Model::NormalForm(const double* params) const {
+  if (!has_normal_form())
+    throw ConfigError("model '" + name() + "' cannot state its correction in the normal form (" +
+                      (PluginAbiMinor(*plugin_) < 1 ? "its plugin was built for plugin interface 2.0"
+                                                    : "its plugin has no normal_form entry") +
+                      "), so it cannot be exported");
+  const auto serial = SerialLock(plugin_);
+  char err[1024] = "";
+  incal_normal_form out{};
+  if (api_->normal_form(instance_, params, &out, err, sizeof err) != 0)
+    throw Error(kExitInternal, "model '" + name() + "' failed to state its normal form: " + err);
+  return out;
+}
+
 incal_model_eval EvalRequest(size_t n, const double* raw_g, const double* raw_b, double* out_g, double* out_b,
                              double* jac_g, double* jac_b) {
   incal_model_eval req{};

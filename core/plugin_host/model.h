@@ -48,6 +48,12 @@ class Model {
 
   std::vector<double> Nominal(double scale_g, double scale_b) const;
   bool linear_in_parameters() const { return api_->linear_in_parameters && api_->linear_in_parameters(instance_); }
+  // Whether the plugin states its correction in the normal form (ABI 2.1,
+  // plugin_abi.h): a 2.0 plugin, or one without the entry, cannot.
+  bool has_normal_form() const;
+  // The normal form at one coefficient vector (num_parameters() values).
+  // Throws Error naming the model when the plugin has none or fails.
+  incal_normal_form NormalForm(const double* params) const;
   // Throws Error when the plugin reports a failure.
   void Evaluate(const incal_model_eval& request) const;
 

@@ -1,6 +1,7 @@
 #include "plugin_host/plugin_options.h"
 
 #include <algorithm>
+#include <cstddef>
 
 #include "base/errors.h"
 #include "base/text_match.h"
@@ -26,7 +27,9 @@ void CheckPluginOptionKeys(const incal_plugin& plugin, const OptionList& options
 }
 
 const char* const* RenamedOptions(const incal_plugin& plugin) {
-  return plugin.struct_size >= sizeof(incal_plugin) ? plugin.renamed_options : nullptr;
+  return plugin.struct_size >= offsetof(incal_plugin, renamed_options) + sizeof(plugin.renamed_options)
+             ? plugin.renamed_options
+             : nullptr;
 }
 
 OptionList RenameDeprecatedOptions(const incal_plugin& plugin, const OptionList& options, const std::string& path) {

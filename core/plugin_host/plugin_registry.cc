@@ -128,16 +128,20 @@ std::string CheckRenamedOptions(const incal_plugin& p) {
 
 }  // namespace
 
+uint32_t PluginAbiMinor(const incal_plugin& p) { return p.struct_size >= sizeof(incal_plugin) ? p.abi_minor : 0; }
+
 std::string ValidatePluginDescription(const incal_plugin& p) {
   if (p.abi_version != INCAL_PLUGIN_ABI_VERSION)
     return "was built for plugin interface version " + std::to_string(p.abi_version) +
            ", this incal supports version " + std::to_string(INCAL_PLUGIN_ABI_VERSION) + "; rebuild the plugin";
-  // Version 2 descriptions from before renamed_options end at concurrency.
+  // Version 2.0 descriptions end at concurrency (before renamed_options) or
+  // at renamed_options (before abi_minor).
   constexpr size_t kWithoutRenames = offsetof(incal_plugin, renamed_options);
-  if (p.struct_size != sizeof(incal_plugin) && p.struct_size != kWithoutRenames)
+  constexpr size_t kWithoutMinor = offsetof(incal_plugin, abi_minor);
+  if (p.struct_size != sizeof(incal_plugin) && p.struct_size != kWithoutRenames && p.struct_size != kWithoutMinor)
     return "has a plugin description of " + std::to_string(p.struct_size) + " bytes; expected " +
-           std::to_string(sizeof(incal_plugin)) + " (or " + std::to_string(kWithoutRenames) +
-           " from before renamed_options)";
+           std::to_string(sizeof(incal_plugin)) + " (or " + std::to_string(kWithoutMinor) + " or " +
+           std::to_string(kWithoutRenames) + " from version 2.0)";
   if (p.kind != INCAL_PLUGIN_MODEL && p.kind != INCAL_PLUGIN_SOLVER)
     return "declares an unknown plugin kind " + std::to_string(p.kind);
   if (p.name == nullptr || p.name[0] == '\0') return "has no name";

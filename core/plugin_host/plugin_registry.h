@@ -52,6 +52,11 @@ bool LoadPluginFile(const std::string& path, LoadedPlugin* out, std::string* rea
 // or what is wrong.
 std::string ValidatePluginDescription(const incal_plugin& plugin);
 
+// The ABI minor version a plugin declares (0 for a 2.0 description, which
+// ends before abi_minor): the host reads no table entry a later minor
+// version added.
+uint32_t PluginAbiMinor(const incal_plugin& plugin);
+
 class PluginRegistry {
  public:
   // The default search path with `explicit_dirs` first.

@@ -18,7 +18,7 @@ import numpy as np
 from . import _incal
 from ._incal import ConfigError, DataError, Error, OutputError, PluginError
 
-__all__ = ["fit", "apply", "simulate", "plugins", "compare", "bench", "FitResult",
+__all__ = ["fit", "apply", "export", "simulate", "plugins", "compare", "bench", "FitResult",
            "Error", "ConfigError", "DataError", "PluginError", "OutputError"]
 
 def _pandas():
@@ -223,6 +223,19 @@ def apply(coefficients, data, force=False, plugin_path=()):
         import warnings as _w
         _w.warn(w)
     return _frame(columns)
+
+
+def export(coefficients, format, data=None, float32=False, approximate=False, force=False, plugin_path=()):
+    """A calibration in another program's form, as `incal export` writes it (docs/export.md):
+    the text for json, csv, imu_tk and ardupilot; for c, {file name: text} of the header, the
+    source and the test main. Warnings (--force) are warned."""
+    files, notes, warnings = _incal._export(os.fspath(coefficients), str(format),
+                                            "" if data is None else os.fspath(data), bool(float32),
+                                            bool(approximate), bool(force), list(plugin_path))
+    import warnings as _w
+    for w in warnings:
+        _w.warn(w)
+    return dict(files) if format == "c" else next(iter(files.values()))
 
 
 def simulate(config, seed=None, plugin_path=(), **overrides):

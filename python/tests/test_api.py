@@ -304,3 +304,20 @@ def test_the_certificate_is_the_one_incal_fit_writes(tmp_path, monkeypatch):
     failed = incal.fit(EXAMPLE, CONFIG, **{"certificate.toolcode": str(strict)})
     assert failed.exit_code == 7 and failed.certificate["verdict"] == "fail"
     assert failed.certificate["failed"][0].startswith("MBX: bound")
+
+
+def test_export_returns_what_the_cli_writes(cli_fit, tmp_path):
+    out, _ = cli_fit
+    coefficients = out / "coefficients.yaml"
+    for fmt in ["json", "csv", "imu_tk"]:
+        cli = subprocess.run([CLI, "export", str(coefficients), "--format", fmt], check=True,
+                             capture_output=True, text=True, cwd=SOURCE).stdout
+        assert incal.export(coefficients, fmt) == cli
+    files = incal.export(coefficients, "c", data=EXAMPLE)
+    assert sorted(files) == ["incal_calibration.c", "incal_calibration.h", "incal_calibration_test.c"]
+    subprocess.run([CLI, "export", str(coefficients), "--format", "c", "--data", EXAMPLE, "--out",
+                    str(tmp_path / "c")], check=True, capture_output=True)
+    for name, text in files.items():
+        assert (tmp_path / "c" / name).read_text() == text
+    with pytest.raises(incal.Error, match="unknown export format 'jsn'.*json"):
+        incal.export(coefficients, "jsn")

@@ -4,6 +4,6 @@
 
 extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
   static const incal_plugin plugin = {999u, sizeof(incal_plugin), INCAL_PLUGIN_MODEL, "badabi", "broken on purpose",
-                                      nullptr, nullptr, nullptr, nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr};
+                                      nullptr, nullptr, nullptr, nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr, 0u};
   return &plugin;
 }

@@ -18,8 +18,9 @@ int Set(void*, const double*, char*, size_t) { return 0; }
 
 extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
   static const incal_model_api api = {Create, Destroy, Triads,  Zero, Name,    Int, Int,    Int,
-                                      Columns, Zero,   Name,    Prepare, Get, Set, nullptr, nullptr, nullptr};
+                                      Columns, Zero,   Name,    Prepare, Get, Set, nullptr, nullptr, nullptr, nullptr};
   static const incal_plugin plugin = {INCAL_PLUGIN_ABI_VERSION, sizeof(incal_plugin), INCAL_PLUGIN_MODEL,
-                                      "nullentry", "broken on purpose", nullptr, nullptr, &api, nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr};
+                                      "nullentry", "broken on purpose", nullptr, nullptr, &api, nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr,
+                                      INCAL_PLUGIN_ABI_MINOR_VERSION};
   return &plugin;
 }

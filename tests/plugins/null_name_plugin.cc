@@ -22,8 +22,9 @@ int Evaluate(const void*, const incal_model_eval*, char*, size_t) { return 0; }
 
 extern "C" INCAL_PLUGIN_EXPORT const incal_plugin* incal_plugin_entry(void) {
   static const incal_model_api api = {Create,  Destroy, Triads, One,     NullName, Int, Int, Int,  Columns,
-                                      Zero,    NullName, Prepare, Get,   Set,      Nominal, Evaluate, nullptr};
+                                      Zero,    NullName, Prepare, Get,   Set,      Nominal, Evaluate, nullptr, nullptr};
   static const incal_plugin plugin = {INCAL_PLUGIN_ABI_VERSION, sizeof(incal_plugin), INCAL_PLUGIN_MODEL,
-                                      "nullname", "buggy on purpose", nullptr, nullptr, &api, nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr};
+                                      "nullname", "buggy on purpose", nullptr, nullptr, &api, nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr,
+                                      INCAL_PLUGIN_ABI_MINOR_VERSION};
   return &plugin;
 }

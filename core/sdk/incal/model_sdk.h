@@ -17,8 +17,11 @@
 //   INCAL_MODEL_PLUGIN(MyModel, "my-model", "what it is", kOptionNames, "help text")
 //
 // Optional, by hiding ModelBase's defaults: data-derived constants
-// (ConstantNames / Prepare / Constants / SetConstants) and a hand-written
-// batch Jacobian (kHasAnalyticJacobian = true plus EvaluateAnalytic). When
+// (ConstantNames / Prepare / Constants / SetConstants), a hand-written
+// batch Jacobian (kHasAnalyticJacobian = true plus EvaluateAnalytic), and
+// the normal form that makes the model exportable (kHasNormalForm = true
+// plus `void NormalForm(const double* params, incal_normal_form* out) const`,
+// plugin_abi.h; it may throw). When
 // EvaluateAnalytic returns false the Jet path runs instead; a model offers an
 // option (linear21: `jacobian: jet`) so tests can compare the two.
 //
@@ -62,6 +65,7 @@ class ModelBase {
  public:
   static constexpr bool kHasAnalyticJacobian = false;
   static constexpr bool kLinearInParameters = false;
+  static constexpr bool kHasNormalForm = false;
   std::vector<std::string> ConstantNames() const { return {}; }
   void Prepare(const double* /*raw_g*/, const double* /*raw_b*/, size_t /*n*/) {}
   std::vector<double> Constants() const { return {}; }
@@ -228,11 +232,24 @@ struct ModelTable {
 
   static int LinearInParameters(const void*) noexcept { return M::kLinearInParameters ? 1 : 0; }
 
+  static int NormalForm(const void* p, const double* params, incal_normal_form* out, char* err,
+                        size_t err_len) noexcept {
+    return Guard(
+        [&] {
+          if constexpr (M::kHasNormalForm) {
+            *out = incal_normal_form{};
+            Model(p).NormalForm(params, out);
+          }
+        },
+        err, err_len);
+  }
+
   static const incal_model_api* Api() {
     static const incal_model_api api = {
         Create,        Destroy,       Triads,       NumParameters, ParameterName, ParameterGroup,
         ParameterKind, ParameterAxis, TriadColumns, NumConstants,  ConstantName,  Prepare,
-        GetConstants,  SetConstants,  Nominal,      Evaluate,      LinearInParameters};
+        GetConstants,  SetConstants,  Nominal,      Evaluate,      LinearInParameters,
+        M::kHasNormalForm ? NormalForm : nullptr};
     return &api;
   }
 };
@@ -247,7 +264,8 @@ struct ModelTable {
     static const incal_plugin plugin = {                                                   \
         INCAL_PLUGIN_ABI_VERSION, (uint32_t)sizeof(incal_plugin), INCAL_PLUGIN_MODEL, NAME, \
         DESCRIPTION,              OPTION_NAMES,                   OPTIONS_HELP,             \
-        incal::sdk::internal::ModelTable<M>::Api(), nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr}; \
+        incal::sdk::internal::ModelTable<M>::Api(), nullptr, INCAL_CONCURRENCY_REENTRANT, nullptr, \
+        INCAL_PLUGIN_ABI_MINOR_VERSION};                                                    \
     return &plugin;                                                                        \
   }
 

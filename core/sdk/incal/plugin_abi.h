@@ -1,4 +1,4 @@
-/* incal plugin ABI, version 2.
+/* incal plugin ABI, version 2.1.
  *
  * The only thing that crosses a plugin boundary. Plain C: no C++ types, no
  * exceptions, no RTTI. Every plugin shared library is named
@@ -17,6 +17,8 @@
  *   - incal_plugin.options_help: NULL means no help text;
  *   - incal_plugin.renamed_options: NULL means no option was renamed;
  *   - incal_model_api.linear_in_parameters: NULL means "not linear";
+ *   - incal_model_api.normal_form (minor version 1): NULL means the model
+ *     cannot state its correction in the normal form (it cannot be exported);
  *   - incal_solver_api.validate_options: NULL means every value of a declared
  *     key is accepted (the solver checks them itself in solve);
  *   - incal_problem.on_iteration (host side): may be NULL.
@@ -57,6 +59,11 @@ extern "C" {
 #endif
 
 #define INCAL_PLUGIN_ABI_VERSION 2u
+/* Minor versions add entries at the ends of the tables; the host reads an
+ * entry only from a plugin that declares the minor version that added it
+ * (incal_plugin.abi_minor), so plugins built for 2.0 still load.
+ *   2.1: incal_plugin.abi_minor, incal_model_api.normal_form. */
+#define INCAL_PLUGIN_ABI_MINOR_VERSION 1u
 #define INCAL_PLUGIN_ENTRY_SYMBOL "incal_plugin_entry"
 
 #if defined(_WIN32)
@@ -119,6 +126,37 @@ typedef struct {
   double* jac_b;
 } incal_model_eval;
 
+/* The normal form (docs/export.md): every exportable model's correction
+ * stated in one shape, so that a program other than incal can apply it.
+ * Per triad, with x the raw reading (in tool axes, after the axis mapping):
+ *   u_i = sum_{k=0..power} poly[k][i] * x_i^k      per-axis polynomial
+ *   v   = matrix * u + bias                          (matrix row-major)
+ * then G = v_gravity and F = A * v_magnetic, with A the alignment of the
+ * magnetometer onto the accelerometer from the angles q4, q5, q6 (radians),
+ *   S = [[0, q4, -q5], [-q4, 0, q6], [q5, -q6, 0]],
+ *   A = I (NONE), I + S (SMALL_ANGLE) or exp(S) (EXACT, Rodrigues).
+ * Temperature terms are the host's: it states each term's dependence on
+ * temperature from the normal forms of the coefficients' blocks. */
+#define INCAL_NORMAL_FORM_MAX_POWER 8
+typedef struct {
+  uint32_t power; /* highest power of the polynomial, 1 .. INCAL_NORMAL_FORM_MAX_POWER */
+  double poly[INCAL_NORMAL_FORM_MAX_POWER + 1][3];
+  double matrix[9];
+  double bias[3];
+} incal_normal_form_triad;
+
+typedef enum {
+  INCAL_ALIGNMENT_NONE = 0,
+  INCAL_ALIGNMENT_SMALL_ANGLE = 1,
+  INCAL_ALIGNMENT_EXACT = 2
+} incal_alignment_form;
+
+typedef struct {
+  incal_normal_form_triad triad[2]; /* indexed by incal_triad; unused triads: any */
+  uint32_t alignment_form;          /* incal_alignment_form */
+  double alignment[3];              /* q4, q5, q6 */
+} incal_normal_form;
+
 typedef struct {
   /* Instance lifecycle. create validates option values (the host has already
    * checked the keys against option_names) and returns NULL on error. */
@@ -164,6 +202,12 @@ typedef struct {
    * (full-matrix): the host then starts from the linear least-squares
    * solution. */
   int (*linear_in_parameters)(const void* instance);
+
+  /* Minor version 1. The normal form of the correction with coefficients
+   * params (num_parameters values, the instance's constants set): exactly
+   * the function evaluate computes, to rounding. NULL: no normal form. */
+  int (*normal_form)(const void* instance, const double* params, incal_normal_form* out, char* err,
+                     size_t err_len);
 } incal_model_api;
 
 /* --------------------------------------------------------------- solvers */
@@ -247,6 +291,10 @@ typedef struct {
    * description without it (struct_size up to concurrency) and then reads
    * no renames. */
   const char* const* renamed_options;
+  /* Added in 2.1: the minor version the plugin was built with. A description
+   * that ends before it is minor version 0, and the host then reads no entry
+   * a later minor version added. */
+  uint32_t abi_minor;
 } incal_plugin;
 
 typedef const incal_plugin* (*incal_plugin_entry_fn)(void);

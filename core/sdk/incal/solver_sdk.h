@@ -68,7 +68,8 @@ struct SolverTable {
                                         nullptr,                                                                    \
                                         &api,                                                                       \
                                         CONCURRENCY,                                                                \
-                                        RENAMED_OPTIONS};                                                           \
+                                        RENAMED_OPTIONS,                                                            \
+                                        INCAL_PLUGIN_ABI_MINOR_VERSION};                                            \
     return &plugin;                                                                                                 \
   }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../common/coefficient_tables.h"
+#include "../common/normal_form.h"
 #include "incal/model_sdk.h"
 
 namespace {
@@ -22,6 +23,7 @@ class FullMatrix : public incal::sdk::ModelBase {
  public:
   static constexpr bool kHasAnalyticJacobian = true;
   static constexpr bool kLinearInParameters = true;
+  static constexpr bool kHasNormalForm = true;
 
   explicit FullMatrix(const incal::sdk::Options& options) {
     jet_jacobian_ = options.GetChoice("jacobian", "analytic", {"analytic", "jet"}) == "jet";
@@ -50,6 +52,12 @@ class FullMatrix : public incal::sdk::ModelBase {
   template <typename T>
   void Correct(int /*triad*/, const T* c, const double* raw, T* out) const {
     for (int i = 0; i < 3; ++i) out[i] = c[3 * i] * raw[0] + c[3 * i + 1] * raw[1] + c[3 * i + 2] * raw[2] + c[9 + i];
+  }
+
+  void NormalForm(const double* p, incal_normal_form* out) const {
+    incal::models::SetFullMatrix(1.0, p, &out->triad[INCAL_TRIAD_GRAVITY]);
+    incal::models::SetFullMatrix(1.0, p + 12, &out->triad[INCAL_TRIAD_MAGNETIC]);
+    out->alignment_form = INCAL_ALIGNMENT_NONE;
   }
 
   bool EvaluateAnalytic(const incal_model_eval& r) const {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../common/coefficient_tables.h"
+#include "../common/normal_form.h"
 #include "../common/triad_transforms.h"
 #include "incal/model_sdk.h"
 
@@ -27,6 +28,7 @@ using incal::sdk::Coefficient;
 class Linear21 : public incal::sdk::ModelBase {
  public:
   static constexpr bool kHasAnalyticJacobian = true;
+  static constexpr bool kHasNormalForm = true;
 
   explicit Linear21(const incal::sdk::Options& options) {
     exact_rotation_ =
@@ -68,6 +70,14 @@ class Linear21 : public incal::sdk::ModelBase {
       ApplyExactRotation(c[9], c[10], c[11], v, out);
     else
       ApplySmallAngleRotation(c[9], c[10], c[11], v, out);
+  }
+
+  // u = K .* x + B, v = L u; F = R v (plugin_abi.h).
+  void NormalForm(const double* p, incal_normal_form* out) const {
+    incal::models::SetScaleBiasTriangular(p, p + 3, p + 12, &out->triad[INCAL_TRIAD_GRAVITY]);
+    incal::models::SetScaleBiasTriangular(p + 6, p + 9, p + 15, &out->triad[INCAL_TRIAD_MAGNETIC]);
+    out->alignment_form = exact_rotation_ ? INCAL_ALIGNMENT_EXACT : INCAL_ALIGNMENT_SMALL_ANGLE;
+    for (int i = 0; i < 3; ++i) out->alignment[i] = p[18 + i];
   }
 
   bool EvaluateAnalytic(const incal_model_eval& r) const {

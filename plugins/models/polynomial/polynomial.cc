@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "../common/coefficient_tables.h"
+#include "../common/normal_form.h"
 #include "../common/triad_transforms.h"
 #include "incal/model_sdk.h"
 
@@ -28,6 +29,7 @@ using incal::sdk::Coefficient;
 class Polynomial : public incal::sdk::ModelBase {
  public:
   static constexpr bool kHasAnalyticJacobian = true;
+  static constexpr bool kHasNormalForm = true;
 
   explicit Polynomial(const incal::sdk::Options& options) {
     jet_jacobian_ = options.GetChoice("jacobian", "analytic", {"analytic", "jet"}) == "jet";
@@ -123,6 +125,32 @@ class Polynomial : public incal::sdk::ModelBase {
     } else {
       incal::models::ApplySmallAngleRotation(c[9], c[10], c[11], v, out);
     }
+  }
+
+  // The base model's normal form on x, with the normalisation folded into
+  // the polynomial: Ck s^k = (Ck / c^k) x^k.
+  void NormalForm(const double* p, incal_normal_form* out) const {
+    for (int t = 0; t < 2; ++t) {
+      incal_normal_form_triad* nt = &out->triad[t];
+      const double inv = 1.0 / norm_[t];
+      if (full_) {
+        incal::models::SetFullMatrix(inv, p + 12 * t, nt);
+      } else {
+        incal::models::SetScaleBiasTriangular(p + 6 * t, p + 6 * t + 3, p + 12 + 3 * t, nt);
+        for (int i = 0; i < 3; ++i) nt->poly[1][i] *= inv;
+      }
+      const double* poly = p + coefficients_.size() - 6 * (order_ - 1);  // C2_Gx ... C{order}_Bz
+      double factor = inv;
+      for (int k = 2; k <= order_; ++k) {
+        factor *= inv;
+        for (int i = 0; i < 3; ++i) nt->poly[k][i] = poly[6 * (k - 2) + 3 * t + i] * factor;
+      }
+      nt->power = static_cast<uint32_t>(order_);
+    }
+    out->alignment_form = full_ ? INCAL_ALIGNMENT_NONE
+                                : exact_rotation_ ? INCAL_ALIGNMENT_EXACT : INCAL_ALIGNMENT_SMALL_ANGLE;
+    if (!full_)
+      for (int i = 0; i < 3; ++i) out->alignment[i] = p[18 + i];
   }
 
   // Hand-written Jacobian (small-angle rotation; the exact rotation uses Jets).
