@@ -30,6 +30,7 @@ struct PluginInfo {
   const LoadedPlugin* plugin = nullptr;
   std::vector<std::string> options;
   std::vector<std::pair<std::string, std::string>> coefficients;  // name, group (models, default options)
+  bool exportable = false;  // models: states the normal form (incal export)
 };
 
 PluginInfo Describe(const LoadedPlugin& p, incal_plugin_kind kind) {
@@ -39,6 +40,7 @@ PluginInfo Describe(const LoadedPlugin& p, incal_plugin_kind kind) {
   if (kind == INCAL_PLUGIN_MODEL) {
     Model m(p, {}, "defaults");
     for (size_t i = 0; i < m.num_parameters(); ++i) info.coefficients.emplace_back(m.parameter_names()[i], GroupName(m.group(i)));
+    info.exportable = m.has_normal_form();
   }
   return info;
 }
@@ -68,6 +70,8 @@ void WritePluginEntry(const LoadedPlugin& lp, incal_plugin_kind kind, const Plug
     }
     j.EndArray();
     *text += "    coefficients (" + std::to_string(info.coefficients.size()) + ", default options): " + names + "\n";
+    j.Key("normal_form").Value(info.exportable);
+    *text += std::string("    normal form (incal export): ") + (info.exportable ? "yes" : "no") + "\n";
   } else {
     j.Key("supports_bounds").Value(p.solver->supports_bounds != 0);
   }
@@ -83,6 +87,7 @@ int RunPlugins(const std::vector<std::string>& argv) {
   JsonWriter j;
   std::string text;
   j.BeginObject().Key("plugin_abi_version").Value(static_cast<long>(INCAL_PLUGIN_ABI_VERSION));
+  j.Key("plugin_abi_minor_version").Value(static_cast<long>(INCAL_PLUGIN_ABI_MINOR_VERSION));
   for (incal_plugin_kind kind : {INCAL_PLUGIN_MODEL, INCAL_PLUGIN_SOLVER}) {
     j.Key(kind == INCAL_PLUGIN_MODEL ? "models" : "solvers").BeginArray();
     text += kind == INCAL_PLUGIN_MODEL ? "models:\n" : "solvers:\n";

@@ -117,7 +117,8 @@ int main(int argc, char** argv) {
   const int help = HelpAsked(argc, argv);
   if (help >= 0) return help;
   if (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "version") == 0) {
-    std::printf("incal %s (plugin interface %u)\n", INCAL_VERSION, INCAL_PLUGIN_ABI_VERSION);
+    std::printf("incal %s (plugin interface %u.%u)\n", INCAL_VERSION, INCAL_PLUGIN_ABI_VERSION,
+                INCAL_PLUGIN_ABI_MINOR_VERSION);
     return 0;
   }
   const std::string name = argv[1];

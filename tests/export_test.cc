@@ -10,6 +10,7 @@
 
 #include "export/export.h"
 #include "jobs/apply.h"
+#include "jobs/simulate.h"
 #include "outputs/coefficients_file.h"
 #include "test_support.h"
 
@@ -56,18 +57,24 @@ std::string Compiler(const std::string& name) {
   return std::system(("command -v " + name + " > /dev/null 2>&1").c_str()) == 0 ? name : "";
 }
 
-TEST(Export, CCompilesWithGccAndClangAndMatchesApplyOnEveryStation) {
-  const ExampleFit& e = Example();
+// Exports `coefficients` as C (double and float32), compiles each with gcc
+// and clang (-std=c99 -Wall -Wextra -Werror -pedantic) and runs its test
+// main: every one of `stations` against incal's corrected vectors and
+// angles, 1e-12 relative (1e-9 deg) in double, within the stated error in
+// float32.
+void CheckCompiledExport(const std::string& coefficients, const std::string& cwd, size_t stations) {
   const std::string clang = Compiler("clang-14").empty() ? Compiler("clang") : Compiler("clang-14");
   ASSERT_FALSE(clang.empty()) << "clang is needed (scripts/install-deps.sh installs clang-14)";
   for (const bool single : {false, true}) {
     test::TempDir dir("export-c");
     const std::string out = (dir.path() / "c").string();
     const test::CommandResult r = test::RunIncal(
-        "export '" + e.coefficients + "' --format c --out '" + out + "'" + (single ? " --float" : ""), kSource);
+        "export '" + coefficients + "' --format c --out '" + out + "'" + (single ? " --float" : ""), cwd);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     if (single) {
-      EXPECT_NE(r.output.find("float32: worst difference from incal over 224 stations"), std::string::npos);
+      EXPECT_NE(r.output.find("float32: worst difference from incal over " + std::to_string(stations) + " stations"),
+                std::string::npos)
+          << r.output;
     }
     for (const std::string& cc : {std::string("gcc"), clang}) {
       const std::string exe = (dir.path() / ("t-" + cc)).string();
@@ -79,12 +86,50 @@ TEST(Export, CCompilesWithGccAndClangAndMatchesApplyOnEveryStation) {
       const int status = std::system(run.c_str());
       const std::string said = test::ReadFile(exe + ".out");
       EXPECT_EQ(status, 0) << cc << (single ? " float" : " double") << ": " << said;
-      // Every station of the fit, each against incal's corrected vectors: 1e-12 relative in double,
-      // within the stated float32 error in single precision.
-      EXPECT_NE(said.find(std::to_string(e.applied.stations.g.size()) + " vectors"), std::string::npos) << said;
+      EXPECT_NE(said.find(std::to_string(stations) + " vectors"), std::string::npos) << said;
       EXPECT_NE(said.find(": ok"), std::string::npos) << said;
     }
   }
+}
+
+TEST(Export, CCompilesWithGccAndClangAndMatchesApplyOnEveryStation) {
+  const ExampleFit& e = Example();
+  CheckCompiledExport(e.coefficients, kSource, e.applied.stations.g.size());
+}
+
+// The other paths of the generated code: polynomial terms, the exact
+// rotation, temperature terms (the temperature parameter) and a declination.
+TEST(Export, CWithPolynomialExactRotationTemperatureAndDeclination) {
+  test::TempDir dir("export-ct");
+  const OptionList options = {{"order", "3"}, {"rotation", "exact"}};
+  SimulationConfig sc = test::StandConfig("polynomial", options, 31);
+  sc.temperature.values_c = {5, 45, 85};
+  sc.temperature.order = 1;
+  sc.reference.declination_deg = 4.5;
+  sc.output_dir = dir.path() / "data";
+  WriteSimulation(sc, Simulate(sc, test::BuildPlugins()));
+  test::WriteFile((dir.path() / "fit.yaml").string(),
+                  "dataset: {path: data/stand.csv}\n"
+                  "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0, declination_deg: 4.5}\n"
+                  "model: {plugin: polynomial, options: {order: 3, rotation: exact}, "
+                  "temperature: {order: 1, reference_c: 25.0}}\n"
+                  "solver: {plugin: gauss-newton}\noutput: {dir: out}\n");
+  const test::CommandResult fit = test::RunIncal("fit fit.yaml --quiet", dir.path().string());
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  CheckCompiledExport((dir.path() / "out/coefficients.yaml").string(), dir.path().string(), 3 * 224);
+}
+
+TEST(Export, PluginsSaysWhichModelsStateTheNormalForm) {
+  const test::CommandResult r =
+      test::RunIncal("plugins --json --plugin-path '" INCAL_TEST_PLUGIN_DIR "'", kSource);
+  const YAML::Node j = YAML::Load(r.output);
+  EXPECT_EQ(j["plugin_abi_minor_version"].as<int>(), 1);
+  std::map<std::string, bool> form;
+  for (const auto& m : j["models"]) form[m["name"].as<std::string>()] = m["normal_form"].as<bool>();
+  EXPECT_TRUE(form.at("linear21"));
+  EXPECT_TRUE(form.at("full-matrix"));
+  EXPECT_TRUE(form.at("polynomial"));
+  EXPECT_FALSE(form.at("test-abi-2-0"));
 }
 
 TEST(Export, JsonNormalFormReproducesApply) {
