@@ -3,6 +3,7 @@ add_executable(incal
   args.cc
   cmd_apply.cc
   cmd_export.cc
+  cmd_history.cc
   cmd_batch.cc
   cmd_bench.cc
   cmd_compare.cc

@@ -122,7 +122,8 @@ void PrintOutcome(const BatchRun& run) {
 }
 
 int RunBatch(const std::vector<std::string>& argv) {
-  Args args("batch", argv, {"--out", "--jobs", "--shard", "--shard-count", "--set", "--plugin-path", "--outlier-threshold"},
+  Args args("batch", argv, {"--out", "--jobs", "--shard", "--shard-count", "--set", "--plugin-path", "--outlier-threshold",
+                             "--record"},
             {"--force", "--quiet", "--merge", "--durable"});
   if (args.Flag("--merge")) return RunMerge(args);
   args.ExpectPositionals(1, "incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--force]");
@@ -148,6 +149,7 @@ int RunBatch(const std::vector<std::string>& argv) {
 
   StopOnSignals();
   options.force = args.Flag("--force");
+  if (args.Has("--record")) options.record_db = AbsoluteNormalPath(args.Value("--record"));
   options.durable = args.Flag("--durable");
   options.stop = &g_stop;
   options.progress = ProgressPrinter(args.Flag("--quiet"));
@@ -169,7 +171,10 @@ const Command kBatchCommand = {
     "batch", "fit many datasets with one config (a fleet), resumably and in parallel",
     "usage: incal batch CONFIG [--out DIR] [--jobs N] [--shard K/N] [--shard-count N] [--force] [--durable]\n"
     "                          [--set KEY=VALUE ...] [--outlier-threshold Z] [--plugin-path DIR] [--quiet]\n"
+    "                          [--record DB]\n"
     "       incal batch --merge DIR... [--out DIR] [--outlier-threshold Z]\n\n"
+    "--record DB (or history.db in the base config) records each tool's calibration in the\n"
+    "history database DB once its outputs are complete; shards may record into one DB at once.\n"
     "Fits every dataset CONFIG lists (a glob, a list or a manifest CSV whose columns override\n"
     "config keys per dataset; see configs/batch.yaml and docs/batch.md) with its base fit config,\n"
     "in one process with --jobs N threads (default: the hardware threads). Each dataset's outputs\n"

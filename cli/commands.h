@@ -22,6 +22,7 @@ struct Command {
 extern const Command kFitCommand;
 extern const Command kApplyCommand;
 extern const Command kExportCommand;
+extern const Command kHistoryCommand;
 extern const Command kCompareCommand;
 extern const Command kBatchCommand;
 extern const Command kBenchCommand;

@@ -62,5 +62,7 @@ evaluation:
 #   fraction: 1.0             # of the tool code's 1 sigma the bound may reach
 #   location: Aberdeen, bay 2 # the stand's, for the record
 #   validation: holdout       # or a kind with folds, e.g. {kind: kfold, k: 5}: each fold fitted without its stations
+# history:                    # record each calibration in a history database (docs/history.md)
+#   db: ../out/history.db     # or --record DB; relative to this file
 output:
   dir: ../out/linear21        # or --out DIR

@@ -3,7 +3,7 @@
 # below it (tests/architecture_check.py checks every include). Links Eigen,
 # yaml-cpp and the dynamic loader only: never Ceres or Ipopt (the test
 # CoreLinksNeitherCeresNorIpopt checks this).
-set(INCAL_CORE_LAYERS base io geometry data plugin_host problem fit outputs certificate jobs export PARENT_SCOPE)
+set(INCAL_CORE_LAYERS base io geometry data plugin_host problem fit outputs certificate history jobs export PARENT_SCOPE)
 add_library(incal_core STATIC
   # base: text, numbers, JSON, hashing, threads
   base/csv_text.cc
@@ -98,6 +98,11 @@ add_library(incal_core STATIC
   jobs/run_status.cc
   jobs/simulate.cc
   jobs/simulate_config.cc
+  # history: the calibration history database and drift
+  history/calibration_record.cc
+  history/drift.cc
+  history/history_db.cc
+  history/history_outputs.cc
   # export: the calibration in other programs' forms (C, json, imu_tk, ArduPilot, csv)
   export/affine_form.cc
   export/c_export.cc
@@ -113,7 +118,8 @@ target_include_directories(incal_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sdk>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(incal_core PUBLIC Eigen3::Eigen yaml-cpp ${CMAKE_DL_LIBS})
+find_package(SQLite3 REQUIRED)  # the calibration history (history/)
+target_link_libraries(incal_core PUBLIC Eigen3::Eigen yaml-cpp SQLite::SQLite3 ${CMAKE_DL_LIBS})
 target_compile_definitions(incal_core PRIVATE
   INCAL_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${INCAL_PLUGIN_SUBDIR}")
 

@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(cmake g++ ninja-build ccache pkg-config libeigen3-dev libyaml-cpp-dev libceres-dev
           coinor-libipopt-dev libgtest-dev libbenchmark-dev clang-14 libfuzzer-14-dev
           chromium poppler-utils  # report.html rendered in a test; certificate.pdf printed, its text checked
+          libsqlite3-dev sqlite3  # the calibration history database (docs/history.md); sqlite3 for tests and users
           pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib  # the Python API
           python3-yaml)  # scripts/check_docs.py
 missing=()

@@ -56,6 +56,7 @@ add_executable(incal_tests
   coefficients_file_test.cc
   compare_test.cc
   export_test.cc
+  history_test.cc
   html_report_test.cc
   concurrency_test.cc
   fit_test.cc

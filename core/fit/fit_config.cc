@@ -240,7 +240,7 @@ std::vector<std::string> AbsoluteOverridePaths(const std::vector<std::string>& o
   for (const auto& o : overrides) {
     const size_t eq = o.find('=');
     const std::string key = eq == std::string::npos ? o : o.substr(0, eq);
-    if ((key == "dataset.path" || key == "output.dir" || key == "certificate.toolcode") && eq + 1 < o.size())
+    if ((key == "dataset.path" || key == "output.dir" || key == "certificate.toolcode" || key == "history.db") && eq + 1 < o.size())
       out.push_back(key + "=" + JsonWriter::Quote(AbsoluteNormalPath(OverridePath(o.substr(eq + 1)))));
     else
       out.push_back(o);
@@ -346,7 +346,7 @@ void ReadCertificateSection(const YamlReader& r, const YAML::Node& n, const std:
 FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path, const std::vector<std::string>& overrides) {
   YamlReader r(path, overrides);
   r.CheckKeys(root, "", {"dataset", "reference", "model", "solver", "strategy", "objective", "evaluation", "output", "tool",
-                         "certificate"});
+                         "certificate", "history"});
   FitConfig c;
   c.config_path = path;
   c.overrides = overrides;
@@ -359,6 +359,10 @@ FitConfig ReadFitConfig(const YAML::Node& root, const std::string& path, const s
   ReadEvaluationSection(r, root["evaluation"], &c);
   c.tool = ReadTool(r, root["tool"], "tool");
   if (root["certificate"] && !root["certificate"].IsNull()) ReadCertificateSection(r, root["certificate"], path, &c);
+  if (root["history"] && !root["history"].IsNull()) {
+    r.CheckKeys(root["history"], "history", {"db"});
+    if (root["history"]["db"]) c.history_db = ResolveRelativeTo(path, r.String(root["history"]["db"], "history.db"));
+  }
   c.output_dir = ResolveRelativeTo(path, "out/" + c.model.plugin);
   if (root["output"]) {
     r.CheckKeys(root["output"], "output", {"dir"});

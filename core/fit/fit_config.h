@@ -121,6 +121,9 @@ struct FitConfig {
   std::string output_dir;  // resolved against the config's folder
   ToolMetadata tool;
   CertificateSpec certificate;
+  // history.db: the calibration history database each complete output set
+  // is recorded in (docs/history.md); empty: none.
+  std::string history_db;
   // Library only (incal bench's poor-start scenario): each free coefficient's
   // start moved by this fraction of its size (scales relative, biases of the
   // reference total, angles in radians), with N(0, 1) draws from start_seed.

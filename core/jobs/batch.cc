@@ -3,6 +3,7 @@
 // its outputs are complete (docs/batch.md, "Resuming").
 #include "jobs/batch.h"
 
+#include "history/history_db.h"
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "base/parallel_for.h"
 #include "base/sha256.h"
 #include "fit/fit.h"
+#include "history/history_db.h"
 #include "fit/fit_config.h"
 #include "incal/version.h"
 #include "io/deferred_sync.h"
@@ -267,9 +269,18 @@ BatchRow ProcessDataset(const BatchContext& ctx, size_t i, DatasetConfigs* confi
   std::string refit_reason;
   std::optional<BatchRow> resumed =
       ctx.options.force || !fit_config ? std::nullopt : Resumable(out_dir, row_path, inputs, &refit_reason);
-  if (resumed) return std::move(*resumed);
+  // A complete set is recorded in the history whether fitted now or before
+  // (once: by its manifest hash).
+  const std::string& db = !ctx.options.record_db.empty() ? ctx.options.record_db
+                          : fit_config                    ? fit_config->history_db
+                                                          : ctx.options.record_db;
+  if (resumed) {
+    if (!db.empty()) RecordOutputSet(db, out_dir, inputs.config_sha256, inputs.data_sha256);
+    return std::move(*resumed);
+  }
   std::string manifest_sha256;  // of the set written, which the row vouches for
   BatchRow fresh = FitDataset(ctx, ds, fit_config, configs, out_dir, &manifest_sha256);
+  if (!db.empty() && !manifest_sha256.empty()) RecordOutputSet(db, out_dir, inputs.config_sha256, inputs.data_sha256);
   fresh.index = i;
   fresh.total = ctx.config.datasets.size();
   fresh.dataset = ds.path;
@@ -292,6 +303,7 @@ int BatchRun::ExitCode() const {
 }
 
 BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, const BatchOptions& options) {
+  if (!options.record_db.empty()) HistoryDb(options.record_db, HistoryDb::Mode::kWrite);  // its errors before any fit
   const std::vector<size_t> mine = DatasetsOfShard(config, options.shard);
   const std::string rows_dir = config.output_dir + "/.incal-batch/rows";
   EnsureWritableFolder(config.output_dir);  // before any fit: a folder incal cannot write is exit 6 at once

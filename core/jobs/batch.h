@@ -34,6 +34,7 @@ struct BatchOptions {
   Shard shard;
   bool force = false;                   // refit datasets whose outputs are complete
   bool durable = false;                 // fsync every set as `incal fit` does (default: one syncfs at the end)
+  std::string record_db;                // --record: the history database (else each config's history.db)
   const std::atomic<bool>* stop = nullptr;  // set by a signal: start no more datasets
   std::function<void(const BatchProgress&)> progress;  // under a lock, after each dataset
 };

@@ -14,7 +14,7 @@ import os
 import re
 import sys
 
-LAYERS = ["base", "io", "geometry", "data", "plugin_host", "problem", "fit", "outputs", "certificate", "jobs", "export"]
+LAYERS = ["base", "io", "geometry", "data", "plugin_host", "problem", "fit", "outputs", "certificate", "history", "jobs", "export"]
 HEADER_ONLY = {"base/errors.h", "base/enum_names.h", "base/parallel_for.h", "plugin_host/temperature_terms.h",
                "io/writeback_starter.h"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)

@@ -1,0 +1,286 @@
+#include "history/history_db.h"
+
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "base/sha256.h"
+
+#include "base/errors.h"
+
+namespace incal {
+
+namespace {
+
+// Schema 1 (docs/history.md). Plain SQL: the same statements create it in
+// PostgreSQL but for INTEGER PRIMARY KEY (there: BIGSERIAL / IDENTITY).
+const char* kSchema1 = R"(
+CREATE TABLE calibrations (
+  id INTEGER PRIMARY KEY,
+  manifest_sha256 TEXT NOT NULL UNIQUE,
+  serial TEXT NOT NULL,
+  tool_type TEXT, operator TEXT, stand TEXT,
+  calibrated_at TEXT NOT NULL,
+  recorded_at TEXT NOT NULL,
+  incal_version TEXT, model TEXT, solver TEXT, objective TEXT, status TEXT,
+  config_sha256 TEXT, data_sha256 TEXT, output_dir TEXT,
+  validation_split TEXT,
+  dev_rms REAL, rb_rms REAL, azim_rms REAL, dev_max REAL, rb_max REAL, azim_max REAL,
+  qc_gravity_rms REAL, qc_field_rms_nt REAL, qc_dip_rms_deg REAL,
+  reference_gravity REAL, reference_field_nt REAL,
+  certificate TEXT,
+  n_coefficients INTEGER NOT NULL
+);
+CREATE INDEX calibrations_by_tool ON calibrations (serial, calibrated_at);
+CREATE TABLE coefficients (
+  calibration_id INTEGER NOT NULL REFERENCES calibrations (id),
+  position INTEGER NOT NULL,
+  name TEXT NOT NULL,
+  value REAL NOT NULL,
+  sigma REAL,
+  unit TEXT,
+  kind TEXT,
+  PRIMARY KEY (calibration_id, position)
+);
+)";
+
+const char* kCalibrationColumns =
+    "manifest_sha256, serial, tool_type, operator, stand, calibrated_at, recorded_at, incal_version, model, "
+    "solver, objective, status, config_sha256, data_sha256, output_dir, validation_split, dev_rms, rb_rms, "
+    "azim_rms, dev_max, rb_max, azim_max, qc_gravity_rms, qc_field_rms_nt, qc_dip_rms_deg, reference_gravity, "
+    "reference_field_nt, certificate, n_coefficients";
+
+// A prepared statement, finalized on scope exit.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql, const std::string& path) : path_(path) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK)
+      throw ConfigError(path + ": " + sqlite3_errmsg(db));
+  }
+  ~Statement() { sqlite3_finalize(s_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  void Text(int i, const std::string& v) { sqlite3_bind_text(s_, i, v.c_str(), -1, SQLITE_TRANSIENT); }
+  void Real(int i, const std::optional<double>& v) {
+    v ? sqlite3_bind_double(s_, i, *v) : sqlite3_bind_null(s_, i);
+  }
+  void Int(int i, long v) { sqlite3_bind_int64(s_, i, v); }
+  // SQLITE_ROW or SQLITE_DONE; anything else is an error naming the file.
+  int Step() {
+    const int rc = sqlite3_step(s_);
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE)
+      throw ConfigError(path_ + ": " + sqlite3_errmsg(sqlite3_db_handle(s_)));
+    return rc;
+  }
+  std::string ColumnText(int i) const {
+    const unsigned char* t = sqlite3_column_text(s_, i);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+  std::optional<double> ColumnReal(int i) const {
+    if (sqlite3_column_type(s_, i) == SQLITE_NULL) return std::nullopt;
+    return sqlite3_column_double(s_, i);
+  }
+  long ColumnInt(int i) const { return static_cast<long>(sqlite3_column_int64(s_, i)); }
+  void Reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+
+ private:
+  sqlite3_stmt* s_ = nullptr;
+  std::string path_;
+};
+
+long PragmaInt(sqlite3* db, const char* pragma, const std::string& path) {
+  Statement s(db, std::string("PRAGMA ") + pragma, path);
+  return s.Step() == SQLITE_ROW ? s.ColumnInt(0) : 0;
+}
+
+void BindRecord(Statement& s, const CalibrationRecord& r) {
+  const std::string texts[] = {r.manifest_sha256, r.serial,        r.tool_type,     r.operator_name,
+                               r.stand,           r.calibrated_at, r.recorded_at,   r.incal_version,
+                               r.model,           r.solver,        r.objective,     r.status,
+                               r.config_sha256,   r.data_sha256,   r.output_dir,    r.validation_split};
+  int i = 1;
+  for (const auto& t : texts) s.Text(i++, t);
+  for (const auto& v : {r.dev_rms, r.rb_rms, r.azim_rms, r.dev_max, r.rb_max, r.azim_max, r.qc_gravity_rms,
+                        r.qc_field_rms_nT, r.qc_dip_rms_deg, r.reference_gravity, r.reference_field_nT})
+    s.Real(i++, v);
+  s.Text(i++, r.certificate);
+  s.Int(i, static_cast<long>(r.coefficients.size()));
+}
+
+CalibrationRecord ReadRow(const Statement& s) {
+  CalibrationRecord r;
+  std::string* texts[] = {&r.manifest_sha256, &r.serial,        &r.tool_type,   &r.operator_name,
+                          &r.stand,           &r.calibrated_at, &r.recorded_at, &r.incal_version,
+                          &r.model,           &r.solver,        &r.objective,   &r.status,
+                          &r.config_sha256,   &r.data_sha256,   &r.output_dir,  &r.validation_split};
+  int i = 1;  // column 0 is the id
+  for (std::string* t : texts) *t = s.ColumnText(i++);
+  for (std::optional<double>* v : {&r.dev_rms, &r.rb_rms, &r.azim_rms, &r.dev_max, &r.rb_max, &r.azim_max,
+                                   &r.qc_gravity_rms, &r.qc_field_rms_nT, &r.qc_dip_rms_deg, &r.reference_gravity,
+                                   &r.reference_field_nT})
+    *v = s.ColumnReal(i++);
+  r.certificate = s.ColumnText(i);
+  return r;
+}
+
+}  // namespace
+
+HistoryDb::HistoryDb(const std::string& path, Mode mode) : path_(path) {
+  if (mode == Mode::kRead && !std::filesystem::exists(path))
+    throw ConfigError(path + ": no such history database");
+  const int flags = mode == Mode::kRead ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw ConfigError(path + ": cannot open the history database: " + why);
+  }
+  sqlite3_busy_timeout(db_, 60000);  // shards writing at once wait for each other's transactions
+  try {
+    if (mode == Mode::kWrite && sqlite3_db_readonly(db_, "main") == 1)
+      throw ConfigError(path + ": the history database is read-only; nothing was recorded");
+    CheckOrCreate(mode);
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+HistoryDb::~HistoryDb() { sqlite3_close(db_); }
+
+void HistoryDb::Fail(const std::string& what) const { throw ConfigError(path_ + ": " + what); }
+
+void HistoryDb::Execute(const std::string& sql) const {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string why = err ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    Fail(why);
+  }
+}
+
+void HistoryDb::CheckOrCreate(Mode mode) {
+  if (mode == Mode::kWrite) Execute("PRAGMA journal_mode = WAL");
+  // One writer at a time creates the schema; the others then see it.
+  if (mode == Mode::kWrite) Execute("BEGIN IMMEDIATE");
+  const long app = PragmaInt(db_, "application_id", path_);
+  const long version = PragmaInt(db_, "user_version", path_);
+  const long tables = [&] {
+    Statement s(db_, "SELECT count(*) FROM sqlite_master", path_);
+    return s.Step() == SQLITE_ROW ? s.ColumnInt(0) : 0;
+  }();
+  auto refuse = [&](const std::string& why) {
+    if (mode == Mode::kWrite) Execute("ROLLBACK");
+    Fail(why);
+  };
+  if (app != kApplicationId && (app != 0 || tables > 0))
+    refuse("not an incal history database (application_id " + std::to_string(app) + ", " +
+           std::to_string(tables) + " tables): another program's; nothing was changed");
+  if (version > kSchemaVersion)
+    refuse("history schema version " + std::to_string(version) + " is newer than this incal's (" +
+           std::to_string(kSchemaVersion) + "); use a newer incal");
+  if (app == 0 && tables == 0) {
+    if (mode == Mode::kRead) Fail("an empty database, not an incal history database");
+    Execute(kSchema1);
+    Execute("PRAGMA application_id = " + std::to_string(kApplicationId));
+    Execute("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+  }
+  // Migrations from older schemas go here, one step per version.
+  if (mode == Mode::kWrite) Execute("COMMIT");
+}
+
+bool HistoryDb::Record(const CalibrationRecord& r) {
+  Execute("BEGIN IMMEDIATE");
+  try {
+    Statement insert(db_,
+                     std::string("INSERT OR IGNORE INTO calibrations (") + kCalibrationColumns +
+                         ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                     path_);
+    BindRecord(insert, r);
+    insert.Step();
+    if (sqlite3_changes(db_) == 0) {
+      Execute("COMMIT");
+      return false;
+    }
+    const long id = static_cast<long>(sqlite3_last_insert_rowid(db_));
+    Statement coefficient(db_,
+                          "INSERT INTO coefficients (calibration_id, position, name, value, sigma, unit, kind) "
+                          "VALUES (?, ?, ?, ?, ?, ?, ?)",
+                          path_);
+    for (size_t i = 0; i < r.coefficients.size(); ++i) {
+      const RecordedCoefficient& c = r.coefficients[i];
+      coefficient.Int(1, id);
+      coefficient.Int(2, static_cast<long>(i));
+      coefficient.Text(3, c.name);
+      coefficient.Real(4, c.value);
+      coefficient.Real(5, c.sigma);
+      coefficient.Text(6, c.unit);
+      coefficient.Text(7, c.kind);
+      coefficient.Step();
+      coefficient.Reset();
+    }
+    Execute("COMMIT");
+    return true;
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<CalibrationRecord> HistoryDb::Calibrations(const std::string& serial, const std::string& since) const {
+  std::string sql = std::string("SELECT id, ") + kCalibrationColumns + " FROM calibrations WHERE 1 = 1";
+  if (!serial.empty()) sql += " AND serial = ?1";
+  if (!since.empty()) sql += " AND calibrated_at >= ?2";
+  sql += " ORDER BY serial, calibrated_at, id";
+  Statement s(db_, sql, path_);
+  if (!serial.empty()) s.Text(1, serial);
+  if (!since.empty()) s.Text(2, since);
+  std::vector<CalibrationRecord> out;
+  std::vector<long> ids, counts;
+  while (s.Step() == SQLITE_ROW) {
+    out.push_back(ReadRow(s));
+    ids.push_back(s.ColumnInt(0));
+    counts.push_back(s.ColumnInt(29));
+  }
+  Statement c(db_, "SELECT name, value, sigma, unit, kind FROM coefficients WHERE calibration_id = ?1 ORDER BY position",
+              path_);
+  for (size_t i = 0; i < out.size(); ++i) {
+    c.Int(1, ids[i]);
+    while (c.Step() == SQLITE_ROW)
+      out[i].coefficients.push_back({c.ColumnText(0), *c.ColumnReal(1), c.ColumnReal(2), c.ColumnText(3), c.ColumnText(4)});
+    c.Reset();
+    if (static_cast<long>(out[i].coefficients.size()) != counts[i])
+      Fail("calibration of '" + out[i].serial + "' at " + out[i].calibrated_at + " lists " + std::to_string(counts[i]) +
+           " coefficients but holds " + std::to_string(out[i].coefficients.size()));
+  }
+  return out;
+}
+
+std::string FileSha256(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  Sha256 h;
+  std::vector<char> buf(1 << 16);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    h.Update(buf.data(), static_cast<size_t>(in.gcount()));
+  }
+  return h.HexDigest();
+}
+
+bool RecordOutputSet(const std::string& db_path, const std::string& dir, const std::string& config_sha256,
+                     const std::string& data_sha256) {
+  CalibrationRecord r = ReadCalibrationRecord(dir);
+  r.config_sha256 = config_sha256;
+  r.data_sha256 = data_sha256;
+  HistoryDb db(db_path, HistoryDb::Mode::kWrite);
+  return db.Record(r);
+}
+
+}  // namespace incal
