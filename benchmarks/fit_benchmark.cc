@@ -18,6 +18,7 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -28,6 +29,8 @@
 #include <benchmark/benchmark.h>
 
 #include "fit/fit.h"
+#include "history/drift.h"
+#include "history/history_db.h"
 #include "jobs/batch.h"
 #include "jobs/simulate.h"
 #include "outputs/fit_outputs.h"
@@ -273,7 +276,7 @@ void WriteStationsCsvRate(benchmark::State& state) {
 
 // incal batch over a fleet of 200-station datasets with every output, at
 // 1 and 2 jobs (fits per second).
-void BatchThroughput(benchmark::State& state) {
+void BatchThroughput(benchmark::State& state, bool record) {
   const size_t datasets = 64;
   const std::string dir = ScratchDir("batch-" + std::to_string(state.range(0)));
   static std::string fleet;  // made once: datasets/*.csv and the configs
@@ -299,12 +302,60 @@ void BatchThroughput(benchmark::State& state) {
   BatchOptions options;
   options.jobs = static_cast<int>(state.range(0));
   options.force = true;
+  if (record) options.record_db = dir + "/history.db";
   for (auto _ : state) {
     BatchRun run = RunBatch(config, Plugins(), options);
     benchmark::DoNotOptimize(run.rows.data());
   }
   state.counters["fits_per_s"] =
       benchmark::Counter(static_cast<double>(datasets), benchmark::Counter::kIsIterationInvariantRate);
+  std::filesystem::remove_all(dir);
+}
+
+// A calibration of tool `tool` with 21 coefficients, its manifest hash unique.
+CalibrationRecord SyntheticCalibration(long tool, long i) {
+  CalibrationRecord r;
+  r.manifest_sha256 = std::to_string(tool) + "-" + std::to_string(i);
+  r.serial = "T" + std::to_string(tool);
+  char date[32];
+  std::snprintf(date, sizeof date, "2026-01-01T00:%02ld:%02ldZ", (i / 60) % 60, i % 60);
+  r.calibrated_at = date;
+  r.recorded_at = date;
+  r.status = "converged";
+  r.reference_gravity = 1.0;
+  r.reference_field_nT = 50000.0;
+  for (int k = 0; k < 21; ++k)
+    r.coefficients.push_back({"C" + std::to_string(k), 1.0 + 1e-6 * static_cast<double>(i % 7), 1e-5, "g", "bias"});
+  return r;
+}
+
+// One calibration recorded (its own transaction), per iteration.
+void HistoryRecord(benchmark::State& state) {
+  const std::string dir = ScratchDir("history-record");
+  HistoryDb db(dir + "/h.db", HistoryDb::Mode::kWrite);
+  long i = 0;
+  for (auto _ : state) {
+    const bool added = db.Record(SyntheticCalibration(i % 1000, i));
+    benchmark::DoNotOptimize(added);
+    ++i;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// `incal history` over state.range(0) calibrations of 1000 tools: the read
+// and the drift analysis (the database built outside the timed loop).
+void HistoryQuery(benchmark::State& state) {
+  const long n = state.range(0);
+  const std::string dir = ScratchDir("history-query");
+  {
+    HistoryDb db(dir + "/h.db", HistoryDb::Mode::kWrite);
+    for (long i = 0; i < n; ++i) db.Record(SyntheticCalibration(i % 1000, i / 1000));
+  }
+  const HistoryDb db(dir + "/h.db", HistoryDb::Mode::kRead);
+  for (auto _ : state) {
+    const std::vector<ToolHistory> tools = AnalyseDrift(db.Calibrations(), DriftOptions{});
+    benchmark::DoNotOptimize(tools.data());
+  }
   std::filesystem::remove_all(dir);
 }
 
@@ -340,8 +391,13 @@ void RegisterAll() {
       ->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ReadCsv", ReadCsv)->Arg(100000)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("WriteStationsCsv", WriteStationsCsvRate)->Arg(100000)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("Batch/64x200/jobs", BatchThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
+  benchmark::RegisterBenchmark("Batch/64x200/jobs", [](benchmark::State& s) { BatchThroughput(s, false); })
+      ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("Batch/64x200/record/jobs", [](benchmark::State& s) { BatchThroughput(s, true); })
+      ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("History/Record", HistoryRecord)->Unit(benchmark::kMicrosecond)->UseRealTime();
+  benchmark::RegisterBenchmark("History/Query", HistoryQuery)->Arg(100000)->Unit(benchmark::kMillisecond)
+      ->Iterations(3);
 }
 
 }  // namespace

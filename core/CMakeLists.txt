@@ -7,6 +7,7 @@ set(INCAL_CORE_LAYERS base io geometry data plugin_host problem fit outputs cert
 add_library(incal_core STATIC
   # base: text, numbers, JSON, hashing, threads
   base/csv_text.cc
+  base/json_reader.cc
   base/json_writer.cc
   base/number_text.cc
   base/ordered_blocks.cc

@@ -23,6 +23,8 @@
 #include "fit/static_fit.h"
 #include "io/yaml_util.h"
 #include "export/export.h"
+#include "history/drift.h"
+#include "history/history_db.h"
 #include "jobs/apply.h"
 #include "jobs/bench.h"
 #include "jobs/bench_outputs.h"
@@ -396,6 +398,60 @@ PYBIND11_MODULE(_incal, m) {
     py::dict files;
     for (const auto& f : r.files) files[py::str(f.name)] = f.content;
     return py::make_tuple(files, r.notes, r.warnings);
+  });
+
+  // (calibrations, coefficients): rows as dicts, for DataFrames.
+  m.def("_history", [](const std::string& db_path, const std::string& serial, const std::string& since, double k,
+                       int trend, int overdue_days) {
+    DriftOptions o;
+    o.k_sigma = k;
+    o.trend_calibrations = trend;
+    o.overdue_days = overdue_days;
+    const std::vector<ToolHistory> tools = WithoutGil([&] {
+      const HistoryDb db(db_path, HistoryDb::Mode::kRead);
+      return AnalyseDrift(db.Calibrations(serial, since), o);
+    });
+    auto opt = [](const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); };
+    py::list calibrations, coefficients;
+    for (const ToolHistory& t : tools)
+      for (size_t i = 0; i < t.calibrations.size(); ++i) {
+        const CalibrationRecord& c = t.calibrations[i];
+        py::dict row;
+        row["serial"] = c.serial;
+        row["calibrated_at"] = c.calibrated_at;
+        row["status"] = c.status;
+        row["model"] = c.model;
+        row["manifest_sha256"] = c.manifest_sha256;
+        row["output_dir"] = c.output_dir;
+        row["dev_rms"] = opt(c.dev_rms);
+        row["rb_rms"] = opt(c.rb_rms);
+        row["azim_rms"] = opt(c.azim_rms);
+        row["certificate"] = c.certificate;
+        row["overdue"] = t.overdue && i + 1 == t.calibrations.size();
+        calibrations.append(row);
+        for (const auto& k : c.coefficients) {
+          py::dict r;
+          r["serial"] = c.serial;
+          r["calibrated_at"] = c.calibrated_at;
+          r["coefficient"] = k.name;
+          r["value"] = k.value;
+          r["sigma"] = opt(k.sigma);
+          r["unit"] = k.unit;
+          r["change"] = py::none();
+          r["change_sigma"] = py::none();
+          r["drift"] = false;
+          r["trend"] = false;
+          for (const auto& ch : t.changes[i])
+            if (ch.name == k.name) {
+              r["change"] = ch.change;
+              r["change_sigma"] = opt(ch.sigma);
+              r["drift"] = ch.drift;
+              r["trend"] = ch.trend;
+            }
+          coefficients.append(r);
+        }
+      }
+    return py::make_tuple(calibrations, coefficients);
   });
 
   m.def("_simulate", [](const std::string& text, const std::string& path, const std::vector<std::string>& overrides,

@@ -63,6 +63,7 @@ add_executable(incal_tests
   gauss_newton_test.cc
   imu_tk_xsens_test.cc
   invariant_test.cc
+  json_reader_test.cc
   json_writer_test.cc
   geometry_test.cc
   least_squares_problem_test.cc

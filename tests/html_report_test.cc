@@ -136,5 +136,33 @@ validation: {kind: kfold, k: 3}
   ExpectRendersInChromium(dir / "cmp/report.html", 5, dir);
 }
 
+// history.html: a tool whose magnetometer bias moved by 300 nT between two
+// calibrations is flagged, with that coefficient plotted against time.
+TEST(HtmlReport, HistoryReportShowsTheFlaggedCoefficientAndRenders) {
+  TempDir dir("history-html");
+  const Simulation first = Simulate(test::StandConfig("linear21", {}, 5), test::BuildPlugins());
+  for (int month = 1; month <= 2; ++month) {
+    SimulationConfig sim = test::StandConfig("linear21", {}, 50 + month);
+    for (size_t i = 0; i < first.names.size(); ++i) sim.values[first.names[i]] = first.truth[i];
+    if (month == 2) sim.values["B_Bx"] += 300.0;
+    sim.output_dir = dir / "data";
+    WriteSimulation(sim, Simulate(sim, test::BuildPlugins()));
+    WriteFile(dir / "fit.yaml", test::kStandFitConfig);
+    const std::string out = "m" + std::to_string(month);
+    ASSERT_EQ(RunIncal("fit fit.yaml --out " + out + " --quiet --record h.db --set tool.serial=MWD-9 --set tool.date=2026-0" +
+                           std::to_string(month) + "-01",
+                       dir.path().string())
+                  .exit_code,
+              0);
+  }
+  const test::CommandResult r = RunIncal("history h.db --out hist", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("B_Bx: drift +"), std::string::npos) << r.output;
+  const std::string html = ReadFile(dir / "hist/history.html");
+  ExpectSelfContained(html, 1);
+  EXPECT_NE(html.find("MWD-9: B_Bx"), std::string::npos);
+  ExpectRendersInChromium(dir / "hist/history.html", 1, dir);
+}
+
 }  // namespace
 }  // namespace incal

@@ -7,9 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
 #include "base/errors.h"
+#include "base/json_reader.h"
 #include "base/sha256.h"
 #include "io/output_set.h"
 #include "outputs/coefficients_file.h"
@@ -33,49 +32,37 @@ std::string Bytes(const std::string& path) {
   return s.str();
 }
 
-std::optional<double> Number(const YAML::Node& n) {
-  if (!n || !n.IsScalar() || n.Scalar() == "null") return std::nullopt;
-  return n.as<double>();
-}
-
-std::string Text(const YAML::Node& n) { return n && n.IsScalar() ? n.Scalar() : ""; }
+std::optional<double> Number(const JsonValue* v) { return v ? v->Number() : std::nullopt; }
+std::string Text(const JsonValue* v) { return v ? v->Text() : ""; }
 
 // The validation figures: held-out stations when there are any, else the fit's.
-void ReadAngles(const YAML::Node& report, CalibrationRecord* r) {
-  const YAML::Node after = report["angles"]["after"];
+void ReadAngles(const JsonValue& report, CalibrationRecord* r) {
+  const JsonValue* after = report.At({"angles", "after"});
   if (!after) return;
-  const bool holdout = after["holdout"] && after["holdout"]["inc"] && after["holdout"]["inc"]["n"] &&
-                       after["holdout"]["inc"]["n"].as<long>() > 0;
-  const YAML::Node a = after[holdout ? "holdout" : "fit"];
+  const std::optional<double> n_holdout = Number(after->At({"holdout", "inc", "n"}));
+  const bool holdout = n_holdout && *n_holdout > 0;
+  const JsonValue* a = after->Find(holdout ? "holdout" : "fit");
   r->validation_split = holdout ? "holdout" : "fit";
   if (!a) return;
-  r->dev_rms = Number(a["inc"]["rms"]);
-  r->rb_rms = Number(a["tf"]["rms"]);
-  r->azim_rms = Number(a["azi"]["rms"]);
-  r->dev_max = Number(a["inc"]["max_abs"]);
-  r->rb_max = Number(a["tf"]["max_abs"]);
-  r->azim_max = Number(a["azi"]["max_abs"]);
+  r->dev_rms = Number(a->At({"inc", "rms"}));
+  r->rb_rms = Number(a->At({"tf", "rms"}));
+  r->azim_rms = Number(a->At({"azi", "rms"}));
+  r->dev_max = Number(a->At({"inc", "max_abs"}));
+  r->rb_max = Number(a->At({"tf", "max_abs"}));
+  r->azim_max = Number(a->At({"azi", "max_abs"}));
 }
 
 void ReadReport(const std::string& path, CalibrationRecord* r) {
-  YAML::Node report;
-  try {
-    report = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": cannot be read as JSON: " + e.what());
-  }
-  r->status = Text(report["status"]);
-  r->incal_version = Text(report["incal_version"]);
-  r->model = Text(report["model"]);
-  r->solver = Text(report["solver"]);
-  r->objective = Text(report["objective"]);
+  const JsonValue report = ParseJson(Bytes(path), path);
+  r->status = Text(report.Find("status"));
+  r->incal_version = Text(report.Find("incal_version"));
+  r->model = Text(report.Find("model"));
+  r->solver = Text(report.Find("solver"));
+  r->objective = Text(report.Find("objective"));
   ReadAngles(report, r);
-  const YAML::Node qc = report["qc"];
-  if (qc) {
-    r->qc_gravity_rms = Number(qc["gravity_total"]["rms"]);
-    r->qc_field_rms_nT = Number(qc["field_total"]["rms"]);
-    r->qc_dip_rms_deg = Number(qc["dip"]["rms"]);
-  }
+  r->qc_gravity_rms = Number(report.At({"qc", "gravity_total", "rms"}));
+  r->qc_field_rms_nT = Number(report.At({"qc", "field_total", "rms"}));
+  r->qc_dip_rms_deg = Number(report.At({"qc", "dip", "rms"}));
 }
 
 }  // namespace
@@ -110,11 +97,8 @@ CalibrationRecord ReadCalibrationRecord(const std::string& dir) {
   if (c.reference.has_field) r.reference_field_nT = c.reference.field_nT;
   ReadReport((d / "report.json").string(), &r);
   if (fs::exists(d / "certificate.json")) {
-    try {
-      r.certificate = Text(YAML::LoadFile((d / "certificate.json").string())["verdict"]);
-    } catch (const YAML::Exception& e) {
-      throw ConfigError((d / "certificate.json").string() + ": cannot be read: " + e.what());
-    }
+    const std::string path = (d / "certificate.json").string();
+    r.certificate = Text(ParseJson(Bytes(path), path).Find("verdict"));
   }
   return r;
 }

@@ -50,7 +50,10 @@ std::optional<double> Combined(const std::optional<double>& a, const std::option
   return std::hypot(*a, *b);
 }
 
-const RecordedCoefficient* Find(const CalibrationRecord& c, const std::string& name) {
+// Coefficient `name` of c; `hint` is where it usually is (the same model
+// lists its coefficients in the same order every time).
+const RecordedCoefficient* Find(const CalibrationRecord& c, const std::string& name, size_t hint = 0) {
+  if (hint < c.coefficients.size() && c.coefficients[hint].name == name) return &c.coefficients[hint];
   for (const auto& k : c.coefficients)
     if (k.name == name) return &k;
   return nullptr;
@@ -61,7 +64,7 @@ std::vector<CoefficientChange> Changes(const CalibrationRecord& prev, const Cali
   std::vector<CoefficientChange> out;
   for (size_t i = 0; i < cur.coefficients.size(); ++i) {
     const RecordedCoefficient& k = cur.coefficients[i];
-    const RecordedCoefficient* p = Find(prev, k.name);
+    const RecordedCoefficient* p = Find(prev, k.name, i);
     if (!p) continue;  // another model: nothing to compare
     CoefficientChange ch;
     ch.name = k.name;
@@ -101,9 +104,9 @@ void MarkTrends(ToolHistory* t, const DriftOptions& o) {
 
 std::string Describe(const CoefficientChange& c, const DriftOptions& o) {
   char buf[300];
-  std::snprintf(buf, sizeof buf, "%s: %s %+.4g %s since the previous calibration (%.1f sigma; limit %.3g)",
+  std::snprintf(buf, sizeof buf, "%s: %s %+.4g %s since the previous calibration (%.1f sigma; limit %.3g %s)",
                 c.name.c_str(), c.drift ? "drift" : "trend", c.change, c.unit.c_str(),
-                c.sigma && *c.sigma > 0 ? std::abs(c.change) / *c.sigma : 0.0, c.limit);
+                c.sigma && *c.sigma > 0 ? std::abs(c.change) / *c.sigma : 0.0, c.limit, c.unit.c_str());
   std::string s = buf;
   if (c.trend) s += ", moving the same way over the last " + std::to_string(o.trend_calibrations) + " calibrations";
   return s;
@@ -111,9 +114,9 @@ std::string Describe(const CoefficientChange& c, const DriftOptions& o) {
 
 }  // namespace
 
-std::vector<ToolHistory> AnalyseDrift(const std::vector<CalibrationRecord>& records, const DriftOptions& o) {
+std::vector<ToolHistory> AnalyseDrift(std::vector<CalibrationRecord> records, const DriftOptions& o) {
   std::map<std::string, ToolHistory> tools;
-  for (const auto& r : records) tools[r.serial].calibrations.push_back(r);
+  for (auto& r : records) tools[r.serial].calibrations.push_back(std::move(r));
   const std::optional<std::time_t> now = o.now.empty() ? std::optional<std::time_t>(std::time(nullptr)) : Parse(o.now);
   std::vector<ToolHistory> out;
   for (auto& [serial, t] : tools) {

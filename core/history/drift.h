@@ -46,7 +46,7 @@ struct ToolHistory {
 };
 
 // Records in any order: grouped per serial, each tool in time order.
-std::vector<ToolHistory> AnalyseDrift(const std::vector<CalibrationRecord>& records, const DriftOptions& options);
+std::vector<ToolHistory> AnalyseDrift(std::vector<CalibrationRecord> records, const DriftOptions& options);
 
 }  // namespace incal
 

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <filesystem>
+#include <unordered_map>
 #include <fstream>
 #include <vector>
 
@@ -166,7 +167,13 @@ void HistoryDb::Execute(const std::string& sql) const {
 }
 
 void HistoryDb::CheckOrCreate(Mode mode) {
-  if (mode == Mode::kWrite) Execute("PRAGMA journal_mode = WAL");
+  if (mode == Mode::kWrite) {
+    Execute("PRAGMA journal_mode = WAL");
+    // In WAL mode NORMAL keeps every commit atomic (a killed writer leaves
+    // whole records); only a power failure may lose the latest ones, which
+    // their output sets still hold (history import records them again).
+    Execute("PRAGMA synchronous = NORMAL");
+  }
   // One writer at a time creates the schema; the others then see it.
   if (mode == Mode::kWrite) Execute("BEGIN IMMEDIATE");
   const long app = PragmaInt(db_, "application_id", path_);
@@ -234,31 +241,52 @@ bool HistoryDb::Record(const CalibrationRecord& r) {
 }
 
 std::vector<CalibrationRecord> HistoryDb::Calibrations(const std::string& serial, const std::string& since) const {
-  std::string sql = std::string("SELECT id, ") + kCalibrationColumns + " FROM calibrations WHERE 1 = 1";
-  if (!serial.empty()) sql += " AND serial = ?1";
-  if (!since.empty()) sql += " AND calibrated_at >= ?2";
-  sql += " ORDER BY serial, calibrated_at, id";
-  Statement s(db_, sql, path_);
-  if (!serial.empty()) s.Text(1, serial);
-  if (!since.empty()) s.Text(2, since);
-  std::vector<CalibrationRecord> out;
-  std::vector<long> ids, counts;
-  while (s.Step() == SQLITE_ROW) {
-    out.push_back(ReadRow(s));
-    ids.push_back(s.ColumnInt(0));
-    counts.push_back(s.ColumnInt(29));
-  }
-  Statement c(db_, "SELECT name, value, sigma, unit, kind FROM coefficients WHERE calibration_id = ?1 ORDER BY position",
+  std::string where = " WHERE 1 = 1";
+  if (!serial.empty()) where += " AND serial = ?1";
+  if (!since.empty()) where += " AND calibrated_at >= ?2";
+  auto bind = [&](Statement& s) {
+    if (!serial.empty()) s.Text(1, serial);
+    if (!since.empty()) s.Text(2, since);
+  };
+  Statement s(db_, std::string("SELECT id, ") + kCalibrationColumns + " FROM calibrations" + where +
+                       " ORDER BY serial, calibrated_at, id",
               path_);
-  for (size_t i = 0; i < out.size(); ++i) {
-    c.Int(1, ids[i]);
-    while (c.Step() == SQLITE_ROW)
-      out[i].coefficients.push_back({c.ColumnText(0), *c.ColumnReal(1), c.ColumnReal(2), c.ColumnText(3), c.ColumnText(4)});
-    c.Reset();
+  bind(s);
+  std::vector<CalibrationRecord> out;
+  std::vector<long> counts;
+  std::unordered_map<long, size_t> index;  // calibration id -> position in out
+  {
+    Statement n(db_, "SELECT count(*) FROM calibrations" + where, path_);
+    bind(n);
+    const size_t rows = n.Step() == SQLITE_ROW ? static_cast<size_t>(n.ColumnInt(0)) : 0;
+    out.reserve(rows);
+    counts.reserve(rows);
+    index.reserve(rows);
+  }
+  while (s.Step() == SQLITE_ROW) {
+    index[s.ColumnInt(0)] = out.size();
+    out.push_back(ReadRow(s));
+    counts.push_back(s.ColumnInt(29));
+    out.back().coefficients.reserve(static_cast<size_t>(counts.back()));
+  }
+  // Every coefficient in one pass (one statement, not one per calibration).
+  const std::string which =
+      serial.empty() && since.empty() ? "" : " WHERE calibration_id IN (SELECT id FROM calibrations" + where + ")";
+  Statement c(db_,
+              "SELECT calibration_id, name, value, sigma, unit, kind FROM coefficients" + which +
+                  " ORDER BY calibration_id, position",
+              path_);
+  bind(c);
+  while (c.Step() == SQLITE_ROW) {
+    auto it = index.find(c.ColumnInt(0));
+    if (it == index.end()) continue;
+    out[it->second].coefficients.push_back(
+        {c.ColumnText(1), *c.ColumnReal(2), c.ColumnReal(3), c.ColumnText(4), c.ColumnText(5)});
+  }
+  for (size_t i = 0; i < out.size(); ++i)
     if (static_cast<long>(out[i].coefficients.size()) != counts[i])
       Fail("calibration of '" + out[i].serial + "' at " + out[i].calibrated_at + " lists " + std::to_string(counts[i]) +
            " coefficients but holds " + std::to_string(out[i].coefficients.size()));
-  }
   return out;
 }
 
@@ -272,6 +300,17 @@ std::string FileSha256(const std::string& path) {
     h.Update(buf.data(), static_cast<size_t>(in.gcount()));
   }
   return h.HexDigest();
+}
+
+bool HistoryRecorder::Record(const std::string& db_path, const std::string& dir, const std::string& config_sha256,
+                             const std::string& data_sha256) {
+  CalibrationRecord r = ReadCalibrationRecord(dir);
+  r.config_sha256 = config_sha256;
+  r.data_sha256 = data_sha256;
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_ptr<HistoryDb>& db = open_[db_path];
+  if (!db) db = std::make_unique<HistoryDb>(db_path, HistoryDb::Mode::kWrite);
+  return db->Record(r);
 }
 
 bool RecordOutputSet(const std::string& db_path, const std::string& dir, const std::string& config_sha256,

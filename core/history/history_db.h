@@ -6,6 +6,9 @@
 #ifndef INCAL_HISTORY_DB_H_
 #define INCAL_HISTORY_DB_H_
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -51,6 +54,19 @@ class HistoryDb {
 // false when the set was recorded before.
 bool RecordOutputSet(const std::string& db_path, const std::string& dir, const std::string& config_sha256 = "",
                      const std::string& data_sha256 = "");
+
+// Records output sets into databases kept open (one connection each, used
+// one record at a time): a batch's recorder. Opening a database per record
+// would checkpoint and sync its WAL at every close. Thread-safe.
+class HistoryRecorder {
+ public:
+  bool Record(const std::string& db_path, const std::string& dir, const std::string& config_sha256,
+              const std::string& data_sha256);
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<HistoryDb>> open_;
+};
 
 // SHA-256 (hex) of a file's bytes, read in pieces; "" when it cannot be read.
 std::string FileSha256(const std::string& path);

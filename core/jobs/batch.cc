@@ -190,6 +190,7 @@ struct BatchContext {
   std::string rows_dir;
   Durability durability;
   PluginHashes* plugin_hashes;
+  HistoryRecorder* history;  // the history databases, kept open for the run
 };
 
 std::vector<size_t> DatasetsOfShard(const BatchConfig& config, const Shard& shard) {
@@ -275,12 +276,12 @@ BatchRow ProcessDataset(const BatchContext& ctx, size_t i, DatasetConfigs* confi
                           : fit_config                    ? fit_config->history_db
                                                           : ctx.options.record_db;
   if (resumed) {
-    if (!db.empty()) RecordOutputSet(db, out_dir, inputs.config_sha256, inputs.data_sha256);
+    if (!db.empty()) ctx.history->Record(db, out_dir, inputs.config_sha256, inputs.data_sha256);
     return std::move(*resumed);
   }
   std::string manifest_sha256;  // of the set written, which the row vouches for
   BatchRow fresh = FitDataset(ctx, ds, fit_config, configs, out_dir, &manifest_sha256);
-  if (!db.empty() && !manifest_sha256.empty()) RecordOutputSet(db, out_dir, inputs.config_sha256, inputs.data_sha256);
+  if (!db.empty() && !manifest_sha256.empty()) ctx.history->Record(db, out_dir, inputs.config_sha256, inputs.data_sha256);
   fresh.index = i;
   fresh.total = ctx.config.datasets.size();
   fresh.dataset = ds.path;
@@ -318,7 +319,8 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
   const Durability durability = options.durable ? Durability::kSyncEach : Durability::kDeferred;
   std::unique_ptr<DeferredSync> sync;
   if (!options.durable) sync = std::make_unique<DeferredSync>(config.output_dir);
-  const BatchContext ctx{config, plugins, options, base_text, rows_dir, durability, &plugin_hashes};
+  HistoryRecorder history;
+  const BatchContext ctx{config, plugins, options, base_text, rows_dir, durability, &plugin_hashes, &history};
   std::vector<std::optional<BatchRow>> rows(mine.size());
   // Each thread reads its own copy of the base: yaml-cpp nodes are not safe to share.
   std::vector<DatasetConfigs> configs;

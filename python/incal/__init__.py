@@ -18,7 +18,7 @@ import numpy as np
 from . import _incal
 from ._incal import ConfigError, DataError, Error, OutputError, PluginError
 
-__all__ = ["fit", "apply", "export", "simulate", "plugins", "compare", "bench", "FitResult",
+__all__ = ["fit", "apply", "export", "history", "simulate", "plugins", "compare", "bench", "FitResult",
            "Error", "ConfigError", "DataError", "PluginError", "OutputError"]
 
 def _pandas():
@@ -236,6 +236,19 @@ def export(coefficients, format, data=None, float32=False, approximate=False, fo
     for w in warnings:
         _w.warn(w)
     return dict(files) if format == "c" else next(iter(files.values()))
+
+
+def history(db, serial=None, since=None, k=4.0, trend=3, overdue_days=365):
+    """The calibration history (docs/history.md) as two DataFrames: (calibrations, coefficients).
+    calibrations: a row per calibration in time order per tool (serial, calibrated_at, status,
+    model, manifest_sha256, output_dir, dev_rms, rb_rms, azim_rms, certificate, overdue);
+    coefficients: a row per calibration and coefficient with its value and sigma, and its change
+    since the tool's previous calibration (change, change_sigma, drift, trend) as `incal history`
+    judges them."""
+    calibrations, coefficients = _incal._history(os.fspath(db), serial or "", since or "", float(k), int(trend),
+                                                 int(overdue_days))
+    pd = _pandas()
+    return pd.DataFrame(list(calibrations)), pd.DataFrame(list(coefficients))
 
 
 def simulate(config, seed=None, plugin_path=(), **overrides):

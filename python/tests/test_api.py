@@ -321,3 +321,18 @@ def test_export_returns_what_the_cli_writes(cli_fit, tmp_path):
         assert (tmp_path / "c" / name).read_text() == text
     with pytest.raises(incal.Error, match="unknown export format 'jsn'.*json"):
         incal.export(coefficients, "jsn")
+
+
+def test_history_returns_what_the_cli_flags(tmp_path):
+    for month in (1, 2):
+        subprocess.run([CLI, "fit", CONFIG, "--out", str(tmp_path / f"m{month}"), "--quiet", "--record",
+                        str(tmp_path / "h.db"), "--set", "tool.serial=MWD-7", "--set", f"tool.date=2026-0{month}-01"],
+                       check=True, capture_output=True)
+    calibrations, coefficients = incal.history(tmp_path / "h.db")
+    assert list(calibrations["calibrated_at"]) == ["2026-01-01", "2026-02-01"]
+    assert list(calibrations["serial"]) == ["MWD-7", "MWD-7"]
+    assert len(coefficients) == 42
+    second = coefficients[coefficients["calibrated_at"] == "2026-02-01"]
+    assert (second["change"] == 0).all() and not second["drift"].any()  # the same data twice
+    with pytest.raises(incal.ConfigError, match="no such history database"):
+        incal.history(tmp_path / "absent.db")
