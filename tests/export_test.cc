@@ -179,6 +179,11 @@ TEST(Export, ImuTkReproducesCorrectedVectorsUpToItsRotationGauge) {
   std::istringstream in(text);
   double v[21];
   for (double& x : v) ASSERT_TRUE(in >> x) << r.output;
+  std::string rest, word;
+  while (in >> word) rest += word + " ";
+  EXPECT_EQ(rest.rfind("# incal ", 0), 0u) << "after the numbers, only the provenance: " << rest;
+  EXPECT_NE(rest.find("sha256"), std::string::npos);
+  EXPECT_NE(rest.find("fit status: converged"), std::string::npos);
   const Eigen::Matrix3d T = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v);
   const Eigen::Matrix3d K = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v + 9);
   const Eigen::Vector3d b(v[18], v[19], v[20]);

@@ -160,7 +160,10 @@ std::string ExportImuTk(const ExportSource& s, std::vector<std::string>* notes) 
   notes->push_back("imu_tk's frame is incal's corrected frame rotated: G = Q a with Q = [" + Rows(Q.row(0)).substr(0, Rows(Q.row(0)).size() - 1) +
                    "; " + Rows(Q.row(1)).substr(0, Rows(Q.row(1)).size() - 1) + "; " +
                    Rows(Q.row(2)).substr(0, Rows(Q.row(2)).size() - 1) + "] (docs/export.md, \"imu_tk\")");
-  return Rows(T) + "\n" + Rows(Eigen::Matrix3d(scale.asDiagonal())) + "\n" + Rows(bias) + "\n";
+  // imu_tk's loader reads the 21 numbers and nothing after them: the
+  // provenance and the gauge follow them, where they cannot be misread.
+  return Rows(T) + "\n" + Rows(Eigen::Matrix3d(scale.asDiagonal())) + "\n" + Rows(bias) + "\n" +
+         ProvenanceLines(s, "imu_tk", "# ") + "# " + notes->back() + "\n";
 }
 
 std::string ExportArduPilot(const ExportSource& s, bool approximate, ApproximationError* error,
