@@ -334,9 +334,11 @@ template <typename T>
 struct LikeC {
   const ExportSource& s;
   std::vector<std::vector<double>> rows[2];
+  std::vector<std::vector<double>> alignment;  // q4, q5, q6 per temperature power
 
   explicit LikeC(const ExportSource& src) : s(src) {
     for (int t = 0; t < 2; ++t) rows[t] = TriadTerms(s.terms, t);
+    for (const auto& f : s.terms.by_power) alignment.emplace_back(f.alignment, f.alignment + 3);
   }
   T At(const std::vector<std::vector<double>>& r, size_t i, T d) const {
     T v = T(r[0][i]), p = T(1);
@@ -362,9 +364,8 @@ struct LikeC {
     nf.triad[0] = Triad(0, d);
     nf.triad[1] = Triad(1, d);
     nf.alignment_form = s.terms.by_power[0].alignment_form;
-    std::vector<std::vector<double>> q;
-    for (const auto& f : s.terms.by_power) q.emplace_back(f.alignment, f.alignment + 3);
-    for (int i = 0; i < 3; ++i) nf.alignment[i] = nf.alignment_form == INCAL_ALIGNMENT_NONE ? 0.0 : At(q, i, d);
+    for (int i = 0; i < 3; ++i)
+      nf.alignment[i] = nf.alignment_form == INCAL_ALIGNMENT_NONE ? 0.0 : At(alignment, i, d);
     T rg[3], rb[3];
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)

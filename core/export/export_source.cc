@@ -1,27 +1,18 @@
 #include "export/export_source.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include "base/errors.h"
 #include "base/sha256.h"
 #include "incal/version.h"
+#include "io/input_file.h"
 #include "jobs/apply.h"
 
 namespace incal {
 
 namespace {
-
-std::string FileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The data the fit read, as its report.json beside the coefficients names it.
 std::string FitDataPath(const std::string& coefficients_path) {
@@ -97,7 +88,7 @@ ExportSource LoadExportSource(const std::string& coefficients_path, const Export
   s.warnings = m.warnings;
   s.coefficients = m.coefficients;
   CheckVersion(s.coefficients, coefficients_path, options.force, &s.warnings);
-  s.coefficients_sha256 = Sha256Hex(FileBytes(coefficients_path));
+  s.coefficients_sha256 = Sha256Hex(ReadInputFile(coefficients_path, kMaxConfigBytes, "the coefficients file", true));
   s.model_description = ModelDescription(s.coefficients);
   s.terms = StateNormalForm(*m.model, m.params, s.coefficients.temperature);
   s.gravity = m.model->UsesTriad(INCAL_TRIAD_GRAVITY);

@@ -157,9 +157,13 @@ std::string ExportImuTk(const ExportSource& s, std::vector<std::string>* notes) 
   const Eigen::Matrix3d T = U * scale.cwiseInverse().asDiagonal();
   const Eigen::Vector3d bias = -f.A.inverse() * f.c;
   const Eigen::Matrix3d Q = f.A * U.inverse();
-  notes->push_back("imu_tk's frame is incal's corrected frame rotated: G = Q a with Q = [" + Rows(Q.row(0)).substr(0, Rows(Q.row(0)).size() - 1) +
-                   "; " + Rows(Q.row(1)).substr(0, Rows(Q.row(1)).size() - 1) + "; " +
-                   Rows(Q.row(2)).substr(0, Rows(Q.row(2)).size() - 1) + "] (docs/export.md, \"imu_tk\")");
+  std::string q;
+  for (int i = 0; i < 3; ++i) {
+    const std::string row = Rows(Q.row(i));
+    q += (i ? "; " : "") + row.substr(0, row.size() - 1);  // without its line end
+  }
+  notes->push_back("imu_tk's frame is incal's corrected frame rotated: G = Q a with Q = [" + q +
+                   "] (docs/export.md, \"imu_tk\")");
   // imu_tk's loader reads the 21 numbers and nothing after them: the
   // provenance and the gauge follow them, where they cannot be misread.
   return Rows(T) + "\n" + Rows(Eigen::Matrix3d(scale.asDiagonal())) + "\n" + Rows(bias) + "\n" +

@@ -2,14 +2,14 @@
 
 #include <sys/stat.h>
 
+#include <cstdint>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "base/errors.h"
 #include "base/json_reader.h"
 #include "base/sha256.h"
+#include "io/input_file.h"
 #include "io/output_set.h"
 #include "outputs/coefficients_file.h"
 
@@ -23,13 +23,6 @@ std::string Utc(std::time_t t) {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
-}
-
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::optional<double> Number(const JsonValue* v) { return v ? v->Number() : std::nullopt; }
@@ -53,7 +46,7 @@ void ReadAngles(const JsonValue& report, CalibrationRecord* r) {
 }
 
 void ReadReport(const std::string& path, CalibrationRecord* r) {
-  const JsonValue report = ParseJson(Bytes(path), path);
+  const JsonValue report = ParseJson(ReadInputFile(path, UINT64_MAX, "a fit's report", true), path);
   r->status = Text(report.Find("status"));
   r->incal_version = Text(report.Find("incal_version"));
   r->model = Text(report.Find("model"));
@@ -81,7 +74,7 @@ CalibrationRecord ReadCalibrationRecord(const std::string& dir) {
     throw ConfigError(dir + ": not a fit's output set (coefficients.yaml and report.json expected)");
   CalibrationRecord r;
   r.output_dir = d.string();
-  r.manifest_sha256 = Sha256Hex(Bytes((d / kManifestName).string()));
+  r.manifest_sha256 = Sha256Hex(ReadInputFile((d / kManifestName).string(), kMaxConfigBytes, "the manifest", true));
   const CoefficientsFile c = CoefficientsFile::Read((d / "coefficients.yaml").string());
   r.serial = c.tool.serial;
   r.tool_type = c.tool.type;
@@ -98,7 +91,7 @@ CalibrationRecord ReadCalibrationRecord(const std::string& dir) {
   ReadReport((d / "report.json").string(), &r);
   if (fs::exists(d / "certificate.json")) {
     const std::string path = (d / "certificate.json").string();
-    r.certificate = Text(ParseJson(Bytes(path), path).Find("verdict"));
+    r.certificate = Text(ParseJson(ReadInputFile(path, kMaxConfigBytes, "certificate.json", true), path).Find("verdict"));
   }
   return r;
 }

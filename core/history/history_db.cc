@@ -3,13 +3,12 @@
 #include <sqlite3.h>
 
 #include <filesystem>
-#include <unordered_map>
 #include <fstream>
+#include <unordered_map>
 #include <vector>
 
-#include "base/sha256.h"
-
 #include "base/errors.h"
+#include "base/sha256.h"
 
 namespace incal {
 
@@ -315,11 +314,8 @@ bool HistoryRecorder::Record(const std::string& db_path, const std::string& dir,
 
 bool RecordOutputSet(const std::string& db_path, const std::string& dir, const std::string& config_sha256,
                      const std::string& data_sha256) {
-  CalibrationRecord r = ReadCalibrationRecord(dir);
-  r.config_sha256 = config_sha256;
-  r.data_sha256 = data_sha256;
-  HistoryDb db(db_path, HistoryDb::Mode::kWrite);
-  return db.Record(r);
+  HistoryRecorder recorder;
+  return recorder.Record(db_path, dir, config_sha256, data_sha256);
 }
 
 }  // namespace incal

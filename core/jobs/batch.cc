@@ -272,9 +272,9 @@ BatchRow ProcessDataset(const BatchContext& ctx, size_t i, DatasetConfigs* confi
       ctx.options.force || !fit_config ? std::nullopt : Resumable(out_dir, row_path, inputs, &refit_reason);
   // A complete set is recorded in the history whether fitted now or before
   // (once: by its manifest hash).
-  const std::string& db = !ctx.options.record_db.empty() ? ctx.options.record_db
-                          : fit_config                    ? fit_config->history_db
-                                                          : ctx.options.record_db;
+  const std::string db = !ctx.options.record_db.empty() ? ctx.options.record_db
+                         : fit_config                    ? fit_config->history_db
+                                                         : std::string();
   if (resumed) {
     if (!db.empty()) ctx.history->Record(db, out_dir, inputs.config_sha256, inputs.data_sha256);
     return std::move(*resumed);
