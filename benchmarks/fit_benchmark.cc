@@ -274,21 +274,22 @@ void WriteStationsCsvRate(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * bytes);
 }
 
-// incal batch over a fleet of 200-station datasets with every output, at
-// 1 and 2 jobs (fits per second).
-void BatchThroughput(benchmark::State& state, bool record) {
-  const size_t datasets = 64;
+// incal batch over a fleet of `datasets` simulated tools of `stations`
+// stations each with every output, at state.range(0) jobs (fits per
+// second), recording into a history database or not.
+void BatchThroughput(benchmark::State& state, size_t datasets, size_t stations, bool record) {
   const std::string dir = ScratchDir("batch-" + std::to_string(state.range(0)));
-  static std::string fleet;  // made once: datasets/*.csv and the configs
+  static std::map<std::pair<size_t, size_t>, std::string> fleets;  // made once: data/*.csv and the configs
+  std::string& fleet = fleets[{datasets, stations}];
   if (fleet.empty()) {
-    fleet = ScratchDir("fleet");
+    fleet = ScratchDir("fleet-" + std::to_string(datasets) + "x" + std::to_string(stations));
     std::filesystem::create_directories(fleet + "/data");
     for (size_t k = 0; k < datasets; ++k) {
       SimulationConfig sc;
       sc.config_path = "(bench)";
       sc.model.plugin = "linear21";
       sc.schedule.kind = ScheduleKind::kRandom;
-      sc.schedule.count = 200;
+      sc.schedule.count = stations;
       sc.seed = 100 + k;
       std::ofstream(fleet + "/data/tool" + std::to_string(k) + ".csv") << SimulationCsv(Simulate(sc, Plugins()).data);
     }
@@ -391,10 +392,17 @@ void RegisterAll() {
       ->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ReadCsv", ReadCsv)->Arg(100000)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("WriteStationsCsv", WriteStationsCsvRate)->Arg(100000)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("Batch/64x200/jobs", [](benchmark::State& s) { BatchThroughput(s, false); })
-      ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("Batch/64x200/record/jobs", [](benchmark::State& s) { BatchThroughput(s, true); })
-      ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+  // 64 tools of 200 stations, and 256 of 24 (the smallest stand a fit
+  // accepts with a holdout): near 1 000 fits per second, where the cost of
+  // recording each calibration counts most (docs/history.md, "Speed").
+  for (const auto& [datasets, stations] : {std::pair<size_t, size_t>{64, 200}, {256, 24}})
+    for (bool record : {false, true}) {
+      const std::string name = "Batch/" + std::to_string(datasets) + "x" + std::to_string(stations) +
+                               (record ? "/record" : "") + "/jobs";
+      benchmark::RegisterBenchmark(name.c_str(), [datasets = datasets, stations = stations, record](benchmark::State& s) {
+        BatchThroughput(s, datasets, stations, record);
+      })->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+    }
   benchmark::RegisterBenchmark("History/Record", HistoryRecord)->Unit(benchmark::kMicrosecond)->UseRealTime();
   benchmark::RegisterBenchmark("History/Query", HistoryQuery)->Arg(100000)->Unit(benchmark::kMillisecond)
       ->Iterations(3);

@@ -4,10 +4,12 @@
 
 #include "args.h"
 #include "commands.h"
+#include "base/sha256.h"
 #include "certificate/certificate.h"
 #include "certificate/certificate_json.h"
 #include "fit/fit.h"
 #include "history/history_db.h"
+#include "history/record_of_fit.h"
 #include "io/paths.h"
 #include "outputs/fit_outputs.h"
 
@@ -37,11 +39,17 @@ int RunFit(const std::vector<std::string>& argv) {
   }
   std::string written;  // the certificate's files, for the last line
   for (const OutputFile& f : extra) written += "," + f.name;
-  WriteFitOutputs(result, config.output_dir, Durability::kSyncEach, config.threads, std::move(extra));
+  const std::string manifest_sha256 =
+      WriteFitOutputs(result, config.output_dir, Durability::kSyncEach, config.threads, std::move(extra));
   // Recorded only once the set is complete, naming its manifest.
-  const bool recorded = !config.history_db.empty() &&
-                        RecordOutputSet(config.history_db, config.output_dir, FileSha256(config.config_path),
-                                        FileSha256(result.data->path));
+  bool recorded = false;
+  if (!config.history_db.empty()) {
+    CalibrationRecord record = RecordOfFit(result, certificate ? (certificate->pass() ? "pass" : "fail") : "",
+                                           manifest_sha256, config.output_dir);
+    record.config_sha256 = FileSha256(config.config_path);
+    record.data_sha256 = FileSha256(result.data->path);
+    recorded = HistoryDb(config.history_db, HistoryDb::Mode::kWrite).Record(record);
+  }
   if (!args.Flag("--quiet")) {  // --quiet: nothing on stdout; errors still on stderr
     std::printf("%s", SummaryText(result).c_str());
     if (certificate) std::printf("%s", CertificateSummary(*certificate).c_str());

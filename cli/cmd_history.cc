@@ -58,16 +58,16 @@ int RunHistory(const std::vector<std::string>& argv) {
     o.overdue_days = static_cast<int>(ParseNumber(args.Value("--overdue-days"), "--overdue-days", 0, 100000));
   const HistoryDb db(args.positionals()[0], HistoryDb::Mode::kRead);
   const std::string serial = args.Has("--serial") ? args.Value("--serial") : "";
-  const std::vector<CalibrationRecord> records = db.Calibrations(serial, args.Has("--since") ? args.Value("--since") : "");
+  std::vector<CalibrationRecord> records = db.Calibrations(serial, args.Has("--since") ? args.Value("--since") : "");
   if (records.empty())
     throw ConfigError(db.path() + ": no calibrations" + (serial.empty() ? std::string("") : " of serial '" + serial + "'") +
                       (args.Has("--since") ? " since " + args.Value("--since") : std::string("")));
-  const std::vector<ToolHistory> tools = AnalyseDrift(records, o);
+  const std::vector<ToolHistory> tools = AnalyseDrift(std::move(records), o);
   std::printf("%s", HistorySummaryText(tools).c_str());
   if (args.Has("--out")) {
     const std::string out = AbsoluteNormalPath(args.Value("--out"));
-    WriteOutputSet(out, HistoryOutputs(tools, o), {"history.csv", "history.json", "history.html"});
-    std::printf("wrote %s/{history.csv,history.json,history.html}\n", out.c_str());
+    WriteOutputSet(out, HistoryOutputs(tools, o), HistoryOutputNames());
+    std::printf("wrote %s/{history.csv,fleet.csv,history.json,history.html}\n", out.c_str());
   }
   return 0;
 }
@@ -84,7 +84,8 @@ const Command kHistoryCommand = {
     "change since the previous calibration is beyond K combined sigmas (default 4) and beyond the\n"
     "physical limit of its kind, or that moved the same way over the last N calibrations (default\n"
     "3); and the tools not calibrated within D days (default 365; 0: never overdue). --out DIR\n"
-    "writes history.csv, history.json and history.html. --serial and --since (an ISO date) narrow\n"
+    "writes history.csv, fleet.csv (the fleet's spread of each coefficient\n"
+    "by month), history.json and history.html. --serial and --since (an ISO date) narrow\n"
     "it to one tool or recent calibrations.\n"
     "import records existing output folders (skipping those already recorded, by their manifest's\n"
     "SHA-256); merge combines shard databases into OUT.db without duplicates.\n"

@@ -102,8 +102,11 @@ add_library(incal_core STATIC
   # history: the calibration history database and drift
   history/calibration_record.cc
   history/drift.cc
+  history/fleet_spread.cc
   history/history_db.cc
   history/history_outputs.cc
+  history/history_recorder.cc
+  history/record_of_fit.cc
   # export: the calibration in other programs' forms (C, json, imu_tk, ArduPilot, csv)
   export/affine_form.cc
   export/c_export.cc

@@ -442,7 +442,7 @@ PYBIND11_MODULE(_incal, m) {
           r["drift"] = false;
           r["trend"] = false;
           for (const auto& ch : t.changes[i])
-            if (ch.name == k.name) {
+            if (&t.Of(i, ch) == &k) {
               r["change"] = ch.change;
               r["change_sigma"] = opt(ch.sigma);
               r["drift"] = ch.drift;

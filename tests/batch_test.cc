@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
+#include "base/sha256.h"
+#include "history/history_db.h"
 #include "io/output_set.h"
 #include "jobs/batch.h"
 #include "jobs/simulate.h"
@@ -255,6 +257,72 @@ TEST(Batch, DurableRunsEqualDeferredOnes) {
   }
   EXPECT_EQ(WithoutColumn(ReadFile(dir / "a/summary.csv"), "time_ms"),
             WithoutColumn(ReadFile(dir / "b/summary.csv"), "time_ms"));
+}
+
+// Every field of two records but when each was made.
+void ExpectSameRecord(const CalibrationRecord& a, const CalibrationRecord& b) {
+  const std::string* texts_a[] = {&a.manifest_sha256, &a.serial,        &a.tool_type,     &a.operator_name,
+                                  &a.stand,           &a.calibrated_at, &a.incal_version, &a.model,
+                                  &a.solver,          &a.objective,     &a.status,        &a.output_dir,
+                                  &a.validation_split, &a.certificate};
+  const std::string* texts_b[] = {&b.manifest_sha256, &b.serial,        &b.tool_type,     &b.operator_name,
+                                  &b.stand,           &b.calibrated_at, &b.incal_version, &b.model,
+                                  &b.solver,          &b.objective,     &b.status,        &b.output_dir,
+                                  &b.validation_split, &b.certificate};
+  for (size_t i = 0; i < std::size(texts_a); ++i) EXPECT_EQ(*texts_a[i], *texts_b[i]) << "text field " << i;
+  const std::optional<double>* numbers_a[] = {&a.dev_rms, &a.rb_rms, &a.azim_rms, &a.dev_max, &a.rb_max, &a.azim_max,
+                                              &a.qc_gravity_rms, &a.qc_field_rms_nT, &a.qc_dip_rms_deg,
+                                              &a.reference_gravity, &a.reference_field_nT};
+  const std::optional<double>* numbers_b[] = {&b.dev_rms, &b.rb_rms, &b.azim_rms, &b.dev_max, &b.rb_max, &b.azim_max,
+                                              &b.qc_gravity_rms, &b.qc_field_rms_nT, &b.qc_dip_rms_deg,
+                                              &b.reference_gravity, &b.reference_field_nT};
+  for (size_t i = 0; i < std::size(numbers_a); ++i) {
+    ASSERT_TRUE(numbers_a[i]->has_value()) << "number field " << i;
+    EXPECT_EQ(*numbers_a[i], *numbers_b[i]) << "number field " << i;  // exactly: as the files print them
+  }
+  ASSERT_EQ(a.coefficients.size(), b.coefficients.size());
+  for (size_t k = 0; k < a.coefficients.size(); ++k) {
+    const RecordedCoefficient &x = a.coefficients[k], &y = b.coefficients[k];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.value, y.value) << x.name;
+    EXPECT_EQ(x.sigma, y.sigma) << x.name;
+    EXPECT_EQ(x.unit, y.unit) << x.name;
+    EXPECT_EQ(x.kind, y.kind) << x.name;
+  }
+}
+
+TEST(Batch, RecordsEachSetOnceAndAsImportReadsIt) {
+  // A batch records what it fits from memory (RecordOfFit) and what it
+  // resumes from the files: the two must be the same record, and a set
+  // already imported is not recorded again.
+  TempDir dir("batch-record");
+  WriteFleet(dir, 3);
+  WriteFile(dir / "batch.yaml", "base: fit.yaml\ndatasets: {glob: fleet/*.csv}\n");
+  ASSERT_EQ(RunIncal("batch batch.yaml --out out --quiet", dir.path().string()).exit_code, 0);
+  const auto imported = RunIncal("history import h.db out/T01 out/T02 out/T03", dir.path().string());
+  EXPECT_NE(imported.output.find("recorded 3 calibration(s)"), std::string::npos) << imported.output;
+  const auto resumed = RunIncal("batch batch.yaml --out out --quiet --record h.db", dir.path().string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  const std::string db = (dir.path() / "h.db").string();
+  EXPECT_EQ(HistoryDb(db, HistoryDb::Mode::kRead).Calibrations().size(), 3u) << "a resumed set is recorded once";
+  const auto fresh = RunIncal("batch batch.yaml --out fresh --quiet --record h.db --jobs 2", dir.path().string());
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.output;
+  const std::vector<CalibrationRecord> all = HistoryDb(db, HistoryDb::Mode::kRead).Calibrations();
+  ASSERT_EQ(all.size(), 6u);
+  for (const char* name : {"T01", "T02", "T03"}) {
+    SCOPED_TRACE(name);
+    const CalibrationRecord from_files = ReadCalibrationRecord(dir / (std::string("fresh/") + name));
+    const CalibrationRecord* from_memory = nullptr;
+    for (const auto& r : all)
+      if (r.manifest_sha256 == from_files.manifest_sha256) from_memory = &r;
+    ASSERT_NE(from_memory, nullptr) << "the batch's record names the set's manifest";
+    ExpectSameRecord(*from_memory, from_files);
+    EXPECT_EQ(from_memory->config_sha256.size(), 64u);
+    EXPECT_EQ(from_memory->data_sha256, Sha256Hex(ReadFile(dir / (std::string("fleet/") + name + ".csv"))));
+  }
+  const auto again = RunIncal("history import h.db fresh/T01", dir.path().string());
+  EXPECT_NE(again.output.find("recorded 0 calibration(s) in h.db; 1 already recorded"), std::string::npos)
+      << again.output;
 }
 
 TEST(Batch, ConfigErrorsNameTheKey) {

@@ -10,6 +10,7 @@
 #include "fit/fit.h"
 #include "history/drift.h"
 #include "history/history_db.h"
+#include "history/history_recorder.h"
 #include "jobs/simulate.h"
 #include "outputs/fit_outputs.h"
 #include "test_support.h"
@@ -66,7 +67,7 @@ TEST(History, FlagsExactlyTheToolsChangedBeyondNoiseWithTheirCoefficients) {
     EXPECT_EQ(tools[t].calibrations.size(), 3u);
     std::vector<std::string> flagged;
     for (const auto& c : tools[t].changes.back())
-      if (c.drift) flagged.push_back(c.name);
+      if (c.drift) flagged.push_back(tools[t].Of(2, c).name);
     const bool changed = plans[t].serial == "T2" || plans[t].serial == "T3";
     EXPECT_EQ(flagged, changed ? std::vector<std::string>{plans[t].coefficient} : std::vector<std::string>{});
     EXPECT_EQ(tools[t].flagged(), changed);
@@ -155,6 +156,46 @@ TEST(History, ImportThenRecordingTheSameSetsAddsNoDuplicates) {
   EXPECT_EQ(HistoryDb((dir.path() / "h.db").string(), HistoryDb::Mode::kRead).Calibrations().size(), 3u);
 }
 
+// The shell's output of `sqlite3 DB SQL`.
+std::string Sqlite(const std::string& db, const std::string& sql) {
+  const std::string out = db + ".out";
+  EXPECT_EQ(std::system(("sqlite3 '" + db + "' \"" + sql + "\" > '" + out + "'").c_str()), 0) << sql;
+  return test::ReadFile(out);
+}
+
+TEST(History, ASchema1DatabaseIsReadAndMigratedWithEveryRecord) {
+  test::TempDir dir("history-migrate");
+  const std::string db = (dir.path() / "h.db").string();
+  {
+    HistoryDb h(db, HistoryDb::Mode::kWrite);
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(h.Record(Synthetic("M", i)));
+  }
+  // Back to schema 1 as docs/history.md gives it: the coefficients by rowid.
+  Sqlite(db,
+         "BEGIN; CREATE TABLE c1 (calibration_id INTEGER NOT NULL REFERENCES calibrations (id), position INTEGER NOT "
+         "NULL, name TEXT NOT NULL, value REAL NOT NULL, sigma REAL, unit TEXT, kind TEXT, PRIMARY KEY "
+         "(calibration_id, position)); INSERT INTO c1 SELECT * FROM coefficients; DROP TABLE coefficients; ALTER "
+         "TABLE c1 RENAME TO coefficients; PRAGMA user_version = 1; COMMIT;");
+  ASSERT_EQ(Sqlite(db, "PRAGMA user_version"), "1\n");
+  const std::vector<CalibrationRecord> before = HistoryDb(db, HistoryDb::Mode::kRead).Calibrations();
+  ASSERT_EQ(before.size(), 3u);
+  EXPECT_EQ(Sqlite(db, "PRAGMA user_version"), "1\n") << "reading does not migrate";
+  { HistoryDb h(db, HistoryDb::Mode::kWrite); }
+  EXPECT_EQ(Sqlite(db, "PRAGMA user_version"), "2\n");
+  EXPECT_NE(Sqlite(db, "SELECT sql FROM sqlite_master WHERE name = 'coefficients'").find("WITHOUT ROWID"),
+            std::string::npos);
+  const std::vector<CalibrationRecord> after = HistoryDb(db, HistoryDb::Mode::kRead).Calibrations();
+  ASSERT_EQ(after.size(), before.size());
+  for (size_t i = 0; i < after.size(); ++i) {
+    EXPECT_EQ(after[i].manifest_sha256, before[i].manifest_sha256);
+    ASSERT_EQ(after[i].coefficients.size(), before[i].coefficients.size());
+    for (size_t k = 0; k < after[i].coefficients.size(); ++k) {
+      EXPECT_EQ(after[i].coefficients[k].name, before[i].coefficients[k].name);
+      EXPECT_EQ(after[i].coefficients[k].value, before[i].coefficients[k].value);
+    }
+  }
+}
+
 TEST(History, RefusesBadDatabasesNamingThem) {
   test::TempDir dir("history-bad");
   auto run = [&](const std::string& args) { return test::RunIncal("history " + args, dir.path().string()); };
@@ -168,10 +209,20 @@ TEST(History, RefusesBadDatabasesNamingThem) {
   ASSERT_EQ(std::system(("sqlite3 '" + (dir.path() / "other.db").string() + "' 'CREATE TABLE t (x)'").c_str()), 0);
   expect(run("other.db"), "other.db: not an incal history database");
   expect(run("import other.db x"), "other.db: not an incal history database");
-  { HistoryDb h((dir.path() / "h.db").string(), HistoryDb::Mode::kWrite); }
+  {
+    HistoryDb h((dir.path() / "h.db").string(), HistoryDb::Mode::kWrite);
+    HistoryDb torn((dir.path() / "torn.db").string(), HistoryDb::Mode::kWrite);
+    ASSERT_TRUE(torn.Record(Synthetic("X", 0)));
+  }
   expect(run("h.db --serial NOPE"), "h.db: no calibrations of serial 'NOPE'");
+  // A count no model has (edited, or a corrupt page): refused before memory is spent on it.
+  Sqlite((dir.path() / "torn.db").string(), "UPDATE calibrations SET n_coefficients = 1000000000");
+  expect(run("torn.db"), "torn.db: calibration of 'X' at 2026-01-01T00:00:00Z lists 1000000000 coefficients; "
+                         "expected 0 to 100000");
+  Sqlite((dir.path() / "torn.db").string(), "UPDATE calibrations SET n_coefficients = 22");
+  expect(run("torn.db"), "lists 22 coefficients but holds 21");
   ASSERT_EQ(std::system(("sqlite3 '" + (dir.path() / "h.db").string() + "' 'PRAGMA user_version = 9'").c_str()), 0);
-  expect(run("h.db"), "history schema version 9 is newer than this incal's (1)");
+  expect(run("h.db"), "history schema version 9 is newer than this incal's (2)");
   { HistoryDb h((dir.path() / "ro.db").string(), HistoryDb::Mode::kWrite); }
   std::filesystem::permissions(dir.path() / "ro.db", std::filesystem::perms::owner_read);
   if (::geteuid() != 0) expect(run("import ro.db x"), "ro.db: the history database is read-only");

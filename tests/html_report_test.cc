@@ -159,9 +159,14 @@ TEST(HtmlReport, HistoryReportShowsTheFlaggedCoefficientAndRenders) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("B_Bx: drift +"), std::string::npos) << r.output;
   const std::string html = ReadFile(dir / "hist/history.html");
-  ExpectSelfContained(html, 1);
+  // One tool: each of its coefficients against time, and the fleet's spread of each.
+  const size_t plots = 2 * first.names.size();
+  ExpectSelfContained(html, plots);
   EXPECT_NE(html.find("MWD-9: B_Bx"), std::string::npos);
-  ExpectRendersInChromium(dir / "hist/history.html", 1, dir);
+  EXPECT_NE(html.find("linear21 B_Bx: the fleet by month"), std::string::npos);
+  EXPECT_NE(html.find(">drift</text>"), std::string::npos) << "the flagged calibration is marked";
+  EXPECT_NE(html.find(">2026-01-"), std::string::npos) << "the time axis is ticked with dates";
+  ExpectRendersInChromium(dir / "hist/history.html", plots, dir);
 }
 
 }  // namespace

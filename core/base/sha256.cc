@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <vector>
 
 namespace incal {
 namespace {
@@ -140,6 +142,16 @@ std::string Sha256Hex(const std::string& data) {
 std::string Sha256HexPortable(const std::string& data) {
   Sha256 h(true);
   h.Update(data);
+  return h.HexDigest();
+}
+
+std::string FileSha256(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (path.empty() || !in) return "";
+  Sha256 h;
+  std::vector<char> buf(1 << 16);
+  while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0)
+    h.Update(buf.data(), static_cast<size_t>(in.gcount()));
   return h.HexDigest();
 }
 

@@ -29,6 +29,9 @@ class Sha256 {
 
 // Lower-case hex digest of `data`.
 std::string Sha256Hex(const std::string& data);
+// Lower-case hex digest of a file's bytes, read in pieces; "" when it
+// cannot be read.
+std::string FileSha256(const std::string& path);
 // The same without the x86 SHA extensions, which Sha256Hex uses where the
 // processor has them (tests compare the two).
 std::string Sha256HexPortable(const std::string& data);

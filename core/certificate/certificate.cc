@@ -25,15 +25,6 @@ double NormalQuantile(double level) {
   return 0.5 * (lo + hi);
 }
 
-std::string FileSha256(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (path.empty() || !in) return "";
-  Sha256 h;
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) h.Update(buf, static_cast<size_t>(in.gcount()));
-  return h.HexDigest();
-}
-
 std::string Figure(double v, const char* unit) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.3g %s", v, unit);

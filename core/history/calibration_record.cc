@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 
@@ -62,6 +63,25 @@ void ReadReport(const std::string& path, CalibrationRecord* r) {
 
 std::string UtcNow() { return Utc(std::time(nullptr)); }
 
+std::string CalibratedAt(const std::string& tool_date, const std::string& dir) {
+  if (!tool_date.empty()) return tool_date;
+  struct stat st{};
+  return ::stat((std::filesystem::path(dir) / kManifestName).c_str(), &st) == 0 ? Utc(st.st_mtime) : UtcNow();
+}
+
+std::optional<std::time_t> ParseUtc(const std::string& iso) {
+  std::tm tm{};
+  int y, mo, d, h = 0, mi = 0, s = 0;
+  if (std::sscanf(iso.c_str(), "%d-%d-%dT%d:%d:%d", &y, &mo, &d, &h, &mi, &s) < 3) return std::nullopt;
+  tm.tm_year = y - 1900;
+  tm.tm_mon = mo - 1;
+  tm.tm_mday = d;
+  tm.tm_hour = h;
+  tm.tm_min = mi;
+  tm.tm_sec = s;
+  return timegm(&tm);
+}
+
 CalibrationRecord ReadCalibrationRecord(const std::string& dir) {
   namespace fs = std::filesystem;
   const fs::path d = fs::absolute(dir).lexically_normal();
@@ -80,10 +100,7 @@ CalibrationRecord ReadCalibrationRecord(const std::string& dir) {
   r.tool_type = c.tool.type;
   r.operator_name = c.tool.operator_name;
   r.stand = c.tool.stand;
-  struct stat st{};
-  r.calibrated_at = !c.tool.date.empty() ? c.tool.date
-                    : ::stat((d / kManifestName).c_str(), &st) == 0 ? Utc(st.st_mtime)
-                                                                     : UtcNow();
+  r.calibrated_at = CalibratedAt(c.tool.date, d.string());
   r.recorded_at = UtcNow();
   for (const auto& p : c.parameters) r.coefficients.push_back({p.name, p.value, p.sigma, p.unit, p.kind});
   if (c.reference.has_gravity) r.reference_gravity = c.reference.gravity;

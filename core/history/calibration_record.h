@@ -5,6 +5,7 @@
 #ifndef INCAL_CALIBRATION_RECORD_H_
 #define INCAL_CALIBRATION_RECORD_H_
 
+#include <ctime>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,8 +41,15 @@ struct CalibrationRecord {
 // Throws ConfigError naming the folder and what is missing or wrong.
 CalibrationRecord ReadCalibrationRecord(const std::string& dir);
 
+// When the calibration in output folder `dir` was made: tool.date when
+// given, else when its manifest was written (UTC), else now.
+std::string CalibratedAt(const std::string& tool_date, const std::string& dir);
+
 // Now, UTC, "2026-12-21T17:40:00Z".
 std::string UtcNow();
+// Seconds since the epoch of an ISO date or UTC time ("2026-12-21" or
+// "2026-12-21T17:40:00Z"); nullopt when it is neither.
+std::optional<std::time_t> ParseUtc(const std::string& iso);
 
 }  // namespace incal
 

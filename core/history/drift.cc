@@ -4,26 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <map>
 
 namespace incal {
 
 namespace {
-
-// Seconds since the epoch of an ISO date or time ("2026-12-21" or
-// "2026-12-21T17:40:00Z"); nullopt when it is neither.
-std::optional<std::time_t> Parse(const std::string& iso) {
-  std::tm tm{};
-  int y, mo, d, h = 0, mi = 0, s = 0;
-  if (std::sscanf(iso.c_str(), "%d-%d-%dT%d:%d:%d", &y, &mo, &d, &h, &mi, &s) < 3) return std::nullopt;
-  tm.tm_year = y - 1900;
-  tm.tm_mon = mo - 1;
-  tm.tm_mday = d;
-  tm.tm_hour = h;
-  tm.tm_min = mi;
-  tm.tm_sec = s;
-  return timegm(&tm);
-}
 
 // The physical limit of a change of coefficient i of calibration c.
 double Limit(const CalibrationRecord& c, size_t i, const DriftOptions& o) {
@@ -62,14 +46,13 @@ const RecordedCoefficient* Find(const CalibrationRecord& c, const std::string& n
 std::vector<CoefficientChange> Changes(const CalibrationRecord& prev, const CalibrationRecord& cur,
                                        const DriftOptions& o) {
   std::vector<CoefficientChange> out;
+  out.reserve(cur.coefficients.size());
   for (size_t i = 0; i < cur.coefficients.size(); ++i) {
     const RecordedCoefficient& k = cur.coefficients[i];
     const RecordedCoefficient* p = Find(prev, k.name, i);
     if (!p) continue;  // another model: nothing to compare
     CoefficientChange ch;
-    ch.name = k.name;
-    ch.unit = k.unit;
-    ch.value = k.value;
+    ch.coefficient = i;
     ch.change = k.value - p->value;
     ch.sigma = Combined(k.sigma, p->sigma);
     ch.limit = Limit(cur, i, o);
@@ -87,13 +70,14 @@ void MarkTrends(ToolHistory* t, const DriftOptions& o) {
   const CalibrationRecord& first = t->calibrations[n - N];
   const CalibrationRecord& last = t->calibrations[n - 1];
   for (CoefficientChange& ch : t->changes[n - 1]) {
-    const RecordedCoefficient* a = Find(first, ch.name);
-    const RecordedCoefficient* b = Find(last, ch.name);
-    if (!a || !b) continue;
+    const std::string& name = last.coefficients[ch.coefficient].name;
+    const RecordedCoefficient* a = Find(first, name, ch.coefficient);
+    const RecordedCoefficient* b = &last.coefficients[ch.coefficient];
+    if (!a) continue;
     bool same = true;
     for (size_t i = n - N + 1; i < n && same; ++i) {
-      const RecordedCoefficient* x = Find(t->calibrations[i - 1], ch.name);
-      const RecordedCoefficient* y = Find(t->calibrations[i], ch.name);
+      const RecordedCoefficient* x = Find(t->calibrations[i - 1], name, ch.coefficient);
+      const RecordedCoefficient* y = Find(t->calibrations[i], name, ch.coefficient);
       same = x && y && (y->value - x->value) * (b->value - a->value) > 0;
     }
     const std::optional<double> s = Combined(a->sigma, b->sigma);
@@ -102,11 +86,11 @@ void MarkTrends(ToolHistory* t, const DriftOptions& o) {
   }
 }
 
-std::string Describe(const CoefficientChange& c, const DriftOptions& o) {
+std::string Describe(const RecordedCoefficient& k, const CoefficientChange& c, const DriftOptions& o) {
   char buf[300];
   std::snprintf(buf, sizeof buf, "%s: %s %+.4g %s since the previous calibration (%.1f sigma; limit %.3g %s)",
-                c.name.c_str(), c.drift ? "drift" : "trend", c.change, c.unit.c_str(),
-                c.sigma && *c.sigma > 0 ? std::abs(c.change) / *c.sigma : 0.0, c.limit, c.unit.c_str());
+                k.name.c_str(), c.drift ? "drift" : "trend", c.change, k.unit.c_str(),
+                c.sigma && *c.sigma > 0 ? std::abs(c.change) / *c.sigma : 0.0, c.limit, k.unit.c_str());
   std::string s = buf;
   if (c.trend) s += ", moving the same way over the last " + std::to_string(o.trend_calibrations) + " calibrations";
   return s;
@@ -115,21 +99,26 @@ std::string Describe(const CoefficientChange& c, const DriftOptions& o) {
 }  // namespace
 
 std::vector<ToolHistory> AnalyseDrift(std::vector<CalibrationRecord> records, const DriftOptions& o) {
-  std::map<std::string, ToolHistory> tools;
-  for (auto& r : records) tools[r.serial].calibrations.push_back(std::move(r));
-  const std::optional<std::time_t> now = o.now.empty() ? std::optional<std::time_t>(std::time(nullptr)) : Parse(o.now);
+  auto before = [](const CalibrationRecord& a, const CalibrationRecord& b) {
+    return a.serial != b.serial ? a.serial < b.serial : a.calibrated_at < b.calibrated_at;
+  };
+  if (!std::is_sorted(records.begin(), records.end(), before)) std::stable_sort(records.begin(), records.end(), before);
+  const std::optional<std::time_t> now = o.now.empty() ? std::optional<std::time_t>(std::time(nullptr)) : ParseUtc(o.now);
   std::vector<ToolHistory> out;
-  for (auto& [serial, t] : tools) {
-    t.serial = serial;
-    std::stable_sort(t.calibrations.begin(), t.calibrations.end(),
-                     [](const CalibrationRecord& a, const CalibrationRecord& b) { return a.calibrated_at < b.calibrated_at; });
+  for (size_t begin = 0, end = 0; begin < records.size(); begin = end) {
+    while (end < records.size() && records[end].serial == records[begin].serial) ++end;
+    ToolHistory t;
+    t.serial = records[begin].serial;
+    t.calibrations.reserve(end - begin);
+    for (size_t i = begin; i < end; ++i) t.calibrations.push_back(std::move(records[i]));
     t.changes.resize(t.calibrations.size());
     for (size_t i = 1; i < t.calibrations.size(); ++i) t.changes[i] = Changes(t.calibrations[i - 1], t.calibrations[i], o);
     MarkTrends(&t, o);
+    const size_t last = t.calibrations.size() - 1;
     for (const auto& c : t.changes.back())
-      if (c.drift || c.trend) t.flags.push_back(Describe(c, o));
-    const std::optional<std::time_t> last = Parse(t.calibrations.back().calibrated_at);
-    t.overdue = o.overdue_days > 0 && now && last && std::difftime(*now, *last) > o.overdue_days * 86400.0;
+      if (c.drift || c.trend) t.flags.push_back(Describe(t.Of(last, c), c, o));
+    const std::optional<std::time_t> at = ParseUtc(t.calibrations.back().calibrated_at);
+    t.overdue = o.overdue_days > 0 && now && at && std::difftime(*now, *at) > o.overdue_days * 86400.0;
     out.push_back(std::move(t));
   }
   return out;

@@ -28,9 +28,11 @@ struct DriftOptions {
   std::string now;         // UTC ISO time the overdue check is made at (empty: now)
 };
 
+// A change of coefficient `coefficient` (its index in the calibration's
+// coefficients, which hold its name, value and unit).
 struct CoefficientChange {
-  std::string name, unit;
-  double value = 0, change = 0;
+  size_t coefficient = 0;
+  double change = 0;
   std::optional<double> sigma;  // of the change: both sigmas combined
   double limit = 0;             // the physical limit (NaN: none, e.g. temperature terms)
   bool drift = false, trend = false;
@@ -39,13 +41,19 @@ struct CoefficientChange {
 struct ToolHistory {
   std::string serial;
   std::vector<CalibrationRecord> calibrations;       // in time order
-  std::vector<std::vector<CoefficientChange>> changes;  // [i]: calibration i against i - 1 (empty for 0)
+  // [i]: calibration i against i - 1 (empty for 0), in coefficient order;
+  // a coefficient the previous calibration does not have (another model) has none.
+  std::vector<std::vector<CoefficientChange>> changes;
   bool overdue = false;
   std::vector<std::string> flags;  // one line per flag of the latest calibration, e.g. "B_Bx: drift ..."
   bool flagged() const { return !flags.empty(); }
+  const RecordedCoefficient& Of(size_t i, const CoefficientChange& c) const {
+    return calibrations[i].coefficients[c.coefficient];
+  }
 };
 
-// Records in any order: grouped per serial, each tool in time order.
+// Records in any order (HistoryDb::Calibrations' order, by serial and time,
+// is taken as it is): grouped per serial, each tool in time order.
 std::vector<ToolHistory> AnalyseDrift(std::vector<CalibrationRecord> records, const DriftOptions& options);
 
 }  // namespace incal

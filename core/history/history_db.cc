@@ -2,21 +2,22 @@
 
 #include <sqlite3.h>
 
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <unordered_map>
 #include <vector>
 
 #include "base/errors.h"
-#include "base/sha256.h"
 
 namespace incal {
 
 namespace {
 
-// Schema 1 (docs/history.md). Plain SQL: the same statements create it in
-// PostgreSQL but for INTEGER PRIMARY KEY (there: BIGSERIAL / IDENTITY).
-const char* kSchema1 = R"(
+// Schema 2 (docs/history.md). Plain SQL: the same statements create it in
+// PostgreSQL but for INTEGER PRIMARY KEY (there: BIGSERIAL / IDENTITY) and
+// WITHOUT ROWID (there: nothing; a table is kept in its key's order by
+// CLUSTER).
+const char* kCalibrationsTable = R"(
 CREATE TABLE calibrations (
   id INTEGER PRIMARY KEY,
   manifest_sha256 TEXT NOT NULL UNIQUE,
@@ -34,7 +35,12 @@ CREATE TABLE calibrations (
   n_coefficients INTEGER NOT NULL
 );
 CREATE INDEX calibrations_by_tool ON calibrations (serial, calibrated_at);
-CREATE TABLE coefficients (
+)";
+// Schema 2 keeps the coefficients in their key's order (WITHOUT ROWID):
+// schema 1's table kept them by rowid with the key as a second index, one
+// more page written per record and read through per query.
+std::string CoefficientsTable(const std::string& name) {
+  return "CREATE TABLE " + name + R"( (
   calibration_id INTEGER NOT NULL REFERENCES calibrations (id),
   position INTEGER NOT NULL,
   name TEXT NOT NULL,
@@ -43,7 +49,14 @@ CREATE TABLE coefficients (
   unit TEXT,
   kind TEXT,
   PRIMARY KEY (calibration_id, position)
-);
+) WITHOUT ROWID;
+)";
+}
+// Schema 1 to 2, inside the opening transaction.
+const char* kMigrate1To2 = R"(
+INSERT INTO coefficients_2 SELECT calibration_id, position, name, value, sigma, unit, kind FROM coefficients;
+DROP TABLE coefficients;
+ALTER TABLE coefficients_2 RENAME TO coefficients;
 )";
 
 const char* kCalibrationColumns =
@@ -52,16 +65,18 @@ const char* kCalibrationColumns =
     "azim_rms, dev_max, rb_max, azim_max, qc_gravity_rms, qc_field_rms_nt, qc_dip_rms_deg, reference_gravity, "
     "reference_field_nt, certificate, n_coefficients";
 
+}  // namespace
+
 // A prepared statement, finalized on scope exit.
-class Statement {
+class SqlStatement {
  public:
-  Statement(sqlite3* db, const std::string& sql, const std::string& path) : path_(path) {
+  SqlStatement(sqlite3* db, const std::string& sql, const std::string& path) : path_(path) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK)
       throw ConfigError(path + ": " + sqlite3_errmsg(db));
   }
-  ~Statement() { sqlite3_finalize(s_); }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
+  ~SqlStatement() { sqlite3_finalize(s_); }
+  SqlStatement(const SqlStatement&) = delete;
+  SqlStatement& operator=(const SqlStatement&) = delete;
   void Text(int i, const std::string& v) { sqlite3_bind_text(s_, i, v.c_str(), -1, SQLITE_TRANSIENT); }
   void Real(int i, const std::optional<double>& v) {
     v ? sqlite3_bind_double(s_, i, *v) : sqlite3_bind_null(s_, i);
@@ -92,6 +107,12 @@ class Statement {
   sqlite3_stmt* s_ = nullptr;
   std::string path_;
 };
+
+namespace {
+
+using Statement = SqlStatement;
+
+constexpr long kMaxCoefficients = 100000;  // beyond any model: a corrupt count
 
 long PragmaInt(sqlite3* db, const char* pragma, const std::string& path) {
   Statement s(db, std::string("PRAGMA ") + pragma, path);
@@ -152,7 +173,11 @@ HistoryDb::HistoryDb(const std::string& path, Mode mode) : path_(path) {
   }
 }
 
-HistoryDb::~HistoryDb() { sqlite3_close(db_); }
+HistoryDb::~HistoryDb() {
+  insert_calibration_.reset();  // statements before their connection
+  insert_coefficient_.reset();
+  sqlite3_close(db_);
+}
 
 void HistoryDb::Fail(const std::string& what) const { throw ConfigError(path_ + ": " + what); }
 
@@ -173,6 +198,8 @@ void HistoryDb::CheckOrCreate(Mode mode) {
     // their output sets still hold (history import records them again).
     Execute("PRAGMA synchronous = NORMAL");
   }
+  // Reading the whole history maps the file instead of a read call per page.
+  Execute("PRAGMA mmap_size = 1073741824");
   // One writer at a time creates the schema; the others then see it.
   if (mode == Mode::kWrite) Execute("BEGIN IMMEDIATE");
   const long app = PragmaInt(db_, "application_id", path_);
@@ -193,32 +220,49 @@ void HistoryDb::CheckOrCreate(Mode mode) {
            std::to_string(kSchemaVersion) + "); use a newer incal");
   if (app == 0 && tables == 0) {
     if (mode == Mode::kRead) Fail("an empty database, not an incal history database");
-    Execute(kSchema1);
+    Execute(kCalibrationsTable);
+    Execute(CoefficientsTable("coefficients"));
     Execute("PRAGMA application_id = " + std::to_string(kApplicationId));
     Execute("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+  } else if (version < 1) {
+    refuse("an incal history database without a schema version; nothing was changed");
   }
-  // Migrations from older schemas go here, one step per version.
+  // Older schemas: read as they are (their columns are schema 2's), migrated
+  // one step per version when written, all in this transaction.
+  if (mode == Mode::kWrite && app == kApplicationId && version == 1) {
+    Execute(CoefficientsTable("coefficients_2"));
+    Execute(kMigrate1To2);
+    Execute("PRAGMA user_version = 2");
+  }
   if (mode == Mode::kWrite) Execute("COMMIT");
 }
 
 bool HistoryDb::Record(const CalibrationRecord& r) {
+  // Prepared once per connection: preparing them cost a third of a record.
+  if (!insert_calibration_) {
+    insert_calibration_ = std::make_unique<SqlStatement>(
+        db_,
+        std::string("INSERT OR IGNORE INTO calibrations (") + kCalibrationColumns +
+            ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        path_);
+    insert_coefficient_ = std::make_unique<SqlStatement>(
+        db_,
+        "INSERT INTO coefficients (calibration_id, position, name, value, sigma, unit, kind) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?)",
+        path_);
+  }
+  SqlStatement& insert = *insert_calibration_;
+  SqlStatement& coefficient = *insert_coefficient_;
   Execute("BEGIN IMMEDIATE");
   try {
-    Statement insert(db_,
-                     std::string("INSERT OR IGNORE INTO calibrations (") + kCalibrationColumns +
-                         ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                     path_);
     BindRecord(insert, r);
     insert.Step();
+    insert.Reset();
     if (sqlite3_changes(db_) == 0) {
       Execute("COMMIT");
       return false;
     }
     const long id = static_cast<long>(sqlite3_last_insert_rowid(db_));
-    Statement coefficient(db_,
-                          "INSERT INTO coefficients (calibration_id, position, name, value, sigma, unit, kind) "
-                          "VALUES (?, ?, ?, ?, ?, ?, ?)",
-                          path_);
     for (size_t i = 0; i < r.coefficients.size(); ++i) {
       const RecordedCoefficient& c = r.coefficients[i];
       coefficient.Int(1, id);
@@ -234,6 +278,8 @@ bool HistoryDb::Record(const CalibrationRecord& r) {
     Execute("COMMIT");
     return true;
   } catch (...) {
+    insert.Reset();
+    coefficient.Reset();
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
@@ -266,56 +312,40 @@ std::vector<CalibrationRecord> HistoryDb::Calibrations(const std::string& serial
     index[s.ColumnInt(0)] = out.size();
     out.push_back(ReadRow(s));
     counts.push_back(s.ColumnInt(29));
-    out.back().coefficients.reserve(static_cast<size_t>(counts.back()));
+    if (counts.back() < 0 || counts.back() > kMaxCoefficients)
+      Fail("calibration of '" + out.back().serial + "' at " + out.back().calibrated_at + " lists " +
+           std::to_string(counts.back()) + " coefficients; expected 0 to " + std::to_string(kMaxCoefficients));
   }
-  // Every coefficient in one pass (one statement, not one per calibration).
+  // Every coefficient in one pass (one statement, not one per calibration),
+  // in the table's order, each put at its position: ordering by the key
+  // would visit the rows through the key's index, twice the reading.
+  for (size_t i = 0; i < out.size(); ++i) out[i].coefficients.resize(static_cast<size_t>(counts[i]));
+  std::vector<long> seen(out.size(), 0);
   const std::string which =
       serial.empty() && since.empty() ? "" : " WHERE calibration_id IN (SELECT id FROM calibrations" + where + ")";
-  Statement c(db_,
-              "SELECT calibration_id, name, value, sigma, unit, kind FROM coefficients" + which +
-                  " ORDER BY calibration_id, position",
-              path_);
+  Statement c(db_, "SELECT calibration_id, position, name, value, sigma, unit, kind FROM coefficients" + which, path_);
   bind(c);
   while (c.Step() == SQLITE_ROW) {
     auto it = index.find(c.ColumnInt(0));
     if (it == index.end()) continue;
-    out[it->second].coefficients.push_back(
-        {c.ColumnText(1), *c.ColumnReal(2), c.ColumnReal(3), c.ColumnText(4), c.ColumnText(5)});
+    const long position = c.ColumnInt(1);
+    CalibrationRecord& r = out[it->second];
+    if (position < 0 || position >= counts[it->second])
+      Fail("calibration of '" + r.serial + "' at " + r.calibrated_at + " lists " + std::to_string(counts[it->second]) +
+           " coefficients but holds one at position " + std::to_string(position));
+    RecordedCoefficient& k = r.coefficients[static_cast<size_t>(position)];
+    k.name = c.ColumnText(2);
+    k.value = c.ColumnReal(3).value_or(NAN);
+    k.sigma = c.ColumnReal(4);
+    k.unit = c.ColumnText(5);
+    k.kind = c.ColumnText(6);
+    ++seen[it->second];
   }
   for (size_t i = 0; i < out.size(); ++i)
-    if (static_cast<long>(out[i].coefficients.size()) != counts[i])
+    if (seen[i] != counts[i])
       Fail("calibration of '" + out[i].serial + "' at " + out[i].calibrated_at + " lists " + std::to_string(counts[i]) +
-           " coefficients but holds " + std::to_string(out[i].coefficients.size()));
+           " coefficients but holds " + std::to_string(seen[i]));
   return out;
-}
-
-std::string FileSha256(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "";
-  Sha256 h;
-  std::vector<char> buf(1 << 16);
-  while (in) {
-    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    h.Update(buf.data(), static_cast<size_t>(in.gcount()));
-  }
-  return h.HexDigest();
-}
-
-bool HistoryRecorder::Record(const std::string& db_path, const std::string& dir, const std::string& config_sha256,
-                             const std::string& data_sha256) {
-  CalibrationRecord r = ReadCalibrationRecord(dir);
-  r.config_sha256 = config_sha256;
-  r.data_sha256 = data_sha256;
-  std::lock_guard<std::mutex> lock(mutex_);
-  std::unique_ptr<HistoryDb>& db = open_[db_path];
-  if (!db) db = std::make_unique<HistoryDb>(db_path, HistoryDb::Mode::kWrite);
-  return db->Record(r);
-}
-
-bool RecordOutputSet(const std::string& db_path, const std::string& dir, const std::string& config_sha256,
-                     const std::string& data_sha256) {
-  HistoryRecorder recorder;
-  return recorder.Record(db_path, dir, config_sha256, data_sha256);
 }
 
 }  // namespace incal

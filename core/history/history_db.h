@@ -6,9 +6,7 @@
 #ifndef INCAL_HISTORY_DB_H_
 #define INCAL_HISTORY_DB_H_
 
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -18,9 +16,11 @@ struct sqlite3;
 
 namespace incal {
 
+class SqlStatement;
+
 class HistoryDb {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
   static constexpr int kApplicationId = 0x696e6361;  // "inca"
 
   enum class Mode { kRead, kWrite };
@@ -47,29 +47,8 @@ class HistoryDb {
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;
   sqlite3* db_ = nullptr;
+  std::unique_ptr<SqlStatement> insert_calibration_, insert_coefficient_;  // prepared at the first Record
 };
-
-// Records the output set in `dir` into the database at `db_path` (created
-// when absent); config and data hashes as the caller knows them. Returns
-// false when the set was recorded before.
-bool RecordOutputSet(const std::string& db_path, const std::string& dir, const std::string& config_sha256 = "",
-                     const std::string& data_sha256 = "");
-
-// Records output sets into databases kept open (one connection each, used
-// one record at a time): a batch's recorder. Opening a database per record
-// would checkpoint and sync its WAL at every close. Thread-safe.
-class HistoryRecorder {
- public:
-  bool Record(const std::string& db_path, const std::string& dir, const std::string& config_sha256,
-              const std::string& data_sha256);
-
- private:
-  std::mutex mutex_;
-  std::map<std::string, std::unique_ptr<HistoryDb>> open_;
-};
-
-// SHA-256 (hex) of a file's bytes, read in pieces; "" when it cannot be read.
-std::string FileSha256(const std::string& path);
 
 }  // namespace incal
 

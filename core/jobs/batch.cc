@@ -3,7 +3,6 @@
 // its outputs are complete (docs/batch.md, "Resuming").
 #include "jobs/batch.h"
 
-#include "history/history_db.h"
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -17,9 +16,13 @@
 #include "base/errors.h"
 #include "base/parallel_for.h"
 #include "base/sha256.h"
+#include "certificate/certificate.h"
+#include "certificate/certificate_json.h"
 #include "fit/fit.h"
-#include "history/history_db.h"
 #include "fit/fit_config.h"
+#include "history/history_db.h"
+#include "history/history_recorder.h"
+#include "history/record_of_fit.h"
 #include "incal/version.h"
 #include "io/deferred_sync.h"
 #include "io/input_file.h"
@@ -27,8 +30,6 @@
 #include "io/paths.h"
 #include "io/yaml_util.h"
 #include "jobs/coverage.h"
-#include "certificate/certificate.h"
-#include "certificate/certificate_json.h"
 #include "outputs/fit_outputs.h"
 #include "plugin_host/plugin_registry.h"
 
@@ -205,7 +206,8 @@ std::vector<size_t> DatasetsOfShard(const BatchConfig& config, const Shard& shar
 // Without a config (its reading failed), it is read again inside the
 // guard, so that its error becomes the row's.
 BatchRow FitDataset(const BatchContext& ctx, const BatchDataset& ds, const std::optional<FitConfig>& fit_config,
-                    DatasetConfigs* configs, const std::string& out_dir, std::string* manifest_sha256) {
+                    DatasetConfigs* configs, const std::string& out_dir, std::string* manifest_sha256,
+                    std::optional<CalibrationRecord>* record) {
   BatchRow row;
   try {
     const FitResult r = Fit(fit_config ? *fit_config : configs->For(ds), ctx.plugins);
@@ -222,6 +224,7 @@ BatchRow FitDataset(const BatchContext& ctx, const BatchDataset& ds, const std::
       row.certificate_failed = FailedNames(*certificate);
       row.exit_code = CertificateExitCode(r, *certificate);
     }
+    if (record) *record = RecordOfFit(r, row.certificate, *manifest_sha256, out_dir);
   } catch (const Error& e) {
     row.status = RunStatus::kError;
     row.reason = e.what();
@@ -280,8 +283,13 @@ BatchRow ProcessDataset(const BatchContext& ctx, size_t i, DatasetConfigs* confi
     return std::move(*resumed);
   }
   std::string manifest_sha256;  // of the set written, which the row vouches for
-  BatchRow fresh = FitDataset(ctx, ds, fit_config, configs, out_dir, &manifest_sha256);
-  if (!db.empty() && !manifest_sha256.empty()) ctx.history->Record(db, out_dir, inputs.config_sha256, inputs.data_sha256);
+  std::optional<CalibrationRecord> record;  // made in memory: reading the set back cost more than the fit
+  BatchRow fresh = FitDataset(ctx, ds, fit_config, configs, out_dir, &manifest_sha256, db.empty() ? nullptr : &record);
+  if (record) {
+    record->config_sha256 = inputs.config_sha256;
+    record->data_sha256 = inputs.data_sha256;
+    ctx.history->Submit(db, std::move(*record));
+  }
   fresh.index = i;
   fresh.total = ctx.config.datasets.size();
   fresh.dataset = ds.path;
@@ -343,6 +351,7 @@ BatchRun RunBatch(const BatchConfig& config, const PluginRegistry& plugins, cons
     if (options.progress) options.progress(progress);
   });
 
+  history.Finish();  // every record written before the run is reported
   if (sync) sync->Finish();
   BatchRun run;
   for (auto& r : rows) {

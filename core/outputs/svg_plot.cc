@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <string_view>
@@ -91,18 +92,58 @@ std::string Open(const std::string& id, const std::string& title, const std::str
 }
 std::string Close(const std::string& caption = "") { return "</svg>\n" + caption + "</figure>\n"; }
 
-std::string Frame(const Axis& x, const Axis& y, const std::string& x_label, const std::string& y_label) {
+// Tick labels that tell the ticks apart: 4 significant digits, more when a
+// narrow range about a large value (a scale of 5.0012e-5 +- 1e-9) would
+// label every tick alike.
+std::vector<std::string> TickTexts(const std::vector<double>& ticks) {
+  std::vector<std::string> texts;
+  for (int digits = 4; digits <= 15; ++digits) {
+    texts.clear();
+    for (double t : ticks) {
+      char buf[64];
+      texts.emplace_back(buf, digits == 4 ? PutG(buf, t) : FormatGeneral(buf, t, digits));
+    }
+    bool distinct = true;
+    for (size_t i = 1; i < texts.size(); ++i) distinct = distinct && texts[i] != texts[i - 1];
+    if (distinct) break;
+  }
+  return texts;
+}
+
+// A day count since 1970-01-01 as its UTC date, "2026-03-15".
+std::string DayText(double days) {
+  const std::time_t t = static_cast<std::time_t>(std::floor(days + 1e-9) * 86400.0);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+  return buf;
+}
+
+std::string Frame(const Axis& x, const Axis& y, const std::string& x_label, const std::string& y_label,
+                  ScatterX x_kind = ScatterX::kNumber) {
   std::string s = "<rect class=\"frame\" x=\"" + N(kLeft) + "\" y=\"" + N(kTop) + "\" width=\"" + N(kW - kLeft - kRight) +
                   "\" height=\"" + N(kH - kTop - kBottom) + "\"/>\n";
-  for (double t : Ticks(x.lo, x.hi)) {
+  std::string previous;  // day ticks closer than a day would repeat a date
+  const std::vector<double> x_ticks = Ticks(x.lo, x.hi);
+  const std::vector<std::string> x_texts = TickTexts(x_ticks);
+  for (size_t i = 0; i < x_ticks.size(); ++i) {
+    const double t = x_ticks[i];
+    const std::string text = x_kind == ScatterX::kDays ? DayText(t) : x_texts[i];
+    if (text == previous) continue;
+    previous = text;
     const double px = x.Map(t);
     s += "<line class=\"grid\" x1=\"" + N(px) + "\" y1=\"" + N(kTop) + "\" x2=\"" + N(px) + "\" y2=\"" + N(kH - kBottom) + "\"/>";
-    s += "<text class=\"tick\" x=\"" + N(px) + "\" y=\"" + N(kH - kBottom + 14) + "\" text-anchor=\"middle\">" + G(t) + "</text>\n";
+    s += "<text class=\"tick\" x=\"" + N(px) + "\" y=\"" + N(kH - kBottom + 14) + "\" text-anchor=\"middle\">" +
+         text + "</text>\n";
   }
-  for (double t : Ticks(y.lo, y.hi, 5)) {
+  const std::vector<double> y_ticks = Ticks(y.lo, y.hi, 5);
+  const std::vector<std::string> y_texts = TickTexts(y_ticks);
+  for (size_t i = 0; i < y_ticks.size(); ++i) {
+    const double t = y_ticks[i];
     const double py = y.Map(t);
     s += "<line class=\"grid\" x1=\"" + N(kLeft) + "\" y1=\"" + N(py) + "\" x2=\"" + N(kW - kRight) + "\" y2=\"" + N(py) + "\"/>";
-    s += "<text class=\"tick\" x=\"" + N(kLeft - 4) + "\" y=\"" + N(py + 4) + "\" text-anchor=\"end\">" + G(t) + "</text>\n";
+    s += "<text class=\"tick\" x=\"" + N(kLeft - 4) + "\" y=\"" + N(py + 4) + "\" text-anchor=\"end\">" + y_texts[i] + "</text>\n";
   }
   s += "<text class=\"lbl\" x=\"" + N((kLeft + kW - kRight) / 2) + "\" y=\"" + N(kH - 8) + "\" text-anchor=\"middle\">" +
        Escape(x_label) + "</text>\n";
@@ -347,7 +388,7 @@ void AppendPoint(const Point& p, const Axis& x, const Axis& y, PointTextParts* p
 }  // namespace
 
 void AppendScatter(std::string* out, const std::string& id, const std::string& title_in, const std::string& x_label,
-                   const std::string& y_label, const std::vector<PointSeries>& all, double threshold) {
+                   const std::string& y_label, const std::vector<PointSeries>& all, double threshold, ScatterX x_kind) {
   size_t largest = 0;
   for (const auto& se : all) largest = std::max(largest, se.points.size());
   const size_t stride = ScatterStride(largest);
@@ -373,7 +414,7 @@ void AppendScatter(std::string* out, const std::string& id, const std::string& t
   std::string& s = *out;
   s.reserve(s.size() + bytes);
   s += Open(id, title, "scatter");
-  s += Frame(x, y, x_label, y_label);
+  s += Frame(x, y, x_label, y_label, x_kind);
   if (threshold > 0)
     s += "<line class=\"limit\" x1=\"" + N(kLeft) + "\" y1=\"" + N(y.Map(threshold)) + "\" x2=\"" + N(kW - kRight) +
          "\" y2=\"" + N(y.Map(threshold)) + "\"/>\n";
@@ -389,9 +430,10 @@ void AppendScatter(std::string* out, const std::string& id, const std::string& t
 }
 
 std::string Scatter(const std::string& id, const std::string& title, const std::string& x_label,
-                    const std::string& y_label, const std::vector<PointSeries>& series, double threshold) {
+                    const std::string& y_label, const std::vector<PointSeries>& series, double threshold,
+                    ScatterX x_kind) {
   std::string s;
-  AppendScatter(&s, id, title, x_label, y_label, series, threshold);
+  AppendScatter(&s, id, title, x_label, y_label, series, threshold, x_kind);
   return s;
 }
 

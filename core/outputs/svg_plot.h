@@ -55,10 +55,14 @@ constexpr size_t kMaxScatterPoints = 2000;
 // with many points thin before building them (their hover texts cost).
 inline size_t ScatterStride(size_t n) { return n > kMaxScatterPoints ? (n + kMaxScatterPoints - 1) / kMaxScatterPoints : 1; }
 std::string ThinnedTitle(const std::string& title, size_t stride);
+// kDays: x is days since 1970-01-01 (UTC), ticked as dates (2026-03-15).
+enum class ScatterX { kNumber, kDays };
 std::string Scatter(const std::string& id, const std::string& title, const std::string& x_label,
-                    const std::string& y_label, const std::vector<PointSeries>& series, double threshold = 0);
+                    const std::string& y_label, const std::vector<PointSeries>& series, double threshold = 0,
+                    ScatterX x_kind = ScatterX::kNumber);
 void AppendScatter(std::string* out, const std::string& id, const std::string& title, const std::string& x_label,
-                   const std::string& y_label, const std::vector<PointSeries>& series, double threshold = 0);
+                   const std::string& y_label, const std::vector<PointSeries>& series, double threshold = 0,
+                   ScatterX x_kind = ScatterX::kNumber);
 
 struct Bar {
   std::string label;
