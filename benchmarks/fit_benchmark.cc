@@ -32,6 +32,7 @@
 #include "history/drift.h"
 #include "history/history_db.h"
 #include "jobs/batch.h"
+#include "jobs/compare.h"
 #include "jobs/simulate.h"
 #include "outputs/fit_outputs.h"
 #include "plugin_host/model.h"
@@ -313,6 +314,34 @@ void BatchThroughput(benchmark::State& state, size_t datasets, size_t stations, 
   std::filesystem::remove_all(dir);
 }
 
+// incal compare on a 224-station stand: three models with 5-fold validation
+// (18 fits), and the share of the time its significance bootstrap takes at
+// the default 2000 resamples (docs/compare.md, "Significance").
+void CompareWithSignificance(benchmark::State& state) {
+  const std::string dir = ScratchDir("compare");
+  SimulationConfig sc;
+  sc.config_path = "(bench)";
+  sc.model.plugin = "linear21";
+  sc.seed = 7;
+  std::ofstream(dir + "/stand.csv") << SimulationCsv(Simulate(sc, Plugins()).data);
+  std::ofstream(dir + "/fit.yaml") << "dataset: {path: stand.csv}\n"
+                                      "reference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
+                                      "model: {plugin: linear21}\nevaluation: {holdout: {every: 5}}\n";
+  std::ofstream(dir + "/compare.yaml") << "base: fit.yaml\n"
+                                          "grid: {model: [linear21, full-matrix, {plugin: polynomial, options: {order: 3}}]}\n"
+                                          "validation: {kind: kfold, k: 5}\n";
+  const CompareConfig config = LoadCompareConfig(dir + "/compare.yaml");
+  double total = 0, bootstrap = 0;
+  for (auto _ : state) {
+    const Comparison c = RunComparison(config, Plugins(), {static_cast<int>(state.range(0)), nullptr});
+    total += c.time_ms;
+    bootstrap += c.significance_ms;
+  }
+  state.counters["significance_ms"] = bootstrap / static_cast<double>(state.iterations());
+  state.counters["significance_share"] = total > 0 ? bootstrap / total : 0;
+  std::filesystem::remove_all(dir);
+}
+
 // A calibration of tool `tool` with 21 coefficients, its manifest hash unique.
 CalibrationRecord SyntheticCalibration(long tool, long i) {
   CalibrationRecord r;
@@ -403,6 +432,8 @@ void RegisterAll() {
         BatchThroughput(s, datasets, stations, record);
       })->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
     }
+  benchmark::RegisterBenchmark("Compare/3x5fold/significance/jobs", CompareWithSignificance)
+      ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("History/Record", HistoryRecord)->Unit(benchmark::kMicrosecond)->UseRealTime();
   benchmark::RegisterBenchmark("History/Query", HistoryQuery)->Arg(100000)->Unit(benchmark::kMillisecond)
       ->Iterations(3);

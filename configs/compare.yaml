@@ -16,5 +16,7 @@ validation: {kind: kfold, k: 5, seed: 1}
 # coverage: {inclination_deg: 10, toolface_deg: 30, azimuth_deg: 30, input_margin: 0.05,
 #            qc: {gravity: 0.003, field: 0.006, dip_deg: 0.45}, schedule: positions.csv}
 # rank_by: val_rms_azi        # a numeric column of comparison.csv; smaller is better
+# significance: {resamples: 1000, seed: 1, level: 0.95, negligible_deg: 1.0e-6}
+#                             # the paired bootstrap of each variant's difference from the best
 output:
   dir: ../out/compare         # or --out DIR

@@ -97,6 +97,7 @@ add_library(incal_core STATIC
   jobs/coverage.cc
   jobs/rank_column.cc
   jobs/run_status.cc
+  jobs/significance.cc
   jobs/simulate.cc
   jobs/simulate_config.cc
   # history: the calibration history database and drift

@@ -263,6 +263,93 @@ TEST(Compare, ShippedConfigsRun) {
   EXPECT_EQ(rows.size(), 7u * 6u) << "seven variants, five folds and a summary each";
 }
 
+// Significance (docs/compare.md): the variant's outcome by name.
+const VariantOutcome& Outcome(const Comparison& c, const CompareConfig& config, const std::string& name) {
+  for (const auto& o : c.outcomes)
+    if (config.variants[o.variant].name == name) return o;
+  ADD_FAILURE() << "no variant " << name;
+  return c.outcomes.front();
+}
+
+TEST(Compare, TwoSolversOnOneModelAreTheSameAsTheBest) {
+  TempDir dir("same-solvers");
+  WriteStand(dir);
+  WriteFile(dir / "compare.yaml", R"(base: fit.yaml
+grid: {solver: [gauss-newton, ceres-lm]}
+validation: {kind: kfold, k: 4}
+)");
+  const CompareConfig config = LoadCompareConfig(dir / "compare.yaml");
+  const Comparison c = RunComparison(config, test::BuildPlugins(), {2, nullptr});
+  ASSERT_TRUE(c.significance[0].assessed) << c.significance[0].why_not;
+  EXPECT_EQ(c.significance[0].unit, "station");
+  for (const auto& o : c.outcomes) {
+    ASSERT_TRUE(o.significance);
+    EXPECT_TRUE(o.significance->same_as_best) << config.variants[o.variant].name;
+    // The solvers agree to ~1e-9 deg: so does the difference, and its interval.
+    EXPECT_LT(std::abs(*o.significance->criterion.value), 1e-7);
+  }
+}
+
+// The founding paper's stand: the stepwise fit's validation azimuth is worse
+// than the joint fit's beyond the bootstrap's interval.
+TEST(Compare, StepwiseIsNotTheSameAsJointOnThePaperStand) {
+  const CompareConfig config = LoadCompareConfig(INCAL_SOURCE_DIR "/configs/paper-comparison.yaml");
+  const Comparison c = RunComparison(config, test::BuildPlugins(), {2, nullptr});
+  ASSERT_TRUE(c.significance[0].assessed) << c.significance[0].why_not;
+  const VariantOutcome& stepwise = Outcome(c, config, "stepwise");
+  ASSERT_TRUE(stepwise.significance);
+  EXPECT_FALSE(stepwise.significance->same_as_best);
+  EXPECT_GT(*stepwise.significance->criterion.lo, 0) << "the whole interval is worse";
+  EXPECT_EQ(config.variants[c.outcomes[*c.significance[0].recommended].variant].name, "joint");
+}
+
+// An order-5 polynomial on a sparse stand fits its own stations best but is
+// not recommended: linear21 is the same as the best with fewer coefficients,
+// or better.
+TEST(Compare, AnOverfittingModelIsNotRecommended) {
+  TempDir dir("overfit");
+  WriteStand(dir, {0, 120, 240});
+  WriteFile(dir / "compare.yaml", R"(base: fit.yaml
+variants:
+  - {name: poly5, set: {model: {plugin: polynomial, options: {order: 5}}}}
+  - {name: linear21}
+validation: {kind: kfold, k: 4}
+)");
+  const CompareConfig config = LoadCompareConfig(dir / "compare.yaml");
+  const Comparison c = RunComparison(config, test::BuildPlugins(), {2, nullptr});
+  const VariantOutcome& poly = Outcome(c, config, "poly5");
+  const VariantOutcome& linear = Outcome(c, config, "linear21");
+  ASSERT_TRUE(poly.ranked) << poly.not_ranked_reason;
+  EXPECT_LT(*poly.summary.Column(RankColumn::kFitRmsAzi), *linear.summary.Column(RankColumn::kFitRmsAzi))
+      << "in sample, the polynomial is lowest";
+  ASSERT_TRUE(c.significance[0].assessed) << c.significance[0].why_not;
+  EXPECT_EQ(config.variants[c.outcomes[*c.significance[0].recommended].variant].name, "linear21")
+      << c.significance[0].reason;
+  EXPECT_FALSE(poly.significance->recommended);
+}
+
+// Whole positions held out: the folds are resampled, not the stations; and
+// the same seed gives the same intervals.
+TEST(Compare, LeavePositionsOutResamplesFoldsReproducibly) {
+  TempDir dir("by-fold");
+  WriteStand(dir);
+  WriteFile(dir / "compare.yaml", R"(base: fit.yaml
+variants: [{name: linear21}, {name: full-matrix, set: {model: full-matrix}}]
+validation: {kind: leave-one-inclination-out}
+significance: {resamples: 500, seed: 7}
+)");
+  const CompareConfig config = LoadCompareConfig(dir / "compare.yaml");
+  const Comparison a = RunComparison(config, test::BuildPlugins(), {2, nullptr});
+  const Comparison b = RunComparison(config, test::BuildPlugins(), {1, nullptr});
+  ASSERT_TRUE(a.significance[0].assessed) << a.significance[0].why_not;
+  EXPECT_EQ(a.significance[0].unit, "fold");
+  EXPECT_EQ(a.significance[0].units, 7u) << "seven stand inclinations";
+  for (size_t k = 0; k < a.outcomes.size(); ++k) {
+    EXPECT_EQ(a.outcomes[k].significance->criterion.lo, b.outcomes[k].significance->criterion.lo);
+    EXPECT_EQ(a.outcomes[k].significance->criterion.hi, b.outcomes[k].significance->criterion.hi);
+  }
+}
+
 TEST(Compare, ConfigErrorsNameTheKey) {
   TempDir dir("errors");
   WriteStand(dir);
@@ -279,6 +366,12 @@ TEST(Compare, ConfigErrorsNameTheKey) {
       {"base: fit.yaml\nvariants: [{name: a}]\nrank_by: speed\n", "rank_by"},
       {"base: fit.yaml\n", "variants: missing"},
       {"base: missing.yaml\nvariants: [{name: a}]\n", "missing.yaml"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nsignificance: {resamples: 10}\n",
+       "significance.resamples: expected 0 (no bootstrap) or 100 to 1000000, got 10"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nsignificance: {level: 1.5}\n", "significance.level"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nsignificance: {seed: -1}\n", "significance.seed"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nsignificance: {negligible_deg: -1}\n", "significance.negligible_deg"},
+      {"base: fit.yaml\nvariants: [{name: a}]\nsignificance: {resample: 100}\n", "significance.resample: unknown key; did you mean 'resamples'"},
   };
   for (const auto& c : cases) {
     WriteFile(dir / "compare.yaml", c.yaml);

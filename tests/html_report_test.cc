@@ -128,12 +128,15 @@ validation: {kind: kfold, k: 3}
 )");
   ASSERT_EQ(RunIncal("compare compare.yaml --out cmp --quiet", dir.path().string()).exit_code, 0);
   const std::string html = ReadFile(dir / "cmp/report.html");
-  // Three overlaid histograms, the per-fold spread and the BIC bars.
-  ExpectSelfContained(html, 5);
+  // The differences from the best with their intervals, three overlaid
+  // histograms, the per-fold spread and the BIC bars.
+  ExpectSelfContained(html, 6);
+  EXPECT_NE(html.find("id=\"significance-0\""), std::string::npos);
+  EXPECT_NE(html.find("<b>Recommended:</b>"), std::string::npos);
   EXPECT_NE(html.find("joint &lt;&amp;&gt; &quot;quoted&quot;"), std::string::npos) << "names are escaped";
   EXPECT_EQ(html.find("<&>"), std::string::npos);
   EXPECT_NE(html.find("class=\"ranking\""), std::string::npos);
-  ExpectRendersInChromium(dir / "cmp/report.html", 5, dir);
+  ExpectRendersInChromium(dir / "cmp/report.html", 6, dir);
 }
 
 // history.html: a tool whose magnetometer bias moved by 300 nT between two

@@ -77,7 +77,10 @@ class SqlStatement {
   ~SqlStatement() { sqlite3_finalize(s_); }
   SqlStatement(const SqlStatement&) = delete;
   SqlStatement& operator=(const SqlStatement&) = delete;
-  void Text(int i, const std::string& v) { sqlite3_bind_text(s_, i, v.c_str(), -1, SQLITE_TRANSIENT); }
+  // The text is not copied: it must outlive the statement's next Step.
+  void Text(int i, const std::string& v) {
+    sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_STATIC);
+  }
   void Real(int i, const std::optional<double>& v) {
     v ? sqlite3_bind_double(s_, i, *v) : sqlite3_bind_null(s_, i);
   }
@@ -119,13 +122,14 @@ long PragmaInt(sqlite3* db, const char* pragma, const std::string& path) {
   return s.Step() == SQLITE_ROW ? s.ColumnInt(0) : 0;
 }
 
+// The record's own strings are bound (not copies): it outlives the Step.
 void BindRecord(Statement& s, const CalibrationRecord& r) {
-  const std::string texts[] = {r.manifest_sha256, r.serial,        r.tool_type,     r.operator_name,
-                               r.stand,           r.calibrated_at, r.recorded_at,   r.incal_version,
-                               r.model,           r.solver,        r.objective,     r.status,
-                               r.config_sha256,   r.data_sha256,   r.output_dir,    r.validation_split};
+  const std::string* texts[] = {&r.manifest_sha256, &r.serial,        &r.tool_type,     &r.operator_name,
+                                &r.stand,           &r.calibrated_at, &r.recorded_at,   &r.incal_version,
+                                &r.model,           &r.solver,        &r.objective,     &r.status,
+                                &r.config_sha256,   &r.data_sha256,   &r.output_dir,    &r.validation_split};
   int i = 1;
-  for (const auto& t : texts) s.Text(i++, t);
+  for (const std::string* t : texts) s.Text(i++, *t);
   for (const auto& v : {r.dev_rms, r.rb_rms, r.azim_rms, r.dev_max, r.rb_max, r.azim_max, r.qc_gravity_rms,
                         r.qc_field_rms_nT, r.qc_dip_rms_deg, r.reference_gravity, r.reference_field_nT})
     s.Real(i++, v);

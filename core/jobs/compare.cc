@@ -329,6 +329,9 @@ Comparison RunComparison(const CompareConfig& config, const PluginRegistry& plug
   size_t next = 0;  // rows and summaries, in task order
   for (auto& o : c.outcomes) PoolOutcome(config, c, &results, errors, &next, &o);
   Rank(config, &c);
+  const auto t1 = std::chrono::steady_clock::now();
+  AssessSignificance(config.significance, options.jobs, &c);
+  c.significance_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   c.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return c;
 }

@@ -20,6 +20,7 @@
 #include "jobs/compare_config.h"
 #include "jobs/coverage.h"
 #include "jobs/run_status.h"
+#include "jobs/significance.h"
 #include "fit/validation.h"
 
 namespace incal {
@@ -55,6 +56,7 @@ struct VariantOutcome {
   std::vector<std::optional<StationErrors>> validation_errors;
   bool ranked = false;  // converged in every fit, so it enters the ranking
   std::string not_ranked_reason;
+  std::optional<VariantSignificance> significance;  // ranked variants, when assessed
 };
 
 struct Comparison {
@@ -65,7 +67,9 @@ struct Comparison {
   // Per dataset: outcome indices, best first by config.rank_by, then the
   // unranked ones.
   std::vector<std::vector<size_t>> ranking;
+  std::vector<DatasetSignificance> significance;  // per dataset: the best, the recommended and why
   double time_ms = 0;
+  double significance_ms = 0;  // of time_ms, the bootstrap's
   // kExitSuccess when every variant was ranked, else kExitNotConverged.
   incal::ExitCode ExitCode() const;
 };

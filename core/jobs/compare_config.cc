@@ -228,7 +228,8 @@ void ReadGrid(const YamlReader& r, const YAML::Node& g, const YAML::Node& base_r
 CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
                                 const std::vector<std::string>& overrides) {
   YamlReader r(path, overrides);
-  r.CheckKeys(root, "", {"base", "datasets", "variants", "grid", "validation", "coverage", "rank_by", "output"});
+  r.CheckKeys(root, "",
+              {"base", "datasets", "variants", "grid", "validation", "coverage", "rank_by", "significance", "output"});
   CompareConfig c;
   c.path = path;
   if (!root["base"]) r.Fail("base", "missing; expected the fit config the variants start from");
@@ -252,6 +253,19 @@ CompareConfig ReadCompareConfig(const YAML::Node& root, const std::string& path,
   c.coverage = ReadCoverage(r, root["coverage"], path);
   c.rank_by = c.validation.kind == ValidationKind::kNone ? RankColumn::kBic : RankColumn::kValRmsAzi;
   if (root["rank_by"]) FromString(r.Choice(root["rank_by"], "rank_by", AllStrings<RankColumn>()), &c.rank_by);
+  if (const YAML::Node s = root["significance"]) {
+    r.CheckKeys(s, "significance", {"resamples", "seed", "level", "negligible_deg"});
+    SignificanceSpec& g = c.significance;
+    if (s["resamples"]) {
+      g.resamples = r.Int(s["resamples"], "significance.resamples", 0, 1000000);
+      if (g.resamples != 0 && g.resamples < 100)
+        r.Fail("significance.resamples", "expected 0 (no bootstrap) or 100 to 1000000, got " + std::to_string(g.resamples) +
+                                             ": fewer resamples cannot place a 95% interval");
+    }
+    if (s["seed"]) g.seed = static_cast<unsigned long>(r.Int(s["seed"], "significance.seed", 0, 4294967295L));
+    if (s["level"]) g.level = r.Double(s["level"], "significance.level", 0.5, 0.999);
+    if (s["negligible_deg"]) g.negligible_deg = r.Double(s["negligible_deg"], "significance.negligible_deg", 0, 1);
+  }
   c.output_dir = ResolveRelativeTo(path, "out/compare");
   if (root["output"]) {
     r.CheckKeys(root["output"], "output", {"dir"});

@@ -11,6 +11,7 @@
 #include "fit/fit_config.h"
 #include "jobs/coverage.h"
 #include "jobs/rank_column.h"
+#include "jobs/significance.h"
 #include "fit/validation.h"
 
 namespace incal {
@@ -31,6 +32,7 @@ struct CompareConfig {
   ValidationSpec validation;
   CoverageLimits coverage;
   RankColumn rank_by = RankColumn::kValRmsAzi;
+  SignificanceSpec significance;
   std::string output_dir;
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "jobs/compare.h"
 #include "outputs/html_page.h"
@@ -19,6 +20,17 @@ using svg::Escape;
 constexpr size_t kMaxOverlaid = 6;  // more histograms on one plot are unreadable
 
 std::string Opt(std::optional<double> v, const char* fmt = "%.4f") { return v ? Number(*v, fmt) : ""; }
+
+std::string Interval(const VariantOutcome& o) {
+  if (!o.significance || !o.significance->criterion.value) return "";
+  const Difference& d = o.significance->criterion;
+  return Number(*d.value, "%+.4f") + (d.lo && d.hi ? " [" + Number(*d.lo, "%+.4f") + ", " + Number(*d.hi, "%+.4f") + "]" : "");
+}
+std::string Same(const VariantOutcome& o) {
+  if (!o.significance) return "";
+  return std::string(o.significance->same_as_best ? "same" : "<span class=\"bad\">worse</span>") +
+         (o.significance->recommended ? ", <b>recommended</b>" : "");
+}
 
 std::string RankedTable(const Comparison& c, size_t d) {
   const CompareConfig& cfg = *c.config;
@@ -39,12 +51,46 @@ std::string RankedTable(const Comparison& c, size_t d) {
                     Opt(r.Column(RankColumn::kValRmsTf)), Opt(r.Column(RankColumn::kValRmsAzi)), Opt(r.Column(RankColumn::kValMaxAzi)),
                     Opt(r.Column(RankColumn::kFitRmsAzi)), Opt(r.aic, "%.1f"), Opt(r.bic, "%.1f"),
                     Opt(r.qc_pass_rate ? std::optional<double>(100 * *r.qc_pass_rate) : std::nullopt, "%.0f%%"),
-                    Opt(r.time_ms, "%.1f"), notes});
+                    Opt(r.time_ms, "%.1f"), Interval(o), Same(o), notes});
   }
   return html::Table("ranking",
                      {"rank", "variant", "status", "coefs", "val DEV rms", "val RB rms", "val AZIM rms", "val AZIM max",
-                      "fit AZIM rms", "AIC", "BIC", "QC pass", "ms", "warnings and reasons"},
+                      "fit AZIM rms", "AIC", "BIC", "QC pass", "ms",
+                      "&Delta; " + Escape(ToString(c.significance[d].criterion)) + " [interval]", "same as best",
+                      "warnings and reasons"},
                      rows);
+}
+
+// Each ranked variant's difference from the best, its interval as the whisker.
+std::string Differences(const Comparison& c, size_t d) {
+  const DatasetSignificance& g = c.significance[d];
+  char level[16];
+  std::snprintf(level, sizeof level, "%g%%", 100 * c.config->significance.level);
+  if (!g.assessed) return "<p class=\"note\">Significance not assessed: " + Escape(g.why_not) + ".</p>\n";
+  std::vector<svg::Bar> bars;
+  for (size_t idx : c.ranking[d]) {
+    const VariantOutcome& o = c.outcomes[idx];
+    if (!o.significance || !o.significance->criterion.value) continue;
+    const Difference& diff = o.significance->criterion;
+    svg::Bar b;
+    b.label = c.config->variants[o.variant].name;
+    b.value = *diff.value;
+    b.low = diff.lo ? *diff.lo : b.value;
+    b.high = diff.hi ? *diff.hi : b.value;
+    b.tip = b.label + ": " + Number(b.value, "%+.5f") + " deg [" + Number(b.low, "%+.5f") + ", " + Number(b.high, "%+.5f") +
+            "]" + (o.significance->same_as_best ? ", the same as the best" : ", worse than the best") +
+            (o.significance->recommended ? ", recommended" : "");
+    bars.push_back(b);
+  }
+  return "<p><b>Recommended:</b> " + Escape(g.reason) + ". Intervals: " + level + " paired bootstrap over " +
+         std::to_string(g.units) + " held-out " + Escape(g.unit) + "s, " +
+         std::to_string(c.config->significance.resamples) + " resamples, seed " +
+         std::to_string(c.config->significance.seed) + ".</p>\n<div class=\"plots\">\n" +
+         svg::Bars("significance-" + std::to_string(d),
+                   "Difference from the best in " + std::string(ToString(g.criterion)) + " (whisker: " + level +
+                       " interval)",
+                   std::string(ToString(g.criterion)) + " minus the best's (deg)", bars) +
+         "</div>\n";
 }
 
 std::string Histograms(const Comparison& c, size_t d) {
@@ -126,7 +172,7 @@ std::string ComparisonReportHtml(const Comparison& c) {
   for (size_t d = 0; d < c.ranking.size(); ++d) {
     body += "<h2>" + Escape(c.datasets[d]->path) + "</h2>\n<p class=\"note\">" + std::to_string(c.datasets[d]->size()) +
             " stations, " + std::to_string(c.folds[d].size()) + " fold(s).</p>\n";
-    body += RankedTable(c, d) + Histograms(c, d) + FoldSpread(c, d);
+    body += RankedTable(c, d) + Differences(c, d) + Histograms(c, d) + FoldSpread(c, d);
   }
   return html::Page("incal comparison", std::move(body));
 }
