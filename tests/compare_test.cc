@@ -208,6 +208,11 @@ coverage: {schedule: positions.csv}
   EXPECT_NE(text.find("1 positions of"), std::string::npos) << text;
   EXPECT_NE(text.find("schedule row 2 at 270"), std::string::npos) << text;
   EXPECT_EQ(c.ExitCode(), 0) << "a warning does not unrank";
+  // Nothing held out: no validation errors to resample, and the outputs say so.
+  EXPECT_FALSE(c.significance[0].assessed);
+  EXPECT_NE(c.significance[0].why_not.find("nothing is held out"), std::string::npos) << c.significance[0].why_not;
+  EXPECT_FALSE(c.outcomes[0].significance);
+  EXPECT_NE(ComparisonMarkdown(c).find("significance: not assessed: nothing is held out"), std::string::npos);
 }
 
 TEST(Compare, JobsDoNotChangeTheComparison) {
