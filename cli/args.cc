@@ -1,6 +1,7 @@
 #include "args.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 
@@ -65,6 +66,18 @@ int Args::Jobs() const {
   if (v.empty() || *end != '\0' || n < 1 || n > 1024)
     throw UsageError("incal " + command_ + ": --jobs " + v + ": expected a whole number from 1 to 1024");
   return static_cast<int>(n);
+}
+
+double Args::Number(const std::string& flag, double lo, double hi) const {
+  const std::string v = Value(flag);
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi)) {
+    char range[64];
+    std::snprintf(range, sizeof range, "from %g to %g", lo, hi);
+    throw UsageError("incal " + command_ + ": " + flag + " " + v + ": expected a number " + range);
+  }
+  return x;
 }
 
 }  // namespace cli

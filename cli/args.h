@@ -27,6 +27,8 @@ class Args {
   const std::vector<std::string>& positionals() const { return positionals_; }
   // --jobs N (1 to 1024), or the hardware threads when it is not given.
   int Jobs() const;
+  // The number after `flag`, which must lie in [lo, hi]; a usage error otherwise.
+  double Number(const std::string& flag, double lo, double hi) const;
   // Exactly n positionals or a usage error mentioning `usage`.
   void ExpectPositionals(size_t n, const std::string& usage) const;
 

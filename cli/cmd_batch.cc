@@ -38,13 +38,7 @@ std::string Clock(double s) {
 
 // --outlier-threshold Z, or `otherwise`.
 double OutlierThreshold(const Args& args, double otherwise) {
-  if (!args.Has("--outlier-threshold")) return otherwise;
-  const std::string v = args.Value("--outlier-threshold");
-  char* end = nullptr;
-  const double threshold = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end || !(threshold >= 0.5 && threshold <= 1e6))
-    throw UsageError("incal batch: --outlier-threshold " + v + ": expected a number from 0.5 to 1e6");
-  return threshold;
+  return args.Has("--outlier-threshold") ? args.Number("--outlier-threshold", 0.5, 1e6) : otherwise;
 }
 
 int RunMerge(const Args& args) {

@@ -1,5 +1,4 @@
 #include <cstdio>
-#include <cstdlib>
 
 #include "args.h"
 #include "commands.h"
@@ -12,15 +11,6 @@
 namespace incal {
 namespace cli {
 namespace {
-
-double ParseNumber(const std::string& v, const std::string& flag, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end || !(x >= lo && x <= hi))
-    throw UsageError("incal history: " + flag + " " + v + ": expected a number from " + std::to_string(lo) + " to " +
-                     std::to_string(hi));
-  return x;
-}
 
 int RunImport(const std::vector<std::string>& rest) {
   Args args("history import", rest, {}, {});
@@ -52,10 +42,9 @@ int RunHistory(const std::vector<std::string>& argv) {
   Args args("history", argv, {"--serial", "--since", "--out", "--k", "--trend", "--overdue-days"}, {});
   args.ExpectPositionals(1, "incal history DB [--serial S] [--since DATE] [--out DIR]");
   DriftOptions o;
-  if (args.Has("--k")) o.k_sigma = ParseNumber(args.Value("--k"), "--k", 0.5, 100);
-  if (args.Has("--trend")) o.trend_calibrations = static_cast<int>(ParseNumber(args.Value("--trend"), "--trend", 2, 1000));
-  if (args.Has("--overdue-days"))
-    o.overdue_days = static_cast<int>(ParseNumber(args.Value("--overdue-days"), "--overdue-days", 0, 100000));
+  if (args.Has("--k")) o.k_sigma = args.Number("--k", 0.5, 100);
+  if (args.Has("--trend")) o.trend_calibrations = static_cast<int>(args.Number("--trend", 2, 1000));
+  if (args.Has("--overdue-days")) o.overdue_days = static_cast<int>(args.Number("--overdue-days", 0, 100000));
   const HistoryDb db(args.positionals()[0], HistoryDb::Mode::kRead);
   const std::string serial = args.Has("--serial") ? args.Value("--serial") : "";
   std::vector<CalibrationRecord> records = db.Calibrations(serial, args.Has("--since") ? args.Value("--since") : "");

@@ -63,6 +63,13 @@ void ReadReport(const std::string& path, CalibrationRecord* r) {
 
 std::string UtcNow() { return Utc(std::time(nullptr)); }
 
+const RecordedCoefficient* FindCoefficient(const CalibrationRecord& c, const std::string& name, size_t hint) {
+  if (hint < c.coefficients.size() && c.coefficients[hint].name == name) return &c.coefficients[hint];
+  for (const auto& k : c.coefficients)
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
 std::string CalibratedAt(const std::string& tool_date, const std::string& dir) {
   if (!tool_date.empty()) return tool_date;
   struct stat st{};

@@ -37,6 +37,10 @@ struct CalibrationRecord {
   std::vector<RecordedCoefficient> coefficients;  // in the model's order
 };
 
+// Coefficient `name` of c, or null; `hint` is where it usually is (a model
+// lists its coefficients in the same order every time).
+const RecordedCoefficient* FindCoefficient(const CalibrationRecord& c, const std::string& name, size_t hint = 0);
+
 // Reads the complete output set in `dir` (verified against its manifest).
 // Throws ConfigError naming the folder and what is missing or wrong.
 CalibrationRecord ReadCalibrationRecord(const std::string& dir);

@@ -34,22 +34,13 @@ std::optional<double> Combined(const std::optional<double>& a, const std::option
   return std::hypot(*a, *b);
 }
 
-// Coefficient `name` of c; `hint` is where it usually is (the same model
-// lists its coefficients in the same order every time).
-const RecordedCoefficient* Find(const CalibrationRecord& c, const std::string& name, size_t hint = 0) {
-  if (hint < c.coefficients.size() && c.coefficients[hint].name == name) return &c.coefficients[hint];
-  for (const auto& k : c.coefficients)
-    if (k.name == name) return &k;
-  return nullptr;
-}
-
 std::vector<CoefficientChange> Changes(const CalibrationRecord& prev, const CalibrationRecord& cur,
                                        const DriftOptions& o) {
   std::vector<CoefficientChange> out;
   out.reserve(cur.coefficients.size());
   for (size_t i = 0; i < cur.coefficients.size(); ++i) {
     const RecordedCoefficient& k = cur.coefficients[i];
-    const RecordedCoefficient* p = Find(prev, k.name, i);
+    const RecordedCoefficient* p = FindCoefficient(prev, k.name, i);
     if (!p) continue;  // another model: nothing to compare
     CoefficientChange ch;
     ch.coefficient = i;
@@ -71,13 +62,13 @@ void MarkTrends(ToolHistory* t, const DriftOptions& o) {
   const CalibrationRecord& last = t->calibrations[n - 1];
   for (CoefficientChange& ch : t->changes[n - 1]) {
     const std::string& name = last.coefficients[ch.coefficient].name;
-    const RecordedCoefficient* a = Find(first, name, ch.coefficient);
+    const RecordedCoefficient* a = FindCoefficient(first, name, ch.coefficient);
     const RecordedCoefficient* b = &last.coefficients[ch.coefficient];
     if (!a) continue;
     bool same = true;
     for (size_t i = n - N + 1; i < n && same; ++i) {
-      const RecordedCoefficient* x = Find(t->calibrations[i - 1], name, ch.coefficient);
-      const RecordedCoefficient* y = Find(t->calibrations[i], name, ch.coefficient);
+      const RecordedCoefficient* x = FindCoefficient(t->calibrations[i - 1], name, ch.coefficient);
+      const RecordedCoefficient* y = FindCoefficient(t->calibrations[i], name, ch.coefficient);
       same = x && y && (y->value - x->value) * (b->value - a->value) > 0;
     }
     const std::optional<double> s = Combined(a->sigma, b->sigma);

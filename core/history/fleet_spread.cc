@@ -4,22 +4,21 @@
 #include <cmath>
 #include <map>
 
+#include "geometry/statistics.h"
+
 namespace incal {
 
 namespace {
 
-// Welford's running mean and variance: one pass, no copies of the values.
+// The month's values: n, mean and std as every summary computes them, and
+// the least and largest.
 struct Running {
-  size_t n = 0;
-  double mean = 0, m2 = 0, min = 0, max = 0;
+  StatsAccumulator stats;
+  double min = INFINITY, max = -INFINITY;
   void Add(double v) {
-    if (n == 0) min = max = v;
+    stats.Add(v);
     min = std::min(min, v);
     max = std::max(max, v);
-    ++n;
-    const double d = v - mean;
-    mean += d / static_cast<double>(n);
-    m2 += d * (v - mean);
   }
 };
 
@@ -58,9 +57,10 @@ std::vector<CoefficientSpread> FleetSpread(const std::vector<ToolHistory>& tools
   std::vector<CoefficientSpread> out;
   for (auto& [model, entries] : by_model)
     for (Entry& e : entries) {
-      for (const auto& [month, r] : e.months)
-        e.spread.months.push_back(
-            {month, r.n, r.mean, r.n > 1 ? std::sqrt(r.m2 / static_cast<double>(r.n - 1)) : 0.0, r.min, r.max});
+      for (const auto& [month, r] : e.months) {
+        const SummaryStats s = r.stats.Result();
+        e.spread.months.push_back({month, s.n, s.mean, s.std, r.min, r.max});
+      }
       out.push_back(std::move(e.spread));
     }
   return out;

@@ -122,33 +122,40 @@ long PragmaInt(sqlite3* db, const char* pragma, const std::string& path) {
   return s.Step() == SQLITE_ROW ? s.ColumnInt(0) : 0;
 }
 
+// The calibrations table's columns after `id`, as record members, in
+// kCalibrationColumns' order: the texts, the numbers, then certificate and
+// n_coefficients.
+using Text = std::string CalibrationRecord::*;
+using Number = std::optional<double> CalibrationRecord::*;
+constexpr Text kTexts[] = {&CalibrationRecord::manifest_sha256, &CalibrationRecord::serial,
+                           &CalibrationRecord::tool_type,       &CalibrationRecord::operator_name,
+                           &CalibrationRecord::stand,           &CalibrationRecord::calibrated_at,
+                           &CalibrationRecord::recorded_at,     &CalibrationRecord::incal_version,
+                           &CalibrationRecord::model,           &CalibrationRecord::solver,
+                           &CalibrationRecord::objective,       &CalibrationRecord::status,
+                           &CalibrationRecord::config_sha256,   &CalibrationRecord::data_sha256,
+                           &CalibrationRecord::output_dir,      &CalibrationRecord::validation_split};
+constexpr Number kNumbers[] = {&CalibrationRecord::dev_rms,           &CalibrationRecord::rb_rms,
+                               &CalibrationRecord::azim_rms,          &CalibrationRecord::dev_max,
+                               &CalibrationRecord::rb_max,            &CalibrationRecord::azim_max,
+                               &CalibrationRecord::qc_gravity_rms,    &CalibrationRecord::qc_field_rms_nT,
+                               &CalibrationRecord::qc_dip_rms_deg,    &CalibrationRecord::reference_gravity,
+                               &CalibrationRecord::reference_field_nT};
+
 // The record's own strings are bound (not copies): it outlives the Step.
 void BindRecord(Statement& s, const CalibrationRecord& r) {
-  const std::string* texts[] = {&r.manifest_sha256, &r.serial,        &r.tool_type,     &r.operator_name,
-                                &r.stand,           &r.calibrated_at, &r.recorded_at,   &r.incal_version,
-                                &r.model,           &r.solver,        &r.objective,     &r.status,
-                                &r.config_sha256,   &r.data_sha256,   &r.output_dir,    &r.validation_split};
   int i = 1;
-  for (const std::string* t : texts) s.Text(i++, *t);
-  for (const auto& v : {r.dev_rms, r.rb_rms, r.azim_rms, r.dev_max, r.rb_max, r.azim_max, r.qc_gravity_rms,
-                        r.qc_field_rms_nT, r.qc_dip_rms_deg, r.reference_gravity, r.reference_field_nT})
-    s.Real(i++, v);
+  for (Text t : kTexts) s.Text(i++, r.*t);
+  for (Number v : kNumbers) s.Real(i++, r.*v);
   s.Text(i++, r.certificate);
   s.Int(i, static_cast<long>(r.coefficients.size()));
 }
 
 CalibrationRecord ReadRow(const Statement& s) {
   CalibrationRecord r;
-  std::string* texts[] = {&r.manifest_sha256, &r.serial,        &r.tool_type,   &r.operator_name,
-                          &r.stand,           &r.calibrated_at, &r.recorded_at, &r.incal_version,
-                          &r.model,           &r.solver,        &r.objective,   &r.status,
-                          &r.config_sha256,   &r.data_sha256,   &r.output_dir,  &r.validation_split};
   int i = 1;  // column 0 is the id
-  for (std::string* t : texts) *t = s.ColumnText(i++);
-  for (std::optional<double>* v : {&r.dev_rms, &r.rb_rms, &r.azim_rms, &r.dev_max, &r.rb_max, &r.azim_max,
-                                   &r.qc_gravity_rms, &r.qc_field_rms_nT, &r.qc_dip_rms_deg, &r.reference_gravity,
-                                   &r.reference_field_nT})
-    *v = s.ColumnReal(i++);
+  for (Text t : kTexts) r.*t = s.ColumnText(i++);
+  for (Number v : kNumbers) r.*v = s.ColumnReal(i++);
   r.certificate = s.ColumnText(i);
   return r;
 }
@@ -304,14 +311,6 @@ std::vector<CalibrationRecord> HistoryDb::Calibrations(const std::string& serial
   std::vector<CalibrationRecord> out;
   std::vector<long> counts;
   std::unordered_map<long, size_t> index;  // calibration id -> position in out
-  {
-    Statement n(db_, "SELECT count(*) FROM calibrations" + where, path_);
-    bind(n);
-    const size_t rows = n.Step() == SQLITE_ROW ? static_cast<size_t>(n.ColumnInt(0)) : 0;
-    out.reserve(rows);
-    counts.reserve(rows);
-    index.reserve(rows);
-  }
   while (s.Step() == SQLITE_ROW) {
     index[s.ColumnInt(0)] = out.size();
     out.push_back(ReadRow(s));

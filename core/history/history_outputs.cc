@@ -6,6 +6,7 @@
 
 #include "base/csv_text.h"
 #include "base/json_writer.h"
+#include "base/number_text.h"
 #include "outputs/html_page.h"
 #include "outputs/svg_plot.h"
 
@@ -17,11 +18,7 @@ using svg::Escape;
 using svg::PointSeries;
 using svg::Scatter;
 
-std::string G(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string G(double v) { return FormatG(v, 17); }
 
 std::string Optional(const std::optional<double>& v) { return v ? G(*v) : ""; }
 
@@ -134,10 +131,7 @@ void AppendToolPlot(std::string* body, const ToolHistory& t, size_t k) {
   PointSeries value{"value", {}}, low{"- sigma", {}}, high{"+ sigma", {}};
   for (size_t i = 0; i < t.calibrations.size(); ++i) {
     const CalibrationRecord& c = t.calibrations[i];
-    const RecordedCoefficient* x = k < c.coefficients.size() && c.coefficients[k].name == last.name ? &c.coefficients[k]
-                                                                                                    : nullptr;
-    for (size_t m = 0; !x && m < c.coefficients.size(); ++m)
-      if (c.coefficients[m].name == last.name) x = &c.coefficients[m];
+    const RecordedCoefficient* x = FindCoefficient(c, last.name, k);
     if (!x) continue;
     const double s = x->sigma ? *x->sigma : 0.0;
     svg::Point p;

@@ -50,19 +50,29 @@ std::optional<double> Angle(const StationErrors& e, int a) {
   return v ? std::optional<double>(*v) : std::nullopt;
 }
 
-// The statistic of column `column` from unit sums weighted by `weight`
-// (how often each unit was drawn).
-std::optional<double> Statistic(const std::vector<UnitSums>& units, const std::vector<int>& weight, int angle,
-                                bool max) {
-  double ss = 0, n = 0, largest = 0;
-  for (size_t u = 0; u < units.size(); ++u) {
-    if (!weight[u]) continue;
-    ss += weight[u] * units[u].ss[angle];
-    n += weight[u] * units[u].n[angle];
-    if (units[u].n[angle] > 0) largest = std::max(largest, units[u].max[angle]);
+// A column of comparison.csv as the bootstrap computes it: an angle's RMS or max.
+struct Column {
+  int angle;
+  bool max;
+};
+
+// Each column's statistic over the units `drawn` (indices into `units`, with
+// repeats) into out[column]; NaN where no drawn station has the angle. The
+// bootstrap's hot loop: one pass over the draw for every column.
+void Statistics(const UnitSums* units, const std::vector<size_t>& drawn, const std::vector<Column>& columns,
+                bool need_max, double* out) {
+  double ss[3] = {0, 0, 0}, cnt[3] = {0, 0, 0}, largest[3] = {0, 0, 0};
+  for (size_t u : drawn) {
+    const UnitSums& x = units[u];
+    for (int a = 0; a < 3; ++a) ss[a] += x.ss[a], cnt[a] += x.n[a];
+    if (need_max)
+      for (int a = 0; a < 3; ++a)
+        if (x.n[a] > 0) largest[a] = std::max(largest[a], x.max[a]);
   }
-  if (n == 0) return std::nullopt;
-  return max ? largest : std::sqrt(ss / n);
+  for (size_t col = 0; col < columns.size(); ++col) {
+    const int a = columns[col].angle;
+    out[col] = cnt[a] == 0 ? NAN : columns[col].max ? largest[a] : std::sqrt(ss[a] / cnt[a]);
+  }
 }
 
 // Which angle and statistic a validation column is.
@@ -121,28 +131,24 @@ void AssessDataset(const SignificanceSpec& spec, int jobs, size_t d, Comparison*
   for (size_t f = 0; f < folds.size(); ++f)
     for (size_t s = 0; s < n; ++s)
       if (folds[f].validation[s]) unit_of[s] = by_fold ? static_cast<long>(f) : static_cast<long>(s);
-  std::vector<long> units_used;  // the unit ids present, in order
-  {
-    std::vector<bool> seen(by_fold ? folds.size() : n, false);
-    for (size_t s = 0; s < n; ++s)
-      if (unit_of[s] >= 0 && c->outcomes[out->best].validation_errors[s] && !seen[unit_of[s]])
-        seen[unit_of[s]] = true;
-    for (size_t u = 0; u < seen.size(); ++u)
-      if (seen[u]) units_used.push_back(static_cast<long>(u));
-  }
-  if (units_used.size() < 2) {
+  // The units present (held out, with the best variant's errors), numbered in order.
+  std::vector<long> dense(by_fold ? folds.size() : n, -1);
+  for (size_t s = 0; s < n; ++s)
+    if (unit_of[s] >= 0 && c->outcomes[out->best].validation_errors[s]) dense[unit_of[s]] = 0;
+  size_t n_units = 0;
+  for (long& u : dense)
+    if (u >= 0) u = static_cast<long>(n_units++);
+  if (n_units < 2) {
     out->why_not = "fewer than two held-out " + std::string(by_fold ? "folds" : "stations") + " to resample";
     return;
   }
-  std::vector<long> dense(by_fold ? folds.size() : n, -1);
-  for (size_t k = 0; k < units_used.size(); ++k) dense[units_used[k]] = static_cast<long>(k);
   out->unit = by_fold ? "fold" : "station";
-  out->units = units_used.size();
+  out->units = n_units;
 
   std::vector<size_t> ranked;
   for (size_t idx : order)
     if (c->outcomes[idx].ranked) ranked.push_back(idx);
-  std::vector<std::vector<UnitSums>> sums(ranked.size(), std::vector<UnitSums>(units_used.size()));
+  std::vector<std::vector<UnitSums>> sums(ranked.size(), std::vector<UnitSums>(n_units));
   for (size_t v = 0; v < ranked.size(); ++v) {
     const auto& errors = c->outcomes[ranked[v]].validation_errors;
     for (size_t s = 0; s < n; ++s) {
@@ -157,15 +163,9 @@ void AssessDataset(const SignificanceSpec& spec, int jobs, size_t d, Comparison*
     }
   }
   // The columns: val_rms_inc, _tf, _azi and the criterion.
-  struct Column {
-    int angle;
-    bool max;
-  };
   std::vector<Column> columns = {{0, false}, {1, false}, {2, false}, {0, false}};
   ColumnParts(out->criterion, &columns[3].angle, &columns[3].max);
-  const std::vector<int> all(units_used.size(), 1);
   const bool need_max = columns[3].max;
-  const size_t n_units = units_used.size();
   const size_t resamples = static_cast<size_t>(spec.resamples);
   // [variant][column][resample], NaN where a statistic is undefined: each
   // resample into its own slot, so that any number of jobs gives the same draws.
@@ -178,22 +178,8 @@ void AssessDataset(const SignificanceSpec& spec, int jobs, size_t d, Comparison*
     std::vector<double> stat(ranked.size() * columns.size());
     for (size_t b = chunk * resamples / chunks; b < (chunk + 1) * resamples / chunks; ++b) {
       for (size_t k = 0; k < n_units; ++k) drawn[k] = rng.Below(n_units);
-      // One pass over the drawn units per variant for every column (the hot loop).
-      for (size_t v = 0; v < ranked.size(); ++v) {
-        const UnitSums* u = sums[v].data();
-        double ss[3] = {0, 0, 0}, cnt[3] = {0, 0, 0}, largest[3] = {0, 0, 0};
-        for (size_t k = 0; k < n_units; ++k) {
-          const UnitSums& x = u[drawn[k]];
-          for (int a = 0; a < 3; ++a) ss[a] += x.ss[a], cnt[a] += x.n[a];
-          if (need_max)
-            for (int a = 0; a < 3; ++a)
-              if (x.n[a] > 0) largest[a] = std::max(largest[a], x.max[a]);
-        }
-        for (size_t col = 0; col < columns.size(); ++col) {
-          const int a = columns[col].angle;
-          stat[v * columns.size() + col] = cnt[a] == 0 ? NAN : columns[col].max ? largest[a] : std::sqrt(ss[a] / cnt[a]);
-        }
-      }
+      for (size_t v = 0; v < ranked.size(); ++v)
+        Statistics(sums[v].data(), drawn, columns, need_max, &stat[v * columns.size()]);
       for (size_t v = 1; v < ranked.size(); ++v)
         for (size_t col = 0; col < columns.size(); ++col)
           draws[v][col][b] = stat[v * columns.size() + col] - stat[col];
@@ -202,15 +188,18 @@ void AssessDataset(const SignificanceSpec& spec, int jobs, size_t d, Comparison*
   for (auto& v : draws)
     for (auto& col : v) col.erase(std::remove_if(col.begin(), col.end(), [](double x) { return !std::isfinite(x); }), col.end());
   const double tail = 0.5 * (1 - spec.level);
+  std::vector<size_t> every(n_units);  // the observed values: each unit once
+  for (size_t k = 0; k < n_units; ++k) every[k] = k;
+  std::vector<double> of_best(columns.size()), x(columns.size());
+  Statistics(sums[0].data(), every, columns, true, of_best.data());
   for (size_t v = 0; v < ranked.size(); ++v) {
     VariantSignificance sig;
     Difference* diffs[] = {&sig.inc, &sig.tf, &sig.azi, &sig.criterion};
+    Statistics(sums[v].data(), every, columns, true, x.data());
     for (size_t col = 0; col < columns.size(); ++col) {
-      const std::optional<double> best = Statistic(sums[0], all, columns[col].angle, columns[col].max);
-      const std::optional<double> x = Statistic(sums[v], all, columns[col].angle, columns[col].max);
-      if (!best || !x) continue;
+      if (!std::isfinite(of_best[col]) || !std::isfinite(x[col])) continue;
       Difference& diff = *diffs[col];
-      diff.value = *x - *best;
+      diff.value = x[col] - of_best[col];
       if (v == 0) {
         diff.lo = diff.hi = 0.0;
       } else if (draws[v][col].size() >= 2) {
