@@ -33,6 +33,8 @@
 #include "history/history_db.h"
 #include "jobs/batch.h"
 #include "jobs/compare.h"
+#include "jobs/design.h"
+#include "jobs/design_outputs.h"
 #include "jobs/simulate.h"
 #include "outputs/fit_outputs.h"
 #include "plugin_host/model.h"
@@ -342,6 +344,25 @@ void CompareWithSignificance(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 
+// The shipped design (configs/design.yaml), every output written, as
+// `incal design` runs it; arg 0 jobs, arg 1 with --compare of the bundled
+// example's 224-position schedule.
+void ShippedDesign(benchmark::State& state) {
+  const std::string dir = ScratchDir("design");
+  const DesignConfig config = LoadDesignConfig(INCAL_SHIPPED_DESIGN);
+  DesignOptions options;
+  options.jobs = static_cast<int>(state.range(0));
+  if (state.range(1)) options.compare_path = INCAL_EXAMPLE_STAND;
+  size_t positions = 0;
+  for (auto _ : state) {
+    const Design d = RunDesign(config, Plugins(), options);
+    WriteDesignOutputs(d, config, dir + "/out");
+    positions = d.schedule.size();
+  }
+  state.counters["positions"] = static_cast<double>(positions);
+  std::filesystem::remove_all(dir);
+}
+
 // A calibration of tool `tool` with 21 coefficients, its manifest hash unique.
 CalibrationRecord SyntheticCalibration(long tool, long i) {
   CalibrationRecord r;
@@ -434,6 +455,8 @@ void RegisterAll() {
     }
   benchmark::RegisterBenchmark("Compare/3x5fold/significance/jobs", CompareWithSignificance)
       ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("Design/shipped", ShippedDesign)
+      ->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"jobs", "compare"})->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("History/Record", HistoryRecord)->Unit(benchmark::kMicrosecond)->UseRealTime();
   benchmark::RegisterBenchmark("History/Query", HistoryQuery)->Arg(100000)->Unit(benchmark::kMillisecond)
       ->Iterations(3);

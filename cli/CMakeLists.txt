@@ -7,6 +7,7 @@ add_executable(incal
   cmd_batch.cc
   cmd_bench.cc
   cmd_compare.cc
+  cmd_design.cc
   cmd_fit.cc
   cmd_plugins.cc
   cmd_simulate.cc)

@@ -27,6 +27,7 @@ extern const Command kCompareCommand;
 extern const Command kBatchCommand;
 extern const Command kBenchCommand;
 extern const Command kSimulateCommand;
+extern const Command kDesignCommand;
 extern const Command kPluginsCommand;
 
 // The plugin registry with --plugin-path entries first; prints its warnings

@@ -35,7 +35,7 @@ void OpenPluginsOf(const FitConfig& config, const PluginRegistry& plugins) {
 
 namespace {
 
-const Command* const kCommands[] = {&kFitCommand, &kCompareCommand, &kBatchCommand, &kBenchCommand, &kApplyCommand, &kExportCommand, &kHistoryCommand, &kSimulateCommand, &kPluginsCommand};
+const Command* const kCommands[] = {&kFitCommand, &kCompareCommand, &kBatchCommand, &kBenchCommand, &kDesignCommand, &kApplyCommand, &kExportCommand, &kHistoryCommand, &kSimulateCommand, &kPluginsCommand};
 
 void PrintHelp() {
   std::printf(

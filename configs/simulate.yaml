@@ -41,6 +41,8 @@ schedule:
   # kind: random              # random: `count` attitudes uniform over the sphere (cos(inc)
   # count: 200                #   uniform in [-1, 1], toolface and azimuth uniform in [0, 360)),
   #                           #   drawn from `seed`; the lists above are then not used
+  # kind: file                # file: the positions of a CSV (inc, tf, azi columns, optional temp) in
+  # path: schedule.csv        #   row order, e.g. the schedule.csv `incal design` writes; `repeat` applies
 noise:                        # 1 sigma, white
   gravity: 1.0e-4             # per axis, in the gravity unit
   magnetic: 20.0              # per axis, nT

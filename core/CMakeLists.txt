@@ -82,7 +82,7 @@ add_library(incal_core STATIC
   certificate/residual_terms.cc
   certificate/sensor_terms.cc
   certificate/tool_code.cc
-  # jobs: apply, simulate, compare, batch, bench
+  # jobs: apply, simulate, compare, batch, bench, design
   jobs/apply.cc
   jobs/batch.cc
   jobs/batch_config.cc
@@ -95,11 +95,17 @@ add_library(incal_core STATIC
   jobs/compare_outputs.cc
   jobs/compare_report_html.cc
   jobs/coverage.cc
+  jobs/design.cc
+  jobs/design_config.cc
+  jobs/design_outputs.cc
+  jobs/optimal_design.cc
   jobs/rank_column.cc
   jobs/run_status.cc
   jobs/significance.cc
   jobs/simulate.cc
   jobs/simulate_config.cc
+  jobs/stand_information.cc
+  jobs/stand_route.cc
   # history: the calibration history database and drift
   history/calibration_record.cc
   history/drift.cc

@@ -293,6 +293,8 @@ def config_kind(path):
         return "batch" if "datasets" in top and "variants" not in top and "grid" not in top else "compare"
     if "schedule" in top or "seed" in top or "truth" in top:
         return "simulate"
+    if "stand" in top and "target" in top:
+        return "design"
     return "fit"
 
 
@@ -323,6 +325,8 @@ def check_keys():
                ["model.options", "truth.values"], "configs/simulate.yaml", "docs/formats.md")
     check_kind("compare", by_kind.get("compare", []), yaml_block_keys("docs/compare.md", "Config"),
                ["variants.set", "grid"], "configs/compare.yaml", "docs/compare.md")
+    check_kind("design", by_kind.get("design", []), yaml_block_keys("docs/design.md", "Config"),
+               ["model.options", "target.sigmas"], "configs/design.yaml", "docs/design.md")
     check_kind("batch", by_kind.get("batch", []), yaml_block_keys("docs/batch.md", "Config"), [],
                "configs/batch.yaml", "docs/batch.md")
     check_kind("bench", by_kind.get("bench", []), yaml_block_keys("docs/bench.md", "A suite"),

@@ -55,6 +55,7 @@ add_executable(incal_tests
   cli_test.cc
   coefficients_file_test.cc
   compare_test.cc
+  design_test.cc
   export_test.cc
   history_test.cc
   html_report_test.cc

@@ -96,6 +96,9 @@ std::vector<pid_t> StartWriters(const std::string& db, int writers, int n) {
         HistoryDb h(db, HistoryDb::Mode::kWrite);
         for (int i = 0; i < n; ++i)
           if (!h.Record(Synthetic("W" + std::to_string(w), i))) code = 3;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "writer %d: %s\n", w, e.what());
+        code = 2;
       } catch (...) {
         code = 2;
       }

@@ -103,6 +103,8 @@ void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::str
   if (const YAML::Node st = n["static"]) ReadStaticSection(r, st, &c->static_intervals);
 }
 
+}  // namespace
+
 void ReadModelSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   if (!n.IsDefined()) r.Fail("model", "missing; expected model.plugin");
   r.CheckKeys(n, "model", {"plugin", "options", "temperature", "fixed", "allow_weak", "weak_limits"});
@@ -126,6 +128,8 @@ void ReadModelSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
     if (w["angle_deg"]) l.angle_deg = r.Double(w["angle_deg"], "model.weak_limits.angle_deg", 1e-12, 360);
   }
 }
+
+namespace {
 
 void ReadSolverSection(const YamlReader& r, const YAML::Node& n, FitConfig* c) {
   c->solver.plugin = "gauss-newton";

@@ -173,6 +173,9 @@ FitConfig FitConfigForDataset(const YAML::Node& root, const std::string& path,
 class YamlReader;
 ReferenceField ReadReference(const YamlReader& reader, const YAML::Node& node, const std::string& path,
                              bool require_all);
+// Reads `model:` (shared with the design config) into c's model, its
+// options, temperature terms, fixed coefficients and weak limits.
+void ReadModelSection(const YamlReader& reader, const YAML::Node& node, FitConfig* c);
 // Reads `tool:` (shared with coefficients.yaml); absent: empty.
 ToolMetadata ReadTool(const YamlReader& reader, const YAML::Node& node, const std::string& path);
 // Reads `dataset.axes`: a preset name or a signed permutation list.

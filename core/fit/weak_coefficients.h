@@ -36,6 +36,13 @@ std::vector<WeakCoefficient> FindWeakCoefficients(const CoefficientTable& table,
                                                   size_t base_parameters, const ReferenceField& ref,
                                                   const WeakLimits& limits, double temperature_span);
 
+// Per free coefficient, the sigma at which FindWeakCoefficients would call
+// it weak (infinity for one no limit applies to): what `incal design`
+// targets.
+std::vector<double> WeakSigmaLimits(const CoefficientTable& table, const ParameterMap& map,
+                                    const std::vector<double>& nominal, size_t base_parameters,
+                                    const ReferenceField& ref, const WeakLimits& limits, double temperature_span);
+
 }  // namespace incal
 
 #endif  // INCAL_WEAK_COEFFICIENTS_H_

@@ -2,8 +2,10 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -162,6 +164,10 @@ CalibrationRecord ReadRow(const Statement& s) {
 
 }  // namespace
 
+namespace {
+constexpr int kBusyTimeoutMs = 60000;
+}  // namespace
+
 HistoryDb::HistoryDb(const std::string& path, Mode mode) : path_(path) {
   if (mode == Mode::kRead && !std::filesystem::exists(path))
     throw ConfigError(path + ": no such history database");
@@ -172,7 +178,7 @@ HistoryDb::HistoryDb(const std::string& path, Mode mode) : path_(path) {
     db_ = nullptr;
     throw ConfigError(path + ": cannot open the history database: " + why);
   }
-  sqlite3_busy_timeout(db_, 60000);  // shards writing at once wait for each other's transactions
+  sqlite3_busy_timeout(db_, kBusyTimeoutMs);  // shards writing at once wait for each other's transactions
   try {
     if (mode == Mode::kWrite && sqlite3_db_readonly(db_, "main") == 1)
       throw ConfigError(path + ": the history database is read-only; nothing was recorded");
@@ -201,9 +207,22 @@ void HistoryDb::Execute(const std::string& sql) const {
   }
 }
 
+void HistoryDb::ExecuteWhenFree(const std::string& sql) const {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+  for (int attempt = 0;; ++attempt) {
+    char* err = nullptr;
+    const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err);
+    if (rc == SQLITE_OK) return;
+    const std::string why = err ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    if ((rc & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() > give_up) Fail(why);
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(50, 1 + attempt)));
+  }
+}
+
 void HistoryDb::CheckOrCreate(Mode mode) {
   if (mode == Mode::kWrite) {
-    Execute("PRAGMA journal_mode = WAL");
+    ExecuteWhenFree("PRAGMA journal_mode = WAL");
     // In WAL mode NORMAL keeps every commit atomic (a killed writer leaves
     // whole records); only a power failure may lose the latest ones, which
     // their output sets still hold (history import records them again).
@@ -212,7 +231,7 @@ void HistoryDb::CheckOrCreate(Mode mode) {
   // Reading the whole history maps the file instead of a read call per page.
   Execute("PRAGMA mmap_size = 1073741824");
   // One writer at a time creates the schema; the others then see it.
-  if (mode == Mode::kWrite) Execute("BEGIN IMMEDIATE");
+  if (mode == Mode::kWrite) ExecuteWhenFree("BEGIN IMMEDIATE");
   const long app = PragmaInt(db_, "application_id", path_);
   const long version = PragmaInt(db_, "user_version", path_);
   const long tables = [&] {
@@ -264,7 +283,7 @@ bool HistoryDb::Record(const CalibrationRecord& r) {
   }
   SqlStatement& insert = *insert_calibration_;
   SqlStatement& coefficient = *insert_coefficient_;
-  Execute("BEGIN IMMEDIATE");
+  ExecuteWhenFree("BEGIN IMMEDIATE");
   try {
     BindRecord(insert, r);
     insert.Step();

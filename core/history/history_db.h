@@ -43,6 +43,10 @@ class HistoryDb {
 
  private:
   void Execute(const std::string& sql) const;
+  // The same, retried while another connection holds the lock SQLite
+  // returns at once instead of waiting (switching a new file to WAL while
+  // another writer opens it): up to the busy timeout.
+  void ExecuteWhenFree(const std::string& sql) const;
   void CheckOrCreate(Mode mode);
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;

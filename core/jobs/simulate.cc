@@ -28,6 +28,8 @@ std::vector<StandAngles> MakeSchedule(const ScheduleSpec& s, std::mt19937_64& rn
       for (double inc : s.inc_deg)
         for (double azi : s.azi_deg)
           for (double tf : s.tf_deg) out.push_back({inc, tf, azi});
+  } else if (s.kind == ScheduleKind::kFile) {
+    for (long k = 0; k < s.repeat; ++k) out.insert(out.end(), s.positions.begin(), s.positions.end());
   } else {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (long i = 0; i < s.count; ++i)
@@ -208,8 +210,9 @@ void CheckSimulationSize(const SimulationConfig& c) {
   // The size is known before anything is allocated: refuse what cannot fit.
   const ScheduleSpec& sc = c.schedule;
   const double stations =
-      (sc.kind == ScheduleKind::kGrid ? double(sc.inc_deg.size()) * sc.tf_deg.size() * sc.azi_deg.size() * sc.repeat
-                         : double(sc.count)) *
+      (sc.kind == ScheduleKind::kGrid   ? double(sc.inc_deg.size()) * sc.tf_deg.size() * sc.azi_deg.size() * sc.repeat
+       : sc.kind == ScheduleKind::kFile ? double(sc.positions.size()) * sc.repeat
+                                        : double(sc.count)) *
       std::max<size_t>(1, c.temperature.values_c.size());
   if (stations > kMaxSimulatedStations)
     throw ConfigError(c.config_path + ": schedule: would make " + std::to_string(static_cast<long long>(stations)) +
@@ -233,6 +236,8 @@ namespace {
 void ScheduleStations(const SimulationConfig& c, const Model& model, std::mt19937_64& rng, Dataset* d) {
   std::vector<StandAngles> recorded = MakeSchedule(c.schedule, rng);
   std::vector<double> temps;
+  for (long k = 0; k < c.schedule.repeat && !c.schedule.temp_c.empty(); ++k)
+    temps.insert(temps.end(), c.schedule.temp_c.begin(), c.schedule.temp_c.end());
   if (!c.temperature.values_c.empty()) {
     const size_t per = recorded.size();
     std::vector<StandAngles> all;
@@ -356,7 +361,7 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
   }
   model.Prepare(d.has_gravity ? ideal_g.data() : nullptr, d.has_magnetic ? ideal_b.data() : nullptr, d.size());
   if (c.temperature.order > 0 && d.temp.empty())
-    throw ConfigError(c.config_path + ": temperature.order: needs temperature.values_c");
+    throw ConfigError(c.config_path + ": temperature.order: needs temperature.values_c (or a schedule file with a temp column)");
   std::unique_ptr<TemperatureTerms> temperature;
   if (c.temperature.order > 0)
     temperature = std::make_unique<TemperatureTerms>(TemperatureSpec{c.temperature.order, c.temperature.reference_c},

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "base/errors.h"
+#include "data/dataset.h"
 #include "io/paths.h"
 #include "io/yaml_util.h"
 #include "jobs/simulate.h"
@@ -12,7 +13,8 @@ namespace incal {
 
 namespace {
 
-constexpr EnumName<ScheduleKind> kScheduleKindNames[] = {{ScheduleKind::kGrid, "grid"}, {ScheduleKind::kRandom, "random"}};
+constexpr EnumName<ScheduleKind> kScheduleKindNames[] = {{ScheduleKind::kGrid, "grid"}, {ScheduleKind::kRandom, "random"},
+                                                     {ScheduleKind::kFile, "file"}};
 
 void ReadModelSection(const YamlReader& r, const YAML::Node& root, SimulationConfig* c) {
   if (!root["model"]) r.Fail("model", "missing; expected model.plugin");
@@ -53,8 +55,21 @@ void ReadTruth(const YamlReader& r, const YAML::Node& t, SimulationConfig* c) {
   }
 }
 
-void ReadSchedule(const YamlReader& r, const YAML::Node& s, ScheduleSpec* schedule) {
-  r.CheckKeys(s, "schedule", {"kind", "inclination_deg", "toolface_deg", "azimuth_deg", "count", "repeat"});
+void ReadScheduleFile(const YamlReader& r, const YAML::Node& s, const std::string& config, ScheduleSpec* schedule) {
+  if (!s["path"]) r.Fail("schedule.path", "missing; kind file reads the positions (inc, tf, azi columns) from a CSV");
+  DatasetSpec spec;
+  spec.path = ResolveRelativeTo(config, r.String(s["path"], "schedule.path"));
+  schedule->path = spec.path;
+  DatasetRequirements need;
+  need.angles = true;
+  Dataset d = ReadDataset(spec, need);
+  if (d.size() == 0) throw DataError(spec.path + ": no rows; schedule.path needs at least one position");
+  schedule->positions = std::move(d.angles);
+  if (d.has_temp) schedule->temp_c = std::move(d.temp);
+}
+
+void ReadSchedule(const YamlReader& r, const YAML::Node& s, const std::string& config, ScheduleSpec* schedule) {
+  r.CheckKeys(s, "schedule", {"kind", "inclination_deg", "toolface_deg", "azimuth_deg", "count", "repeat", "path"});
   if (s["kind"]) FromString(r.Choice(s["kind"], "schedule.kind", AllStrings<ScheduleKind>()), &schedule->kind);
   auto angles = [&](const char* k, std::vector<double>* v, double lo, double hi) {
     if (!s[k]) return;
@@ -70,6 +85,10 @@ void ReadSchedule(const YamlReader& r, const YAML::Node& s, ScheduleSpec* schedu
   angles("azimuth_deg", &schedule->azi_deg, -360, 360);
   if (s["count"]) schedule->count = r.Int(s["count"], "schedule.count", 1, 100000000);
   if (s["repeat"]) schedule->repeat = r.Int(s["repeat"], "schedule.repeat", 1, 1000000);
+  if (schedule->kind == ScheduleKind::kFile)
+    ReadScheduleFile(r, s, config, schedule);
+  else if (s["path"])
+    r.Fail("schedule.path", "only kind file reads a schedule file");
 }
 
 void ReadNoiseAndOutliers(const YamlReader& r, const YAML::Node& root, SimulationConfig* c) {
@@ -122,9 +141,12 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
   c.reference = ReadReference(r, root["reference"], "reference", true);
   ReadModelSection(r, root, &c);
   if (const YAML::Node t = root["truth"]) ReadTruth(r, t, &c);
-  if (const YAML::Node s = root["schedule"]) ReadSchedule(r, s, &c.schedule);
+  if (const YAML::Node s = root["schedule"]) ReadSchedule(r, s, path, &c.schedule);
   ReadNoiseAndOutliers(r, root, &c);
   if (const YAML::Node t = root["temperature"]) ReadTemperature(r, t, &c.temperature);
+  if (!c.schedule.temp_c.empty() && !c.temperature.values_c.empty())
+    r.Fail("temperature.values_c", "the schedule file " + c.schedule.path +
+                                       " gives each position's temperature (its temp column) already");
   return c;
 }
 

@@ -19,8 +19,8 @@ class Node;
 
 namespace incal {
 
-enum class ScheduleKind { kGrid, kRandom };
-const char* ToString(ScheduleKind v);  // grid | random
+enum class ScheduleKind { kGrid, kRandom, kFile };
+const char* ToString(ScheduleKind v);  // grid | random | file
 bool FromString(const std::string& s, ScheduleKind* v);
 template <>
 std::vector<std::string> AllStrings<ScheduleKind>();
@@ -31,7 +31,13 @@ struct ScheduleSpec {
   std::vector<double> tf_deg = {0, 45, 90, 135, 180, 225, 270, 315};
   std::vector<double> azi_deg = {0, 90, 180, 270};
   long count = 200;  // random
-  long repeat = 1;   // each grid position this many times
+  long repeat = 1;   // each grid (or file) position this many times
+  // file: the positions of a CSV's inc, tf, azi columns in its row order
+  // (a schedule `incal design` wrote, or any dataset), read with the config;
+  // its temp column, when it has one, gives each position's temperature.
+  std::string path;
+  std::vector<StandAngles> positions;
+  std::vector<double> temp_c;
 };
 
 // Magnitudes (1 sigma) of drawn truth; defaults from the ISCWSA MWD model.
