@@ -12,6 +12,7 @@
 #include "base/json_reader.h"
 #include "data/dataset.h"
 #include "fit/fit.h"
+#include "jobs/compare_config.h"
 #include "jobs/design.h"
 #include "jobs/design_outputs.h"
 #include "jobs/simulate.h"
@@ -148,13 +149,27 @@ TEST(Design, TheScheduleRunsAsSimulatesAndComparesSchedule) {
   EXPECT_EQ(*json.Find("positions")->Number(), 7);
   EXPECT_TRUE(json.Find("meets_target")->boolean);
   EXPECT_EQ(json.Find("coefficients")->items.size(), 21u);
+  // design.html: the three curves and the sigma/target bars.
+  const std::string html = ReadFile(dir / "design/design.html");
+  size_t plots = 0;
+  for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++plots;
+  EXPECT_EQ(plots, 4u);
+  ASSERT_FALSE(json.Find("curve")->items.empty());
+  EXPECT_EQ(json.Find("curve")->items[0].Find("sigma")->items.size(), 21u);
 
   DatasetSpec spec;
   spec.path = dir / "design/schedule.csv";
   DatasetRequirements need;
   need.angles = true;
-  const Dataset schedule = ReadDataset(spec, need);  // what coverage.schedule reads
+  const Dataset schedule = ReadDataset(spec, need);
   ASSERT_EQ(schedule.size(), 7u);
+  // compare's coverage.schedule takes it as it is.
+  test::WriteStand(dir);
+  WriteFile(dir / "compare.yaml", "base: fit.yaml\nvariants: [{name: linear21}]\n"
+                                  "coverage: {schedule: design/schedule.csv}\noutput: {dir: cmp}\n");
+  const CompareConfig cc = LoadCompareConfig(dir / "compare.yaml");
+  ASSERT_EQ(cc.coverage.schedule.size(), 7u);
+  EXPECT_EQ(cc.coverage.schedule[6].inc_deg, schedule.angles[6].inc_deg);
 
   WriteFile(dir / "sim.yaml", "output: {dir: sim}\nseed: 3\nreference: {gravity: 1.0, field_nT: 50000.0, dip_deg: 60.0}\n"
                               "model: {plugin: linear21}\nschedule: {kind: file, path: design/schedule.csv, repeat: 3}\n");

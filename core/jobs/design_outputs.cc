@@ -119,6 +119,9 @@ std::string DesignJson(const Design& d, const DesignConfig& c) {
   for (const DesignStep& s : d.curve) {
     j.BeginObject().Key("positions").Value(s.positions);
     WriteGap(j, d, s.gap);
+    j.Key("sigma").BeginArray();  // per coefficient, in the order of `coefficients`
+    for (Eigen::Index i = 0; i < s.prediction.sigma.size(); ++i) j.Value(s.prediction.sigma[i]);
+    j.EndArray();
     j.Key("predicted");
     WriteAngles(j, s.prediction.angles);
     j.EndObject();
@@ -236,6 +239,21 @@ std::string DesignHtml(const Design& d, const DesignConfig& c) {
   body += "<h2>How the prediction falls as positions are added</h2>";
   body += svg::Scatter("curve-ratio", "Worst sigma / target against positions (target met at or below 1)",
                        "positions", "sigma / target", ratio_series, 1.0);
+  // Each coefficient's own curve: which ones more positions still improve.
+  std::vector<svg::PointSeries> each;
+  for (size_t i = 0; i < d.names.size(); ++i) {
+    if (!std::isfinite(d.target_sigma[i])) continue;
+    svg::PointSeries one{d.names[i], {}};
+    for (const DesignStep& s : d.curve) {
+      const double r = s.prediction.sigma[static_cast<long>(i)] / d.target_sigma[i];
+      one.points.push_back(Pt(static_cast<double>(s.positions), r,
+                              d.names[i] + ", " + std::to_string(s.positions) + " positions: " + F(r, 3)));
+    }
+    each.push_back(std::move(one));
+  }
+  if (!each.empty())
+    body += svg::Scatter("curve-each", "sigma / target of each coefficient against positions", "positions",
+                         "sigma / target", each, 1.0);
   std::vector<svg::PointSeries> angle_series{dev, rb};
   if (!azim.points.empty()) angle_series.push_back(azim), angle_series.push_back(azim_v);
   body += svg::Scatter("curve-angles", "Predicted angle errors (RMS over the candidates) against positions",
