@@ -30,6 +30,8 @@
 #include "jobs/bench_outputs.h"
 #include "jobs/compare.h"
 #include "jobs/compare_outputs.h"
+#include "jobs/design.h"
+#include "jobs/design_outputs.h"
 #include "jobs/simulate.h"
 #include "outputs/fit_outputs.h"
 #include "outputs/station_columns.h"
@@ -501,6 +503,20 @@ PYBIND11_MODULE(_incal, m) {
     options.command = "incal.bench(" + path + ")";
     const BenchResult r = WithoutGil([&] { return RunBench(suite, Registry(plugin_path), options); });
     return DocumentOf([&](JsonSink* j) { BenchJson(r, j); });
+  });
+
+  m.def("_design", [](const std::string& path, const std::vector<std::string>& overrides, const std::string& compare,
+                      const std::string& out, int jobs, const std::vector<std::string>& plugin_path) {
+    const DesignConfig config = LoadDesignConfig(path, overrides);
+    DesignOptions options;
+    options.compare_path = compare;
+    options.jobs = jobs;
+    const Design d = WithoutGil([&] {
+      Design design = RunDesign(config, Registry(plugin_path), options);
+      if (!out.empty()) WriteDesignOutputs(design, config, out);
+      return design;
+    });
+    return DocumentOf([&](JsonSink* j) { DesignJson(d, config, j); });
   });
 
   m.def("_compare", [](const std::string& path, const std::vector<std::string>& overrides, int jobs,

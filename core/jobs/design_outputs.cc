@@ -81,8 +81,9 @@ std::string ScheduleCsv(const Design& d, const DesignConfig& c) {
   return s;
 }
 
-std::string DesignJson(const Design& d, const DesignConfig& c) {
-  JsonWriter j;
+namespace {
+
+void WriteDesignJson(JsonWriter& j, const Design& d, const DesignConfig& c) {
   j.BeginObject();
   j.Key("incal_version").Value(INCAL_VERSION).Key("config").Value(c.config_path);
   j.Key("model").Value(c.fit.model.plugin);
@@ -148,7 +149,19 @@ std::string DesignJson(const Design& d, const DesignConfig& c) {
   }
   j.Key("time_ms").Value(d.time_ms);
   j.EndObject();
+}
+
+}  // namespace
+
+std::string DesignJson(const Design& d, const DesignConfig& c) {
+  JsonWriter j;
+  WriteDesignJson(j, d, c);
   return j.str() + "\n";
+}
+
+void DesignJson(const Design& d, const DesignConfig& c, JsonSink* sink) {
+  JsonWriter j(sink);
+  WriteDesignJson(j, d, c);
 }
 
 std::string DesignSummaryText(const Design& d, const DesignConfig& c) {

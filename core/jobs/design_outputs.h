@@ -8,12 +8,15 @@
 #include <string>
 #include <vector>
 
+#include "base/json_writer.h"
 #include "jobs/design.h"
 
 namespace incal {
 
 std::string ScheduleCsv(const Design& d, const DesignConfig& c);
 std::string DesignJson(const Design& d, const DesignConfig& c);
+// The same document handed to a sink, numbers as the doubles themselves.
+void DesignJson(const Design& d, const DesignConfig& c, JsonSink* sink);
 std::string DesignHtml(const Design& d, const DesignConfig& c);
 std::string DesignSummaryText(const Design& d, const DesignConfig& c);
 

@@ -18,7 +18,7 @@ import numpy as np
 from . import _incal
 from ._incal import ConfigError, DataError, Error, OutputError, PluginError
 
-__all__ = ["fit", "apply", "export", "history", "simulate", "plugins", "compare", "bench", "FitResult",
+__all__ = ["fit", "apply", "export", "history", "simulate", "plugins", "compare", "design", "bench", "FitResult",
            "Error", "ConfigError", "DataError", "PluginError", "OutputError"]
 
 def _pandas():
@@ -270,6 +270,16 @@ def compare(config, jobs=1, plugin_path=(), **overrides):
     (its numbers the doubles themselves)."""
     sets = _sets(overrides)
     return _incal._compare(os.fspath(config), sets, int(jobs), list(plugin_path))
+
+
+def design(config, compare=None, out=None, jobs=1, plugin_path=(), **overrides):
+    """Runs `incal design` on a design config (YAML path): the fewest stand positions that meet its
+    target. Returns design.json as a dict (its numbers the doubles themselves); with `out`, also
+    writes schedule.csv, design.json and design.html there. `compare`: an existing schedule (CSV)
+    to predict beside it."""
+    sets = _sets(overrides)
+    return _incal._design(os.fspath(config), sets, os.path.abspath(os.fspath(compare)) if compare else "",
+                          os.path.abspath(os.fspath(out)) if out else "", int(jobs), list(plugin_path))
 
 
 def bench(suite, quick=False, jobs=1, plugin_path=(), **overrides):

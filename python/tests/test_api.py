@@ -262,6 +262,31 @@ def test_compare_returns_comparison_json_as_doubles(tmp_path):
     assert as_printed(without_times(c)) == without_times(written)
 
 
+def test_design_returns_design_json_as_doubles_and_writes_what_the_cli_writes(tmp_path):
+    config = os.path.join(SOURCE, "configs", "design.yaml")
+    example = os.path.join(SOURCE, "data", "example", "stand.csv")
+    d = incal.design(config, compare=example, out=tmp_path / "py", jobs=2)
+    assert d["positions"] == 7 and d["meets_target"] is True
+    assert len(d["coefficients"]) == 21 and d["compared"]["positions"] == 224
+    subprocess.run([CLI, "design", config, "--compare", example, "--out", str(tmp_path / "cli"), "--jobs", "1"],
+                   check=True, capture_output=True)
+    for name in ("schedule.csv", "design.json"):
+        with open(tmp_path / "py" / name) as a, open(tmp_path / "cli" / name) as b:
+            pa, pb = a.read(), b.read()
+        if name == "design.json":
+            pa, pb = without_times(json.loads(pa)), without_times(json.loads(pb))
+            pa.pop("config"), pb.pop("config")
+            pb["compared"].pop("path"), pa["compared"].pop("path")
+        assert pa == pb, name
+    with open(tmp_path / "cli" / "design.json") as f:
+        written = without_times(json.load(f))
+    for doc in (d, written):
+        doc.pop("config", None), doc["compared"].pop("path", None)
+    assert as_printed(without_times(d)) == written
+    with pytest.raises(incal.ConfigError, match="stand.azimuths"):
+        incal.design(config, **{"stand.azimuths": 3})
+
+
 def test_bench_returns_bench_json_as_doubles(tmp_path):
     suite = os.path.join(SOURCE, "benchmarks", "suite.yaml")
     b = incal.bench(suite, quick=True, jobs=2)
