@@ -26,7 +26,9 @@ add_library(incal_core STATIC
   io/yaml_util.cc
   # geometry: frames, angles, statistics
   geometry/axes.cc
+  geometry/earth_rate.cc
   geometry/geometry.cc
+  geometry/rate_integration.cc
   geometry/statistics.cc
   # data: datasets, still intervals, plausibility
   data/dataset.cc

@@ -76,6 +76,7 @@ add_executable(incal_tests
   plugin_loader_test.cc
   plugin_sdk_test.cc
   polynomial_test.cc
+  rate_integration_test.cc
   reference_estimate_test.cc
   robust_objective_test.cc
   sha256_test.cc
