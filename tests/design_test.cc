@@ -65,6 +65,17 @@ TEST(Design, TheShippedDesignMeetsTheWeakLimitsWithTheFewestPositionsTheRedundan
   }
 }
 
+TEST(Design, TheDesignDoesNotDependOnJobs) {
+  const DesignConfig c = LoadDesignConfig(kShipped, {"target.min_redundancy=4"});
+  DesignOptions one, two;
+  two.jobs = 2;
+  const Design a = RunDesign(c, BuildPlugins(), one), b = RunDesign(c, BuildPlugins(), two);
+  EXPECT_EQ(a.order, b.order);
+  EXPECT_EQ(ScheduleCsv(a, c), ScheduleCsv(b, c));
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  for (size_t k = 0; k < a.curve.size(); ++k) EXPECT_EQ(a.curve[k].gap.ratio, b.curve[k].gap.ratio);
+}
+
 TEST(Design, NeedsNoMorePositionsThanTheBenchmarksSparseStand) {
   TempDir dir("design-sparse");
   WriteFile(dir / "sparse.csv", SparseStandCsv());
