@@ -2,7 +2,9 @@
 // than the benchmark's sparse stand; fits of tools simulated at a designed
 // schedule scatter as predicted; the schedule runs as simulate's and
 // compare's; the route; bad input.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include <Eigen/Cholesky>
@@ -136,17 +138,23 @@ TEST(Design, FitsAtTheDesignedScheduleScatterAsPredicted) {
     sum_d += e.dot(llt.solve(e)) / p;
   }
   const double mean_d = sum_d / kTools;
+  std::printf("%d tools at the designed %zu positions: mean d/p %.3f (1 +- %.3f at 4 standard errors)\n", kTools,
+              d.schedule.size(), mean_d, 4 * std::sqrt(2.0 / p / kTools));
   EXPECT_NEAR(mean_d, 1.0, 4 * std::sqrt(2.0 / p / kTools));
   // Per coefficient: the sample standard deviation over 40 tools is within
   // 4 of its own standard errors (1/sqrt(2(n-1)) relative) of the prediction.
+  double lowest = 1e9, highest = 0;
   for (size_t j = 0; j < p; ++j) {
     double ss = 0;
     for (double v : errors[j]) ss += v * v;  // the truth is known: the mean is 0
-    EXPECT_NEAR(std::sqrt(ss / kTools) / d.prediction.sigma[j], 1.0, 4 / std::sqrt(2.0 * kTools)) << d.names[j];
+    const double ratio = std::sqrt(ss / kTools) / d.prediction.sigma[j];
+    lowest = std::min(lowest, ratio), highest = std::max(highest, ratio);
+    EXPECT_NEAR(ratio, 1.0, 4 / std::sqrt(2.0 * kTools)) << d.names[j];
     // 21 positions x 3 residuals per triad, about 10 coefficients per triad:
     // >= 50 degrees of freedom per group, sqrt(2/50) relative per tool.
     EXPECT_NEAR(reported_over_predicted[j], 1.0, 4 * std::sqrt(2.0 / 50 / kTools)) << d.names[j];
   }
+  std::printf("scatter / predicted sigma per coefficient: %.3f to %.3f\n", lowest, highest);
 }
 
 TEST(Design, TheScheduleRunsAsSimulatesAndComparesSchedule) {
