@@ -173,6 +173,10 @@ bool FromString(const std::string& s, DesignTargetKind* v) { return ValueOf(kTar
 template <>
 std::vector<std::string> AllStrings<DesignTargetKind>() { return NamesOf(kTargetKindNames); }
 
+DesignConfig DesignConfigFromYaml(const YAML::Node& root, const std::string& path) {
+  return YamlReader::Guarded(path, [&] { return ReadDesignConfig(root, path, {}); });
+}
+
 DesignConfig LoadDesignConfig(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = YamlReader::LoadFile(path);
   YamlReader::ApplyOverrides(root, overrides);

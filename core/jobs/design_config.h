@@ -13,6 +13,10 @@
 #include "fit/fit_config.h"
 #include "geometry/geometry.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace incal {
 
 // The cost of one change of each stand axis between consecutive positions
@@ -54,6 +58,8 @@ struct DesignConfig {
 };
 
 DesignConfig LoadDesignConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from a parsed document (`path` names it and anchors its paths).
+DesignConfig DesignConfigFromYaml(const YAML::Node& root, const std::string& path);
 
 }  // namespace incal
 
