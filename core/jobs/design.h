@@ -1,7 +1,7 @@
 // `incal design`: the fewest stand positions that determine a model's
-// coefficients to a target (docs/design.md), chosen D-optimally from what
-// the stand can set, in the cheapest order to run them, with the predicted
-// sigmas and angle errors and how they fall as positions are added.
+// coefficients to a target (docs/design.md), chosen from what the stand can
+// set, in the cheapest order to run them, with the predicted sigmas and
+// angle errors and how they fall as positions are added.
 //
 //   incal::DesignConfig config = incal::LoadDesignConfig("configs/design.yaml");
 //   incal::Design design = incal::RunDesign(config, plugins);

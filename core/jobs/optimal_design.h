@@ -6,8 +6,7 @@
 // Criteria, over the covariance C = M^-1 of a schedule's information M:
 // - kWorstSigma: sum_j (sigma_j / t_j)^32 over the coefficients with a
 //   target t_j, a smooth stand-in for the worst sigma/target (the 32-norm
-//   of the ratios; the limit of Kiefer's Phi_p family on C's diagonal that
-//   the targets, which bound every sigma, ask for). D-optimality (det M)
+//   of the ratios: the targets bound every sigma). D-optimality (det M)
 //   is blind to which coefficient stays poor and A-optimality (the sum of
 //   the ratios squared) lets one lag behind while the others improve.
 // - kAzimuth: trace(C H), H the sum over the candidates of the AZIM
