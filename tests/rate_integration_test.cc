@@ -69,6 +69,38 @@ TEST(RateIntegration, IsFourthOrderOnAMotionWithAClosedFormAttitude) {
   EXPECT_GT(m2, 100 * IntegrationError(m, 2.0, 200, false));
 }
 
+// The turned vector's derivative by every sample's rate against central
+// differences, on a jittered coning motion (and on a motion of 3 samples,
+// where the midpoint is the mean).
+TEST(RateIntegration, TheTurnedVectorsJacobianMatchesCentralDifferences) {
+  const Coning m;
+  for (size_t n : {2, 40}) {
+    std::vector<double> t(n + 1), w(3 * (n + 1));
+    for (size_t i = 0; i <= n; ++i) {
+      t[i] = 0.8 * (i + (i > 0 && i < n ? 0.2 * std::sin(7.3 * i) : 0.0)) / n;
+      Eigen::Map<Eigen::Vector3d> wi(&w[3 * i]);
+      wi = m.Rate(t[i]);
+    }
+    const Eigen::Vector3d v0(0.3, -0.5, 0.81);
+    std::vector<double> jac;
+    const Eigen::Vector3d out = TurnedVector(t.data(), w.data(), 0, n, v0, &jac);
+    EXPECT_NEAR((out - IntegrateRates(t.data(), w.data(), 0, n).conjugate() * v0).norm(), 0.0, 1e-15);
+    ASSERT_EQ(jac.size(), 9 * (n + 1));
+    double worst = 0;
+    for (size_t s = 0; s <= n; ++s)
+      for (int c = 0; c < 3; ++c) {
+        const double h = 1e-6;
+        std::vector<double> up = w, down = w;
+        up[3 * s + c] += h, down[3 * s + c] -= h;
+        const Eigen::Vector3d d = (TurnedVector(t.data(), up.data(), 0, n, v0) -
+                                   TurnedVector(t.data(), down.data(), 0, n, v0)) / (2 * h);
+        for (int r = 0; r < 3; ++r) worst = std::max(worst, std::fabs(d[r] - jac[9 * s + 3 * r + c]));
+      }
+    // Central differences of step 1e-6 on O(1) functions: truncation ~1e-12, rounding ~1e-10.
+    EXPECT_LT(worst, 1e-8) << n << " steps";
+  }
+}
+
 TEST(RateIntegration, AConstantRateTurnsByRateTimesTime) {
   const Eigen::Vector3d w(0.3, -0.2, 0.9);
   std::vector<double> t, ws;

@@ -16,6 +16,7 @@
 #define INCAL_GEOMETRY_RATE_INTEGRATION_H_
 
 #include <cstddef>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -26,6 +27,14 @@ namespace incal {
 // axes at sample `first`. A vector fixed in space (gravity) measured at
 // `first` as v0 is measured at `last` as q.conjugate() * v0.
 Eigen::Quaterniond IntegrateRates(const double* t, const double* w, size_t first, size_t last);
+
+// A vector fixed in space, read as v0 at sample `first`, as read at sample
+// `last`: q.conjugate() * v0 with q = IntegrateRates(t, w, first, last).
+// With `jacobian`, also its derivative by every sample's rate, by reverse
+// accumulation through the steps (the cost of one more integration):
+// (*jacobian)[9 (s - first) + 3 r + c] = d out_r / d w_{s, c}, s in [first, last].
+Eigen::Vector3d TurnedVector(const double* t, const double* w, size_t first, size_t last, const Eigen::Vector3d& v0,
+                             std::vector<double>* jacobian = nullptr);
 
 // One Runge-Kutta step of length dt from q with rates w0, wm and w1 at its
 // start, midpoint and end.
