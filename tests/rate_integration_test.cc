@@ -164,71 +164,85 @@ Eigen::Matrix3d RowMajor(const YAML::Node& n) {
   return m;
 }
 
+// imu_tk's Xsens recording with imu_tk's own results on it: the still
+// intervals at imu_tk's threshold (38), each interval's gravity direction
+// (the mean of its central 100 samples, corrected by imu_tk's accelerometer
+// calibration), the raw gyroscope samples and imu_tk's gyroscope model
+// w = T K (raw - b), b the mean over the first 50 s.
+struct ImuTkRecording {
+  YAML::Node results;
+  std::vector<StaticInterval> intervals;
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> raw;  // gyroscope counts
+  std::vector<Eigen::Vector3d> down;
+  Eigen::Matrix3d T;                 // imu_tk's gyroscope misalignment
+  Eigen::Vector3d K, b;
+
+  ImuTkRecording() {
+    const std::string dir = std::string(INCAL_SOURCE_DIR) + "/data/imu_tk_xsens/";
+    results = YAML::LoadFile(dir + "imu_tk_results.json");
+    const FitConfig fc = LoadFitConfig(std::string(INCAL_SOURCE_DIR) + "/configs/imu_tk_xsens.yaml",
+                                       {"dataset.static.multipliers=[6]"});
+    const FitResult fit = Fit(fc, test::BuildPlugins());
+    intervals = fit.static_detection->intervals;
+    const auto acc = ReadColumns(dir + "xsens_acc.csv"), gyro = ReadColumns(dir + "xsens_gyro.csv");
+    const YAML::Node a = results["accelerometer"], g = results["gyroscope"];
+    const Eigen::Matrix3d Ta = RowMajor(a["T_matrix_row_major"]);
+    T = RowMajor(g["T_matrix_row_major"]);
+    Eigen::Vector3d Ka, ba;
+    for (int k = 0; k < 3; ++k) {
+      Ka[k] = a["scale_m_s2_per_count"][k].as<double>(), ba[k] = a["bias_counts"][k].as<double>();
+      K[k] = g["scale_rad_s_per_count"][k].as<double>();
+      b[k] = g["bias_counts_from_initial_static_interval"][k].as<double>();
+    }
+    for (const auto& row : gyro) t.push_back(row[0]), raw.emplace_back(row[1], row[2], row[3]);
+    for (const StaticInterval& s : intervals) {
+      const size_t first = (s.first + s.last) / 2 - 50;
+      Eigen::Vector3d m = Eigen::Vector3d::Zero();
+      for (size_t i = first; i < first + 100; ++i)
+        m += Ta * Ka.asDiagonal() * (Eigen::Vector3d(acc[i][1], acc[i][2], acc[i][3]) - ba);
+      down.push_back(m.normalized());
+    }
+  }
+  std::vector<double> Rates(const Eigen::Matrix3d& t_matrix, const Eigen::Vector3d& scale) const {
+    std::vector<double> w(3 * raw.size());
+    for (size_t i = 0; i < raw.size(); ++i) {
+      Eigen::Map<Eigen::Vector3d> wi(&w[3 * i]);
+      wi = t_matrix * scale.asDiagonal() * (raw[i] - b);
+    }
+    return w;
+  }
+};
+
 // imu_tk's gyroscope residual (Tedaldi et al. 2014), with imu_tk's own
 // calibration of both triads: over each motion, from the last sample of one
 // still interval to the first of the next, the integrated corrected rate
-// must turn the first interval's gravity direction (the mean of its central
-// 100 corrected accelerometer samples) onto the next one's. imu_tk reports cost 1/2 sum |r|^2 =
-// 1.506956e-3 over these 37 motions: this integrator, given imu_tk's numbers,
-// must give it back.
+// must turn the first interval's gravity direction onto the next one's.
+// imu_tk reports cost 1/2 sum |r|^2 = 1.506956e-3 over these 37 motions:
+// this integrator, given imu_tk's numbers, must give it back.
 TEST(RateIntegration, ImuTksCalibrationGivesImuTksCostOnItsRecording) {
-  const std::string dir = std::string(INCAL_SOURCE_DIR) + "/data/imu_tk_xsens/";
-  const YAML::Node j = YAML::LoadFile(dir + "imu_tk_results.json");
-  FitConfig fc = LoadFitConfig(std::string(INCAL_SOURCE_DIR) + "/configs/imu_tk_xsens.yaml",
-                               {"dataset.static.multipliers=[6]"});
-  const FitResult fit = Fit(fc, test::BuildPlugins());
-  ASSERT_TRUE(fit.static_detection);
-  const std::vector<StaticInterval>& intervals = fit.static_detection->intervals;
-  ASSERT_EQ(intervals.size(), j["static_intervals"]["selected_intervals"].as<size_t>());
-
-  const auto acc = ReadColumns(dir + "xsens_acc.csv"), gyro = ReadColumns(dir + "xsens_gyro.csv");
-  ASSERT_EQ(acc.size(), gyro.size());
-  const YAML::Node a = j["accelerometer"], g = j["gyroscope"];
-  const Eigen::Matrix3d Ta = RowMajor(a["T_matrix_row_major"]), Tg = RowMajor(g["T_matrix_row_major"]);
-  Eigen::Vector3d Ka, ba, Kg, bg;
-  for (int k = 0; k < 3; ++k) {
-    Ka[k] = a["scale_m_s2_per_count"][k].as<double>(), ba[k] = a["bias_counts"][k].as<double>();
-    Kg[k] = g["scale_rad_s_per_count"][k].as<double>(), bg[k] = g["bias_counts_from_initial_static_interval"][k].as<double>();
-  }
-  std::vector<double> t(acc.size()), w(3 * acc.size());
-  for (size_t i = 0; i < acc.size(); ++i) {
-    t[i] = gyro[i][0];
-    Eigen::Map<Eigen::Vector3d> wi(&w[3 * i]);
-    wi = Tg * Kg.asDiagonal() * (Eigen::Vector3d(gyro[i][1], gyro[i][2], gyro[i][3]) - bg);
-  }
-  // Each interval's central 100 samples: their corrected mean direction and mean time.
-  std::vector<Eigen::Vector3d> down;
-  std::vector<double> centre;
-  for (const StaticInterval& s : intervals) {
-    const size_t first = (s.first + s.last) / 2 - 50;
-    Eigen::Vector3d m = Eigen::Vector3d::Zero();
-    double tm = 0;
-    for (size_t i = first; i < first + 100; ++i) {
-      m += Ta * Ka.asDiagonal() * (Eigen::Vector3d(acc[i][1], acc[i][2], acc[i][3]) - ba);
-      tm += t[i];
-    }
-    down.push_back(m.normalized());
-    centre.push_back(tm / 100);
-  }
+  const ImuTkRecording rec;
+  ASSERT_EQ(rec.intervals.size(), rec.results["static_intervals"]["selected_intervals"].as<size_t>());
+  const std::vector<double> w = rec.Rates(rec.T, rec.K);
+  const std::vector<double>& t = rec.t;
   double cost = 0, cost_mean_midpoint = 0, centre_to_centre = 0;
-  for (size_t k = 0; k + 1 < intervals.size(); ++k) {
-    size_t i0 = 0, i1 = 0;  // the samples from one centre to the last before the next
-    while (t[i0] < centre[k]) ++i0;
-    for (i1 = i0; t[i1 + 1] < centre[k + 1];) ++i1;
-    const Eigen::Quaterniond q = IntegrateRates(t.data(), w.data(), intervals[k].last, intervals[k + 1].first);
-    cost += 0.5 * (down[k + 1] - q.conjugate() * down[k]).squaredNorm();
-    // Integrated from centre to centre instead, the still time's residual
-    // bias turns gravity too: the cost is 6 times imu_tk's.
+  for (size_t k = 0; k + 1 < rec.intervals.size(); ++k) {
+    const StaticInterval &from = rec.intervals[k], &to = rec.intervals[k + 1];
+    const Eigen::Quaterniond q = IntegrateRates(t.data(), w.data(), from.last, to.first);
+    cost += 0.5 * (rec.down[k + 1] - q.conjugate() * rec.down[k]).squaredNorm();
     Eigen::Quaterniond mean_midpoint = Eigen::Quaterniond::Identity();  // imu_tk's step
-    for (size_t i = intervals[k].last; i < intervals[k + 1].first; ++i) {
+    for (size_t i = from.last; i < to.first; ++i) {
       const Eigen::Vector3d w0(&w[3 * i]), w1(&w[3 * i + 3]);
       mean_midpoint = RateStep(mean_midpoint, w0, 0.5 * (w0 + w1), w1, t[i + 1] - t[i]);
     }
-    cost_mean_midpoint += 0.5 * (down[k + 1] - mean_midpoint.conjugate() * down[k]).squaredNorm();
-    const Eigen::Quaterniond whole = IntegrateRates(t.data(), w.data(), i0, i1);
-    centre_to_centre += 0.5 * (down[k + 1] - whole.conjugate() * down[k]).squaredNorm();
+    cost_mean_midpoint += 0.5 * (rec.down[k + 1] - mean_midpoint.conjugate() * rec.down[k]).squaredNorm();
+    // Integrated from centre to centre instead, the still time's residual
+    // bias turns gravity too.
+    const Eigen::Quaterniond whole =
+        IntegrateRates(t.data(), w.data(), (from.first + from.last) / 2, (to.first + to.last) / 2);
+    centre_to_centre += 0.5 * (rec.down[k + 1] - whole.conjugate() * rec.down[k]).squaredNorm();
   }
-  const double imu_tk = g["final_cost"].as<double>();
+  const double imu_tk = rec.results["gyroscope"]["final_cost"].as<double>();
   std::printf("imu_tk's calibration under this integrator: cost %.7g (imu_tk %.7g; with the mean as the midpoint "
               "rate %.7g); centre to centre %.4g\n", cost, imu_tk, cost_mean_midpoint, centre_to_centre);
   // Both midpoint rules (imu_tk's mean of the two samples, and the cubic)
@@ -238,6 +252,62 @@ TEST(RateIntegration, ImuTksCalibrationGivesImuTksCostOnItsRecording) {
   EXPECT_NEAR(cost_mean_midpoint / imu_tk, 1.0, 1e-3);
   EXPECT_NEAR(cost / imu_tk, 1.0, 1e-3);
   EXPECT_GT(centre_to_centre, 3 * imu_tk);
+}
+
+// imu_tk's gyroscope model fitted with this residual and its analytic
+// Jacobian (TurnedVector's, chained with dw/d(scale, misalignment)), by
+// Gauss-Newton from imu_tk's own start (scale 1/6258 count per rad/s, no
+// misalignment, the bias of the first 50 s): the cost is no worse than
+// imu_tk's and the scales within 0.5% of its. A first use of the pieces the
+// rate triad's objective will be made of (issue 27), not yet the triad.
+TEST(RateIntegration, ImuTksGyroscopeModelFittedWithThisResidualMatchesImuTk) {
+  const ImuTkRecording rec;
+  // theta: K (3), then mis_yz, mis_zy, mis_zx, mis_xz, mis_xy, mis_yx (imu_tk's names):
+  // T = [[1, -mis_yz, mis_zy], [mis_xz, 1, -mis_zx], [-mis_xy, mis_yx, 1]].
+  auto matrix = [](const Eigen::Matrix<double, 9, 1>& th) {
+    Eigen::Matrix3d T;
+    T << 1, -th[3], th[4], th[6], 1, -th[5], -th[7], th[8], 1;
+    return T;
+  };
+  // dT/d theta_{3+k}: the entry and sign each misalignment sits at.
+  const int row[6] = {0, 0, 1, 1, 2, 2}, col[6] = {1, 2, 2, 0, 0, 1};
+  const double sign[6] = {-1, 1, -1, 1, -1, 1};
+  Eigen::Matrix<double, 9, 1> th = Eigen::Matrix<double, 9, 1>::Zero();
+  th.head<3>().setConstant(rec.results["imu_tk_settings_in_test_imu_calib"]["init_gyro_scale"][0].as<double>());
+  const size_t motions = rec.intervals.size() - 1;
+  double cost = 0;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    const Eigen::Matrix3d T = matrix(th);
+    const std::vector<double> w = rec.Rates(T, th.head<3>());
+    Eigen::VectorXd r(3 * motions);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3 * motions, 9);
+    for (size_t k = 0; k < motions; ++k) {
+      const size_t first = rec.intervals[k].last, last = rec.intervals[k + 1].first;
+      std::vector<double> dv;
+      const Eigen::Vector3d v = TurnedVector(rec.t.data(), w.data(), first, last, rec.down[k], &dv);
+      r.segment<3>(3 * k) = rec.down[k + 1] - v;
+      for (size_t s = first; s <= last; ++s) {
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> dvdw(&dv[9 * (s - first)]);
+        const Eigen::Vector3d u = rec.raw[s] - rec.b;  // w = T K u
+        Eigen::Matrix<double, 3, 9> dwdth = Eigen::Matrix<double, 3, 9>::Zero();
+        for (int j = 0; j < 3; ++j) dwdth.col(j) = T.col(j) * u[j];
+        for (int m = 0; m < 6; ++m) dwdth(row[m], 3 + m) = sign[m] * th[col[m]] * u[col[m]];
+        J.middleRows<3>(3 * k) -= dvdw * dwdth;
+      }
+    }
+    cost = 0.5 * r.squaredNorm();
+    const Eigen::Matrix<double, 9, 1> step = (J.transpose() * J).ldlt().solve(-J.transpose() * r);
+    th += step;
+    if (step.norm() < 1e-12 * th.norm()) break;
+  }
+  const YAML::Node g = rec.results["gyroscope"];
+  const double imu_tk = g["final_cost"].as<double>();
+  std::printf("fitted: cost %.7g (imu_tk %.7g); scale/imu_tk's %.5f %.5f %.5f; mis_zx %.5f (imu_tk %.5f)\n", cost,
+              imu_tk, th[0] / g["scale_rad_s_per_count"][0].as<double>(),
+              th[1] / g["scale_rad_s_per_count"][1].as<double>(), th[2] / g["scale_rad_s_per_count"][2].as<double>(),
+              th[5], g["mis_zx"].as<double>());
+  EXPECT_LE(cost, imu_tk * (1 + 1e-3));  // no worse (the integrators' cost agrees to 4e-4: above)
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(th[k] / g["scale_rad_s_per_count"][k].as<double>(), 1.0, 0.005) << k;
 }
 
 }  // namespace
