@@ -244,6 +244,9 @@ TEST(Design, RefusesBadInputNamingItAndWritesNothing) {
       {"a range backwards", "--set 'stand.inclination_deg={from: 90, to: 10, step: 5}'", 2, {"stand.inclination_deg.to"}},
       {"undeterminable", "--set stand.inclination_deg=null --set stand.toolface_deg=null --set stand.azimuth_deg=null "
                          "--set stand.candidates=vertical.csv", 2, {"can determine model", "undetermined direction", "K_Gx (no effect on any residual)"}},
+      {"candidates that barely see a coefficient, and fewer positions allowed than candidates",
+       "--set 'stand.inclination_deg=[0, 180]' --set stand.max_positions=10", 2,
+       {"no schedule meets it", "all 64 candidate positions", "at sigma", "add candidate positions"}},
       {"unreachable target", "--set target.kind=sigmas --set 'target.sigmas={B_Gx: 1.0e-9}'", 2,
        {"no schedule meets it", "all 1184 candidate positions", "B_Gx at sigma"}},
       {"unreachable within max_positions", "--set target.kind=azimuth_rms --set target.azimuth_rms_deg=0.052 "

@@ -61,8 +61,10 @@ std::string SigmaText(const Design& d, size_t j, double sigma) {
          FormatG(d.target_sigma[j], 3) + ")";
 }
 
+// all_candidates: `best` is what every candidate together gives (so more
+// positions would not help), otherwise the best of stand.max_positions.
 [[noreturn]] void Unreachable(const DesignConfig& c, const Design& d, const SchedulePrediction& best,
-                              const TargetGap& gap, const std::string& with) {
+                              const TargetGap& gap, const std::string& with, bool all_candidates) {
   std::string what;
   if (gap.coefficient)
     what = SigmaText(d, *gap.coefficient, best.sigma[*gap.coefficient]);
@@ -74,8 +76,9 @@ std::string SigmaText(const Design& d, size_t j, double sigma) {
                    3) +
            " deg)";
   throw ConfigError(c.config_path + ": target: no schedule meets it: " + with + " leave " + what +
-                    "; relax the target, lower the noise, allow more positions (stand.max_positions) or "
-                    "readings per position (stand.repeat), or add candidate positions");
+                    "; relax the target, lower the noise, take more readings per position (stand.repeat)" +
+                    (all_candidates ? ", or add candidate positions that inform it"
+                                    : ", or allow more positions (stand.max_positions)"));
 }
 
 // The greedy sequence with its curve: on to 4 times (at least 30 more) the
@@ -220,8 +223,9 @@ Design RunDesign(const DesignConfig& c, const PluginRegistry& plugins, const Des
                       "(model.fixed)");
   }
   const TargetGap best_gap = Gap(best, d.target_sigma, c);
-  if (!best_gap.Met() && d.max_positions == cand.size())
-    Unreachable(c, d, best, best_gap, "all " + std::to_string(cand.size()) + " candidate positions");
+  // A subset never knows more than the whole set: if all the candidates
+  // together miss the target, no schedule of them meets it.
+  if (!best_gap.Met()) Unreachable(c, d, best, best_gap, "all " + std::to_string(cand.size()) + " candidate positions", true);
 
   // The search: the worst sigma/target, or for the AZIM target the mean
   // AZIM variance over coefficients scaled to what all candidates reach.
@@ -231,9 +235,13 @@ Design RunDesign(const DesignConfig& c, const PluginRegistry& plugins, const Des
                             azimuth ? DesignCriterion::kAzimuth : DesignCriterion::kWorstSigma, options.jobs);
   auto met = [&](const SchedulePrediction& pr) { return Gap(pr, d.target_sigma, c).Met(); };
   GreedyRun g = RunGreedy(search, cand, c, d, met, true);
+  if (g.curve.empty())
+    throw ConfigError(c.config_path + ": target: no schedule of at most " + std::to_string(d.max_positions) +
+                      " positions (stand.max_positions) found determines every coefficient; allow more positions");
   if (!g.met_at) {
     const DesignStep& last = g.curve.back();
-    Unreachable(c, d, last.prediction, last.gap, std::to_string(d.max_positions) + " positions (stand.max_positions)");
+    Unreachable(c, d, last.prediction, last.gap, std::to_string(d.max_positions) + " positions (stand.max_positions)",
+                false);
   }
   d.greedy_positions = g.met_at;
   d.curve = std::move(g.curve);
