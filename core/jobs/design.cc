@@ -198,7 +198,7 @@ Design RunDesign(const DesignConfig& c, const PluginRegistry& plugins, const Des
                       std::to_string(d.min_positions) + " are needed for " + FormatG(c.target.min_redundancy, 3) +
                       " times as many residuals as the " + std::to_string(p) + " free coefficients "
                       "(target.min_redundancy)");
-  if (c.target.kind == DesignTargetKind::kAzimuthRms && !cand.Predict(Eigen::MatrixXd::Identity(p, p)).angles.has_azimuth)
+  if (c.target.kind == DesignTargetKind::kAzimuthRms && !cand.has_azimuth())
     throw ConfigError(c.config_path + ": target.kind: azimuth_rms needs a model with both triads and candidates "
                       "away from vertical (inclination 5-175 deg)");
 

@@ -1,5 +1,6 @@
 #include "jobs/stand_information.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -137,6 +138,10 @@ Eigen::MatrixXd StandInformation::Information(const std::vector<size_t>& positio
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(num_free(), num_free());
   for (size_t i : positions) m.selfadjointView<Eigen::Lower>().rankUpdate(blocks_[i].transpose(), weight);
   return m.selfadjointView<Eigen::Lower>();
+}
+
+bool StandInformation::has_azimuth() const {
+  return std::any_of(gradients_.begin(), gradients_.end(), [](const AngleGradients& a) { return a.has_azim; });
 }
 
 Eigen::MatrixXd StandInformation::AzimuthWeight() const {

@@ -54,6 +54,8 @@ class StandInformation {
   const std::vector<std::string>& units() const { return units_; }
   // Per free coefficient, the sigma at which the fit calls it weak.
   const std::vector<double>& weak_limits() const { return weak_limits_; }
+  // Whether AZIM is predicted: both triads, and positions at 5-175 deg.
+  bool has_azimuth() const;
   // Position i's residual Jacobian in noise units (rows x free).
   const Eigen::MatrixXd& Block(size_t i) const { return blocks_[i]; }
   // sum over `positions` of weight * J_i^T J_i.
