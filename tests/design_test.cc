@@ -163,6 +163,10 @@ TEST(Design, TheScheduleRunsAsSimulatesAndComparesSchedule) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("designed: 7 positions"), std::string::npos) << r.output;
   for (const std::string& f : DesignOutputNames()) EXPECT_TRUE(std::filesystem::exists(dir / ("design/" + f))) << f;
+  const auto quiet = RunIncal("design '" + kShipped + "' --quiet --out '" + (dir / "quiet") + "'");
+  EXPECT_EQ(quiet.exit_code, 0);
+  EXPECT_EQ(quiet.output, "");
+  EXPECT_EQ(ReadFile(dir / "quiet/schedule.csv"), ReadFile(dir / "design/schedule.csv"));
   const JsonValue json = ParseJson(ReadFile(dir / "design/design.json"), "design.json");
   ASSERT_TRUE(json.Find("positions"));
   EXPECT_EQ(*json.Find("positions")->Number(), 7);

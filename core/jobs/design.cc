@@ -90,7 +90,8 @@ struct GreedyRun {
 };
 
 GreedyRun RunGreedy(const DesignSearch& start, const StandInformation& cand, const DesignConfig& c, const Design& d,
-                    const std::function<bool(const SchedulePrediction&)>& met, bool keep_curve) {
+                    const std::function<bool(const SchedulePrediction&)>& met, bool keep_curve,
+                    const std::function<void(const std::string&)>& progress) {
   DesignSearch search = start;
   GreedyRun g;
   size_t end = d.max_positions;
@@ -101,6 +102,7 @@ GreedyRun RunGreedy(const DesignSearch& start, const StandInformation& cand, con
     const SchedulePrediction pred = cand.Predict(cand.Information(search.chosen(), static_cast<double>(c.repeat)));
     if (!pred.determined) continue;
     if (keep_curve) g.curve.push_back({n, pred, Gap(pred, d.target_sigma, c)});
+    if (progress) progress(std::to_string(n) + " positions" + (keep_curve ? ": worst sigma/target " + FormatG(g.curve.back().gap.ratio, 3) : std::string()));
     if (!g.met_at && n >= d.min_positions && met(pred)) {
       g.met_at = n;
       if (!keep_curve) break;
@@ -144,7 +146,7 @@ std::vector<size_t> Refine(const DesignSearch& search, const StandInformation& c
 
 ComparedSchedule CompareSchedule(const DesignConfig& c, const PluginRegistry& plugins, const StandInformation& cand,
                                  const Design& d, const DesignSearch& design_search, const std::string& path,
-                                 int jobs) {
+                                 int jobs, const std::function<void(const std::string&)>& progress) {
   ComparedSchedule out;
   out.path = path;
   DatasetSpec spec;
@@ -166,14 +168,16 @@ ComparedSchedule CompareSchedule(const DesignConfig& c, const PluginRegistry& pl
   if (!out.prediction.determined) return out;
   const double worst = out.gap.ratio;
   auto within_worst = [&](const SchedulePrediction& p) { return Gap(p, d.target_sigma, c).ratio <= worst; };
-  const GreedyRun for_worst = RunGreedy(design_search, cand, c, d, within_worst, false);
+  if (progress) progress("compare: designed positions for " + path + "'s worst sigma/target");
+  const GreedyRun for_worst = RunGreedy(design_search, cand, c, d, within_worst, false, progress);
   if (for_worst.met_at)
     out.designed_for_worst = Refine(design_search, cand, c, d, for_worst, within_worst).size();
   const Eigen::VectorXd bound = out.prediction.sigma;
   const DesignSearch search(cand, static_cast<double>(c.repeat), {bound.data(), bound.data() + bound.size()},
                             DesignCriterion::kWorstSigma, jobs);
   auto within_every = [&](const SchedulePrediction& p) { return AllWithin(p, bound); };
-  const GreedyRun g = RunGreedy(search, cand, c, d, within_every, false);
+  if (progress) progress("compare: designed positions for every one of " + path + "'s sigmas");
+  const GreedyRun g = RunGreedy(search, cand, c, d, within_every, false, progress);
   if (g.met_at) out.designed_for_every = Refine(search, cand, c, d, g, within_every).size();
   return out;
 }
@@ -234,7 +238,8 @@ Design RunDesign(const DesignConfig& c, const PluginRegistry& plugins, const Des
                             azimuth ? std::vector<double>(best.sigma.data(), best.sigma.data() + p) : d.target_sigma,
                             azimuth ? DesignCriterion::kAzimuth : DesignCriterion::kWorstSigma, options.jobs);
   auto met = [&](const SchedulePrediction& pr) { return Gap(pr, d.target_sigma, c).Met(); };
-  GreedyRun g = RunGreedy(search, cand, c, d, met, true);
+  if (options.progress) options.progress(std::to_string(cand.size()) + " candidates prepared; adding positions");
+  GreedyRun g = RunGreedy(search, cand, c, d, met, true, options.progress);
   if (g.curve.empty())
     throw ConfigError(c.config_path + ": target: no schedule of at most " + std::to_string(d.max_positions) +
                       " positions (stand.max_positions) found determines every coefficient; allow more positions");
@@ -246,6 +251,7 @@ Design RunDesign(const DesignConfig& c, const PluginRegistry& plugins, const Des
   d.greedy_positions = g.met_at;
   d.curve = std::move(g.curve);
 
+  if (options.progress) options.progress("exchange refinement of " + std::to_string(g.met_at) + " positions");
   const std::vector<size_t> chosen = Refine(search, cand, c, d, g, met);
   d.prediction = cand.Predict(cand.Information(chosen, static_cast<double>(c.repeat)));
   d.gap = Gap(d.prediction, d.target_sigma, c);
@@ -266,7 +272,7 @@ Design RunDesign(const DesignConfig& c, const PluginRegistry& plugins, const Des
   for (size_t k = 0; k < in_order.size(); ++k) in_order[k] = k;
   d.change_cost = PathCost(d.schedule, in_order, c.cost);
   if (!options.compare_path.empty())
-    d.compared = CompareSchedule(c, plugins, cand, d, search, options.compare_path, options.jobs);
+    d.compared = CompareSchedule(c, plugins, cand, d, search, options.compare_path, options.jobs, options.progress);
   d.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return d;
 }

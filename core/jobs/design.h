@@ -15,6 +15,7 @@
 #ifndef INCAL_JOBS_DESIGN_H_
 #define INCAL_JOBS_DESIGN_H_
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,6 +75,10 @@ struct Design {
 struct DesignOptions {
   std::string compare_path;  // --compare SCHEDULE.csv
   int jobs = 1;
+  // Called as the design goes (the candidates prepared, each position the
+  // greedy search adds, the refinement, the comparison), from the calling
+  // thread; null: none.
+  std::function<void(const std::string& what)> progress;
 };
 
 Design RunDesign(const DesignConfig& config, const PluginRegistry& plugins, const DesignOptions& options = {});
