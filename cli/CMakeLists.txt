@@ -10,6 +10,7 @@ add_executable(incal
   cmd_design.cc
   cmd_fit.cc
   cmd_plugins.cc
-  cmd_simulate.cc)
+  cmd_simulate.cc
+  progress_throttle.cc)
 target_link_libraries(incal PRIVATE incal_core)
 install(TARGETS incal RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -1,6 +1,5 @@
 #include <malloc.h>
 #include <signal.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -11,6 +10,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "progress_throttle.h"
 #include "io/output_set.h"
 #include "io/paths.h"
 #include "jobs/batch.h"
@@ -78,14 +78,10 @@ void StopOnSignals() {
 
 // A progress bar on a terminal (at most every 0.1 s), else a line every 5 s.
 std::function<void(const BatchProgress&)> ProgressPrinter(bool quiet) {
-  const bool terminal = isatty(fileno(stderr));
-  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-  return [quiet, terminal, last](const BatchProgress& p) {
-    if (quiet) return;
-    const auto now = std::chrono::steady_clock::now();
-    const bool end = p.done == p.total;
-    if (!end && now - *last < std::chrono::milliseconds(terminal ? 100 : 5000)) return;
-    *last = now;
+  auto throttle = std::make_shared<ProgressThrottle>(quiet, std::chrono::milliseconds(100));
+  return [throttle](const BatchProgress& p) {
+    const bool end = p.done == p.total, terminal = throttle->terminal();
+    if (!throttle->Due(end)) return;
     const double rate = p.elapsed_s > 0 ? p.done / p.elapsed_s : 0;
     const double eta = rate > 0 ? (p.total - p.done) / rate : NAN;
     if (terminal) {

@@ -8,6 +8,7 @@
 #include "args.h"
 #include "base/errors.h"
 #include "commands.h"
+#include "progress_throttle.h"
 #include "io/output_set.h"
 #include "io/paths.h"
 #include "jobs/bench.h"
@@ -87,13 +88,10 @@ int RunBenchCommand(const std::vector<std::string>& argv) {
   options.commit = GitCommit(suite.path);
   options.command = "incal bench";
   for (const auto& a : argv) options.command += " " + a;
-  const bool quiet = args.Flag("--quiet"), terminal = isatty(fileno(stderr));
-  auto last = std::chrono::steady_clock::now();
+  const bool quiet = args.Flag("--quiet");
+  ProgressThrottle throttle(quiet, std::chrono::seconds(1));
   options.progress = [&](size_t done, size_t total) {
-    if (quiet) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (done != total && now - last < std::chrono::seconds(terminal ? 1 : 5)) return;
-    last = now;
+    if (!throttle.Due(done == total)) return;
     std::fprintf(stderr, "[%zu/%zu scenario tools]\n", done, total);
   };
   const BenchResult r = RunBench(suite, plugins, options);

@@ -1,11 +1,10 @@
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "args.h"
 #include "commands.h"
+#include "progress_throttle.h"
 #include "io/paths.h"
 #include "jobs/compare.h"
 #include "jobs/compare_outputs.h"
@@ -25,16 +24,11 @@ int RunCompare(const std::vector<std::string>& argv) {
     if (v.config) OpenPluginsOf(*v.config, plugins);
 
   const bool quiet = args.Flag("--quiet");
-  const bool terminal = isatty(fileno(stderr));
-  auto last = std::chrono::steady_clock::now();
+  ProgressThrottle throttle(quiet, std::chrono::milliseconds(0));  // one line per fit on a terminal
   CompareOptions options;
   options.jobs = jobs;
   options.progress = [&](const CompareProgress& p) {
-    if (quiet) return;
-    const auto now = std::chrono::steady_clock::now();
-    // One line per fit on a terminal; elsewhere (logs) one every 5 s and the last.
-    if (!terminal && p.done != p.total && now - last < std::chrono::seconds(5)) return;
-    last = now;
+    if (!throttle.Due(p.done == p.total)) return;
     std::fprintf(stderr, "[%zu/%zu%s] %s\n", p.done, p.total,
                  p.failed ? (", " + std::to_string(p.failed) + " not converged").c_str() : "", p.last.c_str());
   };

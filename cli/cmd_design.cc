@@ -1,5 +1,3 @@
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 
@@ -8,6 +6,7 @@
 #include "io/paths.h"
 #include "jobs/design.h"
 #include "jobs/design_outputs.h"
+#include "progress_throttle.h"
 
 namespace incal {
 namespace cli {
@@ -21,14 +20,10 @@ int RunDesignCommand(const std::vector<std::string>& argv) {
   DesignOptions options;
   if (args.Has("--compare")) options.compare_path = args.Value("--compare");
   options.jobs = args.Jobs();
-  const bool quiet = args.Flag("--quiet"), terminal = isatty(fileno(stderr));
-  auto last = std::chrono::steady_clock::now();
+  const bool quiet = args.Flag("--quiet");
+  ProgressThrottle throttle(quiet, std::chrono::milliseconds(0));  // every step on a terminal
   options.progress = [&](const std::string& what) {
-    // Every step on a terminal; elsewhere (logs) a line every 5 s.
-    const auto now = std::chrono::steady_clock::now();
-    if (quiet || (!terminal && now - last < std::chrono::seconds(5))) return;
-    last = now;
-    std::fprintf(stderr, "incal design: %s\n", what.c_str());
+    if (throttle.Due()) std::fprintf(stderr, "incal design: %s\n", what.c_str());
   };
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   const Design design = RunDesign(config, plugins, options);

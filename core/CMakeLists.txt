@@ -12,6 +12,7 @@ add_library(incal_core STATIC
   base/number_text.cc
   base/ordered_blocks.cc
   base/sha256.cc
+  base/text_join.cc
   base/text_match.cc
   base/utf8.cc
   base/warnings.cc

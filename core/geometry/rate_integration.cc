@@ -122,15 +122,29 @@ Eigen::Quaterniond RateStep(const Eigen::Quaterniond& q, const Eigen::Vector3d& 
   return Eigen::Quaterniond(next[0], next[1], next[2], next[3]).normalized();
 }
 
-Eigen::Vector3d TurnedVector(const double* t, const double* w, size_t first, size_t last, const Eigen::Vector3d& v0,
-                             std::vector<double>* jacobian) {
-  std::vector<Eigen::Vector4d> states{AsVector(Eigen::Quaterniond::Identity())};
+namespace {
+
+// The steps first..last, with each step's start attitude and midpoint rate
+// kept when `states` and `mids` are given (the reverse pass needs them).
+Eigen::Quaterniond Integrate(const double* t, const double* w, size_t first, size_t last,
+                             std::vector<Eigen::Vector4d>* states, std::vector<Eigen::Vector3d>* mids) {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   for (size_t i = first; i < last; ++i) {
-    q = RateStep(q, Eigen::Map<const Eigen::Vector3d>(w + 3 * i), MidpointRate(t, w, first, last, i),
-                 Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)), t[i + 1] - t[i]);
-    if (jacobian) states.push_back(AsVector(q));
+    const Eigen::Vector3d wm = MidpointRate(t, w, first, last, i);
+    if (states) states->push_back(AsVector(q)), mids->push_back(wm);
+    q = RateStep(q, Eigen::Map<const Eigen::Vector3d>(w + 3 * i), wm, Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)),
+                 t[i + 1] - t[i]);
   }
+  return q;
+}
+
+}  // namespace
+
+Eigen::Vector3d TurnedVector(const double* t, const double* w, size_t first, size_t last, const Eigen::Vector3d& v0,
+                             std::vector<double>* jacobian) {
+  std::vector<Eigen::Vector4d> states;
+  std::vector<Eigen::Vector3d> mids;
+  const Eigen::Quaterniond q = Integrate(t, w, first, last, jacobian ? &states : nullptr, &mids);
   const Eigen::Vector3d out = q.conjugate() * v0;
   if (!jacobian) return out;
   jacobian->assign(9 * (last - first + 1), 0.0);
@@ -138,18 +152,15 @@ Eigen::Vector3d TurnedVector(const double* t, const double* w, size_t first, siz
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) (*jacobian)[9 * (sample - first) + 3 * r + c] += d(r, c);
   };
-  Eigen::Matrix<double, 3, 4> adjoint = TurnJacobian(states.back(), v0);  // d out / d q_k, from k = last down
+  Eigen::Matrix<double, 3, 4> adjoint = TurnJacobian(AsVector(q), v0);  // d out / d q_k, from k = last down
   for (size_t i = last; i-- > first;) {
-    const Eigen::Vector3d w0 = Eigen::Map<const Eigen::Vector3d>(w + 3 * i);
-    const Eigen::Vector3d w1 = Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1));
-    const Midpoint m = MidpointWeights(t, first, last, i);
-    Eigen::Vector3d wm = Eigen::Vector3d::Zero();
-    for (size_t j = 0; j < m.count; ++j) wm += m.weight[j] * Eigen::Map<const Eigen::Vector3d>(w + 3 * (m.first + j));
     Eigen::Matrix<double, 4, 13> step;
-    StepJacobian(states[i - first], w0, wm, w1, t[i + 1] - t[i], &step);
+    StepJacobian(states[i - first], Eigen::Map<const Eigen::Vector3d>(w + 3 * i), mids[i - first],
+                 Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)), t[i + 1] - t[i], &step);
     add(i, adjoint * step.middleCols<3>(4));
     add(i + 1, adjoint * step.middleCols<3>(10));
     const Eigen::Matrix3d dm = adjoint * step.middleCols<3>(7);
+    const Midpoint m = MidpointWeights(t, first, last, i);
     for (size_t j = 0; j < m.count; ++j) add(m.first + j, m.weight[j] * dm);
     adjoint = adjoint * step.leftCols<4>();
   }
@@ -157,11 +168,7 @@ Eigen::Vector3d TurnedVector(const double* t, const double* w, size_t first, siz
 }
 
 Eigen::Quaterniond IntegrateRates(const double* t, const double* w, size_t first, size_t last) {
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-  for (size_t i = first; i < last; ++i)
-    q = RateStep(q, Eigen::Map<const Eigen::Vector3d>(w + 3 * i), MidpointRate(t, w, first, last, i),
-                 Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)), t[i + 1] - t[i]);
-  return q;
+  return Integrate(t, w, first, last, nullptr, nullptr);
 }
 
 }  // namespace incal

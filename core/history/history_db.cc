@@ -198,31 +198,23 @@ HistoryDb::~HistoryDb() {
 
 void HistoryDb::Fail(const std::string& what) const { throw ConfigError(path_ + ": " + what); }
 
-void HistoryDb::Execute(const std::string& sql) const {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string why = err ? err : sqlite3_errmsg(db_);
-    sqlite3_free(err);
-    Fail(why);
-  }
-}
-
-void HistoryDb::ExecuteWhenFree(const std::string& sql) const {
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+void HistoryDb::Execute(const std::string& sql, bool retry_while_busy) const {
+  const auto give_up =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(retry_while_busy ? kBusyTimeoutMs : 0);
   for (int attempt = 0;; ++attempt) {
     char* err = nullptr;
     const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err);
     if (rc == SQLITE_OK) return;
     const std::string why = err ? err : sqlite3_errmsg(db_);
     sqlite3_free(err);
-    if ((rc & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() > give_up) Fail(why);
+    if (!retry_while_busy || (rc & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() > give_up) Fail(why);
     std::this_thread::sleep_for(std::chrono::milliseconds(std::min(50, 1 + attempt)));
   }
 }
 
 void HistoryDb::CheckOrCreate(Mode mode) {
   if (mode == Mode::kWrite) {
-    ExecuteWhenFree("PRAGMA journal_mode = WAL");
+    Execute("PRAGMA journal_mode = WAL", true);
     // In WAL mode NORMAL keeps every commit atomic (a killed writer leaves
     // whole records); only a power failure may lose the latest ones, which
     // their output sets still hold (history import records them again).
@@ -231,7 +223,7 @@ void HistoryDb::CheckOrCreate(Mode mode) {
   // Reading the whole history maps the file instead of a read call per page.
   Execute("PRAGMA mmap_size = 1073741824");
   // One writer at a time creates the schema; the others then see it.
-  if (mode == Mode::kWrite) ExecuteWhenFree("BEGIN IMMEDIATE");
+  if (mode == Mode::kWrite) Execute("BEGIN IMMEDIATE", true);
   const long app = PragmaInt(db_, "application_id", path_);
   const long version = PragmaInt(db_, "user_version", path_);
   const long tables = [&] {
@@ -283,7 +275,7 @@ bool HistoryDb::Record(const CalibrationRecord& r) {
   }
   SqlStatement& insert = *insert_calibration_;
   SqlStatement& coefficient = *insert_coefficient_;
-  ExecuteWhenFree("BEGIN IMMEDIATE");
+  Execute("BEGIN IMMEDIATE", true);
   try {
     BindRecord(insert, r);
     insert.Step();

@@ -42,11 +42,10 @@ class HistoryDb {
   const std::string& path() const { return path_; }
 
  private:
-  void Execute(const std::string& sql) const;
-  // The same, retried while another connection holds the lock SQLite
-  // returns at once instead of waiting (switching a new file to WAL while
-  // another writer opens it): up to the busy timeout.
-  void ExecuteWhenFree(const std::string& sql) const;
+  // retry_while_busy: retried while another connection holds a lock that
+  // SQLite returns at once instead of waiting for (switching a new file to
+  // WAL while another writer opens it), up to the busy timeout.
+  void Execute(const std::string& sql, bool retry_while_busy = false) const;
   void CheckOrCreate(Mode mode);
   [[noreturn]] void Fail(const std::string& what) const;
   std::string path_;

@@ -4,6 +4,7 @@
 
 #include "base/csv_text.h"
 #include "base/json_writer.h"
+#include "base/text_join.h"
 #include "incal/version.h"
 #include "io/output_set.h"
 #include "jobs/compare_report_html.h"
@@ -23,11 +24,6 @@ std::optional<double> Max(const SummaryStats& s) { return s.n ? std::optional<do
 std::optional<double> Mean(const SummaryStats& s) { return s.n ? std::optional<double>(s.mean) : std::nullopt; }
 std::optional<double> Std(const SummaryStats& s) { return s.n > 1 ? std::optional<double>(s.std) : std::nullopt; }
 
-std::string Join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
-}
 std::string WarningText(const ComparisonRow& r) {
   std::vector<std::string> t;
   for (const auto& w : r.warnings) t.push_back(w.text);

@@ -5,9 +5,11 @@
 #include <functional>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "base/errors.h"
 #include "base/number_text.h"
+#include "base/text_join.h"
 #include "data/dataset.h"
 #include "jobs/optimal_design.h"
 #include "jobs/stand_route.h"
@@ -17,12 +19,6 @@ namespace incal {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Join(const std::vector<std::string>& v, const std::string& sep) {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
 
 std::vector<double> TargetSigmas(const DesignConfig& c, const StandInformation& info) {
   if (c.target.kind == DesignTargetKind::kWeakLimits) return info.weak_limits();
@@ -99,7 +95,9 @@ GreedyRun RunGreedy(const DesignSearch& start, const StandInformation& cand, con
   while (search.chosen().size() < end && search.AddBest()) {
     const size_t n = search.chosen().size();
     if (n * cand.rows_per_position() * static_cast<size_t>(c.repeat) < p) continue;
-    const SchedulePrediction pred = cand.Predict(cand.Information(search.chosen(), static_cast<double>(c.repeat)));
+    // The angles only where they are shown or judged.
+    const SchedulePrediction pred = cand.Predict(cand.Information(search.chosen(), static_cast<double>(c.repeat)),
+                                                 keep_curve || c.target.kind == DesignTargetKind::kAzimuthRms);
     if (!pred.determined) continue;
     if (keep_curve) g.curve.push_back({n, pred, Gap(pred, d.target_sigma, c)});
     if (progress) progress(std::to_string(n) + " positions" + (keep_curve ? ": worst sigma/target " + FormatG(g.curve.back().gap.ratio, 3) : std::string()));
@@ -111,6 +109,12 @@ GreedyRun RunGreedy(const DesignSearch& start, const StandInformation& cand, con
   }
   g.chosen = search.chosen();
   return g;
+}
+
+std::vector<size_t> Indices(size_t n) {
+  std::vector<size_t> v(n);
+  std::iota(v.begin(), v.end(), size_t{0});
+  return v;
 }
 
 std::vector<size_t> Prefix(const std::vector<size_t>& v, size_t n) { return {v.begin(), v.begin() + static_cast<long>(n)}; }
@@ -160,8 +164,7 @@ ComparedSchedule CompareSchedule(const DesignConfig& c, const PluginRegistry& pl
   if (info.names() != cand.names())
     throw DataError(path + ": the schedule leaves other coefficients free than the candidates do (" +
                     Join(info.names(), ", ") + "); give it the same columns (temp) as the stand");
-  std::vector<size_t> all(info.size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const std::vector<size_t> all = Indices(info.size());
   out.prediction = cand.Predict(info.Information(all, 1.0));
   out.gap = Gap(out.prediction, d.target_sigma, c);
   out.change_cost = PathCost(rows.angles, all, c.cost);
@@ -207,8 +210,7 @@ Design RunDesign(const DesignConfig& c, const PluginRegistry& plugins, const Des
                       "away from vertical (inclination 5-175 deg)");
 
   // What all candidates together determine, and whether they meet the target.
-  std::vector<size_t> all(cand.size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const std::vector<size_t> all = Indices(cand.size());
   const Eigen::MatrixXd everything = cand.Information(all, static_cast<double>(c.repeat));
   const SchedulePrediction best = cand.Predict(everything);
   if (!best.determined) {
@@ -268,9 +270,7 @@ Design RunDesign(const DesignConfig& c, const PluginRegistry& plugins, const Des
     d.schedule.push_back(at[k]);
     if (!temps.empty()) d.schedule_temp_c.push_back(temps[k]);
   }
-  std::vector<size_t> in_order(d.schedule.size());
-  for (size_t k = 0; k < in_order.size(); ++k) in_order[k] = k;
-  d.change_cost = PathCost(d.schedule, in_order, c.cost);
+  d.change_cost = PathCost(d.schedule, Indices(d.schedule.size()), c.cost);
   if (!options.compare_path.empty())
     d.compared = CompareSchedule(c, plugins, cand, d, search, options.compare_path, options.jobs, options.progress);
   d.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

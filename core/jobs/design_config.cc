@@ -10,6 +10,7 @@
 #include "data/dataset.h"
 #include "io/paths.h"
 #include "io/yaml_util.h"
+#include "jobs/simulate_config.h"
 
 namespace incal {
 namespace {
@@ -147,11 +148,7 @@ DesignConfig ReadDesignConfig(const YAML::Node& root, const std::string& path,
   c.fit.reference = ReadReference(r, root["reference"], "reference", true);
   ReadModelSection(r, root["model"], &c.fit);
   if (c.fit.allow_weak) r.Fail("model.allow_weak", "a design meets the weak limits; it does not fix what misses them");
-  if (const YAML::Node u = root["raw_per_unit"]) {
-    r.CheckKeys(u, "raw_per_unit", {"gravity", "magnetic"});
-    if (u["gravity"]) c.raw_per_unit_g = r.Double(u["gravity"], "raw_per_unit.gravity", 1e-12, 1e15);
-    if (u["magnetic"]) c.raw_per_unit_b = r.Double(u["magnetic"], "raw_per_unit.magnetic", 1e-12, 1e15);
-  }
+  ReadRawPerUnit(r, root["raw_per_unit"], &c.raw_per_unit_g, &c.raw_per_unit_b);
   if (const YAML::Node n = root["noise"]) {
     r.CheckKeys(n, "noise", {"gravity", "magnetic"});
     if (n["gravity"]) c.noise_g = r.Double(n["gravity"], "noise.gravity", 1e-300, 1e9);

@@ -22,13 +22,7 @@ void ReadModelSection(const YamlReader& r, const YAML::Node& root, SimulationCon
   if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");
   c->model.plugin = r.String(root["model"]["plugin"], "model.plugin");
   c->model.options = r.OptionMap(root["model"]["options"], "model.options");
-  if (root["raw_per_unit"]) {
-    r.CheckKeys(root["raw_per_unit"], "raw_per_unit", {"gravity", "magnetic"});
-    if (root["raw_per_unit"]["gravity"])
-      c->raw_per_unit_g = r.Double(root["raw_per_unit"]["gravity"], "raw_per_unit.gravity", 1e-12, 1e15);
-    if (root["raw_per_unit"]["magnetic"])
-      c->raw_per_unit_b = r.Double(root["raw_per_unit"]["magnetic"], "raw_per_unit.magnetic", 1e-12, 1e15);
-  }
+  ReadRawPerUnit(r, root["raw_per_unit"], &c->raw_per_unit_g, &c->raw_per_unit_b);
 }
 
 void ReadTruth(const YamlReader& r, const YAML::Node& t, SimulationConfig* c) {
@@ -151,6 +145,13 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
 }
 
 }  // namespace
+
+void ReadRawPerUnit(const YamlReader& r, const YAML::Node& n, double* per_unit_g, double* per_unit_b) {
+  if (!n.IsDefined()) return;
+  r.CheckKeys(n, "raw_per_unit", {"gravity", "magnetic"});
+  if (n["gravity"]) *per_unit_g = r.Double(n["gravity"], "raw_per_unit.gravity", 1e-12, 1e15);
+  if (n["magnetic"]) *per_unit_b = r.Double(n["magnetic"], "raw_per_unit.magnetic", 1e-12, 1e15);
+}
 
 const char* ToString(ScheduleKind v) { return NameOf(kScheduleKindNames, v); }
 bool FromString(const std::string& s, ScheduleKind* v) { return ValueOf(kScheduleKindNames, s, v); }

@@ -85,6 +85,10 @@ struct SimulationConfig {
   double outlier_tf_deg = 10.0, outlier_inc_deg = 0.0;
 };
 
+// Reads `raw_per_unit:` (shared with the design config); absent: unchanged.
+class YamlReader;
+void ReadRawPerUnit(const YamlReader& reader, const YAML::Node& node, double* per_unit_g, double* per_unit_b);
+
 SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from a parsed document (`path` names it in messages).
 SimulationConfig SimulationConfigFromYaml(const YAML::Node& root, const std::string& path);

@@ -151,13 +151,14 @@ Eigen::MatrixXd StandInformation::AzimuthWeight() const {
   return h;
 }
 
-SchedulePrediction StandInformation::Predict(const Eigen::MatrixXd& m) const {
+SchedulePrediction StandInformation::Predict(const Eigen::MatrixXd& m, bool angles) const {
   SchedulePrediction out;
   Eigen::MatrixXd cov;
   if (!InvertPositiveDefinite(m, &cov)) return out;
   out.determined = true;
   out.sigma = cov.diagonal().cwiseMax(0).cwiseSqrt();
   out.covariance = std::move(cov);
+  if (!angles) return out;
   double dev = 0, rb = 0, azim = 0, ndev = 0, nrb = 0, nazim = 0;
   size_t n = 0, n_level = 0, n_azim = 0;
   for (const AngleGradients& a : gradients_) {

@@ -63,8 +63,9 @@ class StandInformation {
   // sum over the positions (5-175 deg) of g g^T, g the AZIM gradient over
   // the free coefficients: the predicted mean AZIM variance is trace(C H) / n.
   Eigen::MatrixXd AzimuthWeight() const;
-  // Sigmas and angle errors of information m, angles over these positions.
-  SchedulePrediction Predict(const Eigen::MatrixXd& m) const;
+  // Sigmas and angle errors of information m, angles over these positions
+  // (without `angles`: the sigmas only, for searches that judge nothing else).
+  SchedulePrediction Predict(const Eigen::MatrixXd& m, bool angles = true) const;
 
  private:
   std::vector<Eigen::MatrixXd> blocks_;
