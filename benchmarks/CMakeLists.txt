@@ -2,7 +2,8 @@ add_executable(incal_benchmarks fit_benchmark.cc)
 target_link_libraries(incal_benchmarks PRIVATE incal_core benchmark::benchmark)
 target_compile_definitions(incal_benchmarks PRIVATE INCAL_BUILD_PLUGIN_DIR="${INCAL_PLUGIN_OUTPUT_DIR}"
                            INCAL_SHIPPED_DESIGN="${PROJECT_SOURCE_DIR}/configs/design.yaml"
-                           INCAL_EXAMPLE_STAND="${PROJECT_SOURCE_DIR}/data/example/stand.csv")
+                           INCAL_EXAMPLE_STAND="${PROJECT_SOURCE_DIR}/data/example/stand.csv"
+                           INCAL_XSENS_GYRO_CONFIG="${PROJECT_SOURCE_DIR}/configs/imu_tk_xsens_gyro.yaml")
 add_dependencies(incal_benchmarks incal_model_linear21 incal_model_full-matrix incal_model_polynomial incal_solver_gauss-newton)
 install(TARGETS incal_benchmarks RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

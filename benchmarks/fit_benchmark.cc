@@ -29,6 +29,8 @@
 #include <benchmark/benchmark.h>
 
 #include "fit/fit.h"
+#include "fit/rate_series_fit.h"
+#include "fit/static_fit.h"
 #include "history/drift.h"
 #include "history/history_db.h"
 #include "jobs/batch.h"
@@ -204,7 +206,7 @@ void ModelEvaluate(benchmark::State& state, const OptionList& options, bool jaco
   const size_t n = b.data->size();
   std::vector<double> og(3 * n), ob(3 * n), jg(jacobian ? 27 * n : 0), jb(jacobian ? 36 * n : 0);
   incal_model_eval q{n, b.sim.truth.data(), 0, b.data->raw_g.data(), b.data->raw_b.data(), og.data(), ob.data(),
-                     jacobian ? jg.data() : nullptr, jacobian ? jb.data() : nullptr};
+                     jacobian ? jg.data() : nullptr, jacobian ? jb.data() : nullptr, nullptr, nullptr, nullptr};
   for (auto _ : state) {
     model.Evaluate(q);
     benchmark::DoNotOptimize(og.data());
@@ -363,6 +365,27 @@ void ShippedDesign(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 
+// imu_tk's Xsens recording, accelerometer and gyroscope (issue 27's speed
+// figure): static detection, the 9 candidate accelerometer fits, the rate
+// triad's fit and every output written, from the series already read
+// (imu_tk's 0.48 s is its calibrateAccGyro, which starts from samples in
+// memory too); read: 1 adds reading the two CSV files.
+void XsensAccelGyro(benchmark::State& state) {
+  const std::string dir = ScratchDir("xsens-gyro");
+  FitConfig config = LoadFitConfig(INCAL_XSENS_GYRO_CONFIG);
+  config.threads = static_cast<int>(state.range(0));
+  const bool read = state.range(1) != 0;
+  auto data = std::make_shared<Dataset>(ReadDataset(config.dataset, {}, config.threads));
+  double rms = 0;
+  for (auto _ : state) {
+    const FitResult r = read ? Fit(config, Plugins()) : FitTimeSeries(config, Plugins(), *data);
+    WriteFitOutputs(r, dir + "/out", Durability::kSyncEach, config.threads);  // as incal fit writes them
+    rms = r.rate_series ? r.rate_series->rms_deg : 0;
+  }
+  state.counters["rate_rms_deg"] = rms;
+  std::filesystem::remove_all(dir);
+}
+
 // A calibration of tool `tool` with 21 coefficients, its manifest hash unique.
 CalibrationRecord SyntheticCalibration(long tool, long i) {
   CalibrationRecord r;
@@ -457,6 +480,8 @@ void RegisterAll() {
       ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("Design/shipped", ShippedDesign)
       ->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"jobs", "compare"})->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("Gyro/XsensAccelGyro", XsensAccelGyro)
+      ->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"jobs", "read"})->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("History/Record", HistoryRecord)->Unit(benchmark::kMicrosecond)->UseRealTime();
   benchmark::RegisterBenchmark("History/Query", HistoryQuery)->Arg(100000)->Unit(benchmark::kMillisecond)
       ->Iterations(3);

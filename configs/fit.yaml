@@ -9,6 +9,9 @@ dataset:
   # columns: {gx: ax, gy: ay, gz: az}   # rename columns of other files onto incal's names
   axes: iscwsa                # or x-reference, or a signed permutation such as [-y, x, z]
   # max_mb: 4096              # the largest dataset file accepted, in MiB
+  # rates:                    # a rate gyro (wx wy wz) in a file of its own, row for row at the same t
+  #   path: gyro.csv
+  #   columns: {wx: gx, wy: gy, wz: gz}
   # static:                   # a time series (t column) -> its still intervals as stations
   #                           # (docs/formats.md, "dataset.static"); `static: true` takes every default
   #   window_s: 1.0           # variance window, seconds
@@ -19,6 +22,8 @@ dataset:
   #   min_intervals: 12       # fewer is an error
   #   samples: means          # or all: every still sample a station
   #   triad: gravity          # whose variance: gravity (default when present) or magnetic
+  #   rate_bias: initial_period   # with rates: the gyro bias is the mean of the first init_s s, or fitted
+  #   max_motion_s: 60        # with rates: the longest motion integrated between two intervals
 reference:
   gravity: 1.0                # total gravity in the corrected unit (1 = "g")
   field_nT: 50000.0

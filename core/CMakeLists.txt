@@ -49,6 +49,7 @@ add_library(incal_core STATIC
   problem/covariance.cc
   problem/invariant_objective.cc
   problem/least_squares_problem.cc
+  problem/rate_motion_problem.cc
   problem/normal_equations_kernel.cc
   problem/objective.cc
   problem/objective_spec.cc
@@ -63,12 +64,14 @@ add_library(incal_core STATIC
   fit/fit_types.cc
   fit/invariant_gauge.cc
   fit/invariant_start.cc
+  fit/rate_series_fit.cc
   fit/static_fit.cc
   fit/station_results.cc
   fit/stepwise.cc
   fit/validation.cc
   fit/weak_coefficients.cc
   # outputs: coefficients.yaml, report.json, stations.csv, report.html
+  outputs/rate_series_outputs.cc
   outputs/coefficients_file.cc
   outputs/fit_outputs.cc
   outputs/fit_report_html.cc
@@ -86,6 +89,8 @@ add_library(incal_core STATIC
   certificate/sensor_terms.cc
   certificate/tool_code.cc
   # jobs: apply, simulate, compare, batch, bench, design
+  jobs/invert_triad.cc
+  jobs/tumble_series.cc
   jobs/apply.cc
   jobs/batch.cc
   jobs/batch_config.cc

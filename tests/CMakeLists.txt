@@ -77,6 +77,7 @@ add_executable(incal_tests
   plugin_sdk_test.cc
   polynomial_test.cc
   rate_integration_test.cc
+  gyro_test.cc
   reference_estimate_test.cc
   robust_objective_test.cc
   sha256_test.cc

@@ -123,7 +123,7 @@ TEST(Export, PluginsSaysWhichModelsStateTheNormalForm) {
   const test::CommandResult r =
       test::RunIncal("plugins --json --plugin-path '" INCAL_TEST_PLUGIN_DIR "'", kSource);
   const YAML::Node j = YAML::Load(r.output);
-  EXPECT_EQ(j["plugin_abi_minor_version"].as<int>(), 1);
+  EXPECT_EQ(j["plugin_abi_minor_version"].as<int>(), 2);  // 2.2: the rate triad
   std::map<std::string, bool> form;
   for (const auto& m : j["models"]) form[m["name"].as<std::string>()] = m["normal_form"].as<bool>();
   EXPECT_TRUE(form.at("linear21"));

@@ -43,7 +43,7 @@ Eigen::Matrix3d MisalignmentMatrix(const OptionList& options, double q4, double 
   for (int c = 0; c < 3; ++c) {
     double raw_b[3] = {0, 0, 0}, raw_g[3] = {0, 0, 1}, g[3], f[3];
     raw_b[c] = 1;
-    incal_model_eval q{1, p.data(), 0, raw_g, raw_b, g, f, nullptr, nullptr};
+    incal_model_eval q{1, p.data(), 0, raw_g, raw_b, g, f, nullptr, nullptr, nullptr, nullptr, nullptr};
     m.Evaluate(q);
     for (int r = 0; r < 3; ++r) R(r, c) = f[r];
   }

@@ -90,7 +90,7 @@ TEST_P(ModelConformance, NominalIsUniformScale) {
   for (double scale : {1.0, 5e-5}) {
     const std::vector<double> p = m.Nominal(scale, 2.0 * scale);
     std::vector<double> og(3 * n), ob(3 * n);
-    incal_model_eval q{n, p.data(), 0, rg.data(), rb.data(), og.data(), ob.data(), nullptr, nullptr};
+    incal_model_eval q{n, p.data(), 0, rg.data(), rb.data(), og.data(), ob.data(), nullptr, nullptr, nullptr, nullptr, nullptr};
     m.Evaluate(q);
     for (size_t i = 0; i < 3 * n; ++i) {
       if (m.UsesTriad(INCAL_TRIAD_GRAVITY)) {

@@ -232,7 +232,7 @@ inline void ExpectSameEvaluation(const Model& a, const Model& b, const std::vect
   for (int m = 0; m < 2; ++m) {
     out[m][0].resize(3 * n), out[m][1].resize(3 * n), jac[m][0].resize(3 * n * cg), jac[m][1].resize(3 * n * cb);
     incal_model_eval q{n, params.data(), 0, data.raw_g.data(), data.raw_b.data(), out[m][0].data(),
-                       out[m][1].data(), jac[m][0].data(), jac[m][1].data()};
+                       out[m][1].data(), jac[m][0].data(), jac[m][1].data(), nullptr, nullptr, nullptr};
     (m == 0 ? a : b).Evaluate(q);
   }
   for (int t = 0; t < 2; ++t) {

@@ -47,9 +47,45 @@ bool ParseDecimal(std::string_view s, double* v) {
 
 }  // namespace
 
+namespace {
+
+// dataset.rates joined onto d: the same number of rows at the same times.
+void JoinRates(const DatasetSpec& spec, int threads, Dataset* d) {
+  DatasetSpec rs;
+  rs.path = spec.rates_path;
+  rs.columns = spec.rates_columns;
+  rs.axes = spec.axes;
+  rs.max_bytes = spec.max_bytes;
+  DatasetRequirements need;
+  need.rate = true;
+  InputLines in(rs.path, rs.max_bytes, "the rates file (dataset.rates.path)");
+  Dataset w = ParseDataset(in, rs, need, threads);
+  if (d->has_rate)
+    throw DataError(spec.path + ": has rate columns (wx, wy, wz) and dataset.rates names another file; give one");
+  if (!d->has_time || !w.has_time)
+    throw DataError((d->has_time ? w.path : d->path) +
+                    ": no time column 't'; dataset.rates joins its rows to dataset.path's by time");
+  if (w.size() != d->size())
+    throw DataError(w.path + ": " + std::to_string(w.size()) + " rows, but " + d->path + " has " +
+                    std::to_string(d->size()) + "; dataset.rates must give a rate for every row, at the same times");
+  for (size_t i = 0; i < w.size(); ++i)
+    if (!(std::fabs(w.time[i] - d->time[i]) <= 1e-9 * std::max(1.0, std::fabs(d->time[i]))))
+      throw DataError(w.Where(i) + ": time " + std::to_string(w.time[i]) + " s, but " + d->Where(i) + " has " +
+                      std::to_string(d->time[i]) + " s; dataset.rates' rows must be at dataset.path's times");
+  d->has_rate = true;
+  d->raw_w = std::move(w.raw_w);
+}
+
+}  // namespace
+
 Dataset ReadDataset(const DatasetSpec& spec, const DatasetRequirements& need, int threads) {
   InputLines in(spec.path, spec.max_bytes, "the dataset file");
-  return ParseDataset(in, spec, need, threads);
+  if (spec.rates_path.empty()) return ParseDataset(in, spec, need, threads);
+  DatasetRequirements main_need = need;
+  main_need.rate = false;
+  Dataset d = ParseDataset(in, spec, main_need, threads);
+  JoinRates(spec, threads, &d);
+  return d;
 }
 
 namespace {
@@ -138,6 +174,7 @@ DatasetReader::DatasetReader(LineSource& in, const DatasetSpec& spec, const Data
   d.metadata = std::move(metadata);
   d.has_gravity = columns.FindGroup({"gx", "gy", "gz"}, need.gravity, "raw accelerometer readings", &cg_);
   d.has_magnetic = columns.FindGroup({"bx", "by", "bz"}, need.magnetic, "raw magnetometer readings", &cb_);
+  d.has_rate = columns.FindGroup({"wx", "wy", "wz"}, need.rate, "raw rate-gyro readings", &cw_);
   d.has_angles = columns.FindGroup({"inc", "tf", "azi"}, need.angles, "stand angles in degrees", &ca_);
   d.has_temp = columns.FindGroup({"temp"}, need.temp, "temperature in degrees C", &ct_);
   d.has_time = columns.FindGroup({"t"}, false, "time in seconds", &ctime_);
@@ -189,6 +226,17 @@ void DatasetReader::ParseRow(std::string_view text, size_t line_no, size_t row_n
     for (int i = 0; i < 3; ++i) raw[i] = Number(*row, cb_[i], line_no);
     spec_.axes.Apply(raw, tool);
     d->raw_b.insert(d->raw_b.end(), tool, tool + 3);
+  }
+  if (d->has_rate) {
+    for (int i = 0; i < 3; ++i) {
+      if (f[cw_[i]].empty())
+        throw DataError(file + ":" + std::to_string(line_no) + ": column '" + header_[cw_[i]] +
+                        "': empty field; the rate columns must hold a number on every row (a rate series with "
+                        "gaps cannot be integrated, and a stand position needs its rate)");
+      raw[i] = Number(*row, cw_[i], line_no);
+    }
+    spec_.axes.Apply(raw, tool);
+    d->raw_w.insert(d->raw_w.end(), tool, tool + 3);
   }
   if (d->has_angles)
     d->angles.push_back({Number(*row, ca_[0], line_no), Number(*row, ca_[1], line_no), Number(*row, ca_[2], line_no)});
@@ -259,6 +307,7 @@ void DatasetReader::ParseBlock(RowBlock* b) const {
   const size_t n = b->ends.size();
   r.line.reserve(n), r.station.reserve(n), r.angles.reserve(r.has_angles ? n : 0);
   r.raw_g.reserve(r.has_gravity ? 3 * n : 0), r.raw_b.reserve(r.has_magnetic ? 3 * n : 0);
+  r.raw_w.reserve(r.has_rate ? 3 * n : 0);
   try {
     for (size_t i = 0, start = 0; i < n; start = b->ends[i++]) {
       if (b->error) break;
@@ -281,6 +330,7 @@ void DatasetReader::AppendBlock(RowBlock* b, size_t expected_rows, Dataset* d) {
     try {
       d->line.reserve(n), d->station.reserve(n), d->angles.reserve(r.angles.empty() ? 0 : n);
       d->raw_g.reserve(r.raw_g.empty() ? 0 : 3 * n), d->raw_b.reserve(r.raw_b.empty() ? 0 : 3 * n);
+      d->raw_w.reserve(r.raw_w.empty() ? 0 : 3 * n);
       d->temp.reserve(r.temp.empty() ? 0 : n), d->time.reserve(r.time.empty() ? 0 : n);
     } catch (const std::bad_alloc&) {
     } catch (const std::length_error&) {
@@ -291,6 +341,7 @@ void DatasetReader::AppendBlock(RowBlock* b, size_t expected_rows, Dataset* d) {
                     std::make_move_iterator(b->rows.station.end()));
   d->raw_g.insert(d->raw_g.end(), r.raw_g.begin(), r.raw_g.end());
   d->raw_b.insert(d->raw_b.end(), r.raw_b.begin(), r.raw_b.end());
+  d->raw_w.insert(d->raw_w.end(), r.raw_w.begin(), r.raw_w.end());
   d->angles.insert(d->angles.end(), r.angles.begin(), r.angles.end());
   d->temp.insert(d->temp.end(), r.temp.begin(), r.temp.end());
   d->time.insert(d->time.end(), r.time.begin(), r.time.end());
@@ -320,7 +371,7 @@ Dataset ParseDataset(LineSource& in, const DatasetSpec& spec, const DatasetRequi
   if (d.size() == 0) throw DataError(spec.path + ": no data rows after the header");
   // Growth by doubling leaves up to half of each vector unused for the whole
   // fit; one copy now returns it (a fit's peak memory comes later).
-  for (auto* v : {&d.raw_g, &d.raw_b, &d.temp, &d.time}) v->shrink_to_fit();
+  for (auto* v : {&d.raw_g, &d.raw_b, &d.raw_w, &d.temp, &d.time}) v->shrink_to_fit();
   d.angles.shrink_to_fit();
   d.line.shrink_to_fit();
   d.station.shrink_to_fit();

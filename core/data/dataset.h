@@ -24,8 +24,9 @@ struct Dataset {
   // ("the DataFrame") and `line` holds each station's 0-based row.
   bool in_memory = false;
   bool has_gravity = false, has_magnetic = false, has_angles = false, has_temp = false,
-       has_time = false;
+       has_time = false, has_rate = false;
   std::vector<double> raw_g, raw_b;  // 3 per station, tool axes (after the axis map)
+  std::vector<double> raw_w;         // rate gyro (wx wy wz), likewise; empty without
   std::vector<StandAngles> angles;
   std::vector<double> temp, time;
   // `# key: value` comment lines before the header (e.g. `# serial: MWD-0412`).
@@ -43,7 +44,7 @@ struct Dataset {
 
 // Which columns a job needs; a missing required column is a DataError.
 struct DatasetRequirements {
-  bool gravity = false, magnetic = false, angles = false, temp = false;
+  bool gravity = false, magnetic = false, angles = false, temp = false, rate = false;
 };
 
 struct DatasetSpec {
@@ -52,6 +53,10 @@ struct DatasetSpec {
   AxisMap axes;
   uint64_t max_bytes = 4096ull << 20;  // dataset.max_mb; larger files are refused
   std::vector<std::string> text_columns;  // required extra columns, kept as text
+  // dataset.rates: the rate gyro in a file of its own, joined row by row on
+  // its time column (equal times required); empty path: none.
+  std::string rates_path;
+  std::map<std::string, std::string> rates_columns;
 };
 
 // Reads a dataset CSV. Errors name the file, line and column. With
@@ -99,7 +104,7 @@ class DatasetReader {
   std::vector<std::string> header_;
   RowScratch scratch_;
   Dataset header_data_;
-  std::vector<long> cg_, cb_, ca_, ct_, ctime_;
+  std::vector<long> cg_, cb_, cw_, ca_, ct_, ctime_;
   long station_col_ = -1;
   std::vector<std::pair<std::string, long>> text_cols_;
   size_t line_no_ = 0, rows_read_ = 0;

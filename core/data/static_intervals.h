@@ -24,6 +24,11 @@ struct StaticSpec {
   size_t min_intervals = 12;    // fewer is an error
   bool every_sample = false;    // samples: all (each sample a station) instead of means
   std::optional<Triad> triad;   // whose variance; empty: the accelerometer when present
+  // The rate triad's time-series fit (docs/gyroscopes.md): its bias from
+  // the mean over the first init_s seconds (imu_tk's choice), or fitted;
+  // and the longest motion between two still intervals it integrates.
+  bool rate_bias_fitted = false;  // rate_bias: initial_period | fitted
+  double max_motion_s = 60;
 };
 
 struct StaticInterval {

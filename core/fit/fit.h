@@ -31,6 +31,8 @@
 
 namespace incal {
 
+struct RateSeriesResult;  // fit/rate_series_fit.h
+
 struct CoefficientReport {
   std::string name;
   CoefficientGroup group = CoefficientGroup::kOther;
@@ -129,6 +131,7 @@ struct FitResult {
   std::shared_ptr<Dataset> data;
   std::shared_ptr<Model> model;
   std::shared_ptr<const StaticDetection> static_detection;  // dataset.static
+  std::shared_ptr<const RateSeriesResult> rate_series;      // dataset.static with a rate triad
 
   FitPreparation prepared;
   FitSolve solve;

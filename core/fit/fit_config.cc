@@ -59,7 +59,8 @@ void ReadStaticSection(const YamlReader& r, const YAML::Node& n, StaticSpec* s) 
   s->enabled = true;
   if (n.IsScalar() && n.Scalar() == "true") return;  // `static: true`: every default
   r.CheckKeys(n, "dataset.static",
-              {"window_s", "threshold", "multipliers", "init_s", "min_interval_s", "min_intervals", "samples", "triad"});
+              {"window_s", "threshold", "multipliers", "init_s", "min_interval_s", "min_intervals", "samples", "triad",
+               "rate_bias", "max_motion_s"});
   if (n["window_s"]) s->window_s = r.Double(n["window_s"], "dataset.static.window_s", 1e-6, 1e6);
   if (n["threshold"]) {
     if (n["threshold"].IsScalar() && n["threshold"].Scalar() == "auto")
@@ -78,6 +79,9 @@ void ReadStaticSection(const YamlReader& r, const YAML::Node& n, StaticSpec* s) 
   if (n["min_intervals"])
     s->min_intervals = static_cast<size_t>(r.Int(n["min_intervals"], "dataset.static.min_intervals", 1, 1000000));
   if (n["samples"]) s->every_sample = r.Choice(n["samples"], "dataset.static.samples", {"means", "all"}) == "all";
+  if (n["rate_bias"])
+    s->rate_bias_fitted = r.Choice(n["rate_bias"], "dataset.static.rate_bias", {"initial_period", "fitted"}) == "fitted";
+  if (n["max_motion_s"]) s->max_motion_s = r.Double(n["max_motion_s"], "dataset.static.max_motion_s", 1e-3, 1e6);
   if (n["triad"]) {
     Triad t;
     FromString(r.Choice(n["triad"], "dataset.static.triad", AllStrings<Triad>()), &t);
@@ -87,16 +91,29 @@ void ReadStaticSection(const YamlReader& r, const YAML::Node& n, StaticSpec* s) 
 
 void ReadDatasetSection(const YamlReader& r, const YAML::Node& n, const std::string& config, FitConfig* c) {
   if (!n.IsDefined()) r.Fail("dataset", "missing; expected dataset.path");
-  r.CheckKeys(n, "dataset", {"path", "columns", "axes", "static", "max_mb"});
+  r.CheckKeys(n, "dataset", {"path", "columns", "axes", "static", "max_mb", "rates"});
   if (n["max_mb"]) c->dataset.max_bytes = static_cast<uint64_t>(r.Int(n["max_mb"], "dataset.max_mb", 1, 1L << 30)) << 20;
   if (!n["path"]) r.Fail("dataset.path", "missing; expected the dataset CSV, relative to the config");
   c->dataset.path = ResolveRelativeTo(config, r.String(n["path"], "dataset.path"));
   if (n["columns"]) {
-    const std::vector<std::string> names = {"gx", "gy", "gz", "bx", "by", "bz", "inc", "tf", "azi", "station", "temp", "t"};
+    const std::vector<std::string> names = {"gx", "gy", "gz", "bx", "by", "bz", "wx", "wy", "wz",
+                                            "inc", "tf", "azi", "station", "temp", "t"};
     r.CheckKeys(n["columns"], "dataset.columns", names);
     for (const auto& kv : n["columns"]) {
       const std::string k = r.Key(kv.first, "dataset.columns");
       c->dataset.columns[k] = r.String(kv.second, "dataset.columns." + k);
+    }
+  }
+  if (const YAML::Node w = n["rates"]) {
+    r.CheckKeys(w, "dataset.rates", {"path", "columns"});
+    if (!w["path"]) r.Fail("dataset.rates.path", "missing; expected the rate gyro's CSV (t, wx, wy, wz), relative to the config");
+    c->dataset.rates_path = ResolveRelativeTo(config, r.String(w["path"], "dataset.rates.path"));
+    if (w["columns"]) {
+      r.CheckKeys(w["columns"], "dataset.rates.columns", {"wx", "wy", "wz", "t"});
+      for (const auto& kv : w["columns"]) {
+        const std::string k = r.Key(kv.first, "dataset.rates.columns");
+        c->dataset.rates_columns[k] = r.String(kv.second, "dataset.rates.columns." + k);
+      }
     }
   }
   c->dataset.axes = ReadAxes(r, n["axes"], "dataset.axes");
@@ -244,7 +261,7 @@ std::vector<std::string> AbsoluteOverridePaths(const std::vector<std::string>& o
   for (const auto& o : overrides) {
     const size_t eq = o.find('=');
     const std::string key = eq == std::string::npos ? o : o.substr(0, eq);
-    if ((key == "dataset.path" || key == "output.dir" || key == "certificate.toolcode" || key == "history.db") && eq + 1 < o.size())
+    if ((key == "dataset.path" || key == "dataset.rates.path" || key == "output.dir" || key == "certificate.toolcode" || key == "history.db") && eq + 1 < o.size())
       out.push_back(key + "=" + JsonWriter::Quote(AbsoluteNormalPath(OverridePath(o.substr(eq + 1)))));
     else
       out.push_back(o);

@@ -9,6 +9,7 @@
 
 #include "base/errors.h"
 #include "base/number_text.h"
+#include "fit/rate_series_fit.h"
 
 namespace incal {
 namespace {
@@ -117,6 +118,7 @@ FitResult FitTimeSeries(const FitConfig& config, const PluginRegistry& plugins, 
   } else {
     best = FitBestThreshold(fits, spec, det.get());
   }
+  FitRateSeries(config, plugins, series, det->intervals, &best);
   det->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   best.static_detection = det;
   best.time_total_ms = 1e3 * det->seconds;

@@ -1,5 +1,7 @@
 #include "geometry/rate_integration.h"
 
+#include <cmath>
+
 namespace incal {
 namespace {
 
@@ -34,16 +36,15 @@ Midpoint MidpointWeights(const double* t, size_t first, size_t last, size_t i) {
   m.count = 4;
   const double tm = 0.5 * (t[i] + t[i + 1]);
   for (size_t j = 0; j < 4; ++j) {
-    double l = 1.0;
+    double num = 1.0, den = 1.0;  // one division per weight: this runs for every step of every evaluation
     for (size_t k = 0; k < 4; ++k)
-      if (k != j) l *= (tm - t[m.first + k]) / (t[m.first + j] - t[m.first + k]);
-    m.weight[j] = l;
+      if (k != j) num *= tm - t[m.first + k], den *= t[m.first + j] - t[m.first + k];
+    m.weight[j] = num / den;
   }
   return m;
 }
 
-Eigen::Vector3d MidpointRate(const double* t, const double* w, size_t first, size_t last, size_t i) {
-  const Midpoint m = MidpointWeights(t, first, last, i);
+Eigen::Vector3d MidpointRate(const Midpoint& m, const double* w) {
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
   for (size_t j = 0; j < m.count; ++j) out += m.weight[j] * Eigen::Map<const Eigen::Vector3d>(w + 3 * (m.first + j));
   return out;
@@ -69,31 +70,37 @@ Eigen::Matrix<double, 4, 3> StateMatrix(const Eigen::Vector4d& y) {
   return 0.5 * b;
 }
 
-// The step's Jacobian: by its start q (4 x 4) and by w0, wm, w1 (4 x 9),
-// the renormalisation included. Each stage is bilinear in (y, w), so
-// d f = F(w) dy + B(y) dw, carried through the four stages.
-void StepJacobian(const Eigen::Vector4d& y, const Eigen::Vector3d& w0, const Eigen::Vector3d& wm,
-                  const Eigen::Vector3d& w1, double h, Eigen::Matrix<double, 4, 13>* jac) {
-  using J = Eigen::Matrix<double, 4, 13>;
-  J jy = J::Zero();
-  jy.leftCols<4>().setIdentity();
-  auto stage = [&](const Eigen::Vector4d& x, const J& jx, const Eigen::Vector3d& w, int column, Eigen::Vector4d* k,
-                   J* jk) {
-    *k = RateMatrix(w) * x;
-    *jk = RateMatrix(w) * jx;
-    jk->middleCols<3>(column) += StateMatrix(x);
-  };
-  Eigen::Vector4d k1, k2, k3, k4;
-  J j1, j2, j3, j4;
-  stage(y, jy, w0, 4, &k1, &j1);
-  stage(y + 0.5 * h * k1, jy + 0.5 * h * j1, wm, 7, &k2, &j2);
-  stage(y + 0.5 * h * k2, jy + 0.5 * h * j2, wm, 7, &k3, &j3);
-  stage(y + h * k3, jy + h * j3, w1, 10, &k4, &j4);
+// One step in reverse: given lam = d out / d (the step's end, renormalised),
+// returns d out / d (its start) and adds d out / d w0, wm, w1 to g0, gm,
+// g1. Each stage is bilinear in (y, w), d f = F(w) dy + B(y) dw, so the
+// adjoint runs back through the four stages at the cost of about two
+// forward steps (3 output rows, not the 13 columns of a forward tangent).
+Eigen::Matrix<double, 3, 4> StepAdjoint(const Eigen::Vector4d& y, const Eigen::Vector3d& w0, const Eigen::Vector3d& wm,
+                                        const Eigen::Vector3d& w1, double h, const Eigen::Matrix<double, 3, 4>& lam,
+                                        Eigen::Matrix3d* g0, Eigen::Matrix3d* gm, Eigen::Matrix3d* g1) {
+  using Adj = Eigen::Matrix<double, 3, 4>;
+  const Eigen::Matrix4d F0 = RateMatrix(w0), Fm = RateMatrix(wm), F1 = RateMatrix(w1);
+  const Eigen::Vector4d k1 = F0 * y, s2 = y + 0.5 * h * k1, k2 = Fm * s2, s3 = y + 0.5 * h * k2, k3 = Fm * s3,
+                        s4 = y + h * k3, k4 = F1 * s4;
   const Eigen::Vector4d next = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-  const J jnext = jy + h / 6.0 * (j1 + 2 * j2 + 2 * j3 + j4);
   const double norm = next.norm();
   const Eigen::Vector4d n = next / norm;
-  *jac = (Eigen::Matrix4d::Identity() - n * n.transpose()) / norm * jnext;
+  const Adj lam_next = (lam - (lam * n) * n.transpose()) / norm;
+  Adj lam_y = lam_next, lam_k1 = lam_next * (h / 6.0), lam_k2 = lam_next * (h / 3.0),
+      lam_k3 = lam_next * (h / 3.0);
+  const Adj lam_k4 = lam_next * (h / 6.0);
+  *g1 += lam_k4 * StateMatrix(s4);
+  const Adj lam_s4 = lam_k4 * F1;
+  lam_y += lam_s4, lam_k3 += h * lam_s4;
+  *gm += lam_k3 * StateMatrix(s3);
+  const Adj lam_s3 = lam_k3 * Fm;
+  lam_y += lam_s3, lam_k2 += 0.5 * h * lam_s3;
+  *gm += lam_k2 * StateMatrix(s2);
+  const Adj lam_s2 = lam_k2 * Fm;
+  lam_y += lam_s2, lam_k1 += 0.5 * h * lam_s2;
+  *g0 += lam_k1 * StateMatrix(y);
+  lam_y += lam_k1 * F0;
+  return lam_y;
 }
 
 // d (q* v q) / d q for a unit q = (a, u): q* v q = v - 2a (u x v) + 2 u x (u x v).
@@ -111,15 +118,35 @@ Eigen::Matrix<double, 3, 4> TurnJacobian(const Eigen::Vector4d& q, const Eigen::
 
 }  // namespace
 
+namespace {
+// Derivative() in scalars: the forward pass runs it four times a sample,
+// and the cost evaluations of a fit are mostly this.
+inline void ScalarDerivative(const double* y, const double* w, double* d) {
+  d[0] = -0.5 * (y[1] * w[0] + y[2] * w[1] + y[3] * w[2]);
+  d[1] = 0.5 * (y[0] * w[0] + y[2] * w[2] - y[3] * w[1]);
+  d[2] = 0.5 * (y[0] * w[1] + y[3] * w[0] - y[1] * w[2]);
+  d[3] = 0.5 * (y[0] * w[2] + y[1] * w[1] - y[2] * w[0]);
+}
+}  // namespace
+
 Eigen::Quaterniond RateStep(const Eigen::Quaterniond& q, const Eigen::Vector3d& w0, const Eigen::Vector3d& wm,
                             const Eigen::Vector3d& w1, double dt) {
-  const Eigen::Vector4d y = AsVector(q);
-  const Eigen::Vector4d k1 = Derivative(y, w0);
-  const Eigen::Vector4d k2 = Derivative(y + 0.5 * dt * k1, wm);
-  const Eigen::Vector4d k3 = Derivative(y + 0.5 * dt * k2, wm);
-  const Eigen::Vector4d k4 = Derivative(y + dt * k3, w1);
-  const Eigen::Vector4d next = y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-  return Eigen::Quaterniond(next[0], next[1], next[2], next[3]).normalized();
+  const double y[4] = {q.w(), q.x(), q.y(), q.z()};
+  double k1[4], k2[4], k3[4], k4[4], s[4];
+  ScalarDerivative(y, w0.data(), k1);
+  for (int i = 0; i < 4; ++i) s[i] = y[i] + 0.5 * dt * k1[i];
+  ScalarDerivative(s, wm.data(), k2);
+  for (int i = 0; i < 4; ++i) s[i] = y[i] + 0.5 * dt * k2[i];
+  ScalarDerivative(s, wm.data(), k3);
+  for (int i = 0; i < 4; ++i) s[i] = y[i] + dt * k3[i];
+  ScalarDerivative(s, w1.data(), k4);
+  double n[4], norm2 = 0;
+  for (int i = 0; i < 4; ++i) {
+    n[i] = y[i] + dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    norm2 += n[i] * n[i];
+  }
+  const double inv = 1.0 / std::sqrt(norm2);
+  return Eigen::Quaterniond(n[0] * inv, n[1] * inv, n[2] * inv, n[3] * inv);
 }
 
 namespace {
@@ -127,11 +154,14 @@ namespace {
 // The steps first..last, with each step's start attitude and midpoint rate
 // kept when `states` and `mids` are given (the reverse pass needs them).
 Eigen::Quaterniond Integrate(const double* t, const double* w, size_t first, size_t last,
-                             std::vector<Eigen::Vector4d>* states, std::vector<Eigen::Vector3d>* mids) {
+                             std::vector<Eigen::Vector4d>* states, std::vector<Eigen::Vector3d>* mids,
+                             std::vector<Midpoint>* weights = nullptr) {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  if (states) states->reserve(last - first), mids->reserve(last - first), weights->reserve(last - first);
   for (size_t i = first; i < last; ++i) {
-    const Eigen::Vector3d wm = MidpointRate(t, w, first, last, i);
-    if (states) states->push_back(AsVector(q)), mids->push_back(wm);
+    const Midpoint m = MidpointWeights(t, first, last, i);
+    const Eigen::Vector3d wm = MidpointRate(m, w);
+    if (states) states->push_back(AsVector(q)), mids->push_back(wm), weights->push_back(m);
     q = RateStep(q, Eigen::Map<const Eigen::Vector3d>(w + 3 * i), wm, Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)),
                  t[i + 1] - t[i]);
   }
@@ -142,9 +172,11 @@ Eigen::Quaterniond Integrate(const double* t, const double* w, size_t first, siz
 
 Eigen::Vector3d TurnedVector(const double* t, const double* w, size_t first, size_t last, const Eigen::Vector3d& v0,
                              std::vector<double>* jacobian) {
-  std::vector<Eigen::Vector4d> states;
-  std::vector<Eigen::Vector3d> mids;
-  const Eigen::Quaterniond q = Integrate(t, w, first, last, jacobian ? &states : nullptr, &mids);
+  thread_local std::vector<Eigen::Vector4d> states;  // reused: a fit calls this for every motion, every step
+  thread_local std::vector<Eigen::Vector3d> mids;
+  thread_local std::vector<Midpoint> weights;
+  states.clear(), mids.clear(), weights.clear();
+  const Eigen::Quaterniond q = Integrate(t, w, first, last, jacobian ? &states : nullptr, &mids, &weights);
   const Eigen::Vector3d out = q.conjugate() * v0;
   if (!jacobian) return out;
   jacobian->assign(9 * (last - first + 1), 0.0);
@@ -154,15 +186,13 @@ Eigen::Vector3d TurnedVector(const double* t, const double* w, size_t first, siz
   };
   Eigen::Matrix<double, 3, 4> adjoint = TurnJacobian(AsVector(q), v0);  // d out / d q_k, from k = last down
   for (size_t i = last; i-- > first;) {
-    Eigen::Matrix<double, 4, 13> step;
-    StepJacobian(states[i - first], Eigen::Map<const Eigen::Vector3d>(w + 3 * i), mids[i - first],
-                 Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)), t[i + 1] - t[i], &step);
-    add(i, adjoint * step.middleCols<3>(4));
-    add(i + 1, adjoint * step.middleCols<3>(10));
-    const Eigen::Matrix3d dm = adjoint * step.middleCols<3>(7);
-    const Midpoint m = MidpointWeights(t, first, last, i);
-    for (size_t j = 0; j < m.count; ++j) add(m.first + j, m.weight[j] * dm);
-    adjoint = adjoint * step.leftCols<4>();
+    Eigen::Matrix3d g0 = Eigen::Matrix3d::Zero(), gm = Eigen::Matrix3d::Zero(), g1 = Eigen::Matrix3d::Zero();
+    adjoint = StepAdjoint(states[i - first], Eigen::Map<const Eigen::Vector3d>(w + 3 * i), mids[i - first],
+                          Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)), t[i + 1] - t[i], adjoint, &g0, &gm, &g1);
+    add(i, g0);
+    add(i + 1, g1);
+    const Midpoint& m = weights[i - first];
+    for (size_t j = 0; j < m.count; ++j) add(m.first + j, m.weight[j] * gm);
   }
   return out;
 }

@@ -191,7 +191,7 @@ AppliedModel LoadAppliedModel(const std::string& coefficients_path, const Plugin
   if (!c.triads.empty()) {
     uint32_t present = 0;
     for (const auto& t : c.triads)
-      present |= INCAL_TRIAD_BIT(t == "gravity" ? INCAL_TRIAD_GRAVITY : INCAL_TRIAD_MAGNETIC);
+      present |= INCAL_TRIAD_BIT(t == "gravity" ? INCAL_TRIAD_GRAVITY : t == "magnetic" ? INCAL_TRIAD_MAGNETIC : INCAL_TRIAD_RATE);
     if ((model.triads() & present) != present)
       throw DataError(coefficients_path + ": model.triads: model '" + model.name() + "' does not correct every triad listed");
     model.RestrictTriads(present);

@@ -195,8 +195,8 @@ void ReadModelSection(YamlReader& r, const YAML::Node& model, CoefficientsFile* 
   r.CheckKeys(model, "model", {"plugin", "options", "temperature", "triads"});
   if (model["triads"]) {
     for (const auto& t : r.StringList(model["triads"], "model.triads"))
-      c->triads.push_back(r.Choice(YAML::Node(t), "model.triads", {"gravity", "magnetic"}));
-    if (c->triads.empty()) r.Fail("model.triads", "expected gravity, magnetic or both");
+      c->triads.push_back(r.Choice(YAML::Node(t), "model.triads", {"gravity", "magnetic", "rate"}));
+    if (c->triads.empty()) r.Fail("model.triads", "expected gravity, magnetic, rate or several");
   }
   if (const YAML::Node t = model["temperature"]) {
     r.CheckKeys(t, "model.temperature", {"order", "reference_c"});

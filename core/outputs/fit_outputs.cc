@@ -14,6 +14,7 @@
 #include "incal/version.h"
 #include "io/output_set.h"
 #include "outputs/fit_report_html.h"
+#include "outputs/rate_series_outputs.h"
 #include "plugin_host/coefficient_units.h"
 
 namespace incal {
@@ -225,8 +226,8 @@ CoefficientsFile ToCoefficientsFile(const FitResult& r) {
   for (const auto& k : r.coefficients)
     if (!k.unused && k.group != CoefficientGroup::kReference) c.parameters.push_back({k.name, k.value, k.sigma, ToString(k.kind), k.unit});
   if (!r.prepared.unused.empty())
-    for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
-      if (r.prepared.triads & INCAL_TRIAD_BIT(t)) c.triads.push_back(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
+    for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC, INCAL_TRIAD_RATE})
+      if (r.prepared.triads & INCAL_TRIAD_BIT(t)) c.triads.push_back(AbiTriadName(t));
   return c;
 }
 
@@ -356,8 +357,8 @@ void WriteReportAssessment(JsonWriter& j, const FitResult& r) {
   j.EndArray();
   j.EndObject();
   j.Key("triads").BeginArray();
-  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
-    if (r.prepared.triads & INCAL_TRIAD_BIT(t)) j.Value(t == INCAL_TRIAD_GRAVITY ? "gravity" : "magnetic");
+  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC, INCAL_TRIAD_RATE})
+    if (r.prepared.triads & INCAL_TRIAD_BIT(t)) j.Value(AbiTriadName(t));
   j.EndArray();
   j.Key("unused").BeginArray();  // coefficients of a triad the data lack
   for (const auto& n : r.prepared.unused) j.Value(n);
@@ -392,6 +393,7 @@ void WriteReportJson(JsonWriter& j, const FitResult& r) {
   WriteReportEvaluation(j, r, mag);
   WriteReportAssessment(j, r);
   if (r.static_detection) WriteStaticDetection(j, *r.static_detection);
+  if (r.rate_series) WriteRateSeriesJson(j, *r.rate_series);
   WriteReportCoefficients(j, r);
   j.Key("time_ms").BeginObject().Key("fit").Value(r.time_fit_ms).Key("total").Value(r.time_total_ms).EndObject();
   j.EndObject();
@@ -411,7 +413,7 @@ void ReportJson(const FitResult& r, JsonSink* sink) {
 
 std::vector<std::string> FitOutputNames() {
   return {"coefficients.yaml", "report.json",      "stations.csv",     "report.html",
-          "intervals.csv",     "certificate.json", "certificate.html", "certificate.pdf"};
+          "intervals.csv",     "motions.csv",      "certificate.json", "certificate.html", "certificate.pdf"};
 }
 
 std::string WriteFitOutputs(const FitResult& r, const std::string& dir, Durability durability, int threads,
@@ -430,6 +432,7 @@ std::string WriteFitOutputs(const FitResult& r, const std::string& dir, Durabili
       {"report.html",
        OutputFile::Producer([&html](const std::function<void(const std::string&)>& write) { write(html.get()); })}};
   if (r.static_detection) files.push_back({"intervals.csv", IntervalsCsv(*r.static_detection)});
+  if (r.rate_series) files.push_back({"motions.csv", RateMotionsCsv(*r.rate_series)});
   for (OutputFile& f : extra) files.push_back(std::move(f));
   return WriteOutputSet(dir, std::move(files), FitOutputNames(), durability);
 }

@@ -5,6 +5,7 @@
 
 #include "incal/version.h"
 #include "plugin_host/coefficient_units.h"
+#include "outputs/rate_series_outputs.h"
 
 namespace incal {
 namespace {
@@ -90,14 +91,15 @@ void ResidualsAndQc(const FitResult& r, std::string* s) {
 void Findings(const FitResult& r, std::string* s) {
   for (const auto& g : r.prepared.gauge) *s += "gauge (not seen by the invariants): " + g + "\n";
   if (!r.prepared.unused.empty())
-    *s += std::string("fitted: the ") + (HasGravity(r) ? "gravity" : "magnetic") + " triad only (" +
-          std::to_string(r.prepared.unused.size()) +
+    *s += std::string("fitted: the ") + (HasGravity(r) ? "gravity" : "magnetic") +
+          (r.rate_series ? " and rate triads" : " triad only") + " (" + std::to_string(r.prepared.unused.size()) +
           " coefficients of the other triad and of the alignment not fitted)\n";
   if (r.static_detection) {
     const StaticDetection& d = *r.static_detection;
     Appendf(s, "static intervals: %zu of a %zu-row series (window %zu samples, threshold %.4g%s)\n",
             d.intervals.size(), d.rows, d.window, d.threshold, d.automatic ? ", automatic" : "");
   }
+  if (r.rate_series) *s += RateSeriesSummaryLine(*r.rate_series);
   if (!r.evaluation.largest_residuals.empty()) {
     *s += "largest normalised residuals (noise sigmas; the top one is ~4 on clean data, mis-set stations stand far "
           "above):";

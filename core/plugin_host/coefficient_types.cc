@@ -9,7 +9,8 @@ constexpr EnumName<CoefficientGroup> kGroupNames[] = {{CoefficientGroup::kGravit
                                                       {CoefficientGroup::kMagnetic, "magnetic"},
                                                       {CoefficientGroup::kAlignment, "alignment"},
                                                       {CoefficientGroup::kOther, "other"},
-                                                      {CoefficientGroup::kReference, "reference"}};
+                                                      {CoefficientGroup::kReference, "reference"},
+                                                      {CoefficientGroup::kRate, "rate"}};
 constexpr EnumName<CoefficientKind> kKindNames[] = {
     {CoefficientKind::kScale, "scale"},         {CoefficientKind::kBias, "bias"},   {CoefficientKind::kAngle, "angle"},
     {CoefficientKind::kNonlinear, "nonlinear"}, {CoefficientKind::kMatrix, "matrix"}, {CoefficientKind::kOther, "other"},
@@ -22,6 +23,7 @@ CoefficientGroup GroupOf(int abi_group) {
     case INCAL_GROUP_GRAVITY: return CoefficientGroup::kGravity;
     case INCAL_GROUP_MAGNETIC: return CoefficientGroup::kMagnetic;
     case INCAL_GROUP_ALIGNMENT: return CoefficientGroup::kAlignment;
+    case INCAL_GROUP_RATE: return CoefficientGroup::kRate;
     default: return CoefficientGroup::kOther;
   }
 }
@@ -35,6 +37,10 @@ CoefficientKind KindOf(int abi_kind) {
     case INCAL_KIND_MATRIX: return CoefficientKind::kMatrix;
     default: return CoefficientKind::kOther;
   }
+}
+
+const char* AbiTriadName(int triad) {
+  return triad == INCAL_TRIAD_GRAVITY ? "gravity" : triad == INCAL_TRIAD_MAGNETIC ? "magnetic" : "rate";
 }
 
 const char* ToString(CoefficientGroup v) { return NameOf(kGroupNames, v); }

@@ -17,7 +17,8 @@ std::string GravityUnit(const ReferenceField& ref) {
 }
 
 std::string CoefficientUnit(int kind, int group, int temperature_power, const ReferenceField& ref) {
-  const std::string corrected = group == INCAL_GROUP_MAGNETIC ? kMagneticUnit : GravityUnit(ref);
+  const std::string corrected =
+      group == INCAL_GROUP_MAGNETIC ? kMagneticUnit : group == INCAL_GROUP_RATE ? "rad/s" : GravityUnit(ref);
   std::string unit;
   switch (kind) {
     case INCAL_KIND_SCALE:

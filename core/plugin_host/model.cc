@@ -13,6 +13,7 @@ std::vector<bool> UsedCoefficients(const Model& model) {
   const bool both = model.UsesTriad(INCAL_TRIAD_GRAVITY) && model.UsesTriad(INCAL_TRIAD_MAGNETIC);
   for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC})
     for (size_t c : model.columns(t)) used[c] = both || model.group(c) != INCAL_GROUP_ALIGNMENT;
+  for (size_t c : model.columns(INCAL_TRIAD_RATE)) used[c] = true;
   return used;
 }
 
@@ -25,6 +26,8 @@ Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::s
   instance_ = api_->create(c.data(), c.size(), err, sizeof err);
   if (instance_ == nullptr) throw ConfigError(path + "." + std::string(err));
   triads_ = api_->triads(instance_);
+  // A plugin built before 2.2 knows no rate triad: its request has no rate fields.
+  if (PluginAbiMinor(*plugin_) < 2) triads_ &= ~INCAL_TRIAD_BIT(INCAL_TRIAD_RATE);
   const size_t n = api_->num_parameters(instance_);
   for (size_t i = 0; i < n; ++i) {
     names_.emplace_back(api_->parameter_name(instance_, i));
@@ -32,7 +35,7 @@ Model::Model(const LoadedPlugin& plugin, const OptionList& options, const std::s
     kinds_.push_back(api_->parameter_kind(instance_, i));
     axes_.push_back(api_->parameter_axis(instance_, i));
   }
-  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC}) {
+  for (int t : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC, INCAL_TRIAD_RATE}) {
     if (!UsesTriad(t)) continue;
     const size_t* idx = nullptr;
     const size_t k = api_->triad_columns(instance_, t, &idx);
@@ -110,7 +113,17 @@ incal_model_eval EvalRequest(size_t n, const double* raw_g, const double* raw_b,
   return req;
 }
 
+incal_model_eval RateEvalRequest(size_t n, const double* raw_w, double* out_w, double* jac_w) {
+  incal_model_eval req{};
+  req.n = n;
+  req.raw_w = raw_w;
+  req.out_w = out_w;
+  req.jac_w = jac_w;
+  return req;
+}
+
 incal_model_eval TriadEvalRequest(int triad, size_t n, const double* raw, double* out, double* jac) {
+  if (triad == INCAL_TRIAD_RATE) return RateEvalRequest(n, raw, out, jac);
   return triad == INCAL_TRIAD_GRAVITY ? EvalRequest(n, raw, nullptr, out, nullptr, jac, nullptr)
                                       : EvalRequest(n, nullptr, raw, nullptr, out, nullptr, jac);
 }

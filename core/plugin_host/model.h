@@ -31,7 +31,7 @@ class Model {
   // others' coefficients are then not used.
   void RestrictTriads(uint32_t present) {
     triads_ &= present;
-    for (int t = 0; t < 2; ++t)
+    for (int t = 0; t < INCAL_NUM_TRIADS; ++t)
       if (!UsesTriad(t)) columns_[t].clear();
   }
   size_t num_parameters() const { return names_.size(); }
@@ -67,7 +67,7 @@ class Model {
   uint32_t triads_ = 0;
   std::vector<std::string> names_;
   std::vector<int> groups_, kinds_, axes_;
-  std::vector<size_t> columns_[2];
+  std::vector<size_t> columns_[INCAL_NUM_TRIADS];
   std::vector<std::string> constant_names_;
 };
 
@@ -76,12 +76,15 @@ class Model {
 // only one is present, is not).
 std::vector<bool> UsedCoefficients(const Model& model);
 
+// The rate triad's request (ABI 2.2) for n samples.
+incal_model_eval RateEvalRequest(size_t n, const double* raw_w, double* out_w, double* jac_w = nullptr);
+
 // A request for n stations: a triad's out and jac pointers are set only
 // where its raw readings are given (a null raw: that triad is not
 // evaluated). Coefficients are EvaluateBatch's, or set by the caller.
 incal_model_eval EvalRequest(size_t n, const double* raw_g, const double* raw_b, double* out_g, double* out_b,
                              double* jac_g = nullptr, double* jac_b = nullptr);
-// The same for one triad (INCAL_TRIAD_GRAVITY or INCAL_TRIAD_MAGNETIC).
+// The same for one triad (INCAL_TRIAD_GRAVITY, _MAGNETIC or _RATE).
 incal_model_eval TriadEvalRequest(int triad, size_t n, const double* raw, double* out, double* jac = nullptr);
 
 // One batched evaluation of n = req.n stations (idx[i], or first + i when

@@ -133,14 +133,25 @@ void CorrectTriadJetsDispatch(const M& model, int triad, const incal_model_eval&
   return CorrectTriadJets<M, 64>(model, triad, r, raw, out, jac);
 }
 
+// A request's raw, out and jac pointers for one triad.
+inline const double* TriadRaw(const incal_model_eval& r, int triad) {
+  return triad == INCAL_TRIAD_GRAVITY ? r.raw_g : triad == INCAL_TRIAD_MAGNETIC ? r.raw_b : r.raw_w;
+}
+inline double* TriadOut(const incal_model_eval& r, int triad) {
+  return triad == INCAL_TRIAD_GRAVITY ? r.out_g : triad == INCAL_TRIAD_MAGNETIC ? r.out_b : r.out_w;
+}
+inline double* TriadJac(const incal_model_eval& r, int triad) {
+  return triad == INCAL_TRIAD_GRAVITY ? r.jac_g : triad == INCAL_TRIAD_MAGNETIC ? r.jac_b : r.jac_w;
+}
+
 template <class M>
 void EvaluateWithJets(const M& model, const incal_model_eval& r) {
   const uint32_t triads = model.Triads();
-  for (int triad : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC}) {
+  for (int triad : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC, INCAL_TRIAD_RATE}) {
     if (!(triads & INCAL_TRIAD_BIT(triad))) continue;
-    const double* raw = triad == INCAL_TRIAD_GRAVITY ? r.raw_g : r.raw_b;
-    double* out = triad == INCAL_TRIAD_GRAVITY ? r.out_g : r.out_b;
-    double* jac = triad == INCAL_TRIAD_GRAVITY ? r.jac_g : r.jac_b;
+    const double* raw = TriadRaw(r, triad);
+    double* out = TriadOut(r, triad);
+    double* jac = TriadJac(r, triad);
     if (raw == nullptr || (out == nullptr && jac == nullptr)) continue;
     if (jac == nullptr)
       CorrectTriadValues(model, triad, r, raw, out);
@@ -153,7 +164,7 @@ void EvaluateWithJets(const M& model, const incal_model_eval& r) {
 template <class M>
 std::string CheckTables(const M& model) {
   const size_t np = model.Coefficients().size();
-  for (int triad : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC}) {
+  for (int triad : {INCAL_TRIAD_GRAVITY, INCAL_TRIAD_MAGNETIC, INCAL_TRIAD_RATE}) {
     if (!(model.Triads() & INCAL_TRIAD_BIT(triad))) continue;
     const auto& cols = model.Columns(triad);
     if (cols.size() > kMaxTriadColumns) return "a triad depends on more than 64 coefficients";

@@ -1,4 +1,4 @@
-/* incal plugin ABI, version 2.1.
+/* incal plugin ABI, version 2.2.
  *
  * The only thing that crosses a plugin boundary. Plain C: no C++ types, no
  * exceptions, no RTTI. Every plugin shared library is named
@@ -62,8 +62,11 @@ extern "C" {
 /* Minor versions add entries at the ends of the tables; the host reads an
  * entry only from a plugin that declares the minor version that added it
  * (incal_plugin.abi_minor), so plugins built for 2.0 still load.
- *   2.1: incal_plugin.abi_minor, incal_model_api.normal_form. */
-#define INCAL_PLUGIN_ABI_MINOR_VERSION 1u
+ *   2.1: incal_plugin.abi_minor, incal_model_api.normal_form.
+ *   2.2: the rate triad (INCAL_TRIAD_RATE, INCAL_GROUP_RATE, and
+ *        incal_model_eval's raw_w, out_w, jac_w at its end). The host
+ *        evaluates the rate triad only of a plugin built for 2.2 or later. */
+#define INCAL_PLUGIN_ABI_MINOR_VERSION 2u
 #define INCAL_PLUGIN_ENTRY_SYMBOL "incal_plugin_entry"
 
 #if defined(_WIN32)
@@ -74,15 +77,20 @@ extern "C" {
 
 typedef enum { INCAL_PLUGIN_MODEL = 1, INCAL_PLUGIN_SOLVER = 2 } incal_plugin_kind;
 
-/* Triads. A model's outputs: corrected gravity G and corrected field F. */
-typedef enum { INCAL_TRIAD_GRAVITY = 0, INCAL_TRIAD_MAGNETIC = 1 } incal_triad;
+/* Triads. A model's outputs: corrected gravity G, corrected field F and
+ * (minor version 2) corrected angular rate W, in rad/s in the accelerometer's
+ * axes. */
+typedef enum { INCAL_TRIAD_GRAVITY = 0, INCAL_TRIAD_MAGNETIC = 1, INCAL_TRIAD_RATE = 2 } incal_triad;
+#define INCAL_NUM_TRIADS 3
 #define INCAL_TRIAD_BIT(t) (1u << (t))
 
 /* Coefficient groups, used by `model.fixed: [group]`. */
 typedef enum {
   INCAL_GROUP_GRAVITY = 0,   /* acts on the accelerometer triad only */
   INCAL_GROUP_MAGNETIC = 1,  /* acts on the magnetometer triad only */
-  INCAL_GROUP_ALIGNMENT = 2  /* brings one triad onto the other */
+  INCAL_GROUP_ALIGNMENT = 2, /* brings the magnetometer onto the accelerometer */
+  INCAL_GROUP_RATE = 3       /* acts on the rate triad (its alignment onto the
+                                accelerometer included); minor version 2 */
 } incal_group;
 
 /* What a coefficient is, so generic code (the simulator drawing realistic
@@ -113,6 +121,8 @@ typedef struct {
  *                                  columns in the order of the triad's column
  *                                  list (see triad_columns); NULL: values only
  *   jac_b likewise with cols_b.
+ *   raw_w, out_w, jac_w: the rate triad likewise (minor version 2; a host
+ *                        sets them only for a plugin built for 2.2).
  * A triad's output must depend only on that triad's raw readings. */
 typedef struct {
   size_t n;
@@ -124,6 +134,9 @@ typedef struct {
   double* out_b;
   double* jac_g;
   double* jac_b;
+  const double* raw_w;
+  double* out_w;
+  double* jac_w;
 } incal_model_eval;
 
 /* The normal form (docs/export.md): every exportable model's correction
@@ -152,7 +165,8 @@ typedef enum {
 } incal_alignment_form;
 
 typedef struct {
-  incal_normal_form_triad triad[2]; /* indexed by incal_triad; unused triads: any */
+  incal_normal_form_triad triad[2]; /* gravity, magnetic; unused triads: any. The
+                                       rate triad has no normal form yet (2.2). */
   uint32_t alignment_form;          /* incal_alignment_form */
   double alignment[3];              /* q4, q5, q6 */
 } incal_normal_form;

@@ -15,7 +15,7 @@ namespace models {
 
 struct CoefficientLayout {
   std::vector<sdk::Coefficient> coefficients;
-  std::vector<size_t> columns[2];  // per triad, ascending
+  std::vector<size_t> columns[3];  // per triad (incal_triad), ascending
 };
 
 // K_Gx K_Gy K_Gz B_Gx B_Gy B_Gz K_Bx K_By K_Bz B_Bx B_By B_Bz
@@ -35,6 +35,19 @@ inline CoefficientLayout Linear21Layout() {
   l.columns[0] = {0, 1, 2, 3, 4, 5, 12, 13, 14};
   l.columns[1] = {6, 7, 8, 9, 10, 11, 15, 16, 17, 18, 19, 20};
   return l;
+}
+
+// The rate triad in linear21's structure, appended at `first` (ABI 2.2):
+// K_Wx K_Wy K_Wz B_Wx B_Wy B_Wz Qw1 Qw2 Qw3 (non-orthogonality) Qw4 Qw5 Qw6
+// (the gyro's alignment onto the accelerometer), all in group `rate`.
+inline void AppendLinearRateTriad(CoefficientLayout* l) {
+  const size_t first = l->coefficients.size();
+  const char* axes = "xyz";
+  for (int a = 0; a < 3; ++a) l->coefficients.push_back({std::string("K_W") + axes[a], INCAL_GROUP_RATE, INCAL_KIND_SCALE, a});
+  for (int a = 0; a < 3; ++a) l->coefficients.push_back({std::string("B_W") + axes[a], INCAL_GROUP_RATE, INCAL_KIND_BIAS, a});
+  for (int i = 1; i <= 6; ++i) l->coefficients.push_back({"Qw" + std::to_string(i), INCAL_GROUP_RATE, INCAL_KIND_ANGLE});
+  l->columns[2].clear();
+  for (size_t i = 0; i < 12; ++i) l->columns[2].push_back(first + i);
 }
 
 // M_G11 .. M_G33 (row-major) b_Gx b_Gy b_Gz, then the same for B.

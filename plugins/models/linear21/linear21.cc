@@ -8,6 +8,11 @@
 //
 // Coefficient order: K_Gx K_Gy K_Gz B_Gx B_Gy B_Gz K_Bx K_By K_Bz B_Bx B_By B_Bz
 //                    Qg1 Qg2 Qg3 Qb1 Qb2 Qb3 Qr4 Qr5 Qr6   (angles in radians)
+// With `rate: true` the rate triad follows in the magnetometer's structure:
+//   u_w = K_W .* r_w + B_W,   W = R(Qw4, Qw5, Qw6) L(Qw1, Qw2, Qw3) u_w
+//   K_Wx K_Wy K_Wz B_Wx B_Wy B_Wz Qw1 .. Qw6
+// (a gyro has no gravity of its own, so all six angles are free: R L spans
+// every small off-diagonal term).
 // All-zero angles and biases with unit scales are the identity.
 #include <cmath>
 #include <string>
@@ -34,24 +39,28 @@ class Linear21 : public incal::sdk::ModelBase {
     exact_rotation_ =
         options.GetChoice("rotation", "small-angle", {"small-angle", "exact"}) == "exact";
     jet_jacobian_ = options.GetChoice("jacobian", "analytic", {"analytic", "jet"}) == "jet";
-    const incal::models::CoefficientLayout layout = incal::models::Linear21Layout();
+    rate_ = options.GetBool("rate", false);
+    incal::models::CoefficientLayout layout = incal::models::Linear21Layout();
+    if (rate_) incal::models::AppendLinearRateTriad(&layout);
     coefficients_ = layout.coefficients;
-    gravity_columns_ = layout.columns[0];
-    magnetic_columns_ = layout.columns[1];
+    for (int t = 0; t < 3; ++t) columns_[t] = layout.columns[t];
   }
 
   uint32_t Triads() const {
-    return INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY) | INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC);
+    return INCAL_TRIAD_BIT(INCAL_TRIAD_GRAVITY) | INCAL_TRIAD_BIT(INCAL_TRIAD_MAGNETIC) |
+           (rate_ ? INCAL_TRIAD_BIT(INCAL_TRIAD_RATE) : 0u);
   }
   const std::vector<Coefficient>& Coefficients() const { return coefficients_; }
-  const std::vector<size_t>& Columns(int triad) const {
-    return triad == INCAL_TRIAD_GRAVITY ? gravity_columns_ : magnetic_columns_;
-  }
+  const std::vector<size_t>& Columns(int triad) const { return columns_[triad]; }
+  // The rate triad's scale is not the host's to choose (Nominal has no
+  // argument for it): 1, i.e. raw rates already in rad/s; a fit of raw
+  // counts starts from the data (docs/gyroscopes.md).
   void Nominal(double scale_g, double scale_b, double* p) const {
-    for (int i = 0; i < 21; ++i) p[i] = 0.0;
+    for (size_t i = 0; i < coefficients_.size(); ++i) p[i] = 0.0;
     for (int i = 0; i < 3; ++i) {
       p[i] = scale_g;
       p[6 + i] = scale_b;
+      if (rate_) p[21 + i] = 1.0;
     }
   }
 
@@ -83,7 +92,9 @@ class Linear21 : public incal::sdk::ModelBase {
   bool EvaluateAnalytic(const incal_model_eval& r) const {
     if (exact_rotation_ || jet_jacobian_) return false;
     if (r.raw_g != nullptr) EvaluateGravity(r);
-    if (r.raw_b != nullptr) EvaluateMagnetic(r);
+    if (r.raw_b != nullptr) EvaluateRotated(r.n, r.params, r.params_stride, r.raw_b, r.out_b, r.jac_b, 6, 9, 15, 18);
+    if (rate_ && r.raw_w != nullptr)
+      EvaluateRotated(r.n, r.params, r.params_stride, r.raw_w, r.out_w, r.jac_w, 21, 24, 27, 30);
     return true;
   }
 
@@ -120,22 +131,25 @@ class Linear21 : public incal::sdk::ModelBase {
     }
   }
 
-  // Analytic Jacobian, magnetic columns K(3) B(3) Qb1 Qb2 Qb3 Qr4 Qr5 Qr6.
-  void EvaluateMagnetic(const incal_model_eval& r) const {
-    for (size_t s = 0; s < r.n; ++s) {
-      const double* p = r.params + s * r.params_stride;
-      const double* raw = r.raw_b + 3 * s;
-      const double q1 = p[15], q2 = p[16], q3 = p[17], q4 = p[18], q5 = p[19], q6 = p[20];
-      const double u[3] = {p[6] * raw[0] + p[9], p[7] * raw[1] + p[10], p[8] * raw[2] + p[11]};
+  // Analytic Jacobian of R L (K .* raw + B), columns K(3) B(3) L's q1 q2 q3
+  // and R's q4 q5 q6, at parameter offsets k, b, l, rot: the magnetometer
+  // (6, 9, 15, 18) and the rate triad (21, 24, 27, 30).
+  void EvaluateRotated(size_t n, const double* params, size_t stride, const double* raw_all, double* out,
+                       double* jac, int k, int b, int l, int rot) const {
+    for (size_t s = 0; s < n; ++s) {
+      const double* p = params + s * stride;
+      const double* raw = raw_all + 3 * s;
+      const double q1 = p[l], q2 = p[l + 1], q3 = p[l + 2], q4 = p[rot], q5 = p[rot + 1], q6 = p[rot + 2];
+      const double u[3] = {p[k] * raw[0] + p[b], p[k + 1] * raw[1] + p[b + 1], p[k + 2] * raw[2] + p[b + 2]};
       const double v[3] = {u[0], q3 * u[0] + u[1], q2 * u[0] + q1 * u[1] + u[2]};
       const double R[3][3] = {{1, q4, -q5}, {-q4, 1, q6}, {q5, -q6, 1}};
-      if (r.out_b) {
-        double* f = r.out_b + 3 * s;
+      if (out) {
+        double* f = out + 3 * s;
         for (int i = 0; i < 3; ++i) f[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
       }
-      if (!r.jac_b) continue;
+      if (!jac) continue;
       const double L[3][3] = {{1, 0, 0}, {q3, 1, 0}, {q2, q1, 1}};
-      double* j = r.jac_b + 36 * s;
+      double* j = jac + 36 * s;
       for (int i = 0; i < 3; ++i) {
         double* row = j + 12 * i;
         for (int k = 0; k < 3; ++k) {
@@ -155,12 +169,12 @@ class Linear21 : public incal::sdk::ModelBase {
 
   bool exact_rotation_ = false;
   bool jet_jacobian_ = false;
+  bool rate_ = false;
   std::vector<Coefficient> coefficients_;
-  std::vector<size_t> gravity_columns_;
-  std::vector<size_t> magnetic_columns_;
+  std::vector<size_t> columns_[3];
 };
 
-const char* const kOptionNames[] = {"rotation", "jacobian", nullptr};
+const char* const kOptionNames[] = {"rotation", "jacobian", "rate", nullptr};
 
 }  // namespace
 
@@ -170,4 +184,5 @@ INCAL_MODEL_PLUGIN(Linear21, "linear21",
                    "(21 coefficients)",
                    kOptionNames,
                    "rotation: small-angle | exact (default small-angle)\n"
-                   "jacobian: analytic | jet (default analytic; jet is for checking)")
+                   "jacobian: analytic | jet (default analytic; jet is for checking)\n"
+                   "rate: true | false (default false): also the rate triad wx wy wz, 12 coefficients")

@@ -1,0 +1,350 @@
+// The rate triad's time-series fit. Sequential, as imu_tk does it: the
+// gravity directions come from the accelerometer already fitted on the
+// still intervals, so an error of the gyro cannot leak into the
+// accelerometer's coefficients (docs/gyroscopes.md, "Sequential").
+#include "fit/rate_series_fit.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "base/errors.h"
+#include "base/number_text.h"
+#include "base/warnings.h"
+#include "fit/fit_stages.h"
+#include "geometry/rate_integration.h"
+#include "plugin_host/solver.h"
+#include "problem/rate_motion_problem.h"
+
+namespace incal {
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+// Largest rotation within one sample step: the integrator's midpoint cubic
+// is accurate to (w dt)^4, about 1e-4 of the step's angle at 0.1 rad.
+constexpr double kMaxStepRad = 0.1;
+
+std::string Lines(const Dataset& d, size_t first, size_t last) {
+  return d.path + ":" + std::to_string(d.line[first]) + "-" + std::to_string(d.line[last]);
+}
+
+// Each interval's corrected gravity direction: the accelerometer fit's
+// correction of the interval's mean reading.
+std::vector<Eigen::Vector3d> Directions(const Model& model, const std::vector<double>& params, const Dataset& series,
+                                        const std::vector<StaticInterval>& intervals) {
+  std::vector<double> raw(3 * intervals.size(), 0.0), out(raw.size());
+  for (size_t k = 0; k < intervals.size(); ++k) {
+    const StaticInterval& iv = intervals[k];
+    for (size_t s = iv.first; s <= iv.last; ++s)
+      for (int i = 0; i < 3; ++i) raw[3 * k + i] += series.raw_g[3 * s + i] / static_cast<double>(iv.samples());
+  }
+  incal_model_eval req = TriadEvalRequest(INCAL_TRIAD_GRAVITY, intervals.size(), raw.data(), out.data());
+  req.params = params.data();
+  model.Evaluate(req);
+  std::vector<Eigen::Vector3d> down;
+  for (size_t k = 0; k < intervals.size(); ++k) down.push_back(Eigen::Vector3d(&out[3 * k]).normalized());
+  return down;
+}
+
+// The bias from the first init_s seconds (or the first still interval).
+// *mean_variance: the variance of that mean per axis (the samples'
+// scatter over their count: white noise assumed).
+Eigen::Vector3d InitialBias(const Dataset& series, const StaticSpec& spec, const std::vector<StaticInterval>& iv,
+                            RateSeriesResult* out, Eigen::Vector3d* mean_variance) {
+  size_t first = 0, last = 0;
+  if (spec.init_s > 0) {
+    while (last + 1 < series.size() && series.time[last + 1] - series.time[0] <= spec.init_s) ++last;
+  } else {
+    first = iv.front().first, last = iv.front().last;
+  }
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (size_t s = first; s <= last; ++s) b += Eigen::Vector3d(&series.raw_w[3 * s]);
+  out->bias_samples = last - first + 1;
+  out->bias_period_s = series.time[last] - series.time[first];
+  const double n = static_cast<double>(out->bias_samples);
+  b /= n;
+  Eigen::Vector3d ss = Eigen::Vector3d::Zero();
+  for (size_t s = first; s <= last; ++s) ss += (Eigen::Vector3d(&series.raw_w[3 * s]) - b).cwiseAbs2();
+  *mean_variance = n > 1 ? Eigen::Vector3d(ss / (n - 1) / n) : Eigen::Vector3d::Zero();
+  return b;
+}
+
+// 1/2 sum |r|^2 at a coefficient vector.
+double Cost(const RateMotionProblem& problem, const std::vector<double>& x) {
+  std::vector<double> r(problem.num_residuals());
+  problem.Residuals(x.data(), r.data());
+  double c = 0;
+  for (double v : r) c += 0.5 * v * v;
+  return c;
+}
+
+// The uniform scale to start from: the data give a lower bound (a motion
+// turns gravity by at most the integrated |w|); the best of a geometric
+// grid above it, refined by golden section.
+double StartScale(const std::vector<double>& raw, const Dataset& series, const std::vector<RateMotion>& motions,
+                  const std::vector<Eigen::Vector3d>& down, const std::function<double(double)>& cost) {
+  double turned = 0, integrated = 0;
+  for (size_t k = 0; k < motions.size(); ++k) {
+    turned += std::acos(std::clamp(down[k].dot(down[k + 1]), -1.0, 1.0));
+    for (size_t s = motions[k].first; s < motions[k].last; ++s)
+      integrated += Eigen::Vector3d(&raw[3 * s]).norm() * (series.time[s + 1] - series.time[s]);
+  }
+  if (!(integrated > 0) || !(turned > 0)) return 1.0;
+  const double lo = turned / integrated;
+  // Nine points up to 8 times the bound, a factor 1.3 apart: the solver
+  // takes it from the best (measured on the Xsens recording and the
+  // simulated tumbles, docs/gyroscopes.md).
+  double best = lo, best_cost = std::numeric_limits<double>::infinity();
+  const double ratio = std::pow(8.0, 1.0 / 8);
+  for (int i = 0, rising = 0; i <= 8 && rising < 2; ++i) {  // past the minimum once it rose twice
+    const double s = lo * std::pow(ratio, i), c = cost(s);
+    if (c < best_cost) best_cost = c, best = s, rising = 0;
+    else ++rising;
+  }
+  return best;
+}
+
+}  // namespace
+
+void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const Dataset& series,
+                   const std::vector<StaticInterval>& intervals, FitResult* r) {
+  if (!series.has_rate) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::shared_ptr<Model> model = MakeModel(config, plugins);
+  if (!model->UsesTriad(INCAL_TRIAD_RATE)) {
+    Warn(series.path + ": the rate columns (wx, wy, wz) are not fitted: model '" + model->name() +
+         "' does not correct a rate triad (linear21 does with options: {rate: true})");
+    return;
+  }
+  if (!series.has_gravity)
+    throw DataError(series.path + ": the rate triad's time-series fit needs the accelerometer (gx, gy, gz) to see "
+                    "each still interval's gravity direction");
+  const StaticSpec& spec = config.static_intervals;
+  auto out = std::make_shared<RateSeriesResult>();
+  out->bias = spec.rate_bias_fitted ? "fitted" : "initial_period";
+  if (intervals.size() < 2) throw DataError(series.path + ": the rate triad needs at least two still intervals");
+
+  // The motions, checked against what the integrator can follow.
+  const std::vector<Eigen::Vector3d> down = Directions(*r->model, r->assessment.final_params, series, intervals);
+  std::vector<RateMotion> motions;
+  for (size_t k = 0; k + 1 < intervals.size(); ++k) {
+    RateMotion m;
+    m.first = intervals[k].last, m.last = intervals[k + 1].first;
+    m.down_from = down[k], m.down_to = down[k + 1];
+    const double duration = series.time[m.last] - series.time[m.first];
+    if (duration > spec.max_motion_s)
+      throw DataError(Lines(series, m.first, m.last) + ": the motion between still intervals " + std::to_string(k + 1) +
+                      " and " + std::to_string(k + 2) + " lasts " + FormatG(duration, 4) +
+                      " s, longer than dataset.static.max_motion_s (" + FormatG(spec.max_motion_s, 4) +
+                      " s): a gyro's bias error grows with the time integrated; raise the limit if the gyro allows it");
+    motions.push_back(m);
+  }
+  const size_t C = model->columns(INCAL_TRIAD_RATE).size();
+  if (2 * motions.size() < C + 2)
+    throw DataError(series.path + ": " + std::to_string(motions.size()) + " motions between still intervals see " +
+                    std::to_string(2 * motions.size()) + " independent turn components for " + std::to_string(C) +
+                    " rate coefficients; more still intervals are needed (at least " + std::to_string((C + 3) / 2 + 1) +
+                    ")");
+
+  // The raw rates the fit sees: with the bias of the initial period taken off.
+  Eigen::Vector3d b0_variance;
+  const Eigen::Vector3d b0 = InitialBias(series, spec, intervals, out.get(), &b0_variance);
+  std::vector<double> raw = series.raw_w;
+  for (size_t s = 0; s < series.size(); ++s)
+    for (int i = 0; i < 3; ++i) raw[3 * s + i] -= b0[i];
+
+  // The coefficient vector: the accelerometer's fit, the rate triad nominal;
+  // free: the rate columns (the bias only when fitted).
+  std::vector<double> p = r->assessment.final_params;
+  p.resize(model->num_parameters(), 0.0);
+  const std::vector<double> nominal = model->Nominal(1.0, 1.0);
+  const std::vector<size_t>& cols = model->columns(INCAL_TRIAD_RATE);
+  for (size_t c : cols) p[c] = nominal[c];
+  ParameterMap map = ParameterMap::AllFree(p);
+  for (size_t i = 0; i < p.size(); ++i)
+    if (std::find(cols.begin(), cols.end(), i) == cols.end()) map.Fix(i);
+  if (!spec.rate_bias_fitted)
+    for (size_t c : cols)
+      if (model->kind(c) == INCAL_KIND_BIAS) map.Fix(c);
+
+  // A uniform start scale: the scale coefficients set, the rest nominal.
+  auto with_scale = [&](double s) {
+    std::vector<double> q = p;
+    for (size_t c : cols)
+      if (model->kind(c) == INCAL_KIND_SCALE) q[c] = s;
+    return q;
+  };
+  {
+    RateMotionProblem probe(*model, series.time.data(), raw.data(), motions, map);
+    probe.set_threads(config.threads);
+    out->start_scale = StartScale(raw, series, motions, down, [&](double s) {
+      ParameterMap m = map;
+      m.base = with_scale(s);
+      return Cost(probe, m.ToFree(m.base));
+    });
+  }
+  map.base = with_scale(out->start_scale);
+  RateMotionProblem problem(*model, series.time.data(), raw.data(), motions, map);
+  problem.set_threads(config.threads);
+  std::vector<double> x = map.ToFree(map.base);
+  // The per-motion residuals at the start (the uniform scale), for "before".
+  std::vector<double> res0(problem.num_residuals());
+  problem.Residuals(x.data(), res0.data());
+  for (double v : res0) out->cost_initial += 0.5 * v * v;
+
+  const std::unique_ptr<Solver> solver = MakeSolver(config, plugins);
+  SolveContext ctx;
+  int iterations = 0;
+  ctx.on_iteration = [&](int iteration, double) {
+    iterations = iteration;
+    return config.stop_requested && config.stop_requested() ? 1 : 0;
+  };
+  const incal_problem cp = problem.CProblem(&ctx);
+  const incal_solve_summary sum = solver->Solve(cp, x.data());
+  if (config.stop_requested && config.stop_requested()) throw Interrupted();
+  out->iterations = sum.iterations > 0 ? sum.iterations : iterations;
+  out->solver_message = sum.message;
+  if (!ctx.LastError().empty()) out->solver_message += " (last evaluation error: " + ctx.LastError() + ")";
+
+  // Residuals, noise and covariance at the solution.
+  const size_t P = problem.num_parameters(), M = motions.size();
+  Eigen::VectorXd res(3 * M);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(3 * M, P);
+  problem.Evaluate(x.data(), &res, &J);
+  out->cost_final = 0.5 * res.squaredNorm();
+  // Two degrees of freedom per motion, not three: the residual is the
+  // difference of two unit vectors, so its noise lies in the plane normal
+  // to the direction (the component along it is second order). Dividing
+  // by 3M would understate the noise by sqrt(2/3) (measured: the tumbles'
+  // z-scores had standard deviation 1.3 before).
+  out->noise = std::sqrt(res.squaredNorm() / static_cast<double>(2 * M - P));
+  const Eigen::VectorXd scale = J.colwise().norm().transpose().cwiseMax(1e-300);
+  const Eigen::MatrixXd Js = J * scale.cwiseInverse().asDiagonal();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  const bool full_rank = sv.size() > 0 && sv(sv.size() - 1) > 1e-9 * sv(0);
+
+  // The covariance of (free coefficients, b0). With the initial period's
+  // bias, b0's own error moves the fit: theta = theta* - A db0 with
+  // A = (J'J)^-1 J' J_b0 and J_b0 = dr/db0 = -J_B diag(K), J_B the bias
+  // columns (dw/db0 = -K dw/dB), so it adds A Var(b0) A'. With a fitted
+  // bias, b0 is only an offset B absorbs: its variance does not enter.
+  std::vector<double> full = map.ToFull(x.data());
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(P + 3, P + 3);
+  if (full_rank) {
+    const Eigen::MatrixXd cov_s = svd.matrixV() * sv.cwiseAbs2().cwiseInverse().asDiagonal() * svd.matrixV().transpose();
+    const Eigen::MatrixXd jtj_inv = scale.cwiseInverse().asDiagonal() * cov_s * scale.cwiseInverse().asDiagonal();
+    cov.topLeftCorner(P, P) = out->noise * out->noise * jtj_inv;
+    if (!spec.rate_bias_fitted) {
+      ParameterMap with_bias = map;
+      with_bias.base = full;
+      for (size_t c : cols) with_bias.free_index[c] = 0;  // renumbered below
+      with_bias.num_free = 0;
+      for (size_t i = 0; i < full.size(); ++i)
+        if (std::find(cols.begin(), cols.end(), i) != cols.end()) with_bias.free_index[i] = static_cast<int>(with_bias.num_free++);
+      RateMotionProblem probe(*model, series.time.data(), raw.data(), motions, with_bias);
+      probe.set_threads(config.threads);
+      Eigen::VectorXd rb;
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jb;
+      const std::vector<double> xb = with_bias.ToFree(full);
+      probe.Evaluate(xb.data(), &rb, &Jb);
+      Eigen::MatrixXd J_b0 = Eigen::MatrixXd::Zero(3 * M, 3);
+      for (size_t c : cols)
+        if (model->kind(c) == INCAL_KIND_BIAS && model->axis(c) >= 0) {
+          const int a = model->axis(c);
+          size_t kc = 0;
+          for (size_t c2 : cols)
+            if (model->kind(c2) == INCAL_KIND_SCALE && model->axis(c2) == a) kc = c2;
+          J_b0.col(a) = -full[kc] * Jb.col(with_bias.free_index[c]);
+        }
+      const Eigen::MatrixXd A = jtj_inv * J.transpose() * J_b0;
+      const Eigen::Matrix3d S = b0_variance.asDiagonal();
+      cov.topLeftCorner(P, P) += A * S * A.transpose();
+      cov.block(0, P, P, 3) = -A * S;
+      cov.block(P, 0, 3, P) = -S * A.transpose();
+      cov.bottomRightCorner(3, 3) = S;
+    }
+  }
+
+  // The reported bias: u = K (raw - b0) + B_fit = K raw + B with B = B_fit - K b0.
+  std::vector<double> reported_sigma(full.size(), 0.0);
+  for (size_t c : cols) {
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(P + 3);
+    const int f = map.free_index[c];
+    if (model->kind(c) == INCAL_KIND_BIAS && model->axis(c) >= 0) {
+      const int a = model->axis(c);
+      size_t kc = 0;
+      for (size_t c2 : cols)
+        if (model->kind(c2) == INCAL_KIND_SCALE && model->axis(c2) == a) kc = c2;
+      if (f >= 0) g[f] = 1;
+      if (map.free_index[kc] >= 0) g[map.free_index[kc]] = -b0[a];
+      g[P + a] = -full[kc];
+      full[c] -= full[kc] * b0[a];
+    } else if (f >= 0) {
+      g[f] = 1;
+    }
+    reported_sigma[c] = std::sqrt(std::max(0.0, g.dot(cov * g)));
+  }
+
+  for (size_t k = 0; k < M; ++k) {
+    RateMotionReport m;
+    m.from_interval = k + 1;
+    m.first_line = series.line[motions[k].first], m.last_line = series.line[motions[k].last];
+    m.duration_s = series.time[motions[k].last] - series.time[motions[k].first];
+    m.turn_deg = kDeg * std::acos(std::clamp(down[k].dot(down[k + 1]), -1.0, 1.0));
+    // |d_to - v| for unit vectors is 2 sin(angle / 2).
+    auto angle = [](const double* v) { return kDeg * 2 * std::asin(std::min(1.0, Eigen::Vector3d(v).norm() / 2)); };
+    m.residual_before_deg = angle(&res0[3 * k]);
+    m.residual_deg = angle(&res[3 * k]);
+    out->rms_before_deg += m.residual_before_deg * m.residual_before_deg / static_cast<double>(M);
+    out->rms_deg += m.residual_deg * m.residual_deg / static_cast<double>(M);
+    out->motions.push_back(m);
+  }
+  out->rms_before_deg = std::sqrt(out->rms_before_deg), out->rms_deg = std::sqrt(out->rms_deg);
+
+  // Into the result: the model that corrects the rate triad too, its
+  // coefficients with sigmas, and the verdict.
+  model->RestrictTriads(r->model->triads() | INCAL_TRIAD_BIT(INCAL_TRIAD_RATE));
+  model->SetConstants(r->model->constants());
+  r->model = model;
+  r->prepared.triads |= INCAL_TRIAD_BIT(INCAL_TRIAD_RATE);
+  r->assessment.final_params = full;
+  for (CoefficientReport& c : r->coefficients) {
+    const auto it = std::find_if(cols.begin(), cols.end(), [&](size_t i) { return model->parameter_names()[i] == c.name; });
+    if (it == cols.end()) continue;
+    c.value = full[*it];
+    c.unused = false;
+    c.fixed = false;
+    c.sigma.reset();
+    if (full_rank) c.sigma = reported_sigma[*it];
+  }
+  auto& unused = r->prepared.unused;
+  unused.erase(std::remove_if(unused.begin(), unused.end(),
+                              [&](const std::string& n) {
+                                for (size_t c : cols)
+                                  if (model->parameter_names()[c] == n) return true;
+                                return false;
+                              }),
+               unused.end());
+  const bool converged = sum.status == INCAL_SOLVE_CONVERGED;
+  if (r->status == FitStatus::kConverged && (!converged || !full_rank)) {
+    r->status = converged ? FitStatus::kFailed : FitStatus::kNotConverged;
+    std::string weakest;
+    if (!full_rank) {
+      const Eigen::VectorXd v = svd.matrixV().col(P - 1);
+      Eigen::Index i = 0;
+      v.cwiseAbs().maxCoeff(&i);
+      for (size_t c = 0; c < map.free_index.size(); ++c)
+        if (map.free_index[c] == i) weakest = model->parameter_names()[c];
+    }
+    r->status_message = !full_rank ? "the rate triad's motions do not determine its coefficients (the weakest "
+                                     "direction is mostly " + weakest + "): the motions must turn about every axis"
+                                   : "the rate triad's fit did not converge: " + out->solver_message;
+  }
+  out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r->rate_series = out;
+}
+
+}  // namespace incal
