@@ -33,7 +33,8 @@ int RunSimulate(const std::vector<std::string>& argv) {
   PluginRegistry plugins = LoadPlugins(args.Values("--plugin-path"));
   Simulation sim = Simulate(config, plugins);
   WriteSimulation(config, sim);
-  std::printf("wrote %zu stations (model %s, seed %lu, %zu outliers) to %s/{%s,truth.yaml}\n", sim.data.size(),
+  std::printf("wrote %zu %s (model %s, seed %lu, %zu outliers) to %s/{%s,truth.yaml}\n", sim.data.size(),
+              config.schedule.kind == ScheduleKind::kTumble ? "samples of a tumble" : "stations",
               config.model.plugin.c_str(), config.seed, sim.outlier_stations.size(), config.output_dir.c_str(),
               config.output_file.c_str());
   return 0;

@@ -21,6 +21,7 @@ model:                        # the true model the raw data is made from (any mo
 raw_per_unit:                 # what the tool emits per corrected unit
   gravity: 20000.0            # counts per g
   magnetic: 0.5               # counts per nT
+  # rate: 4800.0              # counts per rad/s (a rate triad; configs/simulate_tumble.yaml)
 truth:
   draw:                       # 1-sigma magnitudes of drawn coefficients (ISCWSA MWD defaults)
     accel_bias_ms2: 0.004
@@ -30,6 +31,8 @@ truth:
     angle_deg: 0.2            # non-orthogonality and misalignment
     nonlinear_ppm: 100        # higher-order terms (polynomial C2..C5): each drawn so its RMS effect
                               # on the corrected vectors is this fraction of the triad's total
+    # gyro_scale_ppm: 1000    # a rate triad's scales (linear21 rate: true) ...
+    # gyro_bias_rad_s: 0.005  # ... and biases; its angles use angle_deg
   values: {}                  # explicit truth by name, e.g. {Qr4: 0.003, B_Bx: 40.0}, overrides the draw
                               # (a polynomial model's terms too: {C3_Gx: 2e-4} with plugin: polynomial)
 schedule:
@@ -43,10 +46,18 @@ schedule:
   #                           #   drawn from `seed`; the lists above are then not used
   # kind: file                # file: the positions of a CSV (inc, tf, azi columns, optional temp) in
   # path: schedule.csv        #   row order, e.g. the schedule.csv `incal design` writes; `repeat` applies
+  # kind: tumble              # tumble: a time series (t, gx gy gz, wx wy wz) of still poses joined by
+  # poses: 30                 #   turns, for a model with a rate triad (configs/simulate_tumble.yaml)
+  # rate_hz: 100
+  # init_s: 50                # the still start
+  # still_s: 3                # each later pose
+  # motion_s: 4               # each turn, about a fixed axis, zero rate at both ends
+  # turn_deg: [45, 135]       # each turn's angle, uniform in this range
 noise:                        # 1 sigma, white
   gravity: 1.0e-4             # per axis, in the gravity unit
   magnetic: 20.0              # per axis, nT
   stand_deg: 0.01             # stand setting error on each angle
+  # rate: 0.001               # tumble: per rate sample, rad/s
 # temperature:                # hot/cold tumbles: the whole schedule at each temperature, temp column
 #   values_c: [5, 45, 85]
 #   order: 1                  # truth drifts with temperature (0: none; 1 or 2: temperature terms)

@@ -128,6 +128,7 @@ std::shared_ptr<Dataset> MakeDataset(const py::dict& columns, const py::object& 
   };
   d->has_gravity = triad("gx", "gy", "gz", &d->raw_g);
   d->has_magnetic = triad("bx", "by", "bz", &d->raw_b);
+  d->has_rate = triad("wx", "wy", "wz", &d->raw_w);
   const double *inc = column("inc"), *tf = column("tf"), *azi = column("azi");
   if (inc || tf || azi) {
     if (!inc || !tf || !azi) throw DataError(d->path + ": missing column of inc, tf, azi");

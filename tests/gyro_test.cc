@@ -465,3 +465,48 @@ TEST_F(RateBadInput, ARatesFileThatDoesNotMatchTheSeries) {
 
 }  // namespace
 }  // namespace incal
+
+namespace incal {
+namespace {
+
+// `incal simulate` with schedule kind tumble, its series fitted by the
+// shipped configs: the rate coefficients within 4 sigma of the truth
+// truth.yaml holds, and the CSV's columns what dataset.static reads.
+TEST(RateTriad, SimulatedTumbleRoundTrip) {
+  const test::TempDir dir("tumble-round-trip");
+  const std::string src = INCAL_SOURCE_DIR;
+  const auto sim = test::RunIncal("simulate " + src + "/configs/simulate_tumble.yaml --out " + dir.path().string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_NE(sim.output.find("samples of a tumble"), std::string::npos) << sim.output;
+  EXPECT_EQ(test::ReadFile(dir / "tumble.csv").substr(0, 20), "t,gx,gy,gz,wx,wy,wz\n");
+  const auto fit = test::RunIncal("fit " + src + "/configs/fit_tumble.yaml --set dataset.path=" + (dir / "tumble.csv") +
+                                  " --out " + (dir / "fit") + " --quiet");
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  const YAML::Node truth = YAML::LoadFile(dir / "truth.yaml")["parameters"];
+  const YAML::Node fitted = YAML::LoadFile(dir / "fit/coefficients.yaml")["parameters"];
+  size_t rate = 0;
+  for (const auto& c : fitted) {
+    const std::string name = c["name"].as<std::string>();
+    if (name.rfind("K_W", 0) != 0 && name.rfind("B_W", 0) != 0 && name.rfind("Qw", 0) != 0) continue;
+    ++rate;
+    EXPECT_LT(std::fabs(c["value"].as<double>() - truth[name].as<double>()), 4 * c["sigma"].as<double>()) << name;
+  }
+  EXPECT_EQ(rate, 12u);
+}
+
+TEST(RateTriad, ATumbleNeedsARateTriadAndTumbleKeysNeedATumble) {
+  const test::TempDir dir("tumble-bad");
+  const std::string src = INCAL_SOURCE_DIR;
+  auto r = test::RunIncal("simulate " + src + "/configs/simulate_tumble.yaml --set model.options.rate=false --out " +
+                          dir.path().string());
+  EXPECT_EQ(r.exit_code, kExitUsage) << r.output;
+  EXPECT_NE(r.output.find("schedule.kind: tumble needs a model of the accelerometer and the rate triad"), std::string::npos)
+      << r.output;
+  r = test::RunIncal("simulate " + src + "/configs/simulate.yaml --set schedule.poses=5 --out " + dir.path().string());
+  EXPECT_EQ(r.exit_code, kExitUsage) << r.output;
+  EXPECT_NE(r.output.find("schedule.poses: only kind tumble takes it"), std::string::npos) << r.output;
+  EXPECT_TRUE(dir.Files().empty());
+}
+
+}  // namespace
+}  // namespace incal

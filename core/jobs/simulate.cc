@@ -14,6 +14,7 @@
 #include "io/output_set.h"
 #include "io/yaml_util.h"
 #include "jobs/invert_triad.h"
+#include "jobs/tumble_series.h"
 #include "plugin_host/model.h"
 #include "plugin_host/temperature_terms.h"
 
@@ -81,6 +82,15 @@ std::vector<double> DrawBase(const Model& m, const SimulationConfig& c, const st
     const bool grav = m.group(i) == INCAL_GROUP_GRAVITY;
     const double ppm = (grav ? c.draw.accel_scale_ppm : c.draw.mag_scale_ppm) * 1e-6;
     const double z = normal();  // drawn for every coefficient
+    if (m.group(i) == INCAL_GROUP_RATE) {  // the gyro: its own magnitudes, its raw unit
+      switch (m.kind(i)) {
+        case INCAL_KIND_SCALE: p[i] = (1.0 + c.draw.gyro_scale_ppm * 1e-6 * z) / c.raw_per_unit_w; break;
+        case INCAL_KIND_BIAS: p[i] = c.draw.gyro_bias_rad_s * z; break;
+        case INCAL_KIND_ANGLE: p[i] = angle * z; break;
+        default: p[i] = nominal[i]; break;
+      }
+      continue;
+    }
     switch (m.kind(i)) {
       case INCAL_KIND_SCALE: p[i] = nominal[i] * (1.0 + ppm * z); break;
       case INCAL_KIND_BIAS: p[i] = (grav ? accel_bias : c.draw.mag_bias_nT) * z; break;
@@ -154,9 +164,10 @@ void CheckSimulationSize(const SimulationConfig& c) {
   // The size is known before anything is allocated: refuse what cannot fit.
   const ScheduleSpec& sc = c.schedule;
   const double stations =
-      (sc.kind == ScheduleKind::kGrid   ? double(sc.inc_deg.size()) * sc.tf_deg.size() * sc.azi_deg.size() * sc.repeat
-       : sc.kind == ScheduleKind::kFile ? double(sc.positions.size()) * sc.repeat
-                                        : double(sc.count)) *
+      (sc.kind == ScheduleKind::kGrid     ? double(sc.inc_deg.size()) * sc.tf_deg.size() * sc.azi_deg.size() * sc.repeat
+       : sc.kind == ScheduleKind::kFile   ? double(sc.positions.size()) * sc.repeat
+       : sc.kind == ScheduleKind::kTumble ? (sc.init_s + double(sc.poses) * (sc.motion_s + sc.still_s)) * sc.rate_hz
+                                          : double(sc.count)) *
       std::max<size_t>(1, c.temperature.values_c.size());
   if (stations > kMaxSimulatedStations)
     throw ConfigError(c.config_path + ": schedule: would make " + std::to_string(static_cast<long long>(stations)) +
@@ -281,6 +292,33 @@ void SettleTruth(const SimulationConfig& c, Model& model, const TemperatureTerms
   }
 }
 
+
+// A tumble (schedule kind tumble): the truth drawn first, then the poses,
+// turns and noise (jobs/tumble_series.h). No magnetometer: the series has
+// accelerometer and rate columns.
+Simulation SimulateTumbleSeries(const SimulationConfig& c, Model& model) {
+  if (!model.UsesTriad(INCAL_TRIAD_GRAVITY) || !model.UsesTriad(INCAL_TRIAD_RATE))
+    throw ConfigError(c.config_path + ": schedule.kind: tumble needs a model of the accelerometer and the rate triad; "
+                      "model '" + model.name() + "' has no rate triad (linear21 has it with options: {rate: true})");
+  if (c.temperature.order > 0 || !c.temperature.values_c.empty())
+    throw ConfigError(c.config_path + ": temperature: a tumble is simulated at one temperature");
+  std::mt19937_64 rng(c.seed);
+  Simulation sim;
+  sim.truth = DrawTruth(model, c, rng, {}, {}, 0);
+  sim.names = model.parameter_names();
+  TumbleSpec spec;
+  const ScheduleSpec& sc = c.schedule;
+  spec.poses = static_cast<size_t>(sc.poses), spec.rate_hz = sc.rate_hz, spec.init_s = sc.init_s;
+  spec.still_s = sc.still_s, spec.motion_s = sc.motion_s;
+  spec.turn_min_deg = sc.turn_min_deg, spec.turn_max_deg = sc.turn_max_deg;
+  spec.gravity = c.reference.gravity, spec.noise_g = c.noise_g, spec.noise_w = c.noise_w;
+  spec.raw_per_unit_g = c.raw_per_unit_g, spec.raw_per_unit_w = c.raw_per_unit_w;
+  sim.data = SimulateTumble(model, sim.truth, spec, rng, c.config_path);
+  sim.constant_names = model.constant_names();
+  sim.constants = model.constants();
+  return sim;
+}
+
 }  // namespace
 
 // The random draws come in one order, whatever changes around them: the
@@ -289,10 +327,11 @@ void SettleTruth(const SimulationConfig& c, Model& model, const TemperatureTerms
 Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
   Model model(plugins.Find(INCAL_PLUGIN_MODEL, c.model.plugin, c.config_path + ": model.plugin"), c.model.options,
               c.config_path + ": model.options");
+  CheckSimulationSize(c);
+  if (c.schedule.kind == ScheduleKind::kTumble) return SimulateTumbleSeries(c, model);
   std::mt19937_64 rng(c.seed);
   std::normal_distribution<double> n01(0.0, 1.0);  // one object: it keeps the second value of each pair it draws
   Simulation sim;
-  CheckSimulationSize(c);
   Dataset& d = sim.data;
   ScheduleStations(c, model, rng, &d);
   const std::vector<StandAngles> actual = ActualPositions(c, d, rng, n01, &sim.outlier_stations);
@@ -318,6 +357,7 @@ Simulation Simulate(const SimulationConfig& c, const PluginRegistry& plugins) {
 }
 
 std::string SimulationCsv(const Dataset& d) {
+  if (d.has_rate) return TumbleCsv(d);
   std::string out = "station,inc,tf,azi";
   if (d.has_temp) out += ",temp";
   if (d.has_gravity) out += ",gx,gy,gz";
@@ -355,14 +395,23 @@ void WriteSimulation(const SimulationConfig& c, const Simulation& sim) {
   e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   for (const auto& o : c.model.options) e << YAML::Key << o.first << YAML::Value << o.second;
   e << YAML::EndMap << YAML::EndMap;
+  const bool tumble = c.schedule.kind == ScheduleKind::kTumble;  // gravity and rates, no magnetometer
   e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap << YAML::Key << "gravity" << YAML::Value
-    << c.reference.gravity << YAML::Key << "field_nT" << YAML::Value << c.reference.field_nT << YAML::Key << "dip_deg"
-    << YAML::Value << c.reference.dip_deg << YAML::EndMap;
+    << c.reference.gravity;
+  if (!tumble)
+    e << YAML::Key << "field_nT" << YAML::Value << c.reference.field_nT << YAML::Key << "dip_deg" << YAML::Value
+      << c.reference.dip_deg;
+  e << YAML::EndMap;
   e << YAML::Key << "raw_per_unit" << YAML::Value << YAML::BeginMap << YAML::Key << "gravity" << YAML::Value
-    << c.raw_per_unit_g << YAML::Key << "magnetic" << YAML::Value << c.raw_per_unit_b << YAML::EndMap;
-  e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap << YAML::Key << "gravity" << YAML::Value << c.noise_g
-    << YAML::Key << "magnetic" << YAML::Value << c.noise_b << YAML::Key << "stand_deg" << YAML::Value
-    << c.noise_stand_deg << YAML::EndMap;
+    << c.raw_per_unit_g << YAML::Key << (tumble ? "rate" : "magnetic") << YAML::Value
+    << (tumble ? c.raw_per_unit_w : c.raw_per_unit_b) << YAML::EndMap;
+  e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap << YAML::Key << "gravity" << YAML::Value << c.noise_g;
+  if (tumble)
+    e << YAML::Key << "rate" << YAML::Value << c.noise_w;
+  else
+    e << YAML::Key << "magnetic" << YAML::Value << c.noise_b << YAML::Key << "stand_deg" << YAML::Value
+      << c.noise_stand_deg;
+  e << YAML::EndMap;
   if (c.temperature.order > 0)
     e << YAML::Key << "temperature" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "order"
       << YAML::Value << c.temperature.order << YAML::Key << "reference_c" << YAML::Value << c.temperature.reference_c

@@ -14,7 +14,7 @@ namespace incal {
 namespace {
 
 constexpr EnumName<ScheduleKind> kScheduleKindNames[] = {{ScheduleKind::kGrid, "grid"}, {ScheduleKind::kRandom, "random"},
-                                                     {ScheduleKind::kFile, "file"}};
+                                                     {ScheduleKind::kFile, "file"}, {ScheduleKind::kTumble, "tumble"}};
 
 void ReadModelSection(const YamlReader& r, const YAML::Node& root, SimulationConfig* c) {
   if (!root["model"]) r.Fail("model", "missing; expected model.plugin");
@@ -22,14 +22,15 @@ void ReadModelSection(const YamlReader& r, const YAML::Node& root, SimulationCon
   if (!root["model"]["plugin"]) r.Fail("model.plugin", "missing");
   c->model.plugin = r.String(root["model"]["plugin"], "model.plugin");
   c->model.options = r.OptionMap(root["model"]["options"], "model.options");
-  ReadRawPerUnit(r, root["raw_per_unit"], &c->raw_per_unit_g, &c->raw_per_unit_b);
+  ReadRawPerUnit(r, root["raw_per_unit"], &c->raw_per_unit_g, &c->raw_per_unit_b, &c->raw_per_unit_w);
 }
 
 void ReadTruth(const YamlReader& r, const YAML::Node& t, SimulationConfig* c) {
   r.CheckKeys(t, "truth", {"draw", "values"});
   if (const YAML::Node d = t["draw"]) {
     r.CheckKeys(d, "truth.draw",
-                {"accel_bias_ms2", "accel_scale_ppm", "mag_bias_nT", "mag_scale_ppm", "angle_deg", "nonlinear_ppm"});
+                {"accel_bias_ms2", "accel_scale_ppm", "mag_bias_nT", "mag_scale_ppm", "angle_deg", "nonlinear_ppm",
+                 "gyro_scale_ppm", "gyro_bias_rad_s"});
     auto get = [&](const char* k, double* v) {
       if (d[k]) *v = r.Double(d[k], std::string("truth.draw.") + k, 0, 1e9);
     };
@@ -39,6 +40,8 @@ void ReadTruth(const YamlReader& r, const YAML::Node& t, SimulationConfig* c) {
     get("mag_scale_ppm", &c->draw.mag_scale_ppm);
     get("angle_deg", &c->draw.angle_deg);
     get("nonlinear_ppm", &c->draw.nonlinear_ppm);
+    get("gyro_scale_ppm", &c->draw.gyro_scale_ppm);
+    get("gyro_bias_rad_s", &c->draw.gyro_bias_rad_s);
   }
   if (const YAML::Node v = t["values"]) {
     r.RequireMap(v, "truth.values");
@@ -63,7 +66,8 @@ void ReadScheduleFile(const YamlReader& r, const YAML::Node& s, const std::strin
 }
 
 void ReadSchedule(const YamlReader& r, const YAML::Node& s, const std::string& config, ScheduleSpec* schedule) {
-  r.CheckKeys(s, "schedule", {"kind", "inclination_deg", "toolface_deg", "azimuth_deg", "count", "repeat", "path"});
+  r.CheckKeys(s, "schedule", {"kind", "inclination_deg", "toolface_deg", "azimuth_deg", "count", "repeat", "path",
+                              "poses", "rate_hz", "init_s", "still_s", "motion_s", "turn_deg"});
   if (s["kind"]) FromString(r.Choice(s["kind"], "schedule.kind", AllStrings<ScheduleKind>()), &schedule->kind);
   auto angles = [&](const char* k, std::vector<double>* v, double lo, double hi) {
     if (!s[k]) return;
@@ -79,6 +83,20 @@ void ReadSchedule(const YamlReader& r, const YAML::Node& s, const std::string& c
   angles("azimuth_deg", &schedule->azi_deg, -360, 360);
   if (s["count"]) schedule->count = r.Int(s["count"], "schedule.count", 1, 100000000);
   if (s["repeat"]) schedule->repeat = r.Int(s["repeat"], "schedule.repeat", 1, 1000000);
+  for (const char* k : {"poses", "rate_hz", "init_s", "still_s", "motion_s", "turn_deg"})
+    if (s[k] && schedule->kind != ScheduleKind::kTumble)
+      r.Fail(std::string("schedule.") + k, "only kind tumble takes it");
+  if (s["poses"]) schedule->poses = r.Int(s["poses"], "schedule.poses", 2, 1000000);
+  if (s["rate_hz"]) schedule->rate_hz = r.Double(s["rate_hz"], "schedule.rate_hz", 1, 1e5);
+  if (s["init_s"]) schedule->init_s = r.Double(s["init_s"], "schedule.init_s", 0, 1e5);
+  if (s["still_s"]) schedule->still_s = r.Double(s["still_s"], "schedule.still_s", 0, 1e5);
+  if (s["motion_s"]) schedule->motion_s = r.Double(s["motion_s"], "schedule.motion_s", 1e-3, 1e5);
+  if (s["turn_deg"]) {
+    const std::vector<double> t = r.DoubleList(s["turn_deg"], "schedule.turn_deg");
+    if (t.size() != 2 || !(t[0] > 0) || !(t[1] >= t[0]) || !(t[1] < 180))
+      r.Fail("schedule.turn_deg", "expected [smallest, largest] turn in degrees, 0 < smallest <= largest < 180");
+    schedule->turn_min_deg = t[0], schedule->turn_max_deg = t[1];
+  }
   if (schedule->kind == ScheduleKind::kFile)
     ReadScheduleFile(r, s, config, schedule);
   else if (s["path"])
@@ -87,7 +105,8 @@ void ReadSchedule(const YamlReader& r, const YAML::Node& s, const std::string& c
 
 void ReadNoiseAndOutliers(const YamlReader& r, const YAML::Node& root, SimulationConfig* c) {
   if (const YAML::Node n = root["noise"]) {
-    r.CheckKeys(n, "noise", {"gravity", "magnetic", "stand_deg"});
+    r.CheckKeys(n, "noise", {"gravity", "magnetic", "stand_deg", "rate"});
+    if (n["rate"]) c->noise_w = r.Double(n["rate"], "noise.rate", 0, 1e9);
     if (n["gravity"]) c->noise_g = r.Double(n["gravity"], "noise.gravity", 0, 1e9);
     if (n["magnetic"]) c->noise_b = r.Double(n["magnetic"], "noise.magnetic", 0, 1e9);
     if (n["stand_deg"]) c->noise_stand_deg = r.Double(n["stand_deg"], "noise.stand_deg", 0, 90);
@@ -132,7 +151,11 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
     if (root["output"]["file"]) c.output_file = r.String(root["output"]["file"], "output.file");
   }
   if (root["seed"]) c.seed = static_cast<unsigned long>(r.Int(root["seed"], "seed", 0, 4294967295L));
-  c.reference = ReadReference(r, root["reference"], "reference", true);
+  // A tumble has no magnetometer: gravity alone is then enough.
+  const bool tumble = root["schedule"] && root["schedule"].IsMap() && root["schedule"]["kind"] &&
+                      root["schedule"]["kind"].IsScalar() && root["schedule"]["kind"].Scalar() == "tumble";
+  c.reference = ReadReference(r, root["reference"], "reference", !tumble);
+  if (tumble && !c.reference.has_gravity) r.Fail("reference.gravity", "missing; a tumble needs the gravity it turns");
   ReadModelSection(r, root, &c);
   if (const YAML::Node t = root["truth"]) ReadTruth(r, t, &c);
   if (const YAML::Node s = root["schedule"]) ReadSchedule(r, s, path, &c.schedule);
@@ -146,9 +169,14 @@ SimulationConfig ReadSimulationConfig(const YAML::Node& root, const std::string&
 
 }  // namespace
 
-void ReadRawPerUnit(const YamlReader& r, const YAML::Node& n, double* per_unit_g, double* per_unit_b) {
+void ReadRawPerUnit(const YamlReader& r, const YAML::Node& n, double* per_unit_g, double* per_unit_b,
+                    double* per_unit_w) {
   if (!n.IsDefined()) return;
-  r.CheckKeys(n, "raw_per_unit", {"gravity", "magnetic"});
+  if (per_unit_w)
+    r.CheckKeys(n, "raw_per_unit", {"gravity", "magnetic", "rate"});
+  else
+    r.CheckKeys(n, "raw_per_unit", {"gravity", "magnetic"});
+  if (per_unit_w && n["rate"]) *per_unit_w = r.Double(n["rate"], "raw_per_unit.rate", 1e-12, 1e15);
   if (n["gravity"]) *per_unit_g = r.Double(n["gravity"], "raw_per_unit.gravity", 1e-12, 1e15);
   if (n["magnetic"]) *per_unit_b = r.Double(n["magnetic"], "raw_per_unit.magnetic", 1e-12, 1e15);
 }

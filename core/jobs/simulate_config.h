@@ -19,8 +19,8 @@ class Node;
 
 namespace incal {
 
-enum class ScheduleKind { kGrid, kRandom, kFile };
-const char* ToString(ScheduleKind v);  // grid | random | file
+enum class ScheduleKind { kGrid, kRandom, kFile, kTumble };
+const char* ToString(ScheduleKind v);  // grid | random | file | tumble
 bool FromString(const std::string& s, ScheduleKind* v);
 template <>
 std::vector<std::string> AllStrings<ScheduleKind>();
@@ -38,6 +38,10 @@ struct ScheduleSpec {
   std::string path;
   std::vector<StandAngles> positions;
   std::vector<double> temp_c;
+  // tumble: a time series of still poses joined by turns (jobs/tumble_series.h).
+  long poses = 30;
+  double rate_hz = 100, init_s = 50, still_s = 3, motion_s = 4;
+  double turn_min_deg = 45, turn_max_deg = 135;
 };
 
 // Magnitudes (1 sigma) of drawn truth; defaults from the ISCWSA MWD model.
@@ -47,6 +51,8 @@ struct TruthDraw {
   double mag_bias_nT = 70;
   double mag_scale_ppm = 1600;
   double angle_deg = 0.2;  // non-orthogonality and misalignment
+  double gyro_scale_ppm = 1000;   // the rate triad (group rate)
+  double gyro_bias_rad_s = 0.005;
   // Higher-order response terms: each drawn so that its RMS effect on the
   // corrected vectors is this fraction of the triad's total (generic over
   // models, whatever the coefficient's unit).
@@ -76,10 +82,12 @@ struct SimulationConfig {
   PluginChoice model;
   double raw_per_unit_g = 20000.0;  // counts per reference gravity unit
   double raw_per_unit_b = 0.5;      // counts per nT
+  double raw_per_unit_w = 1.0;      // counts per rad/s
   TruthDraw draw;
   std::map<std::string, double> values;  // explicit truth, overrides drawn values
   ScheduleSpec schedule;
   double noise_g = 1e-4, noise_b = 20.0, noise_stand_deg = 0.0;
+  double noise_w = 1e-3;  // rad/s per sample (tumble)
   TemperatureProfile temperature;
   long outliers = 0;
   double outlier_tf_deg = 10.0, outlier_inc_deg = 0.0;
@@ -87,7 +95,8 @@ struct SimulationConfig {
 
 // Reads `raw_per_unit:` (shared with the design config); absent: unchanged.
 class YamlReader;
-void ReadRawPerUnit(const YamlReader& reader, const YAML::Node& node, double* per_unit_g, double* per_unit_b);
+void ReadRawPerUnit(const YamlReader& reader, const YAML::Node& node, double* per_unit_g, double* per_unit_b,
+                    double* per_unit_w = nullptr);
 
 SimulationConfig LoadSimulationConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from a parsed document (`path` names it in messages).

@@ -197,7 +197,7 @@ class FitResult:
 def fit(data, config, plugin_path=(), **overrides):
     """Fits a dataset.
 
-    data: a pandas DataFrame or a dict of numpy arrays with the dataset's columns (gx gy gz, bx by bz,
+    data: a pandas DataFrame or a dict of numpy arrays with the dataset's columns (gx gy gz, bx by bz, wx wy wz,
     inc tf azi, station, temp, t; dataset.columns renames apply), a CSV path, or None for the
     config's dataset.path.
     config: a dict with the fit config's keys, or a YAML path.

@@ -361,3 +361,28 @@ def test_history_returns_what_the_cli_flags(tmp_path):
     assert (second["change"] == 0).all() and not second["drift"].any()  # the same data twice
     with pytest.raises(incal.ConfigError, match="no such history database"):
         incal.history(tmp_path / "absent.db")
+
+
+def test_a_gyro_time_series_fits_from_its_files_and_from_a_frame_as_the_cli_fits_it(tmp_path):
+    # The Xsens recording's two files (dataset.rates), and the same samples as one DataFrame.
+    config = os.path.join(SOURCE, "configs", "imu_tk_xsens_gyro.yaml")
+    out = tmp_path / "cli"
+    subprocess.run([CLI, "fit", config, "--out", str(out), "--quiet", "--jobs", "1"], check=True, capture_output=True)
+    with open(out / "report.json") as f:
+        cli = without_times(json.load(f))
+    r = incal.fit(None, config)
+    assert r.status == "converged"
+    py = without_times(r.to_dict())
+    assert as_printed(py["rate_series"]["motions"]) == cli["rate_series"]["motions"]  # the file: 12 digits
+    rate = {c["name"]: c for c in py["coefficients"] if c["group"] == "rate"}
+    assert len(rate) == 12 and all(c["sigma"] > 0 for c in rate.values())
+    assert as_printed([c for c in py["coefficients"] if c["group"] == "rate"]) == [
+        c for c in cli["coefficients"] if c["group"] == "rate"]
+    data = os.path.join(SOURCE, "data", "imu_tk_xsens")
+    acc = pd.read_csv(os.path.join(data, "xsens_acc.csv"), float_precision="round_trip")
+    gyro = pd.read_csv(os.path.join(data, "xsens_gyro.csv"), float_precision="round_trip")
+    frame = pd.DataFrame({"t": acc["t"], "ax": acc["ax"], "ay": acc["ay"], "az": acc["az"],
+                          "wx": gyro["gx"], "wy": gyro["gy"], "wz": gyro["gz"]})
+    f = incal.fit(frame, config)  # the frame holds the rates: dataset.rates is not read
+    framed = {c["name"]: c["value"] for c in f.to_dict()["coefficients"] if c["group"] == "rate"}
+    assert framed == {n: c["value"] for n, c in rate.items()}  # the same doubles, the same fit
