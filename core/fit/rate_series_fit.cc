@@ -14,6 +14,7 @@
 #include "base/number_text.h"
 #include "base/warnings.h"
 #include "fit/fit_stages.h"
+#include "geometry/earth_rate.h"
 #include "geometry/rate_integration.h"
 #include "plugin_host/solver.h"
 #include "problem/rate_motion_problem.h"
@@ -177,7 +178,12 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
     return q;
   };
   {
-    RateMotionProblem probe(*model, series.time.data(), raw.data(), motions, map);
+    // The start needs no precision the solver will not give: a dozen of
+    // the motions, spread over the series, choose it.
+    std::vector<RateMotion> some;
+    const size_t every = std::max<size_t>(1, motions.size() / 12);
+    for (size_t k = 0; k < motions.size(); k += every) some.push_back(motions[k]);
+    RateMotionProblem probe(*model, series.time.data(), raw.data(), some, map);
     probe.set_threads(config.threads);
     out->start_scale = StartScale(raw, series, motions, down, [&](double s) {
       ParameterMap m = map;
@@ -303,6 +309,26 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
     out->motions.push_back(m);
   }
   out->rms_before_deg = std::sqrt(out->rms_before_deg), out->rms_deg = std::sqrt(out->rms_deg);
+
+  // The invariant at rest: a calibrated gyro that is still reads Earth's
+  // rate, |W| = Omega, whatever its attitude. Each interval's mean rate
+  // through the fitted coefficients, against that.
+  {
+    std::vector<double> mean(3 * intervals.size(), 0.0), w(3 * intervals.size());
+    for (size_t k = 0; k < intervals.size(); ++k)
+      for (size_t j = intervals[k].first; j <= intervals[k].last; ++j)
+        for (int i = 0; i < 3; ++i)
+          mean[3 * k + i] += series.raw_w[3 * j + i] / static_cast<double>(intervals[k].samples());
+    incal_model_eval q = RateEvalRequest(intervals.size(), mean.data(), w.data());
+    q.params = full.data();
+    model->Evaluate(q);
+    double ss = 0;
+    for (size_t k = 0; k < intervals.size(); ++k) {
+      const double d = Eigen::Vector3d(&w[3 * k]).norm() - kEarthRateRadPerS;
+      ss += d * d;
+    }
+    out->rest_rms_deg_h = std::sqrt(ss / static_cast<double>(intervals.size())) * kDeg * 3600;
+  }
 
   // Into the result: the model that corrects the rate triad too, its
   // coefficients with sigmas, and the verdict.

@@ -35,6 +35,10 @@ struct RateSeriesResult {
   int iterations = 0;
   double cost_initial = 0, cost_final = 0;  // 1/2 sum |r|^2 at the start and the end
   double rms_before_deg = 0, rms_deg = 0;   // over the motions
+  // At rest |W| should be Earth's rate (15.04 deg/h): the RMS over the
+  // still intervals of |mean W| - Omega, deg/h (a MEMS gyro's bias
+  // stability is far above it; a survey gyro's below).
+  double rest_rms_deg_h = 0;
   double noise = 0;                 // residual per component, sqrt(2 cost / (2 M - p)): two per motion
   double seconds = 0;               // the whole stage
   std::vector<RateMotionReport> motions;

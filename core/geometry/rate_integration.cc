@@ -5,16 +5,6 @@
 namespace incal {
 namespace {
 
-// dq/dt = q (x) (0, w) / 2, as a 4-vector (w, x, y, z).
-Eigen::Vector4d Derivative(const Eigen::Vector4d& q, const Eigen::Vector3d& w) {
-  const double a = q[0];
-  const Eigen::Vector3d v = q.tail<3>();
-  Eigen::Vector4d d;
-  d[0] = -0.5 * v.dot(w);
-  d.tail<3>() = 0.5 * (a * w + v.cross(w));
-  return d;
-}
-
 Eigen::Vector4d AsVector(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
 
 // The rate midway between samples i and i + 1 is sum_j weight_j w_j over
@@ -50,57 +40,77 @@ Eigen::Vector3d MidpointRate(const Midpoint& m, const double* w) {
   return out;
 }
 
-// Derivative(y, w) = F(w) y = B(y) w.
-Eigen::Matrix4d RateMatrix(const Eigen::Vector3d& w) {
-  Eigen::Matrix4d f;
-  f << 0, -w.x(), -w.y(), -w.z(),  //
-      w.x(), 0, w.z(), -w.y(),     //
-      w.y(), -w.z(), 0, w.x(),     //
-      w.z(), w.y(), -w.x(), 0;
-  return 0.5 * f;
+// dq/dt = q (x) (0, w) / 2 for q = (w, x, y, z), in scalars: the forward
+// pass runs it four times a sample, and a fit's evaluations are mostly this.
+inline void ScalarDerivative(const double* y, const double* w, double* d) {
+  d[0] = -0.5 * (y[1] * w[0] + y[2] * w[1] + y[3] * w[2]);
+  d[1] = 0.5 * (y[0] * w[0] + y[2] * w[2] - y[3] * w[1]);
+  d[2] = 0.5 * (y[0] * w[1] + y[3] * w[0] - y[1] * w[2]);
+  d[3] = 0.5 * (y[0] * w[2] + y[1] * w[1] - y[2] * w[0]);
 }
-Eigen::Matrix<double, 4, 3> StateMatrix(const Eigen::Vector4d& y) {
-  const double a = y[0];
-  const Eigen::Vector3d v = y.tail<3>();
-  Eigen::Matrix<double, 4, 3> b;
-  b.row(0) = -v.transpose();
-  b.bottomRows<3>() << a, -v.z(), v.y(),  //
-      v.z(), a, -v.x(),                  //
-      -v.y(), v.x(), a;
-  return 0.5 * b;
+
+// The derivative is bilinear: F(w) y = B(y) w, with
+// F(w) = [[0, -w'], [w, -[w]x]] / 2 and B(y) = [[-v'], [a I + [v]x]] / 2 for y = (a, v).
+// Row vector l (4) times F(w) and times B(y), in scalars: the reverse pass
+// runs them 8 times a sample.
+inline void TimesRateMatrix(const double* l, const double* w, double* out) {
+  out[0] = 0.5 * (l[1] * w[0] + l[2] * w[1] + l[3] * w[2]);
+  out[1] = 0.5 * (-l[0] * w[0] - l[2] * w[2] + l[3] * w[1]);
+  out[2] = 0.5 * (-l[0] * w[1] + l[1] * w[2] - l[3] * w[0]);
+  out[3] = 0.5 * (-l[0] * w[2] - l[1] * w[1] + l[2] * w[0]);
+}
+inline void AddTimesStateMatrix(const double* l, const double* y, double* out) {
+  out[0] += 0.5 * (-l[0] * y[1] + l[1] * y[0] + l[2] * y[3] - l[3] * y[2]);
+  out[1] += 0.5 * (-l[0] * y[2] - l[1] * y[3] + l[2] * y[0] + l[3] * y[1]);
+  out[2] += 0.5 * (-l[0] * y[3] + l[1] * y[2] - l[2] * y[1] + l[3] * y[0]);
 }
 
 // One step in reverse: given lam = d out / d (the step's end, renormalised),
 // returns d out / d (its start) and adds d out / d w0, wm, w1 to g0, gm,
-// g1. Each stage is bilinear in (y, w), d f = F(w) dy + B(y) dw, so the
-// adjoint runs back through the four stages at the cost of about two
-// forward steps (3 output rows, not the 13 columns of a forward tangent).
-Eigen::Matrix<double, 3, 4> StepAdjoint(const Eigen::Vector4d& y, const Eigen::Vector3d& w0, const Eigen::Vector3d& wm,
+// g1 (row-major 3 x 3). Each stage is bilinear in (y, w),
+// d f = F(w) dy + B(y) dw, so the adjoint runs back through the four
+// stages at the cost of about two forward steps (3 output rows, not the
+// 13 columns of a forward tangent).
+Eigen::Matrix<double, 3, 4> StepAdjoint(const Eigen::Vector4d& y4, const Eigen::Vector3d& w0, const Eigen::Vector3d& wm,
                                         const Eigen::Vector3d& w1, double h, const Eigen::Matrix<double, 3, 4>& lam,
-                                        Eigen::Matrix3d* g0, Eigen::Matrix3d* gm, Eigen::Matrix3d* g1) {
-  using Adj = Eigen::Matrix<double, 3, 4>;
-  const Eigen::Matrix4d F0 = RateMatrix(w0), Fm = RateMatrix(wm), F1 = RateMatrix(w1);
-  const Eigen::Vector4d k1 = F0 * y, s2 = y + 0.5 * h * k1, k2 = Fm * s2, s3 = y + 0.5 * h * k2, k3 = Fm * s3,
-                        s4 = y + h * k3, k4 = F1 * s4;
-  const Eigen::Vector4d next = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-  const double norm = next.norm();
-  const Eigen::Vector4d n = next / norm;
-  const Adj lam_next = (lam - (lam * n) * n.transpose()) / norm;
-  Adj lam_y = lam_next, lam_k1 = lam_next * (h / 6.0), lam_k2 = lam_next * (h / 3.0),
-      lam_k3 = lam_next * (h / 3.0);
-  const Adj lam_k4 = lam_next * (h / 6.0);
-  *g1 += lam_k4 * StateMatrix(s4);
-  const Adj lam_s4 = lam_k4 * F1;
-  lam_y += lam_s4, lam_k3 += h * lam_s4;
-  *gm += lam_k3 * StateMatrix(s3);
-  const Adj lam_s3 = lam_k3 * Fm;
-  lam_y += lam_s3, lam_k2 += 0.5 * h * lam_s3;
-  *gm += lam_k2 * StateMatrix(s2);
-  const Adj lam_s2 = lam_k2 * Fm;
-  lam_y += lam_s2, lam_k1 += 0.5 * h * lam_s2;
-  *g0 += lam_k1 * StateMatrix(y);
-  lam_y += lam_k1 * F0;
-  return lam_y;
+                                        double* g0, double* gm, double* g1) {
+  const double* y = y4.data();
+  double k1[4], k2[4], k3[4], k4[4], s2[4], s3[4], s4[4], next[4];
+  ScalarDerivative(y, w0.data(), k1);
+  for (int i = 0; i < 4; ++i) s2[i] = y[i] + 0.5 * h * k1[i];
+  ScalarDerivative(s2, wm.data(), k2);
+  for (int i = 0; i < 4; ++i) s3[i] = y[i] + 0.5 * h * k2[i];
+  ScalarDerivative(s3, wm.data(), k3);
+  for (int i = 0; i < 4; ++i) s4[i] = y[i] + h * k3[i];
+  ScalarDerivative(s4, w1.data(), k4);
+  double norm2 = 0;
+  for (int i = 0; i < 4; ++i) next[i] = y[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]), norm2 += next[i] * next[i];
+  const double norm = std::sqrt(norm2);
+  double n[4];
+  for (int i = 0; i < 4; ++i) n[i] = next[i] / norm;
+  Eigen::Matrix<double, 3, 4> out;
+  for (int r = 0; r < 3; ++r) {
+    double l[4], ln = 0;
+    for (int i = 0; i < 4; ++i) l[i] = lam(r, i), ln += l[i] * n[i];
+    double ly[4], lk1[4], lk2[4], lk3[4], lk4[4], t[4];
+    for (int i = 0; i < 4; ++i) {
+      const double lnext = (l[i] - ln * n[i]) / norm;
+      ly[i] = lnext, lk1[i] = lnext * h / 6.0, lk2[i] = lk3[i] = lnext * h / 3.0, lk4[i] = lnext * h / 6.0;
+    }
+    AddTimesStateMatrix(lk4, s4, g1 + 3 * r);
+    TimesRateMatrix(lk4, w1.data(), t);
+    for (int i = 0; i < 4; ++i) ly[i] += t[i], lk3[i] += h * t[i];
+    AddTimesStateMatrix(lk3, s3, gm + 3 * r);
+    TimesRateMatrix(lk3, wm.data(), t);
+    for (int i = 0; i < 4; ++i) ly[i] += t[i], lk2[i] += 0.5 * h * t[i];
+    AddTimesStateMatrix(lk2, s2, gm + 3 * r);
+    TimesRateMatrix(lk2, wm.data(), t);
+    for (int i = 0; i < 4; ++i) ly[i] += t[i], lk1[i] += 0.5 * h * t[i];
+    AddTimesStateMatrix(lk1, y, g0 + 3 * r);
+    TimesRateMatrix(lk1, w0.data(), t);
+    for (int i = 0; i < 4; ++i) out(r, i) = ly[i] + t[i];
+  }
+  return out;
 }
 
 // d (q* v q) / d q for a unit q = (a, u): q* v q = v - 2a (u x v) + 2 u x (u x v).
@@ -118,16 +128,6 @@ Eigen::Matrix<double, 3, 4> TurnJacobian(const Eigen::Vector4d& q, const Eigen::
 
 }  // namespace
 
-namespace {
-// Derivative() in scalars: the forward pass runs it four times a sample,
-// and the cost evaluations of a fit are mostly this.
-inline void ScalarDerivative(const double* y, const double* w, double* d) {
-  d[0] = -0.5 * (y[1] * w[0] + y[2] * w[1] + y[3] * w[2]);
-  d[1] = 0.5 * (y[0] * w[0] + y[2] * w[2] - y[3] * w[1]);
-  d[2] = 0.5 * (y[0] * w[1] + y[3] * w[0] - y[1] * w[2]);
-  d[3] = 0.5 * (y[0] * w[2] + y[1] * w[1] - y[2] * w[0]);
-}
-}  // namespace
 
 Eigen::Quaterniond RateStep(const Eigen::Quaterniond& q, const Eigen::Vector3d& w0, const Eigen::Vector3d& wm,
                             const Eigen::Vector3d& w1, double dt) {
@@ -180,19 +180,19 @@ Eigen::Vector3d TurnedVector(const double* t, const double* w, size_t first, siz
   const Eigen::Vector3d out = q.conjugate() * v0;
   if (!jacobian) return out;
   jacobian->assign(9 * (last - first + 1), 0.0);
-  auto add = [&](size_t sample, const Eigen::Matrix3d& d) {  // d out / d w_sample
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) (*jacobian)[9 * (sample - first) + 3 * r + c] += d(r, c);
+  auto add = [&](size_t sample, const double* d, double weight) {  // d out / d w_sample += weight d (row-major)
+    double* j = &(*jacobian)[9 * (sample - first)];
+    for (int k = 0; k < 9; ++k) j[k] += weight * d[k];
   };
   Eigen::Matrix<double, 3, 4> adjoint = TurnJacobian(AsVector(q), v0);  // d out / d q_k, from k = last down
   for (size_t i = last; i-- > first;) {
-    Eigen::Matrix3d g0 = Eigen::Matrix3d::Zero(), gm = Eigen::Matrix3d::Zero(), g1 = Eigen::Matrix3d::Zero();
+    double g0[9] = {}, gm[9] = {}, g1[9] = {};
     adjoint = StepAdjoint(states[i - first], Eigen::Map<const Eigen::Vector3d>(w + 3 * i), mids[i - first],
-                          Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)), t[i + 1] - t[i], adjoint, &g0, &gm, &g1);
-    add(i, g0);
-    add(i + 1, g1);
+                          Eigen::Map<const Eigen::Vector3d>(w + 3 * (i + 1)), t[i + 1] - t[i], adjoint, g0, gm, g1);
+    add(i, g0, 1.0);
+    add(i + 1, g1, 1.0);
     const Midpoint& m = weights[i - first];
-    for (size_t j = 0; j < m.count; ++j) add(m.first + j, m.weight[j] * gm);
+    for (size_t j = 0; j < m.count; ++j) add(m.first + j, gm, m.weight[j]);
   }
   return out;
 }

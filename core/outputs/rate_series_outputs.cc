@@ -25,7 +25,7 @@ void WriteRateSeriesJson(JsonWriter& j, const RateSeriesResult& r) {
   j.Key("solver_message").Value(r.solver_message);
   j.Key("cost_initial").Value(r.cost_initial).Key("cost_final").Value(r.cost_final);
   j.Key("residual_rms_start_deg").Value(r.rms_before_deg).Key("residual_rms_deg").Value(r.rms_deg);
-  j.Key("noise").Value(r.noise).Key("seconds").Value(r.seconds);
+  j.Key("rest_rms_deg_h").Value(r.rest_rms_deg_h).Key("noise").Value(r.noise).Key("seconds").Value(r.seconds);
   j.Key("motions").BeginArray();
   for (const RateMotionReport& m : r.motions) {
     j.BeginObject().Key("from_interval").Value(m.from_interval).Key("first_line").Value(m.first_line);
@@ -43,7 +43,8 @@ std::string RateSeriesSummaryLine(const RateSeriesResult& r) {
   return "rate triad: " + std::to_string(r.motions.size()) +
          " motions between still intervals, end-of-motion gravity-direction residual RMS " + FormatG(r.rms_deg, 4) +
          " deg (" + FormatG(r.rms_before_deg, 4) + " deg at the start scale " + FormatG(r.start_scale, 6) +
-         "), bias " + bias + ", " + std::to_string(r.iterations) + " iterations\n";
+         "), bias " + bias + ", " + std::to_string(r.iterations) + " iterations; at rest |W| - Earth's rate RMS " +
+         FormatG(r.rest_rms_deg_h, 3) + " deg/h over the intervals\n";
 }
 
 }  // namespace incal
