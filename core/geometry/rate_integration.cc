@@ -49,6 +49,26 @@ inline void ScalarDerivative(const double* y, const double* w, double* d) {
   d[3] = 0.5 * (y[0] * w[2] + y[1] * w[1] - y[2] * w[0]);
 }
 
+// One classical Runge-Kutta step of length h from y with rates w0, wm, w1
+// at its start, midpoint and end: the stages' states s2..s4 and
+// derivatives k1..k4 (the reverse pass needs them), and the end before
+// renormalisation with its norm.
+struct RkStages {
+  double k1[4], k2[4], k3[4], k4[4], s2[4], s3[4], s4[4], next[4], norm;
+  RkStages(const double* y, const double* w0, const double* wm, const double* w1, double h) {
+    ScalarDerivative(y, w0, k1);
+    for (int i = 0; i < 4; ++i) s2[i] = y[i] + 0.5 * h * k1[i];
+    ScalarDerivative(s2, wm, k2);
+    for (int i = 0; i < 4; ++i) s3[i] = y[i] + 0.5 * h * k2[i];
+    ScalarDerivative(s3, wm, k3);
+    for (int i = 0; i < 4; ++i) s4[i] = y[i] + h * k3[i];
+    ScalarDerivative(s4, w1, k4);
+    double norm2 = 0;
+    for (int i = 0; i < 4; ++i) next[i] = y[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]), norm2 += next[i] * next[i];
+    norm = std::sqrt(norm2);
+  }
+};
+
 // The derivative is bilinear: F(w) y = B(y) w, with
 // F(w) = [[0, -w'], [w, -[w]x]] / 2 and B(y) = [[-v'], [a I + [v]x]] / 2 for y = (a, v).
 // Row vector l (4) times F(w) and times B(y), in scalars: the reverse pass
@@ -75,19 +95,10 @@ Eigen::Matrix<double, 3, 4> StepAdjoint(const Eigen::Vector4d& y4, const Eigen::
                                         const Eigen::Vector3d& w1, double h, const Eigen::Matrix<double, 3, 4>& lam,
                                         double* g0, double* gm, double* g1) {
   const double* y = y4.data();
-  double k1[4], k2[4], k3[4], k4[4], s2[4], s3[4], s4[4], next[4];
-  ScalarDerivative(y, w0.data(), k1);
-  for (int i = 0; i < 4; ++i) s2[i] = y[i] + 0.5 * h * k1[i];
-  ScalarDerivative(s2, wm.data(), k2);
-  for (int i = 0; i < 4; ++i) s3[i] = y[i] + 0.5 * h * k2[i];
-  ScalarDerivative(s3, wm.data(), k3);
-  for (int i = 0; i < 4; ++i) s4[i] = y[i] + h * k3[i];
-  ScalarDerivative(s4, w1.data(), k4);
-  double norm2 = 0;
-  for (int i = 0; i < 4; ++i) next[i] = y[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]), norm2 += next[i] * next[i];
-  const double norm = std::sqrt(norm2);
+  const RkStages st(y, w0.data(), wm.data(), w1.data(), h);
+  const double *s2 = st.s2, *s3 = st.s3, *s4 = st.s4, norm = st.norm;
   double n[4];
-  for (int i = 0; i < 4; ++i) n[i] = next[i] / norm;
+  for (int i = 0; i < 4; ++i) n[i] = st.next[i] / norm;
   Eigen::Matrix<double, 3, 4> out;
   for (int r = 0; r < 3; ++r) {
     double l[4], ln = 0;
@@ -132,21 +143,9 @@ Eigen::Matrix<double, 3, 4> TurnJacobian(const Eigen::Vector4d& q, const Eigen::
 Eigen::Quaterniond RateStep(const Eigen::Quaterniond& q, const Eigen::Vector3d& w0, const Eigen::Vector3d& wm,
                             const Eigen::Vector3d& w1, double dt) {
   const double y[4] = {q.w(), q.x(), q.y(), q.z()};
-  double k1[4], k2[4], k3[4], k4[4], s[4];
-  ScalarDerivative(y, w0.data(), k1);
-  for (int i = 0; i < 4; ++i) s[i] = y[i] + 0.5 * dt * k1[i];
-  ScalarDerivative(s, wm.data(), k2);
-  for (int i = 0; i < 4; ++i) s[i] = y[i] + 0.5 * dt * k2[i];
-  ScalarDerivative(s, wm.data(), k3);
-  for (int i = 0; i < 4; ++i) s[i] = y[i] + dt * k3[i];
-  ScalarDerivative(s, w1.data(), k4);
-  double n[4], norm2 = 0;
-  for (int i = 0; i < 4; ++i) {
-    n[i] = y[i] + dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    norm2 += n[i] * n[i];
-  }
-  const double inv = 1.0 / std::sqrt(norm2);
-  return Eigen::Quaterniond(n[0] * inv, n[1] * inv, n[2] * inv, n[3] * inv);
+  const RkStages st(y, w0.data(), wm.data(), w1.data(), dt);
+  const double inv = 1.0 / st.norm;
+  return Eigen::Quaterniond(st.next[0] * inv, st.next[1] * inv, st.next[2] * inv, st.next[3] * inv);
 }
 
 namespace {
