@@ -64,6 +64,7 @@ add_library(incal_core STATIC
   fit/fit_types.cc
   fit/invariant_gauge.cc
   fit/invariant_start.cc
+  fit/rate_series_covariance.cc
   fit/rate_series_fit.cc
   fit/static_fit.cc
   fit/station_results.cc

@@ -422,6 +422,18 @@ TEST_F(RateBadInput, AMotionLongerThanTheIntegratorIsTrustedWith) {
   ExpectNothingWritten();
 }
 
+TEST_F(RateBadInput, TurnsTooFastForTheSampleRate) {
+  TumbleSpec spec;
+  spec.poses = 14, spec.motion_s = 0.1;  // 45-135 deg in 10 samples: up to 0.37 rad a step
+  const Tumble fast(12, spec);
+  csv_ = TumbleCsv(fast.series);
+  const auto r = Run(nullptr, "");
+  EXPECT_EQ(r.exit_code, kExitData) << r.output;
+  EXPECT_NE(r.output.find("rad in one sample step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tumble.csv:"), std::string::npos) << r.output;
+  ExpectNothingWritten();
+}
+
 TEST_F(RateBadInput, ARatesFileThatDoesNotMatchTheSeries) {
   // The gyro in a file of its own: first with a row missing, then a time off.
   std::stringstream in(csv_);

@@ -14,6 +14,7 @@
 #include "base/number_text.h"
 #include "base/warnings.h"
 #include "fit/fit_stages.h"
+#include "fit/rate_series_covariance.h"
 #include "geometry/earth_rate.h"
 #include "geometry/rate_integration.h"
 #include "plugin_host/solver.h"
@@ -107,6 +108,142 @@ double StartScale(const std::vector<double>& raw, const Dataset& series, const s
   return best;
 }
 
+
+// The motions between consecutive intervals, checked against how long the
+// integration may run.
+std::vector<RateMotion> Motions(const Dataset& series, const std::vector<StaticInterval>& intervals,
+                                const std::vector<Eigen::Vector3d>& down, const StaticSpec& spec) {
+  std::vector<RateMotion> motions;
+  for (size_t k = 0; k + 1 < intervals.size(); ++k) {
+    RateMotion m;
+    m.first = intervals[k].last, m.last = intervals[k + 1].first;
+    m.down_from = down[k], m.down_to = down[k + 1];
+    const double duration = series.time[m.last] - series.time[m.first];
+    if (duration > spec.max_motion_s)
+      throw DataError(Lines(series, m.first, m.last) + ": the motion between still intervals " + std::to_string(k + 1) +
+                      " and " + std::to_string(k + 2) + " lasts " + FormatG(duration, 4) +
+                      " s, longer than dataset.static.max_motion_s (" + FormatG(spec.max_motion_s, 4) +
+                      " s): a gyro's bias error grows with the time integrated; raise the limit if the gyro allows it");
+    motions.push_back(m);
+  }
+  return motions;
+}
+
+// The integrator follows a motion only while each sample step turns by at
+// most kMaxStepRad: checked at the fitted coefficients, naming the row.
+void CheckSteps(const Model& model, const std::vector<double>& params, const Dataset& series,
+                const std::vector<double>& raw, const std::vector<RateMotion>& motions) {
+  std::vector<double> w;
+  for (const RateMotion& m : motions) {
+    const size_t n = m.last - m.first + 1;
+    w.resize(3 * n);
+    incal_model_eval q = RateEvalRequest(n, raw.data() + 3 * m.first, w.data());
+    q.params = params.data();
+    model.Evaluate(q);
+    for (size_t i = 0; i + 1 < n; ++i) {
+      const double dt = series.time[m.first + i + 1] - series.time[m.first + i];
+      const double turn = Eigen::Vector3d(&w[3 * i]).norm() * dt;
+      if (turn > kMaxStepRad)
+        throw DataError(series.Where(m.first + i) + ": the tool turns by " + FormatG(turn, 3) +
+                        " rad in one sample step; the integrator (4th order) is accurate to about 1e-4 of a step "
+                        "of at most " + FormatG(kMaxStepRad, 2) + " rad: sample faster or turn slower");
+    }
+  }
+}
+
+// The solve, with the fit's stop request and its cost history.
+incal_solve_summary SolveRates(const FitConfig& config, const PluginRegistry& plugins, const RateMotionProblem& problem,
+                               std::vector<double>* x, RateSeriesResult* out) {
+  const std::unique_ptr<Solver> solver = MakeSolver(config, plugins);
+  SolveContext ctx;
+  int iterations = 0;
+  ctx.on_iteration = [&](int iteration, double) {
+    iterations = iteration;
+    return config.stop_requested && config.stop_requested() ? 1 : 0;
+  };
+  const incal_problem cp = problem.CProblem(&ctx);
+  const incal_solve_summary sum = solver->Solve(cp, x->data());
+  if (config.stop_requested && config.stop_requested()) throw Interrupted();
+  out->iterations = sum.iterations > 0 ? sum.iterations : iterations;
+  out->solver_message = sum.message;
+  if (!ctx.LastError().empty()) out->solver_message += " (last evaluation error: " + ctx.LastError() + ")";
+  return sum;
+}
+
+// Each motion's report, and the RMS of the end-of-motion errors.
+void ReportMotions(const Dataset& series, const std::vector<RateMotion>& motions, const std::vector<double>& res0,
+                   const Eigen::VectorXd& res, RateSeriesResult* out) {
+  const size_t M = motions.size();
+  // |d_to - v| for unit vectors is 2 sin(angle / 2).
+  auto angle = [](const double* v) { return kDeg * 2 * std::asin(std::min(1.0, Eigen::Vector3d(v).norm() / 2)); };
+  for (size_t k = 0; k < M; ++k) {
+    RateMotionReport m;
+    m.from_interval = k + 1;
+    m.first_line = series.line[motions[k].first], m.last_line = series.line[motions[k].last];
+    m.duration_s = series.time[motions[k].last] - series.time[motions[k].first];
+    m.turn_deg = kDeg * std::acos(std::clamp(motions[k].down_from.dot(motions[k].down_to), -1.0, 1.0));
+    m.residual_before_deg = angle(&res0[3 * k]);
+    m.residual_deg = angle(&res[3 * k]);
+    out->rms_before_deg += m.residual_before_deg * m.residual_before_deg / static_cast<double>(M);
+    out->rms_deg += m.residual_deg * m.residual_deg / static_cast<double>(M);
+    out->motions.push_back(m);
+  }
+  out->rms_before_deg = std::sqrt(out->rms_before_deg), out->rms_deg = std::sqrt(out->rms_deg);
+}
+
+// The invariant at rest: a calibrated gyro that is still reads Earth's
+// rate, |W| = Omega, whatever its attitude. The RMS over the intervals of
+// |mean W| - Omega through the fitted coefficients, deg/h.
+double RestRmsDegPerHour(const Model& model, const std::vector<double>& params, const Dataset& series,
+                         const std::vector<StaticInterval>& intervals) {
+  std::vector<double> mean(3 * intervals.size(), 0.0), w(3 * intervals.size());
+  for (size_t k = 0; k < intervals.size(); ++k)
+    for (size_t j = intervals[k].first; j <= intervals[k].last; ++j)
+      for (int i = 0; i < 3; ++i) mean[3 * k + i] += series.raw_w[3 * j + i] / static_cast<double>(intervals[k].samples());
+  incal_model_eval q = RateEvalRequest(intervals.size(), mean.data(), w.data());
+  q.params = params.data();
+  model.Evaluate(q);
+  double ss = 0;
+  for (size_t k = 0; k < intervals.size(); ++k) {
+    const double d = Eigen::Vector3d(&w[3 * k]).norm() - kEarthRateRadPerS;
+    ss += d * d;
+  }
+  return std::sqrt(ss / static_cast<double>(intervals.size())) * kDeg * 3600;
+}
+
+// Into the fit's result: the model that corrects the rate triad too, its
+// coefficients with sigmas, and the stage's verdict when it is worse.
+void IntoResult(std::shared_ptr<Model> model, const std::vector<double>& full, const RateCovariance& cov,
+                const incal_solve_summary& sum, const RateSeriesResult& out, FitResult* r) {
+  const std::vector<size_t>& cols = model->columns(INCAL_TRIAD_RATE);
+  model->RestrictTriads(r->model->triads() | INCAL_TRIAD_BIT(INCAL_TRIAD_RATE));
+  model->SetConstants(r->model->constants());
+  r->model = model;
+  r->prepared.triads |= INCAL_TRIAD_BIT(INCAL_TRIAD_RATE);
+  r->assessment.final_params = full;
+  auto is_rate = [&](const std::string& name) {
+    return std::any_of(cols.begin(), cols.end(), [&](size_t c) { return model->parameter_names()[c] == name; });
+  };
+  for (CoefficientReport& c : r->coefficients) {
+    if (!is_rate(c.name)) continue;
+    const size_t i = static_cast<size_t>(
+        std::find(model->parameter_names().begin(), model->parameter_names().end(), c.name) -
+        model->parameter_names().begin());
+    c.value = full[i];
+    c.unused = c.fixed = false;
+    c.sigma.reset();
+    if (cov.full_rank) c.sigma = cov.sigma[i];
+  }
+  auto& unused = r->prepared.unused;
+  unused.erase(std::remove_if(unused.begin(), unused.end(), is_rate), unused.end());
+  const bool converged = sum.status == INCAL_SOLVE_CONVERGED;
+  if (r->status != FitStatus::kConverged || (converged && cov.full_rank)) return;
+  r->status = converged ? FitStatus::kFailed : FitStatus::kNotConverged;
+  r->status_message = !cov.full_rank ? "the rate triad's motions do not determine its coefficients (the weakest "
+                                       "direction is mostly " + cov.weakest + "): the motions must turn about every axis"
+                                     : "the rate triad's fit did not converge: " + out.solver_message;
+}
+
 }  // namespace
 
 void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const Dataset& series,
@@ -126,23 +263,10 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
   auto out = std::make_shared<RateSeriesResult>();
   out->bias = spec.rate_bias_fitted ? "fitted" : "initial_period";
   if (intervals.size() < 2) throw DataError(series.path + ": the rate triad needs at least two still intervals");
-
-  // The motions, checked against what the integrator can follow.
   const std::vector<Eigen::Vector3d> down = Directions(*r->model, r->assessment.final_params, series, intervals);
-  std::vector<RateMotion> motions;
-  for (size_t k = 0; k + 1 < intervals.size(); ++k) {
-    RateMotion m;
-    m.first = intervals[k].last, m.last = intervals[k + 1].first;
-    m.down_from = down[k], m.down_to = down[k + 1];
-    const double duration = series.time[m.last] - series.time[m.first];
-    if (duration > spec.max_motion_s)
-      throw DataError(Lines(series, m.first, m.last) + ": the motion between still intervals " + std::to_string(k + 1) +
-                      " and " + std::to_string(k + 2) + " lasts " + FormatG(duration, 4) +
-                      " s, longer than dataset.static.max_motion_s (" + FormatG(spec.max_motion_s, 4) +
-                      " s): a gyro's bias error grows with the time integrated; raise the limit if the gyro allows it");
-    motions.push_back(m);
-  }
-  const size_t C = model->columns(INCAL_TRIAD_RATE).size();
+  const std::vector<RateMotion> motions = Motions(series, intervals, down, spec);
+  const std::vector<size_t>& cols = model->columns(INCAL_TRIAD_RATE);
+  const size_t C = cols.size();
   if (2 * motions.size() < C + 2)
     throw DataError(series.path + ": " + std::to_string(motions.size()) + " motions between still intervals see " +
                     std::to_string(2 * motions.size()) + " independent turn components for " + std::to_string(C) +
@@ -161,7 +285,6 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
   std::vector<double> p = r->assessment.final_params;
   p.resize(model->num_parameters(), 0.0);
   const std::vector<double> nominal = model->Nominal(1.0, 1.0);
-  const std::vector<size_t>& cols = model->columns(INCAL_TRIAD_RATE);
   for (size_t c : cols) p[c] = nominal[c];
   ParameterMap map = ParameterMap::AllFree(p);
   for (size_t i = 0; i < p.size(); ++i)
@@ -170,7 +293,8 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
     for (size_t c : cols)
       if (model->kind(c) == INCAL_KIND_BIAS) map.Fix(c);
 
-  // A uniform start scale: the scale coefficients set, the rest nominal.
+  // A uniform start scale, chosen on a dozen of the motions spread over the
+  // series: the start needs no precision the solver will not give.
   auto with_scale = [&](double s) {
     std::vector<double> q = p;
     for (size_t c : cols)
@@ -178,8 +302,6 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
     return q;
   };
   {
-    // The start needs no precision the solver will not give: a dozen of
-    // the motions, spread over the series, choose it.
     std::vector<RateMotion> some;
     const size_t every = std::max<size_t>(1, motions.size() / 12);
     for (size_t k = 0; k < motions.size(); k += every) some.push_back(motions[k]);
@@ -195,180 +317,43 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
   RateMotionProblem problem(*model, series.time.data(), raw.data(), motions, map);
   problem.set_threads(config.threads);
   std::vector<double> x = map.ToFree(map.base);
-  // The per-motion residuals at the start (the uniform scale), for "before".
-  std::vector<double> res0(problem.num_residuals());
+  std::vector<double> res0(problem.num_residuals());  // at the start, for "before"
   problem.Residuals(x.data(), res0.data());
   for (double v : res0) out->cost_initial += 0.5 * v * v;
 
-  const std::unique_ptr<Solver> solver = MakeSolver(config, plugins);
-  SolveContext ctx;
-  int iterations = 0;
-  ctx.on_iteration = [&](int iteration, double) {
-    iterations = iteration;
-    return config.stop_requested && config.stop_requested() ? 1 : 0;
-  };
-  const incal_problem cp = problem.CProblem(&ctx);
-  const incal_solve_summary sum = solver->Solve(cp, x.data());
-  if (config.stop_requested && config.stop_requested()) throw Interrupted();
-  out->iterations = sum.iterations > 0 ? sum.iterations : iterations;
-  out->solver_message = sum.message;
-  if (!ctx.LastError().empty()) out->solver_message += " (last evaluation error: " + ctx.LastError() + ")";
+  const incal_solve_summary sum = SolveRates(config, plugins, problem, &x, out.get());
+  std::vector<double> full = map.ToFull(x.data());
+  CheckSteps(*model, full, series, raw, motions);
 
-  // Residuals, noise and covariance at the solution.
-  const size_t P = problem.num_parameters(), M = motions.size();
-  Eigen::VectorXd res(3 * M);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(3 * M, P);
+  // Residuals, noise and covariance at the solution. Two degrees of freedom
+  // per motion, not three: the residual is the difference of two unit
+  // vectors, so its noise lies in the plane normal to the direction (the
+  // component along it is second order). Dividing by 3M would understate
+  // the noise by sqrt(2/3) (the tumbles' z-scores had std 1.3 then).
+  const size_t M = motions.size();
+  Eigen::VectorXd res;
+  MotionJacobian J;
   problem.Evaluate(x.data(), &res, &J);
   out->cost_final = 0.5 * res.squaredNorm();
-  // Two degrees of freedom per motion, not three: the residual is the
-  // difference of two unit vectors, so its noise lies in the plane normal
-  // to the direction (the component along it is second order). Dividing
-  // by 3M would understate the noise by sqrt(2/3) (measured: the tumbles'
-  // z-scores had standard deviation 1.3 before).
-  out->noise = std::sqrt(res.squaredNorm() / static_cast<double>(2 * M - P));
-  const Eigen::VectorXd scale = J.colwise().norm().transpose().cwiseMax(1e-300);
-  const Eigen::MatrixXd Js = J * scale.cwiseInverse().asDiagonal();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinV);
-  const Eigen::VectorXd sv = svd.singularValues();
-  const bool full_rank = sv.size() > 0 && sv(sv.size() - 1) > 1e-9 * sv(0);
+  out->noise = std::sqrt(res.squaredNorm() / static_cast<double>(2 * M - problem.num_parameters()));
+  const RateCovariance cov = RateSeriesCovariance(
+      *model, map, J, out->noise, full, b0, spec.rate_bias_fitted ? nullptr : &b0_variance,
+      [&](const ParameterMap& with_bias) {
+        RateMotionProblem probe(*model, series.time.data(), raw.data(), motions, with_bias);
+        probe.set_threads(config.threads);
+        Eigen::VectorXd rb;
+        MotionJacobian Jb;
+        const std::vector<double> xb = with_bias.ToFree(full);
+        probe.Evaluate(xb.data(), &rb, &Jb);
+        return Jb;
+      });
+  for (size_t c : cols)  // the reported bias: B = B_fit - K b0
+    if (model->kind(c) == INCAL_KIND_BIAS && model->axis(c) >= 0)
+      full[c] -= full[RateScaleColumn(*model, model->axis(c))] * b0[model->axis(c)];
 
-  // The covariance of (free coefficients, b0). With the initial period's
-  // bias, b0's own error moves the fit: theta = theta* - A db0 with
-  // A = (J'J)^-1 J' J_b0 and J_b0 = dr/db0 = -J_B diag(K), J_B the bias
-  // columns (dw/db0 = -K dw/dB), so it adds A Var(b0) A'. With a fitted
-  // bias, b0 is only an offset B absorbs: its variance does not enter.
-  std::vector<double> full = map.ToFull(x.data());
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(P + 3, P + 3);
-  if (full_rank) {
-    const Eigen::MatrixXd cov_s = svd.matrixV() * sv.cwiseAbs2().cwiseInverse().asDiagonal() * svd.matrixV().transpose();
-    const Eigen::MatrixXd jtj_inv = scale.cwiseInverse().asDiagonal() * cov_s * scale.cwiseInverse().asDiagonal();
-    cov.topLeftCorner(P, P) = out->noise * out->noise * jtj_inv;
-    if (!spec.rate_bias_fitted) {
-      ParameterMap with_bias = map;
-      with_bias.base = full;
-      for (size_t c : cols) with_bias.free_index[c] = 0;  // renumbered below
-      with_bias.num_free = 0;
-      for (size_t i = 0; i < full.size(); ++i)
-        if (std::find(cols.begin(), cols.end(), i) != cols.end()) with_bias.free_index[i] = static_cast<int>(with_bias.num_free++);
-      RateMotionProblem probe(*model, series.time.data(), raw.data(), motions, with_bias);
-      probe.set_threads(config.threads);
-      Eigen::VectorXd rb;
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jb;
-      const std::vector<double> xb = with_bias.ToFree(full);
-      probe.Evaluate(xb.data(), &rb, &Jb);
-      Eigen::MatrixXd J_b0 = Eigen::MatrixXd::Zero(3 * M, 3);
-      for (size_t c : cols)
-        if (model->kind(c) == INCAL_KIND_BIAS && model->axis(c) >= 0) {
-          const int a = model->axis(c);
-          size_t kc = 0;
-          for (size_t c2 : cols)
-            if (model->kind(c2) == INCAL_KIND_SCALE && model->axis(c2) == a) kc = c2;
-          J_b0.col(a) = -full[kc] * Jb.col(with_bias.free_index[c]);
-        }
-      const Eigen::MatrixXd A = jtj_inv * J.transpose() * J_b0;
-      const Eigen::Matrix3d S = b0_variance.asDiagonal();
-      cov.topLeftCorner(P, P) += A * S * A.transpose();
-      cov.block(0, P, P, 3) = -A * S;
-      cov.block(P, 0, 3, P) = -S * A.transpose();
-      cov.bottomRightCorner(3, 3) = S;
-    }
-  }
-
-  // The reported bias: u = K (raw - b0) + B_fit = K raw + B with B = B_fit - K b0.
-  std::vector<double> reported_sigma(full.size(), 0.0);
-  for (size_t c : cols) {
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(P + 3);
-    const int f = map.free_index[c];
-    if (model->kind(c) == INCAL_KIND_BIAS && model->axis(c) >= 0) {
-      const int a = model->axis(c);
-      size_t kc = 0;
-      for (size_t c2 : cols)
-        if (model->kind(c2) == INCAL_KIND_SCALE && model->axis(c2) == a) kc = c2;
-      if (f >= 0) g[f] = 1;
-      if (map.free_index[kc] >= 0) g[map.free_index[kc]] = -b0[a];
-      g[P + a] = -full[kc];
-      full[c] -= full[kc] * b0[a];
-    } else if (f >= 0) {
-      g[f] = 1;
-    }
-    reported_sigma[c] = std::sqrt(std::max(0.0, g.dot(cov * g)));
-  }
-
-  for (size_t k = 0; k < M; ++k) {
-    RateMotionReport m;
-    m.from_interval = k + 1;
-    m.first_line = series.line[motions[k].first], m.last_line = series.line[motions[k].last];
-    m.duration_s = series.time[motions[k].last] - series.time[motions[k].first];
-    m.turn_deg = kDeg * std::acos(std::clamp(down[k].dot(down[k + 1]), -1.0, 1.0));
-    // |d_to - v| for unit vectors is 2 sin(angle / 2).
-    auto angle = [](const double* v) { return kDeg * 2 * std::asin(std::min(1.0, Eigen::Vector3d(v).norm() / 2)); };
-    m.residual_before_deg = angle(&res0[3 * k]);
-    m.residual_deg = angle(&res[3 * k]);
-    out->rms_before_deg += m.residual_before_deg * m.residual_before_deg / static_cast<double>(M);
-    out->rms_deg += m.residual_deg * m.residual_deg / static_cast<double>(M);
-    out->motions.push_back(m);
-  }
-  out->rms_before_deg = std::sqrt(out->rms_before_deg), out->rms_deg = std::sqrt(out->rms_deg);
-
-  // The invariant at rest: a calibrated gyro that is still reads Earth's
-  // rate, |W| = Omega, whatever its attitude. Each interval's mean rate
-  // through the fitted coefficients, against that.
-  {
-    std::vector<double> mean(3 * intervals.size(), 0.0), w(3 * intervals.size());
-    for (size_t k = 0; k < intervals.size(); ++k)
-      for (size_t j = intervals[k].first; j <= intervals[k].last; ++j)
-        for (int i = 0; i < 3; ++i)
-          mean[3 * k + i] += series.raw_w[3 * j + i] / static_cast<double>(intervals[k].samples());
-    incal_model_eval q = RateEvalRequest(intervals.size(), mean.data(), w.data());
-    q.params = full.data();
-    model->Evaluate(q);
-    double ss = 0;
-    for (size_t k = 0; k < intervals.size(); ++k) {
-      const double d = Eigen::Vector3d(&w[3 * k]).norm() - kEarthRateRadPerS;
-      ss += d * d;
-    }
-    out->rest_rms_deg_h = std::sqrt(ss / static_cast<double>(intervals.size())) * kDeg * 3600;
-  }
-
-  // Into the result: the model that corrects the rate triad too, its
-  // coefficients with sigmas, and the verdict.
-  model->RestrictTriads(r->model->triads() | INCAL_TRIAD_BIT(INCAL_TRIAD_RATE));
-  model->SetConstants(r->model->constants());
-  r->model = model;
-  r->prepared.triads |= INCAL_TRIAD_BIT(INCAL_TRIAD_RATE);
-  r->assessment.final_params = full;
-  for (CoefficientReport& c : r->coefficients) {
-    const auto it = std::find_if(cols.begin(), cols.end(), [&](size_t i) { return model->parameter_names()[i] == c.name; });
-    if (it == cols.end()) continue;
-    c.value = full[*it];
-    c.unused = false;
-    c.fixed = false;
-    c.sigma.reset();
-    if (full_rank) c.sigma = reported_sigma[*it];
-  }
-  auto& unused = r->prepared.unused;
-  unused.erase(std::remove_if(unused.begin(), unused.end(),
-                              [&](const std::string& n) {
-                                for (size_t c : cols)
-                                  if (model->parameter_names()[c] == n) return true;
-                                return false;
-                              }),
-               unused.end());
-  const bool converged = sum.status == INCAL_SOLVE_CONVERGED;
-  if (r->status == FitStatus::kConverged && (!converged || !full_rank)) {
-    r->status = converged ? FitStatus::kFailed : FitStatus::kNotConverged;
-    std::string weakest;
-    if (!full_rank) {
-      const Eigen::VectorXd v = svd.matrixV().col(P - 1);
-      Eigen::Index i = 0;
-      v.cwiseAbs().maxCoeff(&i);
-      for (size_t c = 0; c < map.free_index.size(); ++c)
-        if (map.free_index[c] == i) weakest = model->parameter_names()[c];
-    }
-    r->status_message = !full_rank ? "the rate triad's motions do not determine its coefficients (the weakest "
-                                     "direction is mostly " + weakest + "): the motions must turn about every axis"
-                                   : "the rate triad's fit did not converge: " + out->solver_message;
-  }
+  ReportMotions(series, motions, res0, res, out.get());
+  out->rest_rms_deg_h = RestRmsDegPerHour(*model, full, series, intervals);
+  IntoResult(model, full, cov, sum, *out, r);
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r->rate_series = out;
 }
