@@ -522,3 +522,42 @@ TEST(RateTriad, ATumbleNeedsARateTriadAndTumbleKeysNeedATumble) {
 
 }  // namespace
 }  // namespace incal
+
+namespace incal {
+namespace {
+
+// model.fixed reaches the rate triad: a named rate coefficient is held at
+// its start (an angle at zero) and reported fixed without a sigma; the
+// group `rate` holds them all, and the rate triad is then not fitted.
+TEST(RateTriad, ModelFixedHoldsRateCoefficients) {
+  const std::string config = std::string(INCAL_SOURCE_DIR) + "/configs/imu_tk_xsens_gyro.yaml";
+  FitConfig some = LoadFitConfig(config, {"model.fixed=[Qw4, Qw5, Qw6]"});
+  some.threads = 1;
+  const FitResult r = Fit(some, test::BuildPlugins());
+  ASSERT_TRUE(r.rate_series);
+  size_t held = 0, free = 0;
+  for (const CoefficientReport& c : r.coefficients) {
+    if (c.group != CoefficientGroup::kRate) continue;
+    const bool named = c.name == "Qw4" || c.name == "Qw5" || c.name == "Qw6";
+    EXPECT_EQ(c.fixed, named) << c.name;
+    EXPECT_EQ(static_cast<bool>(c.sigma), !named) << c.name;
+    if (named) {
+      EXPECT_EQ(c.value, 0.0) << c.name;
+    }
+    (named ? held : free) += 1;
+  }
+  EXPECT_EQ(held, 3u);
+  EXPECT_EQ(free, 9u);
+
+  FitConfig all = LoadFitConfig(config, {"model.fixed=[rate]"});
+  all.threads = 1;
+  const FitResult none = Fit(all, test::BuildPlugins());
+  EXPECT_FALSE(none.rate_series);
+  for (const CoefficientReport& c : none.coefficients)
+    if (c.group == CoefficientGroup::kRate) {
+      EXPECT_TRUE(c.unused || c.fixed) << c.name;
+    }
+}
+
+}  // namespace
+}  // namespace incal

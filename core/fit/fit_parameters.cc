@@ -34,9 +34,9 @@ std::vector<size_t> MatchNameOrGroup(const Model& model, const CoefficientTable&
     if (table.names[i] == item || GroupName(table.groups[i]) == item) out.push_back(i);
   if (!out.empty()) return out;
   std::vector<std::string> candidates = table.names;
-  for (const char* g : {"gravity", "magnetic", "alignment"}) candidates.emplace_back(g);
+  for (const char* g : {"gravity", "magnetic", "alignment", "rate"}) candidates.emplace_back(g);
   throw ConfigError(where + ": '" + item + "' is neither a coefficient of model '" + model.name() +
-                    "' nor a group (gravity, magnetic, alignment)" + DidYouMean(item, candidates));
+                    "' nor a group (gravity, magnetic, alignment, rate)" + DidYouMean(item, candidates));
 }
 
 }  // namespace

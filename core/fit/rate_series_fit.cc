@@ -292,6 +292,16 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
   if (!spec.rate_bias_fitted)
     for (size_t c : cols)
       if (model->kind(c) == INCAL_KIND_BIAS) map.Fix(c);
+  // model.fixed: a rate coefficient by name, or the group `rate`, is held
+  // at its start (the uniform start scale, zero angles, b0's bias).
+  std::vector<bool> held(p.size(), false);
+  for (const std::string& f : config.fixed)
+    for (size_t c : cols)
+      if (model->parameter_names()[c] == f || f == "rate") held[c] = true, map.Fix(c);
+  if (map.num_free == 0) {
+    Warn(series.path + ": model.fixed holds every rate coefficient: the rate triad is not fitted");
+    return;
+  }
 
   // A uniform start scale, chosen on a dozen of the motions spread over the
   // series: the start needs no precision the solver will not give.
@@ -354,6 +364,9 @@ void FitRateSeries(const FitConfig& config, const PluginRegistry& plugins, const
   ReportMotions(series, motions, res0, res, out.get());
   out->rest_rms_deg_h = RestRmsDegPerHour(*model, full, series, intervals);
   IntoResult(model, full, cov, sum, *out, r);
+  for (CoefficientReport& c : r->coefficients)  // what model.fixed held: fixed, without a sigma
+    for (size_t i : cols)
+      if (held[i] && model->parameter_names()[i] == c.name) c.fixed = true, c.sigma.reset();
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r->rate_series = out;
 }
